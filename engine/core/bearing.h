@@ -1,0 +1,50 @@
+// Bearing geometry, the catalog of known designations, and the kinematic (characteristic)
+// fault frequencies of Harris, *Rolling Bearing Analysis* (reference/formulas.md).
+#ifndef BEARINGDX_ENGINE_CORE_BEARING_H_
+#define BEARINGDX_ENGINE_CORE_BEARING_H_
+
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "engine/core/status.h"
+
+namespace bdx {
+
+// Geometry of a deep-groove (or angular-contact) ball bearing.
+struct BearingGeometry {
+  std::string designation;        // e.g. "6205-2RS"
+  int num_balls = 9;              // Z
+  double ball_diameter_mm = 7.94;   // d
+  double pitch_diameter_mm = 39.04;  // D (mean of bore and outside diameter for DGBB)
+  double contact_angle_rad = 0.0;   // α; 0 for a radially loaded deep-groove bearing
+  double bore_mm = 25.0;            // inner-ring bore
+  double outside_diameter_mm = 52.0;  // outer-ring outside diameter
+  double width_mm = 15.0;             // axial width of the rings
+
+  // Checks that every field is physically possible; names the field on failure.
+  bool IsValid(std::string* error) const;
+  // γ = (d/D)·cos α, dimensionless.
+  double Gamma() const;
+};
+
+// Characteristic frequencies, Hz, for a fixed outer ring and a rotating shaft.
+struct FaultFrequencies {
+  double shaft_hz = 0;  // f_r
+  double ftf_hz = 0;    // cage: f_r/2 (1 − γ)
+  double bpfo_hz = 0;   // outer race pass: Z f_r/2 (1 − γ)
+  double bpfi_hz = 0;   // inner race pass: Z f_r/2 (1 + γ)
+  double bsf_hz = 0;    // ball spin: D f_r/(2d) (1 − γ²); a ball defect strikes at 2·BSF
+};
+
+FaultFrequencies ComputeFaultFrequencies(const BearingGeometry& g, double shaft_speed_rpm);
+
+// Finds a catalog bearing by designation (case-insensitive; "" means "6205-2RS").
+// NotFound with the list of known designations when absent.
+Status FindBearing(std::string_view designation, BearingGeometry* out);
+// Every designation the catalog knows, in catalog order.
+std::vector<std::string> CatalogDesignations();
+
+}  // namespace bdx
+
+#endif  // BEARINGDX_ENGINE_CORE_BEARING_H_

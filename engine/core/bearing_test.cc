@@ -1,0 +1,54 @@
+#include "engine/core/bearing.h"
+
+#include <gtest/gtest.h>
+
+namespace bdx {
+namespace {
+
+TEST(Bearing, Cwru6205MultiplesMatchPublishedToFourDigits) {
+  BearingGeometry g;
+  ASSERT_TRUE(FindBearing("6205-2RS", &g).ok());
+  const FaultFrequencies f = ComputeFaultFrequencies(g, 60.0);  // f_r = 1 Hz: multiples
+  EXPECT_NEAR(f.bpfi_hz, 5.4152, 5e-4);
+  EXPECT_NEAR(f.bpfo_hz, 3.5848, 5e-4);
+  EXPECT_NEAR(f.ftf_hz, 0.3983, 5e-4);
+  EXPECT_NEAR(f.bsf_hz, 2.357, 5e-4);
+  EXPECT_NEAR(2 * f.bsf_hz, 4.7135, 5e-4);  // CWRU's table lists the ball-pass rate 2×BSF
+}
+
+TEST(Bearing, FrequenciesScaleLinearlyWithSpeed) {
+  BearingGeometry g;
+  ASSERT_TRUE(FindBearing("", &g).ok());
+  const FaultFrequencies a = ComputeFaultFrequencies(g, 1797);
+  EXPECT_NEAR(a.shaft_hz, 29.95, 1e-9);
+  EXPECT_NEAR(a.bpfo_hz, 3.5848 * 29.95, 0.02);
+  // Identities that hold for any geometry: BPFO + BPFI = Z f_r, BPFO = Z FTF.
+  EXPECT_NEAR(a.bpfo_hz + a.bpfi_hz, g.num_balls * a.shaft_hz, 1e-9);
+  EXPECT_NEAR(a.bpfo_hz, g.num_balls * a.ftf_hz, 1e-9);
+}
+
+TEST(Bearing, ContactAngleLowersGamma) {
+  BearingGeometry g;
+  ASSERT_TRUE(FindBearing("6203-2rs", &g).ok());  // case-insensitive
+  const double bpfo0 = ComputeFaultFrequencies(g, 1800).bpfo_hz;
+  g.contact_angle_rad = 0.3;
+  EXPECT_GT(ComputeFaultFrequencies(g, 1800).bpfo_hz, bpfo0);
+}
+
+TEST(Bearing, UnknownDesignationIsNotFoundAndListsCatalog) {
+  BearingGeometry g;
+  const Status s = FindBearing("7210", &g);
+  EXPECT_EQ(s.code(), Status::Code::kNotFound);
+  EXPECT_NE(s.message().find("6205-2RS"), std::string::npos);
+}
+
+TEST(Bearing, RejectsBallsThatDoNotFit) {
+  BearingGeometry g;
+  g.num_balls = 40;
+  std::string err;
+  EXPECT_FALSE(g.IsValid(&err));
+  EXPECT_NE(err.find("num_balls"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace bdx

@@ -1,0 +1,107 @@
+// The enhancement chain of the paper (§6) as one per-thread object:
+//   window (any rate) → resample to the analysis rate → AR residual → EVA deconvolution
+//   → six dimensionless indices + envelope evidence.
+// Contract shared with the database, the matcher and the server: keep these names.
+#ifndef BEARINGDX_ENGINE_DSP_FEATURES_H_
+#define BEARINGDX_ENGINE_DSP_FEATURES_H_
+
+#include <array>
+#include <cstddef>
+#include <memory>
+#include <string>
+
+#include "engine/core/bearing.h"
+#include "engine/core/status.h"
+
+namespace bdx {
+
+// The paper's six dimensionless indices (§6.2). Formulas are documented in indices.h.
+struct Indices {
+  double impulse_factor = 0;     // max|x| / mean|x|
+  double margin_factor = 0;      // max|x| / (mean √|x|)²
+  double mean_frequency = 0;     // spectral centroid / analysis Nyquist, dimensionless
+  double spectral_skewness = 0;  // of the amplitude-spectrum line values
+  double spectral_kurtosis = 0;  // of the amplitude-spectrum line values
+  double rms_ratio = 0;          // RMS frequency / spectral centroid, dimensionless
+  static constexpr int kCount = 6;
+  std::array<double, kCount> AsArray() const {
+    return {impulse_factor, margin_factor, mean_frequency, spectral_skewness, spectral_kurtosis,
+            rms_ratio};
+  }
+};
+
+// Strength of the characteristic lines in the squared-envelope spectrum of the enhanced
+// signal, each a dimensionless ratio of the line's peak (searched within a tolerance of the
+// expected frequency) to the median of the local background around it. ~1 means "no line".
+struct EnvelopeEvidence {
+  double bpfo = 0;            // outer-race pass line (and harmonics 1..3 combined)
+  double bpfi = 0;            // inner-race pass line (harmonics 1..3 combined)
+  double bpfi_sidebands = 0;  // BPFI ± f_r sidebands combined
+  double bsf2 = 0;            // 2×BSF (ball defect striking both races)
+  double ftf = 0;             // cage line
+  double shaft = 0;           // f_r line
+  static constexpr int kCount = 6;
+  std::array<double, kCount> AsArray() const {
+    return {bpfo, bpfi, bpfi_sidebands, bsf2, ftf, shaft};
+  }
+};
+
+// Everything the chain computes for one window.
+struct Features {
+  Indices indices;
+  EnvelopeEvidence envelope;
+  FaultFrequencies frequencies;  // the characteristic frequencies used, Hz
+  int ar_order = 0;              // chosen AR order p
+  int eva_filter_length = 0;     // chosen EVA equalizer length L
+  double kurtosis_input = 0;     // kurtosis of the resampled input (3 for Gaussian)
+  double kurtosis_ar = 0;        // kurtosis of the AR residual
+  double kurtosis_enhanced = 0;  // kurtosis of the EVA output
+};
+
+struct FeatureOptions {
+  // Rate every window is analysed at, Hz. 12 kHz: the CWRU fault records and the database.
+  double analysis_rate_hz = 12000.0;
+  // Longest window accepted, samples at the analysis rate (10 s at 12 kHz): buffers are sized
+  // for it once, so Extract never allocates after construction.
+  size_t max_samples = 120000;
+  // Shortest window accepted, s: fewer than ~20 shaft turns at 1800 rpm cannot resolve lines.
+  double min_duration_s = 0.1;
+  // AR order search range and criterion.
+  int ar_min_order = 4;
+  int ar_max_order = 60;
+  enum class ArCriterion { kAic, kResidualKurtosis } ar_criterion = ArCriterion::kResidualKurtosis;
+  // EVA equalizer length candidates (the paper chooses it iteratively) and iterations.
+  int eva_min_length = 8;
+  int eva_max_length = 64;
+  int eva_max_iterations = 30;
+  double eva_tolerance = 1e-6;  // stop when 1 − |f_k · f_{k−1}| falls below this
+
+  bool IsValid(std::string* error) const;
+};
+
+// One per thread. Construct once (plans and buffers are allocated here), call Extract many
+// times; Extract allocates nothing. Not thread-safe; create one per worker.
+class FeatureExtractor {
+ public:
+  explicit FeatureExtractor(const FeatureOptions& options = {});
+  ~FeatureExtractor();
+  FeatureExtractor(const FeatureExtractor&) = delete;
+  FeatureExtractor& operator=(const FeatureExtractor&) = delete;
+
+  // samples: acceleration in g at sample_rate_hz; shaft_speed_rpm > 0.
+  // InvalidArgument (naming the field) for empty, too short/long, non-finite input, bad rate.
+  Status Extract(const float* samples, size_t n, double sample_rate_hz, double shaft_speed_rpm,
+                 const BearingGeometry& bearing, Features* out);
+  Status Extract(const double* samples, size_t n, double sample_rate_hz, double shaft_speed_rpm,
+                 const BearingGeometry& bearing, Features* out);
+
+  const FeatureOptions& options() const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace bdx
+
+#endif  // BEARINGDX_ENGINE_DSP_FEATURES_H_

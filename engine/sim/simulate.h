@@ -1,0 +1,44 @@
+// The simulator's facade: one call from a request to a sampled housing acceleration.
+// Contract shared with diagctl simulate, the database builder and the regeneration jobs;
+// the detailed model (geometry, FE ring, contacts, integrator) lives beside it.
+#ifndef BEARINGDX_ENGINE_SIM_SIMULATE_H_
+#define BEARINGDX_ENGINE_SIM_SIMULATE_H_
+
+#include <cstdint>
+#include <vector>
+
+#include "engine/core/bearing.h"
+#include "engine/core/location.h"
+#include "engine/core/status.h"
+
+namespace bdx {
+
+// One local defect (paper §4).
+struct DefectSpec {
+  Location location = Location::kOuterRace;  // kInnerRace, kOuterRace or kBall
+  double width_mm = 0.1778;                  // l, along the rolling direction
+  double depth_mm = 0.2794;                  // h
+  double angle_deg = 0;  // outer: fixed position from the load direction (0 = load centre,
+                         // i.e. 6:00 under gravity); inner/ball: initial phase
+};
+
+struct SimulationRequest {
+  BearingGeometry bearing;       // from FindBearing or user-defined
+  double shaft_speed_rpm = 1797;
+  double radial_load_n = 0;      // extra radial load on the shaft, N (gravity always acts)
+  std::vector<DefectSpec> defects;  // empty: healthy bearing
+  double duration_s = 1.0;       // recorded length after the start-up transient is discarded
+  double sample_rate_hz = 12000; // output rate after anti-alias decimation
+  double noise_g_rms = 0;        // additive white measurement noise, g RMS
+  uint64_t seed = 1;             // noise seed; same request + seed → bit-identical output
+  bool IsValid(std::string* error) const;
+};
+
+// Runs the rigid-flexible coupling model (default parameters, or a calibrated set given by
+// the detailed API) and writes the sensor acceleration in g, sample_rate_hz · duration_s
+// samples.
+Status SimulateAcceleration(const SimulationRequest& request, std::vector<double>* accel_g);
+
+}  // namespace bdx
+
+#endif  // BEARINGDX_ENGINE_SIM_SIMULATE_H_
