@@ -1,1 +1,1 @@
-# (filled in by the bench work)
+# Benchmarks live beside their modules (engine/dsp, engine/sim) and in diagctl bench.
