@@ -12,7 +12,7 @@ build_pkgs=(
   libgrpc++-dev libprotobuf-dev protobuf-compiler protobuf-compiler-grpc
   libspdlog-dev libsqlite3-dev sqlite3
   libgtest-dev libgmock-dev libbenchmark-dev
-  libmatio-dev libsndfile1-dev libsoxr-dev libnlopt-cxx-dev prometheus-cpp-dev
+  zlib1g-dev libmatio-dev libsndfile1-dev libsoxr-dev libnlopt-cxx-dev prometheus-cpp-dev
   python3 python3-grpcio python3-protobuf python3-numpy
 )
 runtime_pkgs=(

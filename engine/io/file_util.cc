@@ -1,0 +1,69 @@
+#include "engine/io/file_util.h"
+
+#include <fcntl.h>
+#include <unistd.h>
+
+#include <atomic>
+#include <cctype>
+#include <cerrno>
+#include <cstdio>
+#include <cstring>
+#include <filesystem>
+#include <system_error>
+
+namespace bdx {
+
+Status CheckRegularFile(const std::string& path, uint64_t* size_bytes) {
+  namespace fs = std::filesystem;
+  if (path.empty()) return Status::InvalidArgument("file path is empty");
+  std::error_code ec;
+  const fs::file_status st = fs::status(path, ec);
+  if (st.type() == fs::file_type::not_found) {
+    return Status::NotFound("'" + path + "': no such file");
+  }
+  if (ec) return Status::IoError("'" + path + "': " + ec.message());
+  if (st.type() == fs::file_type::directory) {
+    return Status::InvalidArgument("'" + path + "' is a directory, not a recording file");
+  }
+  if (st.type() != fs::file_type::regular) {
+    return Status::InvalidArgument("'" + path + "' is not a regular file");
+  }
+  const uintmax_t size = fs::file_size(path, ec);
+  if (ec) return Status::IoError("'" + path + "': " + ec.message());
+  *size_bytes = size;
+  return Status::Ok();
+}
+
+std::string TempPathFor(const std::string& path) {
+  static std::atomic<unsigned> counter{0};
+  return path + ".tmp." + std::to_string(::getpid()) + "." + std::to_string(counter++);
+}
+
+Status CommitTempFile(const std::string& temp_path, const std::string& final_path) {
+  const int fd = ::open(temp_path.c_str(), O_RDONLY | O_CLOEXEC);
+  if (fd < 0) {
+    const std::string err = std::strerror(errno);
+    std::remove(temp_path.c_str());
+    return Status::IoError("'" + temp_path + "': cannot reopen to sync: " + err);
+  }
+  const bool synced = ::fsync(fd) == 0;
+  const std::string sync_err = synced ? "" : std::strerror(errno);
+  ::close(fd);
+  if (!synced) {
+    std::remove(temp_path.c_str());
+    return Status::IoError("'" + temp_path + "': fsync failed: " + sync_err);
+  }
+  if (std::rename(temp_path.c_str(), final_path.c_str()) != 0) {
+    const std::string err = std::strerror(errno);
+    std::remove(temp_path.c_str());
+    return Status::IoError("cannot rename '" + temp_path + "' to '" + final_path + "': " + err);
+  }
+  return Status::Ok();
+}
+
+std::string AsciiLower(std::string s) {
+  for (char& c : s) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  return s;
+}
+
+}  // namespace bdx

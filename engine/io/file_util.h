@@ -1,0 +1,29 @@
+// Small file-system helpers shared by the readers and writers of engine/io.
+#ifndef BEARINGDX_ENGINE_IO_FILE_UTIL_H_
+#define BEARINGDX_ENGINE_IO_FILE_UTIL_H_
+
+#include <cstdint>
+#include <string>
+
+#include "engine/core/status.h"
+
+namespace bdx {
+
+// OK when `path` names an existing regular file (symlinks followed) and writes its size in
+// bytes. NotFound when nothing is there, InvalidArgument for a directory or other non-file,
+// IoError when the operating system refuses to tell.
+Status CheckRegularFile(const std::string& path, uint64_t* size_bytes);
+
+// A unique sibling of `path` (same folder, so that rename() stays on one file system).
+std::string TempPathFor(const std::string& path);
+
+// Flushes `temp_path` to disk and renames it over `final_path`, so readers see either the old
+// file or the complete new one. Removes `temp_path` on failure.
+Status CommitTempFile(const std::string& temp_path, const std::string& final_path);
+
+// Lower-cased copy (ASCII).
+std::string AsciiLower(std::string s);
+
+}  // namespace bdx
+
+#endif  // BEARINGDX_ENGINE_IO_FILE_UTIL_H_

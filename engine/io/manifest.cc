@@ -1,0 +1,135 @@
+#include "engine/io/manifest.h"
+
+#include <charconv>
+#include <cmath>
+#include <fstream>
+#include <sstream>
+
+#include "engine/io/file_util.h"
+
+namespace bdx {
+namespace {
+
+std::vector<std::string_view> SplitTabs(std::string_view line) {
+  std::vector<std::string_view> fields;
+  for (;;) {
+    const size_t tab = line.find('\t');
+    fields.push_back(line.substr(0, tab));
+    if (tab == std::string_view::npos) return fields;
+    line.remove_prefix(tab + 1);
+  }
+}
+
+template <typename T>
+bool ParseNumber(std::string_view s, T* value) {
+  if (s.empty()) return false;
+  const auto [end, ec] = std::from_chars(s.data(), s.data() + s.size(), *value);
+  return ec == std::errc() && end == s.data() + s.size();
+}
+
+bool IsSha256(std::string_view s) {
+  if (s.size() != 64) return false;
+  for (char c : s) {
+    if (!((c >= '0' && c <= '9') || (c >= 'a' && c <= 'f'))) return false;
+  }
+  return true;
+}
+
+}  // namespace
+
+Status ParseManifest(std::string_view text, const std::string& source,
+                     std::vector<ManifestEntry>* out) {
+  static const char* const kRequired[] = {
+      "file",    "cwru_number", "location",       "outer_position", "diameter_mm", "depth_mm",
+      "load_hp", "rpm",         "sample_rate_hz", "de_variable",    "de_samples",  "sha256"};
+  constexpr size_t kColumns = sizeof kRequired / sizeof kRequired[0];
+  size_t index[kColumns];
+  size_t header_fields = 0;
+  std::vector<ManifestEntry> entries;
+  size_t line_number = 0;
+  while (!text.empty()) {
+    const size_t nl = text.find('\n');
+    std::string_view line = text.substr(0, nl);
+    text.remove_prefix(nl == std::string_view::npos ? text.size() : nl + 1);
+    ++line_number;
+    if (!line.empty() && line.back() == '\r') line.remove_suffix(1);
+    if (line.empty() || line.front() == '#') continue;
+    const std::vector<std::string_view> f = SplitTabs(line);
+    const std::string at = source + " line " + std::to_string(line_number);
+
+    if (header_fields == 0) {
+      header_fields = f.size();
+      for (size_t c = 0; c < kColumns; ++c) {
+        index[c] = header_fields;
+        for (size_t i = 0; i < f.size(); ++i) {
+          if (f[i] == kRequired[c]) index[c] = i;
+        }
+        if (index[c] == header_fields) {
+          return Status::Corruption(at + ": header has no column '" + kRequired[c] + "'");
+        }
+      }
+      continue;
+    }
+    if (f.size() != header_fields) {
+      return Status::Corruption(at + " has " + std::to_string(f.size()) + " fields, the header " +
+                                std::to_string(header_fields));
+    }
+    auto field = [&](size_t c) { return f[index[c]]; };
+    auto bad = [&](size_t c, const std::string& why) {
+      return Status::Corruption(at + ", column " + kRequired[c] + ": '" + std::string(field(c)) +
+                                "' " + why);
+    };
+    auto number = [&](size_t c, double lo, double hi, double* v) {
+      if (!ParseNumber(field(c), v) || !std::isfinite(*v)) return bad(c, "is not a number");
+      if (*v < lo || *v > hi) {
+        return bad(c, "is outside [" + std::to_string(lo) + ", " + std::to_string(hi) + "]");
+      }
+      return Status::Ok();
+    };
+    ManifestEntry e;
+    e.file = std::string(field(0));
+    if (e.file.empty()) return bad(0, "is empty");
+    if (!ParseNumber(field(1), &e.cwru_number) || e.cwru_number < 0) {
+      return bad(1, "is not a record number");
+    }
+    if (!LocationFromString(field(2), &e.location)) {
+      return bad(2, "is not one of normal, inner, outer, ball");
+    }
+    e.outer_position = std::string(field(3));
+    BDX_RETURN_IF_ERROR(number(4, 0, 100, &e.width_mm));
+    BDX_RETURN_IF_ERROR(number(5, 0, 100, &e.depth_mm));
+    BDX_RETURN_IF_ERROR(number(6, 0, 1000, &e.load_hp));
+    BDX_RETURN_IF_ERROR(number(7, 0, 1e6, &e.rpm));
+    BDX_RETURN_IF_ERROR(number(8, 1, 1e9, &e.sample_rate_hz));
+    e.de_variable = std::string(field(9));
+    if (e.de_variable.empty()) return bad(9, "is empty");
+    if (!ParseNumber(field(10), &e.de_samples) || e.de_samples <= 0) {
+      return bad(10, "is not a positive sample count");
+    }
+    e.sha256 = std::string(field(11));
+    if (!IsSha256(e.sha256)) return bad(11, "is not 64 lower-case hex digits");
+    if (e.location == Location::kNone && (e.width_mm != 0 || e.depth_mm != 0)) {
+      return bad(4, "is a fault size on a normal (healthy) row");
+    }
+    if (e.location != Location::kNone && e.width_mm <= 0) {
+      return bad(4, "must be > 0 for a faulty row");
+    }
+    entries.push_back(std::move(e));
+  }
+  if (header_fields == 0) return Status::Corruption(source + " is empty (no header line)");
+  *out = std::move(entries);
+  return Status::Ok();
+}
+
+Status ReadManifest(const std::string& path, std::vector<ManifestEntry>* out) {
+  uint64_t size = 0;
+  BDX_RETURN_IF_ERROR(CheckRegularFile(path, &size));
+  std::ifstream in(path, std::ios::binary);
+  if (!in) return Status::IoError("'" + path + "': cannot open for reading");
+  std::ostringstream buffer;
+  buffer << in.rdbuf();
+  if (in.bad()) return Status::IoError("'" + path + "': read failed");
+  return ParseManifest(buffer.str(), "'" + path + "'", out);
+}
+
+}  // namespace bdx
