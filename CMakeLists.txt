@@ -56,9 +56,11 @@ function(bdx_add_test name)
   endif()
   cmake_parse_arguments(T "" "" "SOURCES;LIBS;LABELS" ${ARGN})
   add_executable(${name} ${T_SOURCES})
+  # gtest_discover_tests splits list-valued properties: escape the separators of LABELS.
+  string(REPLACE ";" "\\;" labels "${T_LABELS}")
   target_link_libraries(${name} PRIVATE ${T_LIBS} GTest::gtest GTest::gtest_main GTest::gmock)
   gtest_discover_tests(${name}
-    PROPERTIES ENVIRONMENT "BEARINGDX_CWRU_DIR=${BEARINGDX_CWRU_DIR}" LABELS "${T_LABELS}"
+    PROPERTIES ENVIRONMENT "BEARINGDX_CWRU_DIR=${BEARINGDX_CWRU_DIR}" LABELS "${labels}"
     DISCOVERY_TIMEOUT 60)
 endfunction()
 

@@ -52,6 +52,8 @@ Status WriteWav(const std::string& temp, const std::vector<double>& x, double ra
   if (f == nullptr) {
     return Status::IoError("'" + temp + "': cannot create WAV: " + sf_strerror(nullptr));
   }
+  // No PEAK chunk: it carries a timestamp, and the same samples must give the same bytes.
+  sf_command(f, SFC_SET_ADD_PEAK_CHUNK, nullptr, SF_FALSE);
   const sf_count_t n = static_cast<sf_count_t>(x.size());
   const bool ok = sf_writef_double(f, x.data(), n) == n;
   const std::string why = ok ? "" : sf_strerror(f);

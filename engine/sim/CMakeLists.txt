@@ -1,1 +1,22 @@
-# (filled in by the engine/sim work)
+# The rigid-flexible coupling bearing simulator (DESIGN §1.1, paper §2–4).
+add_library(bdx_sim hertz.cc ring_fe.cc load_distribution.cc decimator.cc bearing_model.cc
+                    simulate.cc calibration.cc)
+target_link_libraries(bdx_sim PUBLIC bdx_core Eigen3::Eigen)
+
+bdx_add_test(sim_hertz_test SOURCES hertz_test.cc LIBS bdx_sim LABELS physics)
+bdx_add_test(sim_ring_fe_test SOURCES ring_fe_test.cc LIBS bdx_sim LABELS physics)
+bdx_add_test(sim_load_distribution_test SOURCES load_distribution_test.cc LIBS bdx_sim
+             LABELS physics)
+bdx_add_test(sim_decimator_test SOURCES decimator_test.cc LIBS bdx_sim LABELS unit)
+bdx_add_test(sim_bearing_model_test SOURCES bearing_model_test.cc
+             LIBS bdx_sim PkgConfig::FFTW3 LABELS physics)
+bdx_add_test(sim_calibration_test SOURCES calibration_test.cc LIBS bdx_sim LABELS physics)
+
+# `diagctl simulate` (linked into diagctl by client/CMakeLists.txt).
+add_library(bdx_simulate_command ${CMAKE_CURRENT_SOURCE_DIR}/../../client/simulate_command.cc)
+target_link_libraries(bdx_simulate_command PUBLIC bdx_sim bdx_io bdx_core)
+
+if(BEARINGDX_BUILD_BENCH)
+  add_executable(sim_bench ${CMAKE_CURRENT_SOURCE_DIR}/../../bench/sim_bench.cc)
+  target_link_libraries(sim_bench PRIVATE bdx_sim benchmark::benchmark)
+endif()

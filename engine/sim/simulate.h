@@ -5,11 +5,13 @@
 #define BEARINGDX_ENGINE_SIM_SIMULATE_H_
 
 #include <cstdint>
+#include <string>
 #include <vector>
 
 #include "engine/core/bearing.h"
 #include "engine/core/location.h"
 #include "engine/core/status.h"
+#include "engine/sim/simulator_options.h"
 
 namespace bdx {
 
@@ -20,17 +22,19 @@ struct DefectSpec {
   double depth_mm = 0.2794;                  // h
   double angle_deg = 0;  // outer: fixed position from the load direction (0 = load centre,
                          // i.e. 6:00 under gravity); inner/ball: initial phase
+                         // (inner: position at t = 0 from the load centre; ball: spin
+                         // angle of the pit on ball 0, 0 = facing the outer race)
 };
 
 struct SimulationRequest {
-  BearingGeometry bearing;       // from FindBearing or user-defined
+  BearingGeometry bearing;  // from FindBearing or user-defined
   double shaft_speed_rpm = 1797;
-  double radial_load_n = 0;      // extra radial load on the shaft, N (gravity always acts)
+  double radial_load_n = 0;         // extra radial load on the shaft, N (gravity always acts)
   std::vector<DefectSpec> defects;  // empty: healthy bearing
-  double duration_s = 1.0;       // recorded length after the start-up transient is discarded
-  double sample_rate_hz = 12000; // output rate after anti-alias decimation
-  double noise_g_rms = 0;        // additive white measurement noise, g RMS
-  uint64_t seed = 1;             // noise seed; same request + seed → bit-identical output
+  double duration_s = 1.0;          // recorded length after the start-up transient is discarded
+  double sample_rate_hz = 12000;    // output rate after anti-alias decimation
+  double noise_g_rms = 0;           // additive white measurement noise, g RMS
+  uint64_t seed = 1;                // noise seed; same request + seed → bit-identical output
   bool IsValid(std::string* error) const;
 };
 
@@ -38,6 +42,10 @@ struct SimulationRequest {
 // the detailed API) and writes the sensor acceleration in g, sample_rate_hz · duration_s
 // samples.
 Status SimulateAcceleration(const SimulationRequest& request, std::vector<double>* accel_g);
+// The same with an explicit (e.g. calibrated) parameter set; the model itself is in
+// engine/sim/bearing_model.h for callers that reuse one model across threads.
+Status SimulateAcceleration(const SimulationRequest& request, const SimulatorOptions& options,
+                            std::vector<double>* accel_g);
 
 }  // namespace bdx
 

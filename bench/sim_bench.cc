@@ -1,0 +1,78 @@
+// Simulator throughput: simulated seconds per CPU second for the default 6205-2RS model
+// (DESIGN §1.1). Target: a 1-s record at 12 kHz in ≤ 0.25 s of CPU, so that the paper's
+// ≈24,000-record database builds in under an hour on 2 cores. Report the median:
+//   sim_bench --benchmark_repetitions=5 --benchmark_report_aggregates_only=true
+#include <benchmark/benchmark.h>
+
+#include <vector>
+
+#include "engine/sim/bearing_model.h"
+#include "engine/sim/simulate.h"
+
+namespace bdx {
+namespace {
+
+SimulationRequest Request(Location loc, double fs) {
+  SimulationRequest r;
+  FindBearing("6205-2RS", &r.bearing);
+  r.shaft_speed_rpm = 1797;
+  r.duration_s = 1.0;
+  r.sample_rate_hz = fs;
+  if (loc != Location::kNone) {
+    DefectSpec d;
+    d.location = loc;  // CWRU 0.007-inch (0.1778 mm) × 0.011-inch (0.2794 mm)
+    r.defects.push_back(d);
+  }
+  return r;
+}
+
+// One 1-s record from an existing model (the database builder's inner loop).
+void BM_SimulateOneSecond(benchmark::State& state, Location loc, double fs) {
+  const SimulationRequest r = Request(loc, fs);
+  BearingModel model;
+  if (!BearingModel::Create(r, SimulatorOptions(), &model).ok()) {
+    state.SkipWithError("model");
+    return;
+  }
+  SimulationState sim(model);
+  std::vector<double> y;
+  for (auto _ : state) {
+    if (!RunSimulation(model, &sim, &y).ok()) state.SkipWithError("run");
+    benchmark::DoNotOptimize(y.data());
+  }
+  const double steps = static_cast<double>(model.transient_steps() +
+                                           model.num_output_samples() * model.steps_per_sample());
+  state.counters["sim_s_per_cpu_s"] =
+      benchmark::Counter(r.duration_s, benchmark::Counter::kIsIterationInvariantRate);
+  state.counters["steps_per_s"] =
+      benchmark::Counter(steps, benchmark::Counter::kIsIterationInvariantRate);
+  state.counters["dofs"] = model.num_dofs();
+  state.counters["ring_modes"] = model.num_modes();
+  state.counters["ring_fe_dofs"] = model.ring_fe_dofs();
+  state.counters["step_us"] = model.step_s() * 1e6;
+}
+BENCHMARK_CAPTURE(BM_SimulateOneSecond, outer_12k, Location::kOuterRace, 12000)
+    ->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_SimulateOneSecond, healthy_12k, Location::kNone, 12000)
+    ->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_SimulateOneSecond, inner_12k, Location::kInnerRace, 12000)
+    ->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_SimulateOneSecond, ball_12k, Location::kBall, 12000)
+    ->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_SimulateOneSecond, outer_48k, Location::kOuterRace, 48000)
+    ->Unit(benchmark::kMillisecond);
+
+// Building the model: ring FE assembly + eigen-decomposition + static equilibrium.
+void BM_CreateModel(benchmark::State& state) {
+  const SimulationRequest r = Request(Location::kOuterRace, 12000);
+  for (auto _ : state) {
+    BearingModel model;
+    benchmark::DoNotOptimize(BearingModel::Create(r, SimulatorOptions(), &model).ok());
+  }
+}
+BENCHMARK(BM_CreateModel)->Unit(benchmark::kMillisecond);
+
+}  // namespace
+}  // namespace bdx
+
+BENCHMARK_MAIN();

@@ -1,0 +1,248 @@
+#include "client/simulate_command.h"
+
+#include <algorithm>
+#include <cctype>
+#include <chrono>
+#include <cmath>
+#include <cstdlib>
+#include <map>
+
+#include "engine/core/bearing.h"
+#include "engine/core/location.h"
+#include "engine/io/signal_writer.h"
+#include "engine/sim/simulate.h"
+
+namespace bdx {
+namespace {
+
+constexpr int kOk = 0, kFailure = 1, kUsage = 2;
+
+constexpr char kHelp[] =
+    "usage: diagctl simulate --rpm R --duration S --fs HZ --out FILE [--bearing B]\n"
+    "                        [--load-n N] [--defect LOC:WIDTH_MM:DEPTH_MM[@DEG]]...\n"
+    "                        [--noise-g G] [--seed N]\n"
+    "\n"
+    "Runs the rigid-flexible coupling bearing simulator locally (no server) and writes the\n"
+    "housing acceleration at the sensor (12 o'clock), in g.\n"
+    "\n"
+    "  --bearing B      catalog designation (default 6205-2RS)\n"
+    "  --rpm R          shaft speed, rpm (1..60000)\n"
+    "  --load-n N       extra radial load on the shaft, N, downward (default 0; gravity\n"
+    "                   always acts)\n"
+    "  --defect SPEC    LOC:WIDTH_MM:DEPTH_MM[@DEG]; LOC is outer|inner|ball; DEG is the\n"
+    "                   outer-race position from the load centre (0 = 6 o'clock) or the\n"
+    "                   initial phase of an inner/ball defect. Repeatable; none = healthy\n"
+    "  --duration S     recorded length, s (0..600], after the start-up transient\n"
+    "  --fs HZ          output sample rate, Hz (1000..1e6; whole Hz for .wav)\n"
+    "  --out FILE       .csv (header time_s,acceleration_g) or .wav (32-bit float)\n"
+    "  --noise-g G      additive white measurement noise, g RMS (default 0)\n"
+    "  --seed N         noise seed (default 1); same arguments + seed = identical file\n"
+    "\n"
+    "example: diagctl simulate --rpm 1797 --defect outer:0.1778:0.2794 --duration 1\n"
+    "         --fs 12000 --out or007.csv\n";
+
+struct Flags {
+  std::map<std::string, std::string> single;
+  std::vector<std::string> defects;
+};
+
+bool ParseFlags(const std::vector<std::string>& args, Flags* f, bool* help, std::string* error) {
+  static const char* kKnown[] = {"bearing", "rpm", "load-n",  "defect", "duration",
+                                 "fs",      "out", "noise-g", "seed"};
+  for (size_t i = 0; i < args.size(); ++i) {
+    const std::string& a = args[i];
+    if (a == "--help" || a == "-h") {
+      *help = true;
+      continue;
+    }
+    if (a.rfind("--", 0) != 0) {
+      *error = "unexpected argument '" + a + "'";
+      return false;
+    }
+    std::string name = a.substr(2), value;
+    const size_t eq = name.find('=');
+    bool has_value = false;
+    if (eq != std::string::npos) {
+      value = name.substr(eq + 1);
+      name = name.substr(0, eq);
+      has_value = true;
+    }
+    if (std::find(std::begin(kKnown), std::end(kKnown), name) == std::end(kKnown)) {
+      *error = "unknown flag --" + name;
+      return false;
+    }
+    if (!has_value) {
+      if (i + 1 >= args.size()) {
+        *error = "--" + name + " needs a value";
+        return false;
+      }
+      value = args[++i];
+    }
+    if (name == "defect") {
+      f->defects.push_back(value);
+    } else {
+      if (f->single.count(name)) {
+        *error = "--" + name + " given twice";
+        return false;
+      }
+      f->single[name] = value;
+    }
+  }
+  return true;
+}
+
+bool ParseNumber(const std::string& text, double* out) {
+  if (text.empty()) return false;
+  char* end = nullptr;
+  const double v = std::strtod(text.c_str(), &end);
+  if (end != text.c_str() + text.size() || !std::isfinite(v)) return false;
+  *out = v;
+  return true;
+}
+
+// Reads a required or optional number flag and checks [lo, hi].
+bool NumberFlag(const Flags& f, const std::string& name, bool required, double fallback, double lo,
+                double hi, double* out, std::string* error) {
+  auto it = f.single.find(name);
+  if (it == f.single.end()) {
+    if (required) {
+      *error = "--" + name + " is required";
+      return false;
+    }
+    *out = fallback;
+    return true;
+  }
+  if (!ParseNumber(it->second, out)) {
+    *error = "--" + name + " '" + it->second + "' is not a number";
+    return false;
+  }
+  if (!(*out >= lo && *out <= hi)) {
+    *error = "--" + name + " " + it->second + " is outside [" + std::to_string(lo) + ", " +
+             std::to_string(hi) + "]";
+    return false;
+  }
+  return true;
+}
+
+bool ParseDefect(const std::string& spec, DefectSpec* d, std::string* error) {
+  const std::string where = "--defect '" + spec + "': ";
+  std::string body = spec, angle;
+  const size_t at = body.find('@');
+  if (at != std::string::npos) {
+    angle = body.substr(at + 1);
+    body = body.substr(0, at);
+  }
+  std::vector<std::string> parts;
+  size_t start = 0;
+  while (true) {
+    const size_t colon = body.find(':', start);
+    parts.push_back(body.substr(start, colon - start));
+    if (colon == std::string::npos) break;
+    start = colon + 1;
+  }
+  if (parts.size() != 3) {
+    *error = where + "expected LOC:WIDTH_MM:DEPTH_MM[@DEG]";
+    return false;
+  }
+  Location loc;
+  if (!LocationFromString(parts[0], &loc) ||
+      (loc != Location::kOuterRace && loc != Location::kInnerRace && loc != Location::kBall)) {
+    *error = where + "LOC must be outer, inner or ball";
+    return false;
+  }
+  d->location = loc;
+  if (!ParseNumber(parts[1], &d->width_mm) || !(d->width_mm > 0 && d->width_mm <= 10)) {
+    *error = where + "WIDTH_MM must be a number in (0, 10]";
+    return false;
+  }
+  if (!ParseNumber(parts[2], &d->depth_mm) || !(d->depth_mm > 0 && d->depth_mm <= 5)) {
+    *error = where + "DEPTH_MM must be a number in (0, 5]";
+    return false;
+  }
+  d->angle_deg = 0;
+  if (at != std::string::npos && !ParseNumber(angle, &d->angle_deg)) {
+    *error = where + "DEG must be a number";
+    return false;
+  }
+  return true;
+}
+
+std::string LowerExtension(const std::string& path) {
+  const size_t dot = path.find_last_of('.');
+  const size_t slash = path.find_last_of('/');
+  if (dot == std::string::npos || (slash != std::string::npos && dot < slash)) return "";
+  std::string ext = path.substr(dot);
+  std::transform(ext.begin(), ext.end(), ext.begin(),
+                 [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+  return ext;
+}
+
+}  // namespace
+
+int RunSimulateCommand(const std::vector<std::string>& args, std::ostream& out, std::ostream& err) {
+  Flags flags;
+  bool help = false;
+  std::string error;
+  auto usage = [&err](const std::string& msg) {
+    err << "diagctl simulate: " << msg << "\n(see diagctl simulate --help)\n";
+    return kUsage;
+  };
+  if (!ParseFlags(args, &flags, &help, &error)) return usage(error);
+  if (help) {
+    out << kHelp;
+    return kOk;
+  }
+  SimulationRequest req;
+  const std::string bearing = flags.single.count("bearing") ? flags.single["bearing"] : "";
+  if (Status s = FindBearing(bearing, &req.bearing); !s.ok()) return usage(s.message());
+  double seed = 1;
+  if (!NumberFlag(flags, "rpm", true, 0, 1, 60000, &req.shaft_speed_rpm, &error) ||
+      !NumberFlag(flags, "load-n", false, 0, 0, 1e6, &req.radial_load_n, &error) ||
+      !NumberFlag(flags, "duration", true, 0, 1e-6, 600, &req.duration_s, &error) ||
+      !NumberFlag(flags, "fs", true, 0, 1000, 1e6, &req.sample_rate_hz, &error) ||
+      !NumberFlag(flags, "noise-g", false, 0, 0, 1000, &req.noise_g_rms, &error) ||
+      !NumberFlag(flags, "seed", false, 1, 0, 9007199254740992.0, &seed, &error))
+    return usage(error);
+  if (seed != std::floor(seed)) return usage("--seed must be a whole number");
+  req.seed = static_cast<uint64_t>(seed);
+  for (const std::string& spec : flags.defects) {
+    DefectSpec d;
+    if (!ParseDefect(spec, &d, &error)) return usage(error);
+    req.defects.push_back(d);
+  }
+  if (!flags.single.count("out")) return usage("--out is required");
+  const std::string path = flags.single["out"];
+  const std::string ext = LowerExtension(path);
+  if (ext != ".csv" && ext != ".wav") return usage("--out '" + path + "' must end in .csv or .wav");
+  if (ext == ".wav" && req.sample_rate_hz != std::floor(req.sample_rate_hz))
+    return usage("--fs must be a whole number of Hz for a .wav file");
+  if (!req.IsValid(&error)) return usage(error);
+
+  const auto start = std::chrono::steady_clock::now();
+  std::vector<double> accel;
+  if (Status s = SimulateAcceleration(req, &accel); !s.ok()) {
+    err << "diagctl simulate: simulation failed: " << s.ToString() << "\n";
+    return s.code() == Status::Code::kInvalidArgument ? kUsage : kFailure;
+  }
+  const double seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  if (Status s = WriteSignalFile(path, accel, req.sample_rate_hz); !s.ok()) {
+    err << "diagctl simulate: cannot write " << path << ": " << s.ToString() << "\n";
+    return kFailure;
+  }
+  double sum2 = 0, peak = 0;
+  for (double v : accel) {
+    sum2 += v * v;
+    peak = std::max(peak, std::abs(v));
+  }
+  out << "wrote " << accel.size() << " samples (" << req.duration_s << " s at "
+      << req.sample_rate_hz << " Hz, " << req.bearing.designation << ", " << req.shaft_speed_rpm
+      << " rpm, "
+      << (req.defects.empty() ? std::string("healthy")
+                              : std::to_string(req.defects.size()) + " defect(s)")
+      << ") to " << path << ": rms " << std::sqrt(sum2 / accel.size()) << " g, peak " << peak
+      << " g, simulated in " << seconds << " s\n";
+  return kOk;
+}
+
+}  // namespace bdx

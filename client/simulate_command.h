@@ -1,0 +1,17 @@
+// `diagctl simulate`: runs the bearing simulator locally (no server) and writes the sensor
+// acceleration to a CSV or WAV file (DESIGN §3).
+#ifndef BEARINGDX_CLIENT_SIMULATE_COMMAND_H_
+#define BEARINGDX_CLIENT_SIMULATE_COMMAND_H_
+
+#include <ostream>
+#include <string>
+#include <vector>
+
+namespace bdx {
+
+// args: the words after "simulate". Exit code 0 ok, 2 usage error, 1 failure.
+int RunSimulateCommand(const std::vector<std::string>& args, std::ostream& out, std::ostream& err);
+
+}  // namespace bdx
+
+#endif  // BEARINGDX_CLIENT_SIMULATE_COMMAND_H_

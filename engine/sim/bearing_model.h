@@ -1,0 +1,160 @@
+// The rigid-flexible coupling model of a deep-groove ball bearing in its housing
+// (DESIGN §1.1, paper §2–4), split into a const BearingModel (geometry, material, masses,
+// reduced ring FE matrices, defects, operating condition, step) that many threads share, and
+// a per-thread SimulationState (displacements, velocities, accelerations, filter history)
+// with every buffer allocated up front.
+//
+// Degrees of freedom, all in a fixed frame (x right, y up, angles counter-clockwise from +x;
+// gravity and the radial load point to 6:00, θ = −π/2):
+//   ring  : the outer ring + housing as curved-beam FE ring (ring_fe.h), reduced to its
+//           lowest modes (modal coordinates q, Φᵀ M Φ = I, Rayleigh damping α + β ω²).
+//   shaft : rigid inner ring + shaft, 2 DOF (x, y): gravity, radial load, unbalance.
+//   balls : 2 DOF each (x, y), the deviation from the ball's nominal place on the pitch
+//           circle at the cage angle θ_i = θ_0 + 2πi/Z + ω_c t. In that moving reference the
+//           ball also feels m_b ω_c² D_p/2 outward; a cage pocket spring holds it tangentially.
+// Contacts (paper eq. 7–11), radial along e_i = (cos θ_i, sin θ_i), Hertz F = K δ^1.5 only
+// for δ > 0, plus a small viscous term while closed:
+//   δ_in,i  = (u_s − u_b,i)·e_i − P_d/4 − h_in,i(t)
+//   δ_out,i = u_b,i·e_i − N(θ_i)·X − P_d/4 − h_out,i(t)
+// N(θ)·X is the ring's radial displacement at the contact from the element shape functions
+// (eq. 10); the outer contact force enters the ring as N(θ_i)ᵀ F_out,i (eq. 3). h(t) is the
+// extra clearance of a defect under the contact (simulator_options.h, DefectProfile).
+//
+// Integration: Newmark with β = 0, γ = ½ (explicit central difference). The contact force
+// depends only on displacements (its small damping term on the predicted velocity), so each
+// step is explicit: no Newton iteration, no matrix solve (the mass is diagonal: modal for the
+// ring, lumped for the rigid bodies). The step is bounded anyway by the shortest defect
+// passage and the ball contact oscillation, far below what would make the implicit average-
+// acceleration scheme pay off; γ = ½ has no numerical damping and central difference is
+// symplectic, so energy stays bounded without physical damping (bearing_model_test).
+#ifndef BEARINGDX_ENGINE_SIM_BEARING_MODEL_H_
+#define BEARINGDX_ENGINE_SIM_BEARING_MODEL_H_
+
+#include <cstdint>
+#include <vector>
+
+#include "engine/core/status.h"
+#include "engine/sim/hertz.h"
+#include "engine/sim/ring_fe.h"
+#include "engine/sim/simulate.h"
+#include "engine/sim/simulator_options.h"
+
+namespace bdx {
+
+class BearingModel {
+ public:
+  // Builds the model for one request (geometry + condition + defects) and option set.
+  static Status Create(const SimulationRequest& request, const SimulatorOptions& options,
+                       BearingModel* out);
+
+  const SimulationRequest& request() const { return request_; }
+  const SimulatorOptions& options() const { return options_; }
+  const HertzStiffness& hertz() const { return hertz_; }
+  int num_balls() const { return z_; }
+  int num_modes() const { return n_modes_; }
+  // Degrees of freedom integrated: ring modes + shaft (2) + balls (2 Z).
+  int num_dofs() const { return n_modes_ + 2 + 2 * z_; }
+  // Degrees of freedom of the unreduced ring FE model.
+  int ring_fe_dofs() const { return 4 * options_.ring_elements; }
+  double highest_mode_hz() const;
+  double step_s() const { return dt_; }
+  int steps_per_sample() const { return steps_per_sample_; }
+  int64_t transient_steps() const { return transient_steps_; }
+  int64_t num_output_samples() const { return n_out_; }
+  const std::vector<double>& antialias_taps() const { return taps_; }
+  double ball_mass_kg() const { return m_b_; }
+  double ring_mass_kg() const { return ring_mass_; }
+
+ private:
+  friend class SimulationState;
+
+  // One defect in model terms.
+  struct Defect {
+    Location location;
+    double half_width_m;  // l/2 along the rolling surface
+    double depth_m;       // h
+    double angle_rad;     // outer: fixed global angle; inner: angle at t = 0; ball: spin phase
+    double cos_reach;     // cos of the angular half width on its body (quick reject)
+  };
+
+  SimulationRequest request_;
+  SimulatorOptions options_;
+  HertzStiffness hertz_;
+  int z_ = 0;
+  double ball_d_ = 0, pitch_r_ = 0, inner_race_r_ = 0, outer_race_r_ = 0;
+  double gap_in_ = 0, gap_out_ = 0;  // P_d/4 each
+  double m_s_ = 0, m_b_ = 0, ring_mass_ = 0;
+  double shaft_load_n_ = 0;                          // downward: weight + radial load
+  double omega_ = 0, omega_c_ = 0, omega_spin_ = 0;  // rad/s
+  double cage_angle0_ = 0, sensor_angle_ = 0;
+  std::vector<double> ball_cos_, ball_sin_;  // of 2πi/Z
+  std::vector<Defect> defects_;
+  // Ring, reduced.
+  int n_modes_ = 0;
+  int n_nodes_ = 0;
+  double element_angle_ = 0;
+  std::vector<double> omega2_;   // ω_m², 1/s²
+  std::vector<double> modal_c_;  // α + β ω_m², 1/s
+  // Per node j: n_modes radial values W_j,m then n_modes slopes dW_j,m/dθ.
+  std::vector<double> node_shape_;
+  std::vector<double> sensor_shape_;  // radial shape at the sensor angle, per mode
+  // Numerics and output.
+  double dt_ = 0;
+  int steps_per_sample_ = 1;
+  int64_t transient_steps_ = 0;
+  int64_t n_out_ = 0;
+  std::vector<double> taps_;
+  // Static equilibrium (rigid ring) the state starts from.
+  double shaft0_x_ = 0, shaft0_y_ = 0;
+};
+
+class SimulationState {
+ public:
+  explicit SimulationState(const BearingModel& model);
+
+  // Static equilibrium at t = 0: shaft and balls from the load distribution, ring deflected
+  // by the static contact forces, velocities zero.
+  void Reset();
+  // One integration step of model.step_s().
+  void Step();
+  double time_s() const { return static_cast<double>(step_) * model_.dt_; }
+  int64_t step_index() const { return step_; }
+  // Radial acceleration of the housing at the sensor, g (outward positive).
+  double SensorAccelerationG() const;
+  // Kinetic + elastic (ring, Hertz, cage) + potential of the constant forces (gravity, load,
+  // centrifugal in the cage frame), J. Conserved when damping, unbalance and rotation vanish.
+  double MechanicalEnergyJ() const;
+  double shaft_x_m() const { return s_[0]; }
+  double shaft_y_m() const { return s_[1]; }
+  // Sum of the outer-contact forces of the last step, N (a quick load check).
+  double total_outer_force_n() const { return total_outer_force_; }
+
+ private:
+  friend Status RunSimulation(const BearingModel&, SimulationState*, std::vector<double>*);
+  void Accelerations();
+  // Per-step trigonometry of the defects (the pit's current angle), then the extra
+  // clearance each defect adds under ball `ball` at angle theta (cos c, sin s).
+  void UpdateDefectAngles();
+  void ExtraGaps(int ball, double theta, double c, double s, double* extra_in,
+                 double* extra_out) const;
+
+  const BearingModel& model_;
+  int64_t step_ = 0;
+  std::vector<double> q_, qv_, qa_, fq_;         // ring modes
+  double s_[2], sv_[2], sa_[2];                  // shaft
+  std::vector<double> b_, bv_, ba_;              // balls, interleaved x, y
+  std::vector<double> shape_;                    // work: shape of one contact point, per mode
+  std::vector<double> defect_cos_, defect_sin_;  // work: current pit angle of each defect
+  std::vector<double> history_;  // anti-alias filter input, 2 × power of two ≥ taps
+  double total_outer_force_ = 0;
+};
+
+// Runs the model from its static equilibrium: discards the transient and returns
+// model.num_output_samples() anti-alias-decimated sensor samples (g), with the request's
+// measurement noise added. Deterministic: same model + request → bit-identical output.
+Status RunSimulation(const BearingModel& model, SimulationState* state,
+                     std::vector<double>* accel_g);
+
+}  // namespace bdx
+
+#endif  // BEARINGDX_ENGINE_SIM_BEARING_MODEL_H_

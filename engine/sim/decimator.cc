@@ -1,0 +1,69 @@
+#include "engine/sim/decimator.h"
+
+#include <cmath>
+#include <string>
+
+namespace bdx {
+namespace {
+
+// Zeroth-order modified Bessel function of the first kind (power series).
+double BesselI0(double x) {
+  double sum = 1, term = 1;
+  const double q = x * x / 4;
+  for (int k = 1; k < 200; ++k) {
+    term *= q / (static_cast<double>(k) * k);
+    sum += term;
+    if (term < 1e-17 * sum) break;
+  }
+  return sum;
+}
+
+}  // namespace
+
+bool DecimatorDesign::IsValid(std::string* error) const {
+  auto fail = [error](const char* m) {
+    if (error) *error = m;
+    return false;
+  };
+  if (factor < 1) return fail("factor must be >= 1");
+  if (!(pass_fraction > 0 && pass_fraction < stop_fraction))
+    return fail("pass_fraction must be in (0, stop_fraction)");
+  if (!(stop_fraction <= 1.0)) return fail("stop_fraction must be <= 1");
+  if (!(attenuation_db >= 20 && attenuation_db <= 200))
+    return fail("attenuation_db must be in [20, 200]");
+  return true;
+}
+
+Status DesignDecimationFilter(const DecimatorDesign& d, std::vector<double>* taps) {
+  std::string err;
+  if (!d.IsValid(&err)) return Status::InvalidArgument("decimator: " + err);
+  if (d.factor == 1) {
+    taps->assign(1, 1.0);
+    return Status::Ok();
+  }
+  // Frequencies relative to the input rate.
+  const double fp = d.pass_fraction / d.factor, fs = d.stop_fraction / d.factor;
+  const double fc = 0.5 * (fp + fs);
+  const double a = d.attenuation_db;
+  // Kaiser's formulas for β and the length.
+  const double beta =
+      a > 50 ? 0.1102 * (a - 8.7) : 0.5842 * std::pow(a - 21, 0.4) + 0.07886 * (a - 21);
+  int n = static_cast<int>(std::ceil((a - 7.95) / (14.36 * (fs - fp)))) + 1;
+  if (n % 2 == 0) ++n;
+  taps->resize(n);
+  const int mid = n / 2;
+  const double i0b = BesselI0(beta);
+  double sum = 0;
+  for (int i = 0; i < n; ++i) {
+    const int k = i - mid;
+    const double sinc = k == 0 ? 2 * fc : std::sin(2 * M_PI * fc * k) / (M_PI * k);
+    const double r = static_cast<double>(k) / mid;
+    const double w = BesselI0(beta * std::sqrt(std::max(0.0, 1 - r * r))) / i0b;
+    (*taps)[i] = sinc * w;
+    sum += (*taps)[i];
+  }
+  for (double& t : *taps) t /= sum;
+  return Status::Ok();
+}
+
+}  // namespace bdx

@@ -1,0 +1,124 @@
+// Parameters of the rigid-flexible coupling bearing model that the request does not carry:
+// material, conformity, clearance, masses, housing ring, damping and numerics. Defaults
+// describe the CWRU rig's drive-end 6205-2RS in its motor end-bell; each says where it
+// comes from or what is assumed.
+#ifndef BEARINGDX_ENGINE_SIM_SIMULATOR_OPTIONS_H_
+#define BEARINGDX_ENGINE_SIM_SIMULATOR_OPTIONS_H_
+
+#include <string>
+
+namespace bdx {
+
+// How a ball drops into a local defect (paper §4 and DESIGN §1.1).
+enum class DefectProfile {
+  // The ball centre can only drop until it touches both edges of the pit: the extra gap at
+  // distance e from the nearer edge is min(h, e²/(2 R_x)), R_x the effective radius of the
+  // contact in the rolling direction (ball and race curvatures). Over the centre of a narrow
+  // pit this is l²/(8 R_x), ≈ l²/(4 D_b) for a flat race. Entry and exit are smooth.
+  kCurvatureLimited,
+  // The paper's form: the gap grows by the full depth h the moment the ball is over the pit.
+  kInstantaneous,
+};
+
+struct SimulatorOptions {
+  // --- Material (bearing steel, AISI 52100; brief: E = 208 GPa, ν = 0.3, ρ = 7850) ---
+  double youngs_modulus_pa = 208e9;
+  double poisson_ratio = 0.3;
+  double density_kg_m3 = 7850;
+
+  // --- Contact geometry ---
+  // Groove radius / ball diameter. Not published for the CWRU bearing; 0.52 is the usual
+  // deep-groove value (Harris: 0.515–0.53).
+  double inner_conformity = 0.52;
+  double outer_conformity = 0.52;
+  // Diametral internal clearance P_d (Harris), µm. SKF 6205 "normal" (CN) radial internal
+  // clearance is 5–20 µm; 10 µm assumed for a mounted bearing.
+  double diametral_clearance_um = 10;
+
+  // --- Masses and loads ---
+  // Shaft + inner ring share carried by the drive-end bearing, kg. Assumed: half of the
+  // ≈5 kg rotor of the CWRU 2-hp Reliance motor.
+  double shaft_mass_kg = 2.5;
+  // Ball mass, kg; 0 = from density and diameter (2.06 g for the 6205's 7.94 mm ball).
+  double ball_mass_kg = 0;
+  // Rotor unbalance m·e, kg·m: ISO 1940 grade G2.5 for 2.5 kg at 1797 rpm (e·ω = 2.5 mm/s).
+  double unbalance_kg_m = 3.3e-5;
+  // Gravity, m/s², acting downward (toward the load centre at 6:00). 0 switches it off.
+  double gravity_m_s2 = 9.80665;
+
+  // --- Outer ring + housing (curved-beam FE ring) ---
+  // The outer ring and the end-bell boss around it are one ring from the outer raceway
+  // radius (D + d)/2 out to this radius, mm. Assumed: 36 mm (2.5 mm ring wall + ≈10 mm boss).
+  double housing_outer_radius_mm = 36;
+  // Axial width of that ring, mm. Assumed: 20 mm (bearing 15 mm plus the boss shoulder).
+  double housing_width_mm = 20;
+  // Number of curved-beam elements around the ring; a multiple of 4 so that 12, 3, 6 and
+  // 9 o'clock are nodes. 48 converges the retained modes to < 0.1 % (ring_fe_test).
+  int ring_elements = 48;
+  // The housing is held by the motor frame over an arc centred on 6:00, degrees (total).
+  double support_arc_deg = 90;
+  // Total radial and tangential stiffness of that support, N/m, shared equally by the nodes
+  // in the arc. Assumed: places the housing's rigid-body bounce near 2.8 kHz, where the
+  // CWRU drive-end spectra show their main resonance band (calibration refines it).
+  double support_radial_stiffness_n_m = 1.2e8;
+  double support_tangential_stiffness_n_m = 1.2e8;
+  // Rayleigh damping C = α M + β K of the ring (paper eq. 2). Assumed: ζ ≈ 2 % at 3–8 kHz.
+  double rayleigh_alpha_1_s = 60;
+  double rayleigh_beta_s = 1.2e-6;
+  // Modal reduction: ring modes up to max(mode_cutoff_hz, mode_cutoff_nyquist_factor ·
+  // output Nyquist) are kept; higher modes are static-free and dropped (their response
+  // above the output band is removed by the anti-alias filter anyway).
+  double mode_cutoff_hz = 25000;
+  double mode_cutoff_nyquist_factor = 3;
+
+  // --- Damping of the rigid bodies (not in the paper; without it the shaft-on-balls and
+  // ball modes ring for ever) ---
+  // Viscous damping of the shaft to ground (the rotor's other bearing, seals), N·s/m.
+  // ζ ≈ 2 % of the shaft-on-bearing mode.
+  double shaft_damping_n_s_m = 600;
+  // Viscous damping in each Hertz contact while it is closed, N·s/m (lubricant film).
+  // ζ ≈ 5 % of a ball's radial mode between the races.
+  double contact_damping_n_s_m = 20;
+  // Cage pocket stiffness and damping holding each ball at its cage angle (tangential DOF),
+  // N/m and N·s/m. The tangential DOF does not load the races (contacts act radially).
+  double cage_stiffness_n_m = 3e5;
+  double cage_damping_n_s_m = 5;
+
+  // --- Defects ---
+  DefectProfile defect_profile = DefectProfile::kCurvatureLimited;
+
+  // --- Kinematics and sensor ---
+  // Angle of ball 0 at t = 0, degrees from the load centre (0 = ball at 6:00).
+  double cage_initial_angle_deg = 0;
+  // Accelerometer position on the housing, degrees from the load centre: 180 = 12 o'clock
+  // (CWRU drive-end sensor).
+  double sensor_angle_deg = 180;
+
+  // --- Numerics ---
+  // Largest integration step, s. The step is also shortened so that the shortest defect
+  // passage spans defect_steps steps and the fastest retained mode or ball contact
+  // oscillation spans mode_steps steps; then rounded so that an integer number of steps
+  // makes one output sample.
+  double max_step_s = 4e-6;
+  int defect_steps = 8;
+  // A curvature-limited pit whose largest drop min(h, l²/(8 R_x)) is below this, µm, does
+  // not shorten the step: 5 nm is < 1 % of the balls' static Hertz approach under the rotor
+  // weight (≈ 0.7 µm), so such a pit hardly changes the contact, and resolving its passage
+  // (l = 0.001 mm: 0.6 µs) would cost 20× the run time. 0 = always resolve.
+  double defect_resolution_min_drop_um = 0.005;
+  int mode_steps = 10;
+  // Start-up transient simulated and discarded before the record, s. The state starts at
+  // the static equilibrium, so only the ring's settling (few ms) must die out.
+  double transient_s = 0.05;
+  // Anti-alias decimation filter: pass band up to pass_fraction · fs_out, stop band from
+  // stop_fraction · fs_out with stop_attenuation_db (Kaiser-window FIR).
+  double antialias_pass_fraction = 0.4;
+  double antialias_stop_fraction = 0.5;
+  double antialias_attenuation_db = 80;
+
+  bool IsValid(std::string* error) const;
+};
+
+}  // namespace bdx
+
+#endif  // BEARINGDX_ENGINE_SIM_SIMULATOR_OPTIONS_H_

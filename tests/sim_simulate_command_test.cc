@@ -1,0 +1,113 @@
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include "client/simulate_command.h"
+
+namespace bdx {
+namespace {
+
+struct Result {
+  int code;
+  std::string out, err;
+};
+
+Result RunCommand(const std::vector<std::string>& args) {
+  std::ostringstream out, err;
+  const int code = RunSimulateCommand(args, out, err);
+  return {code, out.str(), err.str()};
+}
+
+std::string TempPath(const std::string& name) {
+  return (std::filesystem::temp_directory_path() /
+          ("bdx_sim_cmd_" + std::to_string(::getpid()) + "_" + name))
+      .string();
+}
+
+TEST(SimulateCommand, WritesCsvWithHeaderAndOneRowPerSample) {
+  const std::string path = TempPath("or.csv");
+  const Result r = RunCommand({"--bearing", "6205-2RS", "--rpm", "1797", "--defect",
+                               "outer:0.1778:0.2794@0", "--duration", "0.05", "--fs", "12000",
+                               "--out", path, "--noise-g", "0.01", "--seed", "7"});
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.out.find("600 samples"), std::string::npos) << r.out;
+  std::ifstream in(path);
+  std::string line;
+  ASSERT_TRUE(std::getline(in, line));
+  EXPECT_EQ(line, "time_s,acceleration_g");
+  int rows = 0;
+  while (std::getline(in, line))
+    if (!line.empty()) ++rows;
+  EXPECT_EQ(rows, 600);
+  std::filesystem::remove(path);
+}
+
+TEST(SimulateCommand, SameSeedGivesIdenticalWav) {
+  const std::string a = TempPath("a.wav"), b = TempPath("b.wav");
+  for (const std::string& p : {a, b}) {
+    const Result r =
+        RunCommand({"--rpm=1750", "--defect", "inner:0.3:0.1", "--defect", "ball:0.2:0.1",
+                    "--duration", "0.05", "--fs", "12000", "--out", p, "--noise-g", "0.1"});
+    ASSERT_EQ(r.code, 0) << r.err;
+  }
+  std::ifstream fa(a, std::ios::binary), fb(b, std::ios::binary);
+  const std::string ca((std::istreambuf_iterator<char>(fa)), {});
+  const std::string cb((std::istreambuf_iterator<char>(fb)), {});
+  EXPECT_GT(ca.size(), 600 * 4u);
+  // Compare the sample data: libsndfile's PEAK chunk carries a write timestamp.
+  const size_t da = ca.find("data"), db = cb.find("data");
+  ASSERT_NE(da, std::string::npos);
+  ASSERT_NE(db, std::string::npos);
+  EXPECT_TRUE(ca.substr(da) == cb.substr(db)) << "sample data differ";
+  std::filesystem::remove(a);
+  std::filesystem::remove(b);
+}
+
+TEST(SimulateCommand, UsageErrorsExitTwoAndNameTheProblem) {
+  struct Case {
+    std::vector<std::string> args;
+    std::string needle;
+  };
+  const std::string out = TempPath("x.csv");
+  const std::vector<Case> cases = {
+      {{"--duration", "1", "--fs", "12000", "--out", out}, "--rpm is required"},
+      {{"--rpm", "abc", "--duration", "1", "--fs", "12000", "--out", out}, "--rpm"},
+      {{"--rpm", "1797", "--duration", "1", "--fs", "12000", "--out", out, "--defect",
+        "cage:0.1:0.1"},
+       "LOC must be outer, inner or ball"},
+      {{"--rpm", "1797", "--duration", "1", "--fs", "12000", "--out", out, "--defect", "outer:0.1"},
+       "LOC:WIDTH_MM:DEPTH_MM"},
+      {{"--rpm", "1797", "--duration", "1", "--fs", "12000", "--out", "x.mp3"}, ".csv or .wav"},
+      {{"--rpm", "1797", "--duration", "1", "--fs", "12000.5", "--out", "x.wav"}, "whole number"},
+      {{"--bearing", "nope", "--rpm", "1797", "--duration", "1", "--fs", "12000", "--out", out},
+       "unknown bearing"},
+      {{"--rpm", "1797", "--bogus", "1"}, "unknown flag --bogus"},
+      {{"--rpm", "1797", "--duration", "1", "--fs", "10", "--out", out}, "--fs"},
+  };
+  for (const Case& c : cases) {
+    const Result r = RunCommand(c.args);
+    EXPECT_EQ(r.code, 2) << c.needle;
+    EXPECT_NE(r.err.find(c.needle), std::string::npos) << r.err;
+  }
+  EXPECT_FALSE(std::filesystem::exists(out));
+}
+
+TEST(SimulateCommand, HelpPrintsUsageAndSucceeds) {
+  const Result r = RunCommand({"--help"});
+  EXPECT_EQ(r.code, 0);
+  EXPECT_NE(r.out.find("--defect"), std::string::npos);
+}
+
+TEST(SimulateCommand, UnwritableOutputIsAFailure) {
+  const Result r = RunCommand(
+      {"--rpm", "1797", "--duration", "0.01", "--fs", "12000", "--out", "/nonexistent-dir/x.csv"});
+  EXPECT_EQ(r.code, 1);
+  EXPECT_NE(r.err.find("cannot write"), std::string::npos) << r.err;
+}
+
+}  // namespace
+}  // namespace bdx
