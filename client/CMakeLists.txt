@@ -1,1 +1,24 @@
-# (filled in by the client work)
+# diagctl: the command-line client. bdx_client holds everything but main() for the tests.
+add_library(bdx_client
+  command_line.cc json_writer.cc rpc_client.cc windowing.cc evaluation.cc synthetic_window.cc
+  recording_diagnosis.cc health_command.cc diagnose_command.cc db_command.cc
+  evaluate_command.cc bench_command.cc)
+target_link_libraries(bdx_client PUBLIC bdx_proto bdx_core bdx_io bdx_db gRPC::grpc++)
+
+add_executable(diagctl diagctl_main.cc)
+target_link_libraries(diagctl PRIVATE bdx_client)
+# `diagctl simulate` is the simulator helper's library (client/simulate_command.{h,cc});
+# dispatch to it when it is built.
+if(NOT TARGET bdx_simulate_command AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/simulate_command.cc
+   AND TARGET bdx_sim)
+  add_library(bdx_simulate_command simulate_command.cc)
+  target_link_libraries(bdx_simulate_command PUBLIC bdx_sim bdx_io bdx_core)
+endif()
+if(TARGET bdx_simulate_command)
+  target_link_libraries(diagctl PRIVATE bdx_simulate_command)
+  target_compile_definitions(diagctl PRIVATE BDX_HAVE_SIMULATE_COMMAND=1)
+endif()
+
+bdx_add_test(client_test
+  SOURCES command_line_test.cc json_writer_test.cc windowing_test.cc evaluation_test.cc
+  LIBS bdx_client LABELS unit)

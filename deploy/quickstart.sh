@@ -12,4 +12,5 @@ cmake --build "$build" -j "$(nproc)" --target diagd diagctl
 mkdir -p var
 echo "quickstart: starting diagd; try '$build/client/diagctl health' in another shell"
 exec "$build/server/diagd" --listen "${BEARINGDX_LISTEN:-127.0.0.1:50051}" \
-  --db "${BEARINGDX_DB:-var/bearingdx.db}" "$@"
+  --db "${BEARINGDX_DB:-var/bearingdx.db}" \
+  --metrics-listen "${BEARINGDX_METRICS_LISTEN:-127.0.0.1:9464}" "$@"

@@ -1,1 +1,19 @@
-# (filled in by the server work)
+# diagd: the gRPC server. bdx_server holds everything but main() so tests can embed it.
+add_library(bdx_server options.cc validation.cc database_registry.cc extractor_pool.cc
+                       metrics.cc diagnosis_service.cc server.cc)
+target_compile_definitions(bdx_server PRIVATE BDX_VERSION="${PROJECT_VERSION}")
+target_link_libraries(bdx_server
+  PUBLIC bdx_proto bdx_core bdx_db bdx_dsp gRPC::grpc++ spdlog::spdlog
+         prometheus-cpp::core prometheus-cpp::pull
+  PRIVATE gRPC::grpc++_reflection)
+
+add_executable(diagd diagd_main.cc)
+# The shipped default database, for a first start from the build tree (--default-db overrides).
+target_compile_definitions(diagd PRIVATE
+  BDX_DEFAULT_DB_PATH="${CMAKE_SOURCE_DIR}/deploy/default.db")
+target_link_libraries(diagd PRIVATE bdx_server)
+
+bdx_add_test(server_options_test SOURCES options_test.cc LIBS bdx_server LABELS unit)
+bdx_add_test(server_validation_test SOURCES validation_test.cc LIBS bdx_server LABELS unit)
+bdx_add_test(server_extractor_pool_test SOURCES extractor_pool_test.cc LIBS bdx_server
+             LABELS unit)

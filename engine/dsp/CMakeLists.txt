@@ -1,1 +1,42 @@
-# (filled in by the engine/dsp work)
+# Signal processing: the AR-EVA enhancement chain, indices and envelope (DESIGN §1.2).
+add_library(bdx_dsp
+  ar.cc
+  envelope.cc
+  eva.cc
+  features.cc
+  fft.cc
+  indices.cc
+  lag_products.cc
+  resampler.cc
+  stats.cc)
+target_link_libraries(bdx_dsp PUBLIC bdx_core Eigen3::Eigen PRIVATE PkgConfig::FFTW3)
+# Multiply-adds in the SIMD kernels are fused (the vector types are not contracted by
+# -std=c++20 otherwise); results differ from unfused ones only in the last bits.
+# -Wno-psabi: the 64-byte vector helpers are inline, so their ABI never crosses a boundary.
+set_source_files_properties(lag_products.cc PROPERTIES
+  COMPILE_OPTIONS "-ffp-contract=fast;-Wno-psabi")
+
+bdx_add_test(dsp_test
+  SOURCES ar_test.cc eva_test.cc indices_test.cc resampler_test.cc envelope_test.cc
+          features_test.cc lag_products_test.cc fft_test.cc
+  LIBS bdx_dsp LABELS unit)
+# A binary of its own: it replaces operator new and malloc to count allocations, which the
+# sanitizers' own allocator forbids.
+if(NOT BEARINGDX_SANITIZE)
+  bdx_add_test(dsp_alloc_test SOURCES features_alloc_test.cc LIBS bdx_dsp LABELS unit)
+endif()
+
+if(BEARINGDX_BUILD_BENCH)
+  add_executable(chain_bench ${CMAKE_CURRENT_SOURCE_DIR}/../../bench/chain_bench.cc)
+  target_link_libraries(chain_bench PRIVATE bdx_dsp)
+  # The bench reads a CWRU recording when engine/io exists; that target is defined after this
+  # folder, so the check runs at the end of the top-level configure.
+  function(bdx_dsp_bench_link_io)
+    if(TARGET bdx_io)
+      target_link_libraries(chain_bench PRIVATE bdx_io)
+      target_compile_definitions(chain_bench PRIVATE BDX_CHAIN_BENCH_HAVE_IO=1
+                                 BDX_CWRU_DIR="${BEARINGDX_CWRU_DIR}")
+    endif()
+  endfunction()
+  cmake_language(DEFER DIRECTORY ${CMAKE_SOURCE_DIR} CALL bdx_dsp_bench_link_io)
+endif()

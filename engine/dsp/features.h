@@ -2,6 +2,10 @@
 //   window (any rate) → resample to the analysis rate → AR residual → EVA deconvolution
 //   → six dimensionless indices + envelope evidence.
 // Contract shared with the database, the matcher and the server: keep these names.
+// The stages, each documented in its own header: resampler.h (Kaiser-windowed sinc, any
+// ratio), ar.h (Yule–Walker/Levinson, AIC or residual-kurtosis order), eva.h (Jelonnek &
+// Kammeyer eigenvector algorithm, iterative length), indices.h (the six indices' formulas),
+// envelope.h (kurtogram band, squared-envelope spectrum, line strengths); fft.h (FFTW plans).
 #ifndef BEARINGDX_ENGINE_DSP_FEATURES_H_
 #define BEARINGDX_ENGINE_DSP_FEATURES_H_
 
@@ -25,19 +29,21 @@ struct Indices {
   double rms_ratio = 0;          // RMS frequency / spectral centroid, dimensionless
   static constexpr int kCount = 6;
   std::array<double, kCount> AsArray() const {
-    return {impulse_factor, margin_factor, mean_frequency, spectral_skewness, spectral_kurtosis,
-            rms_ratio};
+    return {impulse_factor,    margin_factor,     mean_frequency,
+            spectral_skewness, spectral_kurtosis, rms_ratio};
   }
 };
 
 // Strength of the characteristic lines in the squared-envelope spectrum of the enhanced
 // signal, each a dimensionless ratio of the line's peak (searched within a tolerance of the
-// expected frequency) to the median of the local background around it. ~1 means "no line".
+// expected frequency) to the median of the local background around it. ~1–3 means "no line"
+// (the largest noise value in the search interval); details and the harmonic weighting in
+// envelope.h.
 struct EnvelopeEvidence {
-  double bpfo = 0;            // outer-race pass line (and harmonics 1..3 combined)
+  double bpfo = 0;            // outer-race pass line (harmonics 1..3 combined, weights 1/h)
   double bpfi = 0;            // inner-race pass line (harmonics 1..3 combined)
   double bpfi_sidebands = 0;  // BPFI ± f_r sidebands combined
-  double bsf2 = 0;            // 2×BSF (ball defect striking both races)
+  double bsf2 = 0;            // 2×BSF (ball defect striking both races), harmonics 1..3
   double ftf = 0;             // cage line
   double shaft = 0;           // f_r line
   static constexpr int kCount = 6;
@@ -75,12 +81,31 @@ struct FeatureOptions {
   int eva_max_length = 64;
   int eva_max_iterations = 30;
   double eva_tolerance = 1e-6;  // stop when 1 − |f_k · f_{k−1}| falls below this
+  // Stop EVA iterating at one length when an iteration raises the kurtosis by less than this.
+  double eva_kurtosis_tolerance = 3e-3;
+  // Doubling the EVA length must raise the output kurtosis by more than this fraction.
+  double eva_min_kurtosis_gain = 0.02;
+  // AR kurtosis scan: every ar_coarse_step-th order, then ±ar_coarse_step around the best.
+  int ar_coarse_step = 4;
+  // Welch segment for the frequency-domain indices, samples at the analysis rate (power of 2).
+  int spectrum_segment = 1024;
+  // Envelope: band-pass around the highest spectral-kurtosis band before demodulating.
+  bool envelope_band_select = true;
+  // Envelope: relative search half-width for the bearing lines (rolling-element slip).
+  double envelope_slip_tolerance = 0.02;
+  // Shaft speed range accepted, rpm.
+  double min_shaft_speed_rpm = 30.0;
+  double max_shaft_speed_rpm = 60000.0;
+  // Input sample rates accepted, Hz (resampled to analysis_rate_hz).
+  double min_sample_rate_hz = 1000.0;
+  double max_sample_rate_hz = 1.0e6;
 
   bool IsValid(std::string* error) const;
 };
 
 // One per thread. Construct once (plans and buffers are allocated here), call Extract many
-// times; Extract allocates nothing. Not thread-safe; create one per worker.
+// times; Extract allocates nothing (except to build an error message). Not thread-safe; create
+// one per worker. Invalid options make every Extract return InvalidArgument("options: …").
 class FeatureExtractor {
  public:
   explicit FeatureExtractor(const FeatureOptions& options = {});
@@ -97,9 +122,15 @@ class FeatureExtractor {
 
   const FeatureOptions& options() const;
 
+  // The enhanced (AR-EVA) signal of the last successful Extract, at the analysis rate.
+  const double* enhanced() const;
+  size_t enhanced_size() const;
+
  private:
   struct Impl;
-  std::unique_ptr<Impl> impl_;
+  std::unique_ptr<Impl> impl_;  // null when the options were invalid
+  FeatureOptions options_;      // only when impl_ is null
+  std::string invalid_options_error_;
 };
 
 }  // namespace bdx

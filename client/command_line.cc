@@ -1,0 +1,128 @@
+#include "client/command_line.h"
+
+#include <cerrno>
+#include <cmath>
+#include <cstdlib>
+#include <sstream>
+
+namespace bdx {
+namespace {
+
+const FlagSpec* FindFlag(const CommandSpec& spec, const std::string& name) {
+  for (const FlagSpec& f : spec.flags) {
+    if (f.name == name) return &f;
+  }
+  return nullptr;
+}
+
+std::string Num(double v) {
+  std::ostringstream os;
+  os << v;
+  return os.str();
+}
+
+}  // namespace
+
+std::string ParsedArgs::Get(const std::string& name, const std::string& fallback) const {
+  auto it = values_.find(name);
+  return it == values_.end() || it->second.empty() ? fallback : it->second.back();
+}
+
+std::vector<std::string> ParsedArgs::GetAll(const std::string& name) const {
+  auto it = values_.find(name);
+  return it == values_.end() ? std::vector<std::string>{} : it->second;
+}
+
+Status ParsedArgs::GetDouble(const std::string& name, double fallback, double lo, double hi,
+                             double* out) const {
+  if (!Has(name)) {
+    *out = fallback;
+    return Status::Ok();
+  }
+  const std::string v = Get(name);
+  char* end = nullptr;
+  errno = 0;
+  double d = std::strtod(v.c_str(), &end);
+  if (v.empty() || *end != '\0' || errno != 0 || !std::isfinite(d)) {
+    return Status::InvalidArgument("--" + name + ": expected a number, got '" + v + "'");
+  }
+  if (d < lo || d > hi) {
+    return Status::InvalidArgument("--" + name + " must be in [" + Num(lo) + ", " + Num(hi) +
+                                   "], got " + v);
+  }
+  *out = d;
+  return Status::Ok();
+}
+
+Status ParsedArgs::GetInt(const std::string& name, int fallback, int lo, int hi, int* out) const {
+  double d = 0;
+  BDX_RETURN_IF_ERROR(GetDouble(name, fallback, lo, hi, &d));
+  if (d != std::floor(d)) {
+    return Status::InvalidArgument("--" + name + ": expected an integer, got '" + Get(name) + "'");
+  }
+  *out = static_cast<int>(d);
+  return Status::Ok();
+}
+
+Status ParseCommandArgs(const std::vector<std::string>& args, const CommandSpec& spec,
+                        ParsedArgs* out) {
+  *out = ParsedArgs();
+  for (size_t i = 0; i < args.size(); ++i) {
+    const std::string& a = args[i];
+    if (a == "--help" || a == "-h") {
+      out->help_ = true;
+      continue;
+    }
+    if (a.size() < 3 || a.rfind("--", 0) != 0) {
+      out->positionals_.push_back(a);
+      continue;
+    }
+    std::string name = a.substr(2);
+    std::string value;
+    bool has_value = false;
+    if (size_t eq = name.find('='); eq != std::string::npos) {
+      value = name.substr(eq + 1);
+      name = name.substr(0, eq);
+      has_value = true;
+    }
+    const FlagSpec* f = FindFlag(spec, name);
+    if (!f) {
+      return Status::InvalidArgument("diagctl " + spec.name + ": unknown flag --" + name +
+                                     " (see diagctl " + spec.name + " --help)");
+    }
+    if (f->value_name.empty()) {
+      if (has_value) {
+        return Status::InvalidArgument("--" + name + " takes no value");
+      }
+      value = "true";
+    } else if (!has_value) {
+      if (i + 1 >= args.size()) return Status::InvalidArgument("--" + name + ": missing value");
+      value = args[++i];
+    }
+    auto& list = out->values_[name];
+    if (!list.empty() && !f->repeatable) {
+      return Status::InvalidArgument("--" + name + " given more than once");
+    }
+    list.push_back(value);
+  }
+  return Status::Ok();
+}
+
+std::string CommandUsage(const CommandSpec& spec) {
+  std::ostringstream os;
+  os << "usage: diagctl [--server HOST:PORT] [--timeout-s S] " << spec.name
+     << (spec.synopsis.empty() ? "" : " " + spec.synopsis) << "\n\n"
+     << spec.description << "\n";
+  if (!spec.flags.empty()) {
+    os << "\nflags:\n";
+    for (const FlagSpec& f : spec.flags) {
+      std::string lhs = "  --" + f.name + (f.value_name.empty() ? "" : " " + f.value_name);
+      if (lhs.size() < 26) lhs.resize(26, ' ');
+      os << lhs << " " << f.help << (f.repeatable ? " (repeatable)" : "") << "\n";
+    }
+  }
+  os << "  --help                   this text\n";
+  return os.str();
+}
+
+}  // namespace bdx

@@ -1,0 +1,65 @@
+// Argument parsing for diagctl's commands: "--flag value", "--flag=value", boolean flags,
+// positionals; every command gets --help from its spec.
+#ifndef BEARINGDX_CLIENT_COMMAND_LINE_H_
+#define BEARINGDX_CLIENT_COMMAND_LINE_H_
+
+#include <map>
+#include <string>
+#include <vector>
+
+#include "engine/core/status.h"
+
+namespace bdx {
+
+// diagctl's exit codes, for scripts.
+enum ExitCode : int {
+  kExitOk = 0,           // the command did what was asked
+  kExitFailure = 1,      // it ran but something failed (a window, a file, a server error)
+  kExitUsage = 2,        // bad command line
+  kExitUnreachable = 3,  // the server could not be reached
+};
+
+struct FlagSpec {
+  std::string name;        // without dashes
+  std::string value_name;  // e.g. "HZ"; empty for a boolean flag
+  std::string help;
+  bool repeatable = false;
+};
+
+struct CommandSpec {
+  std::string name;      // e.g. "diagnose"
+  std::string synopsis;  // e.g. "FILE... [--rpm R]"
+  std::string description;
+  std::vector<FlagSpec> flags;
+};
+
+class ParsedArgs {
+ public:
+  bool Has(const std::string& name) const { return values_.count(name) > 0; }
+  // Last value given (or `fallback`).
+  std::string Get(const std::string& name, const std::string& fallback = "") const;
+  std::vector<std::string> GetAll(const std::string& name) const;
+  // InvalidArgument naming the flag when the value is not a number / is out of [lo, hi].
+  Status GetDouble(const std::string& name, double fallback, double lo, double hi,
+                   double* out) const;
+  Status GetInt(const std::string& name, int fallback, int lo, int hi, int* out) const;
+  const std::vector<std::string>& positionals() const { return positionals_; }
+  bool help() const { return help_; }
+
+ private:
+  friend Status ParseCommandArgs(const std::vector<std::string>&, const CommandSpec&, ParsedArgs*);
+  std::map<std::string, std::vector<std::string>> values_;
+  std::vector<std::string> positionals_;
+  bool help_ = false;
+};
+
+// Parses `args` (the words after the command name) against `spec`. "--help"/"-h" sets help().
+Status ParseCommandArgs(const std::vector<std::string>& args, const CommandSpec& spec,
+                        ParsedArgs* out);
+
+// "usage: diagctl NAME SYNOPSIS\n\nDESCRIPTION\n\nflags:\n  --x V  help\n".
+std::string CommandUsage(const CommandSpec& spec);
+
+}  // namespace bdx
+
+#endif  // BEARINGDX_CLIENT_COMMAND_LINE_H_

@@ -1,0 +1,207 @@
+// diagctl diagnose FILE... : every non-overlapping window of each recording through diagd.
+#include <cmath>
+#include <cstdio>
+#include <map>
+
+#include "client/command_line.h"
+#include "client/commands.h"
+#include "client/json_writer.h"
+#include "client/recording_diagnosis.h"
+
+namespace bdx {
+namespace {
+
+namespace pb = bearingdx::v1;
+
+const CommandSpec& Spec() {
+  static const CommandSpec kSpec = {
+      "diagnose",
+      "FILE... [--rpm R] [--fs HZ] [--channel DE] [--window-s S] [--json]",
+      "Reads each recording (CWRU .mat, CSV, WAV), cuts it into non-overlapping windows and\n"
+      "asks diagd where the bearing is damaged and how badly. The sample rate comes from the\n"
+      "file, else --fs, else a MANIFEST.tsv beside the file that lists it (CWRU .mat files\n"
+      "carry no rate); the shaft speed from --rpm, else the file (CWRU X<nnn>RPM), else that\n"
+      "manifest.\n"
+      "--json prints one JSON object per window (file, window, start_s, location\n"
+      "none|inner|outer|ball, range_code, width_mm, range_min_mm, range_max_mm, distance,\n"
+      "confidence, db_version, ...; a failed window has error and code instead), then one\n"
+      "summary object per file WITHOUT a \"window\" key (majority location and votes).\n"
+      "Exit: 0 every window answered, 1 a file or window failed, 2 usage, 3 unreachable.",
+      {{"rpm", "R", "shaft speed, rpm (overrides the file's)"},
+       {"fs", "HZ", "sample rate when the file does not give one"},
+       {"channel", "CH", "CWRU channel: DE (drive end, default), FE or BA"},
+       {"window-s", "S", "window length, s (default 1)"},
+       {"bearing", "B", "bearing designation (default 6205-2RS)"},
+       {"db-version", "V", "database build to match against (default: the active one)"},
+       {"mode", "M", "match on 'indices' (the paper) or 'indices+envelope' (default)"},
+       {"asset", "ID", "asset id sent with each window"},
+       {"json", "", "JSON lines output"}}};
+  return kSpec;
+}
+
+}  // namespace
+
+int RunDiagnose(const ClientOptions& options, const Args& args, std::ostream& out,
+                std::ostream& err) {
+  ParsedArgs a;
+  if (Status s = ParseCommandArgs(args, Spec(), &a); !s.ok()) {
+    err << "diagctl: " << s.message() << "\n";
+    return kExitUsage;
+  }
+  if (a.help()) {
+    out << CommandUsage(Spec());
+    return kExitOk;
+  }
+  RecordingOptions ropt;
+  double window_s = 1;
+  Status s = a.GetDouble("rpm", 0, 1e-9, 1e6, &ropt.shaft_speed_rpm);
+  if (s.ok()) s = a.GetDouble("fs", 0, 1e-9, 1e9, &ropt.sample_rate_hz);
+  if (s.ok()) s = a.GetDouble("window-s", 1, 1e-3, 600, &window_s);
+  if (!s.ok()) {
+    err << "diagctl: " << s.message() << "\n";
+    return kExitUsage;
+  }
+  ropt.channel = a.Get("channel", "DE");
+  if (a.positionals().empty()) {
+    err << "diagctl diagnose: no FILE given (see diagctl diagnose --help)\n";
+    return kExitUsage;
+  }
+  WindowRequestTemplate tmpl;
+  tmpl.bearing = a.Get("bearing");
+  tmpl.database_version = a.Get("db-version");
+  tmpl.asset_id = a.Get("asset");
+  const std::string mode = a.Get("mode", "indices+envelope");
+  if (mode == "indices") {
+    tmpl.match_mode = pb::MATCH_MODE_INDICES;
+  } else if (mode == "indices+envelope") {
+    tmpl.match_mode = pb::MATCH_MODE_INDICES_AND_ENVELOPE;
+  } else {
+    err << "diagctl: --mode must be 'indices' or 'indices+envelope', got '" << mode << "'\n";
+    return kExitUsage;
+  }
+  const bool json = a.Has("json");
+
+  auto channel = MakeChannel(options);
+  if (!WaitReachable(channel.get(), options, err)) return kExitUnreachable;
+  auto stub = pb::Diagnosis::NewStub(channel);
+
+  int exit_code = kExitOk;
+  for (const std::string& file : a.positionals()) {
+    Recording rec;
+    if (Status ls = LoadRecording(file, ropt, &rec); !ls.ok()) {
+      if (json) {
+        out << JsonObject()
+                   .Add("file", file)
+                   .Add("error", ls.message())
+                   .Add("code", std::string(StatusCodeToString(ls.code())))
+                   .str()
+            << "\n";
+      } else {
+        err << "diagctl: " << ls.message() << "\n";
+      }
+      exit_code = kExitFailure;
+      continue;
+    }
+    const std::vector<WindowSpan> spans =
+        CutWindows(rec.samples_g.size(), rec.sample_rate_hz, window_s);
+    std::map<std::string, int> votes;
+    int failed = 0;
+    std::string db_version;
+    grpc::Status st = DiagnoseWindows(
+        stub.get(), options, rec, spans, tmpl, [&](size_t i, const pb::DiagnoseResponse& r) {
+          const double start_s = spans[i].start / rec.sample_rate_hz;
+          if (r.error_code() != 0) {
+            ++failed;
+            grpc::Status ws(static_cast<grpc::StatusCode>(r.error_code()), r.error_message());
+            if (json) {
+              out << JsonObject()
+                         .Add("file", file)
+                         .Add("window", static_cast<int64_t>(i))
+                         .Add("start_s", start_s)
+                         .Add("error", r.error_message())
+                         .Add("code", FormatStatus(grpc::Status(ws.error_code(), "")))
+                         .str()
+                  << "\n";
+            } else {
+              out << file << " window " << i << ": error " << FormatStatus(ws) << "\n";
+            }
+            return;
+          }
+          const std::string loc = LocationName(r.location());
+          ++votes[loc];
+          db_version = r.database_version();
+          if (json) {
+            out << JsonObject()
+                       .Add("file", file)
+                       .Add("window", static_cast<int64_t>(i))
+                       .Add("start_s", start_s)
+                       .Add("duration_s", spans[i].length / rec.sample_rate_hz)
+                       .Add("location", loc)
+                       .Add("range_code", r.range_code())
+                       .Add("width_mm", r.width_mm())
+                       .Add("range_min_mm", r.range_min_mm())
+                       .Add("range_max_mm", r.range_max_mm())
+                       .Add("distance", r.distance())
+                       .Add("confidence", r.confidence())
+                       .Add("db_version", r.database_version())
+                       .Add("rpm", rec.shaft_speed_rpm)
+                       .Add("fs_hz", rec.sample_rate_hz)
+                       .Add("bpfo", r.envelope().bpfo())
+                       .Add("bpfi", r.envelope().bpfi())
+                       .Add("bsf2", r.envelope().bsf2())
+                       .Add("processing_ms", r.processing_ms())
+                       .str()
+                << "\n";
+          } else {
+            char line[256];
+            std::snprintf(line, sizeof line,
+                          "%s window %zu [%.2f s]: %s, code %d [%.3g-%.3g mm), width %.4f mm, "
+                          "distance %.3f, confidence %.3f\n",
+                          file.c_str(), i, start_s, loc.c_str(), r.range_code(), r.range_min_mm(),
+                          r.range_max_mm(), r.width_mm(), r.distance(), r.confidence());
+            out << line;
+          }
+        });
+    std::string majority = "";
+    int best = 0;
+    for (const auto& [loc, n] : votes) {
+      if (n > best) {
+        best = n;
+        majority = loc;
+      }
+    }
+    if (!st.ok()) {
+      err << "diagctl: " << file << ": " << FormatStatus(st) << "\n";
+      exit_code = std::max(exit_code, ExitCodeForStatus(st));
+    }
+    if (failed > 0) exit_code = std::max(exit_code, static_cast<int>(kExitFailure));
+    std::string vote_json = "{";
+    for (const auto& [loc, n] : votes) {
+      if (vote_json.size() > 1) vote_json += ",";
+      vote_json += JsonQuote(loc) + ":" + std::to_string(n);
+    }
+    vote_json += "}";
+    if (json) {
+      JsonObject summary;
+      summary.Add("file", file)
+          .Add("summary", true)
+          .Add("windows", static_cast<int64_t>(spans.size()))
+          .Add("failed_windows", failed)
+          .Add("location", majority.empty() ? "unknown" : majority)
+          .AddRaw("votes", vote_json)
+          .Add("db_version", db_version)
+          .Add("rpm", rec.shaft_speed_rpm)
+          .Add("fs_hz", rec.sample_rate_hz);
+      if (!st.ok()) summary.Add("error", FormatStatus(st));
+      out << summary.str() << "\n";
+    } else {
+      out << file << ": " << (majority.empty() ? "no answer" : majority) << " in " << best << " of "
+          << spans.size() << " windows";
+      if (failed) out << " (" << failed << " failed)";
+      out << "\n";
+    }
+  }
+  return exit_code;
+}
+
+}  // namespace bdx

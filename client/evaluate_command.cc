@@ -1,0 +1,173 @@
+// diagctl evaluate MANIFEST.tsv: every recording of a labelled manifest through diagd.
+#include <cstdio>
+#include <filesystem>
+
+#include "client/command_line.h"
+#include "client/commands.h"
+#include "client/evaluation.h"
+#include "client/json_writer.h"
+#include "client/recording_diagnosis.h"
+#include "engine/db/range_table.h"
+#include "engine/io/manifest.h"
+
+namespace bdx {
+namespace {
+
+namespace pb = bearingdx::v1;
+
+Location FromProto(pb::Location l) {
+  switch (l) {
+    case pb::LOCATION_INNER_RACE:
+      return Location::kInnerRace;
+    case pb::LOCATION_OUTER_RACE:
+      return Location::kOuterRace;
+    case pb::LOCATION_BALL:
+      return Location::kBall;
+    default:
+      return Location::kNone;
+  }
+}
+
+}  // namespace
+
+int RunEvaluate(const ClientOptions& options, const Args& args, std::ostream& out,
+                std::ostream& err) {
+  static const CommandSpec kSpec = {
+      "evaluate",
+      "MANIFEST.tsv [--data-dir DIR] [--window-s S] [--json]",
+      "Diagnoses every window of every recording in a manifest (the format of the CWRU\n"
+      "MANIFEST.tsv: file, location, diameter_mm, rpm, sample_rate_hz, ...) and reports\n"
+      "per-class location accuracy (windows, and files by majority vote), range-code accuracy\n"
+      "and mean |width error| among correctly located fault windows, the healthy false-alarm\n"
+      "rate and the confusion matrix. The truth range code comes from the manifest width\n"
+      "through the paper's intervals (0.1778 mm -> 2, 0.3556 -> 3, 0.5334 -> 5).\n"
+      "Rate: the file's, else the manifest's; speed: the file's, else the manifest's.",
+      {{"data-dir", "DIR", "folder of the recordings (default: the manifest's folder)"},
+       {"window-s", "S", "window length, s (default 1)"},
+       {"channel", "CH", "CWRU channel (default DE)"},
+       {"db-version", "V", "database build to match against (default: the active one)"},
+       {"mode", "M", "'indices' or 'indices+envelope' (default)"},
+       {"json", "", "print the report as one JSON object"}}};
+  ParsedArgs a;
+  if (Status s = ParseCommandArgs(args, kSpec, &a); !s.ok()) {
+    err << "diagctl: " << s.message() << "\n";
+    return kExitUsage;
+  }
+  if (a.help()) {
+    out << CommandUsage(kSpec);
+    return kExitOk;
+  }
+  if (a.positionals().size() != 1) {
+    err << "diagctl evaluate: give exactly one MANIFEST.tsv (see --help)\n";
+    return kExitUsage;
+  }
+  double window_s = 1;
+  if (Status s = a.GetDouble("window-s", 1, 1e-3, 600, &window_s); !s.ok()) {
+    err << "diagctl: " << s.message() << "\n";
+    return kExitUsage;
+  }
+  WindowRequestTemplate tmpl;
+  tmpl.database_version = a.Get("db-version");
+  const std::string mode = a.Get("mode", "indices+envelope");
+  if (mode == "indices") {
+    tmpl.match_mode = pb::MATCH_MODE_INDICES;
+  } else if (mode == "indices+envelope") {
+    tmpl.match_mode = pb::MATCH_MODE_INDICES_AND_ENVELOPE;
+  } else {
+    err << "diagctl: --mode must be 'indices' or 'indices+envelope'\n";
+    return kExitUsage;
+  }
+  const std::string manifest_path = a.positionals()[0];
+  std::vector<ManifestEntry> entries;
+  if (Status s = ReadManifest(manifest_path, &entries); !s.ok()) {
+    err << "diagctl evaluate: " << s.message() << "\n";
+    return kExitFailure;
+  }
+  const std::string data_dir =
+      a.Get("data-dir", std::filesystem::path(manifest_path).parent_path().string());
+  const bool json = a.Has("json");
+
+  auto channel = MakeChannel(options);
+  if (!WaitReachable(channel.get(), options, err)) return kExitUnreachable;
+  auto stub = pb::Diagnosis::NewStub(channel);
+  const RangeTable ranges = RangeTable::PaperDefault();
+
+  Evaluation eval;
+  int exit_code = kExitOk;
+  std::string files_json = "[";
+  for (const ManifestEntry& e : entries) {
+    const std::string path = (std::filesystem::path(data_dir) / e.file).string();
+    int truth_code = 0;
+    if (e.location != Location::kNone) {
+      RangeCode rc;
+      if (Status s = ranges.CodeForWidth(e.width_mm, &rc); s.ok()) truth_code = rc.code;
+    }
+    ReadOptions read;
+    read.channel = a.Get("channel", "DE");
+    read.sample_rate_hz = e.sample_rate_hz;
+    Recording rec;
+    if (Status s = ReadSignalFile(path, read, &rec); !s.ok()) {
+      err << "diagctl evaluate: " << s.message() << "\n";
+      exit_code = kExitFailure;
+      continue;
+    }
+    if (!(rec.sample_rate_hz > 0)) rec.sample_rate_hz = e.sample_rate_hz;
+    if (!(rec.shaft_speed_rpm > 0)) rec.shaft_speed_rpm = e.rpm;
+    const auto spans = CutWindows(rec.samples_g.size(), rec.sample_rate_hz, window_s);
+    std::vector<WindowOutcome> outcomes;
+    int64_t failed = 0;
+    grpc::Status st = DiagnoseWindows(
+        stub.get(), options, rec, spans, tmpl, [&](size_t, const pb::DiagnoseResponse& r) {
+          if (r.error_code() != 0) {
+            ++failed;
+            return;
+          }
+          outcomes.push_back({FromProto(r.location()), r.range_code(), r.width_mm()});
+        });
+    if (!st.ok()) {
+      err << "diagctl evaluate: " << e.file << ": " << FormatStatus(st) << "\n";
+      if (ExitCodeForStatus(st) == kExitUnreachable) return kExitUnreachable;
+      exit_code = kExitFailure;
+    }
+    // Windows without an answer (stream cut short) count as failed too.
+    failed = static_cast<int64_t>(spans.size()) - static_cast<int64_t>(outcomes.size());
+    eval.AddFile(e.file, e.location, e.width_mm, truth_code, outcomes, failed);
+    int counts[kLocationCount] = {0, 0, 0, 0};
+    for (const WindowOutcome& o : outcomes) ++counts[LocationIndex(o.location)];
+    if (json) {
+      JsonObject f;
+      f.Add("file", e.file)
+          .Add("truth", LocationToString(e.location))
+          .Add("truth_width_mm", e.width_mm)
+          .Add("truth_range_code", truth_code)
+          .Add("windows", static_cast<int64_t>(spans.size()))
+          .Add("failed_windows", failed)
+          .Add("none", counts[0])
+          .Add("inner", counts[1])
+          .Add("outer", counts[2])
+          .Add("ball", counts[3]);
+      if (files_json.size() > 1) files_json += ",";
+      files_json += f.str();
+    } else {
+      char line[256];
+      std::snprintf(line, sizeof line,
+                    "%-34s truth %-5s code %d: none %d inner %d outer %d ball %d (failed %lld)\n",
+                    e.file.c_str(), std::string(LocationToString(e.location)).c_str(), truth_code,
+                    counts[0], counts[1], counts[2], counts[3], static_cast<long long>(failed));
+      out << line;
+    }
+  }
+  files_json += "]";
+  if (json) {
+    std::string report = eval.ToJson();
+    // Append the per-file list inside the report object.
+    report.pop_back();
+    out << report << ",\"files\":" << files_json << "}\n";
+  } else {
+    out << "\n" << eval.ToText();
+  }
+  if (eval.FailedWindows() > 0) exit_code = kExitFailure;
+  return exit_code;
+}
+
+}  // namespace bdx

@@ -1,0 +1,192 @@
+#include "client/evaluation.h"
+
+#include <cmath>
+#include <cstdio>
+#include <limits>
+#include <sstream>
+
+#include "client/json_writer.h"
+#include "client/windowing.h"
+
+namespace bdx {
+namespace {
+
+double Ratio(double num, double den) {
+  return den > 0 ? num / den : std::numeric_limits<double>::quiet_NaN();
+}
+
+std::string Pct(double f) {
+  if (!std::isfinite(f)) return "   -  ";
+  char buf[16];
+  std::snprintf(buf, sizeof buf, "%5.1f%%", 100 * f);
+  return buf;
+}
+
+const Location kAll[kLocationCount] = {Location::kNone, Location::kInnerRace, Location::kOuterRace,
+                                       Location::kBall};
+
+}  // namespace
+
+void Evaluation::AddFile(const std::string& file, Location truth, double truth_width_mm,
+                         int truth_code, const std::vector<WindowOutcome>& windows,
+                         int64_t failed_windows) {
+  ClassStats& s = stats_[LocationIndex(truth)];
+  s.failed_windows += failed_windows;
+  std::vector<int> votes;
+  for (const WindowOutcome& w : windows) {
+    ++s.windows;
+    ++confusion_[LocationIndex(truth)][LocationIndex(w.location)];
+    votes.push_back(LocationIndex(w.location));
+    if (w.location != truth) continue;
+    ++s.windows_correct;
+    if (truth != Location::kNone) {
+      ++s.code_windows;
+      if (w.range_code == truth_code) ++s.code_correct;
+      s.width_abs_error_sum_mm += std::abs(w.width_mm - truth_width_mm);
+    }
+  }
+  if (windows.empty()) return;  // a file with no answered window has no vote
+  ++s.files;
+  if (MajorityVote(votes, kLocationCount) == LocationIndex(truth)) ++s.files_correct;
+}
+
+double Evaluation::WindowAccuracy(Location l) const {
+  const ClassStats& s = stats_[LocationIndex(l)];
+  return Ratio(s.windows_correct, s.windows);
+}
+
+double Evaluation::FileAccuracy(Location l) const {
+  const ClassStats& s = stats_[LocationIndex(l)];
+  return Ratio(s.files_correct, s.files);
+}
+
+double Evaluation::RangeCodeAccuracy() const {
+  double n = 0, ok = 0;
+  for (int i = 1; i < kLocationCount; ++i) {
+    n += stats_[i].code_windows;
+    ok += stats_[i].code_correct;
+  }
+  return Ratio(ok, n);
+}
+
+double Evaluation::MeanWidthErrorMm() const {
+  double n = 0, sum = 0;
+  for (int i = 1; i < kLocationCount; ++i) {
+    n += stats_[i].code_windows;
+    sum += stats_[i].width_abs_error_sum_mm;
+  }
+  return Ratio(sum, n);
+}
+
+double Evaluation::HealthyFalseAlarmRate() const {
+  const ClassStats& s = stats_[LocationIndex(Location::kNone)];
+  return Ratio(s.windows - s.windows_correct, s.windows);
+}
+
+double Evaluation::OverallWindowAccuracy() const {
+  double n = 0, ok = 0;
+  for (const ClassStats& s : stats_) {
+    n += s.windows;
+    ok += s.windows_correct;
+  }
+  return Ratio(ok, n);
+}
+
+int64_t Evaluation::FailedWindows() const {
+  int64_t n = 0;
+  for (const ClassStats& s : stats_) n += s.failed_windows;
+  return n;
+}
+
+std::string Evaluation::ToText() const {
+  std::ostringstream os;
+  os << "class   windows  loc-acc(window)  files  loc-acc(file)  code-acc  width-err-mm  failed\n";
+  for (Location l : kAll) {
+    const ClassStats& s = stats_[LocationIndex(l)];
+    char line[160];
+    std::snprintf(
+        line, sizeof line, "%-6s  %7lld  %15s  %5lld  %13s  %8s  %12s  %6lld\n",
+        std::string(LocationToString(l)).c_str(), static_cast<long long>(s.windows),
+        Pct(Ratio(s.windows_correct, s.windows)).c_str(), static_cast<long long>(s.files),
+        Pct(Ratio(s.files_correct, s.files)).c_str(),
+        l == Location::kNone ? "" : Pct(Ratio(s.code_correct, s.code_windows)).c_str(),
+        l == Location::kNone || s.code_windows == 0
+            ? ""
+            : std::to_string(s.width_abs_error_sum_mm / s.code_windows).substr(0, 6).c_str(),
+        static_cast<long long>(s.failed_windows));
+    os << line;
+  }
+  os << "\noverall window location accuracy: " << Pct(OverallWindowAccuracy()) << "\n"
+     << "range-code accuracy (correctly located fault windows): " << Pct(RangeCodeAccuracy())
+     << "\n"
+     << "mean |width error| (correctly located fault windows): ";
+  if (std::isfinite(MeanWidthErrorMm())) {
+    char buf[32];
+    std::snprintf(buf, sizeof buf, "%.4f mm", MeanWidthErrorMm());
+    os << buf;
+  } else {
+    os << "-";
+  }
+  os << "\nhealthy false-alarm rate: " << Pct(HealthyFalseAlarmRate()) << "\n"
+     << "\nconfusion (rows truth, columns predicted; windows):\n        ";
+  for (Location p : kAll) {
+    char buf[16];
+    std::snprintf(buf, sizeof buf, "%7s", std::string(LocationToString(p)).c_str());
+    os << buf;
+  }
+  os << "\n";
+  for (Location t : kAll) {
+    char buf[16];
+    std::snprintf(buf, sizeof buf, "%-8s", std::string(LocationToString(t)).c_str());
+    os << buf;
+    for (Location p : kAll) {
+      std::snprintf(buf, sizeof buf, "%7lld",
+                    static_cast<long long>(confusion_[LocationIndex(t)][LocationIndex(p)]));
+      os << buf;
+    }
+    os << "\n";
+  }
+  return os.str();
+}
+
+std::string Evaluation::ToJson() const {
+  JsonObject root;
+  std::string classes = "{";
+  for (Location l : kAll) {
+    const ClassStats& s = stats_[LocationIndex(l)];
+    JsonObject c;
+    c.Add("windows", s.windows)
+        .Add("windows_correct", s.windows_correct)
+        .Add("window_location_accuracy", Ratio(s.windows_correct, s.windows))
+        .Add("files", s.files)
+        .Add("files_correct", s.files_correct)
+        .Add("file_location_accuracy", Ratio(s.files_correct, s.files))
+        .Add("failed_windows", s.failed_windows);
+    if (l != Location::kNone) {
+      c.Add("range_code_accuracy", Ratio(s.code_correct, s.code_windows))
+          .Add("mean_width_error_mm", Ratio(s.width_abs_error_sum_mm, s.code_windows));
+    }
+    if (classes.size() > 1) classes += ",";
+    classes += JsonQuote(LocationToString(l)) + ":" + c.str();
+  }
+  classes += "}";
+  std::string confusion = "{";
+  for (Location t : kAll) {
+    JsonObject row;
+    for (Location p : kAll)
+      row.Add(LocationToString(p), confusion_[LocationIndex(t)][LocationIndex(p)]);
+    if (confusion.size() > 1) confusion += ",";
+    confusion += JsonQuote(LocationToString(t)) + ":" + row.str();
+  }
+  confusion += "}";
+  root.AddRaw("classes", classes)
+      .Add("overall_window_location_accuracy", OverallWindowAccuracy())
+      .Add("range_code_accuracy", RangeCodeAccuracy())
+      .Add("mean_width_error_mm", MeanWidthErrorMm())
+      .Add("healthy_false_alarm_rate", HealthyFalseAlarmRate())
+      .Add("failed_windows", FailedWindows())
+      .AddRaw("confusion", confusion);
+  return root.str();
+}
+
+}  // namespace bdx

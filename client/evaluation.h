@@ -1,0 +1,69 @@
+// Accuracy of the service on a labelled set of recordings (diagctl evaluate): per-class
+// location accuracy at window and file-majority level, range-code accuracy and width error
+// among correctly located fault windows, healthy false-alarm rate, confusion matrix.
+#ifndef BEARINGDX_CLIENT_EVALUATION_H_
+#define BEARINGDX_CLIENT_EVALUATION_H_
+
+#include <array>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "engine/core/location.h"
+
+namespace bdx {
+
+// One diagnosed window.
+struct WindowOutcome {
+  Location location = Location::kNone;
+  int range_code = 0;
+  double width_mm = 0;
+};
+
+// Index of a location in the per-class arrays: none, inner, outer, ball.
+inline int LocationIndex(Location l) { return static_cast<int>(l) - 1; }
+inline constexpr int kLocationCount = 4;
+
+struct ClassStats {
+  int64_t windows = 0;
+  int64_t windows_correct = 0;  // location right
+  int64_t files = 0;
+  int64_t files_correct = 0;  // majority location of the file's windows right
+  // Fault classes: among windows whose location is right.
+  int64_t code_windows = 0;
+  int64_t code_correct = 0;
+  double width_abs_error_sum_mm = 0;
+  int64_t failed_windows = 0;  // the server answered with an error
+};
+
+class Evaluation {
+ public:
+  // `truth_code` comes from the truth width through the range table (0 for healthy).
+  void AddFile(const std::string& file, Location truth, double truth_width_mm, int truth_code,
+               const std::vector<WindowOutcome>& windows, int64_t failed_windows);
+
+  const std::array<ClassStats, kLocationCount>& stats() const { return stats_; }
+  // confusion()[truth][predicted], window counts.
+  const std::array<std::array<int64_t, kLocationCount>, kLocationCount>& confusion() const {
+    return confusion_;
+  }
+  // Fractions; NaN where the denominator is 0.
+  double WindowAccuracy(Location l) const;
+  double FileAccuracy(Location l) const;
+  double RangeCodeAccuracy() const;  // over all fault classes
+  double MeanWidthErrorMm() const;   // over all fault classes
+  double HealthyFalseAlarmRate() const;
+  double OverallWindowAccuracy() const;
+  int64_t FailedWindows() const;
+
+  std::string ToText() const;
+  std::string ToJson() const;
+
+ private:
+  std::array<ClassStats, kLocationCount> stats_{};
+  std::array<std::array<int64_t, kLocationCount>, kLocationCount> confusion_{};
+};
+
+}  // namespace bdx
+
+#endif  // BEARINGDX_CLIENT_EVALUATION_H_

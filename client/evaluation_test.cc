@@ -1,0 +1,50 @@
+#include "client/evaluation.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+namespace bdx {
+namespace {
+
+TEST(Evaluation, CountsAccuracyCodeWidthErrorFalseAlarmsAndConfusion) {
+  Evaluation e;
+  // Inner file, code 2 (0.1778 mm): 3 of 4 windows located, 2 of those with the right code.
+  e.AddFile("ir", Location::kInnerRace, 0.1778, 2,
+            {{Location::kInnerRace, 2, 0.18},
+             {Location::kInnerRace, 2, 0.1778},
+             {Location::kInnerRace, 3, 0.30},
+             {Location::kBall, 2, 0.2}},
+            0);
+  // Ball file located in 1 of 3 windows: file majority wrong.
+  e.AddFile("b", Location::kBall, 0.3556, 3,
+            {{Location::kOuterRace, 3, 0.3},
+             {Location::kOuterRace, 3, 0.3},
+             {Location::kBall, 3, 0.3556}},
+            1);
+  // Healthy file: 1 false alarm in 4.
+  e.AddFile("n", Location::kNone, 0, 0,
+            {{Location::kNone, 0, 0},
+             {Location::kNone, 0, 0},
+             {Location::kNone, 0, 0},
+             {Location::kOuterRace, 5, 0.55}},
+            0);
+  EXPECT_DOUBLE_EQ(e.WindowAccuracy(Location::kInnerRace), 0.75);
+  EXPECT_DOUBLE_EQ(e.FileAccuracy(Location::kInnerRace), 1.0);
+  EXPECT_DOUBLE_EQ(e.WindowAccuracy(Location::kBall), 1.0 / 3);
+  EXPECT_DOUBLE_EQ(e.FileAccuracy(Location::kBall), 0.0);
+  EXPECT_TRUE(std::isnan(e.WindowAccuracy(Location::kOuterRace)));
+  // Codes among the 4 correctly located fault windows: 3 right.
+  EXPECT_DOUBLE_EQ(e.RangeCodeAccuracy(), 0.75);
+  EXPECT_NEAR(e.MeanWidthErrorMm(), (0.0022 + 0 + 0.1222 + 0) / 4, 1e-12);
+  EXPECT_DOUBLE_EQ(e.HealthyFalseAlarmRate(), 0.25);
+  EXPECT_DOUBLE_EQ(e.OverallWindowAccuracy(), 7.0 / 11);
+  EXPECT_EQ(e.FailedWindows(), 1);
+  EXPECT_EQ(e.confusion()[LocationIndex(Location::kBall)][LocationIndex(Location::kOuterRace)], 2);
+  EXPECT_EQ(e.confusion()[LocationIndex(Location::kNone)][LocationIndex(Location::kNone)], 3);
+  EXPECT_NE(e.ToJson().find("\"healthy_false_alarm_rate\":0.25"), std::string::npos);
+  EXPECT_NE(e.ToText().find("confusion"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace bdx

@@ -1,0 +1,54 @@
+// Shared by diagnose, evaluate and bench: read a recording, settle its rate and speed, and
+// send its windows through one DiagnoseStream.
+#ifndef BEARINGDX_CLIENT_RECORDING_DIAGNOSIS_H_
+#define BEARINGDX_CLIENT_RECORDING_DIAGNOSIS_H_
+
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "bearingdx/v1/diagnosis.grpc.pb.h"
+#include "client/rpc_client.h"
+#include "client/windowing.h"
+#include "engine/core/status.h"
+#include "engine/io/signal_file.h"
+
+namespace bdx {
+
+struct RecordingOptions {
+  std::string channel = "DE";  // CWRU channel suffix
+  double sample_rate_hz = 0;   // --fs: used when the file does not say; 0 = none
+  double shaft_speed_rpm = 0;  // --rpm: overrides the file's; 0 = take the file's
+};
+
+// Reads `path`. The rate comes from the file, else options.sample_rate_hz, else the row of a
+// MANIFEST.tsv beside the file that lists it (the CWRU layout: .mat files carry no rate),
+// else an InvalidArgument saying to pass --fs. The speed: options.shaft_speed_rpm, else the
+// file, else that manifest row, else an InvalidArgument saying to pass --rpm.
+Status LoadRecording(const std::string& path, const RecordingOptions& options, Recording* out);
+
+// The request fields common to every window of a recording.
+struct WindowRequestTemplate {
+  std::string bearing;
+  std::string asset_id;
+  std::string database_version;
+  bearingdx::v1::MatchMode match_mode = bearingdx::v1::MATCH_MODE_UNSPECIFIED;
+};
+
+// Sends every span as one request of a DiagnoseStream (sequence = window index) and calls
+// `on_response` for each answer, in order. The returned status is the stream's.
+grpc::Status DiagnoseWindows(
+    bearingdx::v1::Diagnosis::Stub* stub, const ClientOptions& options, const Recording& rec,
+    const std::vector<WindowSpan>& spans, const WindowRequestTemplate& tmpl,
+    const std::function<void(size_t index, const bearingdx::v1::DiagnoseResponse&)>& on_response);
+
+// Fills request.window from samples [span.start, span.start + span.length).
+void FillWindow(const Recording& rec, const WindowSpan& span, const WindowRequestTemplate& tmpl,
+                bearingdx::v1::DiagnoseRequest* request);
+
+// "none", "inner", "outer", "ball" ("unspecified" for 0).
+std::string LocationName(bearingdx::v1::Location l);
+
+}  // namespace bdx
+
+#endif  // BEARINGDX_CLIENT_RECORDING_DIAGNOSIS_H_

@@ -1,0 +1,192 @@
+#include "engine/db/matcher.h"
+
+#include <algorithm>
+#include <cmath>
+
+namespace bdx {
+
+bool MatcherOptions::IsValid(std::string* error) const {
+  if (!std::isfinite(exact_rpm_tolerance) || exact_rpm_tolerance < 0) {
+    *error = "exact_rpm_tolerance must be finite and >= 0";
+    return false;
+  }
+  if (!std::isfinite(envelope_floor) || envelope_floor <= 0) {
+    *error = "envelope_floor must be finite and > 0";
+    return false;
+  }
+  return true;
+}
+
+void Matcher::Transform(double* f) const {
+  for (int k = kIndexFeatureCount; k < kRowFeatureCount; ++k) {
+    f[k] = std::log(std::max(f[k], options_.envelope_floor));
+  }
+}
+
+Matcher::Matcher(std::shared_ptr<const Build> build, const MatcherOptions& options)
+    : build_(std::move(build)), options_(options) {
+  std::string error;
+  if (!options_.IsValid(&error)) options_ = MatcherOptions();
+  const auto& conds = build_->conditions();
+  normalised_.resize(conds.size());
+  // Transformed copies, then mean and population standard deviation over every row.
+  FeatureVector sum{}, sum_sq{};
+  size_t n = 0;
+  for (size_t c = 0; c < conds.size(); ++c) {
+    normalised_[c] = conds[c].features;
+    for (size_t i = 0; i < conds[c].size(); ++i) {
+      double* f = normalised_[c].data() + i * kRowFeatureCount;
+      Transform(f);
+      for (int k = 0; k < kRowFeatureCount; ++k) sum[k] += f[k];
+      ++n;
+    }
+  }
+  for (int k = 0; k < kRowFeatureCount; ++k) mean_[k] = n > 0 ? sum[k] / n : 0.0;
+  for (size_t c = 0; c < conds.size(); ++c) {
+    for (size_t i = 0; i < conds[c].size(); ++i) {
+      const double* f = normalised_[c].data() + i * kRowFeatureCount;
+      for (int k = 0; k < kRowFeatureCount; ++k) sum_sq[k] += (f[k] - mean_[k]) * (f[k] - mean_[k]);
+    }
+  }
+  for (int k = 0; k < kRowFeatureCount; ++k) {
+    const double sd = n > 0 ? std::sqrt(sum_sq[k] / n) : 0.0;
+    // Relative test: a feature equal on every row up to rounding carries no information.
+    inv_scale_[k] = sd > 1e-12 * std::max(1.0, std::abs(mean_[k])) ? 1.0 / sd : 0.0;
+  }
+  for (auto& rows : normalised_) {
+    for (size_t i = 0; i < rows.size(); i += kRowFeatureCount) {
+      for (int k = 0; k < kRowFeatureCount; ++k) {
+        rows[i + k] = (rows[i + k] - mean_[k]) * inv_scale_[k];
+      }
+    }
+  }
+}
+
+Status Matcher::Match(const Indices& indices, const EnvelopeEvidence& envelope,
+                      const MatchQuery& query, MatchResult* out) const {
+  FeatureVector q = ToFeatureVector(indices, envelope);
+  const int used = query.mode == MatchMode::kPaper ? kIndexFeatureCount : kRowFeatureCount;
+  for (int k = 0; k < used; ++k) {
+    if (!std::isfinite(q[k])) {
+      return Status::InvalidArgument(std::string(k < kIndexFeatureCount ? "indices" : "envelope") +
+                                     " feature " + std::to_string(k % kIndexFeatureCount) +
+                                     " is not finite");
+    }
+  }
+  if (!std::isfinite(query.shaft_speed_rpm) || query.shaft_speed_rpm <= 0) {
+    return Status::InvalidArgument("shaft_speed_rpm must be finite and > 0");
+  }
+  const bool load_known = !std::isnan(query.radial_load_n);
+  if (load_known && (!std::isfinite(query.radial_load_n) || query.radial_load_n < 0)) {
+    return Status::InvalidArgument("radial_load_n must be finite and >= 0 (or NaN: unknown)");
+  }
+  const auto& conds = build_->conditions();
+  if (build_->row_count() == 0) {
+    return Status::FailedPrecondition("build " + build_->version() + " has no rows");
+  }
+
+  // 1. Conditions to search (see the file comment).
+  const double rpm = query.shaft_speed_rpm;
+  auto group = [&](double at_rpm, std::vector<size_t>* sel) {
+    size_t best = conds.size();
+    for (size_t c = 0; c < conds.size(); ++c) {
+      if (conds[c].condition.shaft_speed_rpm != at_rpm || conds[c].size() == 0) continue;
+      if (!load_known) {
+        sel->push_back(c);
+      } else if (best == conds.size() ||
+                 std::abs(conds[c].condition.radial_load_n - query.radial_load_n) <
+                     std::abs(conds[best].condition.radial_load_n - query.radial_load_n)) {
+        best = c;
+      }
+    }
+    if (load_known && best != conds.size()) sel->push_back(best);
+  };
+  double nearest = 0, nearest_gap = INFINITY;
+  for (const ConditionRows& c : conds) {
+    if (c.size() == 0) continue;
+    const double gap = std::abs(c.condition.shaft_speed_rpm - rpm);
+    if (gap < nearest_gap) {
+      nearest_gap = gap;
+      nearest = c.condition.shaft_speed_rpm;
+    }
+  }
+  std::vector<size_t> selected;
+  group(nearest, &selected);
+  if (nearest_gap > options_.exact_rpm_tolerance) {
+    // The nearest speed on the other side of the query, if any.
+    double other = 0, other_gap = INFINITY;
+    for (const ConditionRows& c : conds) {
+      const double r = c.condition.shaft_speed_rpm;
+      if (c.size() == 0 || (nearest < rpm ? r <= rpm : r >= rpm)) continue;
+      if (std::abs(r - rpm) < other_gap) {
+        other_gap = std::abs(r - rpm);
+        other = r;
+      }
+    }
+    if (std::isfinite(other_gap)) group(other, &selected);
+  }
+
+  // 2–3. Normalise the query and scan the rows.
+  Transform(q.data());
+  int weighted = 0;
+  for (int k = 0; k < used; ++k) {
+    q[k] = (q[k] - mean_[k]) * inv_scale_[k];
+    if (inv_scale_[k] != 0) ++weighted;
+  }
+  const double inv_n = 1.0 / std::max(weighted, 1);
+  MatchResult r;
+  r.best_distance_by_location.fill(INFINITY);
+  double best_sq = INFINITY;
+  std::array<double, 4> best_loc_sq;
+  best_loc_sq.fill(INFINITY);
+  for (size_t c : selected) {
+    const ConditionRows& cr = conds[c];
+    const double* rows = normalised_[c].data();
+    r.condition_rpms.push_back(cr.condition.shaft_speed_rpm);
+    for (size_t i = 0; i < cr.size(); ++i) {
+      const double* f = rows + i * kRowFeatureCount;
+      double d2 = 0;
+      for (int k = 0; k < used; ++k) d2 += (q[k] - f[k]) * (q[k] - f[k]);
+      const int li = static_cast<int>(cr.location[i]) - 1;
+      if (d2 < best_loc_sq[li]) best_loc_sq[li] = d2;
+      if (d2 < best_sq) {
+        best_sq = d2;
+        r.condition_index = c;
+        r.row_index = i;
+      }
+    }
+  }
+  for (int l = 0; l < 4; ++l) r.best_distance_by_location[l] = std::sqrt(best_loc_sq[l] * inv_n);
+
+  const ConditionRows& win = conds[r.condition_index];
+  r.location = win.location[r.row_index];
+  r.width_mm = win.width_mm[r.row_index];
+  r.depth_mm = win.depth_mm[r.row_index];
+  r.distance = std::sqrt(best_sq * inv_n);
+  RangeCode code;
+  Status s = r.location == Location::kNone ? build_->range_table().Find(0, &code)
+                                           : build_->range_table().CodeForWidth(r.width_mm, &code);
+  if (!s.ok()) s = build_->range_table().Find(win.range_code[r.row_index], &code);
+  if (!s.ok()) return Status::Internal("build " + build_->version() + ": " + s.message());
+  r.range_code = code.code;
+  r.range_lower_mm = code.lower_mm;
+  r.range_upper_mm = code.upper_mm;
+
+  // 4. Confidence from the margin to the best row of another location.
+  double other = INFINITY;
+  for (int l = 0; l < 4; ++l) {
+    if (l != static_cast<int>(r.location) - 1)
+      other = std::min(other, r.best_distance_by_location[l]);
+  }
+  if (!std::isfinite(other)) {
+    r.confidence = 1.0 / (1.0 + r.distance);
+  } else if (other <= 0) {
+    r.confidence = 0;
+  } else {
+    r.confidence = std::clamp(1.0 - r.distance / other, 0.0, 1.0);
+  }
+  *out = std::move(r);
+  return Status::Ok();
+}
+
+}  // namespace bdx

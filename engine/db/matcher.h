@@ -1,0 +1,121 @@
+// Nearest-signature matching of a measured window's features against a build (paper §6.3,
+// DESIGN §1.3).
+//
+// Method (all choices documented here, none hidden in the code):
+//  1. Operating condition. The conditions are searched by shaft speed first: the condition(s)
+//     at the speed nearest the query's are taken (when the query names a load, only the
+//     condition with the load nearest the query's among them; otherwise all conditions at
+//     that speed). When the query's speed lies farther than `exact_rpm_tolerance` from that
+//     speed and the build also has a speed on the other side of the query, the nearest
+//     condition(s) on that side are merged in as well: the query is bracketed by the two
+//     neighbouring speeds and its signature is searched among the rows of both (a
+//     nearest-neighbour form of interpolation that needs no assumption about how a feature
+//     varies with speed).
+//  2. Normalisation. Each feature is transformed (envelope ratios by log, since they are
+//     positive ratios spread over decades; indices as they are), then z-scored with the mean
+//     and standard deviation of that feature over ALL rows of the build, computed once when
+//     the Matcher is built. A feature that is constant over the build carries no information
+//     and gets weight 0.
+//  3. Distance. The root-mean-square of the z-score differences over the features used by the
+//     mode (6 in kPaper, 12 in kIndicesAndEnvelope): d = sqrt(Σ (z_q − z_r)² / n). The
+//     nearest row gives location, width, depth; the range code and its bounds come from the
+//     build's range table (code 0 for a healthy row).
+//  4. Confidence. With d1 the best distance and d2 the best distance among rows of ANY OTHER
+//     location, confidence = 1 − d1 / d2, in [0, 1]: 1 when the query sits on a row and far
+//     from every other location, 0 when another location is as close. A build with a single
+//     location gives confidence 1 when d1 = 0 and 1 / (1 + d1) otherwise.
+//
+// Thread-safety: a Matcher is immutable after construction; Match may be called from any
+// number of threads at once. Match allocates nothing but the result's small vectors.
+#ifndef BEARINGDX_ENGINE_DB_MATCHER_H_
+#define BEARINGDX_ENGINE_DB_MATCHER_H_
+
+#include <array>
+#include <cmath>
+#include <limits>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "engine/core/location.h"
+#include "engine/core/status.h"
+#include "engine/db/build.h"
+#include "engine/dsp/features.h"
+
+namespace bdx {
+
+enum class MatchMode {
+  kPaper,               // the six dimensionless indices only (the paper)
+  kIndicesAndEnvelope,  // the six indices plus the six envelope-evidence ratios (default)
+};
+
+struct MatcherOptions {
+  // Within this many rpm of a condition's speed the query is "at" that condition and no
+  // bracketing neighbour is merged in.
+  double exact_rpm_tolerance = 5.0;
+  // Envelope ratios are floored at this before the log transform (a ratio is ≥ 0; a chain
+  // that found nothing reports ~1).
+  double envelope_floor = 1e-3;
+  bool IsValid(std::string* error) const;
+};
+
+struct MatchQuery {
+  double shaft_speed_rpm = 0;  // > 0
+  // Extra radial load, N; NaN when unknown (then load does not steer condition choice).
+  double radial_load_n = std::numeric_limits<double>::quiet_NaN();
+  MatchMode mode = MatchMode::kIndicesAndEnvelope;
+};
+
+struct MatchResult {
+  Location location = Location::kNone;
+  double width_mm = 0;        // of the nearest row (0 for healthy)
+  double depth_mm = 0;        // of the nearest row (0 for healthy)
+  int range_code = 0;         // from the build's range table; 0 healthy
+  double range_lower_mm = 0;  // bounds of that code's interval, mm
+  double range_upper_mm = 0;
+  double distance = 0;    // RMS z-score distance to the nearest row (dimensionless)
+  double confidence = 0;  // in [0, 1], see the file comment
+  // Best distance among rows of each location, indexed by static_cast<int>(Location) − 1
+  // (none, inner, outer, ball); +infinity where the searched conditions have no such row.
+  std::array<double, 4> best_distance_by_location{};
+  // The conditions searched (their rpm), and which condition/row won.
+  std::vector<double> condition_rpms;
+  size_t condition_index = 0;  // into build->conditions()
+  size_t row_index = 0;        // into that condition's rows
+};
+
+class Matcher {
+ public:
+  // Computes the per-feature normalisation over all rows of `build` (non-null). Options that
+  // fail IsValid are replaced by the defaults (check them first where they come from a user).
+  explicit Matcher(std::shared_ptr<const Build> build, const MatcherOptions& options = {});
+
+  // InvalidArgument for a non-finite feature or a speed ≤ 0 / non-finite;
+  // FailedPrecondition when the build has no rows.
+  Status Match(const Indices& indices, const EnvelopeEvidence& envelope, const MatchQuery& query,
+               MatchResult* out) const;
+  Status Match(const Features& features, const MatchQuery& query, MatchResult* out) const {
+    return Match(features.indices, features.envelope, query, out);
+  }
+
+  const Build& build() const { return *build_; }
+  const std::shared_ptr<const Build>& build_ptr() const { return build_; }
+  // Normalisation in the transformed space (see the file comment), per feature.
+  const FeatureVector& feature_mean() const { return mean_; }
+  const FeatureVector& feature_inverse_scale() const { return inv_scale_; }
+
+ private:
+  // Applies the per-feature transform (log for envelope ratios) in place.
+  void Transform(double* f) const;
+
+  std::shared_ptr<const Build> build_;
+  MatcherOptions options_;
+  FeatureVector mean_{};
+  FeatureVector inv_scale_{};  // 1/σ, or 0 for a constant feature
+  // Normalised (transformed, z-scored) features of every row, per condition, row-major.
+  std::vector<std::vector<double>> normalised_;
+};
+
+}  // namespace bdx
+
+#endif  // BEARINGDX_ENGINE_DB_MATCHER_H_

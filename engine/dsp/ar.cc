@@ -1,0 +1,156 @@
+#include "engine/dsp/ar.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include "engine/dsp/lag_products.h"
+#include "engine/dsp/stats.h"
+
+namespace bdx {
+
+bool ArOptions::IsValid(std::string* error) const {
+  if (min_order < 1) {
+    *error = "ar min_order must be >= 1";
+    return false;
+  }
+  if (max_order < min_order || max_order > 1000) {
+    *error = "ar max_order must be in [min_order, 1000]";
+    return false;
+  }
+  if (coarse_step < 1) {
+    *error = "ar coarse_step must be >= 1";
+    return false;
+  }
+  return true;
+}
+
+namespace {
+
+// Levinson–Durbin with the table's row stride given (≥ max_order + 1).
+int Levinson(const double* r, int max_order, int stride, double* a_table, double* sigma2) {
+  std::fill(a_table, a_table + static_cast<size_t>(stride) * (max_order + 1), 0.0);
+  sigma2[0] = r[0];
+  if (!(r[0] > 0.0)) return 0;
+  for (int p = 1; p <= max_order; ++p) {
+    const double* prev = a_table + (p - 1) * stride;
+    double* cur = a_table + p * stride;
+    // Reflection coefficient k_p = (r(p) − Σ_{j<p} a_j r(p−j)) / σ²_{p−1}.
+    double acc = r[p];
+    for (int j = 1; j < p; ++j) acc -= prev[j] * r[p - j];
+    const double k = acc / sigma2[p - 1];
+    cur[p] = k;
+    for (int j = 1; j < p; ++j) cur[j] = prev[j] - k * prev[p - j];
+    sigma2[p] = sigma2[p - 1] * (1.0 - k * k);
+    if (!(sigma2[p] > 0.0) || std::fabs(k) >= 1.0) {
+      // Perfectly predictable (e.g. a pure sum of sines): keep the last valid order.
+      sigma2[p] = sigma2[p - 1];
+      std::copy(prev, prev + stride, cur);
+      return p - 1;
+    }
+  }
+  return max_order;
+}
+
+}  // namespace
+
+int LevinsonDurbin(const double* r, int max_order, double* a_table, double* sigma2) {
+  return Levinson(r, max_order, max_order + 1, a_table, sigma2);
+}
+
+ArModel::ArModel(size_t max_samples, int max_order)
+    : max_samples_(max_samples), max_order_(max_order) {
+  const size_t nfft = NextPowerOfTwo(max_samples + max_order + 1);
+  PrepareFftPlans(nfft);
+  centred_.assign(nfft, 0.0);
+  spectrum_.assign(nfft / 2 + 1, Complex());
+  autocorr_.assign(nfft, 0.0);
+  a_table_.assign(static_cast<size_t>(max_order + 1) * (max_order + 1), 0.0);
+  sigma2_.assign(max_order + 1, 0.0);
+  scratch_.assign(max_samples, 0.0);
+  coeff_scratch_.assign(max_order + 1, 0.0);
+}
+
+size_t ArModel::ResidualOfOrder(const double* xc, size_t n, int p, double* e) const {
+  // e(n) = x(n) − Σ a_k x(n−k) = Σ_{k=0}^{p} c_k x(n−k) with c_0 = 1, c_k = −a_k.
+  double* c = coeff_scratch_.data();
+  const double* a = &a_table_[p * (max_order_ + 1)];
+  c[0] = 1.0;
+  for (int k = 1; k <= p; ++k) c[k] = -a[k];
+  FirFilter(xc + p, n - p, c, p + 1, e);
+  return n - p;
+}
+
+void ArModel::Fit(const double* x, size_t n, const ArOptions& options) {
+  n = std::min(n, max_samples_);
+  mean_ = Mean(x, n);
+  // Biased autocorrelation by Wiener–Khinchin; zero padding ≥ N + p_max avoids wrap-around.
+  const size_t nfft = NextPowerOfTwo(n + max_order_ + 1);
+  const RealFft fft(nfft);  // a cached plan (PrepareFftPlans in the constructor)
+  for (size_t i = 0; i < n; ++i) centred_[i] = x[i] - mean_;
+  std::fill(centred_.begin() + n, centred_.begin() + nfft, 0.0);
+  fft.Forward(centred_.data(), spectrum_.data());
+  for (size_t k = 0; k < nfft / 2 + 1; ++k) spectrum_[k] = Complex(std::norm(spectrum_[k]), 0.0);
+  fft.Inverse(spectrum_.data(), autocorr_.data());
+  const double scale = 1.0 / (static_cast<double>(nfft) * static_cast<double>(n));
+  const int p_cap = std::min<int>({max_order_, options.max_order, static_cast<int>(n / 8)});
+  for (int k = 0; k <= p_cap; ++k) autocorr_[k] *= scale;
+
+  fitted_max_ = Levinson(autocorr_.data(), p_cap, max_order_ + 1, a_table_.data(), sigma2_.data());
+
+  const int lo = std::min(std::max(1, options.min_order), fitted_max_);
+  const int hi = fitted_max_;
+  if (hi < 1) {
+    order_ = 0;
+    criterion_value_ = 0;
+    return;
+  }
+  if (options.criterion == ArCriterion::kAic) {
+    double best = std::numeric_limits<double>::infinity();
+    for (int p = lo; p <= hi; ++p) {
+      const double aic = static_cast<double>(n) * std::log(sigma2_[p]) + 2.0 * p;
+      if (aic < best) {
+        best = aic;
+        order_ = p;
+      }
+    }
+    criterion_value_ = best;
+    return;
+  }
+  double best = -1.0;
+  int best_p = lo;
+  auto evaluate = [&](int p) {
+    const size_t len = ResidualOfOrder(centred_.data(), n, p, scratch_.data());
+    const double k = Kurtosis(scratch_.data(), len);
+    if (k > best) {
+      best = k;
+      best_p = p;
+    }
+  };
+  const int step = std::max(1, options.coarse_step);
+  for (int p = lo; p <= hi; p += step) evaluate(p);
+  if (step > 1) {
+    const int centre = best_p;
+    for (int p = std::max(lo, centre - step + 1); p <= std::min(hi, centre + step - 1); ++p)
+      if (p != centre) evaluate(p);
+  }
+  order_ = best_p;
+  criterion_value_ = best;
+}
+
+size_t ArModel::Residual(const double* x, size_t n, double* e) const {
+  n = std::min(n, max_samples_);
+  if (n <= static_cast<size_t>(order_)) return 0;
+  // The fitted mean is subtracted on the fly, so any window may be filtered by this model.
+  const size_t len = n - order_;
+  const double* a = coefficients() - 1;  // a[1…p]
+  for (size_t i = 0; i < len; ++i) e[i] = x[i + order_] - mean_;
+  for (int k = 1; k <= order_; ++k) {
+    const double ak = a[k];
+    const double* src = x + order_ - k;
+    for (size_t i = 0; i < len; ++i) e[i] -= ak * (src[i] - mean_);
+  }
+  return len;
+}
+
+}  // namespace bdx

@@ -1,0 +1,84 @@
+// Autoregressive (linear prediction) model and its whitening filter (paper §6.1).
+//
+//   x(n) = Σ_{k=1}^{p} a_k x(n−k) + e(n)
+// Coefficients by Yule–Walker: the biased autocorrelation r(k) = (1/N) Σ x(n) x(n+k) of the
+// mean-removed window, computed with one FFT pair, solved for every order 1…p_max at once by
+// the Levinson–Durbin recursion (O(p_max²)); the biased estimate keeps every fitted model
+// minimum phase (stable). The residual e(n) — what the predictor cannot explain — removes the
+// deterministic part (shaft, gear, resonance colouring) and keeps impacts and noise.
+//
+// Order selection (ArCriterion):
+//   kAic:              p minimising AIC(p) = N ln σ_p² + 2p (σ_p² from Levinson, free);
+//   kResidualKurtosis: p maximising the kurtosis of e(n) (Sawalhi & Randall 2007). Orders are
+//                      scanned coarse-to-fine: every `coarse_step`-th order, then every order
+//                      within ±coarse_step of the best; each evaluation costs N·p.
+#ifndef BEARINGDX_ENGINE_DSP_AR_H_
+#define BEARINGDX_ENGINE_DSP_AR_H_
+
+#include <cstddef>
+#include <string>
+#include <vector>
+
+#include "engine/dsp/fft.h"
+
+namespace bdx {
+
+enum class ArCriterion { kAic, kResidualKurtosis };
+
+struct ArOptions {
+  int min_order = 4;   // smallest order tried
+  int max_order = 60;  // largest order tried (capped at N/8 for short windows)
+  ArCriterion criterion = ArCriterion::kResidualKurtosis;
+  // Coarse grid step of the kurtosis scan; 1 scans every order.
+  int coarse_step = 4;
+  bool IsValid(std::string* error) const;
+};
+
+// Levinson–Durbin recursion. r: autocorrelation r(0…max_order). Fills
+// a_table[p·(max_order+1) + k], k = 1…p, with the order-p coefficients (in the sign convention
+// above) and sigma2[p] with the order-p prediction error variance, p = 0…max_order. Returns
+// the highest order reached (less than max_order only if the recursion hit a singular R).
+int LevinsonDurbin(const double* r, int max_order, double* a_table, double* sigma2);
+
+// Per-thread workspace: buffers for windows up to max_samples are allocated here; Fit and
+// Residual allocate nothing.
+class ArModel {
+ public:
+  ArModel(size_t max_samples, int max_order);
+
+  // Fits the window (n ≤ max_samples, n > 16) and selects the order by options.criterion.
+  void Fit(const double* x, size_t n, const ArOptions& options);
+
+  // Writes the residual e(n), n = p … N−1, of the fitted model to e (capacity N); returns its
+  // length N − p. x is the same window given to Fit (its mean is removed internally).
+  size_t Residual(const double* x, size_t n, double* e) const;
+
+  int order() const { return order_; }
+  // a_1 … a_p of the chosen order.
+  const double* coefficients() const { return &a_table_[order_ * (max_order_ + 1) + 1]; }
+  // Prediction error variance of order p (0 ≤ p ≤ fitted max), units of x².
+  double noise_variance(int p) const { return sigma2_[p]; }
+  // Criterion value of the chosen order: AIC, or the residual kurtosis.
+  double criterion_value() const { return criterion_value_; }
+
+ private:
+  size_t ResidualOfOrder(const double* xc, size_t n, int p, double* e) const;
+
+  size_t max_samples_;
+  int max_order_;
+  int order_ = 0;
+  int fitted_max_ = 0;
+  double mean_ = 0;
+  double criterion_value_ = 0;
+  AlignedVector<double> centred_;  // x − mean, zero-padded to the FFT size
+  AlignedVector<Complex> spectrum_;
+  AlignedVector<double> autocorr_;
+  std::vector<double> a_table_;
+  std::vector<double> sigma2_;
+  std::vector<double> scratch_;                // residual of a candidate order
+  mutable std::vector<double> coeff_scratch_;  // 1, −a_1, …, −a_p
+};
+
+}  // namespace bdx
+
+#endif  // BEARINGDX_ENGINE_DSP_AR_H_

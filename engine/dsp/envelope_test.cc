@@ -1,0 +1,104 @@
+#include "engine/dsp/envelope.h"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <random>
+#include <vector>
+
+#include "engine/core/bearing.h"
+#include "engine/dsp/test_signals.h"
+
+namespace bdx {
+namespace {
+
+FaultFrequencies Frequencies6205(double rpm) {
+  BearingGeometry g;
+  EXPECT_TRUE(FindBearing("6205-2RS", &g).ok());
+  return ComputeFaultFrequencies(g, rpm);
+}
+
+double StrongestOtherFaultLine(const EnvelopeEvidence& e, double* exclude) {
+  double m = 0;
+  for (double* v : {&const_cast<EnvelopeEvidence&>(e).bpfo, &const_cast<EnvelopeEvidence&>(e).bpfi,
+                    &const_cast<EnvelopeEvidence&>(e).bsf2, &const_cast<EnvelopeEvidence&>(e).ftf})
+    if (v != exclude) m = std::max(m, *v);
+  return m;
+}
+
+TEST(Envelope, OuterRaceImpactsShowBpfoWithSlip) {
+  const double rpm = 1797;
+  const auto ff = Frequencies6205(rpm);
+  testing::FaultSignalSpec spec;
+  spec.shaft_hz = ff.shaft_hz;
+  spec.impact_rate_hz = ff.bpfo_hz * 0.985;  // 1.5 % slip
+  const auto x = testing::FaultSignal(spec);
+  EnvelopeAnalyzer env(x.size());
+  EnvelopeEvidence e;
+  env.Compute(x.data(), x.size(), spec.fs_hz, ff, &e);
+  EXPECT_GT(e.bpfo, 10.0);
+  EXPECT_GT(e.bpfo, 3.0 * StrongestOtherFaultLine(e, &e.bpfo)) << e.bpfi << " " << e.bsf2;
+  // The band kept contains the 3 kHz resonance.
+  EXPECT_LT(env.band_low_hz(), 3000.0);
+  EXPECT_GT(env.band_high_hz(), 3000.0);
+}
+
+TEST(Envelope, InnerRaceImpactsShowBpfiAndShaftSidebands) {
+  const double rpm = 1772;
+  const auto ff = Frequencies6205(rpm);
+  testing::FaultSignalSpec spec;
+  spec.shaft_hz = ff.shaft_hz;
+  spec.impact_rate_hz = ff.bpfi_hz * 1.01;
+  spec.am_depth = 0.8;
+  const auto x = testing::FaultSignal(spec);
+  EnvelopeAnalyzer env(x.size());
+  EnvelopeEvidence e;
+  env.Compute(x.data(), x.size(), spec.fs_hz, ff, &e);
+  EXPECT_GT(e.bpfi, 10.0);
+  EXPECT_GT(e.bpfi, 3.0 * StrongestOtherFaultLine(e, &e.bpfi));
+  EXPECT_GT(e.bpfi_sidebands, 5.0);
+  // The modulation itself shows at f_r in the squared envelope.
+  EXPECT_GT(e.shaft, 5.0);
+}
+
+TEST(Envelope, WhiteNoiseShowsNoLines) {
+  std::mt19937 rng(12);
+  std::normal_distribution<double> g(0.0, 1.0);
+  std::vector<double> x(12000);
+  for (auto& v : x) v = g(rng);
+  EnvelopeAnalyzer env(x.size());
+  EnvelopeEvidence e;
+  env.Compute(x.data(), x.size(), 12000, Frequencies6205(1797), &e);
+  for (double v : e.AsArray()) {
+    EXPECT_GT(v, 0.5);
+    EXPECT_LT(v, 4.0);
+  }
+}
+
+TEST(Envelope, SpectrumPeaksAtAnAmplitudeModulationFrequency) {
+  // x = (1 + 0.5 cos 2π·37 t) · sin 2π·2000 t: squared envelope has lines at 37 and 74 Hz.
+  const double fs = 12000;
+  std::vector<double> x(24000);
+  for (size_t i = 0; i < x.size(); ++i) {
+    const double t = i / fs;
+    x[i] = (1 + 0.5 * std::cos(2 * M_PI * 37 * t)) * std::sin(2 * M_PI * 2000 * t);
+  }
+  EnvelopeOptions opts;
+  opts.select_band = false;
+  EnvelopeAnalyzer env(x.size(), opts);
+  EnvelopeEvidence e;
+  env.Compute(x.data(), x.size(), fs, Frequencies6205(1797), &e);
+  const double* s = env.spectrum();
+  size_t arg = 1;
+  for (size_t k = 1; k < env.spectrum_size(); ++k)
+    if (s[k] > s[arg]) arg = k;
+  EXPECT_NEAR(arg * env.resolution_hz(), 37.0, env.resolution_hz());
+  // |x|² envelope = (1 + 0.5 cos)² = 1.125 + cos + 0.125 cos 2·: amplitude ratio 8 at 37 vs 74.
+  const double a1 = s[static_cast<size_t>(std::lround(37 / env.resolution_hz()))];
+  const double a2 = s[static_cast<size_t>(std::lround(74 / env.resolution_hz()))];
+  EXPECT_NEAR(a1 / a2, 8.0, 0.8);
+}
+
+}  // namespace
+}  // namespace bdx

@@ -1,0 +1,229 @@
+#include "engine/dsp/lag_products.h"
+
+#include <algorithm>
+#include <cstring>
+
+namespace bdx {
+namespace {
+
+typedef double V8 __attribute__((vector_size(64)));
+
+inline V8 Load(const double* p) {
+  V8 v;
+  std::memcpy(&v, p, sizeof(v));
+  return v;
+}
+
+typedef double V4 __attribute__((vector_size(32)));
+
+inline V4 Load4(const double* p) {
+  V4 v;
+  std::memcpy(&v, p, sizeof(v));
+  return v;
+}
+
+inline double Sum4(V4 v) { return (v[0] + v[2]) + (v[1] + v[3]); }
+
+typedef float F8 __attribute__((vector_size(32)));
+
+inline F8 LoadF8(const float* p) {
+  F8 v;
+  std::memcpy(&v, p, sizeof(v));
+  return v;
+}
+
+inline double SumF8(F8 v) {
+  return (static_cast<double>(v[0]) + v[4] + v[1] + v[5]) +
+         (static_cast<double>(v[2]) + v[6] + v[3] + v[7]);
+}
+
+inline double Sum(V8 v) {
+  return ((v[0] + v[4]) + (v[1] + v[5])) + ((v[2] + v[6]) + (v[3] + v[7]));
+}
+
+}  // namespace
+
+#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__)
+#define BDX_MULTIVERSION \
+  __attribute__((target_clones("arch=x86-64-v4", "arch=x86-64-v3", "default")))
+#else
+#define BDX_MULTIVERSION
+#endif
+
+BDX_MULTIVERSION
+double Dot(const double* a, const double* b, size_t m) {
+  V8 acc0 = {0}, acc1 = {0};
+  size_t t = 0;
+  for (; t + 16 <= m; t += 16) {
+    acc0 += Load(a + t) * Load(b + t);
+    acc1 += Load(a + t + 8) * Load(b + t + 8);
+  }
+  for (; t + 8 <= m; t += 8) acc0 += Load(a + t) * Load(b + t);
+  double s = Sum(acc0 + acc1);
+  for (; t < m; ++t) s += a[t] * b[t];
+  return s;
+}
+
+BDX_MULTIVERSION
+void FirFilter(const double* x, size_t m, const double* c, int L, double* y) {
+  constexpr size_t kBlock = 1024;
+  for (size_t t0 = 0; t0 < m; t0 += kBlock) {
+    const size_t bl = std::min(kBlock, m - t0);
+    double* yb = y + t0;
+    const double* xb = x + t0;
+    for (size_t t = 0; t < bl; ++t) yb[t] = c[0] * xb[t];
+    for (int k = 1; k < L; ++k) {
+      const double ck = c[k];
+      const double* src = xb - k;
+      for (size_t t = 0; t < bl; ++t) yb[t] += ck * src[t];
+    }
+  }
+}
+
+BDX_MULTIVERSION
+void LagCorrelation(const double* y, const double* x, size_t m, int L, double* out) {
+  constexpr size_t kBlock = 1024;
+  for (int i = 0; i < L; ++i) out[i] = 0.0;
+  for (size_t t0 = 0; t0 < m; t0 += kBlock) {
+    const size_t bl = std::min(kBlock, m - t0);
+    for (int i = 0; i < L; ++i) out[i] += Dot(y + t0, x + t0 - i, bl);
+  }
+}
+
+BDX_MULTIVERSION
+void WeightedLagProducts(const double* x, const double* w, size_t m, int L, double* u, double* out,
+                         int ld) {
+  // Blocked over t so that everything a block touches (x, two rows of u) stays in L1, and
+  // tiled 2 (i) × 4 (j) in registers: 6 vector loads per 8 vector FMAs.
+  constexpr size_t kBlock = 512;
+  for (int i = 0; i < L; ++i)
+    for (int j = 0; j < L; ++j) out[i * ld + j] = 0.0;
+  double* u0 = u;
+  double* u1 = u + kBlock;
+  for (size_t t0 = 0; t0 < m; t0 += kBlock) {
+    const size_t bl = std::min(kBlock, m - t0);
+    const size_t bl4 = bl & ~static_cast<size_t>(3);
+    const double* xb = x + t0;
+    const double* wb = w + t0;
+    for (int i = 0; i < L; i += 2) {
+      const bool pair = i + 1 < L;
+      for (size_t t = 0; t < bl; ++t) u0[t] = wb[t] * xb[t - i];
+      if (pair)
+        for (size_t t = 0; t < bl; ++t) u1[t] = wb[t] * xb[t - i - 1];
+      int j = i;
+      for (; j + 4 <= L; j += 4) {
+        const double* x0 = xb - j;
+        V4 a00 = {0}, a01 = {0}, a02 = {0}, a03 = {0};
+        V4 a10 = {0}, a11 = {0}, a12 = {0}, a13 = {0};
+        for (size_t t = 0; t < bl4; t += 4) {
+          const V4 p = Load4(u0 + t);
+          const V4 q = Load4(u1 + t);
+          const V4 c0 = Load4(x0 + t), c1 = Load4(x0 + t - 1), c2 = Load4(x0 + t - 2),
+                   c3 = Load4(x0 + t - 3);
+          a00 += p * c0;
+          a01 += p * c1;
+          a02 += p * c2;
+          a03 += p * c3;
+          a10 += q * c0;
+          a11 += q * c1;
+          a12 += q * c2;
+          a13 += q * c3;
+        }
+        double s0[4] = {Sum4(a00), Sum4(a01), Sum4(a02), Sum4(a03)};
+        double s1[4] = {Sum4(a10), Sum4(a11), Sum4(a12), Sum4(a13)};
+        for (size_t t = bl4; t < bl; ++t)
+          for (int k = 0; k < 4; ++k) {
+            s0[k] += u0[t] * x0[t - k];
+            s1[k] += u1[t] * x0[t - k];
+          }
+        for (int k = 0; k < 4; ++k) {
+          out[i * ld + j + k] += s0[k];
+          if (pair) out[(i + 1) * ld + j + k] += s1[k];
+        }
+      }
+      for (; j < L; ++j) {
+        out[i * ld + j] += Dot(u0, xb - j, bl);
+        if (pair) out[(i + 1) * ld + j] += Dot(u1, xb - j, bl);
+      }
+    }
+  }
+  // Rows were filled for j ≥ i (and row i+1 also at j = i, below its diagonal): mirror the
+  // upper triangle.
+  for (int i = 0; i < L; ++i)
+    for (int k = i + 1; k < L; ++k) out[k * ld + i] = out[i * ld + k];
+}
+
+BDX_MULTIVERSION
+void WeightedLagProductsFloat(const float* x, const float* w, size_t m, int L, float* u,
+                              double* out, int ld) {
+  // As WeightedLagProducts, 8 floats per vector and a 4 (i) × 4 (j) register tile: 8 vector
+  // loads per 16 vector FMAs. Each lane sums ≤ 32 products of a 256-sample block in float;
+  // blocks are summed in double.
+  constexpr size_t kBlock = 256;
+  for (int i = 0; i < L; ++i)
+    for (int j = 0; j < L; ++j) out[i * ld + j] = 0.0;
+  for (size_t t0 = 0; t0 < m; t0 += kBlock) {
+    const size_t bl = std::min(kBlock, m - t0);
+    const size_t bl8 = bl & ~static_cast<size_t>(7);
+    const float* xb = x + t0;
+    const float* wb = w + t0;
+    for (int i = 0; i < L; i += 4) {
+      const int rows = std::min(4, L - i);
+      // u_r(t) = w(t) x(t − i − r); rows past L are zero (their results are dropped).
+      for (int r = 0; r < 4; ++r) {
+        float* ur = u + r * kBlock;
+        if (r < rows) {
+          for (size_t t = 0; t < bl; ++t) ur[t] = wb[t] * xb[t - i - r];
+        } else {
+          for (size_t t = 0; t < bl; ++t) ur[t] = 0.0f;
+        }
+      }
+      const float* u0 = u;
+      const float* u1 = u + kBlock;
+      const float* u2 = u + 2 * kBlock;
+      const float* u3 = u + 3 * kBlock;
+      for (int j = i; j < L; j += 4) {
+        // Lags past L − 1 would read before x[−(L−1)]: clamp them to a valid lag and drop
+        // the result.
+        const int lags = std::min(4, L - j);
+        const float* xs[4];
+        for (int k = 0; k < 4; ++k) xs[k] = xb - (j + std::min(k, lags - 1));
+        F8 acc[4][4] = {};
+        for (size_t t = 0; t < bl8; t += 8) {
+          const F8 c0 = LoadF8(xs[0] + t), c1 = LoadF8(xs[1] + t), c2 = LoadF8(xs[2] + t),
+                   c3 = LoadF8(xs[3] + t);
+          const F8 p0 = LoadF8(u0 + t), p1 = LoadF8(u1 + t), p2 = LoadF8(u2 + t),
+                   p3 = LoadF8(u3 + t);
+          acc[0][0] += p0 * c0;
+          acc[0][1] += p0 * c1;
+          acc[0][2] += p0 * c2;
+          acc[0][3] += p0 * c3;
+          acc[1][0] += p1 * c0;
+          acc[1][1] += p1 * c1;
+          acc[1][2] += p1 * c2;
+          acc[1][3] += p1 * c3;
+          acc[2][0] += p2 * c0;
+          acc[2][1] += p2 * c1;
+          acc[2][2] += p2 * c2;
+          acc[2][3] += p2 * c3;
+          acc[3][0] += p3 * c0;
+          acc[3][1] += p3 * c1;
+          acc[3][2] += p3 * c2;
+          acc[3][3] += p3 * c3;
+        }
+        const float* us[4] = {u0, u1, u2, u3};
+        for (int r = 0; r < rows; ++r)
+          for (int k = 0; k < lags; ++k) {
+            double sum = SumF8(acc[r][k]);
+            for (size_t t = bl8; t < bl; ++t) sum += static_cast<double>(us[r][t]) * xs[k][t];
+            out[(i + r) * ld + j + k] += sum;
+          }
+      }
+    }
+  }
+  // Rows were filled for j ≥ i − 3 in tiles (entries below the diagonal are overwritten here).
+  for (int i = 0; i < L; ++i)
+    for (int k = i + 1; k < L; ++k) out[k * ld + i] = out[i * ld + k];
+}
+
+}  // namespace bdx

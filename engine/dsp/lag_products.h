@@ -1,0 +1,32 @@
+// The O(N·L²) inner kernel of EVA: weighted lag products of one signal, SIMD (AVX-512, AVX2
+// or SSE2 chosen at run time by function multiversioning).
+#ifndef BEARINGDX_ENGINE_DSP_LAG_PRODUCTS_H_
+#define BEARINGDX_ENGINE_DSP_LAG_PRODUCTS_H_
+
+#include <cstddef>
+
+namespace bdx {
+
+// For 0 ≤ i ≤ j < L: out[i·ld + j] = out[j·ld + i] = Σ_{t=0}^{m−1} w[t] · x[t−i] · x[t−j].
+// x must be readable from x[−(L−1)] to x[m−1]. u: scratch of ≥ 1024 doubles.
+void WeightedLagProducts(const double* x, const double* w, size_t m, int L, double* u, double* out,
+                         int ld);
+
+// The same from float data (products and in-block sums in float, block sums in double):
+// relative error ~1e-6 of the largest entry, at twice the speed. u: scratch of ≥ 1024 floats.
+void WeightedLagProductsFloat(const float* x, const float* w, size_t m, int L, float* u,
+                              double* out, int ld);
+
+// FIR filter y[t] = Σ_{k=0}^{L−1} c[k] · x[t−k], t = 0 … m−1 (x readable from x[−(L−1)]),
+// computed in L1-sized blocks.
+void FirFilter(const double* x, size_t m, const double* c, int L, double* y);
+
+// Cross-correlation out[i] = Σ_{t=0}^{m−1} y[t] · x[t−i], i = 0 … L−1, in L1-sized blocks.
+void LagCorrelation(const double* y, const double* x, size_t m, int L, double* out);
+
+// Σ_{t=0}^{m−1} a[t] · b[t].
+double Dot(const double* a, const double* b, size_t m);
+
+}  // namespace bdx
+
+#endif  // BEARINGDX_ENGINE_DSP_LAG_PRODUCTS_H_

@@ -1,0 +1,18 @@
+// Moments of a sampled signal, used by every stage of the chain.
+#ifndef BEARINGDX_ENGINE_DSP_STATS_H_
+#define BEARINGDX_ENGINE_DSP_STATS_H_
+
+#include <cstddef>
+
+namespace bdx {
+
+double Mean(const double* x, size_t n);
+// Kurtosis E[(x − μ)⁴] / E[(x − μ)²]², 3 for a Gaussian, 1.5 for a sine; 0 when n < 2 or the
+// signal is constant.
+double Kurtosis(const double* x, size_t n);
+// Subtracts the mean in place; returns it.
+double RemoveMean(double* x, size_t n);
+
+}  // namespace bdx
+
+#endif  // BEARINGDX_ENGINE_DSP_STATS_H_

@@ -1,0 +1,480 @@
+#include "server/diagnosis_service.h"
+
+#include <google/protobuf/util/time_util.h>
+#include <spdlog/spdlog.h>
+
+#include <algorithm>
+#include <cctype>
+#include <chrono>
+
+#include "engine/db/build.h"
+#include "engine/db/matcher.h"
+
+namespace bdx {
+namespace {
+
+namespace pb = bearingdx::v1;
+using Clock = std::chrono::steady_clock;
+
+double MsSince(Clock::time_point start) {
+  return std::chrono::duration<double, std::milli>(Clock::now() - start).count();
+}
+
+std::string Lower(std::string s) {
+  for (char& c : s) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  return s;
+}
+
+bool DeadlinePassed(const grpc::ServerContext* context) {
+  return context->deadline() <= std::chrono::system_clock::now();
+}
+
+pb::Location ToProto(Location loc) {
+  switch (loc) {
+    case Location::kNone:
+      return pb::LOCATION_NONE;
+    case Location::kInnerRace:
+      return pb::LOCATION_INNER_RACE;
+    case Location::kOuterRace:
+      return pb::LOCATION_OUTER_RACE;
+    case Location::kBall:
+      return pb::LOCATION_BALL;
+  }
+  return pb::LOCATION_UNSPECIFIED;
+}
+
+// One line per RPC: method, peer, status, latency, database version.
+void LogRpc(const char* method, const grpc::ServerContext* context, const grpc::Status& status,
+            double latency_ms, const std::string& db_version, const std::string& extra = "") {
+  const std::string code = GrpcCodeName(status.error_code());
+  if (status.ok()) {
+    spdlog::info("rpc={} peer={} code={} latency_ms={:.2f} db={}{}", method, context->peer(), code,
+                 latency_ms, db_version.empty() ? "-" : db_version, extra);
+  } else {
+    spdlog::warn("rpc={} peer={} code={} latency_ms={:.2f} db={}{} error=\"{}\"", method,
+                 context->peer(), code, latency_ms, db_version.empty() ? "-" : db_version, extra,
+                 status.error_message());
+  }
+}
+
+// RAII in-flight gauge.
+class InFlight {
+ public:
+  explicit InFlight(ServerMetrics* m) : m_(m) { m_->InFlightAdd(1); }
+  ~InFlight() { m_->InFlightAdd(-1); }
+
+ private:
+  ServerMetrics* m_;
+};
+
+}  // namespace
+
+grpc::Status ToGrpcStatus(const Status& s) {
+  using C = Status::Code;
+  grpc::StatusCode code = grpc::StatusCode::UNKNOWN;
+  switch (s.code()) {
+    case C::kOk:
+      return grpc::Status::OK;
+    case C::kInvalidArgument:
+      code = grpc::StatusCode::INVALID_ARGUMENT;
+      break;
+    case C::kNotFound:
+      code = grpc::StatusCode::NOT_FOUND;
+      break;
+    case C::kFailedPrecondition:
+      code = grpc::StatusCode::FAILED_PRECONDITION;
+      break;
+    case C::kIoError:
+      code = grpc::StatusCode::UNAVAILABLE;
+      break;
+    case C::kCorruption:
+      code = grpc::StatusCode::DATA_LOSS;
+      break;
+    case C::kResourceExhausted:
+      code = grpc::StatusCode::RESOURCE_EXHAUSTED;
+      break;
+    case C::kCancelled:
+      code = grpc::StatusCode::CANCELLED;
+      break;
+    case C::kUnimplemented:
+      code = grpc::StatusCode::UNIMPLEMENTED;
+      break;
+    case C::kInternal:
+      code = grpc::StatusCode::INTERNAL;
+      break;
+  }
+  return grpc::Status(code, s.message());
+}
+
+std::string GrpcCodeName(grpc::StatusCode code) {
+  switch (code) {
+    case grpc::StatusCode::OK:
+      return "OK";
+    case grpc::StatusCode::CANCELLED:
+      return "CANCELLED";
+    case grpc::StatusCode::UNKNOWN:
+      return "UNKNOWN";
+    case grpc::StatusCode::INVALID_ARGUMENT:
+      return "INVALID_ARGUMENT";
+    case grpc::StatusCode::DEADLINE_EXCEEDED:
+      return "DEADLINE_EXCEEDED";
+    case grpc::StatusCode::NOT_FOUND:
+      return "NOT_FOUND";
+    case grpc::StatusCode::ALREADY_EXISTS:
+      return "ALREADY_EXISTS";
+    case grpc::StatusCode::PERMISSION_DENIED:
+      return "PERMISSION_DENIED";
+    case grpc::StatusCode::UNAUTHENTICATED:
+      return "UNAUTHENTICATED";
+    case grpc::StatusCode::RESOURCE_EXHAUSTED:
+      return "RESOURCE_EXHAUSTED";
+    case grpc::StatusCode::FAILED_PRECONDITION:
+      return "FAILED_PRECONDITION";
+    case grpc::StatusCode::ABORTED:
+      return "ABORTED";
+    case grpc::StatusCode::OUT_OF_RANGE:
+      return "OUT_OF_RANGE";
+    case grpc::StatusCode::UNIMPLEMENTED:
+      return "UNIMPLEMENTED";
+    case grpc::StatusCode::INTERNAL:
+      return "INTERNAL";
+    case grpc::StatusCode::UNAVAILABLE:
+      return "UNAVAILABLE";
+    case grpc::StatusCode::DATA_LOSS:
+      return "DATA_LOSS";
+    default:
+      return "CODE_" + std::to_string(static_cast<int>(code));
+  }
+}
+
+DiagnosisService::DiagnosisService(DatabaseRegistry* registry, ExtractorPool* pool,
+                                   ServerMetrics* metrics, const WindowLimits& limits)
+    : registry_(registry), pool_(pool), metrics_(metrics), limits_(limits) {}
+
+grpc::Status DiagnosisService::DiagnoseOne(grpc::ServerContext* context,
+                                           const pb::DiagnoseRequest& request,
+                                           pb::DiagnoseResponse* response) {
+  const Clock::time_point start = Clock::now();
+  response->set_sequence(request.sequence());
+  if (DeadlinePassed(context)) {
+    return grpc::Status(grpc::StatusCode::DEADLINE_EXCEEDED,
+                        "deadline expired before the window was analysed");
+  }
+  if (context->IsCancelled()) return grpc::Status(grpc::StatusCode::CANCELLED, "cancelled");
+
+  // 1. Every field, before any work.
+  const pb::Window& w = request.window();
+  WindowView view;
+  view.samples = w.samples().data();
+  view.num_samples = static_cast<size_t>(w.samples_size());
+  view.sample_rate_hz = w.sample_rate_hz();
+  view.shaft_speed_rpm = w.shaft_speed_rpm();
+  view.bearing = w.bearing();
+  BearingGeometry bearing;
+  if (Status s = ValidateWindow(view, limits_, &bearing); !s.ok()) return ToGrpcStatus(s);
+  if (request.match_mode() != pb::MATCH_MODE_UNSPECIFIED &&
+      request.match_mode() != pb::MATCH_MODE_INDICES &&
+      request.match_mode() != pb::MATCH_MODE_INDICES_AND_ENVELOPE) {
+    return grpc::Status(grpc::StatusCode::INVALID_ARGUMENT,
+                        "match_mode " + std::to_string(request.match_mode()) + " is unknown");
+  }
+
+  // 2. The build: a snapshot pointer, so a reload cannot pull it from under us.
+  std::shared_ptr<const Matcher> matcher;
+  if (!request.database_version().empty()) {
+    if (Status s = registry_->ByVersion(request.database_version(), &matcher); !s.ok()) {
+      return ToGrpcStatus(s);
+    }
+    if (Lower(matcher->build().bearing().designation) != Lower(bearing.designation)) {
+      return grpc::Status(grpc::StatusCode::INVALID_ARGUMENT,
+                          "database_version '" + request.database_version() + "' is for bearing " +
+                              matcher->build().bearing().designation + ", but window.bearing is " +
+                              bearing.designation);
+    }
+  } else if (Status s = registry_->Active(bearing.designation, &matcher); !s.ok()) {
+    return ToGrpcStatus(s);
+  }
+  response->set_database_version(matcher->build().version());
+
+  // 3. A worker's extractor, within the queue bound and the deadline.
+  ExtractorPool::Lease lease;
+  switch (pool_->Take(
+      context->deadline(), [context] { return context->IsCancelled(); }, &lease)) {
+    case ExtractorPool::Acquire::kOk:
+      break;
+    case ExtractorPool::Acquire::kQueueFull:
+      return grpc::Status(grpc::StatusCode::RESOURCE_EXHAUSTED,
+                          "server busy: all " + std::to_string(pool_->workers()) +
+                              " workers and the wait queue are full; retry with backoff");
+    case ExtractorPool::Acquire::kDeadline:
+      if (context->IsCancelled()) return grpc::Status(grpc::StatusCode::CANCELLED, "cancelled");
+      return grpc::Status(grpc::StatusCode::DEADLINE_EXCEEDED,
+                          "deadline expired while waiting for a worker");
+    case ExtractorPool::Acquire::kShutdown:
+      return grpc::Status(grpc::StatusCode::UNAVAILABLE, "server is shutting down");
+  }
+  if (DeadlinePassed(context)) {
+    return grpc::Status(grpc::StatusCode::DEADLINE_EXCEEDED,
+                        "deadline expired before the window was analysed");
+  }
+
+  // 4. Features and the nearest signature.
+  Features features;
+  if (Status s = lease->Extract(view.samples, view.num_samples, view.sample_rate_hz,
+                                view.shaft_speed_rpm, bearing, &features);
+      !s.ok()) {
+    return ToGrpcStatus(s);
+  }
+  lease = ExtractorPool::Lease();  // free the worker before matching (the matcher is shared)
+
+  MatchQuery query;
+  query.shaft_speed_rpm = view.shaft_speed_rpm;
+  query.mode = request.match_mode() == pb::MATCH_MODE_INDICES ? MatchMode::kPaper
+                                                              : MatchMode::kIndicesAndEnvelope;
+  MatchResult match;
+  if (Status s = matcher->Match(features, query, &match); !s.ok()) return ToGrpcStatus(s);
+
+  response->set_location(ToProto(match.location));
+  response->set_range_code(match.range_code);
+  response->set_width_mm(match.width_mm);
+  response->set_range_min_mm(match.range_lower_mm);
+  response->set_range_max_mm(match.range_upper_mm);
+  response->set_distance(match.distance);
+  response->set_confidence(match.confidence);
+  const auto& conditions = matcher->build().conditions();
+  if (match.condition_index < conditions.size()) {
+    response->set_matched_shaft_speed_rpm(
+        conditions[match.condition_index].condition.shaft_speed_rpm);
+    response->set_matched_load_n(conditions[match.condition_index].condition.radial_load_n);
+  }
+  pb::Indices* ix = response->mutable_indices();
+  ix->set_impulse_factor(features.indices.impulse_factor);
+  ix->set_margin_factor(features.indices.margin_factor);
+  ix->set_mean_frequency(features.indices.mean_frequency);
+  ix->set_spectral_skewness(features.indices.spectral_skewness);
+  ix->set_spectral_kurtosis(features.indices.spectral_kurtosis);
+  ix->set_rms_ratio(features.indices.rms_ratio);
+  pb::EnvelopeEvidence* ev = response->mutable_envelope();
+  ev->set_bpfo(features.envelope.bpfo);
+  ev->set_bpfi(features.envelope.bpfi);
+  ev->set_bpfi_sidebands(features.envelope.bpfi_sidebands);
+  ev->set_bsf2(features.envelope.bsf2);
+  ev->set_ftf(features.envelope.ftf);
+  ev->set_shaft(features.envelope.shaft);
+  ev->set_shaft_hz(features.frequencies.shaft_hz);
+  ev->set_ftf_hz(features.frequencies.ftf_hz);
+  ev->set_bpfo_hz(features.frequencies.bpfo_hz);
+  ev->set_bpfi_hz(features.frequencies.bpfi_hz);
+  ev->set_bsf_hz(features.frequencies.bsf_hz);
+  response->set_ar_order(features.ar_order);
+  response->set_eva_filter_length(features.eva_filter_length);
+  response->set_kurtosis_input(features.kurtosis_input);
+  response->set_kurtosis_enhanced(features.kurtosis_enhanced);
+  response->set_processing_ms(MsSince(start));
+  return grpc::Status::OK;
+}
+
+grpc::Status DiagnosisService::Diagnose(grpc::ServerContext* context,
+                                        const pb::DiagnoseRequest* request,
+                                        pb::DiagnoseResponse* response) {
+  InFlight in_flight(metrics_);
+  const Clock::time_point start = Clock::now();
+  grpc::Status status = DiagnoseOne(context, *request, response);
+  const double ms = MsSince(start);
+  metrics_->Record("Diagnose", GrpcCodeName(status.error_code()), ms / 1000.0);
+  LogRpc("Diagnose", context, status, ms, response->database_version(),
+         request->window().asset_id().empty() ? "" : " asset=" + request->window().asset_id());
+  if (!status.ok()) response->Clear();
+  return status;
+}
+
+grpc::Status DiagnosisService::DiagnoseStream(
+    grpc::ServerContext* context,
+    grpc::ServerReaderWriter<pb::DiagnoseResponse, pb::DiagnoseRequest>* stream) {
+  InFlight in_flight(metrics_);
+  const Clock::time_point start = Clock::now();
+  pb::DiagnoseRequest request;
+  int64_t windows = 0, errors = 0;
+  std::string last_version;
+  grpc::Status final_status = grpc::Status::OK;
+  while (stream->Read(&request)) {
+    const Clock::time_point t0 = Clock::now();
+    pb::DiagnoseResponse response;
+    grpc::Status s = DiagnoseOne(context, request, &response);
+    metrics_->Record("DiagnoseStream", GrpcCodeName(s.error_code()), MsSince(t0) / 1000.0);
+    ++windows;
+    if (!s.ok()) {
+      ++errors;
+      // Problems of the stream itself end it; a bad window only marks its response.
+      if (s.error_code() == grpc::StatusCode::DEADLINE_EXCEEDED ||
+          s.error_code() == grpc::StatusCode::CANCELLED ||
+          s.error_code() == grpc::StatusCode::UNAVAILABLE) {
+        final_status = s;
+        break;
+      }
+      response.Clear();
+      response.set_sequence(request.sequence());
+      response.set_error_code(static_cast<int>(s.error_code()));
+      response.set_error_message(s.error_message());
+    } else {
+      last_version = response.database_version();
+    }
+    if (!stream->Write(response)) {
+      final_status = grpc::Status(grpc::StatusCode::CANCELLED, "client went away");
+      break;
+    }
+  }
+  LogRpc("DiagnoseStream", context, final_status, MsSince(start), last_version,
+         " windows=" + std::to_string(windows) + " window_errors=" + std::to_string(errors));
+  return final_status;
+}
+
+Status DiagnosisService::FillStatus(const BuildInfo& info, pb::DatabaseStatus* out) {
+  out->set_version(info.version);
+  out->set_bearing(info.bearing.designation);
+  out->set_rows(info.row_count);
+  out->set_active(info.active);
+  out->set_simulator_version(info.simulator_version);
+  google::protobuf::Timestamp ts;
+  if (google::protobuf::util::TimeUtil::FromString(info.created_utc, &ts)) {
+    *out->mutable_created() = ts;
+  }
+  // Loaded in memory? Then per-condition row counts come from the loaded build.
+  std::shared_ptr<const Matcher> loaded;
+  if (info.active && registry_->Active(info.bearing.designation, &loaded).ok() &&
+      loaded->build().version() == info.version) {
+    out->set_state(pb::DATABASE_STATE_LOADED);
+    for (const ConditionRows& c : loaded->build().conditions()) {
+      pb::Condition* pc = out->add_conditions();
+      pc->set_shaft_speed_rpm(c.condition.shaft_speed_rpm);
+      pc->set_radial_load_n(c.condition.radial_load_n);
+      pc->set_rows(static_cast<int64_t>(c.size()));
+    }
+    return Status::Ok();
+  }
+  switch (info.state) {
+    case BuildState::kBuilding:
+      out->set_state(pb::DATABASE_STATE_BUILDING);
+      break;
+    case BuildState::kComplete:
+      out->set_state(pb::DATABASE_STATE_READY);
+      break;
+    case BuildState::kFailed:
+    case BuildState::kCancelled:
+      out->set_state(pb::DATABASE_STATE_FAILED);
+      out->set_description(info.error);
+      break;
+  }
+  std::vector<ConditionInfo> conditions;
+  BDX_RETURN_IF_ERROR(registry_->database()->ListConditions(info.id, &conditions));
+  for (const ConditionInfo& c : conditions) {
+    pb::Condition* pc = out->add_conditions();
+    pc->set_shaft_speed_rpm(c.shaft_speed_rpm);
+    pc->set_radial_load_n(c.radial_load_n);
+  }
+  return Status::Ok();
+}
+
+grpc::Status DiagnosisService::ListDatabases(grpc::ServerContext* context,
+                                             const pb::ListDatabasesRequest* request,
+                                             pb::ListDatabasesResponse* response) {
+  InFlight in_flight(metrics_);
+  const Clock::time_point start = Clock::now();
+  std::vector<BuildInfo> builds;
+  Status s = registry_->database()->ListBuilds(&builds);
+  for (size_t i = 0; s.ok() && i < builds.size(); ++i) {
+    s = FillStatus(builds[i], response->add_databases());
+  }
+  grpc::Status status = ToGrpcStatus(s);
+  if (!status.ok()) response->Clear();
+  metrics_->Record("ListDatabases", GrpcCodeName(status.error_code()), MsSince(start) / 1000.0);
+  LogRpc("ListDatabases", context, status, MsSince(start), "");
+  return status;
+}
+
+grpc::Status DiagnosisService::GetDatabaseStatus(grpc::ServerContext* context,
+                                                 const pb::GetDatabaseStatusRequest* request,
+                                                 pb::DatabaseStatus* response) {
+  InFlight in_flight(metrics_);
+  const Clock::time_point start = Clock::now();
+  BuildInfo info;
+  Status s;
+  if (request->version().empty()) {
+    s = registry_->database()->GetActiveBuild("", &info);
+  } else {
+    s = registry_->database()->GetBuildByVersion(request->version(), &info);
+    if (s.code() == Status::Code::kNotFound) {
+      s = Status::NotFound("version '" + request->version() + "' is unknown: " + s.message());
+    }
+  }
+  if (s.ok()) s = FillStatus(info, response);
+  grpc::Status status = ToGrpcStatus(s);
+  if (!status.ok()) response->Clear();
+  metrics_->Record("GetDatabaseStatus", GrpcCodeName(status.error_code()), MsSince(start) / 1000.0);
+  LogRpc("GetDatabaseStatus", context, status, MsSince(start), response->version());
+  return status;
+}
+
+grpc::Status CheckBearerToken(const grpc::ServerContext* context, const std::string& token) {
+  if (token.empty()) return grpc::Status::OK;
+  const auto& md = context->client_metadata();
+  auto it = md.find("authorization");
+  if (it == md.end()) {
+    return grpc::Status(grpc::StatusCode::UNAUTHENTICATED,
+                        "DatabaseAdmin needs the metadata 'authorization: Bearer <token>'");
+  }
+  const std::string value(it->second.data(), it->second.size());
+  const std::string prefix = "Bearer ";
+  if (value.rfind(prefix, 0) != 0) {
+    return grpc::Status(grpc::StatusCode::UNAUTHENTICATED,
+                        "authorization metadata must be 'Bearer <token>'");
+  }
+  const std::string given = value.substr(prefix.size());
+  // Constant-time comparison: the time taken does not depend on where the strings differ.
+  unsigned diff = given.size() ^ token.size();
+  for (size_t i = 0; i < given.size(); ++i) {
+    diff |=
+        static_cast<unsigned char>(given[i]) ^ static_cast<unsigned char>(token[i % token.size()]);
+  }
+  if (diff != 0) return grpc::Status(grpc::StatusCode::PERMISSION_DENIED, "wrong admin token");
+  return grpc::Status::OK;
+}
+
+grpc::Status DatabaseAdminService::NotYet(grpc::ServerContext* context, const char* method) {
+  if (grpc::Status auth = CheckBearerToken(context, admin_token_); !auth.ok()) {
+    metrics_->Record(method, GrpcCodeName(auth.error_code()), 0);
+    LogRpc(method, context, auth, 0, "");
+    return auth;
+  }
+  grpc::Status status(grpc::StatusCode::UNIMPLEMENTED,
+                      std::string("bearingdx.v1.DatabaseAdmin/") + method +
+                          " is not implemented yet (regeneration jobs come with the job manager)");
+  metrics_->Record(method, "UNIMPLEMENTED", 0);
+  LogRpc(method, context, status, 0, "");
+  return status;
+}
+
+grpc::Status DatabaseAdminService::StartRegeneration(grpc::ServerContext* context,
+                                                     const pb::StartRegenerationRequest*,
+                                                     pb::Job*) {
+  return NotYet(context, "StartRegeneration");
+}
+grpc::Status DatabaseAdminService::GetJob(grpc::ServerContext* context, const pb::GetJobRequest*,
+                                          pb::Job*) {
+  return NotYet(context, "GetJob");
+}
+grpc::Status DatabaseAdminService::ListJobs(grpc::ServerContext* context,
+                                            const pb::ListJobsRequest*, pb::ListJobsResponse*) {
+  return NotYet(context, "ListJobs");
+}
+grpc::Status DatabaseAdminService::WatchJob(grpc::ServerContext* context,
+                                            const pb::WatchJobRequest*,
+                                            grpc::ServerWriter<pb::Job>*) {
+  return NotYet(context, "WatchJob");
+}
+grpc::Status DatabaseAdminService::CancelJob(grpc::ServerContext* context,
+                                             const pb::CancelJobRequest*, pb::Job*) {
+  return NotYet(context, "CancelJob");
+}
+
+}  // namespace bdx

@@ -1,0 +1,81 @@
+// diagd's configuration: flags, each also settable by the environment variable
+// BEARINGDX_<FLAG> (upper case, dashes → underscores). Flags override the environment.
+#ifndef BEARINGDX_SERVER_OPTIONS_H_
+#define BEARINGDX_SERVER_OPTIONS_H_
+
+#include <cstddef>
+#include <map>
+#include <string>
+#include <vector>
+
+#include "engine/core/status.h"
+
+namespace bdx {
+
+struct ServerOptions {
+  // host:port to serve gRPC on; port 0 picks a free port (see port_file).
+  std::string listen = "127.0.0.1:50051";
+  // SQLite database file. Created from default_db when it does not exist.
+  std::string db;
+  // The shipped database copied to `db` on first start.
+  std::string default_db;
+  // Worker threads, each with its own FeatureExtractor: windows analysed at once (diagd
+  // defaults it to the CPU count).
+  int threads = 2;
+  // Requests allowed to wait for a worker; more → RESOURCE_EXHAUSTED.
+  int max_queue = 64;
+  // Largest request or response message, MiB.
+  int max_message_mb = 16;
+  // Longest window accepted, s (at its own sample rate).
+  double max_window_s = 10.0;
+  // Shortest window accepted, s: shorter windows cannot resolve the characteristic lines.
+  double min_window_s = 0.1;
+  // trace, debug, info, warn, error, critical, off.
+  std::string log_level = "info";
+  // host:port for the Prometheus /metrics endpoint; empty: off.
+  std::string metrics_listen;
+  // When set, the bound gRPC port is written here (atomically) once serving.
+  std::string port_file;
+  // File holding the DatabaseAdmin bearer token; when set, DatabaseAdmin calls need the
+  // metadata "authorization: Bearer <token>" (missing: UNAUTHENTICATED, wrong:
+  // PERMISSION_DENIED). Empty: no token required.
+  std::string admin_token_file;
+  // PEM server certificate chain and private key: both set turns TLS on.
+  std::string tls_cert;
+  std::string tls_key;
+  // PEM CA bundle: when set (with TLS), clients must present a certificate it signed (mTLS).
+  std::string tls_client_ca;
+  // After SIGTERM/SIGINT, in-flight work gets this long to finish, s; then it is cancelled.
+  double shutdown_grace_s = 10.0;
+  bool help = false;
+  bool version = false;
+
+  bool IsValid(std::string* error) const;
+};
+
+// The flag table, for --help: name, value placeholder, description.
+struct FlagInfo {
+  std::string name;   // without dashes, e.g. "max-queue"
+  std::string value;  // e.g. "N"; empty for booleans
+  std::string help;
+};
+const std::vector<FlagInfo>& ServerFlags();
+
+// BEARINGDX_MAX_QUEUE for "max-queue".
+std::string EnvNameForFlag(const std::string& flag);
+
+// Fills `out` (which holds the defaults) from `env` first, then from argv[1..]. Accepts
+// "--flag value" and "--flag=value". InvalidArgument naming the flag (or env variable) on an
+// unknown flag, a missing value, or a value of the wrong type.
+Status ParseServerOptions(int argc, const char* const* argv,
+                          const std::map<std::string, std::string>& env, ServerOptions* out);
+
+// The process environment's BEARINGDX_* variables.
+std::map<std::string, std::string> BearingdxEnvironment();
+
+// Text for --help.
+std::string ServerUsage();
+
+}  // namespace bdx
+
+#endif  // BEARINGDX_SERVER_OPTIONS_H_

@@ -1,0 +1,184 @@
+#include "server/server.h"
+
+#include <grpcpp/ext/proto_server_reflection_plugin.h>
+#include <grpcpp/health_check_service_interface.h>
+#include <prometheus/exposer.h>
+#include <spdlog/spdlog.h>
+
+#include <cctype>
+#include <chrono>
+#include <cmath>
+#include <exception>
+#include <fstream>
+#include <sstream>
+
+#include "server/database_registry.h"
+#include "server/diagnosis_service.h"
+#include "server/extractor_pool.h"
+#include "server/metrics.h"
+
+namespace bdx {
+
+#ifndef BDX_VERSION
+#define BDX_VERSION "0.0.0"
+#endif
+
+const char* DiagdVersion() { return BDX_VERSION; }
+
+namespace {
+
+// Reads a whole (small) file: a PEM file, or a token file (trailing whitespace dropped).
+// InvalidArgument naming the flag when unreadable or empty.
+Status ReadSecretFile(const std::string& path, const std::string& flag, std::string* out) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) return Status::InvalidArgument(flag + " " + path + ": cannot read");
+  std::ostringstream ss;
+  ss << in.rdbuf();
+  *out = ss.str();
+  if (flag == "--admin-token-file") {
+    while (!out->empty() && std::isspace(static_cast<unsigned char>(out->back()))) out->pop_back();
+  }
+  if (out->empty()) return Status::InvalidArgument(flag + " " + path + ": file is empty");
+  return Status::Ok();
+}
+
+// Services with their own health entry (besides the overall "" one).
+constexpr const char* kHealthServices[] = {"bearingdx.v1.Diagnosis", "bearingdx.v1.DatabaseAdmin"};
+}  // namespace
+
+DiagServer::DiagServer() = default;
+
+DiagServer::~DiagServer() { Shutdown(0); }
+
+Status DiagServer::Start(const ServerOptions& options) {
+  std::string error;
+  if (!options.IsValid(&error)) return Status::InvalidArgument(error);
+
+  bool copied = false;
+  BDX_RETURN_IF_ERROR(EnsureDatabaseFile(options.db, options.default_db, &copied));
+  if (copied)
+    spdlog::info("created {} from the default database {}", options.db, options.default_db);
+  BDX_RETURN_IF_ERROR(DatabaseRegistry::Open(options.db, &registry_));
+  if (Status s = registry_->ReloadActive(); !s.ok()) {
+    spdlog::error("loading the active database build failed: {}", s.ToString());
+  }
+
+  metrics_ = std::make_unique<ServerMetrics>();
+  if (!options.metrics_listen.empty()) {
+    try {
+      exposer_ = std::make_unique<prometheus::Exposer>(options.metrics_listen);
+    } catch (const std::exception& e) {
+      return Status::InvalidArgument("--metrics-listen " + options.metrics_listen +
+                                     ": cannot listen: " + e.what());
+    }
+    exposer_->RegisterCollectable(metrics_->registry());
+    spdlog::info("metrics on http://{}/metrics", options.metrics_listen);
+  }
+
+  // Extractors sized for the longest window at the analysis rate.
+  FeatureOptions features;
+  features.min_duration_s = options.min_window_s;
+  features.max_samples =
+      static_cast<size_t>(std::ceil(options.max_window_s * features.analysis_rate_hz)) + 16;
+  if (!features.IsValid(&error)) return Status::InvalidArgument("feature options: " + error);
+  pool_ = std::make_unique<ExtractorPool>(options.threads, options.max_queue, features);
+
+  WindowLimits limits;
+  limits.min_duration_s = options.min_window_s;
+  limits.max_duration_s = options.max_window_s;
+  diagnosis_ =
+      std::make_unique<DiagnosisService>(registry_.get(), pool_.get(), metrics_.get(), limits);
+  std::string admin_token;
+  if (!options.admin_token_file.empty()) {
+    BDX_RETURN_IF_ERROR(
+        ReadSecretFile(options.admin_token_file, "--admin-token-file", &admin_token));
+  }
+  admin_ = std::make_unique<DatabaseAdminService>(metrics_.get(), admin_token);
+  std::shared_ptr<grpc::ServerCredentials> credentials = grpc::InsecureServerCredentials();
+  if (!options.tls_cert.empty()) {
+    grpc::SslServerCredentialsOptions ssl;
+    grpc::SslServerCredentialsOptions::PemKeyCertPair pair;
+    BDX_RETURN_IF_ERROR(ReadSecretFile(options.tls_cert, "--tls-cert", &pair.cert_chain));
+    BDX_RETURN_IF_ERROR(ReadSecretFile(options.tls_key, "--tls-key", &pair.private_key));
+    ssl.pem_key_cert_pairs.push_back(pair);
+    if (!options.tls_client_ca.empty()) {
+      BDX_RETURN_IF_ERROR(
+          ReadSecretFile(options.tls_client_ca, "--tls-client-ca", &ssl.pem_root_certs));
+      ssl.client_certificate_request = GRPC_SSL_REQUEST_AND_REQUIRE_CLIENT_CERTIFICATE_AND_VERIFY;
+    }
+    credentials = grpc::SslServerCredentials(ssl);
+  }
+
+  grpc::EnableDefaultHealthCheckService(true);
+  grpc::reflection::InitProtoReflectionServerBuilderPlugin();
+  grpc::ServerBuilder builder;
+  builder.AddListeningPort(options.listen, credentials, &port_);
+  const int max_bytes = options.max_message_mb * 1024 * 1024;
+  builder.SetMaxReceiveMessageSize(max_bytes);
+  builder.SetMaxSendMessageSize(max_bytes);
+  // Each sync RPC holds a thread while it waits for a worker: room for the workers, the
+  // queue, and a few cheap RPCs (health, status) on top. Past that gRPC itself answers
+  // RESOURCE_EXHAUSTED.
+  grpc::ResourceQuota quota("diagd");
+  quota.SetMaxThreads(options.threads + options.max_queue + 16);
+  builder.SetResourceQuota(quota);
+  builder.RegisterService(diagnosis_.get());
+  builder.RegisterService(admin_.get());
+  server_ = builder.BuildAndStart();
+  if (!server_ || port_ == 0) {
+    server_.reset();
+    return Status::InvalidArgument("--listen " + options.listen +
+                                   ": cannot listen (address in use or malformed?)");
+  }
+  UpdateHealthAndMetrics();
+  spdlog::info("diagd {} serving on {} (port {}{}{}), db {}, {} workers, queue {}", DiagdVersion(),
+               options.listen, port_, options.tls_cert.empty() ? "" : ", TLS",
+               options.tls_client_ca.empty() ? "" : " + client certificates", options.db,
+               options.threads, options.max_queue);
+  return Status::Ok();
+}
+
+void DiagServer::UpdateHealthAndMetrics() {
+  std::vector<ServerMetrics::LoadedBuild> loaded;
+  for (const auto& m : registry_->ActiveMatchers()) {
+    loaded.push_back({m->build().version(), m->build().bearing().designation,
+                      static_cast<double>(m->build().row_count())});
+    spdlog::info("database build {} ({}, {} rows, {} conditions) active", m->build().version(),
+                 m->build().bearing().designation, m->build().row_count(),
+                 m->build().conditions().size());
+  }
+  metrics_->SetDatabases(loaded);
+  const bool serving = !loaded.empty() && !shut_down_;
+  if (!serving && !shut_down_) spdlog::warn("no active database build loaded: NOT_SERVING");
+  grpc::HealthCheckServiceInterface* health = server_->GetHealthCheckService();
+  if (health) {
+    health->SetServingStatus(serving);  // overall ("")
+    for (const char* service : kHealthServices) health->SetServingStatus(service, serving);
+  }
+}
+
+Status DiagServer::Reload() {
+  if (!registry_ || !server_) return Status::FailedPrecondition("server not started");
+  Status s = registry_->ReloadActive();
+  UpdateHealthAndMetrics();
+  return s;
+}
+
+void DiagServer::Shutdown(double grace_s) {
+  if (!server_ || shut_down_) return;
+  shut_down_ = true;
+  if (grpc::HealthCheckServiceInterface* health = server_->GetHealthCheckService()) {
+    health->SetServingStatus(false);
+    for (const char* service : kHealthServices) health->SetServingStatus(service, false);
+  }
+  spdlog::info("shutting down: NOT_SERVING, draining in-flight work (grace {} s)", grace_s);
+  const auto deadline =
+      std::chrono::system_clock::now() +
+      std::chrono::milliseconds(static_cast<int64_t>(std::max(0.0, grace_s) * 1000));
+  server_->Shutdown(deadline);  // waits for in-flight RPCs until the deadline, then cancels
+  pool_->Shutdown();
+  server_->Wait();
+  spdlog::info("shutdown complete");
+}
+
+}  // namespace bdx

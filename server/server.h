@@ -1,0 +1,63 @@
+// diagd assembled: database registry, worker pool, services, health, reflection, metrics.
+// diagd_main.cc adds flags, logging and signals around it; tests may embed it directly.
+#ifndef BEARINGDX_SERVER_SERVER_H_
+#define BEARINGDX_SERVER_SERVER_H_
+
+#include <grpcpp/grpcpp.h>
+
+#include <memory>
+#include <string>
+
+#include "engine/core/status.h"
+#include "server/options.h"
+
+namespace prometheus {
+class Exposer;
+}
+
+namespace bdx {
+
+class DatabaseRegistry;
+class ExtractorPool;
+class ServerMetrics;
+class DiagnosisService;
+class DatabaseAdminService;
+
+// The project version, e.g. "0.1.0".
+const char* DiagdVersion();
+
+class DiagServer {
+ public:
+  DiagServer();
+  ~DiagServer();
+
+  // Creates --db from --default-db when missing, opens it, loads the active builds, starts
+  // serving. Health is SERVING only when a build is loaded. Errors name the flag at fault.
+  Status Start(const ServerOptions& options);
+  // The bound gRPC port (useful with port 0).
+  int port() const { return port_; }
+
+  // Reloads the active builds from the file (SIGHUP); health follows.
+  Status Reload();
+
+  // Health NOT_SERVING, stop accepting RPCs, give in-flight work `grace_s` to finish, then
+  // cancel what is left. Safe to call twice.
+  void Shutdown(double grace_s);
+
+ private:
+  void UpdateHealthAndMetrics();
+
+  std::unique_ptr<ServerMetrics> metrics_;
+  std::unique_ptr<prometheus::Exposer> exposer_;
+  std::unique_ptr<DatabaseRegistry> registry_;
+  std::unique_ptr<ExtractorPool> pool_;
+  std::unique_ptr<DiagnosisService> diagnosis_;
+  std::unique_ptr<DatabaseAdminService> admin_;
+  std::unique_ptr<grpc::Server> server_;
+  int port_ = 0;
+  bool shut_down_ = false;
+};
+
+}  // namespace bdx
+
+#endif  // BEARINGDX_SERVER_SERVER_H_

@@ -1,0 +1,40 @@
+// Checks a window before any work is done on it, so that every user error comes back as
+// INVALID_ARGUMENT / NOT_FOUND with a message naming the field and the violated limit.
+#ifndef BEARINGDX_SERVER_VALIDATION_H_
+#define BEARINGDX_SERVER_VALIDATION_H_
+
+#include <cstddef>
+#include <string>
+
+#include "engine/core/bearing.h"
+#include "engine/core/status.h"
+
+namespace bdx {
+
+struct WindowLimits {
+  double min_duration_s = 0.1;         // shorter windows cannot resolve the fault lines
+  double max_duration_s = 10.0;        // protects memory and latency
+  double min_sample_rate_hz = 1000;    // below this the fault band (kHz) is gone
+  double max_sample_rate_hz = 200000;  // above any accelerometer front end we expect
+  double min_shaft_speed_rpm = 30;     // slower: too few shaft turns per window
+  double max_shaft_speed_rpm = 30000;  // faster than any catalog ball bearing runs
+  bool IsValid(std::string* error) const;
+};
+
+// The fields of a Window (bearingdx.v1.Window) that validation looks at.
+struct WindowView {
+  const float* samples = nullptr;  // acceleration, g
+  size_t num_samples = 0;
+  double sample_rate_hz = 0;
+  double shaft_speed_rpm = 0;
+  std::string bearing;  // empty: 6205-2RS
+};
+
+// OK and the bearing's geometry in `bearing`, or InvalidArgument (samples empty, too short,
+// too long, NaN/Inf at an index; rate or speed out of range) or NotFound (unknown bearing).
+// Field names are those of the proto, prefixed "window.".
+Status ValidateWindow(const WindowView& w, const WindowLimits& limits, BearingGeometry* bearing);
+
+}  // namespace bdx
+
+#endif  // BEARINGDX_SERVER_VALIDATION_H_

@@ -1,0 +1,70 @@
+# Service integration tests (label integration): a real diagd on loopback against a database
+# built through the database API, driven by C++ gRPC stubs, by diagctl, and by a Python
+# grpcio client.
+if(NOT BEARINGDX_BUILD_TESTS)
+  return()
+endif()
+if(NOT (TARGET bdx_dbgen AND TARGET diagd AND TARGET diagctl))
+  message(STATUS "service tests skipped: bdx_dbgen, diagd or diagctl is not defined")
+  return()
+endif()
+
+# The test database: the real generator + FeatureExtractor, fed by a fast synthetic model.
+add_library(bdx_service_test_support STATIC service_test_db.cc service_process.cc)
+target_link_libraries(bdx_service_test_support PUBLIC bdx_dbgen bdx_core)
+
+# grpc.reflection.v1alpha (list_services subset) for the test client only.
+bdx_generate_proto(bdx_service_reflection_srcs
+  ROOT "${CMAKE_CURRENT_SOURCE_DIR}" OUT "${CMAKE_CURRENT_BINARY_DIR}/gen"
+  PROTOS service_reflection.proto)
+add_library(bdx_service_reflection_proto STATIC ${bdx_service_reflection_srcs})
+target_compile_options(bdx_service_reflection_proto PRIVATE -w)
+target_include_directories(bdx_service_reflection_proto PUBLIC "${CMAKE_CURRENT_BINARY_DIR}/gen")
+target_link_libraries(bdx_service_reflection_proto PUBLIC protobuf::libprotobuf gRPC::grpc++)
+
+bdx_add_test(service_integration_test
+  SOURCES service_integration_test.cc
+  LIBS bdx_service_test_support bdx_service_reflection_proto bdx_proto
+  LABELS integration)
+if(TARGET service_integration_test)
+  target_compile_definitions(service_integration_test PRIVATE
+    BDX_DIAGD_PATH="$<TARGET_FILE:diagd>" BDX_DIAGCTL_PATH="$<TARGET_FILE:diagctl>")
+  add_dependencies(service_integration_test diagd diagctl)
+endif()
+
+# ---- Python grpcio client -------------------------------------------------------------------
+add_executable(service_make_test_db service_make_test_db.cc)
+target_link_libraries(service_make_test_db PRIVATE bdx_service_test_support)
+
+find_program(BDX_SYSTEM_PYTHON NAMES python3 PATHS /usr/bin NO_DEFAULT_PATH)
+if(NOT BDX_SYSTEM_PYTHON OR NOT BDX_GRPC_PYTHON_PLUGIN)
+  message(STATUS "Python service test skipped: /usr/bin/python3 or grpc_python_plugin missing")
+  return()
+endif()
+execute_process(COMMAND ${BDX_SYSTEM_PYTHON} -c "import grpc, google.protobuf"
+                RESULT_VARIABLE bdx_py_grpc_rc OUTPUT_QUIET ERROR_QUIET)
+if(NOT bdx_py_grpc_rc EQUAL 0)
+  message(STATUS "Python service test skipped: python3-grpcio / python3-protobuf missing")
+  return()
+endif()
+
+# Test-only Python stubs: health and reflection under their own module names (a generated
+# grpc/ package would shadow grpcio).
+set(bdx_py_test_stubs "${CMAKE_CURRENT_BINARY_DIR}/python_test")
+bdx_generate_proto(unused_health ROOT "${CMAKE_SOURCE_DIR}/proto/grpc/health/v1"
+  PYTHON_OUT "${bdx_py_test_stubs}" PY_TARGET bdx_py_health_stubs PROTOS health.proto)
+bdx_generate_proto(unused_refl ROOT "${CMAKE_CURRENT_SOURCE_DIR}"
+  PYTHON_OUT "${bdx_py_test_stubs}" PY_TARGET bdx_py_reflection_stubs
+  PROTOS service_reflection.proto)
+
+set(bdx_py_db "${CMAKE_CURRENT_BINARY_DIR}/service_python_test.db")
+add_test(NAME service_python_make_db COMMAND service_make_test_db "${bdx_py_db}")
+set_tests_properties(service_python_make_db PROPERTIES
+  FIXTURES_SETUP bdx_service_python_db LABELS integration)
+add_test(NAME service_python_client
+  COMMAND ${BDX_SYSTEM_PYTHON} "${CMAKE_CURRENT_SOURCE_DIR}/python/service_client_test.py"
+          --diagd "$<TARGET_FILE:diagd>" --db "${bdx_py_db}"
+          --stubs "${BDX_PYTHON_STUBS_DIR}" --test-stubs "${bdx_py_test_stubs}"
+          --work-dir "${CMAKE_CURRENT_BINARY_DIR}")
+set_tests_properties(service_python_client PROPERTIES
+  FIXTURES_REQUIRED bdx_service_python_db LABELS integration TIMEOUT 300)
