@@ -70,3 +70,7 @@ add_subdirectory(server)
 add_subdirectory(client)
 add_subdirectory(bench)
 add_subdirectory(tests)
+# libFuzzer targets: only with clang (tools/fuzz.sh configures such a build).
+if(CMAKE_CXX_COMPILER_ID MATCHES "Clang" AND EXISTS ${CMAKE_SOURCE_DIR}/fuzz/CMakeLists.txt)
+  add_subdirectory(fuzz)
+endif()
