@@ -1,10 +1,11 @@
 # diagd: the gRPC server. bdx_server holds everything but main() so tests can embed it.
 add_library(bdx_server options.cc validation.cc database_registry.cc extractor_pool.cc
-                       metrics.cc diagnosis_service.cc server.cc)
+                       metrics.cc diagnosis_service.cc server.cc
+                       regeneration_request.cc job_manager.cc)
 target_compile_definitions(bdx_server PRIVATE BDX_VERSION="${PROJECT_VERSION}")
 target_link_libraries(bdx_server
   PUBLIC bdx_proto bdx_core bdx_db bdx_dsp gRPC::grpc++ spdlog::spdlog
-         prometheus-cpp::core prometheus-cpp::pull
+         prometheus-cpp::core prometheus-cpp::pull bdx_dbgen
   PRIVATE gRPC::grpc++_reflection)
 
 add_executable(diagd diagd_main.cc)

@@ -51,6 +51,7 @@ int main(int argc, char** argv) {
   bdx::ServerOptions options;
   options.default_db = BDX_DEFAULT_DB_PATH;
   options.threads = std::max(1u, std::thread::hardware_concurrency());
+  options.workers = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
   bdx::Status s = bdx::ParseServerOptions(argc, argv, bdx::BearingdxEnvironment(), &options);
   if (!s.ok()) {
     std::cerr << "diagd: " << s.message() << "\n";

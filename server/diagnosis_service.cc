@@ -440,41 +440,72 @@ grpc::Status CheckBearerToken(const grpc::ServerContext* context, const std::str
   return grpc::Status::OK;
 }
 
-grpc::Status DatabaseAdminService::NotYet(grpc::ServerContext* context, const char* method) {
-  if (grpc::Status auth = CheckBearerToken(context, admin_token_); !auth.ok()) {
-    metrics_->Record(method, GrpcCodeName(auth.error_code()), 0);
-    LogRpc(method, context, auth, 0, "");
-    return auth;
-  }
-  grpc::Status status(grpc::StatusCode::UNIMPLEMENTED,
-                      std::string("bearingdx.v1.DatabaseAdmin/") + method +
-                          " is not implemented yet (regeneration jobs come with the job manager)");
-  metrics_->Record(method, "UNIMPLEMENTED", 0);
-  LogRpc(method, context, status, 0, "");
+grpc::Status DatabaseAdminService::Finish(grpc::ServerContext* context, const char* method,
+                                          const grpc::Status& status, const std::string& job_id) {
+  metrics_->Record(method, GrpcCodeName(status.error_code()), 0);
+  LogRpc(method, context, status, 0, job_id.empty() ? "" : "job " + job_id);
   return status;
 }
 
 grpc::Status DatabaseAdminService::StartRegeneration(grpc::ServerContext* context,
-                                                     const pb::StartRegenerationRequest*,
-                                                     pb::Job*) {
-  return NotYet(context, "StartRegeneration");
+                                                     const pb::StartRegenerationRequest* request,
+                                                     pb::Job* response) {
+  if (grpc::Status auth = CheckBearerToken(context, admin_token_); !auth.ok())
+    return Finish(context, "StartRegeneration", auth, "");
+  grpc::Status status = ToGrpcStatus(jobs_->Start(*request, response));
+  return Finish(context, "StartRegeneration", status, response->id());
 }
-grpc::Status DatabaseAdminService::GetJob(grpc::ServerContext* context, const pb::GetJobRequest*,
-                                          pb::Job*) {
-  return NotYet(context, "GetJob");
+
+grpc::Status DatabaseAdminService::GetJob(grpc::ServerContext* context,
+                                          const pb::GetJobRequest* request, pb::Job* response) {
+  if (grpc::Status auth = CheckBearerToken(context, admin_token_); !auth.ok())
+    return Finish(context, "GetJob", auth, "");
+  return Finish(context, "GetJob", ToGrpcStatus(jobs_->Get(request->id(), response)),
+                request->id());
 }
+
 grpc::Status DatabaseAdminService::ListJobs(grpc::ServerContext* context,
-                                            const pb::ListJobsRequest*, pb::ListJobsResponse*) {
-  return NotYet(context, "ListJobs");
+                                            const pb::ListJobsRequest*,
+                                            pb::ListJobsResponse* response) {
+  if (grpc::Status auth = CheckBearerToken(context, admin_token_); !auth.ok())
+    return Finish(context, "ListJobs", auth, "");
+  std::vector<pb::Job> jobs;
+  grpc::Status status = ToGrpcStatus(jobs_->List(&jobs));
+  for (pb::Job& j : jobs) *response->add_jobs() = std::move(j);
+  return Finish(context, "ListJobs", status, "");
 }
+
 grpc::Status DatabaseAdminService::WatchJob(grpc::ServerContext* context,
-                                            const pb::WatchJobRequest*,
-                                            grpc::ServerWriter<pb::Job>*) {
-  return NotYet(context, "WatchJob");
+                                            const pb::WatchJobRequest* request,
+                                            grpc::ServerWriter<pb::Job>* writer) {
+  if (grpc::Status auth = CheckBearerToken(context, admin_token_); !auth.ok())
+    return Finish(context, "WatchJob", auth, "");
+  uint64_t seq = 0, written = 0;
+  while (!context->IsCancelled()) {
+    pb::Job job;
+    Status s = jobs_->WaitForChange(request->id(), &seq, std::chrono::milliseconds(500), &job);
+    if (!s.ok()) return Finish(context, "WatchJob", ToGrpcStatus(s), request->id());
+    if (seq != written) {
+      if (!writer->Write(job)) break;  // the client went away
+      written = seq;
+    }
+    if (job.state() == pb::JOB_STATE_SUCCEEDED || job.state() == pb::JOB_STATE_FAILED ||
+        job.state() == pb::JOB_STATE_CANCELLED) {
+      return Finish(context, "WatchJob", grpc::Status::OK, request->id());
+    }
+  }
+  return Finish(context, "WatchJob",
+                grpc::Status(grpc::StatusCode::CANCELLED, "the watch was cancelled"),
+                request->id());
 }
+
 grpc::Status DatabaseAdminService::CancelJob(grpc::ServerContext* context,
-                                             const pb::CancelJobRequest*, pb::Job*) {
-  return NotYet(context, "CancelJob");
+                                             const pb::CancelJobRequest* request,
+                                             pb::Job* response) {
+  if (grpc::Status auth = CheckBearerToken(context, admin_token_); !auth.ok())
+    return Finish(context, "CancelJob", auth, "");
+  return Finish(context, "CancelJob", ToGrpcStatus(jobs_->Cancel(request->id(), response)),
+                request->id());
 }
 
 }  // namespace bdx

@@ -17,6 +17,7 @@
 #include "engine/core/status.h"
 #include "server/database_registry.h"
 #include "server/extractor_pool.h"
+#include "server/job_manager.h"
 #include "server/metrics.h"
 #include "server/validation.h"
 
@@ -67,13 +68,12 @@ class DiagnosisService final : public bearingdx::v1::Diagnosis::Service {
 // UNAUTHENTICATED when the header is missing or malformed, PERMISSION_DENIED when wrong.
 grpc::Status CheckBearerToken(const grpc::ServerContext* context, const std::string& token);
 
-// Regeneration jobs: declared in the API, answered UNIMPLEMENTED until the job manager lands
-// (after the bearer-token check, so the auth contract already holds).
+// Regeneration jobs (server/job_manager.h). Every call checks the bearer token first.
 class DatabaseAdminService final : public bearingdx::v1::DatabaseAdmin::Service {
  public:
-  // `admin_token` empty: no token required.
-  DatabaseAdminService(ServerMetrics* metrics, std::string admin_token)
-      : metrics_(metrics), admin_token_(std::move(admin_token)) {}
+  // `admin_token` empty: no token required. `jobs` and `metrics` are not owned.
+  DatabaseAdminService(JobManager* jobs, ServerMetrics* metrics, std::string admin_token)
+      : jobs_(jobs), metrics_(metrics), admin_token_(std::move(admin_token)) {}
   grpc::Status StartRegeneration(grpc::ServerContext* context,
                                  const bearingdx::v1::StartRegenerationRequest* request,
                                  bearingdx::v1::Job* response) override;
@@ -81,6 +81,7 @@ class DatabaseAdminService final : public bearingdx::v1::DatabaseAdmin::Service 
                       bearingdx::v1::Job* response) override;
   grpc::Status ListJobs(grpc::ServerContext* context, const bearingdx::v1::ListJobsRequest* request,
                         bearingdx::v1::ListJobsResponse* response) override;
+  // Streams the job on every change until it ends (or the client goes away).
   grpc::Status WatchJob(grpc::ServerContext* context, const bearingdx::v1::WatchJobRequest* request,
                         grpc::ServerWriter<bearingdx::v1::Job>* writer) override;
   grpc::Status CancelJob(grpc::ServerContext* context,
@@ -88,7 +89,10 @@ class DatabaseAdminService final : public bearingdx::v1::DatabaseAdmin::Service 
                          bearingdx::v1::Job* response) override;
 
  private:
-  grpc::Status NotYet(grpc::ServerContext* context, const char* method);
+  // Records the metric and the log line of one call; returns `status`.
+  grpc::Status Finish(grpc::ServerContext* context, const char* method, const grpc::Status& status,
+                      const std::string& job_id);
+  JobManager* jobs_;
   ServerMetrics* metrics_;
   std::string admin_token_;
 };

@@ -55,6 +55,12 @@ Status SetOption(const std::string& name, const std::string& value, const std::s
     o->default_db = value;
   } else if (name == "threads") {
     if (!ParseInt(value, &o->threads)) return bad("an integer");
+  } else if (name == "workers") {
+    if (!ParseInt(value, &o->workers)) return bad("an integer");
+  } else if (name == "max-jobs") {
+    if (!ParseInt(value, &o->max_jobs)) return bad("an integer");
+  } else if (name == "job-batch-rows") {
+    if (!ParseInt(value, &o->job_batch_rows)) return bad("an integer");
   } else if (name == "max-queue") {
     if (!ParseInt(value, &o->max_queue)) return bad("an integer");
   } else if (name == "max-message-mb") {
@@ -106,6 +112,9 @@ const std::vector<FlagInfo>& ServerFlags() {
       {"db", "PATH", "SQLite database; created from --default-db when missing (required)"},
       {"default-db", "PATH", "the shipped database copied to --db on first start"},
       {"threads", "N", "worker threads analysing windows at once [CPU count]"},
+      {"workers", "N", "generator threads per regeneration job [CPU count]"},
+      {"max-jobs", "N", "regeneration jobs running at once; more get RESOURCE_EXHAUSTED [1]"},
+      {"job-batch-rows", "N", "rows a regeneration job commits per transaction [16]"},
       {"max-queue", "N", "requests that may wait for a worker; more get RESOURCE_EXHAUSTED [64]"},
       {"max-message-mb", "MB", "largest gRPC message, MiB [16]"},
       {"max-window-s", "S", "longest window accepted, s [10]"},
@@ -140,6 +149,12 @@ bool ServerOptions::IsValid(std::string* error) const {
   if (db.empty()) return fail("--db PATH is required (or BEARINGDX_DB)");
   if (threads < 1 || threads > 1024)
     return fail("--threads must be in [1, 1024], got " + std::to_string(threads));
+  if (workers < 1 || workers > 256)
+    return fail("--workers must be in [1, 256], got " + std::to_string(workers));
+  if (max_jobs < 1 || max_jobs > 64)
+    return fail("--max-jobs must be in [1, 64], got " + std::to_string(max_jobs));
+  if (job_batch_rows < 1 || job_batch_rows > 100000)
+    return fail("--job-batch-rows must be in [1, 100000], got " + std::to_string(job_batch_rows));
   if (max_queue < 0 || max_queue > 100000)
     return fail("--max-queue must be in [0, 100000], got " + std::to_string(max_queue));
   if (max_message_mb < 1 || max_message_mb > 1024)

@@ -24,6 +24,12 @@ struct ServerOptions {
   int threads = 2;
   // Requests allowed to wait for a worker; more → RESOURCE_EXHAUSTED.
   int max_queue = 64;
+  // Regeneration jobs: generator threads per job (diagd defaults it to the CPU count).
+  int workers = 2;
+  // Regeneration jobs running at once; one more StartRegeneration is RESOURCE_EXHAUSTED.
+  int max_jobs = 1;
+  // Rows a regeneration job commits per transaction (a crash loses at most this many).
+  int job_batch_rows = 16;
   // Largest request or response message, MiB.
   int max_message_mb = 16;
   // Longest window accepted, s (at its own sample rate).

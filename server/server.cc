@@ -14,7 +14,9 @@
 
 #include "server/database_registry.h"
 #include "server/diagnosis_service.h"
+#include "engine/db/build_generator.h"
 #include "server/extractor_pool.h"
+#include "server/job_manager.h"
 #include "server/metrics.h"
 
 namespace bdx {
@@ -93,7 +95,17 @@ Status DiagServer::Start(const ServerOptions& options) {
     BDX_RETURN_IF_ERROR(
         ReadSecretFile(options.admin_token_file, "--admin-token-file", &admin_token));
   }
-  admin_ = std::make_unique<DatabaseAdminService>(metrics_.get(), admin_token);
+  JobManagerOptions job_options;
+  job_options.workers = options.workers;
+  job_options.max_jobs = options.max_jobs;
+  job_options.batch_rows = options.job_batch_rows;
+  if (!job_options.IsValid(&error)) return Status::InvalidArgument(error);
+  jobs_ = std::make_unique<JobManager>(registry_->database(), job_options,
+                                       DefaultGeneratorOptions(), [this] {
+                                         if (Status r = Reload(); !r.ok())
+                                           spdlog::error("reload after a job: {}", r.ToString());
+                                       });
+  admin_ = std::make_unique<DatabaseAdminService>(jobs_.get(), metrics_.get(), admin_token);
   std::shared_ptr<grpc::ServerCredentials> credentials = grpc::InsecureServerCredentials();
   if (!options.tls_cert.empty()) {
     grpc::SslServerCredentialsOptions ssl;
@@ -130,7 +142,13 @@ Status DiagServer::Start(const ServerOptions& options) {
     return Status::InvalidArgument("--listen " + options.listen +
                                    ": cannot listen (address in use or malformed?)");
   }
-  UpdateHealthAndMetrics();
+  {
+    std::lock_guard<std::mutex> lock(reload_mu_);
+    UpdateHealthAndMetrics();
+  }
+  if (Status r = jobs_->Recover(); !r.ok()) {
+    spdlog::error("resuming the regeneration jobs failed: {}", r.ToString());
+  }
   spdlog::info("diagd {} serving on {} (port {}{}{}), db {}, {} workers, queue {}", DiagdVersion(),
                options.listen, port_, options.tls_cert.empty() ? "" : ", TLS",
                options.tls_client_ca.empty() ? "" : " + client certificates", options.db,
@@ -159,6 +177,7 @@ void DiagServer::UpdateHealthAndMetrics() {
 
 Status DiagServer::Reload() {
   if (!registry_ || !server_) return Status::FailedPrecondition("server not started");
+  std::lock_guard<std::mutex> lock(reload_mu_);
   Status s = registry_->ReloadActive();
   UpdateHealthAndMetrics();
   return s;
@@ -172,6 +191,8 @@ void DiagServer::Shutdown(double grace_s) {
     for (const char* service : kHealthServices) health->SetServingStatus(service, false);
   }
   spdlog::info("shutting down: NOT_SERVING, draining in-flight work (grace {} s)", grace_s);
+  // Running jobs stop at their next row and stay resumable (they continue at the next start).
+  jobs_->Shutdown();
   const auto deadline =
       std::chrono::system_clock::now() +
       std::chrono::milliseconds(static_cast<int64_t>(std::max(0.0, grace_s) * 1000));

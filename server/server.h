@@ -6,6 +6,7 @@
 #include <grpcpp/grpcpp.h>
 
 #include <memory>
+#include <mutex>
 #include <string>
 
 #include "engine/core/status.h"
@@ -22,6 +23,7 @@ class ExtractorPool;
 class ServerMetrics;
 class DiagnosisService;
 class DatabaseAdminService;
+class JobManager;
 
 // The project version, e.g. "0.1.0".
 const char* DiagdVersion();
@@ -32,12 +34,13 @@ class DiagServer {
   ~DiagServer();
 
   // Creates --db from --default-db when missing, opens it, loads the active builds, starts
-  // serving. Health is SERVING only when a build is loaded. Errors name the flag at fault.
+  // serving, then resumes the regeneration jobs a previous process left running. Health is SERVING only when a build is loaded. Errors name the flag at fault.
   Status Start(const ServerOptions& options);
   // The bound gRPC port (useful with port 0).
   int port() const { return port_; }
 
-  // Reloads the active builds from the file (SIGHUP); health follows.
+  // Reloads the active builds from the file (SIGHUP, and a regeneration job that activated its
+  // build); health follows. Requests in flight finish on the matcher they began with.
   Status Reload();
 
   // Health NOT_SERVING, stop accepting RPCs, give in-flight work `grace_s` to finish, then
@@ -52,7 +55,9 @@ class DiagServer {
   std::unique_ptr<DatabaseRegistry> registry_;
   std::unique_ptr<ExtractorPool> pool_;
   std::unique_ptr<DiagnosisService> diagnosis_;
+  std::unique_ptr<JobManager> jobs_;
   std::unique_ptr<DatabaseAdminService> admin_;
+  std::mutex reload_mu_;  // Reload from SIGHUP and from a finished job
   std::unique_ptr<grpc::Server> server_;
   int port_ = 0;
   bool shut_down_ = false;

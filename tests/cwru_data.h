@@ -26,11 +26,11 @@ inline std::string CwruFile(const std::string& name) {
 }  // namespace bdx::testing
 
 // Skips (loudly) a test that needs the real recordings when they are absent.
-#define BDX_REQUIRE_CWRU()                                                                  \
-  do {                                                                                      \
-    if (!::bdx::testing::CwruAvailable())                                                   \
-      GTEST_SKIP() << "CWRU recordings not found at '" << ::bdx::testing::CwruDir()         \
-                   << "' (set BEARINGDX_CWRU_DIR; see README 'Real data')";                  \
+#define BDX_REQUIRE_CWRU()                                                          \
+  do {                                                                              \
+    if (!::bdx::testing::CwruAvailable())                                           \
+      GTEST_SKIP() << "CWRU recordings not found at '" << ::bdx::testing::CwruDir() \
+                   << "' (set BEARINGDX_CWRU_DIR; see README 'Real data')";         \
   } while (0)
 
 #endif  // BEARINGDX_TESTS_CWRU_DATA_H_

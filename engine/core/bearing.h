@@ -13,12 +13,12 @@ namespace bdx {
 
 // Geometry of a deep-groove (or angular-contact) ball bearing.
 struct BearingGeometry {
-  std::string designation;        // e.g. "6205-2RS"
-  int num_balls = 9;              // Z
-  double ball_diameter_mm = 7.94;   // d
-  double pitch_diameter_mm = 39.04;  // D (mean of bore and outside diameter for DGBB)
-  double contact_angle_rad = 0.0;   // α; 0 for a radially loaded deep-groove bearing
-  double bore_mm = 25.0;            // inner-ring bore
+  std::string designation;            // e.g. "6205-2RS"
+  int num_balls = 9;                  // Z
+  double ball_diameter_mm = 7.94;     // d
+  double pitch_diameter_mm = 39.04;   // D (mean of bore and outside diameter for DGBB)
+  double contact_angle_rad = 0.0;     // α; 0 for a radially loaded deep-groove bearing
+  double bore_mm = 25.0;              // inner-ring bore
   double outside_diameter_mm = 52.0;  // outer-ring outside diameter
   double width_mm = 15.0;             // axial width of the rings
 

@@ -22,12 +22,14 @@ class Status {
     kResourceExhausted,   // a queue or limit is full
     kCancelled,           // the caller or a job cancel stopped the work
     kUnimplemented,
-    kInternal,            // a bug: an invariant of ours failed
+    kInternal,  // a bug: an invariant of ours failed
   };
 
   Status() = default;  // OK
   static Status Ok() { return Status(); }
-  static Status InvalidArgument(std::string msg) { return {Code::kInvalidArgument, std::move(msg)}; }
+  static Status InvalidArgument(std::string msg) {
+    return {Code::kInvalidArgument, std::move(msg)};
+  }
   static Status NotFound(std::string msg) { return {Code::kNotFound, std::move(msg)}; }
   static Status FailedPrecondition(std::string msg) {
     return {Code::kFailedPrecondition, std::move(msg)};
@@ -59,9 +61,9 @@ std::string_view StatusCodeToString(Status::Code code);
 }  // namespace bdx
 
 // Returns from the enclosing function when `expr` is not OK.
-#define BDX_RETURN_IF_ERROR(expr)          \
-  do {                                     \
-    ::bdx::Status bdx_status_ = (expr);    \
+#define BDX_RETURN_IF_ERROR(expr)              \
+  do {                                         \
+    ::bdx::Status bdx_status_ = (expr);        \
     if (!bdx_status_.ok()) return bdx_status_; \
   } while (0)
 

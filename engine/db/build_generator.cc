@@ -428,7 +428,10 @@ Status RunBuild(Database* db, int64_t build_id, const BuildSpec& spec,
   bool failed = false;
   size_t next = 0;
   int running = 0;
-  auto cancelled = [&] { return options.cancel != nullptr && options.cancel->load(); };
+  auto interrupted = [&] { return options.interrupt != nullptr && options.interrupt->load(); };
+  auto cancelled = [&] {
+    return (options.cancel != nullptr && options.cancel->load()) || interrupted();
+  };
 
   const int n_threads =
       static_cast<int>(std::min<size_t>(static_cast<size_t>(options.threads), pending.size()));
@@ -541,6 +544,11 @@ Status RunBuild(Database* db, int64_t build_id, const BuildSpec& spec,
     db->FinishBuild(build_id, BuildState::kFailed, first_error.ToString());
     spdlog::error("build {} failed: {}", info.version, first_error.ToString());
     return first_error;
+  }
+  if (done < total && interrupted()) {  // left building: a later RunBuild resumes it
+    spdlog::info("build {} interrupted after {} of {} rows; resumable", info.version, done, total);
+    return Status::Cancelled("build " + info.version + " interrupted after " +
+                             std::to_string(done) + " of " + std::to_string(total) + " rows");
   }
   if (done < total) {  // only a cancel stops early without an error
     db->FinishBuild(build_id, BuildState::kCancelled, "cancelled");

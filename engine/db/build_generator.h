@@ -87,6 +87,10 @@ struct GeneratorOptions {
   // When set and true, workers stop taking points; RunBuild ends the build as cancelled and
   // returns Cancelled. Not owned.
   const std::atomic<bool>* cancel = nullptr;
+  // When set and true, workers stop taking points like `cancel`, but the build stays in state
+  // building with its committed rows, so a later RunBuild resumes it (a server shutting down
+  // mid-job); RunBuild returns Cancelled. Not owned.
+  const std::atomic<bool>* interrupt = nullptr;
   // The simulator and the feature chain. Required: DefaultGeneratorOptions() sets them to
   // SimulateAcceleration and FeatureExtractor; tests inject their own.
   SimulateFn simulate;
