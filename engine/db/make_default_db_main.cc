@@ -32,7 +32,13 @@ void Usage() {
                "         [--locations inner,outer,ball] [--depth-mm MM] [--duration-s S] "
                "[--fs HZ]\n"
                "         [--load-n N] [--noise-g G] [--healthy N] [--seed N] [--threads N]\n"
-               "         [--version V] [--force]\n");
+               "         [--version V] [--force]\n"
+               "defaults: --widths 0.05:0.7:0.05 --rpm 1797,1772,1750,1730 "
+               "--locations inner,outer,ball\n"
+               "          --depth-mm 0.2794 --duration-s 1 --fs 12000 --load-n 0 "
+               "--noise-g 0.072 --healthy 4 --seed 1\n"
+               "regenerate the shipped database (≈ 1.5 min CPU per 184 rows):\n"
+               "  bdx_make_default_db --out deploy/default.db --force\n");
 }
 
 bool ParseDouble(const std::string& s, double* out) {

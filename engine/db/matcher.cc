@@ -14,8 +14,29 @@ bool MatcherOptions::IsValid(std::string* error) const {
     *error = "envelope_floor must be finite and > 0";
     return false;
   }
+  if (!std::isfinite(envelope_line_min_ratio) || envelope_line_min_ratio < 0) {
+    *error = "envelope_line_min_ratio must be finite and >= 0";
+    return false;
+  }
+  if (!std::isfinite(envelope_line_dominance) || envelope_line_dominance < 1) {
+    *error = "envelope_line_dominance must be finite and >= 1";
+    return false;
+  }
+  if (!(envelope_override_confidence_factor >= 0 && envelope_override_confidence_factor <= 1)) {
+    *error = "envelope_override_confidence_factor must be in [0, 1]";
+    return false;
+  }
   return true;
 }
+
+namespace {
+
+// Feature offsets of the three defect line families in a row (EnvelopeEvidence order).
+constexpr int kBpfoFeature = kIndexFeatureCount + 0;
+constexpr int kBpfiFeature = kIndexFeatureCount + 1;
+constexpr int kBsf2Feature = kIndexFeatureCount + 3;
+
+}  // namespace
 
 void Matcher::Transform(double* f) const {
   for (int k = kIndexFeatureCount; k < kRowFeatureCount; ++k) {
@@ -33,6 +54,12 @@ Matcher::Matcher(std::shared_ptr<const Build> build, const MatcherOptions& optio
   FeatureVector sum{}, sum_sq{};
   size_t n = 0;
   for (size_t c = 0; c < conds.size(); ++c) {
+    for (size_t i = 0; i < conds[c].size(); ++i) {
+      if (conds[c].location[i] != Location::kNone) continue;
+      const double* f = conds[c].row(i);
+      healthy_line_ceiling_ =
+          std::max({healthy_line_ceiling_, f[kBpfoFeature], f[kBpfiFeature], f[kBsf2Feature]});
+    }
     normalised_[c] = conds[c].features;
     for (size_t i = 0; i < conds[c].size(); ++i) {
       double* f = normalised_[c].data() + i * kRowFeatureCount;
@@ -139,6 +166,7 @@ Status Matcher::Match(const Indices& indices, const EnvelopeEvidence& envelope,
   double best_sq = INFINITY;
   std::array<double, 4> best_loc_sq;
   best_loc_sq.fill(INFINITY);
+  std::array<size_t, 4> best_loc_condition{}, best_loc_row{};
   for (size_t c : selected) {
     const ConditionRows& cr = conds[c];
     const double* rows = normalised_[c].data();
@@ -148,7 +176,11 @@ Status Matcher::Match(const Indices& indices, const EnvelopeEvidence& envelope,
       double d2 = 0;
       for (int k = 0; k < used; ++k) d2 += (q[k] - f[k]) * (q[k] - f[k]);
       const int li = static_cast<int>(cr.location[i]) - 1;
-      if (d2 < best_loc_sq[li]) best_loc_sq[li] = d2;
+      if (d2 < best_loc_sq[li]) {
+        best_loc_sq[li] = d2;
+        best_loc_condition[li] = c;
+        best_loc_row[li] = i;
+      }
       if (d2 < best_sq) {
         best_sq = d2;
         r.condition_index = c;
@@ -157,6 +189,34 @@ Status Matcher::Match(const Indices& indices, const EnvelopeEvidence& envelope,
     }
   }
   for (int l = 0; l < 4; ++l) r.best_distance_by_location[l] = std::sqrt(best_loc_sq[l] * inv_n);
+
+  // 4. Envelope arbitration.
+  if (query.mode == MatchMode::kIndicesAndEnvelope && options_.envelope_line_min_ratio > 0) {
+    const struct {
+      double ratio;
+      Location location;
+    } lines[3] = {{envelope.bpfo, Location::kOuterRace},
+                  {envelope.bpfi, Location::kInnerRace},
+                  {envelope.bsf2, Location::kBall}};
+    int top = 0;
+    for (int k = 1; k < 3; ++k) {
+      if (lines[k].ratio > lines[top].ratio) top = k;
+    }
+    bool dominant = lines[top].ratio >= options_.envelope_line_min_ratio &&
+                    lines[top].ratio >= healthy_line_ceiling_;
+    for (int k = 0; k < 3 && dominant; ++k) {
+      if (k != top && lines[top].ratio < options_.envelope_line_dominance * lines[k].ratio)
+        dominant = false;
+    }
+    const int li = static_cast<int>(lines[top].location) - 1;
+    const Location nearest_location = conds[r.condition_index].location[r.row_index];
+    if (dominant && nearest_location != lines[top].location && std::isfinite(best_loc_sq[li])) {
+      r.envelope_overridden = true;
+      r.condition_index = best_loc_condition[li];
+      r.row_index = best_loc_row[li];
+      best_sq = best_loc_sq[li];
+    }
+  }
 
   const ConditionRows& win = conds[r.condition_index];
   r.location = win.location[r.row_index];
@@ -172,7 +232,7 @@ Status Matcher::Match(const Indices& indices, const EnvelopeEvidence& envelope,
   r.range_lower_mm = code.lower_mm;
   r.range_upper_mm = code.upper_mm;
 
-  // 4. Confidence from the margin to the best row of another location.
+  // 5. Confidence from the margin to the best row of another location.
   double other = INFINITY;
   for (int l = 0; l < 4; ++l) {
     if (l != static_cast<int>(r.location) - 1)
@@ -184,6 +244,18 @@ Status Matcher::Match(const Indices& indices, const EnvelopeEvidence& envelope,
     r.confidence = 0;
   } else {
     r.confidence = std::clamp(1.0 - r.distance / other, 0.0, 1.0);
+  }
+  if (r.envelope_overridden) {
+    // The indices preferred another location: the margin above is negative (clamped to 0);
+    // report instead how much the line stands out, scaled down for the disagreement.
+    double runner_up = 0;
+    for (double v : {envelope.bpfo, envelope.bpfi, envelope.bsf2}) {
+      if (v < std::max({envelope.bpfo, envelope.bpfi, envelope.bsf2}))
+        runner_up = std::max(runner_up, v);
+    }
+    const double top = std::max({envelope.bpfo, envelope.bpfi, envelope.bsf2});
+    r.confidence = options_.envelope_override_confidence_factor *
+                   std::clamp(1.0 - std::max(runner_up, healthy_line_ceiling_) / top, 0.0, 1.0);
   }
   *out = std::move(r);
   return Status::Ok();

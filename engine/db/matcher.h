@@ -20,7 +20,17 @@
 //     mode (6 in kPaper, 12 in kIndicesAndEnvelope): d = sqrt(Σ (z_q − z_r)² / n). The
 //     nearest row gives location, width, depth; the range code and its bounds come from the
 //     build's range table (code 0 for a healthy row).
-//  4. Confidence. With d1 the best distance and d2 the best distance among rows of ANY OTHER
+//  4. Envelope arbitration (kIndicesAndEnvelope only). A periodic impact train at a bearing's
+//     characteristic frequency is physical evidence of a defect on that surface that no set
+//     of dimensionless indices can overrule: when the query's strongest line among BPFI,
+//     BPFO and 2×BSF stands out (its ratio is at least `envelope_line_min_ratio`, at least
+//     the largest such ratio of any healthy row of the build — the noise ceiling measured on
+//     healthy signals — and at least `envelope_line_dominance` times each of the other two)
+//     and the nearest row's location is another one, the line decides: the nearest row of the
+//     line's location gives location, width and code, and the confidence is multiplied by
+//     `envelope_override_confidence_factor` (the evidence disagreed). `envelope_overridden` in
+//     the result says that this happened.
+//  5. Confidence. With d1 the best distance and d2 the best distance among rows of ANY OTHER
 //     location, confidence = 1 − d1 / d2, in [0, 1]: 1 when the query sits on a row and far
 //     from every other location, 0 when another location is as close. A build with a single
 //     location gives confidence 1 when d1 = 0 and 1 / (1 + d1) otherwise.
@@ -56,6 +66,16 @@ struct MatcherOptions {
   // Envelope ratios are floored at this before the log transform (a ratio is ≥ 0; a chain
   // that found nothing reports ~1).
   double envelope_floor = 1e-3;
+  // Envelope arbitration (see the file comment, step 4). A line ratio is the line's peak over
+  // the median of its local background (envelope.h): for a noise-only squared envelope the
+  // bins are ~exponential, and the best of the few bins searched lies ~3 medians up (CWRU's
+  // healthy baseline gives 1.8–2.6), so 6 is a line, not noise. 0 turns arbitration off.
+  double envelope_line_min_ratio = 6.0;
+  // The line must exceed each of the other two families by this factor: harmonics of BPFO and
+  // BPFI nearly coincide (3·BPFO lies 0.7 % from 2·BPFI), so a real BPFI train lifts BPFO too.
+  double envelope_line_dominance = 1.5;
+  // Confidence is multiplied by this when the line overrules the nearest row, in [0, 1].
+  double envelope_override_confidence_factor = 0.5;
   bool IsValid(std::string* error) const;
 };
 
@@ -75,6 +95,8 @@ struct MatchResult {
   double range_upper_mm = 0;
   double distance = 0;    // RMS z-score distance to the nearest row (dimensionless)
   double confidence = 0;  // in [0, 1], see the file comment
+  // True when the envelope line overruled the nearest row's location (file comment, step 4).
+  bool envelope_overridden = false;
   // Best distance among rows of each location, indexed by static_cast<int>(Location) − 1
   // (none, inner, outer, ball); +infinity where the searched conditions have no such row.
   std::array<double, 4> best_distance_by_location{};
@@ -112,6 +134,8 @@ class Matcher {
   MatcherOptions options_;
   FeatureVector mean_{};
   FeatureVector inv_scale_{};  // 1/σ, or 0 for a constant feature
+  // Largest BPFO, BPFI or 2×BSF ratio over the build's healthy rows (0 without any).
+  double healthy_line_ceiling_ = 0;
   // Normalised (transformed, z-scored) features of every row, per condition, row-major.
   std::vector<std::vector<double>> normalised_;
 };

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <limits>
 #include <thread>
+#include <utility>
 
 namespace bdx {
 namespace {
@@ -283,6 +284,84 @@ TEST(Matcher, ConcurrentMatchesAgreeWithSerialOnes) {
   }
   for (auto& th : threads) th.join();
   for (int n : mismatches) EXPECT_EQ(n, 0);
+}
+
+// Envelope arbitration (matcher.h, step 4): a query whose indices sit on an outer-race row but
+// whose envelope shows a dominant BPFI line is diagnosed inner race, with lowered confidence.
+ConditionRows ArbitrationCondition(const RangeTable& t) {
+  ConditionRows c;
+  c.condition.id = 1;
+  c.condition.shaft_speed_rpm = 1797;
+  FeatureVector healthy{}, inner{}, outer{};
+  for (int k = 0; k < kIndexFeatureCount; ++k) {
+    healthy[k] = 1.0 + 0.1 * k;
+    inner[k] = 3.0 + 0.2 * k;
+    outer[k] = 5.0 - 0.3 * k;
+  }
+  for (int k = kIndexFeatureCount; k < kRowFeatureCount; ++k) healthy[k] = inner[k] = outer[k] = 2;
+  // BPFO, BPFI: the inner row has a clean BPFI line, the outer row both lines alike.
+  inner[kIndexFeatureCount] = 2;
+  inner[kIndexFeatureCount + 1] = 40;
+  outer[kIndexFeatureCount] = 8;
+  outer[kIndexFeatureCount + 1] = 8;
+  AddRow(&c, Location::kNone, 0, t, healthy);
+  AddRow(&c, Location::kInnerRace, 0.3, t, inner);
+  AddRow(&c, Location::kOuterRace, 0.15, t, outer);
+  return c;
+}
+
+TEST(Matcher, DominantEnvelopeLineOverrulesIndicesAndLowersConfidence) {
+  const RangeTable t = RangeTable::PaperDefault();
+  const ConditionRows c = ArbitrationCondition(t);
+  FeatureVector q{};
+  for (int k = 0; k < kRowFeatureCount; ++k) q[k] = c.row(2)[k];  // the outer row ...
+  q[kIndexFeatureCount] = 5;                                      // ... BPFO 5,
+  q[kIndexFeatureCount + 1] = 12;                                 // BPFI 12: dominant
+  Indices idx;
+  EnvelopeEvidence env;
+  SplitFeatures(q.data(), &idx, &env);
+
+  MatcherOptions off;
+  off.envelope_line_min_ratio = 0;
+  MatchResult plain, arbitrated;
+  ASSERT_TRUE(Matcher(MakeBuild({c}), off)
+                  .Match(idx, env, {1797, NAN, MatchMode::kIndicesAndEnvelope}, &plain)
+                  .ok());
+  EXPECT_EQ(plain.location, Location::kOuterRace);
+  EXPECT_FALSE(plain.envelope_overridden);
+
+  Matcher m(MakeBuild({c}));
+  ASSERT_TRUE(m.Match(idx, env, {1797, NAN, MatchMode::kIndicesAndEnvelope}, &arbitrated).ok());
+  EXPECT_EQ(arbitrated.location, Location::kInnerRace);
+  EXPECT_TRUE(arbitrated.envelope_overridden);
+  EXPECT_DOUBLE_EQ(arbitrated.width_mm, 0.3);
+  EXPECT_EQ(arbitrated.range_code, 3);
+  EXPECT_LE(arbitrated.confidence, MatcherOptions().envelope_override_confidence_factor);
+  EXPECT_GT(arbitrated.distance, plain.distance);  // the inner row is farther in features
+
+  // The paper mode never looks at the envelope.
+  MatchResult paper;
+  ASSERT_TRUE(m.Match(idx, env, {1797, NAN, MatchMode::kPaper}, &paper).ok());
+  EXPECT_EQ(paper.location, Location::kOuterRace);
+  EXPECT_FALSE(paper.envelope_overridden);
+}
+
+TEST(Matcher, LineBelowThresholdOrNotDominantLeavesTheNearestRow) {
+  const RangeTable t = RangeTable::PaperDefault();
+  Matcher m(MakeBuild({ArbitrationCondition(t)}));
+  for (const auto& [bpfo, bpfi] : {std::pair{2.0, 5.0}, std::pair{9.0, 12.0}}) {
+    FeatureVector q{};
+    for (int k = 0; k < kRowFeatureCount; ++k) q[k] = m.build().conditions()[0].row(2)[k];
+    q[kIndexFeatureCount] = bpfo;
+    q[kIndexFeatureCount + 1] = bpfi;
+    Indices idx;
+    EnvelopeEvidence env;
+    SplitFeatures(q.data(), &idx, &env);
+    MatchResult r;
+    ASSERT_TRUE(m.Match(idx, env, {1797, NAN, MatchMode::kIndicesAndEnvelope}, &r).ok());
+    EXPECT_EQ(r.location, Location::kOuterRace) << "BPFO " << bpfo << " BPFI " << bpfi;
+    EXPECT_FALSE(r.envelope_overridden);
+  }
 }
 
 }  // namespace

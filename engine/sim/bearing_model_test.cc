@@ -295,8 +295,10 @@ TEST(BearingSimulator, EnergyIsConservedWhenNearlyStatic) {
 
 // Energy of the defect's contribution (defective minus healthy record, same step) for
 // outer-race pits of one depth and growing width.
-std::vector<double> DefectEnergies(const std::vector<double>& widths_mm, double duration_s) {
+std::vector<double> DefectEnergies(const std::vector<double>& widths_mm, double duration_s,
+                                   double radial_load_n = 0) {
   SimulationRequest r = Request6205(duration_s);
+  r.radial_load_n = radial_load_n;
   // One step for all runs (the narrowest defect's) so the healthy reference subtracts
   // exactly.
   SimulationRequest narrow = r;
@@ -339,6 +341,27 @@ TEST(BearingSimulator, WidePitsKeepImpactEnergyOfTheSameOrder) {
     EXPECT_GT(e[i], 0.2 * e[0]) << "width " << widths[i] << " mm";
     EXPECT_LT(e[i], 5.0 * e[0]) << "width " << widths[i] << " mm";
   }
+}
+
+// Why the growth stops near 0.5 mm under the rotor weight alone. The geometric drop is right
+// (l²/(8 R_x) with R_x the rolling-direction effective radius, 1/R_x = 1/R_b ∓ 1/R_race; it
+// keeps growing to ≈ 0.1 mm at l = 2 mm, far below the 0.2794 mm depth). What the contact
+// feels is bounded by the ball's static Hertz approach: once the pit's gap exceeds it
+// (≈ 1.3 µm for the ≈ 12 N of the most loaded ball under a 2.5 kg rotor), the ball is fully
+// unloaded, the shaft — held by the other balls — does not follow it down, and the ball's own
+// push into the pit (centrifugal ≈ 0.2 N) moves it only a few µm during the passage. The exit
+// impact then comes from re-contact at the gap equal to that approach, whatever the width.
+// A heavier radial load deepens the approach (∝ Q^(2/3)), so the growth must go on to wider
+// pits: this checks that the saturation is the contact's, not a geometric limit.
+TEST(BearingSimulator, HeavierRadialLoadMovesImpactSaturationToWiderPits) {
+  const std::vector<double> widths = {0.3, 0.5, 0.7};
+  const std::vector<double> light = DefectEnergies(widths, 0.1, 0);
+  const std::vector<double> heavy = DefectEnergies(widths, 0.1, 2000);
+  // Under the rotor weight alone the energy has saturated (then interferes) past 0.5 mm ...
+  EXPECT_LT(light[2], light[1]);
+  // ... with 2 kN of radial load it still grows over the same widths.
+  EXPECT_GT(heavy[1], 1.5 * heavy[0]);
+  EXPECT_GT(heavy[2], 1.5 * heavy[1]);
 }
 
 TEST(BearingSimulator, NegligiblyShallowPitKeepsTheBaseStepAndBarelyChangesTheSignal) {

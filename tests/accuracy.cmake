@@ -1,0 +1,16 @@
+# Diagnosis accuracy on the real CWRU recordings (label realdata): the shipped default database
+# with the in-process feature chain and matcher. The aggregation is diagctl's own
+# (client/evaluation.cc and its two pure helpers), compiled in so that the test needs no gRPC.
+if(TARGET bdx_io AND TARGET bdx_db AND TARGET bdx_dsp)
+  get_filename_component(bdx_acc_repo_root "${CMAKE_CURRENT_LIST_DIR}/.." ABSOLUTE)
+  bdx_add_test(accuracy_cwru_test
+    SOURCES ${CMAKE_CURRENT_LIST_DIR}/accuracy_cwru_test.cc
+            ${bdx_acc_repo_root}/client/evaluation.cc
+            ${bdx_acc_repo_root}/client/json_writer.cc
+            ${bdx_acc_repo_root}/client/windowing.cc
+    LIBS bdx_db bdx_dsp bdx_io
+    LABELS realdata)
+  if(TARGET accuracy_cwru_test)
+    target_compile_definitions(accuracy_cwru_test PRIVATE BDX_SOURCE_DIR="${bdx_acc_repo_root}")
+  endif()
+endif()

@@ -1,0 +1,317 @@
+// Diagnosis accuracy of the shipped default database on the real CWRU recordings (DESIGN §4),
+// measured in-process: deploy/default.db (engine/db Build + Matcher) against every file of the
+// manifest, cut into 1-s non-overlapping windows, through the FeatureExtractor and the matcher
+// in both modes. Aggregation is client/evaluation.h, the same code as `diagctl evaluate`.
+//
+// Printed per mode: per-class location accuracy (window and file-majority), range-code
+// accuracy and mean absolute width error among correctly located fault windows, healthy
+// false-alarm rate, the confusion matrix, the same split by motor load (0 hp / 1 hp), and the
+// envelope line ratios per class (the evidence the method sees).
+//
+// The assertions are a regression guard: the levels the shipped database reached when it was
+// generated, less a small margin. They are not targets; regenerate the database and re-measure
+// before raising or lowering them.
+//
+// BEARINGDX_ACCURACY_DB=PATH evaluates another database file instead (experiments); the guard
+// is then reported but not asserted.
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <map>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "client/evaluation.h"
+#include "client/windowing.h"
+#include "engine/core/bearing.h"
+#include "engine/db/build.h"
+#include "engine/db/database.h"
+#include "engine/db/matcher.h"
+#include "engine/dsp/features.h"
+#include "engine/io/manifest.h"
+#include "engine/io/signal_file.h"
+#include "tests/cwru_data.h"
+
+#ifndef BDX_SOURCE_DIR
+#error "BDX_SOURCE_DIR must name the repository root"
+#endif
+
+namespace bdx {
+namespace {
+
+namespace fs = std::filesystem;
+
+constexpr double kWindowS = 1.0;
+
+// Features of one window, extracted once and matched in both modes.
+struct WindowFeatures {
+  Features features;
+  double rpm = 0;
+};
+
+struct FileFeatures {
+  ManifestEntry entry;
+  std::vector<WindowFeatures> windows;
+  int64_t failed = 0;
+};
+
+const char* ClassName(Location l) {
+  switch (l) {
+    case Location::kNone:
+      return "normal";
+    case Location::kInnerRace:
+      return "inner";
+    case Location::kOuterRace:
+      return "outer";
+    case Location::kBall:
+      return "ball";
+    default:
+      return "?";
+  }
+}
+
+// Runs every manifest file through the feature chain once (the slow part).
+std::vector<FileFeatures> ExtractAll(const std::vector<ManifestEntry>& manifest) {
+  BearingGeometry bearing;
+  EXPECT_TRUE(FindBearing("6205-2RS", &bearing).ok());
+  FeatureExtractor fx;
+  std::vector<FileFeatures> out;
+  for (const ManifestEntry& e : manifest) {
+    FileFeatures ff;
+    ff.entry = e;
+    ReadOptions ro;
+    ro.sample_rate_hz = e.sample_rate_hz;  // .mat files carry no rate: the manifest's
+    Recording rec;
+    const Status s = ReadSignalFile(testing::CwruFile(e.file), ro, &rec);
+    EXPECT_TRUE(s.ok()) << s.ToString();
+    if (!s.ok()) continue;
+    const double rpm = rec.shaft_speed_rpm > 0 ? rec.shaft_speed_rpm : e.rpm;
+    for (const WindowSpan& w : CutWindows(rec.samples_g.size(), rec.sample_rate_hz, kWindowS)) {
+      WindowFeatures wf;
+      wf.rpm = rpm;
+      const Status st = fx.Extract(rec.samples_g.data() + w.start, w.length, rec.sample_rate_hz,
+                                   rpm, bearing, &wf.features);
+      EXPECT_TRUE(st.ok()) << e.file << ": " << st.ToString();
+      if (st.ok()) {
+        ff.windows.push_back(wf);
+      } else {
+        ++ff.failed;
+      }
+    }
+    out.push_back(std::move(ff));
+  }
+  return out;
+}
+
+// Evaluates one mode; `load_hp` < 0 takes every file, else only files at that load.
+Evaluation Evaluate(const Matcher& matcher, const std::vector<FileFeatures>& files, MatchMode mode,
+                    double load_hp) {
+  Evaluation ev;
+  for (const FileFeatures& f : files) {
+    if (load_hp >= 0 && f.entry.load_hp != load_hp) continue;
+    int truth_code = 0;
+    if (f.entry.location != Location::kNone) {
+      RangeCode rc;
+      const Status s = matcher.build().range_table().CodeForWidth(f.entry.width_mm, &rc);
+      EXPECT_TRUE(s.ok()) << s.ToString();
+      truth_code = rc.code;
+    }
+    std::vector<WindowOutcome> outcomes;
+    int64_t failed = f.failed;
+    for (const WindowFeatures& w : f.windows) {
+      MatchQuery q;
+      q.shaft_speed_rpm = w.rpm;
+      q.mode = mode;
+      MatchResult r;
+      const Status s = matcher.Match(w.features, q, &r);
+      EXPECT_TRUE(s.ok()) << s.ToString();
+      if (!s.ok()) {
+        ++failed;
+        continue;
+      }
+      outcomes.push_back({r.location, r.range_code, r.width_mm});
+    }
+    ev.AddFile(f.entry.file, f.entry.location, f.entry.width_mm, truth_code, outcomes, failed);
+  }
+  return ev;
+}
+
+// Geometric mean of the envelope line ratios per class: what the envelope evidence shows.
+void PrintEnvelopeEvidence(const std::vector<FileFeatures>& files) {
+  struct Sum {
+    double bpfo = 0, bpfi = 0, side = 0, bsf2 = 0;
+    int n = 0;
+  };
+  std::map<int, Sum> by_class;
+  for (const FileFeatures& f : files) {
+    Sum& s = by_class[static_cast<int>(f.entry.location)];
+    for (const WindowFeatures& w : f.windows) {
+      const EnvelopeEvidence& e = w.features.envelope;
+      s.bpfo += std::log(std::max(e.bpfo, 1e-3));
+      s.bpfi += std::log(std::max(e.bpfi, 1e-3));
+      s.side += std::log(std::max(e.bpfi_sidebands, 1e-3));
+      s.bsf2 += std::log(std::max(e.bsf2, 1e-3));
+      ++s.n;
+    }
+  }
+  std::printf(
+      "envelope line ratios (geometric mean over windows): class BPFO BPFI BPFI±fr 2xBSF\n");
+  for (const auto& [loc, s] : by_class) {
+    if (s.n == 0) continue;
+    std::printf("  %-6s %7.2f %7.2f %7.2f %7.2f  (%d windows)\n",
+                ClassName(static_cast<Location>(loc)), std::exp(s.bpfo / s.n),
+                std::exp(s.bpfi / s.n), std::exp(s.side / s.n), std::exp(s.bsf2 / s.n), s.n);
+  }
+}
+
+// Median of the six indices per class for the recordings and per location for the build's
+// rows: how far the simulated signatures sit from the measured ones (the fidelity gap).
+void PrintIndexComparison(const std::vector<FileFeatures>& files, const Build& build) {
+  auto median = [](std::vector<double> v) {
+    if (v.empty()) return std::nan("");
+    std::nth_element(v.begin(), v.begin() + v.size() / 2, v.end());
+    return v[v.size() / 2];
+  };
+  std::printf("median indices: impulse margin meanfreq skew kurt rmsratio\n");
+  for (Location l :
+       {Location::kNone, Location::kInnerRace, Location::kOuterRace, Location::kBall}) {
+    std::array<std::vector<double>, Indices::kCount> rec, sim;
+    for (const FileFeatures& f : files) {
+      if (f.entry.location != l) continue;
+      for (const WindowFeatures& w : f.windows) {
+        const auto a = w.features.indices.AsArray();
+        for (int k = 0; k < Indices::kCount; ++k) rec[k].push_back(a[k]);
+      }
+    }
+    for (const ConditionRows& c : build.conditions()) {
+      for (size_t i = 0; i < c.size(); ++i) {
+        if (c.location[i] != l) continue;
+        for (int k = 0; k < Indices::kCount; ++k) sim[k].push_back(c.row(i)[k]);
+      }
+    }
+    for (int which = 0; which < 2; ++which) {
+      std::printf("  %-6s %-10s", ClassName(l), which == 0 ? "recorded" : "simulated");
+      for (int k = 0; k < Indices::kCount; ++k)
+        std::printf(" %8.3f", median(which == 0 ? rec[k] : sim[k]));
+      std::printf("\n");
+    }
+  }
+}
+
+const char* ModeName(MatchMode m) {
+  return m == MatchMode::kPaper ? "paper (6 indices)" : "indices+envelope (12 features)";
+}
+
+// Levels the shipped database reached (see the file comment), as fractions / mm.
+struct Guard {
+  double overall_window_accuracy;  // at least
+  double inner_window_accuracy;    // at least
+  double outer_window_accuracy;    // at least
+  double range_code_accuracy;      // at least
+  double mean_width_error_mm;      // at most
+};
+
+class AccuracyCwru : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    if (!testing::CwruAvailable()) return;
+    std::vector<ManifestEntry> manifest;
+    const Status ms = ReadManifest(testing::CwruFile("MANIFEST.tsv"), &manifest);
+    ASSERT_TRUE(ms.ok()) << ms.ToString();
+    files_ = new std::vector<FileFeatures>(ExtractAll(manifest));
+  }
+  static void TearDownTestSuite() {
+    delete files_;
+    files_ = nullptr;
+  }
+
+  void SetUp() override {
+    BDX_REQUIRE_CWRU();
+    ASSERT_NE(files_, nullptr);
+    const char* env = std::getenv("BEARINGDX_ACCURACY_DB");
+    custom_db_ = env && *env;
+    const fs::path source =
+        custom_db_ ? fs::path(env) : fs::path(BDX_SOURCE_DIR) / "deploy" / "default.db";
+    ASSERT_TRUE(fs::exists(source)) << source << " is missing";
+    // A private copy: opening must not touch the shipped file.
+    copy_ = fs::path(::testing::TempDir()) / ("bdx_accuracy_" + std::to_string(::getpid()) + ".db");
+    fs::copy_file(source, copy_, fs::copy_options::overwrite_existing);
+    DatabaseOptions o;
+    o.create_if_missing = false;
+    const Status s = Database::Open(copy_.string(), o, &db_);
+    ASSERT_TRUE(s.ok()) << s.ToString();
+    std::shared_ptr<const Build> build;
+    const Status bs = Build::LoadActive(db_.get(), "6205-2RS", &build);
+    ASSERT_TRUE(bs.ok()) << bs.ToString();
+    std::printf("database %s: build %s, %zu rows, %zu conditions\n", source.c_str(),
+                build->version().c_str(), build->row_count(), build->conditions().size());
+    matcher_ = std::make_unique<Matcher>(build);
+  }
+  void TearDown() override {
+    matcher_.reset();
+    db_.reset();
+    if (!copy_.empty()) fs::remove(copy_);
+  }
+
+  void Check(MatchMode mode, const Guard& guard) {
+    const Evaluation all = Evaluate(*matcher_, *files_, mode, -1);
+    std::printf("==== %s, all files ====\n%s\n", ModeName(mode), all.ToText().c_str());
+    for (double hp : {0.0, 1.0}) {
+      const Evaluation part = Evaluate(*matcher_, *files_, mode, hp);
+      std::printf(
+          "---- %s, %g hp fault files only: overall %.1f%%, inner %.1f%%, outer %.1f%%, "
+          "ball %.1f%%, code %.1f%%, width err %.3f mm\n",
+          ModeName(mode), hp, 100 * part.OverallWindowAccuracy(),
+          100 * part.WindowAccuracy(Location::kInnerRace),
+          100 * part.WindowAccuracy(Location::kOuterRace),
+          100 * part.WindowAccuracy(Location::kBall), 100 * part.RangeCodeAccuracy(),
+          part.MeanWidthErrorMm());
+    }
+    RecordProperty("overall_window_accuracy", std::to_string(all.OverallWindowAccuracy()));
+    EXPECT_EQ(all.FailedWindows(), 0);
+    if (custom_db_) {
+      std::printf("(BEARINGDX_ACCURACY_DB set: regression guard not asserted)\n");
+      return;
+    }
+    auto at_least = [](double v, double) { return std::isfinite(v) ? v : 0.0; };
+    EXPECT_GE(at_least(all.OverallWindowAccuracy(), 0), guard.overall_window_accuracy);
+    EXPECT_GE(at_least(all.WindowAccuracy(Location::kInnerRace), 0), guard.inner_window_accuracy);
+    EXPECT_GE(at_least(all.WindowAccuracy(Location::kOuterRace), 0), guard.outer_window_accuracy);
+    EXPECT_GE(at_least(all.RangeCodeAccuracy(), 0), guard.range_code_accuracy);
+    const double werr = all.MeanWidthErrorMm();
+    EXPECT_TRUE(std::isfinite(werr));
+    EXPECT_LE(werr, guard.mean_width_error_mm);
+  }
+
+  static std::vector<FileFeatures>* files_;
+  bool custom_db_ = false;
+  fs::path copy_;
+  std::unique_ptr<Database> db_;
+  std::unique_ptr<Matcher> matcher_;
+};
+
+std::vector<FileFeatures>* AccuracyCwru::files_ = nullptr;
+
+TEST_F(AccuracyCwru, EnvelopeModeHoldsMeasuredAccuracy) {
+  PrintEnvelopeEvidence(*files_);
+  PrintIndexComparison(*files_, matcher_->build());
+  // Measured with deploy/default.db 6205-2RS-20261214T121724Z: overall 68.7 %, inner 100 %,
+  // outer 78.3 %, code 18.4 %, width error 0.231 mm. Margin ≈ 3 windows per class (the
+  // pipeline is deterministic; the margin absorbs floating-point differences across builds).
+  Check(MatchMode::kIndicesAndEnvelope, Guard{0.64, 0.95, 0.72, 0.12, 0.27});
+}
+
+TEST_F(AccuracyCwru, PaperModeHoldsMeasuredAccuracy) {
+  // Measured: overall 35.2 %, inner 5.0 %, outer 65.0 %, code 9.4 %, width error 0.184 mm.
+  Check(MatchMode::kPaper, Guard{0.30, 0.0, 0.58, 0.05, 0.23});
+}
+
+}  // namespace
+}  // namespace bdx
