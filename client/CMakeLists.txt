@@ -2,7 +2,7 @@
 add_library(bdx_client
   command_line.cc json_writer.cc rpc_client.cc windowing.cc evaluation.cc synthetic_window.cc
   recording_diagnosis.cc health_command.cc diagnose_command.cc db_command.cc
-  evaluate_command.cc bench_command.cc)
+  evaluate_command.cc bench_command.cc jobs_command.cc)
 target_link_libraries(bdx_client PUBLIC bdx_proto bdx_core bdx_io bdx_db gRPC::grpc++)
 
 add_executable(diagctl diagctl_main.cc)
@@ -22,3 +22,10 @@ endif()
 bdx_add_test(client_test
   SOURCES command_line_test.cc json_writer_test.cc windowing_test.cc evaluation_test.cc
   LIBS bdx_client LABELS unit)
+# `diagctl calibrate`: the simulator calibration on a healthy recording (needs bdx_sim).
+if(TARGET bdx_sim)
+  add_library(bdx_calibrate_command calibrate_command.cc)
+  target_link_libraries(bdx_calibrate_command PUBLIC bdx_client bdx_sim bdx_io bdx_core)
+  target_link_libraries(diagctl PRIVATE bdx_calibrate_command)
+  target_compile_definitions(diagctl PRIVATE BDX_HAVE_CALIBRATE_COMMAND=1)
+endif()

@@ -20,6 +20,8 @@ int RunDb(const ClientOptions& options, const Args& args, std::ostream& out, std
 int RunEvaluate(const ClientOptions& options, const Args& args, std::ostream& out,
                 std::ostream& err);
 int RunBench(const ClientOptions& options, const Args& args, std::ostream& out, std::ostream& err);
+int RunDbRegenerate(const ClientOptions& options, const Args& args, std::ostream& out,
+                    std::ostream& err);
 int RunJobs(const ClientOptions& options, const Args& args, std::ostream& out, std::ostream& err);
 
 }  // namespace bdx

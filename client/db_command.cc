@@ -1,4 +1,4 @@
-// diagctl db info|list|regenerate, diagctl jobs ...
+// diagctl db info|list (db regenerate and jobs: client/jobs_command.cc)
 #include <google/protobuf/util/time_util.h>
 
 #include <cstdio>
@@ -73,12 +73,6 @@ void PrintStatus(const pb::DatabaseStatus& d, std::ostream& out) {
   }
 }
 
-int NotImplemented(const std::string& what, std::ostream& err) {
-  err << "diagctl " << what
-      << ": not implemented yet (regeneration jobs arrive with the server's job manager)\n";
-  return kExitFailure;
-}
-
 }  // namespace
 
 int RunDb(const ClientOptions& options, const Args& args, std::ostream& out, std::ostream& err) {
@@ -88,7 +82,7 @@ int RunDb(const ClientOptions& options, const Args& args, std::ostream& out, std
       "db info [--version V] [--json]   the active build (or V): version, bearing, state,\n"
       "                                 conditions, rows, created\n"
       "db list [--json]                 every build in the server's database\n"
-      "db regenerate ...                start a regeneration job (not implemented yet)",
+      "db regenerate ...                start a regeneration job (db regenerate --help)",
       {}};
   if (args.empty() || args[0] == "--help" || args[0] == "-h") {
     (args.empty() ? err : out) << CommandUsage(kGroup);
@@ -96,17 +90,7 @@ int RunDb(const ClientOptions& options, const Args& args, std::ostream& out, std
   }
   const std::string sub = args[0];
   const Args rest(args.begin() + 1, args.end());
-  if (sub == "regenerate") {
-    for (const std::string& r : rest) {
-      if (r == "--help" || r == "-h") {
-        out << "usage: diagctl db regenerate --bearing B --widths START:STOP:STEP --rpm R1,R2,...\n"
-               "       [--locations inner,outer,ball] [--duration S] [--wait]\n\n"
-               "Not implemented yet: exits 1.\n";
-        return kExitOk;
-      }
-    }
-    return NotImplemented("db regenerate", err);
-  }
+  if (sub == "regenerate") return RunDbRegenerate(options, rest, out, err);
   if (sub != "info" && sub != "list") {
     err << "diagctl db: unknown subcommand '" << sub << "'\n" << CommandUsage(kGroup);
     return kExitUsage;
@@ -167,22 +151,6 @@ int RunDb(const ClientOptions& options, const Args& args, std::ostream& out, std
     }
   }
   return kExitOk;
-}
-
-int RunJobs(const ClientOptions& options, const Args& args, std::ostream& out, std::ostream& err) {
-  for (const std::string& r : args) {
-    if (r == "--help" || r == "-h") {
-      out << "usage: diagctl jobs list|get ID|watch ID|cancel ID\n\n"
-             "Regeneration jobs on the server. Not implemented yet: exits 1.\n";
-      return kExitOk;
-    }
-  }
-  if (args.empty() ||
-      (args[0] != "list" && args[0] != "get" && args[0] != "watch" && args[0] != "cancel")) {
-    err << "usage: diagctl jobs list|get ID|watch ID|cancel ID\n";
-    return kExitUsage;
-  }
-  return NotImplemented("jobs " + args[0], err);
 }
 
 }  // namespace bdx

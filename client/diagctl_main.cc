@@ -15,6 +15,9 @@
 #ifdef BDX_HAVE_SIMULATE_COMMAND
 #include "client/simulate_command.h"
 #endif
+#ifdef BDX_HAVE_CALIBRATE_COMMAND
+#include "client/calibrate_command.h"
+#endif
 
 namespace {
 
@@ -26,11 +29,12 @@ const char kUsage[] =
     "  health                      is diagd serving?\n"
     "  diagnose FILE...            diagnose recordings (.mat/.csv/.wav), window by window\n"
     "  db info|list                the server's database builds\n"
-    "  db regenerate ...           start a database regeneration job (not implemented yet)\n"
+    "  db regenerate ...           start a database regeneration job (--wait: follow it)\n"
     "  evaluate MANIFEST.tsv       accuracy over a labelled set of recordings\n"
     "  bench                       load generator: windows/s and latency percentiles\n"
     "  simulate ...                run the bearing simulator locally (no server)\n"
-    "  jobs list|get|watch|cancel  regeneration jobs (not implemented yet)\n"
+    "  calibrate FILE              fit the simulator to a healthy recording (local)\n"
+    "  jobs list|get|watch|cancel  regeneration jobs: list, describe, follow, cancel\n"
     "\n"
     "global flags:\n"
     "  --server HOST:PORT   diagd address (default 127.0.0.1:50051; env BEARINGDX_SERVER)\n"
@@ -110,6 +114,14 @@ int main(int argc, char** argv) {
   if (command == "evaluate") return bdx::RunEvaluate(options, args, std::cout, std::cerr);
   if (command == "bench") return bdx::RunBench(options, args, std::cout, std::cerr);
   if (command == "jobs") return bdx::RunJobs(options, args, std::cout, std::cerr);
+  if (command == "calibrate") {
+#ifdef BDX_HAVE_CALIBRATE_COMMAND
+    return bdx::RunCalibrateCommand(args, std::cout, std::cerr);
+#else
+    std::cerr << "diagctl calibrate: this build has no simulator\n";
+    return bdx::kExitFailure;
+#endif
+  }
   if (command == "simulate") {
 #ifdef BDX_HAVE_SIMULATE_COMMAND
     using namespace bdx;  // NOLINT: found whether it is declared in bdx or globally

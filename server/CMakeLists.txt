@@ -18,3 +18,5 @@ bdx_add_test(server_options_test SOURCES options_test.cc LIBS bdx_server LABELS 
 bdx_add_test(server_validation_test SOURCES validation_test.cc LIBS bdx_server LABELS unit)
 bdx_add_test(server_extractor_pool_test SOURCES extractor_pool_test.cc LIBS bdx_server
              LABELS unit)
+bdx_add_test(server_regeneration_request_test SOURCES regeneration_request_test.cc
+             LIBS bdx_server LABELS unit)

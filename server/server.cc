@@ -12,9 +12,9 @@
 #include <fstream>
 #include <sstream>
 
+#include "engine/db/build_generator.h"
 #include "server/database_registry.h"
 #include "server/diagnosis_service.h"
-#include "engine/db/build_generator.h"
 #include "server/extractor_pool.h"
 #include "server/job_manager.h"
 #include "server/metrics.h"

@@ -34,7 +34,8 @@ class DiagServer {
   ~DiagServer();
 
   // Creates --db from --default-db when missing, opens it, loads the active builds, starts
-  // serving, then resumes the regeneration jobs a previous process left running. Health is SERVING only when a build is loaded. Errors name the flag at fault.
+  // serving, then resumes the regeneration jobs a previous process left running. Health is SERVING
+  // only when a build is loaded. Errors name the flag at fault.
   Status Start(const ServerOptions& options);
   // The bound gRPC port (useful with port 0).
   int port() const { return port_; }

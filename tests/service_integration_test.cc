@@ -318,12 +318,20 @@ TEST_F(ServiceTest, DatabaseStatusDescribesTheLoadedBuild) {
   EXPECT_EQ(stub_->GetDatabaseStatus(&ctx3, unknown, &st).error_code(), StatusCode::NOT_FOUND);
 }
 
-TEST_F(ServiceTest, DatabaseAdminIsDeclaredButUnimplemented) {
+TEST_F(ServiceTest, DatabaseAdminAnswersWithNoJobsAndNamesAnUnknownJob) {
   auto admin = pb::DatabaseAdmin::NewStub(channel_);
   grpc::ClientContext ctx;
   pb::ListJobsResponse resp;
   grpc::Status s = admin->ListJobs(&ctx, pb::ListJobsRequest(), &resp);
-  EXPECT_EQ(s.error_code(), StatusCode::UNIMPLEMENTED);
+  EXPECT_TRUE(s.ok()) << s.error_message();
+  EXPECT_EQ(resp.jobs_size(), 0);
+  grpc::ClientContext ctx2;
+  pb::GetJobRequest get;
+  get.set_id("42");
+  pb::Job job;
+  s = admin->GetJob(&ctx2, get, &job);
+  EXPECT_EQ(s.error_code(), StatusCode::NOT_FOUND);
+  EXPECT_NE(s.error_message().find("42"), std::string::npos) << s.error_message();
 }
 
 TEST_F(ServiceTest, ManyConcurrentClientsGetTheSameAnswerAsOne) {
@@ -433,11 +441,11 @@ TEST_F(ServiceTest, DiagctlExitCodesSeparateUsageFailureAndUnreachable) {
   r = RunCommand(BDX_DIAGCTL_PATH, {"--server", "127.0.0.1:1", "--timeout-s", "1", "health"},
                  dir_->path());
   EXPECT_EQ(r.exit_code, 3) << r.err;
-  // Not implemented yet → 1.
-  EXPECT_EQ(
-      RunCommand(BDX_DIAGCTL_PATH, {"--server", diagd_->address(), "jobs", "list"}, dir_->path())
-          .exit_code,
-      1);
+  // A job that does not exist → 1.
+  EXPECT_EQ(RunCommand(BDX_DIAGCTL_PATH, {"--server", diagd_->address(), "jobs", "get", "999"},
+                       dir_->path())
+                .exit_code,
+            1);
 }
 
 // ---- separate servers: first start from the default database, shutdown under load --------
@@ -592,7 +600,7 @@ TEST(ServiceSecurity, AdminTokenGuardsDatabaseAdminButNotDiagnosis) {
   EXPECT_EQ(call(nullptr), StatusCode::UNAUTHENTICATED);
   EXPECT_EQ(call("Basic abc"), StatusCode::UNAUTHENTICATED);
   EXPECT_EQ(call("Bearer wrong-token!"), StatusCode::PERMISSION_DENIED);
-  EXPECT_EQ(call("Bearer s3cret-token"), StatusCode::UNIMPLEMENTED);  // past the auth check
+  EXPECT_EQ(call("Bearer s3cret-token"), StatusCode::OK);  // past the auth check
   // Diagnosis needs no token.
   CommandResult r =
       RunCommand(BDX_DIAGCTL_PATH, {"--server", diagd.address(), "db", "info"}, dir.path());

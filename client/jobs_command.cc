@@ -1,0 +1,413 @@
+// diagctl db regenerate and diagctl jobs list|get|watch|cancel: regeneration jobs on diagd
+// (bearingdx.v1.DatabaseAdmin).
+#include <google/protobuf/util/time_util.h>
+
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <sstream>
+
+#include "bearingdx/v1/database_admin.grpc.pb.h"
+#include "bearingdx/v1/diagnosis.grpc.pb.h"
+#include "client/command_line.h"
+#include "client/commands.h"
+#include "client/json_writer.h"
+
+namespace bdx {
+namespace {
+
+namespace pb = bearingdx::v1;
+
+std::string JobStateName(pb::JobState s) {
+  switch (s) {
+    case pb::JOB_STATE_QUEUED:
+      return "queued";
+    case pb::JOB_STATE_RUNNING:
+      return "running";
+    case pb::JOB_STATE_SUCCEEDED:
+      return "succeeded";
+    case pb::JOB_STATE_FAILED:
+      return "failed";
+    case pb::JOB_STATE_CANCELLED:
+      return "cancelled";
+    default:
+      return "unspecified";
+  }
+}
+
+bool JobEnded(const pb::Job& j) {
+  return j.state() == pb::JOB_STATE_SUCCEEDED || j.state() == pb::JOB_STATE_FAILED ||
+         j.state() == pb::JOB_STATE_CANCELLED;
+}
+
+std::string Time(const google::protobuf::Timestamp& t, bool has) {
+  return has ? google::protobuf::util::TimeUtil::ToString(t) : "";
+}
+
+std::string JobJson(const pb::Job& j) {
+  return JsonObject()
+      .Add("id", j.id())
+      .Add("state", JobStateName(j.state()))
+      .Add("rows_done", static_cast<int64_t>(j.rows_done()))
+      .Add("rows_total", static_cast<int64_t>(j.rows_total()))
+      .Add("rows_per_second", j.rows_per_second())
+      .Add("eta_s", j.eta_s())
+      .Add("database_version", j.database_version())
+      .Add("bearing", j.request().bearing())
+      .Add("error", j.error_message())
+      .Add("created", Time(j.created(), j.has_created()))
+      .Add("finished", Time(j.finished(), j.has_finished()))
+      .str();
+}
+
+void PrintJob(const pb::Job& j, std::ostream& out) {
+  out << "job:       " << j.id() << "\n"
+      << "state:     " << JobStateName(j.state()) << "\n"
+      << "rows:      " << j.rows_done() << " of " << j.rows_total() << "\n";
+  if (j.state() == pb::JOB_STATE_RUNNING) {
+    out << "rate:      " << JsonNumber(j.rows_per_second()) << " rows/s, ETA "
+        << JsonNumber(j.eta_s()) << " s\n";
+  }
+  out << "build:     " << j.database_version() << "\n"
+      << "bearing:   " << j.request().bearing() << "\n"
+      << "created:   " << Time(j.created(), j.has_created()) << "\n";
+  if (j.has_finished()) out << "finished:  " << Time(j.finished(), true) << "\n";
+  if (!j.error_message().empty()) out << "error:     " << j.error_message() << "\n";
+}
+
+// "\r[#########...........]  12/40 rows  3.2 rows/s  ETA 9 s" on a terminal-like stream.
+void PrintProgressBar(const pb::Job& j, std::ostream& err) {
+  constexpr int kWidth = 30;
+  const double f = j.rows_total() > 0
+                       ? static_cast<double>(j.rows_done()) / static_cast<double>(j.rows_total())
+                       : 0.0;
+  const int filled = static_cast<int>(std::lround(f * kWidth));
+  char line[200];
+  std::snprintf(line, sizeof line, "\r[%s%s] %lld/%lld rows  %.2f rows/s  ETA %.0f s  %-9s",
+                std::string(static_cast<size_t>(filled), '#').c_str(),
+                std::string(static_cast<size_t>(kWidth - filled), '.').c_str(),
+                static_cast<long long>(j.rows_done()), static_cast<long long>(j.rows_total()),
+                j.rows_per_second(), j.eta_s(), JobStateName(j.state()).c_str());
+  err << line << std::flush;
+}
+
+// Follows a job to its end: a progress bar on `err` (or one JSON line per update on `out`).
+// Fills `last` with the final job. Returns the RPC status.
+grpc::Status Follow(pb::DatabaseAdmin::Stub* stub, const ClientOptions& options,
+                    const std::string& id, bool json, std::ostream& out, std::ostream& err,
+                    pb::Job* last) {
+  grpc::ClientContext context;
+  // No deadline: a job may run for hours; the stream ends when the job does.
+  if (!options.token.empty()) context.AddMetadata("authorization", "Bearer " + options.token);
+  pb::WatchJobRequest request;
+  request.set_id(id);
+  auto reader = stub->WatchJob(&context, request);
+  pb::Job job;
+  bool any = false;
+  while (reader->Read(&job)) {
+    any = true;
+    *last = job;
+    if (json) {
+      out << JobJson(job) << "\n" << std::flush;
+    } else {
+      PrintProgressBar(job, err);
+    }
+  }
+  if (any && !json) err << "\n";
+  return reader->Finish();
+}
+
+Status SplitList(const std::string& text, const std::string& flag, std::vector<std::string>* out) {
+  std::stringstream ss(text);
+  std::string item;
+  while (std::getline(ss, item, ',')) {
+    if (item.empty()) return Status::InvalidArgument("--" + flag + " '" + text + "': empty item");
+    out->push_back(item);
+  }
+  if (out->empty()) return Status::InvalidArgument("--" + flag + " is empty");
+  return Status::Ok();
+}
+
+Status ParseNumber(const std::string& text, const std::string& flag, double* out) {
+  char* end = nullptr;
+  *out = std::strtod(text.c_str(), &end);
+  if (text.empty() || *end != '\0' || !std::isfinite(*out)) {
+    return Status::InvalidArgument("--" + flag + ": '" + text + "' is not a number");
+  }
+  return Status::Ok();
+}
+
+// Builds the request from the command line. InvalidArgument naming the flag.
+Status BuildRequest(const ParsedArgs& a, pb::StartRegenerationRequest* r) {
+  if (!a.Has("bearing")) return Status::InvalidArgument("--bearing B is required");
+  if (!a.Has("widths")) return Status::InvalidArgument("--widths START:STOP:STEP is required");
+  if (!a.Has("rpm")) return Status::InvalidArgument("--rpm R1,R2,... is required");
+  r->set_bearing(a.Get("bearing"));
+  // START:STOP:STEP or one width.
+  std::vector<double> w;
+  std::stringstream ss(a.Get("widths"));
+  std::string item;
+  while (std::getline(ss, item, ':')) {
+    double v = 0;
+    BDX_RETURN_IF_ERROR(ParseNumber(item, "widths", &v));
+    w.push_back(v);
+  }
+  if (w.size() == 1) w = {w[0], w[0], 1.0};
+  if (w.size() != 3) return Status::InvalidArgument("--widths must be START:STOP:STEP (mm)");
+  r->mutable_widths()->set_start_mm(w[0]);
+  r->mutable_widths()->set_stop_mm(w[1]);
+  r->mutable_widths()->set_step_mm(w[2]);
+  std::vector<std::string> items;
+  BDX_RETURN_IF_ERROR(SplitList(a.Get("rpm"), "rpm", &items));
+  for (const std::string& s : items) {
+    double v = 0;
+    BDX_RETURN_IF_ERROR(ParseNumber(s, "rpm", &v));
+    r->add_shaft_speed_rpm(v);
+  }
+  if (a.Has("locations")) {
+    items.clear();
+    BDX_RETURN_IF_ERROR(SplitList(a.Get("locations"), "locations", &items));
+    for (const std::string& s : items) {
+      if (s == "inner") {
+        r->add_locations(pb::LOCATION_INNER_RACE);
+      } else if (s == "outer") {
+        r->add_locations(pb::LOCATION_OUTER_RACE);
+      } else if (s == "ball") {
+        r->add_locations(pb::LOCATION_BALL);
+      } else {
+        return Status::InvalidArgument("--locations: '" + s + "' is not inner, outer or ball");
+      }
+    }
+  }
+  double v = 0;
+  BDX_RETURN_IF_ERROR(a.GetDouble("depth-mm", 0, 1e-6, 10, &v));
+  r->set_depth_mm(v);
+  BDX_RETURN_IF_ERROR(a.GetDouble("duration", 0, 1e-3, 60, &v));
+  r->set_duration_s(v);
+  BDX_RETURN_IF_ERROR(a.GetDouble("fs", 0, 1000, 1e6, &v));
+  r->set_sample_rate_hz(v);
+  if (a.Has("load-n")) {
+    BDX_RETURN_IF_ERROR(a.GetDouble("load-n", 0, 0, 1e7, &v));
+    r->add_radial_load_n(v);
+  }
+  BDX_RETURN_IF_ERROR(a.GetDouble("noise-g", 0, 0, 1e3, &v));
+  r->set_noise_g_rms(v);
+  int seed = 0;
+  BDX_RETURN_IF_ERROR(a.GetInt("seed", 0, 0, 2000000000, &seed));
+  r->set_seed(static_cast<uint64_t>(seed));
+  if (a.Has("healthy-rows")) {
+    int h = 0;
+    BDX_RETURN_IF_ERROR(a.GetInt("healthy-rows", 2, 0, 1000, &h));
+    r->set_healthy_rows(h);
+  }
+  r->set_version(a.Get("version"));
+  r->set_description(a.Get("description"));
+  r->set_activate(true);
+  if (a.Has("calibration")) {
+    std::ifstream in(a.Get("calibration"));
+    if (!in)
+      return Status::InvalidArgument("--calibration " + a.Get("calibration") + ": cannot read");
+    std::ostringstream text;
+    text << in.rdbuf();
+    r->set_calibration_json(text.str());
+  }
+  return Status::Ok();
+}
+
+const CommandSpec kRegenerateSpec = {
+    "db regenerate",
+    "--bearing B --widths START:STOP:STEP --rpm R1,R2,... [--locations inner,outer,ball]\n"
+    "       [--depth-mm H] [--duration S] [--wait] [flags]",
+    "Starts a regeneration job on diagd: simulates every (speed, location, width) point and\n"
+    "builds a new damage database, which becomes active when the job completes. Prints the\n"
+    "job id. With --wait, shows a progress bar on stderr until the job ends and exits 0 only\n"
+    "if the new build is active.",
+    {{"bearing", "B", "bearing designation, e.g. 6205-2RS (required)"},
+     {"widths", "START:STOP:STEP", "defect widths, mm, inclusive (required)"},
+     {"rpm", "R1,R2,...", "shaft speeds, rpm: one operating condition each (required)"},
+     {"locations", "L1,L2", "defect locations: inner,outer,ball [all three]"},
+     {"depth-mm", "H", "defect depth, mm [0.2794]"},
+     {"duration", "S", "simulated record per row, s [1]"},
+     {"fs", "HZ", "simulated sample rate, Hz [12000]"},
+     {"load-n", "N", "extra radial load, N [0]"},
+     {"noise-g", "G", "additive measurement noise, g RMS [0]"},
+     {"seed", "N", "base of the per-row seeds [1]"},
+     {"healthy-rows", "N", "healthy rows per condition [2]"},
+     {"version", "V", "the new build's version [<bearing>-<UTC time>]"},
+     {"calibration", "FILE", "calibration JSON (diagctl calibrate --out) stored with the build"},
+     {"description", "TEXT", "free text kept with the job"},
+     {"wait", "", "follow the job to its end (progress on stderr)"},
+     {"json", "", "JSON output (the job; with --wait one line per update)"}}};
+
+int Fail(const std::string& what, const grpc::Status& st, std::ostream& err) {
+  err << "diagctl " << what << ": " << FormatStatus(st) << "\n";
+  return ExitCodeForStatus(st);
+}
+
+}  // namespace
+
+int RunDbRegenerate(const ClientOptions& options, const Args& args, std::ostream& out,
+                    std::ostream& err) {
+  ParsedArgs a;
+  if (Status s = ParseCommandArgs(args, kRegenerateSpec, &a); !s.ok()) {
+    err << "diagctl db regenerate: " << s.message() << "\n";
+    return kExitUsage;
+  }
+  if (a.help()) {
+    out << CommandUsage(kRegenerateSpec);
+    return kExitOk;
+  }
+  pb::StartRegenerationRequest request;
+  if (Status s = BuildRequest(a, &request); !s.ok()) {
+    err << "diagctl db regenerate: " << s.message() << "\n";
+    return kExitUsage;
+  }
+  auto channel = MakeChannel(options);
+  if (!WaitReachable(channel.get(), options, err)) return kExitUnreachable;
+  auto stub = pb::DatabaseAdmin::NewStub(channel);
+  pb::Job job;
+  {
+    grpc::ClientContext context;
+    PrepareContext(&context, options);
+    grpc::Status st = stub->StartRegeneration(&context, request, &job);
+    if (!st.ok()) return Fail("db regenerate", st, err);
+  }
+  const bool json = a.Has("json");
+  if (!a.Has("wait")) {
+    if (json) {
+      out << JobJson(job) << "\n";
+    } else {
+      out << "job " << job.id() << " started: " << job.rows_total() << " rows\n";
+    }
+    return kExitOk;
+  }
+  if (!json) err << "job " << job.id() << ": " << job.rows_total() << " rows\n";
+  pb::Job last = job;
+  grpc::Status st = Follow(stub.get(), options, job.id(), json, out, err, &last);
+  if (!st.ok()) return Fail("db regenerate (watching job " + job.id() + ")", st, err);
+  if (last.state() != pb::JOB_STATE_SUCCEEDED) {
+    err << "diagctl db regenerate: job " << last.id() << " " << JobStateName(last.state())
+        << (last.error_message().empty() ? "" : ": " + last.error_message()) << "\n";
+    return kExitFailure;
+  }
+  // Success means the new build is the active one.
+  auto diag = pb::Diagnosis::NewStub(channel);
+  grpc::ClientContext context;
+  PrepareContext(&context, options);
+  pb::GetDatabaseStatusRequest status_request;
+  status_request.set_version(last.database_version());
+  pb::DatabaseStatus status;
+  st = diag->GetDatabaseStatus(&context, status_request, &status);
+  if (!st.ok()) return Fail("db regenerate (checking the new build)", st, err);
+  if (!status.active()) {
+    err << "diagctl db regenerate: job " << last.id() << " succeeded but build "
+        << last.database_version() << " is not active\n";
+    return kExitFailure;
+  }
+  if (!json) {
+    out << "build " << last.database_version() << " active: " << status.rows() << " rows\n";
+  }
+  return kExitOk;
+}
+
+int RunJobs(const ClientOptions& options, const Args& args, std::ostream& out, std::ostream& err) {
+  static const CommandSpec kGroup = {
+      "jobs",
+      "list|get ID|watch ID|cancel ID [--json]",
+      "Regeneration jobs on the server (started by 'diagctl db regenerate').\n"
+      "  jobs list [--json]        every job, newest first\n"
+      "  jobs get ID [--json]      one job: state, rows done/total, rate, ETA, build, error\n"
+      "  jobs watch ID [--json]    follow a job until it ends (progress bar on stderr, or one\n"
+      "                            JSON line per update); exit 0 only if it succeeded\n"
+      "  jobs cancel ID [--json]   stop a running job (the active build stays as it is)",
+      {}};
+  if (args.empty() || args[0] == "--help" || args[0] == "-h") {
+    (args.empty() ? err : out) << CommandUsage(kGroup);
+    return args.empty() ? kExitUsage : kExitOk;
+  }
+  const std::string sub = args[0];
+  if (sub != "list" && sub != "get" && sub != "watch" && sub != "cancel") {
+    err << "diagctl jobs: unknown subcommand '" << sub << "'\n" << CommandUsage(kGroup);
+    return kExitUsage;
+  }
+  const CommandSpec spec = {"jobs " + sub,
+                            sub == "list" ? "[--json]" : "ID [--json]",
+                            sub == "list"    ? "Lists every regeneration job, newest first."
+                            : sub == "get"   ? "Describes one regeneration job."
+                            : sub == "watch" ? "Follows a job until it ends; exit 0 only if it "
+                                               "succeeded."
+                                             : "Cancels a running job.",
+                            {{"json", "", "JSON output"}}};
+  ParsedArgs a;
+  if (Status s = ParseCommandArgs(Args(args.begin() + 1, args.end()), spec, &a); !s.ok()) {
+    err << "diagctl jobs " << sub << ": " << s.message() << "\n";
+    return kExitUsage;
+  }
+  if (a.help()) {
+    out << CommandUsage(spec);
+    return kExitOk;
+  }
+  const size_t want = sub == "list" ? 0 : 1;
+  if (a.positionals().size() != want) {
+    err << "diagctl jobs " << sub << ": " << (want ? "expected one job ID" : "takes no arguments")
+        << "\n"
+        << CommandUsage(spec);
+    return kExitUsage;
+  }
+  const bool json = a.Has("json");
+  auto channel = MakeChannel(options);
+  if (!WaitReachable(channel.get(), options, err)) return kExitUnreachable;
+  auto stub = pb::DatabaseAdmin::NewStub(channel);
+  if (sub == "list") {
+    grpc::ClientContext context;
+    PrepareContext(&context, options);
+    pb::ListJobsResponse response;
+    grpc::Status st = stub->ListJobs(&context, pb::ListJobsRequest(), &response);
+    if (!st.ok()) return Fail("jobs list", st, err);
+    for (const pb::Job& j : response.jobs()) {
+      if (json) {
+        out << JobJson(j) << "\n";
+        continue;
+      }
+      char line[256];
+      std::snprintf(line, sizeof line, "%-6s %-10s %7lld/%-7lld %-36s %s\n", j.id().c_str(),
+                    JobStateName(j.state()).c_str(), static_cast<long long>(j.rows_done()),
+                    static_cast<long long>(j.rows_total()), j.database_version().c_str(),
+                    Time(j.created(), j.has_created()).c_str());
+      out << line;
+    }
+    return kExitOk;
+  }
+  const std::string id = a.positionals()[0];
+  if (sub == "watch") {
+    pb::Job last;
+    grpc::Status st = Follow(stub.get(), options, id, json, out, err, &last);
+    if (!st.ok()) return Fail("jobs watch", st, err);
+    if (!json) PrintJob(last, out);
+    return last.state() == pb::JOB_STATE_SUCCEEDED ? kExitOk : kExitFailure;
+  }
+  grpc::ClientContext context;
+  PrepareContext(&context, options);
+  pb::Job job;
+  grpc::Status st;
+  if (sub == "get") {
+    pb::GetJobRequest request;
+    request.set_id(id);
+    st = stub->GetJob(&context, request, &job);
+  } else {
+    pb::CancelJobRequest request;
+    request.set_id(id);
+    st = stub->CancelJob(&context, request, &job);
+  }
+  if (!st.ok()) return Fail("jobs " + sub, st, err);
+  if (json) {
+    out << JobJson(job) << "\n";
+  } else {
+    if (sub == "cancel") out << "cancel requested\n";
+    PrintJob(job, out);
+  }
+  (void)JobEnded;
+  return kExitOk;
+}
+
+}  // namespace bdx

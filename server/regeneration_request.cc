@@ -1,0 +1,142 @@
+#include "server/regeneration_request.h"
+
+#include <google/protobuf/struct.pb.h>
+#include <google/protobuf/util/json_util.h>
+
+#include <cmath>
+
+#include "engine/core/bearing.h"
+
+namespace bdx {
+namespace {
+
+namespace pb = bearingdx::v1;
+
+Status LocationFromProto(int value, Location* out) {
+  switch (value) {
+    case pb::LOCATION_INNER_RACE:
+      *out = Location::kInnerRace;
+      return Status::Ok();
+    case pb::LOCATION_OUTER_RACE:
+      *out = Location::kOuterRace;
+      return Status::Ok();
+    case pb::LOCATION_BALL:
+      *out = Location::kBall;
+      return Status::Ok();
+    default:
+      return Status::InvalidArgument(
+          "locations: only inner race, outer race and ball are defect locations, got " +
+          std::to_string(value));
+  }
+}
+
+}  // namespace
+
+void FillRegenerationDefaults(pb::StartRegenerationRequest* r) {
+  const BuildSpec defaults;
+  if (r->bearing().empty()) r->set_bearing(defaults.bearing);
+  if (r->locations_size() == 0) {
+    r->add_locations(pb::LOCATION_INNER_RACE);
+    r->add_locations(pb::LOCATION_OUTER_RACE);
+    r->add_locations(pb::LOCATION_BALL);
+  }
+  if (r->duration_s() == 0) r->set_duration_s(defaults.duration_s);
+  if (r->depth_mm() == 0) r->set_depth_mm(defaults.depth_mm);
+  if (r->sample_rate_hz() == 0) r->set_sample_rate_hz(defaults.sample_rate_hz);
+  if (r->seed() == 0) r->set_seed(defaults.seed);
+  if (!r->has_healthy_rows()) r->set_healthy_rows(defaults.healthy_rows);
+  if (r->calibration_json().empty()) r->set_calibration_json("{}");
+  r->set_activate(true);
+}
+
+Status SpecFromRequest(const pb::StartRegenerationRequest& r, BuildSpec* spec) {
+  BuildSpec s;
+  BearingGeometry geometry;
+  BDX_RETURN_IF_ERROR(FindBearing(r.bearing(), &geometry));
+  s.bearing = geometry.designation;
+  s.locations.clear();
+  for (int loc : r.locations()) {
+    Location l;
+    BDX_RETURN_IF_ERROR(LocationFromProto(loc, &l));
+    s.locations.push_back(l);
+  }
+  if (!r.has_widths()) return Status::InvalidArgument("widths: START:STOP:STEP is required");
+  s.widths = {r.widths().start_mm(), r.widths().stop_mm(), r.widths().step_mm()};
+  s.shaft_speeds_rpm.assign(r.shaft_speed_rpm().begin(), r.shaft_speed_rpm().end());
+  if (r.radial_load_n_size() > 1) {
+    return Status::InvalidArgument("radial_load_n: at most one load per regeneration, got " +
+                                   std::to_string(r.radial_load_n_size()));
+  }
+  s.radial_load_n = r.radial_load_n_size() == 1 ? r.radial_load_n(0) : 0;
+  s.duration_s = r.duration_s();
+  s.depth_mm = r.depth_mm();
+  s.sample_rate_hz = r.sample_rate_hz();
+  s.noise_g_rms = r.noise_g_rms();
+  s.seed = r.seed();
+  s.healthy_rows = r.has_healthy_rows() ? r.healthy_rows() : s.healthy_rows;
+  s.version = r.version();
+  s.calibration_json = r.calibration_json().empty() ? "{}" : r.calibration_json();
+  std::string error;
+  if (!s.IsValid(&error)) return Status::InvalidArgument(error);
+  SimulatorOptions unused;
+  bool found = false;
+  BDX_RETURN_IF_ERROR(SimulatorOptionsFromCalibration(s.calibration_json, &unused, &found));
+  *spec = std::move(s);
+  return Status::Ok();
+}
+
+Status SimulatorOptionsFromCalibration(const std::string& json, SimulatorOptions* out,
+                                       bool* found) {
+  *found = false;
+  google::protobuf::Struct root;
+  if (!google::protobuf::util::JsonStringToMessage(json.empty() ? "{}" : json, &root).ok()) {
+    return Status::InvalidArgument("calibration_json is not a JSON object");
+  }
+  auto it = root.fields().find("simulator");
+  if (it == root.fields().end()) return Status::Ok();
+  if (!it->second.has_struct_value()) {
+    return Status::InvalidArgument("calibration_json: \"simulator\" must be an object");
+  }
+  SimulatorOptions o = *out;
+  for (const auto& [key, value] : it->second.struct_value().fields()) {
+    double* target = key == "rayleigh_alpha_1_s"             ? &o.rayleigh_alpha_1_s
+                     : key == "rayleigh_beta_s"              ? &o.rayleigh_beta_s
+                     : key == "support_radial_stiffness_n_m" ? &o.support_radial_stiffness_n_m
+                     : key == "support_tangential_stiffness_n_m"
+                         ? &o.support_tangential_stiffness_n_m
+                         : nullptr;
+    if (target == nullptr) {
+      return Status::InvalidArgument("calibration_json: simulator." + key +
+                                     " is not a calibrated parameter");
+    }
+    if (value.kind_case() != google::protobuf::Value::kNumberValue ||
+        !std::isfinite(value.number_value()) || value.number_value() <= 0) {
+      return Status::InvalidArgument("calibration_json: simulator." + key +
+                                     " must be a positive number");
+    }
+    *target = value.number_value();
+  }
+  *out = o;
+  *found = true;
+  return Status::Ok();
+}
+
+std::string RequestToJson(const pb::StartRegenerationRequest& request) {
+  std::string out;
+  google::protobuf::util::JsonPrintOptions options;
+  options.preserve_proto_field_names = true;
+  (void)google::protobuf::util::MessageToJsonString(request, &out, options);
+  return out;
+}
+
+Status RequestFromJson(const std::string& json, pb::StartRegenerationRequest* request) {
+  request->Clear();
+  auto st = google::protobuf::util::JsonStringToMessage(json, request);
+  if (!st.ok()) {
+    return Status::Corruption("stored regeneration request does not parse: " +
+                              std::string(st.message()));
+  }
+  return Status::Ok();
+}
+
+}  // namespace bdx

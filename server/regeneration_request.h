@@ -1,0 +1,38 @@
+// StartRegenerationRequest ↔ BuildSpec: the defaults of a regeneration, its validation, and the
+// JSON form persisted in the jobs table (so that a job resumed after a crash runs the identical
+// spec).
+#ifndef BEARINGDX_SERVER_REGENERATION_REQUEST_H_
+#define BEARINGDX_SERVER_REGENERATION_REQUEST_H_
+
+#include <string>
+
+#include "bearingdx/v1/database_admin.pb.h"
+#include "engine/core/status.h"
+#include "engine/db/build_generator.h"
+#include "engine/sim/simulator_options.h"
+
+namespace bdx {
+
+// Fills every defaulted field of `request` (bearing, locations, duration, depth, sample rate,
+// seed, healthy rows) so that the stored request alone determines the build.
+void FillRegenerationDefaults(bearingdx::v1::StartRegenerationRequest* request);
+
+// The build spec of a (defaulted) request. InvalidArgument naming the field at fault (a bad
+// grid, a repeated speed, more than one load, a calibration that is not a JSON object),
+// NotFound for an unknown bearing.
+Status SpecFromRequest(const bearingdx::v1::StartRegenerationRequest& request, BuildSpec* spec);
+
+// The simulator parameters a calibration JSON (diagctl calibrate --out) carries in its
+// "simulator" object (rayleigh_alpha_1_s, rayleigh_beta_s, support_radial_stiffness_n_m,
+// support_tangential_stiffness_n_m), applied over the defaults. *found is false when it has
+// none (e.g. "{}"). InvalidArgument for text that is not a JSON object, an unknown key or a
+// value that is not a positive number.
+Status SimulatorOptionsFromCalibration(const std::string& json, SimulatorOptions* out, bool* found);
+
+// Canonical JSON text of a request, and back. Corruption when the text does not parse.
+std::string RequestToJson(const bearingdx::v1::StartRegenerationRequest& request);
+Status RequestFromJson(const std::string& json, bearingdx::v1::StartRegenerationRequest* request);
+
+}  // namespace bdx
+
+#endif  // BEARINGDX_SERVER_REGENERATION_REQUEST_H_
