@@ -7,6 +7,8 @@
 
 #include <chrono>
 #include <condition_variable>
+#include <cstdint>
+#include <deque>
 #include <functional>
 #include <memory>
 #include <mutex>
@@ -43,7 +45,8 @@ class ExtractorPool {
   };
 
   // Takes a free extractor, waiting until `deadline` when none is free and fewer than
-  // max_waiting callers wait already. `cancelled` (may be empty) is polled while waiting, so
+  // max_waiting callers wait already; waiting callers are served first come, first served.
+  // `cancelled` (may be empty) is polled while waiting, so
   // a call the client or a server shutdown cancels stops waiting (kDeadline is returned).
   Acquire Take(std::chrono::system_clock::time_point deadline,
                const std::function<bool()>& cancelled, Lease* lease);
@@ -58,13 +61,18 @@ class ExtractorPool {
 
  private:
   void Give(int index);
+  // Hands the last free extractor to the caller; `lock` holds mu_.
+  Acquire TakeLocked(std::unique_lock<std::mutex> lock, Lease* lease);
 
   std::vector<std::unique_ptr<FeatureExtractor>> extractors_;
   const int max_waiting_;
   mutable std::mutex mu_;
   std::condition_variable cv_;
   std::vector<int> free_;  // indices of free extractors
-  int waiting_ = 0;
+  // Tickets of the callers waiting for an extractor, oldest first: the pool serves in arrival
+  // order, and a new caller never overtakes one that is already waiting.
+  std::deque<uint64_t> queue_;
+  uint64_t next_ticket_ = 0;
   bool shutdown_ = false;
 };
 

@@ -2,7 +2,9 @@
 
 #include <gtest/gtest.h>
 
+#include <mutex>
 #include <thread>
+#include <vector>
 
 namespace bdx {
 namespace {
@@ -57,6 +59,30 @@ TEST(ExtractorPool, ReleasedExtractorGoesToTheWaiterAndCancelStopsWaiting) {
   ExtractorPool::Lease after;
   EXPECT_EQ(pool.Take(system_clock::now() + milliseconds(100), {}, &after),
             ExtractorPool::Acquire::kShutdown);
+}
+
+TEST(ExtractorPool, WaitersAreServedInArrivalOrder) {
+  ExtractorPool pool(1, 8, FeatureOptions{});
+  auto held = std::make_unique<ExtractorPool::Lease>();
+  ASSERT_EQ(pool.Take(system_clock::now() + milliseconds(100), {}, held.get()),
+            ExtractorPool::Acquire::kOk);
+  std::mutex order_mu;
+  std::vector<int> order;
+  std::vector<std::thread> waiters;
+  for (int i = 0; i < 4; ++i) {
+    waiters.emplace_back([&, i] {
+      ExtractorPool::Lease l;
+      ASSERT_EQ(pool.Take(system_clock::now() + std::chrono::seconds(30), {}, &l),
+                ExtractorPool::Acquire::kOk);
+      std::lock_guard<std::mutex> lock(order_mu);
+      order.push_back(i);
+    });
+    // Let waiter i join the queue before waiter i + 1 arrives.
+    while (pool.waiting() < i + 1) std::this_thread::sleep_for(milliseconds(1));
+  }
+  held.reset();
+  for (std::thread& t : waiters) t.join();
+  EXPECT_EQ(order, (std::vector<int>{0, 1, 2, 3}));
 }
 
 }  // namespace
