@@ -1,0 +1,29 @@
+# Robustness and deployment tests (label integration): fault injection against the real diagd
+# and diagctl, the Compose file, and the nginx load-balanced deployment on loopback.
+if(NOT BEARINGDX_BUILD_TESTS)
+  return()
+endif()
+
+# deploy/docker-compose.yml parses (default and --profile lb); skipped without docker-compose.
+add_test(NAME deploy_compose_config
+  COMMAND sh "${CMAKE_CURRENT_SOURCE_DIR}/deploy_compose_test.sh" "${CMAKE_SOURCE_DIR}/deploy")
+set_tests_properties(deploy_compose_config PROPERTIES
+  LABELS integration SKIP_RETURN_CODE 77 TIMEOUT 60)
+
+if(NOT (TARGET bdx_service_test_support AND TARGET diagd AND TARGET diagctl))
+  message(STATUS "fault/deploy tests skipped: service test support, diagd or diagctl missing")
+  return()
+endif()
+
+foreach(t fault_injection_test deploy_nginx_lb_test)
+  bdx_add_test(${t}
+    SOURCES ${t}.cc
+    LIBS bdx_service_test_support bdx_proto bdx_io SQLite::SQLite3
+    LABELS integration)
+  if(TARGET ${t})
+    target_compile_definitions(${t} PRIVATE
+      BDX_DIAGD_PATH="$<TARGET_FILE:diagd>" BDX_DIAGCTL_PATH="$<TARGET_FILE:diagctl>"
+      BDX_DEPLOY_DIR="${CMAKE_SOURCE_DIR}/deploy")
+    add_dependencies(${t} diagd diagctl)
+  endif()
+endforeach()
