@@ -35,7 +35,10 @@ Status EnsureDatabaseFile(const std::string& db_path, const std::string& default
   namespace fs = std::filesystem;
   *copied = false;
   std::error_code ec;
-  if (fs::exists(db_path, ec)) return Status::Ok();
+  // An empty file holds nothing to lose (e.g. made by `touch` or a volume mount): treat it as
+  // missing, so the server starts with the default database instead of an empty schema.
+  const bool empty_file = fs::is_regular_file(db_path, ec) && fs::file_size(db_path, ec) == 0;
+  if (fs::exists(db_path, ec) && !empty_file) return Status::Ok();
   if (default_db_path.empty() || !fs::is_regular_file(default_db_path, ec)) {
     return Status::NotFound(
         "--db " + db_path + " does not exist and the default database (" +

@@ -1,6 +1,7 @@
 #include "engine/dsp/lag_products.h"
 
 #include <algorithm>
+#include <cstddef>
 #include <cstring>
 
 namespace bdx {
@@ -107,9 +108,9 @@ void WeightedLagProducts(const double* x, const double* w, size_t m, int L, doub
     const double* wb = w + t0;
     for (int i = 0; i < L; i += 2) {
       const bool pair = i + 1 < L;
-      for (size_t t = 0; t < bl; ++t) u0[t] = wb[t] * xb[t - i];
+      for (size_t t = 0; t < bl; ++t) u0[t] = wb[t] * xb[static_cast<ptrdiff_t>(t) - i];
       if (pair)
-        for (size_t t = 0; t < bl; ++t) u1[t] = wb[t] * xb[t - i - 1];
+        for (size_t t = 0; t < bl; ++t) u1[t] = wb[t] * xb[static_cast<ptrdiff_t>(t) - i - 1];
       int j = i;
       for (; j + 4 <= L; j += 4) {
         const double* x0 = xb - j;
@@ -133,8 +134,8 @@ void WeightedLagProducts(const double* x, const double* w, size_t m, int L, doub
         double s1[4] = {Sum4(a10), Sum4(a11), Sum4(a12), Sum4(a13)};
         for (size_t t = bl4; t < bl; ++t)
           for (int k = 0; k < 4; ++k) {
-            s0[k] += u0[t] * x0[t - k];
-            s1[k] += u1[t] * x0[t - k];
+            s0[k] += u0[t] * x0[static_cast<ptrdiff_t>(t) - k];
+            s1[k] += u1[t] * x0[static_cast<ptrdiff_t>(t) - k];
           }
         for (int k = 0; k < 4; ++k) {
           out[i * ld + j + k] += s0[k];
@@ -173,7 +174,7 @@ void WeightedLagProductsFloat(const float* x, const float* w, size_t m, int L, f
       for (int r = 0; r < 4; ++r) {
         float* ur = u + r * kBlock;
         if (r < rows) {
-          for (size_t t = 0; t < bl; ++t) ur[t] = wb[t] * xb[t - i - r];
+          for (size_t t = 0; t < bl; ++t) ur[t] = wb[t] * xb[static_cast<ptrdiff_t>(t) - i - r];
         } else {
           for (size_t t = 0; t < bl; ++t) ur[t] = 0.0f;
         }

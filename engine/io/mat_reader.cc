@@ -128,7 +128,6 @@ Status CheckMatrixPayload(const std::vector<unsigned char>& prefix, uint64_t pay
     return bad("array flags sub-element is missing or malformed");
   }
   const uint32_t mx_class = ReadU32(&prefix[flags.data], le) & 0xFF;
-  if (!IsNumericMxClass(mx_class)) return Status::Ok();
   if (!ReadSubTag(prefix, flags.next, le, &dims) || dims.type != 5 || dims.bytes < 8 ||
       dims.bytes % 4 != 0 || dims.data + dims.bytes > prefix.size()) {
     return bad("dimensions sub-element is missing or malformed");
@@ -141,6 +140,16 @@ Status CheckMatrixPayload(const std::vector<unsigned char>& prefix, uint64_t pay
       return bad("dimensions overflow");
     }
     count *= static_cast<uint64_t>(d);
+  }
+  if (!IsNumericMxClass(mx_class)) {
+    // matio allocates for the declared dimensions when it reads the header, so even arrays we
+    // never read must not claim more elements than their bytes can hold (each takes at least
+    // one byte; sparse arrays, class 5, store only their non-zeros and are exempt).
+    if (mx_class != 5 && count > payload_bytes) {
+      return bad("dimensions give " + std::to_string(count) + " elements but the variable holds " +
+                 std::to_string(payload_bytes) + " bytes");
+    }
+    return Status::Ok();
   }
   if (!ReadSubTag(prefix, dims.next, le, &name) || name.type != 1) {
     return bad("array name sub-element is missing or malformed");
