@@ -2,7 +2,7 @@
 add_library(bdx_client
   command_line.cc json_writer.cc rpc_client.cc windowing.cc evaluation.cc synthetic_window.cc
   recording_diagnosis.cc health_command.cc diagnose_command.cc db_command.cc
-  evaluate_command.cc bench_command.cc jobs_command.cc)
+  evaluate_command.cc bench_command.cc jobs_command.cc regenerate_flags.cc)
 target_link_libraries(bdx_client PUBLIC bdx_proto bdx_core bdx_io bdx_db gRPC::grpc++)
 
 add_executable(diagctl diagctl_main.cc)

@@ -1,7 +1,9 @@
-// diagctl bench: a closed-loop load generator (N concurrent callers of Diagnose).
+// diagctl bench: a closed-loop load generator (N concurrent callers of Diagnose), optionally
+// mixing in malformed windows that the server must refuse with INVALID_ARGUMENT.
 #include <algorithm>
 #include <atomic>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <map>
 #include <mutex>
@@ -24,40 +26,100 @@ double Percentile(std::vector<double>& sorted, double p) {
   return sorted[k];
 }
 
+// The ways a window is made malformed, in rotation; each must be INVALID_ARGUMENT.
+constexpr int kMalformedKinds = 4;
+
+pb::DiagnoseRequest Malformed(const pb::DiagnoseRequest& good, int kind) {
+  pb::DiagnoseRequest r = good;
+  pb::Window* w = r.mutable_window();
+  switch (kind) {
+    case 0:  // one NaN sample in the middle
+      if (w->samples_size() > 0) w->set_samples(w->samples_size() / 2, std::nanf(""));
+      break;
+    case 1:
+      w->set_sample_rate_hz(0);
+      break;
+    case 2:
+      w->clear_samples();
+      break;
+    default:
+      w->set_shaft_speed_rpm(-std::abs(w->shaft_speed_rpm()) - 1);
+      break;
+  }
+  return r;
+}
+
+// Request `i` (0-based, counted over all callers) is malformed when it crosses a multiple of
+// 1/fraction: exactly floor(n * fraction) of the first n, spread evenly, no randomness.
+bool IsMalformed(int64_t i, double fraction) {
+  return std::floor((i + 1) * fraction) > std::floor(i * fraction);
+}
+
+// What the callers saw, merged at the end.
+struct BenchCounts {
+  std::vector<double> good_latencies_ms;       // good windows answered OK
+  std::map<std::string, int64_t> good_errors;  // good windows that failed, by code
+  int64_t malformed_sent = 0;
+  int64_t malformed_invalid_argument = 0;
+  std::map<std::string, int64_t> malformed_other;  // malformed windows not refused properly
+
+  void Merge(const BenchCounts& o) {
+    good_latencies_ms.insert(good_latencies_ms.end(), o.good_latencies_ms.begin(),
+                             o.good_latencies_ms.end());
+    for (const auto& [k, v] : o.good_errors) good_errors[k] += v;
+    malformed_sent += o.malformed_sent;
+    malformed_invalid_argument += o.malformed_invalid_argument;
+    for (const auto& [k, v] : o.malformed_other) malformed_other[k] += v;
+  }
+};
+
+int64_t Sum(const std::map<std::string, int64_t>& m) {
+  int64_t n = 0;
+  for (const auto& [k, v] : m) n += v;
+  return n;
+}
+
+std::string CodesJson(const std::map<std::string, int64_t>& m) {
+  JsonObject o;
+  for (const auto& [k, v] : m) o.Add(k, v);
+  return o.str();
+}
+
 }  // namespace
 
 int RunBench(const ClientOptions& options, const Args& args, std::ostream& out, std::ostream& err) {
   static const CommandSpec kSpec = {
       "bench",
-      "[--concurrency N] [--duration-s S] [--file F] [--json]",
+      "[--concurrency N] [--duration-s S] [--file F] [--malformed-fraction F] [--json]",
       "Keeps N Diagnose calls in flight for S seconds and reports windows/s, latency\n"
-      "percentiles (p50/p90/p99, ms, client side) and errors by code. The window is the\n"
-      "first --window-s of --file (rate and speed as for diagnose), else a synthetic 1 s,\n"
-      "12 kHz window with outer-race-like bursts at 1797 rpm.",
+      "percentiles (p50/p90/p99, ms, client side, good windows) and errors by code. The window\n"
+      "is the first --window-s of --file (rate and speed as for diagnose), else a synthetic 1 s,\n"
+      "12 kHz window with outer-race-like bursts at 1797 rpm.\n"
+      "--malformed-fraction F sends that fraction of the requests (evenly spread, no\n"
+      "randomness) with a malformed window, in rotation: a NaN sample, sample rate 0, no\n"
+      "samples, a negative shaft speed. Each must be answered INVALID_ARGUMENT.\n"
+      "Exit: 0 when every good window was answered OK and every malformed one\n"
+      "INVALID_ARGUMENT; 1 otherwise; 3 unreachable.",
       {{"concurrency", "N", "concurrent callers (default 4)"},
        {"duration-s", "S", "how long to run, s (default 10)"},
        {"file", "F", "recording to take the window from"},
        {"window-s", "S", "window length, s (default 1)"},
        {"rpm", "R", "shaft speed for --file, rpm"},
        {"fs", "HZ", "sample rate for --file when it does not give one"},
+       {"malformed-fraction", "F",
+        "fraction of requests with a malformed window, 0..1 (default 0)"},
        {"json", "", "JSON output"}}};
   ParsedArgs a;
-  if (Status s = ParseCommandArgs(args, kSpec, &a); !s.ok()) {
-    err << "diagctl: " << s.message() << "\n";
-    return kExitUsage;
-  }
-  if (a.help()) {
-    out << CommandUsage(kSpec);
-    return kExitOk;
-  }
+  if (int code; !ParseCommandArgsOrExit(args, kSpec, out, err, &a, &code)) return code;
   int concurrency = 4;
-  double duration_s = 10, window_s = 1;
+  double duration_s = 10, window_s = 1, malformed_fraction = 0;
   RecordingOptions ropt;
   Status s = a.GetInt("concurrency", 4, 1, 4096, &concurrency);
   if (s.ok()) s = a.GetDouble("duration-s", 10, 0.01, 86400, &duration_s);
   if (s.ok()) s = a.GetDouble("window-s", 1, 1e-3, 600, &window_s);
   if (s.ok()) s = a.GetDouble("rpm", 0, 1e-9, 1e6, &ropt.shaft_speed_rpm);
   if (s.ok()) s = a.GetDouble("fs", 0, 1e-9, 1e9, &ropt.sample_rate_hz);
+  if (s.ok()) s = a.GetDouble("malformed-fraction", 0, 0, 1, &malformed_fraction);
   if (!s.ok()) {
     err << "diagctl: " << s.message() << "\n";
     return kExitUsage;
@@ -83,76 +145,106 @@ int RunBench(const ClientOptions& options, const Args& args, std::ostream& out, 
     request.mutable_window()->set_sample_rate_hz(so.sample_rate_hz);
     request.mutable_window()->set_shaft_speed_rpm(so.shaft_speed_rpm);
   }
+  std::vector<pb::DiagnoseRequest> malformed;
+  for (int k = 0; k < kMalformedKinds; ++k) malformed.push_back(Malformed(request, k));
 
-  auto channel = MakeChannel(options);
-  if (!WaitReachable(channel.get(), options, err)) return kExitUnreachable;
+  auto channel = Connect(options, err);
+  if (!channel) return kExitUnreachable;
   auto stub = pb::Diagnosis::NewStub(channel);
 
   using Clock = std::chrono::steady_clock;
   const Clock::time_point start = Clock::now();
   const Clock::time_point end =
       start + std::chrono::milliseconds(static_cast<int64_t>(duration_s * 1000));
+  std::atomic<int64_t> next_request{0};
   std::mutex mu;
-  std::vector<double> latencies_ms;
-  std::map<std::string, int64_t> errors;
+  BenchCounts total;
   std::vector<std::thread> threads;
   for (int t = 0; t < concurrency; ++t) {
     threads.emplace_back([&] {
-      std::vector<double> mine;
-      std::map<std::string, int64_t> my_errors;
+      BenchCounts mine;
       pb::DiagnoseResponse response;
       while (Clock::now() < end) {
+        const int64_t i = next_request.fetch_add(1);
+        const bool bad = IsMalformed(i, malformed_fraction);
+        const pb::DiagnoseRequest& req =
+            bad ? malformed[mine.malformed_sent++ % kMalformedKinds] : request;
         grpc::ClientContext context;
         PrepareContext(&context, options);
         const Clock::time_point t0 = Clock::now();
-        grpc::Status st = stub->Diagnose(&context, request, &response);
+        grpc::Status st = stub->Diagnose(&context, req, &response);
         const double ms = std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
-        if (st.ok()) {
-          mine.push_back(ms);
+        const std::string code = FormatStatus(grpc::Status(st.error_code(), ""));
+        if (bad && st.error_code() == grpc::StatusCode::INVALID_ARGUMENT) {
+          ++mine.malformed_invalid_argument;
+        } else if (bad) {
+          ++mine.malformed_other[code];
+        } else if (st.ok()) {
+          mine.good_latencies_ms.push_back(ms);
         } else {
-          ++my_errors[FormatStatus(grpc::Status(st.error_code(), ""))];
+          ++mine.good_errors[code];
         }
       }
       std::lock_guard<std::mutex> lock(mu);
-      latencies_ms.insert(latencies_ms.end(), mine.begin(), mine.end());
-      for (auto& [k, v] : my_errors) errors[k] += v;
+      total.Merge(mine);
     });
   }
   for (auto& t : threads) t.join();
   const double elapsed_s = std::chrono::duration<double>(Clock::now() - start).count();
+  std::vector<double>& latencies_ms = total.good_latencies_ms;
   std::sort(latencies_ms.begin(), latencies_ms.end());
-  int64_t error_count = 0;
-  for (auto& [k, v] : errors) error_count += v;
-  const double rate = latencies_ms.size() / elapsed_s;
+  const int64_t good_ok = static_cast<int64_t>(latencies_ms.size());
+  const int64_t good_errors = Sum(total.good_errors);
+  const int64_t malformed_other = Sum(total.malformed_other);
+  const int64_t requests = good_ok + good_errors + total.malformed_sent;
+  const double rate = good_ok / elapsed_s;
   const double p50 = Percentile(latencies_ms, 0.50), p90 = Percentile(latencies_ms, 0.90),
                p99 = Percentile(latencies_ms, 0.99);
   if (a.Has("json")) {
-    JsonObject e;
-    for (auto& [k, v] : errors) e.Add(k, v);
     out << JsonObject()
                .Add("concurrency", concurrency)
                .Add("duration_s", elapsed_s)
                .Add("window_s", request.window().samples_size() / request.window().sample_rate_hz())
-               .Add("ok", static_cast<int64_t>(latencies_ms.size()))
+               .Add("requests", requests)
+               .Add("requests_per_s", requests / elapsed_s)
+               .Add("ok", good_ok)
                .Add("windows_per_s", rate)
                .Add("p50_ms", p50)
                .Add("p90_ms", p90)
                .Add("p99_ms", p99)
-               .Add("errors", error_count)
-               .AddRaw("errors_by_code", e.str())
+               .Add("errors", good_errors)
+               .AddRaw("errors_by_code", CodesJson(total.good_errors))
+               .Add("malformed_fraction", malformed_fraction)
+               .Add("malformed_sent", total.malformed_sent)
+               .Add("malformed_invalid_argument", total.malformed_invalid_argument)
+               .Add("malformed_other", malformed_other)
+               .AddRaw("malformed_other_by_code", CodesJson(total.malformed_other))
                .str()
         << "\n";
   } else {
-    char line[256];
+    char line[512];
     std::snprintf(line, sizeof line,
-                  "%d callers, %.1f s: %zu windows ok, %.1f windows/s, latency p50 %.1f ms, "
-                  "p90 %.1f ms, p99 %.1f ms, %lld errors\n",
-                  concurrency, elapsed_s, latencies_ms.size(), rate, p50, p90, p99,
-                  static_cast<long long>(error_count));
+                  "%d callers, %.1f s: %lld good windows ok, %.1f windows/s, latency p50 %.1f ms, "
+                  "p90 %.1f ms, p99 %.1f ms, %lld errors on good windows\n",
+                  concurrency, elapsed_s, static_cast<long long>(good_ok), rate, p50, p90, p99,
+                  static_cast<long long>(good_errors));
     out << line;
-    for (auto& [k, v] : errors) out << "  " << k << ": " << v << "\n";
+    for (auto& [k, v] : total.good_errors) out << "  " << k << ": " << v << "\n";
+    if (total.malformed_sent > 0) {
+      std::snprintf(
+          line, sizeof line,
+          "malformed windows: %lld sent, %lld INVALID_ARGUMENT, %lld answered otherwise\n",
+          static_cast<long long>(total.malformed_sent),
+          static_cast<long long>(total.malformed_invalid_argument),
+          static_cast<long long>(malformed_other));
+      out << line;
+      for (auto& [k, v] : total.malformed_other) out << "  " << k << ": " << v << "\n";
+    }
   }
-  return error_count == 0 && !latencies_ms.empty() ? kExitOk : kExitFailure;
+  // Every good window answered, every malformed one refused as it should be; and some good
+  // window went through unless all were meant to be malformed.
+  const bool good_seen = good_ok > 0 || malformed_fraction >= 1;
+  return good_errors == 0 && malformed_other == 0 && good_seen ? kExitOk : kExitFailure;
 }
 
 }  // namespace bdx

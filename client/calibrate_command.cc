@@ -167,6 +167,9 @@ int RunCalibrateCommand(const std::vector<std::string>& args, std::ostream& out,
           .Add("j_divergence_start", result.j_divergence_start)
           .Add("j_divergence", result.j_divergence)
           .Add("evaluations", result.evaluations)
+          .Add("measured_rms_g", result.measured_rms_g)
+          .Add("simulated_rms_g", result.simulated_rms_g)
+          .Add("noise_g_rms", result.noise_g_rms)
           .AddRaw("simulator", simulator)
           .str();
   if (a.Has("out")) {
@@ -193,7 +196,10 @@ int RunCalibrateCommand(const std::vector<std::string>& args, std::ostream& out,
         << "support k_r: " << JsonNumber(f.support_radial_stiffness_n_m) << " N/m (start "
         << JsonNumber(start.support_radial_stiffness_n_m) << ")\n"
         << "support k_t: " << JsonNumber(f.support_tangential_stiffness_n_m) << " N/m (start "
-        << JsonNumber(start.support_tangential_stiffness_n_m) << ")\n";
+        << JsonNumber(start.support_tangential_stiffness_n_m) << ")\n"
+        << "noise:       " << JsonNumber(result.noise_g_rms) << " g RMS (measured "
+        << JsonNumber(result.measured_rms_g) << " g, fitted model "
+        << JsonNumber(result.simulated_rms_g) << " g, in quadrature)\n";
     if (a.Has("out")) out << "wrote " << a.Get("out") << "\n";
   }
   return kExitOk;

@@ -108,9 +108,25 @@ Status ParseCommandArgs(const std::vector<std::string>& args, const CommandSpec&
   return Status::Ok();
 }
 
-std::string CommandUsage(const CommandSpec& spec) {
+bool ParseCommandArgsOrExit(const std::vector<std::string>& args, const CommandSpec& spec,
+                            std::ostream& out, std::ostream& err, ParsedArgs* parsed,
+                            int* exit_code) {
+  if (Status s = ParseCommandArgs(args, spec, parsed); !s.ok()) {
+    err << "diagctl: " << s.message() << "\n";
+    *exit_code = kExitUsage;
+    return false;
+  }
+  if (parsed->help()) {
+    out << CommandUsage(spec);
+    *exit_code = kExitOk;
+    return false;
+  }
+  return true;
+}
+
+std::string CommandUsage(const CommandSpec& spec, const std::string& program) {
   std::ostringstream os;
-  os << "usage: diagctl [--server HOST:PORT] [--timeout-s S] " << spec.name
+  os << "usage: " << program << " " << spec.name
      << (spec.synopsis.empty() ? "" : " " + spec.synopsis) << "\n\n"
      << spec.description << "\n";
   if (!spec.flags.empty()) {

@@ -4,6 +4,7 @@
 #define BEARINGDX_CLIENT_COMMAND_LINE_H_
 
 #include <map>
+#include <ostream>
 #include <string>
 #include <vector>
 
@@ -57,8 +58,17 @@ class ParsedArgs {
 Status ParseCommandArgs(const std::vector<std::string>& args, const CommandSpec& spec,
                         ParsedArgs* out);
 
-// "usage: diagctl NAME SYNOPSIS\n\nDESCRIPTION\n\nflags:\n  --x V  help\n".
-std::string CommandUsage(const CommandSpec& spec);
+// ParseCommandArgs plus the --help and bad-usage handling every command shares. True: run
+// the command. False: return *exit_code, which is kExitOk after the usage went to `out`
+// (--help) or kExitUsage after the message went to `err`.
+bool ParseCommandArgsOrExit(const std::vector<std::string>& args, const CommandSpec& spec,
+                            std::ostream& out, std::ostream& err, ParsedArgs* parsed,
+                            int* exit_code);
+
+// "usage: PROGRAM NAME SYNOPSIS\n\nDESCRIPTION\n\nflags:\n  --x V  help\n".
+std::string CommandUsage(
+    const CommandSpec& spec,
+    const std::string& program = "diagctl [--server HOST:PORT] [--timeout-s S]");
 
 }  // namespace bdx
 

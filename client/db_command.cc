@@ -103,16 +103,9 @@ int RunDb(const ClientOptions& options, const Args& args, std::ostream& out, std
                                             {"json", "", "JSON output"}}
                     : std::vector<FlagSpec>{{"json", "", "JSON lines output"}}};
   ParsedArgs a;
-  if (Status s = ParseCommandArgs(rest, spec, &a); !s.ok()) {
-    err << "diagctl: " << s.message() << "\n";
-    return kExitUsage;
-  }
-  if (a.help()) {
-    out << CommandUsage(spec);
-    return kExitOk;
-  }
-  auto channel = MakeChannel(options);
-  if (!WaitReachable(channel.get(), options, err)) return kExitUnreachable;
+  if (int code; !ParseCommandArgsOrExit(rest, spec, out, err, &a, &code)) return code;
+  auto channel = Connect(options, err);
+  if (!channel) return kExitUnreachable;
   auto stub = pb::Diagnosis::NewStub(channel);
   grpc::ClientContext context;
   PrepareContext(&context, options);

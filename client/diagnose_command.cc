@@ -44,14 +44,7 @@ const CommandSpec& Spec() {
 int RunDiagnose(const ClientOptions& options, const Args& args, std::ostream& out,
                 std::ostream& err) {
   ParsedArgs a;
-  if (Status s = ParseCommandArgs(args, Spec(), &a); !s.ok()) {
-    err << "diagctl: " << s.message() << "\n";
-    return kExitUsage;
-  }
-  if (a.help()) {
-    out << CommandUsage(Spec());
-    return kExitOk;
-  }
+  if (int code; !ParseCommandArgsOrExit(args, Spec(), out, err, &a, &code)) return code;
   RecordingOptions ropt;
   double window_s = 1;
   Status s = a.GetDouble("rpm", 0, 1e-9, 1e6, &ropt.shaft_speed_rpm);
@@ -81,8 +74,8 @@ int RunDiagnose(const ClientOptions& options, const Args& args, std::ostream& ou
   }
   const bool json = a.Has("json");
 
-  auto channel = MakeChannel(options);
-  if (!WaitReachable(channel.get(), options, err)) return kExitUnreachable;
+  auto channel = Connect(options, err);
+  if (!channel) return kExitUnreachable;
   auto stub = pb::Diagnosis::NewStub(channel);
 
   int exit_code = kExitOk;
@@ -143,6 +136,9 @@ int RunDiagnose(const ClientOptions& options, const Args& args, std::ostream& ou
                        .Add("range_max_mm", r.range_max_mm())
                        .Add("distance", r.distance())
                        .Add("confidence", r.confidence())
+                       .Add("basis", BasisName(r.decision_basis()))
+                       .Add("evidence_disagrees", r.evidence_disagrees())
+                       .Add("kurtosis_residual", r.kurtosis_residual())
                        .Add("db_version", r.database_version())
                        .Add("rpm", rec.shaft_speed_rpm)
                        .Add("fs_hz", rec.sample_rate_hz)
@@ -153,12 +149,14 @@ int RunDiagnose(const ClientOptions& options, const Args& args, std::ostream& ou
                        .str()
                 << "\n";
           } else {
-            char line[256];
+            char line[320];
             std::snprintf(line, sizeof line,
                           "%s window %zu [%.2f s]: %s, code %d [%.3g-%.3g mm), width %.4f mm, "
-                          "distance %.3f, confidence %.3f\n",
+                          "distance %.3f, confidence %.3f, by %s%s\n",
                           file.c_str(), i, start_s, loc.c_str(), r.range_code(), r.range_min_mm(),
-                          r.range_max_mm(), r.width_mm(), r.distance(), r.confidence());
+                          r.range_max_mm(), r.width_mm(), r.distance(), r.confidence(),
+                          BasisName(r.decision_basis()).c_str(),
+                          r.evidence_disagrees() ? " (indices and envelope disagree)" : "");
             out << line;
           }
         });

@@ -46,17 +46,11 @@ int RunEvaluate(const ClientOptions& options, const Args& args, std::ostream& ou
        {"window-s", "S", "window length, s (default 1)"},
        {"channel", "CH", "CWRU channel (default DE)"},
        {"db-version", "V", "database build to match against (default: the active one)"},
-       {"mode", "M", "'indices' or 'indices+envelope' (default)"},
+       {"mode", "M",
+        "'indices' (the paper), 'indices+envelope' (default) or 'both' (side by side)"},
        {"json", "", "print the report as one JSON object"}}};
   ParsedArgs a;
-  if (Status s = ParseCommandArgs(args, kSpec, &a); !s.ok()) {
-    err << "diagctl: " << s.message() << "\n";
-    return kExitUsage;
-  }
-  if (a.help()) {
-    out << CommandUsage(kSpec);
-    return kExitOk;
-  }
+  if (int code; !ParseCommandArgsOrExit(args, kSpec, out, err, &a, &code)) return code;
   if (a.positionals().size() != 1) {
     err << "diagctl evaluate: give exactly one MANIFEST.tsv (see --help)\n";
     return kExitUsage;
@@ -69,12 +63,13 @@ int RunEvaluate(const ClientOptions& options, const Args& args, std::ostream& ou
   WindowRequestTemplate tmpl;
   tmpl.database_version = a.Get("db-version");
   const std::string mode = a.Get("mode", "indices+envelope");
-  if (mode == "indices") {
-    tmpl.match_mode = pb::MATCH_MODE_INDICES;
-  } else if (mode == "indices+envelope") {
-    tmpl.match_mode = pb::MATCH_MODE_INDICES_AND_ENVELOPE;
-  } else {
-    err << "diagctl: --mode must be 'indices' or 'indices+envelope'\n";
+  std::vector<std::pair<std::string, pb::MatchMode>> modes;
+  if (mode == "indices" || mode == "both") modes.emplace_back("indices", pb::MATCH_MODE_INDICES);
+  if (mode == "indices+envelope" || mode == "both") {
+    modes.emplace_back("indices+envelope", pb::MATCH_MODE_INDICES_AND_ENVELOPE);
+  }
+  if (modes.empty()) {
+    err << "diagctl: --mode must be 'indices', 'indices+envelope' or 'both'\n";
     return kExitUsage;
   }
   const std::string manifest_path = a.positionals()[0];
@@ -87,86 +82,126 @@ int RunEvaluate(const ClientOptions& options, const Args& args, std::ostream& ou
       a.Get("data-dir", std::filesystem::path(manifest_path).parent_path().string());
   const bool json = a.Has("json");
 
-  auto channel = MakeChannel(options);
-  if (!WaitReachable(channel.get(), options, err)) return kExitUnreachable;
+  auto channel = Connect(options, err);
+  if (!channel) return kExitUnreachable;
   auto stub = pb::Diagnosis::NewStub(channel);
   const RangeTable ranges = RangeTable::PaperDefault();
 
-  Evaluation eval;
   int exit_code = kExitOk;
-  std::string files_json = "[";
-  for (const ManifestEntry& e : entries) {
-    const std::string path = (std::filesystem::path(data_dir) / e.file).string();
-    int truth_code = 0;
-    if (e.location != Location::kNone) {
-      RangeCode rc;
-      if (Status s = ranges.CodeForWidth(e.width_mm, &rc); s.ok()) truth_code = rc.code;
+  // Evaluates every file in one mode; false when the server became unreachable.
+  auto evaluate = [&](pb::MatchMode match_mode, Evaluation* evaluation,
+                      std::string* files_json) -> bool {
+    Evaluation& eval = *evaluation;
+    tmpl.match_mode = match_mode;
+    *files_json = "[";
+    for (const ManifestEntry& e : entries) {
+      const std::string path = (std::filesystem::path(data_dir) / e.file).string();
+      int truth_code = 0;
+      if (e.location != Location::kNone) {
+        RangeCode rc;
+        if (Status s = ranges.CodeForWidth(e.width_mm, &rc); s.ok()) truth_code = rc.code;
+      }
+      ReadOptions read;
+      read.channel = a.Get("channel", "DE");
+      read.sample_rate_hz = e.sample_rate_hz;
+      Recording rec;
+      if (Status s = ReadSignalFile(path, read, &rec); !s.ok()) {
+        err << "diagctl evaluate: " << s.message() << "\n";
+        exit_code = kExitFailure;
+        continue;
+      }
+      if (!(rec.sample_rate_hz > 0)) rec.sample_rate_hz = e.sample_rate_hz;
+      if (!(rec.shaft_speed_rpm > 0)) rec.shaft_speed_rpm = e.rpm;
+      const auto spans = CutWindows(rec.samples_g.size(), rec.sample_rate_hz, window_s);
+      std::vector<WindowOutcome> outcomes;
+      int64_t failed = 0;
+      grpc::Status st = DiagnoseWindows(
+          stub.get(), options, rec, spans, tmpl, [&](size_t, const pb::DiagnoseResponse& r) {
+            if (r.error_code() != 0) {
+              ++failed;
+              return;
+            }
+            outcomes.push_back({FromProto(r.location()), r.range_code(), r.width_mm()});
+          });
+      if (!st.ok()) {
+        err << "diagctl evaluate: " << e.file << ": " << FormatStatus(st) << "\n";
+        if (ExitCodeForStatus(st) == kExitUnreachable) return false;
+        exit_code = kExitFailure;
+      }
+      // Windows without an answer (stream cut short) count as failed too.
+      failed = static_cast<int64_t>(spans.size()) - static_cast<int64_t>(outcomes.size());
+      eval.AddFile(e.file, e.location, e.width_mm, truth_code, outcomes, failed);
+      int counts[kLocationCount] = {0, 0, 0, 0};
+      for (const WindowOutcome& o : outcomes) ++counts[LocationIndex(o.location)];
+      if (json) {
+        JsonObject f;
+        f.Add("file", e.file)
+            .Add("truth", LocationToString(e.location))
+            .Add("truth_width_mm", e.width_mm)
+            .Add("truth_range_code", truth_code)
+            .Add("windows", static_cast<int64_t>(spans.size()))
+            .Add("failed_windows", failed)
+            .Add("none", counts[0])
+            .Add("inner", counts[1])
+            .Add("outer", counts[2])
+            .Add("ball", counts[3]);
+        if (files_json->size() > 1) *files_json += ",";
+        *files_json += f.str();
+      } else {
+        char line[256];
+        std::snprintf(line, sizeof line,
+                      "%-34s truth %-5s code %d: none %d inner %d outer %d ball %d (failed %lld)\n",
+                      e.file.c_str(), std::string(LocationToString(e.location)).c_str(), truth_code,
+                      counts[0], counts[1], counts[2], counts[3], static_cast<long long>(failed));
+        out << line;
+      }
     }
-    ReadOptions read;
-    read.channel = a.Get("channel", "DE");
-    read.sample_rate_hz = e.sample_rate_hz;
-    Recording rec;
-    if (Status s = ReadSignalFile(path, read, &rec); !s.ok()) {
-      err << "diagctl evaluate: " << s.message() << "\n";
-      exit_code = kExitFailure;
-      continue;
-    }
-    if (!(rec.sample_rate_hz > 0)) rec.sample_rate_hz = e.sample_rate_hz;
-    if (!(rec.shaft_speed_rpm > 0)) rec.shaft_speed_rpm = e.rpm;
-    const auto spans = CutWindows(rec.samples_g.size(), rec.sample_rate_hz, window_s);
-    std::vector<WindowOutcome> outcomes;
-    int64_t failed = 0;
-    grpc::Status st = DiagnoseWindows(
-        stub.get(), options, rec, spans, tmpl, [&](size_t, const pb::DiagnoseResponse& r) {
-          if (r.error_code() != 0) {
-            ++failed;
-            return;
-          }
-          outcomes.push_back({FromProto(r.location()), r.range_code(), r.width_mm()});
-        });
-    if (!st.ok()) {
-      err << "diagctl evaluate: " << e.file << ": " << FormatStatus(st) << "\n";
-      if (ExitCodeForStatus(st) == kExitUnreachable) return kExitUnreachable;
-      exit_code = kExitFailure;
-    }
-    // Windows without an answer (stream cut short) count as failed too.
-    failed = static_cast<int64_t>(spans.size()) - static_cast<int64_t>(outcomes.size());
-    eval.AddFile(e.file, e.location, e.width_mm, truth_code, outcomes, failed);
-    int counts[kLocationCount] = {0, 0, 0, 0};
-    for (const WindowOutcome& o : outcomes) ++counts[LocationIndex(o.location)];
-    if (json) {
-      JsonObject f;
-      f.Add("file", e.file)
-          .Add("truth", LocationToString(e.location))
-          .Add("truth_width_mm", e.width_mm)
-          .Add("truth_range_code", truth_code)
-          .Add("windows", static_cast<int64_t>(spans.size()))
-          .Add("failed_windows", failed)
-          .Add("none", counts[0])
-          .Add("inner", counts[1])
-          .Add("outer", counts[2])
-          .Add("ball", counts[3]);
-      if (files_json.size() > 1) files_json += ",";
-      files_json += f.str();
-    } else {
-      char line[256];
-      std::snprintf(line, sizeof line,
-                    "%-34s truth %-5s code %d: none %d inner %d outer %d ball %d (failed %lld)\n",
-                    e.file.c_str(), std::string(LocationToString(e.location)).c_str(), truth_code,
-                    counts[0], counts[1], counts[2], counts[3], static_cast<long long>(failed));
-      out << line;
-    }
+    *files_json += "]";
+    return true;
+  };
+  std::vector<Evaluation> evals(modes.size());
+  std::vector<std::string> files_json(modes.size());
+  for (size_t m = 0; m < modes.size(); ++m) {
+    if (!json && modes.size() > 1) out << "==== mode " << modes[m].first << " ====\n";
+    if (!evaluate(modes[m].second, &evals[m], &files_json[m])) return kExitUnreachable;
+    if (evals[m].FailedWindows() > 0) exit_code = kExitFailure;
+    if (!json) out << "\n" << evals[m].ToText() << (modes.size() > 1 ? "\n" : "");
   }
-  files_json += "]";
-  if (json) {
-    std::string report = eval.ToJson();
-    // Append the per-file list inside the report object.
+  // One report: {... , "files": [...]}; with --mode both {"indices": ..., "indices+envelope": ...}.
+  auto report_json = [&](size_t m) {
+    std::string report = evals[m].ToJson();
     report.pop_back();
-    out << report << ",\"files\":" << files_json << "}\n";
-  } else {
-    out << "\n" << eval.ToText();
+    return report + ",\"files\":" + files_json[m] + "}";
+  };
+  if (json && modes.size() == 1) {
+    out << report_json(0) << "\n";
+  } else if (json) {
+    out << "{\"" << modes[0].first << "\":" << report_json(0) << ",\"" << modes[1].first
+        << "\":" << report_json(1) << "}\n";
+  } else if (modes.size() > 1) {
+    out << "side by side (window level)         indices  indices+envelope\n";
+    auto row = [&](const char* what, double x, double y, const char* unit) {
+      char line[160];
+      const bool mm = std::string(unit) == " mm";
+      std::snprintf(line, sizeof line,
+                    mm ? "  %-32s %7.3f%s %9.3f%s\n" : "  %-32s %7.1f%s %9.1f%s\n", what, x, unit,
+                    y, unit);
+      out << line;
+    };
+    const Evaluation& p = evals[0];
+    const Evaluation& d = evals[1];
+    row("location, all windows", 100 * p.OverallWindowAccuracy(), 100 * d.OverallWindowAccuracy(),
+        " %");
+    for (Location l : {Location::kInnerRace, Location::kOuterRace, Location::kBall}) {
+      const std::string what = "location, " + std::string(LocationToString(l));
+      row(what.c_str(), 100 * p.WindowAccuracy(l), 100 * d.WindowAccuracy(l), " %");
+    }
+    row("healthy false alarms", 100 * p.HealthyFalseAlarmRate(), 100 * d.HealthyFalseAlarmRate(),
+        " %");
+    row("range code (located windows)", 100 * p.RangeCodeAccuracy(), 100 * d.RangeCodeAccuracy(),
+        " %");
+    row("mean |width error|", p.MeanWidthErrorMm(), d.MeanWidthErrorMm(), " mm");
   }
-  if (eval.FailedWindows() > 0) exit_code = kExitFailure;
   return exit_code;
 }
 

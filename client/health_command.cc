@@ -16,20 +16,13 @@ int RunHealth(const ClientOptions& options, const Args& args, std::ostream& out,
       {{"service", "NAME", "service to ask about (default: the whole server)"},
        {"json", "", "JSON output"}}};
   ParsedArgs a;
-  if (Status s = ParseCommandArgs(args, kSpec, &a); !s.ok()) {
-    err << "diagctl: " << s.message() << "\n";
-    return kExitUsage;
-  }
-  if (a.help()) {
-    out << CommandUsage(kSpec);
-    return kExitOk;
-  }
+  if (int code; !ParseCommandArgsOrExit(args, kSpec, out, err, &a, &code)) return code;
   if (!a.positionals().empty()) {
     err << "diagctl health: unexpected argument '" << a.positionals()[0] << "'\n";
     return kExitUsage;
   }
-  auto channel = MakeChannel(options);
-  if (!WaitReachable(channel.get(), options, err)) return kExitUnreachable;
+  auto channel = Connect(options, err);
+  if (!channel) return kExitUnreachable;
   auto stub = grpc::health::v1::Health::NewStub(channel);
   grpc::ClientContext context;
   PrepareContext(&context, options);

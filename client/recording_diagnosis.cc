@@ -117,4 +117,19 @@ std::string LocationName(pb::Location l) {
   }
 }
 
+std::string BasisName(pb::DecisionBasis b) {
+  switch (b) {
+    case pb::DECISION_BASIS_SIGNATURE:
+      return "signature";
+    case pb::DECISION_BASIS_ENVELOPE_LINE:
+      return "envelope_line";
+    case pb::DECISION_BASIS_NO_DEFECT_EVIDENCE:
+      return "no_defect_evidence";
+    case pb::DECISION_BASIS_IMPULSES_WITHOUT_RACE_LINE:
+      return "impulses_without_race_line";
+    default:
+      return "unspecified";
+  }
+}
+
 }  // namespace bdx

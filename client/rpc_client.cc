@@ -34,6 +34,11 @@ bool WaitReachable(grpc::Channel* channel, const ClientOptions& options, std::os
   return false;
 }
 
+std::shared_ptr<grpc::Channel> Connect(const ClientOptions& options, std::ostream& err) {
+  std::shared_ptr<grpc::Channel> channel = MakeChannel(options);
+  return WaitReachable(channel.get(), options, err) ? channel : nullptr;
+}
+
 bool LoadClientSecrets(const std::string& token_file, const std::string& tls_ca_file,
                        const std::string& tls_cert_file, const std::string& tls_key_file,
                        ClientOptions* options, std::ostream& err) {

@@ -34,6 +34,11 @@ std::shared_ptr<grpc::Channel> MakeChannel(const ClientOptions& options);
 // `err`, when the server cannot be reached (the caller exits kExitUnreachable).
 bool WaitReachable(grpc::Channel* channel, const ClientOptions& options, std::ostream& err);
 
+// MakeChannel + WaitReachable: how every server command connects (TLS and message limits
+// from `options`; the bearer token goes on each call through PrepareContext). nullptr, with
+// the message on `err`, when diagd cannot be reached: the command exits kExitUnreachable.
+std::shared_ptr<grpc::Channel> Connect(const ClientOptions& options, std::ostream& err);
+
 // Sets the per-RPC deadline and the bearer token (when any) from options.
 void PrepareContext(grpc::ClientContext* context, const ClientOptions& options);
 

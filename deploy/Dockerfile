@@ -17,6 +17,7 @@ RUN bash /tmp/install-deps.sh --runtime && rm -rf /var/lib/apt/lists/* /tmp/inst
  && mkdir -p /var/lib/bearingdx/data && chown bearingdx /var/lib/bearingdx/data
 COPY --from=build /src/build/server/diagd /src/build/client/diagctl /usr/local/bin/
 COPY deploy/default.db /usr/local/share/bearingdx/default.db
+COPY deploy/calibration /usr/local/share/bearingdx/calibration
 USER bearingdx
 WORKDIR /var/lib/bearingdx
 ENV BEARINGDX_LISTEN=0.0.0.0:50051 \

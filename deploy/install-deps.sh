@@ -13,7 +13,7 @@ build_pkgs=(
   libspdlog-dev libsqlite3-dev sqlite3
   libgtest-dev libgmock-dev libbenchmark-dev
   zlib1g-dev libmatio-dev libsndfile1-dev libsoxr-dev libnlopt-cxx-dev prometheus-cpp-dev
-  python3 python3-grpcio python3-protobuf python3-numpy openssl docker-compose nginx-light
+  python3 python3-grpcio python3-protobuf python3-numpy python3-yaml openssl docker-compose nginx-light
 )
 runtime_pkgs=(
   ca-certificates libgrpc++1.51 libprotobuf32 libfftw3-double3 libfftw3-single3

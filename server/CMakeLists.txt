@@ -1,11 +1,11 @@
 # diagd: the gRPC server. bdx_server holds everything but main() so tests can embed it.
 add_library(bdx_server options.cc validation.cc database_registry.cc extractor_pool.cc
                        metrics.cc diagnosis_service.cc server.cc
-                       regeneration_request.cc job_manager.cc)
+                       regeneration_request.cc job_manager.cc build_commands.cc)
 target_compile_definitions(bdx_server PRIVATE BDX_VERSION="${PROJECT_VERSION}")
 target_link_libraries(bdx_server
   PUBLIC bdx_proto bdx_core bdx_db bdx_dsp gRPC::grpc++ spdlog::spdlog
-         prometheus-cpp::core prometheus-cpp::pull bdx_dbgen
+         prometheus-cpp::core prometheus-cpp::pull bdx_dbgen bdx_client
   PRIVATE gRPC::grpc++_reflection)
 
 add_executable(diagd diagd_main.cc)
@@ -20,3 +20,4 @@ bdx_add_test(server_extractor_pool_test SOURCES extractor_pool_test.cc LIBS bdx_
              LABELS unit)
 bdx_add_test(server_regeneration_request_test SOURCES regeneration_request_test.cc
              LIBS bdx_server LABELS unit)
+bdx_add_test(server_auth_limits_test SOURCES auth_limits_test.cc LIBS bdx_server LABELS unit)

@@ -6,6 +6,8 @@
 #include <algorithm>
 #include <cctype>
 #include <chrono>
+#include <sstream>
+#include <utility>
 
 #include "engine/db/build.h"
 #include "engine/db/matcher.h"
@@ -147,9 +149,69 @@ std::string GrpcCodeName(grpc::StatusCode code) {
   }
 }
 
+bool ConstantTimeEquals(std::string_view given, std::string_view secret) {
+  if (secret.empty()) return given.empty();
+  size_t diff = given.size() ^ secret.size();
+  // Every byte of `given` is looked at, against the secret repeated: no early exit.
+  for (size_t i = 0; i < given.size(); ++i) {
+    diff |= static_cast<unsigned char>(given[i]) ^
+            static_cast<unsigned char>(secret[i % secret.size()]);
+  }
+  return diff == 0;
+}
+
+grpc::Status CheckBearerToken(const grpc::ServerContext* context,
+                              const std::vector<std::string>& accepted,
+                              const std::string& service) {
+  bool required = false;
+  for (const std::string& t : accepted) required |= !t.empty();
+  if (!required) return grpc::Status::OK;
+  const auto& md = context->client_metadata();
+  auto it = md.find("authorization");
+  if (it == md.end()) {
+    return grpc::Status(grpc::StatusCode::UNAUTHENTICATED,
+                        service + " needs the metadata 'authorization: Bearer <token>'");
+  }
+  const std::string_view value(it->second.data(), it->second.size());
+  constexpr std::string_view kPrefix = "Bearer ";
+  if (value.substr(0, kPrefix.size()) != kPrefix) {
+    return grpc::Status(grpc::StatusCode::UNAUTHENTICATED,
+                        "authorization metadata must be 'Bearer <token>'");
+  }
+  const std::string_view given = value.substr(kPrefix.size());
+  bool match = false;
+  for (const std::string& t : accepted) {
+    if (!t.empty()) match |= ConstantTimeEquals(given, t);  // no short cut: compare them all
+  }
+  if (!match) {
+    return grpc::Status(grpc::StatusCode::PERMISSION_DENIED, "wrong token for " + service);
+  }
+  return grpc::Status::OK;
+}
+
+bool TokenBucket::TryTake(Clock::time_point now) {
+  if (now > last_) {
+    tokens_ = std::min(burst_,
+                       tokens_ + rate_per_s_ * std::chrono::duration<double>(now - last_).count());
+    last_ = now;
+  }
+  if (tokens_ < 1) return false;
+  tokens_ -= 1;
+  return true;
+}
+
 DiagnosisService::DiagnosisService(DatabaseRegistry* registry, ExtractorPool* pool,
-                                   ServerMetrics* metrics, const WindowLimits& limits)
-    : registry_(registry), pool_(pool), metrics_(metrics), limits_(limits) {}
+                                   ServerMetrics* metrics, DiagnosisServiceOptions options)
+    : registry_(registry), pool_(pool), metrics_(metrics), options_(std::move(options)) {}
+
+grpc::Status DiagnosisService::Authorize(grpc::ServerContext* context, const char* method) {
+  grpc::Status auth = CheckBearerToken(context, options_.tokens, "Diagnosis");
+  if (!auth.ok()) {
+    metrics_->Record(method, GrpcCodeName(auth.error_code()), 0);
+    LogRpc(method, context, auth, 0, "");
+  }
+  return auth;
+}
 
 grpc::Status DiagnosisService::DiagnoseOne(grpc::ServerContext* context,
                                            const pb::DiagnoseRequest& request,
@@ -171,7 +233,7 @@ grpc::Status DiagnosisService::DiagnoseOne(grpc::ServerContext* context,
   view.shaft_speed_rpm = w.shaft_speed_rpm();
   view.bearing = w.bearing();
   BearingGeometry bearing;
-  if (Status s = ValidateWindow(view, limits_, &bearing); !s.ok()) return ToGrpcStatus(s);
+  if (Status s = ValidateWindow(view, options_.limits, &bearing); !s.ok()) return ToGrpcStatus(s);
   if (request.match_mode() != pb::MATCH_MODE_UNSPECIFIED &&
       request.match_mode() != pb::MATCH_MODE_INDICES &&
       request.match_mode() != pb::MATCH_MODE_INDICES_AND_ENVELOPE) {
@@ -270,6 +332,22 @@ grpc::Status DiagnosisService::DiagnoseOne(grpc::ServerContext* context,
   response->set_eva_filter_length(features.eva_filter_length);
   response->set_kurtosis_input(features.kurtosis_input);
   response->set_kurtosis_enhanced(features.kurtosis_enhanced);
+  response->set_kurtosis_residual(features.kurtosis_ar);
+  response->set_evidence_disagrees(match.envelope_overridden);
+  switch (match.basis) {
+    case DecisionBasis::kSignature:
+      response->set_decision_basis(pb::DECISION_BASIS_SIGNATURE);
+      break;
+    case DecisionBasis::kEnvelopeLine:
+      response->set_decision_basis(pb::DECISION_BASIS_ENVELOPE_LINE);
+      break;
+    case DecisionBasis::kNoDefectEvidence:
+      response->set_decision_basis(pb::DECISION_BASIS_NO_DEFECT_EVIDENCE);
+      break;
+    case DecisionBasis::kImpulsesWithoutRaceLine:
+      response->set_decision_basis(pb::DECISION_BASIS_IMPULSES_WITHOUT_RACE_LINE);
+      break;
+  }
   response->set_processing_ms(MsSince(start));
   return grpc::Status::OK;
 }
@@ -277,6 +355,7 @@ grpc::Status DiagnosisService::DiagnoseOne(grpc::ServerContext* context,
 grpc::Status DiagnosisService::Diagnose(grpc::ServerContext* context,
                                         const pb::DiagnoseRequest* request,
                                         pb::DiagnoseResponse* response) {
+  if (grpc::Status auth = Authorize(context, "Diagnose"); !auth.ok()) return auth;
   InFlight in_flight(metrics_);
   const Clock::time_point start = Clock::now();
   grpc::Status status = DiagnoseOne(context, *request, response);
@@ -291,14 +370,27 @@ grpc::Status DiagnosisService::Diagnose(grpc::ServerContext* context,
 grpc::Status DiagnosisService::DiagnoseStream(
     grpc::ServerContext* context,
     grpc::ServerReaderWriter<pb::DiagnoseResponse, pb::DiagnoseRequest>* stream) {
+  if (grpc::Status auth = Authorize(context, "DiagnoseStream"); !auth.ok()) return auth;
   InFlight in_flight(metrics_);
   const Clock::time_point start = Clock::now();
   pb::DiagnoseRequest request;
   int64_t windows = 0, errors = 0;
   std::string last_version;
   grpc::Status final_status = grpc::Status::OK;
+  const double rate = options_.max_stream_windows_per_s;
+  TokenBucket bucket(rate, std::max(1.0, rate), start);
   while (stream->Read(&request)) {
     const Clock::time_point t0 = Clock::now();
+    // Cheap windows (bad ones are answered in microseconds) must not let one stream flood
+    // the server: past the rate the stream ends, before any work on this window.
+    if (rate > 0 && !bucket.TryTake(t0)) {
+      std::ostringstream msg;
+      msg << "DiagnoseStream sent windows faster than the server's limit of " << rate
+          << " windows/s (--max-stream-windows-per-s); slow down or open more streams";
+      final_status = grpc::Status(grpc::StatusCode::RESOURCE_EXHAUSTED, msg.str());
+      metrics_->Record("DiagnoseStream", GrpcCodeName(final_status.error_code()), 0);
+      break;
+    }
     pb::DiagnoseResponse response;
     grpc::Status s = DiagnoseOne(context, request, &response);
     metrics_->Record("DiagnoseStream", GrpcCodeName(s.error_code()), MsSince(t0) / 1000.0);
@@ -378,6 +470,7 @@ Status DiagnosisService::FillStatus(const BuildInfo& info, pb::DatabaseStatus* o
 grpc::Status DiagnosisService::ListDatabases(grpc::ServerContext* context,
                                              const pb::ListDatabasesRequest* request,
                                              pb::ListDatabasesResponse* response) {
+  if (grpc::Status auth = Authorize(context, "ListDatabases"); !auth.ok()) return auth;
   InFlight in_flight(metrics_);
   const Clock::time_point start = Clock::now();
   std::vector<BuildInfo> builds;
@@ -395,6 +488,7 @@ grpc::Status DiagnosisService::ListDatabases(grpc::ServerContext* context,
 grpc::Status DiagnosisService::GetDatabaseStatus(grpc::ServerContext* context,
                                                  const pb::GetDatabaseStatusRequest* request,
                                                  pb::DatabaseStatus* response) {
+  if (grpc::Status auth = Authorize(context, "GetDatabaseStatus"); !auth.ok()) return auth;
   InFlight in_flight(metrics_);
   const Clock::time_point start = Clock::now();
   BuildInfo info;
@@ -415,31 +509,6 @@ grpc::Status DiagnosisService::GetDatabaseStatus(grpc::ServerContext* context,
   return status;
 }
 
-grpc::Status CheckBearerToken(const grpc::ServerContext* context, const std::string& token) {
-  if (token.empty()) return grpc::Status::OK;
-  const auto& md = context->client_metadata();
-  auto it = md.find("authorization");
-  if (it == md.end()) {
-    return grpc::Status(grpc::StatusCode::UNAUTHENTICATED,
-                        "DatabaseAdmin needs the metadata 'authorization: Bearer <token>'");
-  }
-  const std::string value(it->second.data(), it->second.size());
-  const std::string prefix = "Bearer ";
-  if (value.rfind(prefix, 0) != 0) {
-    return grpc::Status(grpc::StatusCode::UNAUTHENTICATED,
-                        "authorization metadata must be 'Bearer <token>'");
-  }
-  const std::string given = value.substr(prefix.size());
-  // Constant-time comparison: the time taken does not depend on where the strings differ.
-  unsigned diff = given.size() ^ token.size();
-  for (size_t i = 0; i < given.size(); ++i) {
-    diff |=
-        static_cast<unsigned char>(given[i]) ^ static_cast<unsigned char>(token[i % token.size()]);
-  }
-  if (diff != 0) return grpc::Status(grpc::StatusCode::PERMISSION_DENIED, "wrong admin token");
-  return grpc::Status::OK;
-}
-
 grpc::Status DatabaseAdminService::Finish(grpc::ServerContext* context, const char* method,
                                           const grpc::Status& status, const std::string& job_id) {
   metrics_->Record(method, GrpcCodeName(status.error_code()), 0);
@@ -450,7 +519,7 @@ grpc::Status DatabaseAdminService::Finish(grpc::ServerContext* context, const ch
 grpc::Status DatabaseAdminService::StartRegeneration(grpc::ServerContext* context,
                                                      const pb::StartRegenerationRequest* request,
                                                      pb::Job* response) {
-  if (grpc::Status auth = CheckBearerToken(context, admin_token_); !auth.ok())
+  if (grpc::Status auth = CheckBearerToken(context, admin_tokens_, "DatabaseAdmin"); !auth.ok())
     return Finish(context, "StartRegeneration", auth, "");
   grpc::Status status = ToGrpcStatus(jobs_->Start(*request, response));
   return Finish(context, "StartRegeneration", status, response->id());
@@ -458,7 +527,7 @@ grpc::Status DatabaseAdminService::StartRegeneration(grpc::ServerContext* contex
 
 grpc::Status DatabaseAdminService::GetJob(grpc::ServerContext* context,
                                           const pb::GetJobRequest* request, pb::Job* response) {
-  if (grpc::Status auth = CheckBearerToken(context, admin_token_); !auth.ok())
+  if (grpc::Status auth = CheckBearerToken(context, admin_tokens_, "DatabaseAdmin"); !auth.ok())
     return Finish(context, "GetJob", auth, "");
   return Finish(context, "GetJob", ToGrpcStatus(jobs_->Get(request->id(), response)),
                 request->id());
@@ -467,7 +536,7 @@ grpc::Status DatabaseAdminService::GetJob(grpc::ServerContext* context,
 grpc::Status DatabaseAdminService::ListJobs(grpc::ServerContext* context,
                                             const pb::ListJobsRequest*,
                                             pb::ListJobsResponse* response) {
-  if (grpc::Status auth = CheckBearerToken(context, admin_token_); !auth.ok())
+  if (grpc::Status auth = CheckBearerToken(context, admin_tokens_, "DatabaseAdmin"); !auth.ok())
     return Finish(context, "ListJobs", auth, "");
   std::vector<pb::Job> jobs;
   grpc::Status status = ToGrpcStatus(jobs_->List(&jobs));
@@ -478,7 +547,7 @@ grpc::Status DatabaseAdminService::ListJobs(grpc::ServerContext* context,
 grpc::Status DatabaseAdminService::WatchJob(grpc::ServerContext* context,
                                             const pb::WatchJobRequest* request,
                                             grpc::ServerWriter<pb::Job>* writer) {
-  if (grpc::Status auth = CheckBearerToken(context, admin_token_); !auth.ok())
+  if (grpc::Status auth = CheckBearerToken(context, admin_tokens_, "DatabaseAdmin"); !auth.ok())
     return Finish(context, "WatchJob", auth, "");
   uint64_t seq = 0, written = 0;
   while (!context->IsCancelled()) {
@@ -502,7 +571,7 @@ grpc::Status DatabaseAdminService::WatchJob(grpc::ServerContext* context,
 grpc::Status DatabaseAdminService::CancelJob(grpc::ServerContext* context,
                                              const pb::CancelJobRequest* request,
                                              pb::Job* response) {
-  if (grpc::Status auth = CheckBearerToken(context, admin_token_); !auth.ok())
+  if (grpc::Status auth = CheckBearerToken(context, admin_tokens_, "DatabaseAdmin"); !auth.ok())
     return Finish(context, "CancelJob", auth, "");
   return Finish(context, "CancelJob", ToGrpcStatus(jobs_->Cancel(request->id(), response)),
                 request->id());

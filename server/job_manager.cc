@@ -221,16 +221,9 @@ void JobManager::Run(std::shared_ptr<Live> live) {
   g.batch_rows = options_.batch_rows;
   g.cancel = &live->cancel;
   g.interrupt = &interrupt_;
-  // A calibration with simulator parameters runs the simulator with them.
-  SimulatorOptions calibrated;
-  bool has_calibration = false;
-  if (SimulatorOptionsFromCalibration(live->spec.calibration_json, &calibrated, &has_calibration)
-          .ok() &&
-      has_calibration) {
-    g.simulate = [calibrated](const SimulationRequest& req, std::vector<double>* out) {
-      return SimulateAcceleration(req, calibrated, out);
-    };
-  }
+  // A calibration with simulator parameters runs the simulator with them (checked when the
+  // job was accepted).
+  (void)GeneratorOptionsForSpec(live->spec, g, &g);
   g.progress = [this, live](int64_t done, int64_t total) {
     std::lock_guard<std::mutex> lock(mu_);
     const auto now = std::chrono::steady_clock::now();

@@ -75,6 +75,10 @@ Status SetOption(const std::string& name, const std::string& value, const std::s
     o->metrics_listen = value;
   } else if (name == "admin-token-file") {
     o->admin_token_file = value;
+  } else if (name == "read-token-file") {
+    o->read_token_file = value;
+  } else if (name == "max-stream-windows-per-s") {
+    if (!ParseDouble(value, &o->max_stream_windows_per_s)) return bad("a number of windows/s");
   } else if (name == "tls-cert") {
     o->tls_cert = value;
   } else if (name == "tls-key") {
@@ -117,12 +121,16 @@ const std::vector<FlagInfo>& ServerFlags() {
       {"job-batch-rows", "N", "rows a regeneration job commits per transaction [16]"},
       {"max-queue", "N", "requests that may wait for a worker; more get RESOURCE_EXHAUSTED [64]"},
       {"max-message-mb", "MB", "largest gRPC message, MiB [16]"},
-      {"max-window-s", "S", "longest window accepted, s [10]"},
+      {"max-window-s", "S", "longest window accepted, s (samples: S x rate, rate <= 200 kHz) [10]"},
       {"min-window-s", "S", "shortest window accepted, s [0.1]"},
+      {"max-stream-windows-per-s", "R",
+       "windows/s one DiagnoseStream may send; faster gets RESOURCE_EXHAUSTED; 0: off [1000]"},
       {"log-level", "LEVEL", "trace|debug|info|warn|error|critical|off [info]"},
       {"metrics-listen", "HOST:PORT", "Prometheus /metrics endpoint; empty: off"},
       {"port-file", "PATH", "write the bound gRPC port here once serving"},
       {"admin-token-file", "PATH", "DatabaseAdmin calls need 'authorization: Bearer <token>'"},
+      {"read-token-file", "PATH",
+       "Diagnosis calls need 'authorization: Bearer <token>' (this or the admin token)"},
       {"tls-cert", "PEM", "server certificate chain; with --tls-key turns TLS on"},
       {"tls-key", "PEM", "server private key"},
       {"tls-client-ca", "PEM", "require client certificates signed by this CA (mTLS)"},
@@ -162,6 +170,8 @@ bool ServerOptions::IsValid(std::string* error) const {
   if (!(min_window_s > 0) || !(max_window_s >= min_window_s) || max_window_s > 600)
     return fail("--min-window-s/--max-window-s must satisfy 0 < min <= max <= 600 s");
   if (!(shutdown_grace_s >= 0)) return fail("--shutdown-grace-s must be >= 0");
+  if (!(max_stream_windows_per_s >= 0) || max_stream_windows_per_s > 1e9)
+    return fail("--max-stream-windows-per-s must be in [0, 1e9] (0: off)");
   if (tls_cert.empty() != tls_key.empty())
     return fail("--tls-cert and --tls-key must be given together");
   if (!tls_client_ca.empty() && tls_cert.empty())
@@ -225,7 +235,9 @@ std::map<std::string, std::string> BearingdxEnvironment() {
 
 std::string ServerUsage() {
   std::ostringstream os;
-  os << "usage: diagd --listen HOST:PORT --db PATH [flags]\n\n"
+  os << "usage: diagd --listen HOST:PORT --db PATH [flags]\n"
+        "       diagd build-shard --out FILE [build flags]   (diagd build-shard --help)\n"
+        "       diagd merge-shards --out FILE SHARD.db...    (diagd merge-shards --help)\n\n"
         "Serves bearingdx.v1.Diagnosis (and DatabaseAdmin), grpc.health.v1.Health and server\n"
         "reflection. Every flag may also be set by an environment variable BEARINGDX_<FLAG>\n"
         "(upper case, dashes as underscores, e.g. BEARINGDX_MAX_QUEUE); flags win.\n"

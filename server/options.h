@@ -46,6 +46,13 @@ struct ServerOptions {
   // metadata "authorization: Bearer <token>" (missing: UNAUTHENTICATED, wrong:
   // PERMISSION_DENIED). Empty: no token required.
   std::string admin_token_file;
+  // File holding the Diagnosis bearer token; when set, every Diagnosis call needs
+  // "authorization: Bearer <token>" with this token or the admin token (missing:
+  // UNAUTHENTICATED, wrong: PERMISSION_DENIED). Health and reflection stay open. Empty: open.
+  std::string read_token_file;
+  // Windows one DiagnoseStream may send per second (a token bucket holding one second's worth);
+  // faster ends the stream with RESOURCE_EXHAUSTED. 0: no limit.
+  double max_stream_windows_per_s = 1000;
   // PEM server certificate chain and private key: both set turns TLS on.
   std::string tls_cert;
   std::string tls_key;

@@ -6,6 +6,7 @@
 #include <cmath>
 
 #include "engine/core/bearing.h"
+#include "engine/sim/simulate.h"
 
 namespace bdx {
 namespace {
@@ -81,6 +82,20 @@ Status SpecFromRequest(const pb::StartRegenerationRequest& r, BuildSpec* spec) {
   SimulatorOptions unused;
   bool found = false;
   BDX_RETURN_IF_ERROR(SimulatorOptionsFromCalibration(s.calibration_json, &unused, &found));
+  if (s.noise_g_rms == 0) {
+    google::protobuf::Struct root;
+    if (google::protobuf::util::JsonStringToMessage(s.calibration_json, &root).ok()) {
+      auto it = root.fields().find("noise_g_rms");
+      if (it != root.fields().end() &&
+          it->second.kind_case() == google::protobuf::Value::kNumberValue) {
+        const double g = it->second.number_value();
+        if (!std::isfinite(g) || g < 0) {
+          return Status::InvalidArgument("calibration_json: noise_g_rms must be >= 0");
+        }
+        s.noise_g_rms = g;
+      }
+    }
+  }
   *spec = std::move(s);
   return Status::Ok();
 }
@@ -118,6 +133,20 @@ Status SimulatorOptionsFromCalibration(const std::string& json, SimulatorOptions
   }
   *out = o;
   *found = true;
+  return Status::Ok();
+}
+
+Status GeneratorOptionsForSpec(const BuildSpec& spec, const GeneratorOptions& base,
+                               GeneratorOptions* out) {
+  SimulatorOptions calibrated;
+  bool found = false;
+  BDX_RETURN_IF_ERROR(SimulatorOptionsFromCalibration(spec.calibration_json, &calibrated, &found));
+  *out = base;
+  if (found) {
+    out->simulate = [calibrated](const SimulationRequest& req, std::vector<double>* accel_g) {
+      return SimulateAcceleration(req, calibrated, accel_g);
+    };
+  }
   return Status::Ok();
 }
 

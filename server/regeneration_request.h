@@ -19,7 +19,8 @@ void FillRegenerationDefaults(bearingdx::v1::StartRegenerationRequest* request);
 
 // The build spec of a (defaulted) request. InvalidArgument naming the field at fault (a bad
 // grid, a repeated speed, more than one load, a calibration that is not a JSON object),
-// NotFound for an unknown bearing.
+// NotFound for an unknown bearing. A request without noise (0) takes the calibration's
+// fitted "noise_g_rms" when it has one (diagctl calibrate fits it on the healthy recording).
 Status SpecFromRequest(const bearingdx::v1::StartRegenerationRequest& request, BuildSpec* spec);
 
 // The simulator parameters a calibration JSON (diagctl calibrate --out) carries in its
@@ -28,6 +29,12 @@ Status SpecFromRequest(const bearingdx::v1::StartRegenerationRequest& request, B
 // none (e.g. "{}"). InvalidArgument for text that is not a JSON object, an unknown key or a
 // value that is not a positive number.
 Status SimulatorOptionsFromCalibration(const std::string& json, SimulatorOptions* out, bool* found);
+
+// `base` with its simulate back end running the simulator with the parameters of
+// spec.calibration_json when it carries any (else `base` unchanged). InvalidArgument as
+// SimulatorOptionsFromCalibration.
+Status GeneratorOptionsForSpec(const BuildSpec& spec, const GeneratorOptions& base,
+                               GeneratorOptions* out);
 
 // Canonical JSON text of a request, and back. Corruption when the text does not parse.
 std::string RequestToJson(const bearingdx::v1::StartRegenerationRequest& request);

@@ -37,7 +37,7 @@ Status ReadSecretFile(const std::string& path, const std::string& flag, std::str
   std::ostringstream ss;
   ss << in.rdbuf();
   *out = ss.str();
-  if (flag == "--admin-token-file") {
+  if (flag == "--admin-token-file" || flag == "--read-token-file") {
     while (!out->empty() && std::isspace(static_cast<unsigned char>(out->back()))) out->pop_back();
   }
   if (out->empty()) return Status::InvalidArgument(flag + " " + path + ": file is empty");
@@ -85,16 +85,22 @@ Status DiagServer::Start(const ServerOptions& options) {
   if (!features.IsValid(&error)) return Status::InvalidArgument("feature options: " + error);
   pool_ = std::make_unique<ExtractorPool>(options.threads, options.max_queue, features);
 
-  WindowLimits limits;
-  limits.min_duration_s = options.min_window_s;
-  limits.max_duration_s = options.max_window_s;
-  diagnosis_ =
-      std::make_unique<DiagnosisService>(registry_.get(), pool_.get(), metrics_.get(), limits);
-  std::string admin_token;
+  std::string admin_token, read_token;
   if (!options.admin_token_file.empty()) {
     BDX_RETURN_IF_ERROR(
         ReadSecretFile(options.admin_token_file, "--admin-token-file", &admin_token));
   }
+  if (!options.read_token_file.empty()) {
+    BDX_RETURN_IF_ERROR(ReadSecretFile(options.read_token_file, "--read-token-file", &read_token));
+  }
+  DiagnosisServiceOptions diagnosis_options;
+  diagnosis_options.limits.min_duration_s = options.min_window_s;
+  diagnosis_options.limits.max_duration_s = options.max_window_s;
+  diagnosis_options.max_stream_windows_per_s = options.max_stream_windows_per_s;
+  // An operator's admin token works everywhere: it reads too.
+  if (!read_token.empty()) diagnosis_options.tokens = {read_token, admin_token};
+  diagnosis_ = std::make_unique<DiagnosisService>(registry_.get(), pool_.get(), metrics_.get(),
+                                                  std::move(diagnosis_options));
   JobManagerOptions job_options;
   job_options.workers = options.workers;
   job_options.max_jobs = options.max_jobs;
@@ -149,10 +155,12 @@ Status DiagServer::Start(const ServerOptions& options) {
   if (Status r = jobs_->Recover(); !r.ok()) {
     spdlog::error("resuming the regeneration jobs failed: {}", r.ToString());
   }
-  spdlog::info("diagd {} serving on {} (port {}{}{}), db {}, {} workers, queue {}", DiagdVersion(),
-               options.listen, port_, options.tls_cert.empty() ? "" : ", TLS",
-               options.tls_client_ca.empty() ? "" : " + client certificates", options.db,
-               options.threads, options.max_queue);
+  spdlog::info(
+      "diagd {} serving on {} (port {}{}{}), db {}, {} workers, queue {}, admin token {}, read "
+      "token {}",
+      DiagdVersion(), options.listen, port_, options.tls_cert.empty() ? "" : ", TLS",
+      options.tls_client_ca.empty() ? "" : " + client certificates", options.db, options.threads,
+      options.max_queue, admin_token.empty() ? "off" : "on", read_token.empty() ? "off" : "on");
   return Status::Ok();
 }
 

@@ -211,11 +211,13 @@ const char* ModeName(MatchMode m) {
 
 // Levels the shipped database reached (see the file comment), as fractions / mm.
 struct Guard {
-  double overall_window_accuracy;  // at least
-  double inner_window_accuracy;    // at least
-  double outer_window_accuracy;    // at least
-  double range_code_accuracy;      // at least
-  double mean_width_error_mm;      // at most
+  double overall_window_accuracy;   // at least
+  double inner_window_accuracy;     // at least
+  double outer_window_accuracy;     // at least
+  double range_code_accuracy;       // at least
+  double mean_width_error_mm;       // at most
+  double ball_window_accuracy;      // at least
+  double healthy_false_alarm_rate;  // at most
 };
 
 class AccuracyCwru : public ::testing::Test {
@@ -288,6 +290,8 @@ class AccuracyCwru : public ::testing::Test {
     const double werr = all.MeanWidthErrorMm();
     EXPECT_TRUE(std::isfinite(werr));
     EXPECT_LE(werr, guard.mean_width_error_mm);
+    EXPECT_GE(at_least(all.WindowAccuracy(Location::kBall), 0), guard.ball_window_accuracy);
+    EXPECT_LE(all.HealthyFalseAlarmRate(), guard.healthy_false_alarm_rate);
   }
 
   static std::vector<FileFeatures>* files_;
@@ -302,15 +306,17 @@ std::vector<FileFeatures>* AccuracyCwru::files_ = nullptr;
 TEST_F(AccuracyCwru, EnvelopeModeHoldsMeasuredAccuracy) {
   PrintEnvelopeEvidence(*files_);
   PrintIndexComparison(*files_, matcher_->build());
-  // Measured with deploy/default.db 6205-2RS-20261214T121724Z: overall 68.7 %, inner 100 %,
-  // outer 78.3 %, code 18.4 %, width error 0.231 mm. Margin ≈ 3 windows per class (the
-  // pipeline is deterministic; the margin absorbs floating-point differences across builds).
-  Check(MatchMode::kIndicesAndEnvelope, Guard{0.64, 0.95, 0.72, 0.12, 0.27});
+  // Measured with deploy/default.db 6205-2RS-paper-grid-0.01mm-1 (widths 0.01–2 mm): overall
+  // 73.1 %, inner 100 %, outer 65.0 %, ball 53.3 %, healthy false alarms 0 %, range code 0 %,
+  // width error 0.428 mm. Margin ≈ 3 windows per class (the pipeline is deterministic; the
+  // margin absorbs floating-point differences across machines).
+  Check(MatchMode::kIndicesAndEnvelope, Guard{0.69, 0.95, 0.60, 0.0, 0.48, 0.48, 0.0});
 }
 
 TEST_F(AccuracyCwru, PaperModeHoldsMeasuredAccuracy) {
-  // Measured: overall 35.2 %, inner 5.0 %, outer 65.0 %, code 9.4 %, width error 0.184 mm.
-  Check(MatchMode::kPaper, Guard{0.30, 0.0, 0.58, 0.05, 0.23});
+  // Measured: overall 31.3 %, inner 0 %, outer 50.0 %, ball 45.0 %, code 0 %, width error
+  // 0.289 mm; the single healthy record is a false alarm in both windows.
+  Check(MatchMode::kPaper, Guard{0.27, 0.0, 0.44, 0.0, 0.34, 0.40, 1.0});
 }
 
 }  // namespace

@@ -10,6 +10,14 @@ add_test(NAME deploy_compose_config
 set_tests_properties(deploy_compose_config PROPERTIES
   LABELS integration SKIP_RETURN_CODE 77 TIMEOUT 60)
 
+# deploy/k8s: the Indexed Job, the merge Job and diagd's build-shard flags agree.
+if(TARGET diagd)
+  add_test(NAME deploy_k8s_manifests
+    COMMAND python3 "${CMAKE_CURRENT_SOURCE_DIR}/deploy_k8s_test.py"
+            "${CMAKE_SOURCE_DIR}/deploy" "$<TARGET_FILE:diagd>")
+  set_tests_properties(deploy_k8s_manifests PROPERTIES LABELS integration TIMEOUT 60)
+endif()
+
 if(NOT (TARGET bdx_service_test_support AND TARGET diagd AND TARGET diagctl))
   message(STATUS "fault/deploy tests skipped: service test support, diagd or diagctl missing")
   return()

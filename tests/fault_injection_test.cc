@@ -2,11 +2,9 @@
 // files (diagd must refuse them with a clear message and leave them byte-identical), a client
 // that vanishes in the middle of a DiagnoseStream, and requests whose deadline expires. After
 // each client-side fault the server must still be SERVING and still answer correctly.
-#include <fcntl.h>
 #include <grpcpp/grpcpp.h>
 #include <gtest/gtest.h>
 #include <signal.h>
-#include <spawn.h>
 #include <sqlite3.h>
 #include <sys/stat.h>
 #include <sys/wait.h>
@@ -30,18 +28,11 @@
 #include "tests/service_process.h"
 #include "tests/service_test_db.h"
 
-extern char** environ;
-
 namespace bdx::testing {
 namespace {
 
 namespace pb = bearingdx::v1;
 using grpc::StatusCode;
-
-std::chrono::system_clock::time_point In(double s) {
-  return std::chrono::system_clock::now() +
-         std::chrono::microseconds(static_cast<int64_t>(s * 1e6));
-}
 
 std::string ReadBytes(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
@@ -173,10 +164,11 @@ class ClientFaultTest : public ::testing::Test {
   // The server is alive, reports SERVING through the health service, and diagnoses a window.
   static void ExpectServerHealthy() {
     ASSERT_EQ(kill(diagd_->pid(), 0), 0) << "diagd is gone:\n" << diagd_->Log();
-    auto channel = grpc::CreateChannel(diagd_->address(), grpc::InsecureChannelCredentials());
+    auto channel = diagd_->Connect();
+    ASSERT_NE(channel, nullptr) << diagd_->Log();
     auto health = grpc::health::v1::Health::NewStub(channel);
     grpc::ClientContext hctx;
-    hctx.set_deadline(In(30));
+    hctx.set_deadline(DeadlineIn(30));
     grpc::health::v1::HealthCheckRequest hreq;
     grpc::health::v1::HealthCheckResponse hresp;
     grpc::Status hs = health->Check(&hctx, hreq, &hresp);
@@ -185,7 +177,7 @@ class ClientFaultTest : public ::testing::Test {
 
     auto stub = pb::Diagnosis::NewStub(channel);
     grpc::ClientContext ctx;
-    ctx.set_deadline(In(30));
+    ctx.set_deadline(DeadlineIn(30));
     pb::DiagnoseRequest req = Window(0.5);
     pb::DiagnoseResponse resp;
     grpc::Status s = stub->Diagnose(&ctx, req, &resp);
@@ -196,22 +188,7 @@ class ClientFaultTest : public ::testing::Test {
 
   // A valid request: `duration_s` of a synthetic outer-race fault at 12 kHz, 1797 rpm.
   static pb::DiagnoseRequest Window(double duration_s) {
-    SimulationRequest sim;
-    EXPECT_TRUE(FindBearing("6205-2RS", &sim.bearing).ok());
-    sim.shaft_speed_rpm = 1797;
-    sim.duration_s = duration_s;
-    sim.sample_rate_hz = 12000;
-    DefectSpec d;
-    d.location = Location::kOuterRace;
-    d.width_mm = 0.3;
-    sim.defects.push_back(d);
-    std::vector<double> samples;
-    EXPECT_TRUE(SyntheticSimulate(sim, &samples).ok());
-    pb::DiagnoseRequest req;
-    for (double v : samples) req.mutable_window()->add_samples(static_cast<float>(v));
-    req.mutable_window()->set_sample_rate_hz(12000);
-    req.mutable_window()->set_shaft_speed_rpm(1797);
-    return req;
+    return SyntheticWindowRequest(Location::kOuterRace, 0.3, duration_s);
   }
 
   static TempDir* dir_;
@@ -236,19 +213,11 @@ TEST_F(ClientFaultTest, ClientKilledMidDiagnoseStreamLeavesServerServing) {
   }
   const std::string out = dir_->File("killed.out"), err = dir_->File("killed.err");
   // diagctl's stdout is a file (block-buffered): a non-empty file means many windows answered.
-  std::vector<std::string> args = {
-      BDX_DIAGCTL_PATH, "--server", diagd_->address(), "diagnose", wav,
-      "--rpm",          "1797",     "--window-s",      "0.1",      "--json"};
-  std::vector<char*> argv;
-  for (std::string& a : args) argv.push_back(a.data());
-  argv.push_back(nullptr);
-  posix_spawn_file_actions_t actions;
-  posix_spawn_file_actions_init(&actions);
-  posix_spawn_file_actions_addopen(&actions, 1, out.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-  posix_spawn_file_actions_addopen(&actions, 2, err.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-  pid_t pid = -1;
-  ASSERT_EQ(posix_spawn(&pid, argv[0], &actions, nullptr, argv.data(), environ), 0);
-  posix_spawn_file_actions_destroy(&actions);
+  const pid_t pid = SpawnProcess(BDX_DIAGCTL_PATH,
+                                 {"--server", diagd_->address(), "diagnose", wav, "--rpm", "1797",
+                                  "--window-s", "0.1", "--json"},
+                                 out, err);
+  ASSERT_GT(pid, 0);
 
   bool streaming = false;
   for (int i = 0; i < 60000 && !streaming; ++i) {  // at most 60 s
@@ -273,10 +242,11 @@ TEST_F(ClientFaultTest, ClientKilledMidDiagnoseStreamLeavesServerServing) {
 
   // Several more vanishing clients in a row: still fine.
   for (int k = 0; k < 3; ++k) {
-    auto channel = grpc::CreateChannel(diagd_->address(), grpc::InsecureChannelCredentials());
+    auto channel = diagd_->Connect();
+    ASSERT_NE(channel, nullptr);
     auto stub = pb::Diagnosis::NewStub(channel);
     grpc::ClientContext ctx;
-    ctx.set_deadline(In(30));
+    ctx.set_deadline(DeadlineIn(30));
     auto stream = stub->DiagnoseStream(&ctx);
     pb::DiagnoseRequest req = Window(0.5);
     ASSERT_TRUE(stream->Write(req));
@@ -291,15 +261,15 @@ TEST_F(ClientFaultTest, ClientKilledMidDiagnoseStreamLeavesServerServing) {
 }
 
 TEST_F(ClientFaultTest, ExpiredDeadlineIsDeadlineExceededAndServerKeepsServing) {
-  auto channel = grpc::CreateChannel(diagd_->address(), grpc::InsecureChannelCredentials());
-  ASSERT_TRUE(channel->WaitForConnected(In(30)));
+  auto channel = diagd_->Connect();
+  ASSERT_NE(channel, nullptr);
   auto stub = pb::Diagnosis::NewStub(channel);
   // A deadline already in the past, and one far shorter than the analysis of the longest
   // window allowed (10 s at 12 kHz) takes.
   const pb::DiagnoseRequest long_window = Window(10.0);
   for (double deadline_s : {-1.0, 1e-3, 1e-3, 1e-3}) {
     grpc::ClientContext ctx;
-    ctx.set_deadline(In(deadline_s));
+    ctx.set_deadline(DeadlineIn(deadline_s));
     pb::DiagnoseResponse resp;
     grpc::Status s = stub->Diagnose(&ctx, long_window, &resp);
     EXPECT_EQ(s.error_code(), StatusCode::DEADLINE_EXCEEDED)
@@ -308,7 +278,7 @@ TEST_F(ClientFaultTest, ExpiredDeadlineIsDeadlineExceededAndServerKeepsServing) 
   // A stream whose deadline expires while it is open.
   {
     grpc::ClientContext ctx;
-    ctx.set_deadline(In(0.2));
+    ctx.set_deadline(DeadlineIn(0.2));
     auto stream = stub->DiagnoseStream(&ctx);
     pb::DiagnoseResponse resp;
     for (int i = 0; i < 10000 && stream->Write(long_window) && stream->Read(&resp); ++i) {
@@ -319,7 +289,7 @@ TEST_F(ClientFaultTest, ExpiredDeadlineIsDeadlineExceededAndServerKeepsServing) 
   ExpectServerHealthy();
   // And a normal request with an ample deadline on the same channel succeeds.
   grpc::ClientContext ctx;
-  ctx.set_deadline(In(60));
+  ctx.set_deadline(DeadlineIn(60));
   pb::DiagnoseResponse resp;
   grpc::Status s = stub->Diagnose(&ctx, long_window, &resp);
   EXPECT_TRUE(s.ok()) << s.error_message();

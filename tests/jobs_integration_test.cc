@@ -27,11 +27,6 @@ namespace {
 namespace pb = bearingdx::v1;
 using grpc::StatusCode;
 
-std::chrono::system_clock::time_point In(double s) {
-  return std::chrono::system_clock::now() +
-         std::chrono::milliseconds(static_cast<int64_t>(s * 1000));
-}
-
 bool Ended(pb::JobState s) {
   return s == pb::JOB_STATE_SUCCEEDED || s == pb::JOB_STATE_FAILED || s == pb::JOB_STATE_CANCELLED;
 }
@@ -54,25 +49,7 @@ pb::StartRegenerationRequest TinyRequest(const std::string& version, double stop
 }
 
 // A 0.5 s window of the synthetic inner-race model at 12 kHz.
-pb::DiagnoseRequest Window() {
-  SimulationRequest sim;
-  FindBearing("6205-2RS", &sim.bearing);
-  sim.shaft_speed_rpm = 1797;
-  sim.duration_s = 0.5;
-  sim.sample_rate_hz = 12000;
-  sim.seed = 7;
-  DefectSpec d;
-  d.location = Location::kInnerRace;
-  d.width_mm = 0.3;
-  sim.defects.push_back(d);
-  std::vector<double> x;
-  EXPECT_TRUE(SyntheticSimulate(sim, &x).ok());
-  pb::DiagnoseRequest req;
-  for (double v : x) req.mutable_window()->add_samples(static_cast<float>(v));
-  req.mutable_window()->set_sample_rate_hz(12000);
-  req.mutable_window()->set_shaft_speed_rpm(1797);
-  return req;
-}
+pb::DiagnoseRequest Window() { return SyntheticWindowRequest(Location::kInnerRace, 0.3, 0.5, 7); }
 
 std::string IntegrityCheck(const std::string& path) {
   sqlite3* db = nullptr;
@@ -106,20 +83,20 @@ class JobsTest : public ::testing::Test {
     args.insert(args.end(), extra.begin(), extra.end());
     std::string error;
     ASSERT_TRUE(diagd_->Start(BDX_DIAGD_PATH, args, dir_.path(), &error)) << error;
-    channel_ = grpc::CreateChannel(diagd_->address(), grpc::InsecureChannelCredentials());
-    ASSERT_TRUE(channel_->WaitForConnected(In(30)));
+    channel_ = diagd_->Connect();
+    ASSERT_NE(channel_, nullptr) << diagd_->Log();
     admin_ = pb::DatabaseAdmin::NewStub(channel_);
     diag_ = pb::Diagnosis::NewStub(channel_);
   }
 
   grpc::Status StartJob(const pb::StartRegenerationRequest& r, pb::Job* job) {
     grpc::ClientContext ctx;
-    ctx.set_deadline(In(30));
+    ctx.set_deadline(DeadlineIn(30));
     return admin_->StartRegeneration(&ctx, r, job);
   }
   pb::Job Get(const std::string& id) {
     grpc::ClientContext ctx;
-    ctx.set_deadline(In(30));
+    ctx.set_deadline(DeadlineIn(30));
     pb::GetJobRequest req;
     req.set_id(id);
     pb::Job job;
@@ -130,7 +107,7 @@ class JobsTest : public ::testing::Test {
   // Every update WatchJob streams, until the job ends (bounded by a 120 s deadline).
   std::vector<pb::Job> Watch(const std::string& id) {
     grpc::ClientContext ctx;
-    ctx.set_deadline(In(120));
+    ctx.set_deadline(DeadlineIn(120));
     pb::WatchJobRequest req;
     req.set_id(id);
     auto reader = admin_->WatchJob(&ctx, req);
@@ -143,7 +120,7 @@ class JobsTest : public ::testing::Test {
   }
   std::string ActiveVersion() {
     grpc::ClientContext ctx;
-    ctx.set_deadline(In(30));
+    ctx.set_deadline(DeadlineIn(30));
     pb::DatabaseStatus st;
     grpc::Status s = diag_->GetDatabaseStatus(&ctx, pb::GetDatabaseStatusRequest(), &st);
     EXPECT_TRUE(s.ok()) << s.error_message();
@@ -151,7 +128,7 @@ class JobsTest : public ::testing::Test {
   }
   grpc::Status Diagnose(pb::DiagnoseResponse* resp) {
     grpc::ClientContext ctx;
-    ctx.set_deadline(In(30));
+    ctx.set_deadline(DeadlineIn(30));
     return diag_->Diagnose(&ctx, window_, resp);
   }
 
@@ -401,7 +378,7 @@ TEST_F(JobsTest, HotSwapUnderConcurrentDiagnoseLoadFailsNoRequest) {
       auto stub = pb::Diagnosis::NewStub(channel_);
       for (int i = 0; i < 100000 && !stop; ++i) {  // bounded
         grpc::ClientContext ctx;
-        ctx.set_deadline(In(30));
+        ctx.set_deadline(DeadlineIn(30));
         pb::DiagnoseResponse resp;
         grpc::Status s = stub->Diagnose(&ctx, window_, &resp);
         if (!s.ok()) {

@@ -11,7 +11,7 @@ endif()
 
 # The test database: the real generator + FeatureExtractor, fed by a fast synthetic model.
 add_library(bdx_service_test_support STATIC service_test_db.cc service_process.cc)
-target_link_libraries(bdx_service_test_support PUBLIC bdx_dbgen bdx_core)
+target_link_libraries(bdx_service_test_support PUBLIC bdx_dbgen bdx_core bdx_proto gRPC::grpc++)
 
 # grpc.reflection.v1alpha (list_services subset) for the test client only.
 bdx_generate_proto(bdx_service_reflection_srcs

@@ -36,11 +36,6 @@ namespace {
 namespace pb = bearingdx::v1;
 using grpc::StatusCode;
 
-std::chrono::system_clock::time_point In(double s) {
-  return std::chrono::system_clock::now() +
-         std::chrono::milliseconds(static_cast<int64_t>(s * 1000));
-}
-
 // The signal the build generator simulated for one row, regenerated from its stored seed.
 struct RowSignal {
   RowRecord row;
@@ -69,8 +64,8 @@ class ServiceTest : public ::testing::Test {
 
   void SetUp() override {
     ASSERT_NE(diagd_, nullptr);
-    channel_ = grpc::CreateChannel(diagd_->address(), grpc::InsecureChannelCredentials());
-    ASSERT_TRUE(channel_->WaitForConnected(In(30)));
+    channel_ = diagd_->Connect();
+    ASSERT_NE(channel_, nullptr) << diagd_->Log();
     stub_ = pb::Diagnosis::NewStub(channel_);
   }
 
@@ -110,24 +105,20 @@ class ServiceTest : public ::testing::Test {
   }
 
   static pb::DiagnoseRequest RequestFor(const std::vector<double>& samples) {
-    pb::DiagnoseRequest r;
-    for (double v : samples) r.mutable_window()->add_samples(static_cast<float>(v));
-    r.mutable_window()->set_sample_rate_hz(12000);
-    r.mutable_window()->set_shaft_speed_rpm(1797);
-    return r;
+    return RequestForSamples(samples);
   }
 
   grpc::Status Diagnose(const pb::DiagnoseRequest& req, pb::DiagnoseResponse* resp,
                         double timeout_s = 60) {
     grpc::ClientContext ctx;
-    ctx.set_deadline(In(timeout_s));
+    ctx.set_deadline(DeadlineIn(timeout_s));
     return stub_->Diagnose(&ctx, req, resp);
   }
 
   grpc::health::v1::HealthCheckResponse::ServingStatus Health(const std::string& service = "") {
     auto health = grpc::health::v1::Health::NewStub(channel_);
     grpc::ClientContext ctx;
-    ctx.set_deadline(In(10));
+    ctx.set_deadline(DeadlineIn(10));
     grpc::health::v1::HealthCheckRequest req;
     req.set_service(service);
     grpc::health::v1::HealthCheckResponse resp;
@@ -155,7 +146,7 @@ TEST_F(ServiceTest, HealthIsServingWithADatabaseLoaded) {
 TEST_F(ServiceTest, ReflectionListsTheServices) {
   auto refl = grpc::reflection::v1alpha::ServerReflection::NewStub(channel_);
   grpc::ClientContext ctx;
-  ctx.set_deadline(In(10));
+  ctx.set_deadline(DeadlineIn(10));
   auto stream = refl->ServerReflectionInfo(&ctx);
   grpc::reflection::v1alpha::ServerReflectionRequest req;
   req.set_list_services("*");
@@ -266,7 +257,7 @@ TEST_F(ServiceTest, BadRequestsGetTheirCodeAndAMessageAndTheServerKeepsServing) 
 TEST_F(ServiceTest, DiagnoseStreamAnswersEveryWindowAndMarksBadOnesWithoutEndingTheStream) {
   const RowSignal row = Row(Location::kOuterRace, 0.5);
   grpc::ClientContext ctx;
-  ctx.set_deadline(In(120));
+  ctx.set_deadline(DeadlineIn(120));
   auto stream = stub_->DiagnoseStream(&ctx);
   for (uint64_t i = 0; i < 4; ++i) {
     pb::DiagnoseRequest req = RequestFor(row.samples);
@@ -353,7 +344,7 @@ TEST_F(ServiceTest, ManyConcurrentClientsGetTheSameAnswerAsOne) {
       auto stub = pb::Diagnosis::NewStub(ch);
       for (int k = 0; k < kEach; ++k) {
         grpc::ClientContext ctx;
-        ctx.set_deadline(In(120));
+        ctx.set_deadline(DeadlineIn(120));
         statuses[t * kEach + k] = stub->Diagnose(&ctx, req, &results[t * kEach + k]);
       }
     });
@@ -446,6 +437,50 @@ TEST_F(ServiceTest, DiagctlExitCodesSeparateUsageFailureAndUnreachable) {
                        dir_->path())
                 .exit_code,
             1);
+}
+
+// The integer after "key": in a one-line JSON object (-1 when absent).
+int64_t JsonInt(const std::string& json, const std::string& key) {
+  const std::string k = "\"" + key + "\":";
+  size_t at = json.find(k);
+  return at == std::string::npos ? -1 : std::stoll(json.substr(at + k.size()));
+}
+
+// bench with 5 % malformed windows: each is counted and refused with INVALID_ARGUMENT, the good
+// ones all succeed, the counts add up, and the exit code says so.
+TEST_F(ServiceTest, DiagctlBenchCountsMalformedWindowsSeparatelyFromGoodOnes) {
+  CommandResult r = RunCommand(BDX_DIAGCTL_PATH,
+                               {"--server", diagd_->address(), "bench", "--concurrency", "16",
+                                "--duration-s", "3", "--malformed-fraction", "0.05", "--json"},
+                               dir_->path());
+  ASSERT_EQ(r.exit_code, 0) << r.err << r.out;
+  const int64_t requests = JsonInt(r.out, "requests"), ok = JsonInt(r.out, "ok");
+  const int64_t malformed = JsonInt(r.out, "malformed_sent");
+  EXPECT_GT(ok, 20) << r.out;
+  EXPECT_EQ(JsonInt(r.out, "errors"), 0) << r.out;
+  // Every 20th request, exactly: floor(requests × 0.05) of them.
+  EXPECT_EQ(malformed, requests / 20) << r.out;
+  EXPECT_GT(malformed, 0) << r.out;
+  EXPECT_EQ(JsonInt(r.out, "malformed_invalid_argument"), malformed) << r.out;
+  EXPECT_EQ(JsonInt(r.out, "malformed_other"), 0) << r.out;
+  EXPECT_EQ(ok + malformed, requests) << r.out;
+
+  // Good windows that fail (too short for the server: 0.05 s < 0.1 s) make the exit 1.
+  r = RunCommand(BDX_DIAGCTL_PATH,
+                 {"--server", diagd_->address(), "bench", "--concurrency", "2", "--duration-s",
+                  "0.5", "--window-s", "0.05", "--json"},
+                 dir_->path());
+  EXPECT_EQ(r.exit_code, 1) << r.err << r.out;
+  EXPECT_GT(JsonInt(r.out, "errors"), 0) << r.out;
+  EXPECT_NE(r.out.find("\"INVALID_ARGUMENT\":"), std::string::npos) << r.out;
+  // And the text form names the malformed counts.
+  r = RunCommand(BDX_DIAGCTL_PATH,
+                 {"--server", diagd_->address(), "bench", "--concurrency", "2", "--duration-s",
+                  "0.5", "--malformed-fraction", "0.5"},
+                 dir_->path());
+  EXPECT_EQ(r.exit_code, 0) << r.err << r.out;
+  EXPECT_NE(r.out.find("malformed windows:"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("answered otherwise"), std::string::npos) << r.out;
 }
 
 // ---- separate servers: first start from the default database, shutdown under load --------
@@ -555,7 +590,7 @@ TEST(ServiceReload, SighupSwapsInTheNewlyActivatedBuild) {
     auto ch = grpc::CreateChannel(diagd.address(), grpc::InsecureChannelCredentials());
     auto stub = pb::Diagnosis::NewStub(ch);
     grpc::ClientContext ctx;
-    ctx.set_deadline(In(30));
+    ctx.set_deadline(DeadlineIn(30));
     pb::DatabaseStatus st;
     grpc::Status s = stub->GetDatabaseStatus(&ctx, pb::GetDatabaseStatusRequest(), &st);
     return s.ok() ? st.version() + "/" + std::to_string(st.state()) : s.error_message();
@@ -592,7 +627,7 @@ TEST(ServiceSecurity, AdminTokenGuardsDatabaseAdminButNotDiagnosis) {
   auto admin = pb::DatabaseAdmin::NewStub(ch);
   auto call = [&](const char* authorization) {
     grpc::ClientContext ctx;
-    ctx.set_deadline(In(30));
+    ctx.set_deadline(DeadlineIn(30));
     if (authorization) ctx.AddMetadata("authorization", authorization);
     pb::ListJobsResponse resp;
     return admin->ListJobs(&ctx, pb::ListJobsRequest(), &resp).error_code();
@@ -605,6 +640,217 @@ TEST(ServiceSecurity, AdminTokenGuardsDatabaseAdminButNotDiagnosis) {
   CommandResult r =
       RunCommand(BDX_DIAGCTL_PATH, {"--server", diagd.address(), "db", "info"}, dir.path());
   EXPECT_EQ(r.exit_code, 0) << r.err;
+}
+
+// The read token guards every Diagnosis method, checked before any work; the admin token
+// reads too (an operator's token works everywhere); health and reflection stay open; the
+// tokens never reach the log.
+TEST(ServiceSecurity, ReadTokenGuardsEveryDiagnosisMethodAndTheAdminTokenAlsoReads) {
+  TempDir dir;
+  const std::string db = dir.File("test.db");
+  ASSERT_TRUE(MakeTestDatabase(db).ok());
+  const std::string read_file = dir.File("read-token"), admin_file = dir.File("admin-token");
+  std::ofstream(read_file) << "r3ad-t0ken\n";
+  std::ofstream(admin_file) << "adm1n-t0ken\n";
+  DiagdProcess diagd;
+  std::string error;
+  ASSERT_TRUE(diagd.Start(BDX_DIAGD_PATH,
+                          {"--db", db, "--read-token-file", read_file, "--admin-token-file",
+                           admin_file, "--log-level", "debug"},
+                          dir.path(), &error))
+      << error;
+  auto channel = diagd.Connect();
+  ASSERT_NE(channel, nullptr) << diagd.Log();
+  auto stub = pb::Diagnosis::NewStub(channel);
+  const pb::DiagnoseRequest window = SyntheticWindowRequest(Location::kOuterRace, 0.3, 0.5);
+  auto context = [](grpc::ClientContext* ctx, const char* authorization) {
+    ctx->set_deadline(DeadlineIn(30));
+    if (authorization) ctx->AddMetadata("authorization", authorization);
+  };
+  // Each Diagnosis method, called with `authorization` (nullptr: no header).
+  const std::vector<std::pair<const char*, std::function<StatusCode(const char*)>>> methods = {
+      {"Diagnose",
+       [&](const char* auth) {
+         grpc::ClientContext ctx;
+         context(&ctx, auth);
+         pb::DiagnoseResponse resp;
+         return stub->Diagnose(&ctx, window, &resp).error_code();
+       }},
+      {"DiagnoseStream",
+       [&](const char* auth) {
+         grpc::ClientContext ctx;
+         context(&ctx, auth);
+         auto stream = stub->DiagnoseStream(&ctx);
+         pb::DiagnoseResponse resp;
+         if (stream->Write(window)) stream->Read(&resp);
+         stream->WritesDone();
+         while (stream->Read(&resp)) {
+         }
+         return stream->Finish().error_code();
+       }},
+      {"ListDatabases",
+       [&](const char* auth) {
+         grpc::ClientContext ctx;
+         context(&ctx, auth);
+         pb::ListDatabasesResponse resp;
+         return stub->ListDatabases(&ctx, pb::ListDatabasesRequest(), &resp).error_code();
+       }},
+      {"GetDatabaseStatus",
+       [&](const char* auth) {
+         grpc::ClientContext ctx;
+         context(&ctx, auth);
+         pb::DatabaseStatus resp;
+         return stub->GetDatabaseStatus(&ctx, pb::GetDatabaseStatusRequest(), &resp).error_code();
+       }},
+  };
+  for (const auto& [name, call] : methods) {
+    EXPECT_EQ(call(nullptr), StatusCode::UNAUTHENTICATED) << name;
+    EXPECT_EQ(call("Basic r3ad-t0ken"), StatusCode::UNAUTHENTICATED) << name;
+    EXPECT_EQ(call("Bearer wrong"), StatusCode::PERMISSION_DENIED) << name;
+    EXPECT_EQ(call("Bearer r3ad-t0ke"), StatusCode::PERMISSION_DENIED) << name;  // a prefix
+    EXPECT_EQ(call("Bearer r3ad-t0ken"), StatusCode::OK) << name;
+    EXPECT_EQ(call("Bearer adm1n-t0ken"), StatusCode::OK) << name;
+  }
+  // A refused Diagnose did no work: its log line reached no database build.
+  {
+    std::stringstream log(diagd.Log());
+    int refused = 0;
+    for (std::string line; std::getline(log, line);) {
+      if (line.find("rpc=Diagnose ") == std::string::npos ||
+          line.find("code=UNAUTHENTICATED") == std::string::npos)
+        continue;
+      ++refused;
+      EXPECT_NE(line.find(" db=- "), std::string::npos) << line;
+    }
+    EXPECT_EQ(refused, 2);
+  }
+  // The read token does not open DatabaseAdmin.
+  {
+    auto admin = pb::DatabaseAdmin::NewStub(channel);
+    grpc::ClientContext ctx;
+    context(&ctx, "Bearer r3ad-t0ken");
+    pb::ListJobsResponse resp;
+    EXPECT_EQ(admin->ListJobs(&ctx, pb::ListJobsRequest(), &resp).error_code(),
+              StatusCode::PERMISSION_DENIED);
+  }
+  // Health needs no token.
+  {
+    auto health = grpc::health::v1::Health::NewStub(channel);
+    grpc::ClientContext ctx;
+    context(&ctx, nullptr);
+    grpc::health::v1::HealthCheckResponse resp;
+    ASSERT_TRUE(health->Check(&ctx, grpc::health::v1::HealthCheckRequest(), &resp).ok());
+    EXPECT_EQ(resp.status(), grpc::health::v1::HealthCheckResponse::SERVING);
+  }
+  // diagctl: refused without a token (naming the code), served with --token-file or
+  // BEARINGDX_TOKEN, for db info and diagnose alike.
+  CommandResult r =
+      RunCommand(BDX_DIAGCTL_PATH, {"--server", diagd.address(), "db", "info"}, dir.path());
+  EXPECT_EQ(r.exit_code, 1) << r.err;
+  EXPECT_NE(r.err.find("UNAUTHENTICATED"), std::string::npos) << r.err;
+  r = RunCommand(BDX_DIAGCTL_PATH,
+                 {"--server", diagd.address(), "--token-file", read_file, "db", "info"},
+                 dir.path());
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+  const std::string csv = dir.File("window.csv");
+  {
+    std::ofstream out(csv);
+    out << "acceleration_g\n";
+    for (float v : window.window().samples()) out << v << "\n";
+  }
+  const std::vector<std::string> diagnose = {"--server", diagd.address(), "diagnose", csv,
+                                             "--fs",     "12000",         "--rpm",    "1797"};
+  EXPECT_EQ(RunCommand(BDX_DIAGCTL_PATH, diagnose, dir.path()).exit_code, 1);
+  r = RunCommand(BDX_DIAGCTL_PATH, diagnose, dir.path(), {"BEARINGDX_TOKEN=adm1n-t0ken"});
+  EXPECT_EQ(r.exit_code, 0) << r.err << r.out;
+  const std::vector<std::string> bench = {"--server", diagd.address(), "bench", "--duration-s",
+                                          "0.3", "--json"};
+  r = RunCommand(BDX_DIAGCTL_PATH, bench, dir.path());
+  EXPECT_EQ(r.exit_code, 1) << r.err << r.out;
+  EXPECT_NE(r.out.find("\"UNAUTHENTICATED\":"), std::string::npos) << r.out;
+  r = RunCommand(BDX_DIAGCTL_PATH, bench, dir.path(), {"BEARINGDX_TOKEN=r3ad-t0ken"});
+  EXPECT_EQ(r.exit_code, 0) << r.err << r.out;
+  r = RunCommand(BDX_DIAGCTL_PATH, {"--server", diagd.address(), "health"}, dir.path());
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+  const std::string log = diagd.Log();
+  EXPECT_EQ(log.find("r3ad-t0ken"), std::string::npos) << "a token reached the log";
+  EXPECT_EQ(log.find("adm1n-t0ken"), std::string::npos) << "a token reached the log";
+  EXPECT_NE(log.find("code=PERMISSION_DENIED"), std::string::npos) << log;
+}
+
+// A stream sending windows faster than --max-stream-windows-per-s is ended with
+// RESOURCE_EXHAUSTED naming the flag; one within the rate is served to the end.
+TEST(ServiceLimits, StreamFasterThanTheWindowRateEndsResourceExhaustedNamingTheFlag) {
+  TempDir dir;
+  const std::string db = dir.File("test.db");
+  ASSERT_TRUE(MakeTestDatabase(db).ok());
+  DiagdProcess diagd;
+  std::string error;
+  ASSERT_TRUE(diagd.Start(BDX_DIAGD_PATH, {"--db", db, "--max-stream-windows-per-s", "5"},
+                          dir.path(), &error))
+      << error;
+  auto channel = diagd.Connect();
+  ASSERT_NE(channel, nullptr) << diagd.Log();
+  auto stub = pb::Diagnosis::NewStub(channel);
+  // Cheap windows (no samples: refused by validation in microseconds) as fast as possible.
+  {
+    grpc::ClientContext ctx;
+    ctx.set_deadline(DeadlineIn(30));
+    auto stream = stub->DiagnoseStream(&ctx);
+    pb::DiagnoseRequest empty;
+    empty.mutable_window()->set_sample_rate_hz(12000);
+    empty.mutable_window()->set_shaft_speed_rpm(1797);
+    for (int i = 0; i < 40 && stream->Write(empty); ++i) {
+    }
+    stream->WritesDone();
+    int answered = 0;
+    pb::DiagnoseResponse resp;
+    while (stream->Read(&resp)) {
+      ++answered;
+      EXPECT_EQ(resp.error_code(), static_cast<int>(StatusCode::INVALID_ARGUMENT));
+    }
+    grpc::Status s = stream->Finish();
+    EXPECT_EQ(s.error_code(), StatusCode::RESOURCE_EXHAUSTED) << s.error_message();
+    EXPECT_NE(s.error_message().find("--max-stream-windows-per-s"), std::string::npos)
+        << s.error_message();
+    EXPECT_GE(answered, 5);  // the one-second burst
+    EXPECT_LE(answered, 8);
+  }
+  // Within the rate: 4 real windows in one stream (the bucket is full again after a pause).
+  std::this_thread::sleep_for(std::chrono::milliseconds(1100));
+  {
+    grpc::ClientContext ctx;
+    ctx.set_deadline(DeadlineIn(60));
+    auto stream = stub->DiagnoseStream(&ctx);
+    const pb::DiagnoseRequest window = SyntheticWindowRequest(Location::kInnerRace, 0.3, 0.5);
+    int answered = 0;
+    pb::DiagnoseResponse resp;
+    for (int i = 0; i < 4 && stream->Write(window) && stream->Read(&resp); ++i) {
+      EXPECT_EQ(resp.error_code(), 0) << resp.error_message();
+      ++answered;
+    }
+    stream->WritesDone();
+    grpc::Status s = stream->Finish();
+    EXPECT_TRUE(s.ok()) << s.error_message();
+    EXPECT_EQ(answered, 4);
+  }
+}
+
+TEST(ServiceLimits, HelpListsEveryLimitWithItsDefault) {
+  TempDir dir;
+  CommandResult help = RunCommand(BDX_DIAGD_PATH, {"--help"}, dir.path());
+  ASSERT_EQ(help.exit_code, 0);
+  for (const char* flag :
+       {"--max-message-mb MB", "--max-window-s S", "--min-window-s S", "--max-queue N",
+        "--max-jobs N", "--max-stream-windows-per-s R", "--read-token-file PATH",
+        "BEARINGDX_READ_TOKEN_FILE", "BEARINGDX_MAX_STREAM_WINDOWS_PER_S"}) {
+    EXPECT_NE(help.out.find(flag), std::string::npos) << flag << "\n" << help.out;
+  }
+  EXPECT_NE(help.out.find("[1000]"), std::string::npos) << help.out;
+  EXPECT_EQ(RunCommand(BDX_DIAGD_PATH,
+                       {"--db", dir.File("x.db"), "--max-stream-windows-per-s", "-1"}, dir.path())
+                .exit_code,
+            2);
 }
 
 // TLS with a throw-away CA made by the openssl command (skipped when it is absent).
@@ -653,16 +899,8 @@ TEST(ServiceShutdown, SigtermDuringLoadDrainsAndExitsZero) {
                   {"--db", db, "--threads", "2", "--max-queue", "64", "--shutdown-grace-s", "30"},
                   dir.path(), &error))
       << error;
-  SimulationRequest sim;
-  ASSERT_TRUE(FindBearing("6205-2RS", &sim.bearing).ok());
-  sim.duration_s = 0.5;
-  sim.defects.push_back(DefectSpec{});
-  std::vector<double> samples;
-  ASSERT_TRUE(SyntheticSimulate(sim, &samples).ok());
-  pb::DiagnoseRequest req;
-  for (double v : samples) req.mutable_window()->add_samples(static_cast<float>(v));
-  req.mutable_window()->set_sample_rate_hz(12000);
-  req.mutable_window()->set_shaft_speed_rpm(1797);
+  const pb::DiagnoseRequest req =
+      SyntheticWindowRequest(Location::kOuterRace, DefectSpec{}.width_mm, 0.5);
 
   std::atomic<bool> shutdown_sent{false};
   std::atomic<int> ok_before{0}, ok_after{0}, bad{0};
@@ -675,7 +913,7 @@ TEST(ServiceShutdown, SigtermDuringLoadDrainsAndExitsZero) {
       auto stub = pb::Diagnosis::NewStub(ch);
       for (int k = 0; k < 400; ++k) {
         grpc::ClientContext ctx;
-        ctx.set_deadline(In(60));
+        ctx.set_deadline(DeadlineIn(60));
         pb::DiagnoseResponse resp;
         const bool after = shutdown_sent.load();
         grpc::Status s = stub->Diagnose(&ctx, req, &resp);

@@ -12,6 +12,8 @@
 #include <sstream>
 #include <thread>
 
+#include "tests/service_test_db.h"
+
 extern char** environ;
 
 namespace bdx::testing {
@@ -27,7 +29,7 @@ std::string ReadAll(const std::string& path) {
 // fork + exec with stdout/stderr redirected; returns the child's pid (-1 on failure).
 pid_t Spawn(const std::string& binary, const std::vector<std::string>& args,
             const std::string& out_path, const std::string& err_path,
-            const std::vector<std::string>& env_extra) {
+            const std::vector<std::string>& env_extra, bool append_err = true) {
   std::vector<std::string> env_strings;
   for (char** e = environ; *e; ++e) env_strings.emplace_back(*e);
   for (const std::string& kv : env_extra) env_strings.push_back(kv);
@@ -42,7 +44,7 @@ pid_t Spawn(const std::string& binary, const std::vector<std::string>& args,
   pid_t pid = fork();
   if (pid != 0) return pid;
   int out = open(out_path.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-  int err = open(err_path.c_str(), O_WRONLY | O_CREAT | O_APPEND, 0644);
+  int err = open(err_path.c_str(), O_WRONLY | O_CREAT | (append_err ? O_APPEND : O_TRUNC), 0644);
   if (out >= 0) dup2(out, 1);
   if (err >= 0) dup2(err, 2);
   // Undo any blocked signals inherited from the test runner.
@@ -118,6 +120,50 @@ int DiagdProcess::SignalAndWait(int signal) {
 }
 
 std::string DiagdProcess::Log() const { return ReadAll(log_path_); }
+
+std::shared_ptr<grpc::Channel> DiagdProcess::Connect(double timeout_s) const {
+  auto channel = grpc::CreateChannel(address(), grpc::InsecureChannelCredentials());
+  return channel->WaitForConnected(DeadlineIn(timeout_s)) ? channel : nullptr;
+}
+
+std::chrono::system_clock::time_point DeadlineIn(double s) {
+  return std::chrono::system_clock::now() +
+         std::chrono::microseconds(static_cast<int64_t>(s * 1e6));
+}
+
+bearingdx::v1::DiagnoseRequest RequestForSamples(const std::vector<double>& samples) {
+  bearingdx::v1::DiagnoseRequest r;
+  for (double v : samples) r.mutable_window()->add_samples(static_cast<float>(v));
+  r.mutable_window()->set_sample_rate_hz(12000);
+  r.mutable_window()->set_shaft_speed_rpm(1797);
+  return r;
+}
+
+bearingdx::v1::DiagnoseRequest SyntheticWindowRequest(Location location, double width_mm,
+                                                      double duration_s, uint64_t seed) {
+  SimulationRequest sim;
+  sim.shaft_speed_rpm = 1797;
+  sim.duration_s = duration_s;
+  sim.sample_rate_hz = 12000;
+  sim.seed = seed;
+  if (location != Location::kNone) {
+    DefectSpec d;
+    d.location = location;
+    d.width_mm = width_mm;
+    sim.defects.push_back(d);
+  }
+  std::vector<double> samples;
+  // A failure leaves no samples: the server then answers "window.samples is empty".
+  if (!FindBearing("6205-2RS", &sim.bearing).ok() || !SyntheticSimulate(sim, &samples).ok()) {
+    samples.clear();
+  }
+  return RequestForSamples(samples);
+}
+
+pid_t SpawnProcess(const std::string& binary, const std::vector<std::string>& args,
+                   const std::string& out_path, const std::string& err_path) {
+  return Spawn(binary, args, out_path, err_path, {}, /*append_err=*/false);
+}
 
 CommandResult RunCommand(const std::string& binary, const std::vector<std::string>& args,
                          const std::string& dir, const std::vector<std::string>& env_extra) {

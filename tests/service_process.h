@@ -1,11 +1,19 @@
-// Runs a real diagd (or diagctl) as a child process for the integration tests.
+// Runs a real diagd (or diagctl) as a child process for the integration tests, and the
+// client-side steps every such test shares: deadlines, a connected channel, a valid window.
 #ifndef BEARINGDX_TESTS_SERVICE_PROCESS_H_
 #define BEARINGDX_TESTS_SERVICE_PROCESS_H_
 
+#include <grpcpp/grpcpp.h>
 #include <sys/types.h>
 
+#include <chrono>
+#include <cstdint>
+#include <memory>
 #include <string>
 #include <vector>
+
+#include "bearingdx/v1/diagnosis.pb.h"
+#include "engine/core/location.h"
 
 namespace bdx::testing {
 
@@ -33,6 +41,9 @@ class DiagdProcess {
   int port() const { return port_; }
   std::string address() const { return "127.0.0.1:" + std::to_string(port_); }
   pid_t pid() const { return pid_; }
+  // A new insecure channel to this diagd, connected (waits up to `timeout_s`); nullptr when it
+  // does not connect in time.
+  std::shared_ptr<grpc::Channel> Connect(double timeout_s = 30) const;
 
   // Sends `signal` and waits (up to 60 s) for the exit; the wait status, or -1 on timeout.
   int SignalAndWait(int signal);
@@ -43,6 +54,22 @@ class DiagdProcess {
   int port_ = 0;
   std::string log_path_;
 };
+
+// now + `s` seconds (negative: already past), for ClientContext::set_deadline.
+std::chrono::system_clock::time_point DeadlineIn(double s);
+
+// A valid Diagnose request: `duration_s` of the synthetic model (tests/service_test_db.h) for a
+// 6205-2RS at 1797 rpm, 12 kHz, with one defect of `width_mm` at `location` (kNone: healthy).
+bearingdx::v1::DiagnoseRequest SyntheticWindowRequest(Location location, double width_mm,
+                                                      double duration_s, uint64_t seed = 1);
+
+// A request carrying `samples` at 12 kHz, 1797 rpm.
+bearingdx::v1::DiagnoseRequest RequestForSamples(const std::vector<double>& samples);
+
+// Starts `binary args...` without waiting, stdout and stderr to the given files (truncated).
+// The pid, or -1.
+pid_t SpawnProcess(const std::string& binary, const std::vector<std::string>& args,
+                   const std::string& out_path, const std::string& err_path);
 
 struct CommandResult {
   int exit_code = -1;  // -1: killed by a signal / not started

@@ -22,6 +22,8 @@ add_library(bdx_db
   build.cc
   matcher.cc
   sqlite_util.cc
+  database_file.cc
+  merge_shards.cc
   "${bdx_migrations_cc}")
 target_link_libraries(bdx_db PUBLIC bdx_core SQLite::SQLite3 spdlog::spdlog)
 
@@ -42,9 +44,6 @@ if(NOT (TARGET bdx_dsp AND TARGET bdx_sim))
 endif()
 add_library(bdx_dbgen build_generator.cc default_backends.cc)
 target_link_libraries(bdx_dbgen PUBLIC bdx_db bdx_dsp bdx_sim Threads::Threads)
-
-add_executable(bdx_make_default_db make_default_db_main.cc)
-target_link_libraries(bdx_make_default_db PRIVATE bdx_dbgen)
 
 bdx_add_test(db_generator_test
   SOURCES build_generator_test.cc

@@ -279,10 +279,26 @@ bool BuildSpec::IsValid(std::string* error) const {
   return true;
 }
 
-int64_t BuildSpec::RowCount() const {
+int64_t BuildSpec::RowCount(int shard_index, int shard_count) const {
   const int64_t widths_n = locations.empty() ? 0 : static_cast<int64_t>(widths.Values().size());
-  return static_cast<int64_t>(shaft_speeds_rpm.size()) *
-         (healthy_rows + static_cast<int64_t>(locations.size()) * widths_n);
+  const int64_t per_condition = healthy_rows + static_cast<int64_t>(locations.size()) * widths_n;
+  // Grid indices 0..per_condition-1 with index % count == shard.
+  const int64_t in_shard = shard_count <= 1
+                               ? per_condition
+                               : (per_condition - shard_index + shard_count - 1) / shard_count;
+  return static_cast<int64_t>(shaft_speeds_rpm.size()) * std::max<int64_t>(in_shard, 0);
+}
+
+std::string ShardedBuildVersion(const BuildSpec& spec) {
+  if (!spec.version.empty()) return spec.version;
+  uint64_t h = 1469598103934665603ull;  // FNV-1a, 64 bit
+  for (unsigned char c : spec.ToJson()) {
+    h ^= c;
+    h *= 1099511628211ull;
+  }
+  char hex[17];
+  std::snprintf(hex, sizeof(hex), "%016llx", static_cast<unsigned long long>(h));
+  return spec.bearing + "-" + hex;
 }
 
 std::string BuildSpec::ToJson() const {
@@ -322,6 +338,11 @@ bool GeneratorOptions::IsValid(std::string* error) const {
     *error = "batch_rows must be in [1, 100000], got " + std::to_string(batch_rows);
     return false;
   }
+  if (shard_count < 1 || shard_count > 10000 || shard_index < 0 || shard_index >= shard_count) {
+    *error = "shard_index must be in [0, shard_count) and shard_count in [1, 10000], got " +
+             std::to_string(shard_index) + " of " + std::to_string(shard_count);
+    return false;
+  }
   if (!simulate || !featurizer) {
     *error = "simulate and featurizer must be set (DefaultGeneratorOptions() sets both)";
     return false;
@@ -348,9 +369,15 @@ Status StartBuild(Database* db, const BuildSpec& spec, const GeneratorOptions& o
   nb.calibration_json = spec.calibration_json.empty() ? "{}" : spec.calibration_json;
   nb.spec_json = spec.ToJson();
   nb.range_table = spec.range_table;
-  const bool auto_version = spec.version.empty();
-  const std::string base =
-      auto_version ? nb.bearing.designation + "-" + CompactUtcNow() : spec.version;
+  nb.shard_index = options.shard_index;
+  nb.shard_count = options.shard_count;
+  const bool sharded = options.shard_count > 1;
+  const bool auto_version = spec.version.empty() && !sharded;
+  const std::string base = sharded ? ShardedBuildVersion(spec) + ".shard-" +
+                                         std::to_string(options.shard_index) + "-of-" +
+                                         std::to_string(options.shard_count)
+                           : auto_version ? nb.bearing.designation + "-" + CompactUtcNow()
+                                          : spec.version;
   Status s;
   for (int attempt = 0; attempt < 100; ++attempt) {
     nb.version = attempt == 0 ? base : base + "-" + std::to_string(attempt + 1);
@@ -382,6 +409,12 @@ Status RunBuild(Database* db, int64_t build_id, const BuildSpec& spec,
                                       std::string(BuildStateToString(info.state)) +
                                       "; only a build in state building can be run or resumed");
   }
+  if (info.shard_index != options.shard_index || info.shard_count != options.shard_count) {
+    return Status::FailedPrecondition(
+        "build " + info.version + " is shard " + std::to_string(info.shard_index) + " of " +
+        std::to_string(info.shard_count) + ", not " + std::to_string(options.shard_index) + " of " +
+        std::to_string(options.shard_count));
+  }
   if (info.spec_json != spec.ToJson()) {
     return Status::FailedPrecondition("build " + info.version +
                                       " was started with a different spec; resume it with the "
@@ -405,11 +438,12 @@ Status RunBuild(Database* db, int64_t build_id, const BuildSpec& spec,
     BDX_RETURN_IF_ERROR(db->ListGridIndices(it->id, &done));
     const std::set<int64_t> done_set(done.begin(), done.end());
     for (RowRecord& r : GridOf(spec, ci)) {
+      if (r.grid_index % options.shard_count != options.shard_index) continue;
       if (done_set.count(r.grid_index)) continue;
       pending.push_back({ci, it->id, r});
     }
   }
-  const int64_t total = spec.RowCount();
+  const int64_t total = spec.RowCount(options.shard_index, options.shard_count);
   int64_t done = total - static_cast<int64_t>(pending.size());
   result->build_id = build_id;
   result->version = info.version;
@@ -556,7 +590,9 @@ Status RunBuild(Database* db, int64_t build_id, const BuildSpec& spec,
                              " of " + std::to_string(total) + " rows");
   }
   BDX_RETURN_IF_ERROR(db->CompleteAndActivate(build_id));
-  spdlog::info("build {} complete and active: {} rows", info.version, total);
+  spdlog::info("build {} complete{}: {} rows", info.version,
+               options.shard_count > 1 ? " (a shard: merge the shards to serve it)" : " and active",
+               total);
   return Status::Ok();
 }
 

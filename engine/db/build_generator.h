@@ -63,8 +63,9 @@ struct BuildSpec {
   // Canonical JSON of every field that changes the rows (not `version`): stored with the
   // build, compared on resume.
   std::string ToJson() const;
-  // Number of rows the spec produces: conditions × (healthy + locations × widths).
-  int64_t RowCount() const;
+  // Number of rows the spec produces: conditions × (healthy + locations × widths); with
+  // shard_count > 1, the rows of shard `shard_index` only.
+  int64_t RowCount(int shard_index = 0, int shard_count = 1) const;
 };
 
 // Computes the features of one simulated signal. One instance per worker thread.
@@ -95,10 +96,21 @@ struct GeneratorOptions {
   // SimulateAcceleration and FeatureExtractor; tests inject their own.
   SimulateFn simulate;
   FeaturizerFactory featurizer;
-  // Version recorded as the build's simulator version.
-  std::string simulator_version = "bdx_sim/0.1";
+  // Version recorded as the build's simulator version (DefaultGeneratorOptions: the
+  // simulator's kSimulatorVersion).
+  std::string simulator_version = "unknown";
+  // Sharded builds (diagd build-shard): this process computes only the points whose grid
+  // index ≡ shard_index (mod shard_count), into a shard build that MergeShards joins. Row
+  // seeds depend on the grid point alone, so merged shards equal a whole build row for row.
+  int shard_index = 0;
+  int shard_count = 1;
   bool IsValid(std::string* error) const;
 };
+
+// The version of a sharded build: spec.version, or when empty "<bearing>-<16 hex digits of a
+// hash of spec.ToJson()>", the same in every shard process of one spec. The shard builds
+// themselves are named "<version>.shard-<index>-of-<count>".
+std::string ShardedBuildVersion(const BuildSpec& spec);
 
 struct GenerateResult {
   int64_t build_id = 0;
@@ -107,11 +119,12 @@ struct GenerateResult {
   int64_t rows_computed = 0;  // by this call (total minus those found committed)
 };
 
-// Creates the build (state building, inactive) and its conditions. InvalidArgument for a bad
-// spec, NotFound for an unknown bearing.
+// Creates the build (state building, inactive) and its conditions (a shard build when
+// options.shard_count > 1). InvalidArgument for a bad spec, NotFound for an unknown bearing.
 Status StartBuild(Database* db, const BuildSpec& spec, const GeneratorOptions& options,
                   int64_t* build_id);
-// Computes and commits every missing row of a building build, then completes and activates it.
+// Computes and commits every missing row of a building build (of its shard, for a shard
+// build), then completes and activates it (a shard build is completed, never activated).
 // FailedPrecondition when the build is not in state building or its stored spec differs from
 // `spec`. On a simulate/feature error the build is marked failed and that error returned.
 Status RunBuild(Database* db, int64_t build_id, const BuildSpec& spec,

@@ -8,6 +8,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <mutex>
+#include <set>
 
 #include "engine/db/build.h"
 
@@ -314,6 +315,62 @@ TEST(BuildGenerator, ResumesAfterACrashWithoutRecomputingCommittedRows) {
   // A complete build is not run again.
   EXPECT_EQ(RunBuild(db.get(), info.id, spec, FakeOptions(), &res).code(),
             Status::Code::kFailedPrecondition);
+}
+
+TEST(BuildGenerator, ShardsPartitionTheGridAndAreNeverActivated) {
+  ScopedDir dir;
+  const BuildSpec spec = SmallSpec();  // 8 grid points per condition, 2 conditions
+  int64_t rows = 0;
+  std::set<std::pair<double, int64_t>> seen;
+  for (int shard = 0; shard < 3; ++shard) {
+    auto db = Open(dir.File("shard" + std::to_string(shard) + ".db"));
+    GeneratorOptions o = FakeOptions();
+    o.shard_index = shard;
+    o.shard_count = 3;
+    GenerateResult res;
+    Status s = GenerateBuild(db.get(), spec, o, &res);
+    ASSERT_TRUE(s.ok()) << s.ToString();
+    EXPECT_EQ(res.rows_total, spec.RowCount(shard, 3));
+    EXPECT_EQ(res.version, "small.shard-" + std::to_string(shard) + "-of-3");
+    BuildInfo info;
+    EXPECT_EQ(db->GetActiveBuild("6205-2RS", &info).code(), Status::Code::kFailedPrecondition);
+    ASSERT_TRUE(db->GetBuild(res.build_id, &info).ok());
+    EXPECT_EQ(info.state, BuildState::kComplete);
+    EXPECT_EQ(info.shard_index, shard);
+    EXPECT_EQ(info.shard_count, 3);
+    EXPECT_FALSE(db->Activate(res.build_id).ok()) << "a shard must not be servable";
+    std::vector<ConditionInfo> conds;
+    ASSERT_TRUE(db->ListConditions(res.build_id, &conds).ok());
+    for (const ConditionInfo& c : conds) {
+      std::vector<int64_t> grid;
+      ASSERT_TRUE(db->ListGridIndices(c.id, &grid).ok());
+      for (int64_t g : grid) {
+        EXPECT_EQ(g % 3, shard);
+        EXPECT_TRUE(seen.insert({c.shaft_speed_rpm, g}).second);
+      }
+      rows += static_cast<int64_t>(grid.size());
+    }
+  }
+  EXPECT_EQ(rows, spec.RowCount());  // 3 + 3 + 2 per condition: every point exactly once
+}
+
+TEST(BuildGenerator, ShardedVersionIsTheSameInEveryProcessOfOneSpec) {
+  BuildSpec a = SmallSpec();
+  a.version.clear();
+  BuildSpec b = a;
+  EXPECT_EQ(ShardedBuildVersion(a), ShardedBuildVersion(b));
+  b.seed = 2;
+  EXPECT_NE(ShardedBuildVersion(a), ShardedBuildVersion(b));
+  EXPECT_EQ(ShardedBuildVersion(SmallSpec()), "small");
+}
+
+TEST(BuildGenerator, RejectsAShardIndexOutsideTheCount) {
+  GeneratorOptions o = FakeOptions();
+  o.shard_count = 2;
+  o.shard_index = 2;
+  std::string error;
+  EXPECT_FALSE(o.IsValid(&error));
+  EXPECT_NE(error.find("shard_index"), std::string::npos) << error;
 }
 
 TEST(BuildGenerator, RequiresBackEnds) {

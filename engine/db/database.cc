@@ -27,7 +27,8 @@ constexpr const char* kBuildColumns =
     "g.contact_angle_rad, g.bore_mm, g.outside_diameter_mm, g.width_mm, "
     "(SELECT count(*) FROM operating_conditions c WHERE c.build_id = b.id), "
     "(SELECT count(*) FROM rows r JOIN operating_conditions c ON r.condition_id = c.id "
-    " WHERE c.build_id = b.id) "
+    " WHERE c.build_id = b.id), "
+    "b.shard_index, b.shard_count "
     "FROM builds b JOIN bearings g ON b.bearing_id = g.id ";
 
 void ReadBuildRow(const Stmt& st, BuildInfo* out) {
@@ -52,6 +53,8 @@ void ReadBuildRow(const Stmt& st, BuildInfo* out) {
   out->bearing.width_mm = st.Real(18);
   out->condition_count = st.Int(19);
   out->row_count = st.Int(20);
+  out->shard_index = static_cast<int>(st.Int(21));
+  out->shard_count = static_cast<int>(st.Int(22));
 }
 
 constexpr const char* kJobColumns =
@@ -280,6 +283,11 @@ Status Database::Open(const std::string& path, const DatabaseOptions& options,
 Status Database::CreateBuild(const NewBuild& build, int64_t* build_id) {
   std::string error;
   if (build.version.empty()) return Status::InvalidArgument("build version is empty");
+  if (build.shard_count < 1 || build.shard_index < 0 || build.shard_index >= build.shard_count) {
+    return Status::InvalidArgument("shard_index must be in [0, shard_count), got " +
+                                   std::to_string(build.shard_index) + " of " +
+                                   std::to_string(build.shard_count));
+  }
   if (!build.bearing.IsValid(&error)) return Status::InvalidArgument("bearing: " + error);
   if (build.bearing.designation.empty()) {
     return Status::InvalidArgument("bearing.designation is empty");
@@ -344,8 +352,9 @@ Status Database::CreateBuild(const NewBuild& build, int64_t* build_id) {
   {
     Stmt ins(db_,
              "INSERT INTO builds (version, bearing_id, simulator_version, simulator_params_json, "
-             "calibration_json, spec_json, created_utc, updated_utc, state, active) "
-             "VALUES (?, ?, ?, ?, ?, ?, ?, ?, 'building', 0)");
+             "calibration_json, spec_json, created_utc, updated_utc, state, active, "
+             "shard_index, shard_count) "
+             "VALUES (?, ?, ?, ?, ?, ?, ?, ?, 'building', 0, ?, ?)");
     ins.Bind(1, build.version);
     ins.Bind(2, bearing_id);
     ins.Bind(3, build.simulator_version);
@@ -354,6 +363,8 @@ Status Database::CreateBuild(const NewBuild& build, int64_t* build_id) {
     ins.Bind(6, build.spec_json);
     ins.Bind(7, now);
     ins.Bind(8, now);
+    ins.Bind(9, build.shard_index);
+    ins.Bind(10, build.shard_count);
     BDX_RETURN_IF_ERROR(ins.Run("creating build " + build.version));
   }
   const int64_t id = sqlite3_last_insert_rowid(db_);
@@ -564,10 +575,17 @@ Status Database::CompleteAndActivate(int64_t build_id) {
                                       std::string(BuildStateToString(info.state)) +
                                       " and cannot be completed");
   }
-  if (info.row_count == 0) {
+  if (info.row_count == 0 && info.shard_count == 1) {  // a shard of a small grid may be empty
     return Status::FailedPrecondition("build " + info.version + " has no rows");
   }
   const std::string now = UtcNowIso8601();
+  if (info.shard_count > 1) {  // a shard is complete but never served
+    Stmt done(db_, "UPDATE builds SET state = 'complete', updated_utc = ? WHERE id = ?");
+    done.Bind(1, now);
+    done.Bind(2, build_id);
+    BDX_RETURN_IF_ERROR(done.Run("completing shard build " + info.version));
+    return tx.Commit();
+  }
   Stmt off(db_,
            "UPDATE builds SET active = 0, updated_utc = ? WHERE active = 1 AND bearing_id = "
            "(SELECT bearing_id FROM builds WHERE id = ?) AND id <> ?");
@@ -591,6 +609,11 @@ Status Database::Activate(int64_t build_id) {
       return Status::FailedPrecondition("build " + info.version + " is " +
                                         std::string(BuildStateToString(info.state)) +
                                         "; only a complete build can be activated");
+    }
+    if (info.shard_count > 1) {
+      return Status::FailedPrecondition("build " + info.version +
+                                        " is a shard; merge the shards (diagd merge-shards) and "
+                                        "activate the merged build");
     }
   }
   // Complete builds are never modified again, so the check above cannot go stale.

@@ -62,6 +62,10 @@ struct NewBuild {
   std::string calibration_json = "{}";       // calibration used (JSON object text)
   std::string spec_json = "{}";              // the generator spec (used to check a resume matches)
   RangeTable range_table = RangeTable::PaperDefault();  // stored with the build
+  // A shard build holds the grid points with grid_index % shard_count == shard_index and is
+  // never activated (diagd merge-shards joins the shards). A whole build is shard 0 of 1.
+  int shard_index = 0;
+  int shard_count = 1;
 };
 
 // A build as stored.
@@ -77,7 +81,9 @@ struct BuildInfo {
   std::string updated_utc;
   BuildState state = BuildState::kBuilding;
   bool active = false;
-  std::string error;  // why a build failed; empty otherwise
+  std::string error;    // why a build failed; empty otherwise
+  int shard_index = 0;  // see NewBuild
+  int shard_count = 1;
   int64_t condition_count = 0;
   int64_t row_count = 0;  // rows committed so far
 };
@@ -159,7 +165,8 @@ class Database {
   Status ListGridIndices(int64_t condition_id, std::vector<int64_t>* out);
 
   // Marks a building build complete and makes it the active build of its bearing, in one
-  // transaction (the previous active build of that bearing is deactivated).
+  // transaction (the previous active build of that bearing is deactivated). A shard build
+  // (shard_count > 1) is marked complete and stays inactive.
   Status CompleteAndActivate(int64_t build_id);
   // Makes a complete build the active one of its bearing (one transaction).
   // FailedPrecondition when the build is not complete.

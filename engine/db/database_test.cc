@@ -156,6 +156,9 @@ TEST(DatabaseMigrations, AppliesOnlyTheMissingOnes) {
   OpenOrDie(path).reset();
   // Roll the file back to schema 1 by hand, as if written by an older binary.
   ASSERT_EQ(RawExec(path,
+                    "DROP TRIGGER shard_builds_are_never_active; "
+                    "ALTER TABLE builds DROP COLUMN shard_index; "
+                    "ALTER TABLE builds DROP COLUMN shard_count; "
                     "DROP TABLE jobs; DELETE FROM schema_migrations WHERE version > 1; "
                     "PRAGMA user_version = 1;"),
             SQLITE_OK);

@@ -32,6 +32,7 @@ GeneratorOptions DefaultGeneratorOptions(const FeatureOptions& features) {
     return SimulateAcceleration(req, out);
   };
   o.featurizer = [features] { return MakeFeatureExtractorFeaturizer(features); };
+  o.simulator_version = kSimulatorVersion;
   return o;
 }
 

@@ -26,7 +26,25 @@ bool MatcherOptions::IsValid(std::string* error) const {
     *error = "envelope_override_confidence_factor must be in [0, 1]";
     return false;
   }
+  if (!std::isfinite(detection_kurtosis) || (detection_kurtosis != 0 && detection_kurtosis <= 3)) {
+    *error = "detection_kurtosis must be > 3 (Gaussian) or 0 (detection off)";
+    return false;
+  }
   return true;
+}
+
+const char* DecisionBasisToString(DecisionBasis b) {
+  switch (b) {
+    case DecisionBasis::kSignature:
+      return "signature";
+    case DecisionBasis::kEnvelopeLine:
+      return "envelope_line";
+    case DecisionBasis::kNoDefectEvidence:
+      return "no_defect_evidence";
+    case DecisionBasis::kImpulsesWithoutRaceLine:
+      return "impulses_without_race_line";
+  }
+  return "signature";
 }
 
 namespace {
@@ -161,6 +179,10 @@ Status Matcher::Match(const Indices& indices, const EnvelopeEvidence& envelope,
     if (inv_scale_[k] != 0) ++weighted;
   }
   const double inv_n = 1.0 / std::max(weighted, 1);
+  // With detection on, "none" is the detector's answer alone (step 0): the signature search
+  // is among the defect rows.
+  const bool detect = query.mode == MatchMode::kIndicesAndEnvelope &&
+                      options_.detection_kurtosis > 0 && std::isfinite(query.residual_kurtosis);
   MatchResult r;
   r.best_distance_by_location.fill(INFINITY);
   double best_sq = INFINITY;
@@ -181,7 +203,7 @@ Status Matcher::Match(const Indices& indices, const EnvelopeEvidence& envelope,
         best_loc_condition[li] = c;
         best_loc_row[li] = i;
       }
-      if (d2 < best_sq) {
+      if (d2 < best_sq && !(detect && cr.location[i] == Location::kNone)) {
         best_sq = d2;
         r.condition_index = c;
         r.row_index = i;
@@ -189,6 +211,40 @@ Status Matcher::Match(const Indices& indices, const EnvelopeEvidence& envelope,
     }
   }
   for (int l = 0; l < 4; ++l) r.best_distance_by_location[l] = std::sqrt(best_loc_sq[l] * inv_n);
+  const int none_index = static_cast<int>(Location::kNone) - 1;
+  if (!std::isfinite(best_sq)) {  // a build of healthy rows only
+    best_sq = best_loc_sq[none_index];
+    r.condition_index = best_loc_condition[none_index];
+    r.row_index = best_loc_row[none_index];
+  }
+
+  // 0. Detection: no impulsive content and no fault line, no defect.
+  const double top_line = std::max({envelope.bpfo, envelope.bpfi, envelope.bsf2});
+  // (With arbitration off, envelope_line_min_ratio = 0, no line counts and the kurtosis decides.)
+  const bool line_present =
+      options_.envelope_line_min_ratio > 0 &&
+      top_line >= std::max(options_.envelope_line_min_ratio, healthy_line_ceiling_);
+  if (detect && !line_present && query.residual_kurtosis <= options_.detection_kurtosis) {
+    r.basis = DecisionBasis::kNoDefectEvidence;
+    r.location = Location::kNone;
+    r.distance = std::sqrt(best_loc_sq[none_index] * inv_n);  // +inf without healthy rows
+    if (std::isfinite(best_loc_sq[none_index])) {
+      r.condition_index = best_loc_condition[none_index];
+      r.row_index = best_loc_row[none_index];
+    }
+    RangeCode code;
+    if (Status s = build_->range_table().Find(0, &code); !s.ok()) {
+      return Status::Internal("build " + build_->version() + ": " + s.message());
+    }
+    r.range_code = code.code;
+    r.range_lower_mm = code.lower_mm;
+    r.range_upper_mm = code.upper_mm;
+    r.confidence = std::clamp((options_.detection_kurtosis - query.residual_kurtosis) /
+                                  (options_.detection_kurtosis - 3.0),
+                              0.0, 1.0);
+    *out = std::move(r);
+    return Status::Ok();
+  }
 
   // 4. Envelope arbitration.
   if (query.mode == MatchMode::kIndicesAndEnvelope && options_.envelope_line_min_ratio > 0) {
@@ -212,10 +268,25 @@ Status Matcher::Match(const Indices& indices, const EnvelopeEvidence& envelope,
     const Location nearest_location = conds[r.condition_index].location[r.row_index];
     if (dominant && nearest_location != lines[top].location && std::isfinite(best_loc_sq[li])) {
       r.envelope_overridden = true;
+      r.basis = DecisionBasis::kEnvelopeLine;
       r.condition_index = best_loc_condition[li];
       r.row_index = best_loc_row[li];
       best_sq = best_loc_sq[li];
     }
+  }
+
+  // 4b. Impacts without a race line (detection on, no line, κ above the threshold): a race
+  // defect struck by every ball gives a regular train at BPFO or BPFI; a ball defect meets
+  // the races only while it faces them, with a wandering spin axis and a cage-rate passage
+  // through the load zone, so its train is irregular and 2×BSF is often smeared. Impulsive
+  // content with no race line is therefore taken as a ball defect.
+  const int ball_index = static_cast<int>(Location::kBall) - 1;
+  if (detect && !line_present && std::isfinite(best_loc_sq[ball_index]) &&
+      conds[r.condition_index].location[r.row_index] != Location::kBall) {
+    r.basis = DecisionBasis::kImpulsesWithoutRaceLine;
+    r.condition_index = best_loc_condition[ball_index];
+    r.row_index = best_loc_row[ball_index];
+    best_sq = best_loc_sq[ball_index];
   }
 
   const ConditionRows& win = conds[r.condition_index];
@@ -244,6 +315,13 @@ Status Matcher::Match(const Indices& indices, const EnvelopeEvidence& envelope,
     r.confidence = 0;
   } else {
     r.confidence = std::clamp(1.0 - r.distance / other, 0.0, 1.0);
+  }
+  if (r.basis == DecisionBasis::kImpulsesWithoutRaceLine) {
+    // Only the absence of a race line points at the ball: report how far the impulsiveness
+    // stands above the detection threshold, scaled down like an overruled signature.
+    r.confidence =
+        options_.envelope_override_confidence_factor *
+        std::clamp(1.0 - options_.detection_kurtosis / query.residual_kurtosis, 0.0, 1.0);
   }
   if (r.envelope_overridden) {
     // The indices preferred another location: the margin above is negative (clamped to 0);

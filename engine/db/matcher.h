@@ -2,6 +2,16 @@
 // DESIGN §1.3).
 //
 // Method (all choices documented here, none hidden in the code):
+//  0. Detection (kIndicesAndEnvelope, when the query carries the AR residual's kurtosis). A
+//     local defect shows itself by impacts: they make the prewhitened (AR residual) signal
+//     non-Gaussian and put a line at a characteristic frequency in the envelope spectrum.
+//     When neither is there (residual kurtosis ≤ `detection_kurtosis` and no BPFO, BPFI or
+//     2×BSF line reaching the line threshold of step 4), the answer is "none" whatever the
+//     nearest signature: the simulated healthy rows do not carry the real machine's
+//     background (a real healthy window's impulse factor and spectral kurtosis lie far from
+//     every simulated healthy row's), so distances to them cannot tell healthy from faulty.
+//     Otherwise a defect is present and steps 2–4 search the defect rows only. The
+//     confidence of a "none" is (detection_kurtosis − κ) / (detection_kurtosis − 3).
 //  1. Operating condition. The conditions are searched by shaft speed first: the condition(s)
 //     at the speed nearest the query's are taken (when the query names a load, only the
 //     condition with the load nearest the query's among them; otherwise all conditions at
@@ -30,6 +40,12 @@
 //     line's location gives location, width and code, and the confidence is multiplied by
 //     `envelope_override_confidence_factor` (the evidence disagreed). `envelope_overridden` in
 //     the result says that this happened.
+//  4b. Impacts without a race line (detection on): a window that step 0 found impulsive but
+//     that shows no line at all is answered with the nearest ball row. A race defect struck
+//     by every ball gives a regular train at BPFO or BPFI; a ball defect meets the races only
+//     while it faces them, its spin axis wanders and it passes through the load zone at the
+//     cage rate, so its train is irregular and 2×BSF is often smeared (Randall & Antoni 2011,
+//     §4). Confidence: envelope_override_confidence_factor × (1 − detection_kurtosis / κ).
 //  5. Confidence. With d1 the best distance and d2 the best distance among rows of ANY OTHER
 //     location, confidence = 1 − d1 / d2, in [0, 1]: 1 when the query sits on a row and far
 //     from every other location, 0 when another location is as close. A build with a single
@@ -76,6 +92,12 @@ struct MatcherOptions {
   double envelope_line_dominance = 1.5;
   // Confidence is multiplied by this when the line overrules the nearest row, in [0, 1].
   double envelope_override_confidence_factor = 0.5;
+  // Detection (file comment, step 0): largest kurtosis of the AR residual with which a
+  // window without a fault line is answered "none". A Gaussian 1-s window at 12 kHz has
+  // kurtosis 3 ± 0.045 (√(24/N)); the CWRU healthy baseline (normal 97, the only healthy
+  // recording, 0 hp) gives 3.19 in both of its windows. 3.5 leaves room for other healthy
+  // machines and shorter windows (±0.14 at 0.1 s). 0 turns detection off.
+  double detection_kurtosis = 3.5;
   bool IsValid(std::string* error) const;
 };
 
@@ -84,7 +106,20 @@ struct MatchQuery {
   // Extra radial load, N; NaN when unknown (then load does not steer condition choice).
   double radial_load_n = std::numeric_limits<double>::quiet_NaN();
   MatchMode mode = MatchMode::kIndicesAndEnvelope;
+  // Kurtosis of the window's AR residual (Features::kurtosis_ar, 3 for Gaussian); NaN:
+  // unknown, detection (file comment, step 0) off.
+  double residual_kurtosis = std::numeric_limits<double>::quiet_NaN();
 };
+
+// What decided a result's location.
+enum class DecisionBasis {
+  kSignature,                // the nearest database row (steps 2–3)
+  kEnvelopeLine,             // a dominant envelope line overruled the nearest row (step 4)
+  kNoDefectEvidence,         // no impulsive content and no fault line (step 0)
+  kImpulsesWithoutRaceLine,  // impulsive, but no line: a ball defect (step 4b)
+};
+// "signature", "envelope_line", "no_defect_evidence", "impulses_without_race_line".
+const char* DecisionBasisToString(DecisionBasis b);
 
 struct MatchResult {
   Location location = Location::kNone;
@@ -95,8 +130,10 @@ struct MatchResult {
   double range_upper_mm = 0;
   double distance = 0;    // RMS z-score distance to the nearest row (dimensionless)
   double confidence = 0;  // in [0, 1], see the file comment
-  // True when the envelope line overruled the nearest row's location (file comment, step 4).
+  // True when the envelope line overruled the nearest row's location (file comment, step 4):
+  // the indices and the envelope disagreed.
   bool envelope_overridden = false;
+  DecisionBasis basis = DecisionBasis::kSignature;
   // Best distance among rows of each location, indexed by static_cast<int>(Location) − 1
   // (none, inner, outer, ball); +infinity where the searched conditions have no such row.
   std::array<double, 4> best_distance_by_location{};
@@ -116,8 +153,11 @@ class Matcher {
   // FailedPrecondition when the build has no rows.
   Status Match(const Indices& indices, const EnvelopeEvidence& envelope, const MatchQuery& query,
                MatchResult* out) const;
+  // The same with the query's residual kurtosis taken from `features` when it is NaN.
   Status Match(const Features& features, const MatchQuery& query, MatchResult* out) const {
-    return Match(features.indices, features.envelope, query, out);
+    MatchQuery q = query;
+    if (std::isnan(q.residual_kurtosis)) q.residual_kurtosis = features.kurtosis_ar;
+    return Match(features.indices, features.envelope, q, out);
   }
 
   const Build& build() const { return *build_; }

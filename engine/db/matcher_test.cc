@@ -364,5 +364,90 @@ TEST(Matcher, LineBelowThresholdOrNotDominantLeavesTheNearestRow) {
   }
 }
 
+// Healthy, inner, outer and ball rows; every envelope ratio 2 (no line) but each race row's own.
+ConditionRows DetectionCondition(const RangeTable& t) {
+  ConditionRows c;
+  c.condition.id = 1;
+  c.condition.shaft_speed_rpm = 1797;
+  FeatureVector rows[4] = {};
+  for (int l = 0; l < 4; ++l) {
+    for (int k = 0; k < kIndexFeatureCount; ++k) rows[l][k] = 1.0 + l + 0.1 * k * (l + 1);
+    for (int k = kIndexFeatureCount; k < kRowFeatureCount; ++k) rows[l][k] = 2;
+  }
+  rows[1][kIndexFeatureCount + 1] = 30;  // inner: BPFI
+  rows[2][kIndexFeatureCount] = 30;      // outer: BPFO
+  AddRow(&c, Location::kNone, 0, t, rows[0]);
+  AddRow(&c, Location::kInnerRace, 0.3, t, rows[1]);
+  AddRow(&c, Location::kOuterRace, 0.15, t, rows[2]);
+  AddRow(&c, Location::kBall, 0.55, t, rows[3]);
+  return c;
+}
+
+// The query: row `from`'s indices with every envelope ratio 2, then the given overrides.
+MatchResult MatchDetection(const Matcher& m, size_t from, double kurtosis, double bpfi = 2) {
+  FeatureVector q{};
+  for (int k = 0; k < kIndexFeatureCount; ++k) q[k] = m.build().conditions()[0].row(from)[k];
+  for (int k = kIndexFeatureCount; k < kRowFeatureCount; ++k) q[k] = 2;
+  q[kIndexFeatureCount + 1] = bpfi;
+  Indices idx;
+  EnvelopeEvidence env;
+  SplitFeatures(q.data(), &idx, &env);
+  MatchQuery query;
+  query.shaft_speed_rpm = 1797;
+  query.residual_kurtosis = kurtosis;
+  MatchResult r;
+  EXPECT_TRUE(m.Match(idx, env, query, &r).ok());
+  return r;
+}
+
+TEST(MatcherDetection, NoImpulsesAndNoLineIsNoneWhateverTheNearestRow) {
+  Matcher m(MakeBuild({DetectionCondition(RangeTable::PaperDefault())}));
+  const MatchResult r = MatchDetection(m, 2, 3.1);  // the outer row's indices, no line
+  EXPECT_EQ(r.location, Location::kNone);
+  EXPECT_EQ(r.basis, DecisionBasis::kNoDefectEvidence);
+  EXPECT_EQ(r.range_code, 0);
+  EXPECT_EQ(r.width_mm, 0);
+  EXPECT_NEAR(r.confidence, (3.5 - 3.1) / 0.5, 1e-12);
+  EXPECT_STREQ(DecisionBasisToString(r.basis), "no_defect_evidence");
+}
+
+TEST(MatcherDetection, ImpulsiveWindowIsNeverAnsweredHealthy) {
+  Matcher m(MakeBuild({DetectionCondition(RangeTable::PaperDefault())}));
+  // Exactly the healthy row's features, but impulsive and without a line: a ball defect.
+  const MatchResult r = MatchDetection(m, 0, 8.0);
+  EXPECT_EQ(r.location, Location::kBall);
+  EXPECT_EQ(r.basis, DecisionBasis::kImpulsesWithoutRaceLine);
+  EXPECT_DOUBLE_EQ(r.width_mm, 0.55);
+  EXPECT_NEAR(r.confidence, 0.5 * (1 - 3.5 / 8.0), 1e-12);
+}
+
+TEST(MatcherDetection, ALineRevealsADefectWithoutImpulsiveness) {
+  Matcher m(MakeBuild({DetectionCondition(RangeTable::PaperDefault())}));
+  const MatchResult r = MatchDetection(m, 0, 3.1, /*bpfi=*/20);
+  EXPECT_EQ(r.location, Location::kInnerRace);
+  EXPECT_NE(r.basis, DecisionBasis::kNoDefectEvidence);
+}
+
+TEST(MatcherDetection, OffWithoutTheResidualKurtosisOrInPaperMode) {
+  Matcher m(MakeBuild({DetectionCondition(RangeTable::PaperDefault())}));
+  MatchResult r = MatchDetection(m, 0, NAN);  // the healthy row itself
+  EXPECT_EQ(r.location, Location::kNone);
+  EXPECT_EQ(r.basis, DecisionBasis::kSignature);
+  r = MatchDetection(m, 3, NAN);  // the ball row (its envelope is all 2 too)
+  EXPECT_EQ(r.location, Location::kBall);
+  MatcherOptions off;
+  off.detection_kurtosis = 0;
+  Matcher m_off(MakeBuild({DetectionCondition(RangeTable::PaperDefault())}), off);
+  EXPECT_EQ(MatchDetection(m_off, 3, 3.1).location, Location::kBall);
+}
+
+TEST(MatcherDetection, RejectsAThresholdAtOrBelowTheGaussianKurtosis) {
+  MatcherOptions o;
+  o.detection_kurtosis = 3.0;
+  std::string error;
+  EXPECT_FALSE(o.IsValid(&error));
+  EXPECT_NE(error.find("detection_kurtosis"), std::string::npos) << error;
+}
+
 }  // namespace
 }  // namespace bdx

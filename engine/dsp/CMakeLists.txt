@@ -5,6 +5,7 @@ add_library(bdx_dsp
   eva.cc
   features.cc
   fft.cc
+  kaiser.cc
   indices.cc
   lag_products.cc
   resampler.cc

@@ -4,23 +4,11 @@
 #include <cmath>
 #include <type_traits>
 
+#include "engine/dsp/kaiser.h"
 #include "engine/dsp/lag_products.h"
 
 namespace bdx {
 namespace {
-
-// Modified Bessel function of the first kind, order 0 (power series; converges fast for the
-// β ≤ 12 used here).
-double BesselI0(double x) {
-  double sum = 1.0, term = 1.0;
-  const double q = x * x / 4.0;
-  for (int k = 1; k < 60; ++k) {
-    term *= q / (static_cast<double>(k) * k);
-    sum += term;
-    if (term < 1e-17 * sum) break;
-  }
-  return sum;
-}
 
 double Sinc(double x) {
   if (std::fabs(x) < 1e-12) return 1.0;
@@ -49,8 +37,7 @@ bool ResamplerOptions::IsValid(std::string* error) const {
 Resampler::Resampler(const ResamplerOptions& options) : options_(options) {
   const double a = options_.stopband_attenuation_db;
   const double p = options_.passband_fraction;
-  const double beta =
-      a > 50.0 ? 0.1102 * (a - 8.7) : 0.5842 * std::pow(a - 21.0, 0.4) + 0.07886 * (a - 21.0);
+  const double beta = KaiserBeta(a);
   const double delta = (1.0 - p) / 2.0;  // transition width, cycles per T
   half_length_ = static_cast<int>(std::ceil((a - 7.95) / (2.285 * 2.0 * M_PI * delta) / 2.0));
   const double fc = (p + 1.0) / 4.0;  // cutoff, cycles per T (Nyquist = 0.5)
@@ -60,7 +47,7 @@ Resampler::Resampler(const ResamplerOptions& options) : options_(options) {
   for (size_t i = 0; i < table_.size(); ++i) {
     const double tau = static_cast<double>(i) / res;
     const double u = tau / half_length_;
-    const double w = u >= 1.0 ? 0.0 : BesselI0(beta * std::sqrt(1.0 - u * u)) / i0_beta;
+    const double w = KaiserWindow(u, beta, i0_beta);
     table_[i] = 2.0 * fc * Sinc(2.0 * fc * tau) * w;
   }
 }

@@ -3,36 +3,12 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
-#include <complex>
+#include <nlopt.hpp>
 #include <string>
 
+#include "engine/dsp/fft.h"
+
 namespace bdx {
-namespace {
-
-// In-place iterative radix-2 FFT (n a power of two).
-void Fft(std::vector<std::complex<double>>* a) {
-  const size_t n = a->size();
-  for (size_t i = 1, j = 0; i < n; ++i) {
-    size_t bit = n >> 1;
-    for (; j & bit; bit >>= 1) j ^= bit;
-    j ^= bit;
-    if (i < j) std::swap((*a)[i], (*a)[j]);
-  }
-  for (size_t len = 2; len <= n; len <<= 1) {
-    const std::complex<double> w = std::polar(1.0, -2 * M_PI / len);
-    for (size_t i = 0; i < n; i += len) {
-      std::complex<double> wk = 1;
-      for (size_t k = 0; k < len / 2; ++k) {
-        const std::complex<double> u = (*a)[i + k], v = (*a)[i + k + len / 2] * wk;
-        (*a)[i + k] = u + v;
-        (*a)[i + k + len / 2] = u - v;
-        wk *= w;
-      }
-    }
-  }
-}
-
-}  // namespace
 
 bool CalibrationOptions::IsValid(std::string* error) const {
   auto fail = [error](const char* m) {
@@ -65,15 +41,17 @@ Status BandSpectrum(const std::vector<double>& x, double fs, const CalibrationOp
   const size_t lo = static_cast<size_t>(std::ceil(o.min_hz * n / fs));
   const size_t hi = static_cast<size_t>(std::floor(o.max_hz * n / fs));
   std::vector<double> psd(hi - lo + 1, 0.0);
-  std::vector<std::complex<double>> buf(n);
+  const RealFft fft(n);
+  AlignedVector<double> segment(n);
+  AlignedVector<Complex> bins(fft.bins());
   int segments = 0;
   for (size_t start = 0; start + n <= x.size(); start += n / 2, ++segments) {
     double mean = 0;
     for (size_t i = 0; i < n; ++i) mean += x[start + i] / n;
     for (size_t i = 0; i < n; ++i)
-      buf[i] = (x[start + i] - mean) * (0.5 - 0.5 * std::cos(2 * M_PI * i / n));
-    Fft(&buf);
-    for (size_t k = lo; k <= hi; ++k) psd[k - lo] += std::norm(buf[k]);
+      segment[i] = (x[start + i] - mean) * (0.5 - 0.5 * std::cos(2 * M_PI * i / n));
+    fft.Forward(segment.data(), bins.data());
+    for (size_t k = lo; k <= hi; ++k) psd[k - lo] += std::norm(bins[k]);
   }
   lines->resize(psd.size());
   double top = 0;
@@ -119,62 +97,63 @@ Status CalibrateToHealthyRecording(const SimulationRequest& request,
     }
     return JDivergence(target, lines);
   };
-  // Nelder–Mead (standard coefficients) from the start, initial steps of a factor e^0.7 ≈ 2.
-  std::array<std::array<double, 3>, 4> simplex;
-  simplex[0] = {std::log(std::max(start.rayleigh_alpha_1_s, 1e-3)),
-                std::log(std::max(start.rayleigh_beta_s, 1e-12)), 0.0};
-  for (int i = 1; i < 4; ++i) {
-    simplex[i] = simplex[0];
-    simplex[i][i - 1] += 0.7;
+  // NLopt's Nelder–Mead in log space from the start, initial steps of a factor e^0.7 ≈ 2,
+  // bounded to a factor 100 either side of the start (a damping or a stiffness off by more is
+  // a model error, not a calibration).
+  const std::vector<double> x0 = {std::log(std::max(start.rayleigh_alpha_1_s, 1e-3)),
+                                  std::log(std::max(start.rayleigh_beta_s, 1e-12)), 0.0};
+  std::vector<double> x = x0;
+  nlopt::opt opt(nlopt::LN_NELDERMEAD, 3);
+  std::vector<double> lower(3), upper(3);
+  for (int d = 0; d < 3; ++d) {
+    lower[d] = x0[d] - std::log(100.0);
+    upper[d] = x0[d] + std::log(100.0);
   }
-  std::array<double, 4> f;
-  for (int i = 0; i < 4; ++i) f[i] = cost(simplex[i]);
+  opt.set_lower_bounds(lower);
+  opt.set_upper_bounds(upper);
+  opt.set_initial_step(0.7);
+  opt.set_maxeval(options.max_evaluations);
+  opt.set_ftol_rel(1e-6);
+  // NLopt takes a C callback: it reaches the lambda through this.
+  using Cost = decltype(cost);
+  struct Objective {
+    Cost* evaluate;
+    double first = -1;  // J at the start point (NLopt evaluates it first)
+  } objective{&cost};
+  opt.set_min_objective(static_cast<nlopt::vfunc>([](const std::vector<double>& p,
+                                                     std::vector<double>& /*grad*/, void* data) {
+                          auto* o = static_cast<Objective*>(data);
+                          const double j = (*o->evaluate)({p[0], p[1], p[2]});
+                          if (o->first < 0) o->first = j;
+                          return j;
+                        }),
+                        &objective);
+  double best = 0;
+  try {
+    opt.optimize(x, best);
+  } catch (const std::exception& e) {
+    if (failure.ok()) return Status::Internal(std::string("NLopt: ") + e.what());
+  }
   if (!failure.ok()) return failure;
-  out->j_divergence_start = f[0];
-  while (evaluations < options.max_evaluations) {
-    std::array<int, 4> idx = {0, 1, 2, 3};
-    std::sort(idx.begin(), idx.end(), [&f](int a, int b) { return f[a] < f[b]; });
-    const int best = idx[0], worst = idx[3], second = idx[2];
-    if (f[worst] - f[best] <= 1e-6 * std::abs(f[best])) break;
-    std::array<double, 3> centroid = {0, 0, 0};
-    for (int i = 0; i < 3; ++i)
-      for (int d = 0; d < 3; ++d) centroid[d] += simplex[idx[i]][d] / 3;
-    auto along = [&](double t) {
-      std::array<double, 3> p;
-      for (int d = 0; d < 3; ++d) p[d] = centroid[d] + t * (simplex[worst][d] - centroid[d]);
-      return p;
-    };
-    const std::array<double, 3> reflected = along(-1);
-    const double fr = cost(reflected);
-    if (fr < f[best]) {
-      const std::array<double, 3> expanded = along(-2);
-      const double fe = cost(expanded);
-      if (fe < fr)
-        simplex[worst] = expanded, f[worst] = fe;
-      else
-        simplex[worst] = reflected, f[worst] = fr;
-    } else if (fr < f[second]) {
-      simplex[worst] = reflected, f[worst] = fr;
-    } else {
-      const std::array<double, 3> contracted = along(fr < f[worst] ? -0.5 : 0.5);
-      const double fc = cost(contracted);
-      if (fc < std::min(fr, f[worst])) {
-        simplex[worst] = contracted, f[worst] = fc;
-      } else {  // shrink toward the best
-        for (int i = 0; i < 4; ++i) {
-          if (i == best) continue;
-          for (int d = 0; d < 3; ++d)
-            simplex[i][d] = simplex[best][d] + 0.5 * (simplex[i][d] - simplex[best][d]);
-          f[i] = cost(simplex[i]);
-        }
-      }
-    }
-    if (!failure.ok()) return failure;
-  }
-  const int best = static_cast<int>(std::min_element(f.begin(), f.end()) - f.begin());
-  out->options = apply(simplex[best]);
-  out->j_divergence = f[best];
+  out->j_divergence_start = objective.first;
+  out->options = apply({x[0], x[1], x[2]});
+  out->j_divergence = best;
   out->evaluations = evaluations;
+
+  // The model carries no sensor or background noise; what the measured RMS has beyond the
+  // fitted model's is taken as additive noise, in quadrature (healthy data only).
+  std::vector<double> fitted;
+  BDX_RETURN_IF_ERROR(SimulateAcceleration(sim, out->options, &fitted));
+  auto rms = [](const std::vector<double>& v) {
+    double m = 0, ss = 0;
+    for (double e : v) m += e / static_cast<double>(v.size());
+    for (double e : v) ss += (e - m) * (e - m);
+    return v.empty() ? 0.0 : std::sqrt(ss / static_cast<double>(v.size()));
+  };
+  out->measured_rms_g = rms(measured_g);
+  out->simulated_rms_g = rms(fitted);
+  out->noise_g_rms = std::sqrt(std::max(0.0, out->measured_rms_g * out->measured_rms_g -
+                                                 out->simulated_rms_g * out->simulated_rms_g));
   return Status::Ok();
 }
 

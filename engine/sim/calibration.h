@@ -39,11 +39,16 @@ struct CalibrationResult {
   double j_divergence_start = 0;  // J of the starting parameters
   double j_divergence = 0;        // J of the fitted ones
   int evaluations = 0;
+  double measured_rms_g = 0;   // RMS of the measured recording, g
+  double simulated_rms_g = 0;  // RMS of the fitted model's healthy record (no noise), g
+  // Additive measurement noise that closes the RMS gap: √(measured² − simulated²), g RMS.
+  double noise_g_rms = 0;
 };
 
 // request: the healthy recording's conditions (bearing, speed, load; defects must be empty;
 // its sample_rate_hz must equal the recording's). Searches log α_R, log β_R and log of the
-// support stiffness (radial and tangential scaled together) from `start`.
+// support stiffness (radial and tangential scaled together) from `start` with NLopt's
+// Nelder–Mead, then fits the additive noise RMS (see CalibrationResult).
 Status CalibrateToHealthyRecording(const SimulationRequest& request,
                                    const std::vector<double>& measured_g,
                                    const SimulatorOptions& start, const CalibrationOptions& options,

@@ -3,22 +3,9 @@
 #include <cmath>
 #include <string>
 
+#include "engine/dsp/kaiser.h"
+
 namespace bdx {
-namespace {
-
-// Zeroth-order modified Bessel function of the first kind (power series).
-double BesselI0(double x) {
-  double sum = 1, term = 1;
-  const double q = x * x / 4;
-  for (int k = 1; k < 200; ++k) {
-    term *= q / (static_cast<double>(k) * k);
-    sum += term;
-    if (term < 1e-17 * sum) break;
-  }
-  return sum;
-}
-
-}  // namespace
 
 bool DecimatorDesign::IsValid(std::string* error) const {
   auto fail = [error](const char* m) {
@@ -46,8 +33,7 @@ Status DesignDecimationFilter(const DecimatorDesign& d, std::vector<double>* tap
   const double fc = 0.5 * (fp + fs);
   const double a = d.attenuation_db;
   // Kaiser's formulas for β and the length.
-  const double beta =
-      a > 50 ? 0.1102 * (a - 8.7) : 0.5842 * std::pow(a - 21, 0.4) + 0.07886 * (a - 21);
+  const double beta = KaiserBeta(a);
   int n = static_cast<int>(std::ceil((a - 7.95) / (14.36 * (fs - fp)))) + 1;
   if (n % 2 == 0) ++n;
   taps->resize(n);
@@ -58,7 +44,9 @@ Status DesignDecimationFilter(const DecimatorDesign& d, std::vector<double>* tap
     const int k = i - mid;
     const double sinc = k == 0 ? 2 * fc : std::sin(2 * M_PI * fc * k) / (M_PI * k);
     const double r = static_cast<double>(k) / mid;
-    const double w = BesselI0(beta * std::sqrt(std::max(0.0, 1 - r * r))) / i0b;
+    // The end taps sit at |r| = 1 and keep the window's edge value I0(0) / I0(β) (KaiserWindow
+    // is 0 there, as the resampler's continuous kernel needs).
+    const double w = std::fabs(r) < 1 ? KaiserWindow(r, beta, i0b) : 1.0 / i0b;
     (*taps)[i] = sinc * w;
     sum += (*taps)[i];
   }

@@ -1,5 +1,5 @@
 // Anti-alias FIR decimation from the integrator's rate to the requested output rate.
-// Own small design (Kaiser-windowed sinc) so the simulator does not depend on engine/dsp.
+// A Kaiser-windowed sinc design (the window from engine/dsp/kaiser.h).
 #ifndef BEARINGDX_ENGINE_SIM_DECIMATOR_H_
 #define BEARINGDX_ENGINE_SIM_DECIMATOR_H_
 

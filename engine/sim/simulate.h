@@ -15,6 +15,10 @@
 
 namespace bdx {
 
+// The simulator's model and numerics version, recorded with every build it produces; bump it
+// with any change that alters its output for the same request.
+inline constexpr char kSimulatorVersion[] = "bdx_sim/0.1";
+
 // One local defect (paper §4).
 struct DefectSpec {
   Location location = Location::kOuterRace;  // kInnerRace, kOuterRace or kBall
