@@ -306,17 +306,17 @@ std::vector<FileFeatures>* AccuracyCwru::files_ = nullptr;
 TEST_F(AccuracyCwru, EnvelopeModeHoldsMeasuredAccuracy) {
   PrintEnvelopeEvidence(*files_);
   PrintIndexComparison(*files_, matcher_->build());
-  // Measured with deploy/default.db 6205-2RS-paper-grid-0.01mm-1 (widths 0.01–2 mm): overall
+  // Measured with deploy/default.db 6205-2RS-paper-grid-1 (widths 0.001–2 mm): overall
   // 73.1 %, inner 100 %, outer 65.0 %, ball 53.3 %, healthy false alarms 0 %, range code 0 %,
-  // width error 0.428 mm. Margin ≈ 3 windows per class (the pipeline is deterministic; the
+  // width error 0.583 mm. Margin ≈ 3 windows per class (the pipeline is deterministic; the
   // margin absorbs floating-point differences across machines).
-  Check(MatchMode::kIndicesAndEnvelope, Guard{0.69, 0.95, 0.60, 0.0, 0.48, 0.48, 0.0});
+  Check(MatchMode::kIndicesAndEnvelope, Guard{0.69, 0.95, 0.60, 0.0, 0.65, 0.48, 0.0});
 }
 
 TEST_F(AccuracyCwru, PaperModeHoldsMeasuredAccuracy) {
-  // Measured: overall 31.3 %, inner 0 %, outer 50.0 %, ball 45.0 %, code 0 %, width error
-  // 0.289 mm; the single healthy record is a false alarm in both windows.
-  Check(MatchMode::kPaper, Guard{0.27, 0.0, 0.44, 0.0, 0.34, 0.40, 1.0});
+  // Measured: overall 39.6 %, inner 11.7 %, outer 53.3 %, ball 55.0 %, code 0 %, width error
+  // 0.343 mm; the single healthy record is a false alarm in both windows.
+  Check(MatchMode::kPaper, Guard{0.35, 0.06, 0.47, 0.0, 0.40, 0.48, 1.0});
 }
 
 }  // namespace

@@ -43,7 +43,7 @@ spec:
             - --out=/shards/shard-$(JOB_COMPLETION_INDEX).db
             - --threads=2
             - --bearing=6205-2RS
-            - --widths=0.01:2:0.01
+            - --widths=0.001:2:0.001
             - --rpm=1797,1772,1750,1730
             - --locations=inner,outer,ball
             - --depth-mm=0.2794
@@ -51,7 +51,7 @@ spec:
             - --fs=12000
             - --healthy-rows=50
             - --seed=1
-            - --version=6205-2RS-paper-grid-0.01mm-1
+            - --version=6205-2RS-paper-grid-1
             - --calibration=/usr/local/share/bearingdx/calibration/normal-97-part1.json
             - --force
           resources:
