@@ -98,7 +98,8 @@ grpc::Status Follow(pb::DatabaseAdmin::Stub* stub, const ClientOptions& options,
                     const std::string& id, bool json, std::ostream& out, std::ostream& err,
                     pb::Job* last) {
   grpc::ClientContext context;
-  // No deadline: a job may run for hours; the stream ends when the job does.
+  // No deadline (so not PrepareContext): a job may run for hours; the stream ends when the
+  // job does.
   if (!options.token.empty()) context.AddMetadata("authorization", "Bearer " + options.token);
   pb::WatchJobRequest request;
   request.set_id(id);
@@ -156,8 +157,8 @@ int RunDbRegenerate(const ClientOptions& options, const Args& args, std::ostream
     err << "diagctl db regenerate: " << s.message() << "\n";
     return kExitUsage;
   }
-  auto channel = MakeChannel(options);
-  if (!WaitReachable(channel.get(), options, err)) return kExitUnreachable;
+  auto channel = Connect(options, err);
+  if (!channel) return kExitUnreachable;
   auto stub = pb::DatabaseAdmin::NewStub(channel);
   pb::Job job;
   {
@@ -249,8 +250,8 @@ int RunJobs(const ClientOptions& options, const Args& args, std::ostream& out, s
     return kExitUsage;
   }
   const bool json = a.Has("json");
-  auto channel = MakeChannel(options);
-  if (!WaitReachable(channel.get(), options, err)) return kExitUnreachable;
+  auto channel = Connect(options, err);
+  if (!channel) return kExitUnreachable;
   auto stub = pb::DatabaseAdmin::NewStub(channel);
   if (sub == "list") {
     grpc::ClientContext context;
