@@ -146,10 +146,10 @@ int BuildShard(const std::vector<std::string>& args, const char* env_index, std:
 
   const std::string path = a.Get("out");
   // The version this run's build has in the file, so that a rerun finds it and resumes.
-  const std::string version = gen.shard_count > 1 ? ShardedBuildVersion(spec) + ".shard-" +
-                                                        std::to_string(gen.shard_index) + "-of-" +
-                                                        std::to_string(gen.shard_count)
-                                                  : spec.version;
+  const std::string version =
+      gen.shard_count > 1
+          ? ShardedBuildVersion(spec) + ShardVersionSuffix(gen.shard_index, gen.shard_count)
+          : spec.version;
   GenerateResult result;
   Status s = WriteDatabaseFile(path, a.Has("force"), PartialFile::kResume, [&](Database* db) {
     BuildInfo info;

@@ -763,8 +763,8 @@ TEST(ServiceSecurity, ReadTokenGuardsEveryDiagnosisMethodAndTheAdminTokenAlsoRea
   EXPECT_EQ(RunCommand(BDX_DIAGCTL_PATH, diagnose, dir.path()).exit_code, 1);
   r = RunCommand(BDX_DIAGCTL_PATH, diagnose, dir.path(), {"BEARINGDX_TOKEN=adm1n-t0ken"});
   EXPECT_EQ(r.exit_code, 0) << r.err << r.out;
-  const std::vector<std::string> bench = {"--server", diagd.address(), "bench", "--duration-s",
-                                          "0.3", "--json"};
+  const std::vector<std::string> bench = {"--server",     diagd.address(), "bench",
+                                          "--duration-s", "0.3",           "--json"};
   r = RunCommand(BDX_DIAGCTL_PATH, bench, dir.path());
   EXPECT_EQ(r.exit_code, 1) << r.err << r.out;
   EXPECT_NE(r.out.find("\"UNAUTHENTICATED\":"), std::string::npos) << r.out;

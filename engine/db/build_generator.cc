@@ -373,11 +373,11 @@ Status StartBuild(Database* db, const BuildSpec& spec, const GeneratorOptions& o
   nb.shard_count = options.shard_count;
   const bool sharded = options.shard_count > 1;
   const bool auto_version = spec.version.empty() && !sharded;
-  const std::string base = sharded ? ShardedBuildVersion(spec) + ".shard-" +
-                                         std::to_string(options.shard_index) + "-of-" +
-                                         std::to_string(options.shard_count)
-                           : auto_version ? nb.bearing.designation + "-" + CompactUtcNow()
-                                          : spec.version;
+  const std::string base =
+      sharded
+          ? ShardedBuildVersion(spec) + ShardVersionSuffix(options.shard_index, options.shard_count)
+      : auto_version ? nb.bearing.designation + "-" + CompactUtcNow()
+                     : spec.version;
   Status s;
   for (int attempt = 0; attempt < 100; ++attempt) {
     nb.version = attempt == 0 ? base : base + "-" + std::to_string(attempt + 1);

@@ -90,6 +90,10 @@ struct HandleCloser {
 
 }  // namespace
 
+std::string ShardVersionSuffix(int shard_index, int shard_count) {
+  return ".shard-" + std::to_string(shard_index) + "-of-" + std::to_string(shard_count);
+}
+
 std::string UtcNowIso8601() {
   std::time_t t = std::time(nullptr);
   std::tm tm{};

@@ -205,6 +205,9 @@ class Database {
   std::mutex mu_;
 };
 
+// ".shard-<index>-of-<count>": what a shard build's version adds to the whole build's.
+std::string ShardVersionSuffix(int shard_index, int shard_count);
+
 // Current UTC time as "YYYY-MM-DDTHH:MM:SSZ".
 std::string UtcNowIso8601();
 

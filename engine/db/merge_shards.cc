@@ -17,8 +17,7 @@ struct Shard {
 
 // "<version>.shard-<i>-of-<n>" → "<version>"; empty when the name is not a shard's.
 std::string WholeVersion(const BuildInfo& b) {
-  const std::string suffix =
-      ".shard-" + std::to_string(b.shard_index) + "-of-" + std::to_string(b.shard_count);
+  const std::string suffix = ShardVersionSuffix(b.shard_index, b.shard_count);
   if (b.version.size() <= suffix.size() ||
       b.version.compare(b.version.size() - suffix.size(), suffix.size(), suffix) != 0) {
     return "";
