@@ -227,12 +227,13 @@ SimulationState::SimulationState(const BearingModel& model)
       qv_(model.n_modes_),
       qa_(model.n_modes_),
       fq_(model.n_modes_),
-      b_(2 * model.z_),
-      bv_(2 * model.z_),
-      ba_(2 * model.z_),
+      b_(2 * static_cast<size_t>(model.z_)),
+      bv_(2 * static_cast<size_t>(model.z_)),
+      ba_(2 * static_cast<size_t>(model.z_)),
       shape_(model.n_modes_),
       defect_cos_(model.defects_.size()),
-      defect_sin_(model.defects_.size()) {
+      defect_sin_(model.defects_.size()),
+      approach_(2 * static_cast<size_t>(model.z_)) {
   size_t ring = 1;
   while (ring < model.taps_.size()) ring <<= 1;
   history_.assign(2 * ring, 0.0);
@@ -281,14 +282,15 @@ void SimulationState::Reset() {
   for (int k = 0; k < m.n_modes_; ++k) w_bottom += shape_[k] * q_[k];
   s_[1] -= w_bottom;
   for (int i = 0; i < m.z_; ++i) {
+    const size_t ix = 2 * static_cast<size_t>(i), iy = ix + 1;  // ball i's x, y slots
     const double th = m.cage_angle0_ + 2 * M_PI * i / m.z_;
     shape_at(th, shape_.data());
     double w = 0;
     for (int k = 0; k < m.n_modes_; ++k) w += shape_[k] * q_[k];
     ring_w[i] = w;
     const double r = w + m.gap_out_ + std::pow(load[i] / k_out, 2.0 / 3.0);
-    b_[2 * i] = r * std::cos(th);
-    b_[2 * i + 1] = r * std::sin(th);
+    b_[ix] = r * std::cos(th);
+    b_[iy] = r * std::sin(th);
   }
   Accelerations();
 }
@@ -363,6 +365,7 @@ void SimulationState::Accelerations() {
   if (any_defect) UpdateDefectAngles();
   total_outer_force_ = 0;
   for (int i = 0; i < m.z_; ++i) {
+    const size_t ix = 2 * static_cast<size_t>(i), iy = ix + 1;  // ball i's x, y slots
     const double c = cage_c * m.ball_cos_[i] - cage_s * m.ball_sin_[i];
     const double s = cage_s * m.ball_cos_[i] + cage_c * m.ball_sin_[i];
     double theta = cage + 2 * M_PI * i / m.z_;
@@ -384,8 +387,8 @@ void SimulationState::Accelerations() {
       w += sh * q_[k];
       wv += sh * qv_[k];
     }
-    const double bx = b_[2 * i], by = b_[2 * i + 1];
-    const double bvx = bv_[2 * i], bvy = bv_[2 * i + 1];
+    const double bx = b_[ix], by = b_[iy];
+    const double bvx = bv_[ix], bvy = bv_[iy];
     const double br = bx * c + by * s, bvr = bvx * c + bvy * s;
     const double bt = -bx * s + by * c, bvt = -bvx * s + bvy * c;
     const double sr = s_[0] * c + s_[1] * s, svr = sv_[0] * c + sv_[1] * s;
@@ -393,6 +396,8 @@ void SimulationState::Accelerations() {
     if (any_defect) ExtraGaps(i, theta, c, s, &extra_in, &extra_out);
     const double d_in = sr - br - m.gap_in_ - extra_in;
     const double d_out = br - w - m.gap_out_ - extra_out;
+    approach_[ix] = d_in;
+    approach_[iy] = d_out;
     double f_in = 0, f_out = 0;
     if (d_in > 0) f_in = std::max(0.0, k_in * d_in * std::sqrt(d_in) + cc * (svr - bvr));
     if (d_out > 0) f_out = std::max(0.0, k_out * d_out * std::sqrt(d_out) + cc * (bvr - wv));
@@ -400,8 +405,8 @@ void SimulationState::Accelerations() {
     fs_y -= f_in * s;
     const double fr = f_in - f_out + centrifugal;
     const double ft = -o.cage_stiffness_n_m * bt - o.cage_damping_n_s_m * bvt;
-    ba_[2 * i] = (fr * c - ft * s) / m.m_b_;
-    ba_[2 * i + 1] = (fr * s + ft * c) / m.m_b_ - o.gravity_m_s2;
+    ba_[ix] = (fr * c - ft * s) / m.m_b_;
+    ba_[iy] = (fr * s + ft * c) / m.m_b_ - o.gravity_m_s2;
     if (f_out > 0) {
       for (int k = 0; k < nm; ++k) fq_[k] += f_out * shape_[k];
       total_outer_force_ += f_out;
@@ -447,41 +452,33 @@ double SimulationState::SensorAccelerationG() const {
   return a / kStandardGravity;
 }
 
+double SimulationState::ContactEnergyJ() const {
+  const BearingModel& m = model_;
+  double e = 0;
+  for (int i = 0; i < m.z_; ++i) {
+    const size_t ix = 2 * static_cast<size_t>(i), iy = ix + 1;  // ball i's x, y slots
+    const double d_in = approach_[ix], d_out = approach_[iy];
+    if (d_in > 0) e += 0.4 * m.hertz_.inner.stiffness_n_m15 * d_in * d_in * std::sqrt(d_in);
+    if (d_out > 0) e += 0.4 * m.hertz_.outer.stiffness_n_m15 * d_out * d_out * std::sqrt(d_out);
+  }
+  return e;
+}
+
 double SimulationState::MechanicalEnergyJ() const {
   const BearingModel& m = model_;
-  // defect_cos_/defect_sin_ hold the angles of the current step (set by Accelerations).
   const SimulatorOptions& o = m.options_;
-  double e = 0;
+  double e = ContactEnergyJ();
   for (int k = 0; k < m.n_modes_; ++k) e += 0.5 * (qv_[k] * qv_[k] + m.omega2_[k] * q_[k] * q_[k]);
   e += 0.5 * m.m_s_ * (sv_[0] * sv_[0] + sv_[1] * sv_[1]) + m.shaft_load_n_ * s_[1];
   const double centrifugal = m.m_b_ * m.omega_c_ * m.omega_c_ * m.pitch_r_;
   const double cage = m.cage_angle0_ + m.omega_c_ * time_s();
-  std::vector<double> shape(m.n_modes_);
   for (int i = 0; i < m.z_; ++i) {
+    const size_t ix = 2 * static_cast<size_t>(i), iy = ix + 1;  // ball i's x, y slots
     const double th = cage + 2 * M_PI * i / m.z_;
     const double c = std::cos(th), s = std::sin(th);
-    double u = th / m.element_angle_;
-    u -= std::floor(u / m.n_nodes_) * m.n_nodes_;
-    const int el = std::min(static_cast<int>(u), m.n_nodes_ - 1);
-    const double x = u - el, x2 = x * x, x3 = x2 * x;
-    const double h0 = 1 - 3 * x2 + 2 * x3, h1 = (x - 2 * x2 + x3) * m.element_angle_;
-    const double h2 = 3 * x2 - 2 * x3, h3 = (-x2 + x3) * m.element_angle_;
-    const double* na = &m.node_shape_[static_cast<size_t>(2 * el) * m.n_modes_];
-    const double* nb =
-        &m.node_shape_[static_cast<size_t>(2 * ((el + 1) % m.n_nodes_)) * m.n_modes_];
-    double w = 0;
-    for (int k = 0; k < m.n_modes_; ++k)
-      w += (h0 * na[k] + h1 * na[m.n_modes_ + k] + h2 * nb[k] + h3 * nb[m.n_modes_ + k]) * q_[k];
-    const double bx = b_[2 * i], by = b_[2 * i + 1];
+    const double bx = b_[ix], by = b_[iy];
     const double br = bx * c + by * s, bt = -bx * s + by * c;
-    double extra_in = 0, extra_out = 0;
-    ExtraGaps(i, std::remainder(th, 2 * M_PI) + (std::remainder(th, 2 * M_PI) < 0 ? 2 * M_PI : 0),
-              c, s, &extra_in, &extra_out);
-    const double d_in = s_[0] * c + s_[1] * s - br - m.gap_in_ - extra_in;
-    const double d_out = br - w - m.gap_out_ - extra_out;
-    if (d_in > 0) e += 0.4 * m.hertz_.inner.stiffness_n_m15 * std::pow(d_in, 2.5);
-    if (d_out > 0) e += 0.4 * m.hertz_.outer.stiffness_n_m15 * std::pow(d_out, 2.5);
-    e += 0.5 * m.m_b_ * (bv_[2 * i] * bv_[2 * i] + bv_[2 * i + 1] * bv_[2 * i + 1]);
+    e += 0.5 * m.m_b_ * (bv_[ix] * bv_[ix] + bv_[iy] * bv_[iy]);
     e += 0.5 * o.cage_stiffness_n_m * bt * bt + m.m_b_ * o.gravity_m_s2 * by - centrifugal * br;
   }
   return e;

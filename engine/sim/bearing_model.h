@@ -124,6 +124,13 @@ class SimulationState {
   // Kinetic + elastic (ring, Hertz, cage) + potential of the constant forces (gravity, load,
   // centrifugal in the cage frame), J. Conserved when damping, unbalance and rotation vanish.
   double MechanicalEnergyJ() const;
+  // Elastic energy stored in all Hertz contacts, Σ (2/5) K δ^(5/2) over the closed ones, J.
+  // In an impact the approach's kinetic energy turns into this, so its excess over a healthy
+  // bearing at the same instant measures the impact energy.
+  double ContactEnergyJ() const;
+  // Hertz approach δ of ball i's inner and outer contact, m (≤ 0: the contact is open).
+  double inner_approach_m(int ball) const { return approach_[2 * static_cast<size_t>(ball)]; }
+  double outer_approach_m(int ball) const { return approach_[2 * static_cast<size_t>(ball) + 1]; }
   double shaft_x_m() const { return s_[0]; }
   double shaft_y_m() const { return s_[1]; }
   // Sum of the outer-contact forces of the last step, N (a quick load check).
@@ -145,6 +152,9 @@ class SimulationState {
   std::vector<double> b_, bv_, ba_;              // balls, interleaved x, y
   std::vector<double> shape_;                    // work: shape of one contact point, per mode
   std::vector<double> defect_cos_, defect_sin_;  // work: current pit angle of each defect
+  // Hertz approach of each ball's inner (2i) and outer (2i+1) contact, m, at the state of
+  // the last Accelerations() (the current one after Reset() or Step()).
+  std::vector<double> approach_;
   std::vector<double> history_;  // anti-alias filter input, 2 × power of two ≥ taps
   double total_outer_force_ = 0;
 };

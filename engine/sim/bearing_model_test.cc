@@ -293,21 +293,91 @@ TEST(BearingSimulator, EnergyIsConservedWhenNearlyStatic) {
   EXPECT_LT(worst, 1e-3 * scale);
 }
 
-// Energy of the defect's contribution (defective minus healthy record, same step) for
-// outer-race pits of one depth and growing width.
-std::vector<double> DefectEnergies(const std::vector<double>& widths_mm, double duration_s,
-                                   double radial_load_n = 0) {
-  SimulationRequest r = Request6205(duration_s);
-  r.radial_load_n = radial_load_n;
-  // One step for all runs (the narrowest defect's) so the healthy reference subtracts
-  // exactly.
+// Options that resolve every pit of `widths_mm` with one step (the narrowest pit's), so that
+// a healthy run with the same options is the exact reference of each defective one.
+SimulatorOptions OneStepFor(const SimulationRequest& r, Location loc,
+                            const std::vector<double>& widths_mm) {
   SimulationRequest narrow = r;
-  narrow.defects.push_back(Defect(Location::kOuterRace, widths_mm.front()));
+  narrow.defects.push_back(Defect(loc, widths_mm.front()));
   SimulatorOptions o;
   o.defect_resolution_min_drop_um = 0;  // resolve even the 0.01 mm pit (2.6 nm drop)
+  o.cage_initial_angle_deg = 20;        // no ball over a pit at 6:00 at the start
   BearingModel m;
   EXPECT_TRUE(BearingModel::Create(narrow, o, &m).ok());
   o.max_step_s = m.step_s();
+  return o;
+}
+
+// Impact energy of pits of one depth and growing width at `loc`, J: the largest excess of
+// the Hertz contacts' elastic energy over the healthy bearing's at the same instant, over
+// `duration_s` (at least one passage of a ball over the pit in the load zone). In an impact
+// the relative approach's kinetic energy is stored in the contact at its deepest
+// compression, so this is the energy of the exit impact (the entry only unloads).
+std::vector<double> ImpactEnergies(Location loc, const std::vector<double>& widths_mm,
+                                   double duration_s, double radial_load_n) {
+  SimulationRequest r = Request6205(duration_s);
+  r.radial_load_n = radial_load_n;
+  const SimulatorOptions o = OneStepFor(r, loc, widths_mm);
+  BearingModel healthy;
+  EXPECT_TRUE(BearingModel::Create(r, o, &healthy).ok());
+  std::vector<double> out;
+  for (double w : widths_mm) {
+    SimulationRequest d = r;
+    d.defects.push_back(Defect(loc, w));
+    BearingModel pitted;
+    EXPECT_TRUE(BearingModel::Create(d, o, &pitted).ok());
+    EXPECT_EQ(pitted.step_s(), healthy.step_s());
+    SimulationState sh(healthy), sd(pitted);
+    double worst = 0;
+    while (sd.time_s() < duration_s) {
+      sh.Step();
+      sd.Step();
+      worst = std::max(worst, sd.ContactEnergyJ() - sh.ContactEnergyJ());
+    }
+    out.push_back(worst);
+  }
+  return out;
+}
+
+const std::vector<double>& WidthsAcrossThePaperGrid() {
+  static const std::vector<double> w = {0.01, 0.02, 0.05, 0.1, 0.2, 0.3, 0.5, 0.7, 1.0, 1.5, 2.0};
+  return w;
+}
+
+// The growth: the ball sinks into a wider pit for longer (centrifugal push, then the
+// neighbours' load through the shaft), so it meets the trailing edge deeper, where the edge
+// closes the gap faster (v·√(2 d/R_x)); the 0.2794 mm depth is never reached (curvature
+// limit ≤ 0.1 mm at 2 mm). Passage durations: outer pit at 6:00 every 1/BPFO = 9.3 ms; inner
+// pit in the load zone once a turn (33 ms); ball pit meeting the loaded races ≈ 85 ms in.
+void ExpectImpactEnergyGrowsWithWidth(Location loc, double duration_s, double radial_load_n) {
+  const std::vector<double>& widths = WidthsAcrossThePaperGrid();
+  const std::vector<double> e = ImpactEnergies(loc, widths, duration_s, radial_load_n);
+  EXPECT_GT(e[0], 0);
+  for (size_t i = 1; i < widths.size(); ++i)
+    EXPECT_GT(e[i], 1.1 * e[i - 1]) << LocationToString(loc) << " width " << widths[i] << " mm";
+}
+
+TEST(BearingSimulator, OuterRaceImpactEnergyGrowsWithWidthFrom10MicronsTo2Mm) {
+  ExpectImpactEnergyGrowsWithWidth(Location::kOuterRace, 0.025, 0);
+}
+
+TEST(BearingSimulator, InnerRaceImpactEnergyGrowsWithWidthFrom10MicronsTo2Mm) {
+  ExpectImpactEnergyGrowsWithWidth(Location::kInnerRace, 0.05, 0);
+}
+
+TEST(BearingSimulator, BallImpactEnergyGrowsWithWidthFrom10MicronsTo2Mm) {
+  ExpectImpactEnergyGrowsWithWidth(Location::kBall, 0.1, 0);
+}
+
+TEST(BearingSimulator, ImpactEnergyGrowsWithWidthUnderHeavyRadialLoadToo) {
+  ExpectImpactEnergyGrowsWithWidth(Location::kOuterRace, 0.025, 2000);
+}
+
+// Energy of the defect's contribution to the sensor record (defective minus healthy record,
+// same step) for outer-race pits of one depth and growing width, g²·samples.
+std::vector<double> SensorDefectEnergies(const std::vector<double>& widths_mm, double duration_s) {
+  const SimulationRequest r = Request6205(duration_s);
+  const SimulatorOptions o = OneStepFor(r, Location::kOuterRace, widths_mm);
   const std::vector<double> healthy = Simulate(r, o);
   std::vector<double> out;
   for (double w : widths_mm) {
@@ -321,47 +391,27 @@ std::vector<double> DefectEnergies(const std::vector<double>& widths_mm, double 
   return out;
 }
 
-TEST(BearingSimulator, ImpactEnergyGrowsWithDefectWidth) {
-  // Curvature-limited regime: the ball's drop l²/(8 R_x) is below what the unloaded ball and
-  // the shaft can follow (≈ 1.5 µm, l < ≈ 0.3 mm), so the impact grows steeply with width.
-  const std::vector<double> widths = {0.01, 0.02, 0.05, 0.1, 0.2, 0.3, 0.5};
-  const std::vector<double> e = DefectEnergies(widths, 0.15);
+TEST(BearingSimulator, SensorEnergyGrowsWithWidthWhileTheBallFollowsThePit) {
+  // Up to ≈ 0.3 mm the ball's drop l²/(8 R_x) stays below its static Hertz approach
+  // (≈ 1.3 µm): it is partly unloaded and reloaded, and the record's energy grows steeply.
+  const std::vector<double> widths = {0.01, 0.02, 0.05, 0.1, 0.2, 0.3};
+  const std::vector<double> e = SensorDefectEnergies(widths, 0.15);
   for (size_t i = 1; i < widths.size(); ++i)
     EXPECT_GT(e[i], 1.5 * e[i - 1]) << "width " << widths[i] << " mm";
 }
 
-TEST(BearingSimulator, WidePitsKeepImpactEnergyOfTheSameOrder) {
-  // Beyond ≈ 0.3 mm the ball no longer reaches the pit bottom: the drop, hence the exit
-  // impact, saturates and the entry/exit events interfere in the ≈3 kHz housing resonance
-  // (their spacing l/v crosses its period), so the energy is no longer monotonic in width.
-  // It must neither vanish nor blow up.
+TEST(BearingSimulator, SensorEnergyOfWidePitsStaysOfTheSameOrder) {
+  // Beyond ≈ 0.3 mm the ball leaves both races over the pit. The 12 kHz record then holds two
+  // events, the entry (the ball's whole load, ≈ 12 N, let go) and the exit impact, spaced by
+  // l/v (0.3–1.4 ms), which crosses the ≈ 3 kHz housing resonance's period: the two interfere,
+  // so the band energy is not monotonic in width even though the impact itself keeps growing
+  // (the ImpactEnergyGrows tests). It must neither vanish nor blow up.
   const std::vector<double> widths = {0.5, 0.7, 1.0, 1.5, 2.0};
-  const std::vector<double> e = DefectEnergies(widths, 0.15);
+  const std::vector<double> e = SensorDefectEnergies(widths, 0.15);
   for (size_t i = 1; i < widths.size(); ++i) {
     EXPECT_GT(e[i], 0.2 * e[0]) << "width " << widths[i] << " mm";
     EXPECT_LT(e[i], 5.0 * e[0]) << "width " << widths[i] << " mm";
   }
-}
-
-// Why the growth stops near 0.5 mm under the rotor weight alone. The geometric drop is right
-// (l²/(8 R_x) with R_x the rolling-direction effective radius, 1/R_x = 1/R_b ∓ 1/R_race; it
-// keeps growing to ≈ 0.1 mm at l = 2 mm, far below the 0.2794 mm depth). What the contact
-// feels is bounded by the ball's static Hertz approach: once the pit's gap exceeds it
-// (≈ 1.3 µm for the ≈ 12 N of the most loaded ball under a 2.5 kg rotor), the ball is fully
-// unloaded, the shaft — held by the other balls — does not follow it down, and the ball's own
-// push into the pit (centrifugal ≈ 0.2 N) moves it only a few µm during the passage. The exit
-// impact then comes from re-contact at the gap equal to that approach, whatever the width.
-// A heavier radial load deepens the approach (∝ Q^(2/3)), so the growth must go on to wider
-// pits: this checks that the saturation is the contact's, not a geometric limit.
-TEST(BearingSimulator, HeavierRadialLoadMovesImpactSaturationToWiderPits) {
-  const std::vector<double> widths = {0.3, 0.5, 0.7};
-  const std::vector<double> light = DefectEnergies(widths, 0.1, 0);
-  const std::vector<double> heavy = DefectEnergies(widths, 0.1, 2000);
-  // Under the rotor weight alone the energy has saturated (then interferes) past 0.5 mm ...
-  EXPECT_LT(light[2], light[1]);
-  // ... with 2 kN of radial load it still grows over the same widths.
-  EXPECT_GT(heavy[1], 1.5 * heavy[0]);
-  EXPECT_GT(heavy[2], 1.5 * heavy[1]);
 }
 
 TEST(BearingSimulator, NegligiblyShallowPitKeepsTheBaseStepAndBarelyChangesTheSignal) {
