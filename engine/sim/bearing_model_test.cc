@@ -467,6 +467,7 @@ TEST(BearingSimulator, ThreadsSharingOneModelMatchASingleThread) {
   }
   std::vector<std::vector<double>> out(3);
   std::vector<std::thread> threads;
+  threads.reserve(out.size());
   for (auto& y : out) {
     threads.emplace_back([&model, &y] {
       SimulationState s(model);
