@@ -9,7 +9,9 @@
 #include <algorithm>
 #include <cmath>
 #include <complex>
+#include <cstdio>
 #include <cstring>
+#include <string>
 #include <thread>
 #include <vector>
 
@@ -353,6 +355,10 @@ void ExpectImpactEnergyGrowsWithWidth(Location loc, double duration_s, double ra
   const std::vector<double>& widths = WidthsAcrossThePaperGrid();
   const std::vector<double> e = ImpactEnergies(loc, widths, duration_s, radial_load_n);
   EXPECT_GT(e[0], 0);
+  std::printf("impact energy, %s pit, %.0f N radial load (width mm: uJ):",
+              std::string(LocationToString(loc)).c_str(), radial_load_n);
+  for (size_t i = 0; i < widths.size(); ++i) std::printf(" %.2f: %.3g", widths[i], 1e6 * e[i]);
+  std::printf("\n");
   for (size_t i = 1; i < widths.size(); ++i)
     EXPECT_GT(e[i], 1.1 * e[i - 1]) << LocationToString(loc) << " width " << widths[i] << " mm";
 }
