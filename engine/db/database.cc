@@ -427,13 +427,9 @@ Status Database::ListConditions(int64_t build_id, std::vector<ConditionInfo>* ou
           "SELECT id, shaft_speed_rpm, radial_load_n FROM operating_conditions "
           "WHERE build_id = ? ORDER BY shaft_speed_rpm, radial_load_n");
   st.Bind(1, build_id);
-  for (;;) {
-    bool row = false;
-    BDX_RETURN_IF_ERROR(st.Step(&row, "listing conditions"));
-    if (!row) break;
+  return st.ForEachRow("listing conditions", [&] {
     out->push_back({st.Int(0), build_id, st.Real(1), st.Real(2)});
-  }
-  return Status::Ok();
+  });
 }
 
 Status Database::InsertRows(int64_t condition_id, const std::vector<RowRecord>& rows) {
@@ -522,10 +518,7 @@ Status Database::ReadRows(int64_t condition_id, std::vector<RowRecord>* out) {
           "env_bpfo, env_bpfi, env_bpfi_sidebands, env_bsf2, env_ftf, env_shaft "
           "FROM rows WHERE condition_id = ? ORDER BY grid_index");
   st.Bind(1, condition_id);
-  for (;;) {
-    bool row = false;
-    BDX_RETURN_IF_ERROR(st.Step(&row, "reading rows"));
-    if (!row) break;
+  return st.ForEachRow("reading rows", [&] {
     RowRecord r;
     r.grid_index = st.Int(0);
     if (!LocationFromString(st.Text(1), &r.location)) {
@@ -550,8 +543,8 @@ Status Database::ReadRows(int64_t condition_id, std::vector<RowRecord>* out) {
     e.ftf = st.Real(16);
     e.shaft = st.Real(17);
     out->push_back(r);
-  }
-  return Status::Ok();
+    return Status::Ok();
+  });
 }
 
 Status Database::ListGridIndices(int64_t condition_id, std::vector<int64_t>* out) {
@@ -559,13 +552,7 @@ Status Database::ListGridIndices(int64_t condition_id, std::vector<int64_t>* out
   out->clear();
   Stmt st(db_, "SELECT grid_index FROM rows WHERE condition_id = ? ORDER BY grid_index");
   st.Bind(1, condition_id);
-  for (;;) {
-    bool row = false;
-    BDX_RETURN_IF_ERROR(st.Step(&row, "listing grid indices"));
-    if (!row) break;
-    out->push_back(st.Int(0));
-  }
-  return Status::Ok();
+  return st.ForEachRow("listing grid indices", [&] { out->push_back(st.Int(0)); });
 }
 
 Status Database::CompleteAndActivate(int64_t build_id) {
@@ -674,12 +661,10 @@ Status Database::GetBuildByVersion(const std::string& version, BuildInfo* out) {
   }
   std::string known;
   Stmt all(db_, "SELECT version FROM builds ORDER BY id DESC LIMIT 20");
-  for (;;) {
-    BDX_RETURN_IF_ERROR(all.Step(&row, "listing builds"));
-    if (!row) break;
+  BDX_RETURN_IF_ERROR(all.ForEachRow("listing builds", [&] {
     known += known.empty() ? "" : ", ";
     known += all.Text(0);
-  }
+  }));
   return Status::NotFound("database version '" + version + "' does not exist (known: " +
                           (known.empty() ? std::string("none") : known) + ")");
 }
@@ -702,14 +687,7 @@ Status Database::ListBuilds(std::vector<BuildInfo>* out) {
   std::lock_guard<std::mutex> lock(mu_);
   out->clear();
   Stmt st(db_, (std::string("SELECT ") + kBuildColumns + "ORDER BY b.id DESC").c_str());
-  for (;;) {
-    bool row = false;
-    BDX_RETURN_IF_ERROR(st.Step(&row, "listing builds"));
-    if (!row) break;
-    out->emplace_back();
-    ReadBuildRow(st, &out->back());
-  }
-  return Status::Ok();
+  return st.ForEachRow("listing builds", [&] { ReadBuildRow(st, &out->emplace_back()); });
 }
 
 Status Database::ReadRangeTableLocked(int64_t build_id, RangeTable* out) {
@@ -718,12 +696,9 @@ Status Database::ReadRangeTableLocked(int64_t build_id, RangeTable* out) {
           "WHERE build_id = ? ORDER BY code");
   st.Bind(1, build_id);
   std::vector<RangeCode> codes;
-  for (;;) {
-    bool row = false;
-    BDX_RETURN_IF_ERROR(st.Step(&row, "reading range codes"));
-    if (!row) break;
+  BDX_RETURN_IF_ERROR(st.ForEachRow("reading range codes", [&] {
     codes.push_back({static_cast<int>(st.Int(0)), st.Real(1), st.Real(2), st.Int(3) != 0});
-  }
+  }));
   *out = RangeTable(std::move(codes));
   std::string error;
   if (!out->IsValid(&error)) {
@@ -809,14 +784,7 @@ Status Database::ListJobs(std::vector<JobRecord>* out) {
   std::lock_guard<std::mutex> lock(mu_);
   out->clear();
   Stmt st(db_, (std::string("SELECT ") + kJobColumns + "ORDER BY id DESC").c_str());
-  for (;;) {
-    bool row = false;
-    BDX_RETURN_IF_ERROR(st.Step(&row, "listing jobs"));
-    if (!row) break;
-    out->emplace_back();
-    ReadJobRow(st, &out->back());
-  }
-  return Status::Ok();
+  return st.ForEachRow("listing jobs", [&] { ReadJobRow(st, &out->emplace_back()); });
 }
 
 }  // namespace bdx

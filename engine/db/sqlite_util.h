@@ -8,6 +8,7 @@
 #include <cstdint>
 #include <string>
 #include <string_view>
+#include <type_traits>
 
 #include "engine/core/status.h"
 
@@ -45,6 +46,21 @@ class Stmt {
   Status Step(bool* row, std::string_view what);
   // Steps to completion (statements without results).
   Status Run(std::string_view what);
+  // Steps to completion, calling per_row() on each result row. per_row returns void, or a
+  // Status whose failure stops the walk and is returned.
+  template <typename F>
+  Status ForEachRow(std::string_view what, F&& per_row) {
+    for (;;) {
+      bool row = false;
+      BDX_RETURN_IF_ERROR(Step(&row, what));
+      if (!row) return Status::Ok();
+      if constexpr (std::is_void_v<std::invoke_result_t<F&>>) {
+        per_row();
+      } else {
+        BDX_RETURN_IF_ERROR(per_row());
+      }
+    }
+  }
   // Ready for re-execution with new bindings.
   void Reset() {
     sqlite3_reset(stmt_);
