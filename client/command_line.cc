@@ -64,6 +64,13 @@ Status ParsedArgs::GetInt(const std::string& name, int fallback, int lo, int hi,
   return Status::Ok();
 }
 
+bool SplitFlagWord(const std::string& word, std::string* name, std::string* value) {
+  const size_t eq = word.find('=', 2);
+  *name = word.substr(2, eq == std::string::npos ? std::string::npos : eq - 2);
+  *value = eq == std::string::npos ? std::string() : word.substr(eq + 1);
+  return eq != std::string::npos;
+}
+
 Status ParseCommandArgs(const std::vector<std::string>& args, const CommandSpec& spec,
                         ParsedArgs* out) {
   *out = ParsedArgs();
@@ -77,14 +84,8 @@ Status ParseCommandArgs(const std::vector<std::string>& args, const CommandSpec&
       out->positionals_.push_back(a);
       continue;
     }
-    std::string name = a.substr(2);
-    std::string value;
-    bool has_value = false;
-    if (size_t eq = name.find('='); eq != std::string::npos) {
-      value = name.substr(eq + 1);
-      name = name.substr(0, eq);
-      has_value = true;
-    }
+    std::string name, value;
+    const bool has_value = SplitFlagWord(a, &name, &value);
     const FlagSpec* f = FindFlag(spec, name);
     if (!f) {
       return Status::InvalidArgument("diagctl " + spec.name + ": unknown flag --" + name +

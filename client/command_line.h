@@ -54,6 +54,11 @@ class ParsedArgs {
   bool help_ = false;
 };
 
+// Splits a flag word "--name=value" into name and value (returns true: a value was attached)
+// or "--name" into name (returns false, value cleared). `word` starts with "--". Shared by
+// diagctl's and diagd's parsers.
+bool SplitFlagWord(const std::string& word, std::string* name, std::string* value);
+
 // Parses `args` (the words after the command name) against `spec`. "--help"/"-h" sets help().
 Status ParseCommandArgs(const std::vector<std::string>& args, const CommandSpec& spec,
                         ParsedArgs* out);

@@ -5,6 +5,8 @@
 #include <cstdlib>
 #include <sstream>
 
+#include "client/command_line.h"
+
 extern char** environ;
 
 namespace bdx {
@@ -197,14 +199,8 @@ Status ParseServerOptions(int argc, const char* const* argv,
     if (arg.rfind("--", 0) != 0) {
       return Status::InvalidArgument("unexpected argument '" + arg + "' (see --help)");
     }
-    std::string name = arg.substr(2);
-    std::string value;
-    bool has_value = false;
-    if (size_t eq = name.find('='); eq != std::string::npos) {
-      value = name.substr(eq + 1);
-      name = name.substr(0, eq);
-      has_value = true;
-    }
+    std::string name, value;
+    const bool has_value = SplitFlagWord(arg, &name, &value);
     if (!IsKnownFlag(name))
       return Status::InvalidArgument("--" + name + ": unknown flag (see --help)");
     if (!has_value) {
