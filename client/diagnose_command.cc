@@ -2,11 +2,14 @@
 #include <cmath>
 #include <cstdio>
 #include <map>
+#include <string>
+#include <vector>
 
 #include "client/command_line.h"
 #include "client/commands.h"
 #include "client/json_writer.h"
 #include "client/recording_diagnosis.h"
+#include "client/windowing.h"
 
 namespace bdx {
 namespace {
@@ -98,6 +101,8 @@ int RunDiagnose(const ClientOptions& options, const Args& args, std::ostream& ou
     const std::vector<WindowSpan> spans =
         CutWindows(rec.samples_g.size(), rec.sample_rate_hz, window_s);
     std::map<std::string, int> votes;
+    std::map<std::string, std::vector<double>> widths_mm;  // per answered location
+    std::map<std::string, std::vector<int>> codes;
     int failed = 0;
     std::string db_version;
     grpc::Status st = DiagnoseWindows(
@@ -122,6 +127,8 @@ int RunDiagnose(const ClientOptions& options, const Args& args, std::ostream& ou
           }
           const std::string loc = LocationName(r.location());
           ++votes[loc];
+          widths_mm[loc].push_back(r.width_mm());
+          codes[loc].push_back(r.range_code());
           db_version = r.database_version();
           if (json) {
             out << JsonObject()
@@ -168,6 +175,10 @@ int RunDiagnose(const ClientOptions& options, const Args& args, std::ostream& ou
         majority = loc;
       }
     }
+    // The recording's size: the median over the windows that gave the majority location.
+    const MedianSize size = majority.empty() || majority == "none"
+                                ? MedianSize()
+                                : MedianOfWindows(widths_mm[majority], codes[majority]);
     if (!st.ok()) {
       err << "diagctl: " << file << ": " << FormatStatus(st) << "\n";
       exit_code = std::max(exit_code, ExitCodeForStatus(st));
@@ -186,8 +197,11 @@ int RunDiagnose(const ClientOptions& options, const Args& args, std::ostream& ou
           .Add("windows", static_cast<int64_t>(spans.size()))
           .Add("failed_windows", failed)
           .Add("location", majority.empty() ? "unknown" : majority)
-          .AddRaw("votes", vote_json)
-          .Add("db_version", db_version)
+          .AddRaw("votes", vote_json);
+      if (size.windows > 0) {
+        summary.Add("width_mm_median", size.width_mm).Add("range_code_median", size.range_code);
+      }
+      summary.Add("db_version", db_version)
           .Add("rpm", rec.shaft_speed_rpm)
           .Add("fs_hz", rec.sample_rate_hz);
       if (!st.ok()) summary.Add("error", FormatStatus(st));
@@ -195,6 +209,12 @@ int RunDiagnose(const ClientOptions& options, const Args& args, std::ostream& ou
     } else {
       out << file << ": " << (majority.empty() ? "no answer" : majority) << " in " << best << " of "
           << spans.size() << " windows";
+      if (size.windows > 0) {
+        char buf[96];
+        std::snprintf(buf, sizeof buf, ", median width %.4f mm (code %d)", size.width_mm,
+                      size.range_code);
+        out << buf;
+      }
       if (failed) out << " (" << failed << " failed)";
       out << "\n";
     }

@@ -93,7 +93,7 @@ int RunEvaluate(const ClientOptions& options, const Args& args, std::ostream& ou
                       std::string* files_json) -> bool {
     Evaluation& eval = *evaluation;
     tmpl.match_mode = match_mode;
-    *files_json = "[";
+    files_json->assign(1, '[');  // not = "[": GCC 12 -Wrestrict false positive
     for (const ManifestEntry& e : entries) {
       const std::string path = (std::filesystem::path(data_dir) / e.file).string();
       int truth_code = 0;
@@ -201,6 +201,10 @@ int RunEvaluate(const ClientOptions& options, const Args& args, std::ostream& ou
     row("range code (located windows)", 100 * p.RangeCodeAccuracy(), 100 * d.RangeCodeAccuracy(),
         " %");
     row("mean |width error|", p.MeanWidthErrorMm(), d.MeanWidthErrorMm(), " mm");
+    row("range code (file median)", 100 * p.FileRangeCodeAccuracy(),
+        100 * d.FileRangeCodeAccuracy(), " %");
+    row("mean |width error| (file median)", p.FileMedianWidthErrorMm(), d.FileMedianWidthErrorMm(),
+        " mm");
   }
   return exit_code;
 }

@@ -33,6 +33,8 @@ void Evaluation::AddFile(const std::string& file, Location truth, double truth_w
   ClassStats& s = stats_[LocationIndex(truth)];
   s.failed_windows += failed_windows;
   std::vector<int> votes;
+  std::vector<double> located_widths_mm;
+  std::vector<int> located_codes;
   for (const WindowOutcome& w : windows) {
     ++s.windows;
     ++confusion_[LocationIndex(truth)][LocationIndex(w.location)];
@@ -43,7 +45,15 @@ void Evaluation::AddFile(const std::string& file, Location truth, double truth_w
       ++s.code_windows;
       if (w.range_code == truth_code) ++s.code_correct;
       s.width_abs_error_sum_mm += std::abs(w.width_mm - truth_width_mm);
+      located_widths_mm.push_back(w.width_mm);
+      located_codes.push_back(w.range_code);
     }
+  }
+  if (!located_widths_mm.empty()) {
+    const MedianSize m = MedianOfWindows(located_widths_mm, located_codes);
+    ++s.size_files;
+    if (m.range_code == truth_code) ++s.size_files_code_correct;
+    s.size_files_width_abs_error_sum_mm += std::abs(m.width_mm - truth_width_mm);
   }
   if (windows.empty()) return;  // a file with no answered window has no vote
   ++s.files;
@@ -74,6 +84,24 @@ double Evaluation::MeanWidthErrorMm() const {
   for (int i = 1; i < kLocationCount; ++i) {
     n += stats_[i].code_windows;
     sum += stats_[i].width_abs_error_sum_mm;
+  }
+  return Ratio(sum, n);
+}
+
+double Evaluation::FileRangeCodeAccuracy() const {
+  double n = 0, ok = 0;
+  for (int i = 1; i < kLocationCount; ++i) {
+    n += stats_[i].size_files;
+    ok += stats_[i].size_files_code_correct;
+  }
+  return Ratio(ok, n);
+}
+
+double Evaluation::FileMedianWidthErrorMm() const {
+  double n = 0, sum = 0;
+  for (int i = 1; i < kLocationCount; ++i) {
+    n += stats_[i].size_files;
+    sum += stats_[i].size_files_width_abs_error_sum_mm;
   }
   return Ratio(sum, n);
 }
@@ -127,6 +155,16 @@ std::string Evaluation::ToText() const {
   } else {
     os << "-";
   }
+  os << "\nrange-code accuracy (per file: median of its located windows): "
+     << Pct(FileRangeCodeAccuracy()) << "\n"
+     << "mean |width error| (per file: median of its located windows): ";
+  if (std::isfinite(FileMedianWidthErrorMm())) {
+    char buf[32];
+    std::snprintf(buf, sizeof buf, "%.4f mm", FileMedianWidthErrorMm());
+    os << buf;
+  } else {
+    os << "-";
+  }
   os << "\nhealthy false-alarm rate: " << Pct(HealthyFalseAlarmRate()) << "\n"
      << "\nconfusion (rows truth, columns predicted; windows):\n        ";
   for (Location p : kAll) {
@@ -164,7 +202,10 @@ std::string Evaluation::ToJson() const {
         .Add("failed_windows", s.failed_windows);
     if (l != Location::kNone) {
       c.Add("range_code_accuracy", Ratio(s.code_correct, s.code_windows))
-          .Add("mean_width_error_mm", Ratio(s.width_abs_error_sum_mm, s.code_windows));
+          .Add("mean_width_error_mm", Ratio(s.width_abs_error_sum_mm, s.code_windows))
+          .Add("file_range_code_accuracy", Ratio(s.size_files_code_correct, s.size_files))
+          .Add("file_median_width_error_mm",
+               Ratio(s.size_files_width_abs_error_sum_mm, s.size_files));
     }
     if (classes.size() > 1) classes += ",";
     classes += JsonQuote(LocationToString(l)) + ":" + c.str();
@@ -183,6 +224,8 @@ std::string Evaluation::ToJson() const {
       .Add("overall_window_location_accuracy", OverallWindowAccuracy())
       .Add("range_code_accuracy", RangeCodeAccuracy())
       .Add("mean_width_error_mm", MeanWidthErrorMm())
+      .Add("file_range_code_accuracy", FileRangeCodeAccuracy())
+      .Add("file_median_width_error_mm", FileMedianWidthErrorMm())
       .Add("healthy_false_alarm_rate", HealthyFalseAlarmRate())
       .Add("failed_windows", FailedWindows())
       .AddRaw("confusion", confusion);

@@ -1,6 +1,7 @@
 // Accuracy of the service on a labelled set of recordings (diagctl evaluate): per-class
 // location accuracy at window and file-majority level, range-code accuracy and width error
-// among correctly located fault windows, healthy false-alarm rate, confusion matrix.
+// among correctly located fault windows (per window and per file, the file's answer being the
+// median of its windows), healthy false-alarm rate, confusion matrix.
 #ifndef BEARINGDX_CLIENT_EVALUATION_H_
 #define BEARINGDX_CLIENT_EVALUATION_H_
 
@@ -33,6 +34,11 @@ struct ClassStats {
   int64_t code_windows = 0;
   int64_t code_correct = 0;
   double width_abs_error_sum_mm = 0;
+  // Fault classes, one size answer per file (MedianOfWindows over its correctly located
+  // windows): files with at least one such window, code right, |median width − truth|.
+  int64_t size_files = 0;
+  int64_t size_files_code_correct = 0;
+  double size_files_width_abs_error_sum_mm = 0;
   int64_t failed_windows = 0;  // the server answered with an error
 };
 
@@ -52,6 +58,9 @@ class Evaluation {
   double FileAccuracy(Location l) const;
   double RangeCodeAccuracy() const;  // over all fault classes
   double MeanWidthErrorMm() const;   // over all fault classes
+  // The same for the per-file size answer (median of the file's correctly located windows).
+  double FileRangeCodeAccuracy() const;
+  double FileMedianWidthErrorMm() const;
   double HealthyFalseAlarmRate() const;
   double OverallWindowAccuracy() const;
   int64_t FailedWindows() const;

@@ -4,6 +4,8 @@
 
 #include <cmath>
 
+#include "client/windowing.h"
+
 namespace bdx {
 namespace {
 
@@ -37,6 +39,10 @@ TEST(Evaluation, CountsAccuracyCodeWidthErrorFalseAlarmsAndConfusion) {
   // Codes among the 4 correctly located fault windows: 3 right.
   EXPECT_DOUBLE_EQ(e.RangeCodeAccuracy(), 0.75);
   EXPECT_NEAR(e.MeanWidthErrorMm(), (0.0022 + 0 + 0.1222 + 0) / 4, 1e-12);
+  // Per file: inner median of 0.1778, 0.18, 0.30 = 0.18 mm, codes {2, 2, 3} → 2 (right);
+  // ball: its one located window, 0.3556 mm, code 3 (right).
+  EXPECT_DOUBLE_EQ(e.FileRangeCodeAccuracy(), 1.0);
+  EXPECT_NEAR(e.FileMedianWidthErrorMm(), (0.0022 + 0) / 2, 1e-12);
   EXPECT_DOUBLE_EQ(e.HealthyFalseAlarmRate(), 0.25);
   EXPECT_DOUBLE_EQ(e.OverallWindowAccuracy(), 7.0 / 11);
   EXPECT_EQ(e.FailedWindows(), 1);
@@ -44,6 +50,19 @@ TEST(Evaluation, CountsAccuracyCodeWidthErrorFalseAlarmsAndConfusion) {
   EXPECT_EQ(e.confusion()[LocationIndex(Location::kNone)][LocationIndex(Location::kNone)], 3);
   EXPECT_NE(e.ToJson().find("\"healthy_false_alarm_rate\":0.25"), std::string::npos);
   EXPECT_NE(e.ToText().find("confusion"), std::string::npos);
+}
+
+TEST(MedianOfWindows, IgnoresAnOutlyingWindowAndTakesTheLowerMedianCode) {
+  const MedianSize m = MedianOfWindows({0.087, 0.831, 0.087, 0.098}, {1, 7, 1, 1});
+  EXPECT_EQ(m.windows, 4u);
+  EXPECT_DOUBLE_EQ(m.width_mm, 0.5 * (0.087 + 0.098));
+  EXPECT_EQ(m.range_code, 1);
+  const MedianSize odd = MedianOfWindows({0.5, 0.1, 0.3}, {5, 2, 3});
+  EXPECT_DOUBLE_EQ(odd.width_mm, 0.3);
+  EXPECT_EQ(odd.range_code, 3);
+  const MedianSize none = MedianOfWindows({}, {});
+  EXPECT_EQ(none.windows, 0u);
+  EXPECT_EQ(none.width_mm, 0);
 }
 
 }  // namespace

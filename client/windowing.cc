@@ -1,5 +1,6 @@
 #include "client/windowing.h"
 
+#include <algorithm>
 #include <cmath>
 
 namespace bdx {
@@ -27,6 +28,21 @@ int MajorityVote(const std::vector<int>& votes, int num_values) {
     if (count[v] > count[best]) best = v;
   }
   return best;
+}
+
+MedianSize MedianOfWindows(std::vector<double> widths_mm, std::vector<int> range_codes) {
+  MedianSize m;
+  m.windows = widths_mm.size();
+  if (!widths_mm.empty()) {
+    std::sort(widths_mm.begin(), widths_mm.end());
+    const size_t h = widths_mm.size() / 2;
+    m.width_mm = widths_mm.size() % 2 ? widths_mm[h] : 0.5 * (widths_mm[h - 1] + widths_mm[h]);
+  }
+  if (!range_codes.empty()) {
+    std::sort(range_codes.begin(), range_codes.end());
+    m.range_code = range_codes[(range_codes.size() - 1) / 2];
+  }
+  return m;
 }
 
 }  // namespace bdx

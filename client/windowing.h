@@ -21,6 +21,16 @@ std::vector<WindowSpan> CutWindows(size_t n, double sample_rate_hz, double windo
 // smaller value. -1 when `votes` is empty.
 int MajorityVote(const std::vector<int>& votes, int num_values);
 
+// A recording's size answer from its windows: the median of their widths (mm; the mean of
+// the two middle values for an even count) and the lower median of their range codes, so a
+// window or two sized far off do not move it. All zero when there are no windows.
+struct MedianSize {
+  double width_mm = 0;
+  int range_code = 0;
+  size_t windows = 0;  // windows the medians are over
+};
+MedianSize MedianOfWindows(std::vector<double> widths_mm, std::vector<int> range_codes);
+
 }  // namespace bdx
 
 #endif  // BEARINGDX_CLIENT_WINDOWING_H_
