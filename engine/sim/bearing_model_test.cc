@@ -394,6 +394,9 @@ std::vector<double> SensorDefectEnergies(const std::vector<double>& widths_mm, d
     for (size_t i = 0; i < y.size(); ++i) energy += (y[i] - healthy[i]) * (y[i] - healthy[i]);
     out.push_back(energy);
   }
+  std::printf("12 kHz record energy of an outer pit's contribution (width mm: g^2 x samples):");
+  for (size_t i = 0; i < widths_mm.size(); ++i) std::printf(" %.2f: %.3g", widths_mm[i], out[i]);
+  std::printf("\n");
   return out;
 }
 
