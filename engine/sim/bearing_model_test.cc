@@ -298,7 +298,7 @@ TEST(BearingSimulator, EnergyIsConservedWhenNearlyStatic) {
 // Options that resolve every pit of `widths_mm` with one step (the narrowest pit's), so that
 // a healthy run with the same options is the exact reference of each defective one.
 SimulatorOptions OneStepFor(const SimulationRequest& r, Location loc,
-                            const std::vector<double>& widths_mm) {
+                            const std::vector<double>& widths_mm, double step_factor = 1) {
   SimulationRequest narrow = r;
   narrow.defects.push_back(Defect(loc, widths_mm.front()));
   SimulatorOptions o;
@@ -306,7 +306,7 @@ SimulatorOptions OneStepFor(const SimulationRequest& r, Location loc,
   o.cage_initial_angle_deg = 20;        // no ball over a pit at 6:00 at the start
   BearingModel m;
   EXPECT_TRUE(BearingModel::Create(narrow, o, &m).ok());
-  o.max_step_s = m.step_s();
+  o.max_step_s = step_factor * m.step_s();
   return o;
 }
 
@@ -316,10 +316,11 @@ SimulatorOptions OneStepFor(const SimulationRequest& r, Location loc,
 // the relative approach's kinetic energy is stored in the contact at its deepest
 // compression, so this is the energy of the exit impact (the entry only unloads).
 std::vector<double> ImpactEnergies(Location loc, const std::vector<double>& widths_mm,
-                                   double duration_s, double radial_load_n) {
+                                   double duration_s, double radial_load_n,
+                                   double step_factor = 1) {
   SimulationRequest r = Request6205(duration_s);
   r.radial_load_n = radial_load_n;
-  const SimulatorOptions o = OneStepFor(r, loc, widths_mm);
+  const SimulatorOptions o = OneStepFor(r, loc, widths_mm, step_factor);
   BearingModel healthy;
   EXPECT_TRUE(BearingModel::Create(r, o, &healthy).ok());
   std::vector<double> out;
@@ -377,6 +378,16 @@ TEST(BearingSimulator, BallImpactEnergyGrowsWithWidthFrom10MicronsTo2Mm) {
 
 TEST(BearingSimulator, ImpactEnergyGrowsWithWidthUnderHeavyRadialLoadToo) {
   ExpectImpactEnergyGrowsWithWidth(Location::kOuterRace, 0.025, 2000);
+}
+
+TEST(BearingSimulator, ImpactEnergyIsResolvedByTheStep) {
+  // At the step the width tests use (the 0.01 mm pit's), halving it moves the measured
+  // impact energy by < 1.5 % from the narrowest to the widest pit.
+  const std::vector<double> widths = {0.01, 0.1, 1.0, 2.0};
+  const std::vector<double> e = ImpactEnergies(Location::kOuterRace, widths, 0.025, 0);
+  const std::vector<double> fine = ImpactEnergies(Location::kOuterRace, widths, 0.025, 0, 0.5);
+  for (size_t i = 0; i < widths.size(); ++i)
+    EXPECT_NEAR(fine[i] / e[i], 1.0, 0.03) << "width " << widths[i] << " mm";
 }
 
 // Energy of the defect's contribution to the sensor record (defective minus healthy record,
