@@ -139,6 +139,8 @@ int RunDiagnose(const ClientOptions& options, const Args& args, std::ostream& ou
                        .Add("location", loc)
                        .Add("range_code", r.range_code())
                        .Add("width_mm", r.width_mm())
+                       .Add("width_low_mm", r.width_low_mm())
+                       .Add("width_high_mm", r.width_high_mm())
                        .Add("range_min_mm", r.range_min_mm())
                        .Add("range_max_mm", r.range_max_mm())
                        .Add("distance", r.distance())
@@ -156,13 +158,13 @@ int RunDiagnose(const ClientOptions& options, const Args& args, std::ostream& ou
                        .str()
                 << "\n";
           } else {
-            char line[320];
+            char line[400];
             std::snprintf(line, sizeof line,
-                          "%s window %zu [%.2f s]: %s, code %d [%.3g-%.3g mm), width %.4f mm, "
-                          "distance %.3f, confidence %.3f, by %s%s\n",
+                          "%s window %zu [%.2f s]: %s, code %d [%.3g-%.3g mm), width %.4f mm "
+                          "(%.3f-%.3f), distance %.3f, confidence %.3f, by %s%s\n",
                           file.c_str(), i, start_s, loc.c_str(), r.range_code(), r.range_min_mm(),
-                          r.range_max_mm(), r.width_mm(), r.distance(), r.confidence(),
-                          BasisName(r.decision_basis()).c_str(),
+                          r.range_max_mm(), r.width_mm(), r.width_low_mm(), r.width_high_mm(),
+                          r.distance(), r.confidence(), BasisName(r.decision_basis()).c_str(),
                           r.evidence_disagrees() ? " (indices and envelope disagree)" : "");
             out << line;
           }

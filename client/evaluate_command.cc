@@ -121,7 +121,8 @@ int RunEvaluate(const ClientOptions& options, const Args& args, std::ostream& ou
               ++failed;
               return;
             }
-            outcomes.push_back({FromProto(r.location()), r.range_code(), r.width_mm()});
+            outcomes.push_back({FromProto(r.location()), r.range_code(), r.width_mm(),
+                                r.width_low_mm(), r.width_high_mm()});
           });
       if (!st.ok()) {
         err << "diagctl evaluate: " << e.file << ": " << FormatStatus(st) << "\n";
@@ -201,6 +202,8 @@ int RunEvaluate(const ClientOptions& options, const Args& args, std::ostream& ou
     row("range code (located windows)", 100 * p.RangeCodeAccuracy(), 100 * d.RangeCodeAccuracy(),
         " %");
     row("mean |width error|", p.MeanWidthErrorMm(), d.MeanWidthErrorMm(), " mm");
+    row("true width inside interval", 100 * p.WidthIntervalCoverage(),
+        100 * d.WidthIntervalCoverage(), " %");
     row("range code (file median)", 100 * p.FileRangeCodeAccuracy(),
         100 * d.FileRangeCodeAccuracy(), " %");
     row("mean |width error| (file median)", p.FileMedianWidthErrorMm(), d.FileMedianWidthErrorMm(),

@@ -45,6 +45,7 @@ void Evaluation::AddFile(const std::string& file, Location truth, double truth_w
       ++s.code_windows;
       if (w.range_code == truth_code) ++s.code_correct;
       s.width_abs_error_sum_mm += std::abs(w.width_mm - truth_width_mm);
+      if (truth_width_mm >= w.width_low_mm && truth_width_mm <= w.width_high_mm) ++s.interval_hits;
       located_widths_mm.push_back(w.width_mm);
       located_codes.push_back(w.range_code);
     }
@@ -86,6 +87,15 @@ double Evaluation::MeanWidthErrorMm() const {
     sum += stats_[i].width_abs_error_sum_mm;
   }
   return Ratio(sum, n);
+}
+
+double Evaluation::WidthIntervalCoverage() const {
+  double n = 0, hits = 0;
+  for (int i = 1; i < kLocationCount; ++i) {
+    n += stats_[i].code_windows;
+    hits += stats_[i].interval_hits;
+  }
+  return Ratio(hits, n);
 }
 
 double Evaluation::FileRangeCodeAccuracy() const {
@@ -155,6 +165,8 @@ std::string Evaluation::ToText() const {
   } else {
     os << "-";
   }
+  os << "\ntrue width inside the answer's width interval (located fault windows): "
+     << Pct(WidthIntervalCoverage());
   os << "\nrange-code accuracy (per file: median of its located windows): "
      << Pct(FileRangeCodeAccuracy()) << "\n"
      << "mean |width error| (per file: median of its located windows): ";
@@ -203,6 +215,7 @@ std::string Evaluation::ToJson() const {
     if (l != Location::kNone) {
       c.Add("range_code_accuracy", Ratio(s.code_correct, s.code_windows))
           .Add("mean_width_error_mm", Ratio(s.width_abs_error_sum_mm, s.code_windows))
+          .Add("width_interval_coverage", Ratio(s.interval_hits, s.code_windows))
           .Add("file_range_code_accuracy", Ratio(s.size_files_code_correct, s.size_files))
           .Add("file_median_width_error_mm",
                Ratio(s.size_files_width_abs_error_sum_mm, s.size_files));
@@ -224,6 +237,7 @@ std::string Evaluation::ToJson() const {
       .Add("overall_window_location_accuracy", OverallWindowAccuracy())
       .Add("range_code_accuracy", RangeCodeAccuracy())
       .Add("mean_width_error_mm", MeanWidthErrorMm())
+      .Add("width_interval_coverage", WidthIntervalCoverage())
       .Add("file_range_code_accuracy", FileRangeCodeAccuracy())
       .Add("file_median_width_error_mm", FileMedianWidthErrorMm())
       .Add("healthy_false_alarm_rate", HealthyFalseAlarmRate())

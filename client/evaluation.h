@@ -19,6 +19,8 @@ struct WindowOutcome {
   Location location = Location::kNone;
   int range_code = 0;
   double width_mm = 0;
+  double width_low_mm = 0;  // the answer's width interval, mm (DiagnoseResponse)
+  double width_high_mm = 0;
 };
 
 // Index of a location in the per-class arrays: none, inner, outer, ball.
@@ -34,6 +36,7 @@ struct ClassStats {
   int64_t code_windows = 0;
   int64_t code_correct = 0;
   double width_abs_error_sum_mm = 0;
+  int64_t interval_hits = 0;  // truth width inside [width_low_mm, width_high_mm]
   // Fault classes, one size answer per file (MedianOfWindows over its correctly located
   // windows): files with at least one such window, code right, |median width − truth|.
   int64_t size_files = 0;
@@ -60,6 +63,8 @@ class Evaluation {
   double MeanWidthErrorMm() const;   // over all fault classes
   // The same for the per-file size answer (median of the file's correctly located windows).
   double FileRangeCodeAccuracy() const;
+  // Fraction of correctly located fault windows whose width interval holds the true width.
+  double WidthIntervalCoverage() const;
   double FileMedianWidthErrorMm() const;
   double HealthyFalseAlarmRate() const;
   double OverallWindowAccuracy() const;

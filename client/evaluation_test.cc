@@ -13,9 +13,9 @@ TEST(Evaluation, CountsAccuracyCodeWidthErrorFalseAlarmsAndConfusion) {
   Evaluation e;
   // Inner file, code 2 (0.1778 mm): 3 of 4 windows located, 2 of those with the right code.
   e.AddFile("ir", Location::kInnerRace, 0.1778, 2,
-            {{Location::kInnerRace, 2, 0.18},
-             {Location::kInnerRace, 2, 0.1778},
-             {Location::kInnerRace, 3, 0.30},
+            {{Location::kInnerRace, 2, 0.18, 0.15, 0.2},
+             {Location::kInnerRace, 2, 0.1778, 0.1778, 0.1778},
+             {Location::kInnerRace, 3, 0.30, 0.25, 0.4},
              {Location::kBall, 2, 0.2}},
             0);
   // Ball file located in 1 of 3 windows: file majority wrong.
@@ -39,6 +39,9 @@ TEST(Evaluation, CountsAccuracyCodeWidthErrorFalseAlarmsAndConfusion) {
   // Codes among the 4 correctly located fault windows: 3 right.
   EXPECT_DOUBLE_EQ(e.RangeCodeAccuracy(), 0.75);
   EXPECT_NEAR(e.MeanWidthErrorMm(), (0.0022 + 0 + 0.1222 + 0) / 4, 1e-12);
+  // Intervals: [0.15, 0.2] and the point 0.1778 hold the truth; [0.25, 0.4] and the ball
+  // window's empty interval (0, 0) do not.
+  EXPECT_DOUBLE_EQ(e.WidthIntervalCoverage(), 0.5);
   // Per file: inner median of 0.1778, 0.18, 0.30 = 0.18 mm, codes {2, 2, 3} → 2 (right);
   // ball: its one located window, 0.3556 mm, code 3 (right).
   EXPECT_DOUBLE_EQ(e.FileRangeCodeAccuracy(), 1.0);

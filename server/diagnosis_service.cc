@@ -299,6 +299,8 @@ grpc::Status DiagnosisService::DiagnoseOne(grpc::ServerContext* context,
   response->set_location(ToProto(match.location));
   response->set_range_code(match.range_code);
   response->set_width_mm(match.width_mm);
+  response->set_width_low_mm(match.width_low_mm);
+  response->set_width_high_mm(match.width_high_mm);
   response->set_range_min_mm(match.range_lower_mm);
   response->set_range_max_mm(match.range_upper_mm);
   response->set_distance(match.distance);

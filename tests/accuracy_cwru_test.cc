@@ -136,7 +136,7 @@ Evaluation Evaluate(const Matcher& matcher, const std::vector<FileFeatures>& fil
         ++failed;
         continue;
       }
-      outcomes.push_back({r.location, r.range_code, r.width_mm});
+      outcomes.push_back({r.location, r.range_code, r.width_mm, r.width_low_mm, r.width_high_mm});
     }
     ev.AddFile(f.entry.file, f.entry.location, f.entry.width_mm, truth_code, outcomes, failed);
   }
@@ -307,16 +307,17 @@ TEST_F(AccuracyCwru, EnvelopeModeHoldsMeasuredAccuracy) {
   PrintEnvelopeEvidence(*files_);
   PrintIndexComparison(*files_, matcher_->build());
   // Measured with deploy/default.db 6205-2RS-paper-grid-1 (widths 0.001–2 mm): overall
-  // 73.1 %, inner 100 %, outer 65.0 %, ball 53.3 %, healthy false alarms 0 %, range code 0 %,
-  // width error 0.583 mm. Margin ≈ 3 windows per class (the pipeline is deterministic; the
-  // margin absorbs floating-point differences across machines).
-  Check(MatchMode::kIndicesAndEnvelope, Guard{0.69, 0.95, 0.60, 0.0, 0.65, 0.48, 0.0});
+  // 73.1 %, inner 100 %, outer 65.0 %, ball 53.3 %, healthy false alarms 0 %, range code
+  // 0.8 %, width error 0.458 mm (the median of 15 neighbours; the nearest row alone: 0 %,
+  // 0.583 mm). Margin ≈ 3 windows per class (the pipeline is deterministic; the margin absorbs
+  // floating-point differences across machines).
+  Check(MatchMode::kIndicesAndEnvelope, Guard{0.69, 0.95, 0.60, 0.0, 0.52, 0.48, 0.0});
 }
 
 TEST_F(AccuracyCwru, PaperModeHoldsMeasuredAccuracy) {
-  // Measured: overall 39.6 %, inner 11.7 %, outer 53.3 %, ball 55.0 %, code 0 %, width error
-  // 0.343 mm; the single healthy record is a false alarm in both windows.
-  Check(MatchMode::kPaper, Guard{0.35, 0.06, 0.47, 0.0, 0.40, 0.48, 1.0});
+  // Measured: overall 39.6 %, inner 11.7 %, outer 53.3 %, ball 55.0 %, code 2.8 %, width
+  // error 0.318 mm; the single healthy record is a false alarm in both windows.
+  Check(MatchMode::kPaper, Guard{0.35, 0.06, 0.47, 0.0, 0.37, 0.48, 1.0});
 }
 
 }  // namespace

@@ -42,7 +42,11 @@ TEST(DbGeneratorIntegration, RealBuildMatchesResimulatedPointsExactly) {
   std::shared_ptr<const Build> build;
   ASSERT_TRUE(Build::LoadActive(db.get(), "6205-2RS", &build).ok());
   ASSERT_EQ(build->row_count(), 14u);
-  const Matcher matcher(build);
+  // Each re-simulated point must find its own row: the nearest row's width, not the median
+  // of several (2 widths per location here).
+  MatcherOptions nearest_row;
+  nearest_row.size_neighbours = 1;
+  const Matcher matcher(build, nearest_row);
 
   // Re-simulate every point of the 1797 rpm condition with the seed stored in its row: the
   // simulator is deterministic per seed, so the features and the match must be exact.

@@ -27,10 +27,6 @@ namespace {
 namespace pb = bearingdx::v1;
 using grpc::StatusCode;
 
-bool Ended(pb::JobState s) {
-  return s == pb::JOB_STATE_SUCCEEDED || s == pb::JOB_STATE_FAILED || s == pb::JOB_STATE_CANCELLED;
-}
-
 // A tiny grid: `widths` × `locations` + healthy rows at 1797 rpm, 0.2 s records.
 pb::StartRegenerationRequest TinyRequest(const std::string& version, double stop_mm = 0.2,
                                          int healthy_rows = 1) {

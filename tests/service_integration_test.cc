@@ -595,7 +595,8 @@ TEST(ServiceReload, SighupSwapsInTheNewlyActivatedBuild) {
     grpc::Status s = stub->GetDatabaseStatus(&ctx, pb::GetDatabaseStatusRequest(), &st);
     return s.ok() ? st.version() + "/" + std::to_string(st.state()) : s.error_message();
   };
-  const std::string loaded = "/" + std::to_string(pb::DATABASE_STATE_LOADED);
+  // Built by append, not "/" + ...: GCC 12 warns a false -Wrestrict on the operator+ form.
+  const std::string loaded = std::string(1, '/').append(std::to_string(pb::DATABASE_STATE_LOADED));
   EXPECT_EQ(version(), "build-a" + loaded);
   made = MakeTestDatabase(db, "build-b");  // same file: adds build-b and makes it active
   ASSERT_TRUE(made.ok()) << made.ToString();

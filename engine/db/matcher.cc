@@ -30,6 +30,10 @@ bool MatcherOptions::IsValid(std::string* error) const {
     *error = "detection_kurtosis must be > 3 (Gaussian) or 0 (detection off)";
     return false;
   }
+  if (size_neighbours < 1 || size_neighbours > kMaxSizeNeighbours) {
+    *error = "size_neighbours must be in [1, " + std::to_string(kMaxSizeNeighbours) + "]";
+    return false;
+  }
   return true;
 }
 
@@ -105,6 +109,47 @@ Matcher::Matcher(std::shared_ptr<const Build> build, const MatcherOptions& optio
       }
     }
   }
+}
+
+void Matcher::SizeFromNeighbours(const double* q, int used, const std::vector<size_t>& selected,
+                                 MatchResult* r) const {
+  // The k nearest rows of r->location as a max-heap on distance (k is small: a fixed buffer).
+  struct Near {
+    double d2;
+    double width_mm, depth_mm;
+    bool operator<(const Near& o) const { return d2 < o.d2; }
+  };
+  std::array<Near, MatcherOptions::kMaxSizeNeighbours> heap;
+  const size_t k = static_cast<size_t>(options_.size_neighbours);
+  size_t n = 0;
+  const auto& conds = build_->conditions();
+  for (size_t c : selected) {
+    const ConditionRows& cr = conds[c];
+    const double* rows = normalised_[c].data();
+    for (size_t i = 0; i < cr.size(); ++i) {
+      if (cr.location[i] != r->location) continue;
+      const double* f = rows + i * kRowFeatureCount;
+      double d2 = 0;
+      for (int j = 0; j < used; ++j) d2 += (q[j] - f[j]) * (q[j] - f[j]);
+      if (n < k) {
+        heap[n++] = {d2, cr.width_mm[i], cr.depth_mm[i]};
+        std::push_heap(heap.begin(), heap.begin() + static_cast<ptrdiff_t>(n));
+      } else if (d2 < heap[0].d2) {
+        std::pop_heap(heap.begin(), heap.begin() + static_cast<ptrdiff_t>(n));
+        heap[n - 1] = {d2, cr.width_mm[i], cr.depth_mm[i]};
+        std::push_heap(heap.begin(), heap.begin() + static_cast<ptrdiff_t>(n));
+      }
+    }
+  }
+  if (n == 0) return;
+  auto end = heap.begin() + static_cast<ptrdiff_t>(n);
+  std::sort(heap.begin(), end,
+            [](const Near& a, const Near& b) { return a.width_mm < b.width_mm; });
+  const Near& mid = heap[(n - 1) / 2];  // lower median: a row's own width and depth
+  r->width_mm = mid.width_mm;
+  r->depth_mm = mid.depth_mm;
+  r->width_low_mm = heap[0].width_mm;
+  r->width_high_mm = heap[n - 1].width_mm;
 }
 
 Status Matcher::Match(const Indices& indices, const EnvelopeEvidence& envelope,
@@ -291,9 +336,12 @@ Status Matcher::Match(const Indices& indices, const EnvelopeEvidence& envelope,
 
   const ConditionRows& win = conds[r.condition_index];
   r.location = win.location[r.row_index];
-  r.width_mm = win.width_mm[r.row_index];
+  r.width_mm = r.width_low_mm = r.width_high_mm = win.width_mm[r.row_index];
   r.depth_mm = win.depth_mm[r.row_index];
   r.distance = std::sqrt(best_sq * inv_n);
+  if (r.location != Location::kNone && options_.size_neighbours > 1) {
+    SizeFromNeighbours(q.data(), used, selected, &r);
+  }
   RangeCode code;
   Status s = r.location == Location::kNone ? build_->range_table().Find(0, &code)
                                            : build_->range_table().CodeForWidth(r.width_mm, &code);

@@ -46,6 +46,13 @@
 //     while it faces them, its spin axis wanders and it passes through the load zone at the
 //     cage rate, so its train is irregular and 2×BSF is often smeared (Randall & Antoni 2011,
 //     §4). Confidence: envelope_override_confidence_factor × (1 − detection_kurtosis / κ).
+//  4c. Size. The width is the median width of the `size_neighbours` rows of the answered
+//     location nearest the query (in the searched conditions, same distance as step 3), and
+//     [width_low_mm, width_high_mm] the smallest and largest width among them: where the
+//     signatures of many widths look alike (the model's 12 kHz indices barely change past
+//     ≈ 0.3 mm) one nearest row is a lottery over them, while the neighbours' median is a
+//     stable estimate and their spread says how well the width is determined. The depth and
+//     the range code follow the median width (the code of its interval).
 //  5. Confidence. With d1 the best distance and d2 the best distance among rows of ANY OTHER
 //     location, confidence = 1 − d1 / d2, in [0, 1]: 1 when the query sits on a row and far
 //     from every other location, 0 when another location is as close. A build with a single
@@ -98,6 +105,15 @@ struct MatcherOptions {
   // recording, 0 hp) gives 3.19 in both of its windows. 3.5 leaves room for other healthy
   // machines and shorter windows (±0.14 at 0.1 s). 0 turns detection off.
   double detection_kurtosis = 3.5;
+  // Size (file comment, step 4c): how many nearest rows of the answered location the width is
+  // the median of, 1..kMaxSizeNeighbours; 1 = the nearest row's width (the paper). 15 was
+  // chosen on held-out simulated windows against the shipped database (new seeds, four
+  // speeds, 0.05–1.8 mm; tests/sizing_simulated_test.cc and a second seed set): the range
+  // code is as good as the nearest row's (96–99 % against 97.5 %), and the truth lies inside
+  // [width_low_mm, width_high_mm] in 93–97 % of windows (3 rows: 55 %, 63 rows: 100 % but
+  // wider).
+  int size_neighbours = 15;
+  static constexpr int kMaxSizeNeighbours = 256;
   bool IsValid(std::string* error) const;
 };
 
@@ -123,7 +139,9 @@ const char* DecisionBasisToString(DecisionBasis b);
 
 struct MatchResult {
   Location location = Location::kNone;
-  double width_mm = 0;        // of the nearest row (0 for healthy)
+  double width_mm = 0;      // size estimate (step 4c), mm; 0 for healthy
+  double width_low_mm = 0;  // smallest / largest width among the size neighbours, mm
+  double width_high_mm = 0;
   double depth_mm = 0;        // of the nearest row (0 for healthy)
   int range_code = 0;         // from the build's range table; 0 healthy
   double range_lower_mm = 0;  // bounds of that code's interval, mm
@@ -169,6 +187,10 @@ class Matcher {
  private:
   // Applies the per-feature transform (log for envelope ratios) in place.
   void Transform(double* f) const;
+  // Step 4c: width (median), depth and width interval of the options_.size_neighbours rows of
+  // r->location nearest the normalised query q (first `used` features) in `selected`.
+  void SizeFromNeighbours(const double* q, int used, const std::vector<size_t>& selected,
+                          MatchResult* r) const;
 
   std::shared_ptr<const Build> build_;
   MatcherOptions options_;

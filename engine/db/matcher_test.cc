@@ -61,6 +61,13 @@ std::shared_ptr<const Build> MakeBuild(std::vector<ConditionRows> conds,
   return b;
 }
 
+// The nearest row alone gives the size (step 4c off): the tests of steps 0–5 check which row.
+MatcherOptions NearestRow() {
+  MatcherOptions o;
+  o.size_neighbours = 1;
+  return o;
+}
+
 void SplitFeatures(const double* f, Indices* idx, EnvelopeEvidence* env) {
   *idx = {f[0], f[1], f[2], f[3], f[4], f[5]};
   *env = {f[6], f[7], f[8], f[9], f[10], f[11]};
@@ -69,7 +76,7 @@ void SplitFeatures(const double* f, Indices* idx, EnvelopeEvidence* env) {
 TEST(Matcher, QueryEqualToARowReturnsThatRow) {
   const RangeTable t = RangeTable::PaperDefault();
   auto build = MakeBuild({MakeCondition(1, 1797, 0, t), MakeCondition(2, 1730, 0, t)});
-  Matcher m(build);
+  Matcher m(build, NearestRow());
   for (MatchMode mode : {MatchMode::kPaper, MatchMode::kIndicesAndEnvelope}) {
     const ConditionRows& c = build->conditions()[1];  // 1797 (sorted by rpm)
     ASSERT_EQ(c.condition.shaft_speed_rpm, 1797);
@@ -107,7 +114,7 @@ TEST(Matcher, DistanceIsRmsOfZScores) {
   b[0] = 3.0;
   AddRow(&c, Location::kInnerRace, 0.1, t, a);
   AddRow(&c, Location::kOuterRace, 0.1, t, b);
-  Matcher m(MakeBuild({c}));
+  Matcher m(MakeBuild({c}), NearestRow());
   EXPECT_EQ(m.feature_inverse_scale()[1], 0.0);
   EXPECT_DOUBLE_EQ(m.feature_inverse_scale()[0], 1.0);  // σ of {1, 3}
   Indices idx;
@@ -138,7 +145,7 @@ TEST(Matcher, PicksTheNearestConditionBySpeed) {
   ConditionRows slow = MakeCondition(2, 1730, 0, t);
   AddRow(&fast, Location::kInnerRace, 0.1, t, f);
   AddRow(&slow, Location::kBall, 0.6, t, f);
-  Matcher m(MakeBuild({fast, slow}));
+  Matcher m(MakeBuild({fast, slow}), NearestRow());
   Indices idx;
   EnvelopeEvidence env;
   SplitFeatures(f.data(), &idx, &env);
@@ -166,7 +173,7 @@ TEST(Matcher, KnownLoadPicksTheNearestLoad) {
   ConditionRows heavy = MakeCondition(2, 1797, 500, t);
   AddRow(&light, Location::kInnerRace, 0.1, t, f);
   AddRow(&heavy, Location::kOuterRace, 0.45, t, f);
-  Matcher m(MakeBuild({light, heavy}));
+  Matcher m(MakeBuild({light, heavy}), NearestRow());
   Indices idx;
   EnvelopeEvidence env;
   SplitFeatures(f.data(), &idx, &env);
@@ -194,7 +201,7 @@ TEST(Matcher, PaperAndEnvelopeModesDifferWhenOnlyTheEnvelopeSeparates) {
   }
   AddRow(&c, Location::kInnerRace, 0.15, t, inner);
   AddRow(&c, Location::kOuterRace, 0.35, t, outer);
-  Matcher m(MakeBuild({c}));
+  Matcher m(MakeBuild({c}), NearestRow());
   // Query: the inner row's indices, the outer row's envelope.
   FeatureVector q = inner;
   for (int k = kIndexFeatureCount; k < kRowFeatureCount; ++k) q[k] = outer[k];
@@ -213,7 +220,7 @@ TEST(Matcher, PaperAndEnvelopeModesDifferWhenOnlyTheEnvelopeSeparates) {
 TEST(Matcher, RangeCodeComesFromTheBuildsTable) {
   const RangeTable custom({{0, 0, 0, false}, {10, 0.0, 0.3, false}, {20, 0.3, 1.0, true}});
   ConditionRows c = MakeCondition(1, 1797, 0, custom);
-  Matcher m(MakeBuild({c}, custom));
+  Matcher m(MakeBuild({c}, custom), NearestRow());
   for (size_t i = 0; i < c.size(); ++i) {
     Indices idx;
     EnvelopeEvidence env;
@@ -236,7 +243,7 @@ TEST(Matcher, RangeCodeComesFromTheBuildsTable) {
 
 TEST(Matcher, RejectsBadQueries) {
   const RangeTable t = RangeTable::PaperDefault();
-  Matcher m(MakeBuild({MakeCondition(1, 1797, 0, t)}));
+  Matcher m(MakeBuild({MakeCondition(1, 1797, 0, t)}), NearestRow());
   Indices idx{1, 2, 0.1, 0.5, 3, 1.2};
   EnvelopeEvidence env{1, 1, 1, 1, 1, 1};
   MatchResult r;
@@ -256,7 +263,7 @@ TEST(Matcher, RejectsBadQueries) {
 TEST(Matcher, ConcurrentMatchesAgreeWithSerialOnes) {
   const RangeTable t = RangeTable::PaperDefault();
   auto build = MakeBuild({MakeCondition(1, 1797, 0, t), MakeCondition(2, 1750, 0, t)});
-  const Matcher m(build);
+  const Matcher m(build, NearestRow());
   const ConditionRows& c = build->conditions()[0];
   std::vector<MatchResult> serial(c.size());
   auto query = [&](size_t i, MatchResult* r) {
@@ -330,7 +337,7 @@ TEST(Matcher, DominantEnvelopeLineOverrulesIndicesAndLowersConfidence) {
   EXPECT_EQ(plain.location, Location::kOuterRace);
   EXPECT_FALSE(plain.envelope_overridden);
 
-  Matcher m(MakeBuild({c}));
+  Matcher m(MakeBuild({c}), NearestRow());
   ASSERT_TRUE(m.Match(idx, env, {1797, NAN, MatchMode::kIndicesAndEnvelope}, &arbitrated).ok());
   EXPECT_EQ(arbitrated.location, Location::kInnerRace);
   EXPECT_TRUE(arbitrated.envelope_overridden);
@@ -348,7 +355,7 @@ TEST(Matcher, DominantEnvelopeLineOverrulesIndicesAndLowersConfidence) {
 
 TEST(Matcher, LineBelowThresholdOrNotDominantLeavesTheNearestRow) {
   const RangeTable t = RangeTable::PaperDefault();
-  Matcher m(MakeBuild({ArbitrationCondition(t)}));
+  Matcher m(MakeBuild({ArbitrationCondition(t)}), NearestRow());
   for (const auto& [bpfo, bpfi] : {std::pair{2.0, 5.0}, std::pair{9.0, 12.0}}) {
     FeatureVector q{};
     for (int k = 0; k < kRowFeatureCount; ++k) q[k] = m.build().conditions()[0].row(2)[k];
@@ -401,7 +408,7 @@ MatchResult MatchDetection(const Matcher& m, size_t from, double kurtosis, doubl
 }
 
 TEST(MatcherDetection, NoImpulsesAndNoLineIsNoneWhateverTheNearestRow) {
-  Matcher m(MakeBuild({DetectionCondition(RangeTable::PaperDefault())}));
+  Matcher m(MakeBuild({DetectionCondition(RangeTable::PaperDefault())}), NearestRow());
   const MatchResult r = MatchDetection(m, 2, 3.1);  // the outer row's indices, no line
   EXPECT_EQ(r.location, Location::kNone);
   EXPECT_EQ(r.basis, DecisionBasis::kNoDefectEvidence);
@@ -412,7 +419,7 @@ TEST(MatcherDetection, NoImpulsesAndNoLineIsNoneWhateverTheNearestRow) {
 }
 
 TEST(MatcherDetection, ImpulsiveWindowIsNeverAnsweredHealthy) {
-  Matcher m(MakeBuild({DetectionCondition(RangeTable::PaperDefault())}));
+  Matcher m(MakeBuild({DetectionCondition(RangeTable::PaperDefault())}), NearestRow());
   // Exactly the healthy row's features, but impulsive and without a line: a ball defect.
   const MatchResult r = MatchDetection(m, 0, 8.0);
   EXPECT_EQ(r.location, Location::kBall);
@@ -422,14 +429,14 @@ TEST(MatcherDetection, ImpulsiveWindowIsNeverAnsweredHealthy) {
 }
 
 TEST(MatcherDetection, ALineRevealsADefectWithoutImpulsiveness) {
-  Matcher m(MakeBuild({DetectionCondition(RangeTable::PaperDefault())}));
+  Matcher m(MakeBuild({DetectionCondition(RangeTable::PaperDefault())}), NearestRow());
   const MatchResult r = MatchDetection(m, 0, 3.1, /*bpfi=*/20);
   EXPECT_EQ(r.location, Location::kInnerRace);
   EXPECT_NE(r.basis, DecisionBasis::kNoDefectEvidence);
 }
 
 TEST(MatcherDetection, OffWithoutTheResidualKurtosisOrInPaperMode) {
-  Matcher m(MakeBuild({DetectionCondition(RangeTable::PaperDefault())}));
+  Matcher m(MakeBuild({DetectionCondition(RangeTable::PaperDefault())}), NearestRow());
   MatchResult r = MatchDetection(m, 0, NAN);  // the healthy row itself
   EXPECT_EQ(r.location, Location::kNone);
   EXPECT_EQ(r.basis, DecisionBasis::kSignature);
@@ -447,6 +454,81 @@ TEST(MatcherDetection, RejectsAThresholdAtOrBelowTheGaussianKurtosis) {
   std::string error;
   EXPECT_FALSE(o.IsValid(&error));
   EXPECT_NE(error.find("detection_kurtosis"), std::string::npos) << error;
+}
+
+// One informative feature, f0 = 10 · width: unevenly spaced inner rows and one outer row.
+std::shared_ptr<const Build> SizeBuild() {
+  const RangeTable t = RangeTable::PaperDefault();
+  ConditionRows c;
+  c.condition.shaft_speed_rpm = 1797;
+  for (double w : {0.1, 0.2, 0.3, 0.5, 0.52, 0.54}) {
+    FeatureVector f{};
+    f.fill(1.0);
+    f[0] = 10 * w;
+    AddRow(&c, Location::kInnerRace, w, t, f);
+  }
+  FeatureVector outer{};
+  outer.fill(1.0);
+  outer[0] = 4.0;  // nearer the query below than the inner 0.3 mm row
+  AddRow(&c, Location::kOuterRace, 1.5, t, outer);
+  return MakeBuild({c});
+}
+
+MatchResult MatchSize(int neighbours, double f0) {
+  MatcherOptions o;
+  o.size_neighbours = neighbours;
+  const Matcher m(SizeBuild(), o);
+  FeatureVector q{};
+  q.fill(1.0);
+  q[0] = f0;
+  Indices idx;
+  EnvelopeEvidence env;
+  SplitFeatures(q.data(), &idx, &env);
+  MatchResult r;
+  EXPECT_TRUE(m.Match(idx, env, {1797, NAN, MatchMode::kPaper}, &r).ok());
+  return r;
+}
+
+TEST(MatcherSize, WidthIsTheMedianOfTheNearestRowsAndTheirSpreadItsInterval) {
+  // Query 4.9: nearest inner rows 0.50 (0.1 away), 0.52 (0.3), 0.54 (0.5).
+  const MatchResult one = MatchSize(1, 4.9);
+  EXPECT_EQ(one.location, Location::kInnerRace);
+  EXPECT_DOUBLE_EQ(one.width_mm, 0.5);
+  EXPECT_DOUBLE_EQ(one.width_low_mm, 0.5);
+  EXPECT_DOUBLE_EQ(one.width_high_mm, 0.5);
+  EXPECT_EQ(one.range_code, 5);
+  const MatchResult three = MatchSize(3, 4.9);
+  EXPECT_EQ(three.location, Location::kInnerRace);
+  EXPECT_DOUBLE_EQ(three.width_mm, 0.52);
+  EXPECT_DOUBLE_EQ(three.width_low_mm, 0.5);
+  EXPECT_DOUBLE_EQ(three.width_high_mm, 0.54);
+  EXPECT_EQ(three.range_code, 5);
+  EXPECT_DOUBLE_EQ(three.distance, one.distance);  // the answer's distance is still the nearest
+}
+
+TEST(MatcherSize, NeighboursAreOnlyRowsOfTheAnsweredLocation) {
+  // The outer row (0.9 away) is nearer than the inner 0.3 mm row (1.9) but is not inner.
+  const MatchResult r = MatchSize(4, 4.9);
+  EXPECT_EQ(r.location, Location::kInnerRace);
+  EXPECT_DOUBLE_EQ(r.width_low_mm, 0.3);
+  EXPECT_DOUBLE_EQ(r.width_high_mm, 0.54);
+  EXPECT_DOUBLE_EQ(r.width_mm, 0.5);  // lower median of {0.3, 0.5, 0.52, 0.54}
+  // More neighbours than rows of the location: all of them.
+  const MatchResult all = MatchSize(50, 4.9);
+  EXPECT_DOUBLE_EQ(all.width_low_mm, 0.1);
+  EXPECT_DOUBLE_EQ(all.width_high_mm, 0.54);
+}
+
+TEST(MatcherSize, RejectsNeighbourCountsOutsideTheRange) {
+  std::string error;
+  MatcherOptions o;
+  o.size_neighbours = 0;
+  EXPECT_FALSE(o.IsValid(&error));
+  EXPECT_NE(error.find("size_neighbours"), std::string::npos) << error;
+  o.size_neighbours = MatcherOptions::kMaxSizeNeighbours + 1;
+  EXPECT_FALSE(o.IsValid(&error));
+  o.size_neighbours = MatcherOptions::kMaxSizeNeighbours;
+  EXPECT_TRUE(o.IsValid(&error)) << error;
 }
 
 }  // namespace

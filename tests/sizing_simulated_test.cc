@@ -1,0 +1,152 @@
+// Sizing on held-out simulated windows: records the shipped database (deploy/default.db) has
+// never seen (new noise seeds, an off-grid speed, widths between its grid points) are made with
+// the same calibrated simulator and diagnosed in-process. This separates the estimator from
+// the model: where the model is right, does the matcher find location, width and range code?
+// (On the CWRU recordings it does not size; README, "What it can and cannot see".)
+#include <google/protobuf/struct.pb.h>
+#include <google/protobuf/util/json_util.h>
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "engine/db/build.h"
+#include "engine/db/database.h"
+#include "engine/db/matcher.h"
+#include "engine/dsp/features.h"
+#include "engine/sim/simulate.h"
+#include "server/regeneration_request.h"
+
+#ifndef BDX_SOURCE_DIR
+#error "BDX_SOURCE_DIR must name the repository root"
+#endif
+
+namespace bdx {
+namespace {
+
+namespace fs = std::filesystem;
+
+// A number of the build's spec JSON.
+double SpecNumber(const std::string& spec_json, const std::string& key) {
+  google::protobuf::Struct root;
+  EXPECT_TRUE(google::protobuf::util::JsonStringToMessage(spec_json, &root).ok());
+  auto it = root.fields().find(key);
+  EXPECT_NE(it, root.fields().end()) << key;
+  return it == root.fields().end() ? NAN : it->second.number_value();
+}
+
+struct SizingFigures {
+  int windows = 0;
+  int located = 0;          // location right
+  int code_right = 0;       // among located
+  int inside = 0;           // truth within [width_low_mm, width_high_mm], among located
+  double abs_error_mm = 0;  // sum over located
+};
+
+class SizingSimulated : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    const fs::path dir = fs::temp_directory_path() / ("bdx-sizing-" + std::to_string(getpid()));
+    fs::create_directories(dir);
+    const fs::path copy = dir / "default.db";
+    fs::copy_file(fs::path(BDX_SOURCE_DIR) / "deploy" / "default.db", copy,
+                  fs::copy_options::overwrite_existing);
+    std::unique_ptr<Database> db;
+    ASSERT_TRUE(Database::Open(copy.string(), DatabaseOptions(), &db).ok());
+    std::shared_ptr<const Build> build;
+    ASSERT_TRUE(Build::LoadActive(db.get(), "6205-2RS", &build).ok());
+    build_ = new std::shared_ptr<const Build>(build);
+    db.reset();
+    fs::remove_all(dir);
+  }
+  static void TearDownTestSuite() {
+    delete build_;
+    build_ = nullptr;
+  }
+
+  // Simulates the held-out set once and diagnoses it with each matcher.
+  static std::vector<SizingFigures> Run(const std::vector<const Matcher*>& matchers) {
+    const Build& b = **build_;
+    SimulatorOptions sim;
+    bool found = false;
+    EXPECT_TRUE(SimulatorOptionsFromCalibration(b.info().calibration_json, &sim, &found).ok());
+    EXPECT_TRUE(found) << "the shipped build should be calibrated";
+    const double noise_g = SpecNumber(b.info().spec_json, "noise_g_rms");
+    const double depth_mm = SpecNumber(b.info().spec_json, "depth_mm");
+    const double fs_hz = SpecNumber(b.info().spec_json, "sample_rate_hz");
+    FeatureExtractor extractor;
+    std::vector<SizingFigures> out(matchers.size());
+    uint64_t seed = 0xB0A7'1000'0001;  // not a row seed of the build (those are SplitMix hashes)
+    // 1785 rpm lies between the grid's 1797 and 1772; the widths fall between grid points.
+    for (double rpm : {1797.0, 1785.0, 1750.0, 1730.0}) {
+      for (Location loc : {Location::kInnerRace, Location::kOuterRace, Location::kBall}) {
+        for (double w : {0.0505, 0.1205, 0.1785, 0.2505, 0.3565, 0.4505, 0.5335, 0.6505, 0.9005,
+                         1.3005, 1.8005}) {
+          SimulationRequest r;
+          r.bearing = b.bearing();
+          r.shaft_speed_rpm = rpm;
+          r.duration_s = 1;
+          r.sample_rate_hz = fs_hz;
+          r.noise_g_rms = noise_g;
+          r.seed = seed++;
+          r.defects.push_back({loc, w, depth_mm, 0});
+          std::vector<double> y;
+          EXPECT_TRUE(SimulateAcceleration(r, sim, &y).ok());
+          Features f;
+          EXPECT_TRUE(extractor.Extract(y.data(), y.size(), fs_hz, rpm, b.bearing(), &f).ok());
+          RangeCode truth;
+          EXPECT_TRUE(b.range_table().CodeForWidth(w, &truth).ok());
+          for (size_t i = 0; i < matchers.size(); ++i) {
+            MatchResult m;
+            EXPECT_TRUE(matchers[i]->Match(f, {rpm, NAN, MatchMode::kIndicesAndEnvelope}, &m).ok());
+            SizingFigures& s = out[i];
+            ++s.windows;
+            if (m.location != loc) continue;
+            ++s.located;
+            s.code_right += m.range_code == truth.code;
+            s.inside += w >= m.width_low_mm && w <= m.width_high_mm;
+            s.abs_error_mm += std::abs(m.width_mm - w);
+          }
+        }
+      }
+    }
+    return out;
+  }
+
+  static std::shared_ptr<const Build>* build_;
+};
+
+std::shared_ptr<const Build>* SizingSimulated::build_ = nullptr;
+
+TEST_F(SizingSimulated, HeldOutWindowsAreLocatedAndSizedWithAnIntervalThatHoldsTheTruth) {
+  MatcherOptions one_row;
+  one_row.size_neighbours = 1;
+  const Matcher nearest(*build_, one_row), neighbours(*build_);
+  const std::vector<SizingFigures> f = Run({&nearest, &neighbours});
+  for (size_t i = 0; i < f.size(); ++i) {
+    const SizingFigures& s = f[i];
+    ASSERT_GT(s.located, 0);
+    std::printf(
+        "%s: %d windows, located %.1f %%, range code %.1f %%, mean |width error| %.4f mm, "
+        "truth inside [low, high] %.1f %%\n",
+        i == 0 ? "nearest row" : "median of the size neighbours", s.windows,
+        100.0 * s.located / s.windows, 100.0 * s.code_right / s.located, s.abs_error_mm / s.located,
+        100.0 * s.inside / s.located);
+  }
+  const SizingFigures& d = f[1];  // the default matcher
+  // Measured (this test's output): located 90.9 %, code 95.8 %, 0.019 mm, inside 96.7 %; the
+  // nearest row alone: code 97.5 %, 0.020 mm, inside 0 %.
+  EXPECT_GE(d.located, 0.85 * d.windows);
+  EXPECT_GE(d.code_right, 0.90 * d.located);
+  EXPECT_LE(d.abs_error_mm / d.located, 0.04);
+  EXPECT_GE(d.inside, 0.85 * d.located);
+  // One nearest row gives a point, no interval: the truth is almost never exactly on it.
+  EXPECT_LT(f[0].inside, d.inside);
+}
+
+}  // namespace
+}  // namespace bdx
