@@ -25,6 +25,18 @@ std::string Pct(double f) {
 const Location kAll[kLocationCount] = {Location::kNone, Location::kInnerRace, Location::kOuterRace,
                                        Location::kBall};
 
+// Σ s.*num / Σ s.*den over the fault classes (inner, outer, ball).
+template <typename Num, typename Den>
+double FaultClassRatio(const std::array<ClassStats, kLocationCount>& stats, Num ClassStats::*num,
+                       Den ClassStats::*den) {
+  double n = 0, d = 0;
+  for (int i = 1; i < kLocationCount; ++i) {
+    n += static_cast<double>(stats[i].*num);
+    d += static_cast<double>(stats[i].*den);
+  }
+  return Ratio(n, d);
+}
+
 }  // namespace
 
 void Evaluation::AddFile(const std::string& file, Location truth, double truth_width_mm,
@@ -72,48 +84,24 @@ double Evaluation::FileAccuracy(Location l) const {
 }
 
 double Evaluation::RangeCodeAccuracy() const {
-  double n = 0, ok = 0;
-  for (int i = 1; i < kLocationCount; ++i) {
-    n += stats_[i].code_windows;
-    ok += stats_[i].code_correct;
-  }
-  return Ratio(ok, n);
+  return FaultClassRatio(stats_, &ClassStats::code_correct, &ClassStats::code_windows);
 }
 
 double Evaluation::MeanWidthErrorMm() const {
-  double n = 0, sum = 0;
-  for (int i = 1; i < kLocationCount; ++i) {
-    n += stats_[i].code_windows;
-    sum += stats_[i].width_abs_error_sum_mm;
-  }
-  return Ratio(sum, n);
+  return FaultClassRatio(stats_, &ClassStats::width_abs_error_sum_mm, &ClassStats::code_windows);
 }
 
 double Evaluation::WidthIntervalCoverage() const {
-  double n = 0, hits = 0;
-  for (int i = 1; i < kLocationCount; ++i) {
-    n += stats_[i].code_windows;
-    hits += stats_[i].interval_hits;
-  }
-  return Ratio(hits, n);
+  return FaultClassRatio(stats_, &ClassStats::interval_hits, &ClassStats::code_windows);
 }
 
 double Evaluation::FileRangeCodeAccuracy() const {
-  double n = 0, ok = 0;
-  for (int i = 1; i < kLocationCount; ++i) {
-    n += stats_[i].size_files;
-    ok += stats_[i].size_files_code_correct;
-  }
-  return Ratio(ok, n);
+  return FaultClassRatio(stats_, &ClassStats::size_files_code_correct, &ClassStats::size_files);
 }
 
 double Evaluation::FileMedianWidthErrorMm() const {
-  double n = 0, sum = 0;
-  for (int i = 1; i < kLocationCount; ++i) {
-    n += stats_[i].size_files;
-    sum += stats_[i].size_files_width_abs_error_sum_mm;
-  }
-  return Ratio(sum, n);
+  return FaultClassRatio(stats_, &ClassStats::size_files_width_abs_error_sum_mm,
+                         &ClassStats::size_files);
 }
 
 double Evaluation::HealthyFalseAlarmRate() const {
