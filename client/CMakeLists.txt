@@ -5,6 +5,12 @@ add_library(bdx_client
   evaluate_command.cc bench_command.cc jobs_command.cc regenerate_flags.cc)
 target_link_libraries(bdx_client PUBLIC bdx_proto bdx_core bdx_io bdx_db gRPC::grpc++)
 
+# Calibration JSON → simulator options and noise (diagd's regeneration, diagctl simulate).
+if(TARGET bdx_sim AND NOT TARGET bdx_calibration_json)
+  add_library(bdx_calibration_json calibration_json.cc)
+  target_link_libraries(bdx_calibration_json PUBLIC bdx_core bdx_sim protobuf::libprotobuf)
+endif()
+
 add_executable(diagctl diagctl_main.cc)
 target_link_libraries(diagctl PRIVATE bdx_client)
 # `diagctl simulate` is the simulator helper's library (client/simulate_command.{h,cc});
@@ -12,7 +18,7 @@ target_link_libraries(diagctl PRIVATE bdx_client)
 if(NOT TARGET bdx_simulate_command AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/simulate_command.cc
    AND TARGET bdx_sim)
   add_library(bdx_simulate_command simulate_command.cc)
-  target_link_libraries(bdx_simulate_command PUBLIC bdx_sim bdx_io bdx_core)
+  target_link_libraries(bdx_simulate_command PUBLIC bdx_sim bdx_io bdx_core bdx_calibration_json)
 endif()
 if(TARGET bdx_simulate_command)
   target_link_libraries(diagctl PRIVATE bdx_simulate_command)

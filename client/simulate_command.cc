@@ -5,8 +5,11 @@
 #include <chrono>
 #include <cmath>
 #include <cstdlib>
+#include <fstream>
 #include <map>
+#include <sstream>
 
+#include "client/calibration_json.h"
 #include "engine/core/bearing.h"
 #include "engine/core/location.h"
 #include "engine/io/signal_writer.h"
@@ -20,7 +23,7 @@ constexpr int kOk = 0, kFailure = 1, kUsage = 2;
 constexpr char kHelp[] =
     "usage: diagctl simulate --rpm R --duration S --fs HZ --out FILE [--bearing B]\n"
     "                        [--load-n N] [--defect LOC:WIDTH_MM:DEPTH_MM[@DEG]]...\n"
-    "                        [--noise-g G] [--seed N]\n"
+    "                        [--noise-g G] [--seed N] [--calibration FILE]\n"
     "\n"
     "Runs the rigid-flexible coupling bearing simulator locally (no server) and writes the\n"
     "housing acceleration at the sensor (12 o'clock), in g.\n"
@@ -35,8 +38,11 @@ constexpr char kHelp[] =
     "  --duration S     recorded length, s (0..600], after the start-up transient\n"
     "  --fs HZ          output sample rate, Hz (1000..1e6; whole Hz for .wav)\n"
     "  --out FILE       .csv (header time_s,acceleration_g) or .wav (32-bit float)\n"
-    "  --noise-g G      additive white measurement noise, g RMS (default 0)\n"
+    "  --noise-g G      additive white measurement noise, g RMS (default 0, or the\n"
+    "                   calibration's fitted noise)\n"
     "  --seed N         noise seed (default 1); same arguments + seed = identical file\n"
+    "  --calibration F  calibration JSON (diagctl calibrate --out): the fitted housing\n"
+    "                   damping and support stiffness, as the database builds use them\n"
     "\n"
     "example: diagctl simulate --rpm 1797 --defect outer:0.1778:0.2794 --duration 1\n"
     "         --fs 12000 --out or007.csv\n";
@@ -48,7 +54,7 @@ struct Flags {
 
 bool ParseFlags(const std::vector<std::string>& args, Flags* f, bool* help, std::string* error) {
   static const char* kKnown[] = {"bearing", "rpm", "load-n",  "defect", "duration",
-                                 "fs",      "out", "noise-g", "seed"};
+                                 "fs",      "out", "noise-g", "seed",   "calibration"};
   for (size_t i = 0; i < args.size(); ++i) {
     const std::string& a = args[i];
     if (a == "--help" || a == "-h") {
@@ -216,11 +222,26 @@ int RunSimulateCommand(const std::vector<std::string>& args, std::ostream& out, 
   if (ext != ".csv" && ext != ".wav") return usage("--out '" + path + "' must end in .csv or .wav");
   if (ext == ".wav" && req.sample_rate_hz != std::floor(req.sample_rate_hz))
     return usage("--fs must be a whole number of Hz for a .wav file");
+  SimulatorOptions sim;
+  if (flags.single.count("calibration")) {
+    const std::string cal_path = flags.single["calibration"];
+    std::ifstream in(cal_path);
+    if (!in) return usage("--calibration: cannot read '" + cal_path + "'");
+    std::stringstream text;
+    text << in.rdbuf();
+    bool found = false, has_noise = false;
+    double noise = 0;
+    Status s = SimulatorOptionsFromCalibration(text.str(), &sim, &found);
+    if (s.ok()) s = CalibrationNoiseGRms(text.str(), &noise, &has_noise);
+    if (!s.ok()) return usage("--calibration " + cal_path + ": " + s.message());
+    if (!found) return usage("--calibration " + cal_path + ": no \"simulator\" parameters");
+    if (has_noise && !flags.single.count("noise-g")) req.noise_g_rms = noise;
+  }
   if (!req.IsValid(&error)) return usage(error);
 
   const auto start = std::chrono::steady_clock::now();
   std::vector<double> accel;
-  if (Status s = SimulateAcceleration(req, &accel); !s.ok()) {
+  if (Status s = SimulateAcceleration(req, sim, &accel); !s.ok()) {
     err << "diagctl simulate: simulation failed: " << s.ToString() << "\n";
     return s.code() == Status::Code::kInvalidArgument ? kUsage : kFailure;
   }

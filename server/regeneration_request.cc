@@ -1,10 +1,10 @@
 #include "server/regeneration_request.h"
 
-#include <google/protobuf/struct.pb.h>
 #include <google/protobuf/util/json_util.h>
 
 #include <cmath>
 
+#include "client/calibration_json.h"
 #include "engine/core/bearing.h"
 #include "engine/sim/simulate.h"
 
@@ -83,56 +83,12 @@ Status SpecFromRequest(const pb::StartRegenerationRequest& r, BuildSpec* spec) {
   bool found = false;
   BDX_RETURN_IF_ERROR(SimulatorOptionsFromCalibration(s.calibration_json, &unused, &found));
   if (s.noise_g_rms == 0) {
-    google::protobuf::Struct root;
-    if (google::protobuf::util::JsonStringToMessage(s.calibration_json, &root).ok()) {
-      auto it = root.fields().find("noise_g_rms");
-      if (it != root.fields().end() &&
-          it->second.kind_case() == google::protobuf::Value::kNumberValue) {
-        const double g = it->second.number_value();
-        if (!std::isfinite(g) || g < 0) {
-          return Status::InvalidArgument("calibration_json: noise_g_rms must be >= 0");
-        }
-        s.noise_g_rms = g;
-      }
-    }
+    double noise = 0;
+    bool has_noise = false;
+    BDX_RETURN_IF_ERROR(CalibrationNoiseGRms(s.calibration_json, &noise, &has_noise));
+    if (has_noise) s.noise_g_rms = noise;
   }
   *spec = std::move(s);
-  return Status::Ok();
-}
-
-Status SimulatorOptionsFromCalibration(const std::string& json, SimulatorOptions* out,
-                                       bool* found) {
-  *found = false;
-  google::protobuf::Struct root;
-  if (!google::protobuf::util::JsonStringToMessage(json.empty() ? "{}" : json, &root).ok()) {
-    return Status::InvalidArgument("calibration_json is not a JSON object");
-  }
-  auto it = root.fields().find("simulator");
-  if (it == root.fields().end()) return Status::Ok();
-  if (!it->second.has_struct_value()) {
-    return Status::InvalidArgument("calibration_json: \"simulator\" must be an object");
-  }
-  SimulatorOptions o = *out;
-  for (const auto& [key, value] : it->second.struct_value().fields()) {
-    double* target = key == "rayleigh_alpha_1_s"             ? &o.rayleigh_alpha_1_s
-                     : key == "rayleigh_beta_s"              ? &o.rayleigh_beta_s
-                     : key == "support_radial_stiffness_n_m" ? &o.support_radial_stiffness_n_m
-                     : key == "support_tangential_stiffness_n_m"
-                         ? &o.support_tangential_stiffness_n_m
-                         : nullptr;
-    if (target == nullptr) {
-      return Status::InvalidArgument("calibration_json: simulator." + key +
-                                     " is not a calibrated parameter");
-    }
-    if (value.kind_case() != google::protobuf::Value::kNumberValue ||
-        !std::isfinite(value.number_value()) || value.number_value() <= 0) {
-      return Status::InvalidArgument("calibration_json: simulator." + key +
-                                     " must be a positive number");
-    }
-    *target = value.number_value();
-  }
-  *out = o;
-  *found = true;
   return Status::Ok();
 }
 

@@ -7,6 +7,7 @@
 #include <string>
 
 #include "bearingdx/v1/database_admin.pb.h"
+#include "client/calibration_json.h"  // SimulatorOptionsFromCalibration
 #include "engine/core/status.h"
 #include "engine/db/build_generator.h"
 #include "engine/sim/simulator_options.h"
@@ -23,16 +24,9 @@ void FillRegenerationDefaults(bearingdx::v1::StartRegenerationRequest* request);
 // fitted "noise_g_rms" when it has one (diagctl calibrate fits it on the healthy recording).
 Status SpecFromRequest(const bearingdx::v1::StartRegenerationRequest& request, BuildSpec* spec);
 
-// The simulator parameters a calibration JSON (diagctl calibrate --out) carries in its
-// "simulator" object (rayleigh_alpha_1_s, rayleigh_beta_s, support_radial_stiffness_n_m,
-// support_tangential_stiffness_n_m), applied over the defaults. *found is false when it has
-// none (e.g. "{}"). InvalidArgument for text that is not a JSON object, an unknown key or a
-// value that is not a positive number.
-Status SimulatorOptionsFromCalibration(const std::string& json, SimulatorOptions* out, bool* found);
-
 // `base` with its simulate back end running the simulator with the parameters of
 // spec.calibration_json when it carries any (else `base` unchanged). InvalidArgument as
-// SimulatorOptionsFromCalibration.
+// SimulatorOptionsFromCalibration (client/calibration_json.h).
 Status GeneratorOptionsForSpec(const BuildSpec& spec, const GeneratorOptions& base,
                                GeneratorOptions* out);
 

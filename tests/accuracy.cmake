@@ -17,11 +17,11 @@ endif()
 
 # Sizing on held-out simulated windows against the shipped database (label accuracy): the
 # estimator checked where the model is exact (tests/sizing_simulated_test.cc).
-if(TARGET bdx_server)
+if(TARGET bdx_calibration_json AND TARGET bdx_db)
   get_filename_component(bdx_size_repo_root "${CMAKE_CURRENT_LIST_DIR}/.." ABSOLUTE)
   bdx_add_test(sizing_simulated_test
     SOURCES ${CMAKE_CURRENT_LIST_DIR}/sizing_simulated_test.cc
-    LIBS bdx_server bdx_db bdx_sim bdx_dsp
+    LIBS bdx_calibration_json bdx_db bdx_sim bdx_dsp
     LABELS accuracy)
   if(TARGET sizing_simulated_test)
     target_compile_definitions(sizing_simulated_test PRIVATE BDX_SOURCE_DIR="${bdx_size_repo_root}")

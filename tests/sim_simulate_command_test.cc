@@ -1,10 +1,13 @@
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
+#include <string>
+#include <vector>
 
 #include "client/simulate_command.h"
 
@@ -107,6 +110,59 @@ TEST(SimulateCommand, UnwritableOutputIsAFailure) {
       {"--rpm", "1797", "--duration", "0.01", "--fs", "12000", "--out", "/nonexistent-dir/x.csv"});
   EXPECT_EQ(r.code, 1);
   EXPECT_NE(r.err.find("cannot write"), std::string::npos) << r.err;
+}
+
+std::string ReadAll(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+// The "rms X g" of the command's summary line.
+double PrintedRms(const std::string& out) {
+  const size_t at = out.find("rms ");
+  return at == std::string::npos ? -1 : std::stod(out.substr(at + 4));
+}
+
+TEST(SimulateCommand, CalibrationSetsTheHousingAndSuppliesTheFittedNoise) {
+  const std::string cal = TempPath("cal.json");
+  {
+    std::ofstream f(cal);
+    f << R"({"kind":"bdx_calibration/1","noise_g_rms":0.5,"simulator":)"
+      << R"({"rayleigh_alpha_1_s":200,"support_radial_stiffness_n_m":5e7,)"
+      << R"("support_tangential_stiffness_n_m":5e7}})";
+  }
+  const std::vector<std::string> base = {"--rpm", "1797", "--duration", "0.05", "--fs", "12000"};
+  auto run = [&](std::vector<std::string> extra, const std::string& out) {
+    std::vector<std::string> a = base;
+    a.insert(a.end(), extra.begin(), extra.end());
+    a.push_back("--out");
+    a.push_back(out);
+    return RunCommand(a);
+  };
+  const std::string plain = TempPath("plain.wav"), housing = TempPath("housing.wav"),
+                    noisy = TempPath("noisy.wav");
+  const Result a = run({"--noise-g", "0"}, plain);
+  const Result b = run({"--noise-g", "0", "--calibration", cal}, housing);
+  const Result c = run({"--calibration", cal}, noisy);
+  ASSERT_EQ(a.code, 0) << a.err;
+  ASSERT_EQ(b.code, 0) << b.err;
+  ASSERT_EQ(c.code, 0) << c.err;
+  EXPECT_NE(ReadAll(plain), ReadAll(housing));  // another housing, another record
+  // Without --noise-g the calibration's 0.5 g of fitted noise is added.
+  EXPECT_LT(PrintedRms(b.out), 0.2) << b.out;
+  EXPECT_NEAR(PrintedRms(c.out), std::hypot(PrintedRms(b.out), 0.5), 0.05) << c.out;
+  // A calibration naming an unknown parameter is a usage error that names it.
+  {
+    std::ofstream f(cal);
+    f << R"({"simulator":{"stiffness":1}})";
+  }
+  const Result bad = run({"--calibration", cal}, noisy);
+  EXPECT_EQ(bad.code, 2);
+  EXPECT_NE(bad.err.find("simulator.stiffness"), std::string::npos) << bad.err;
+  EXPECT_EQ(run({"--calibration", TempPath("missing.json")}, noisy).code, 2);
+  for (const std::string& p : {cal, plain, housing, noisy}) std::remove(p.c_str());
 }
 
 }  // namespace

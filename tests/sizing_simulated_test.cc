@@ -14,12 +14,12 @@
 #include <string>
 #include <vector>
 
+#include "client/calibration_json.h"
 #include "engine/db/build.h"
 #include "engine/db/database.h"
 #include "engine/db/matcher.h"
 #include "engine/dsp/features.h"
 #include "engine/sim/simulate.h"
-#include "server/regeneration_request.h"
 
 #ifndef BDX_SOURCE_DIR
 #error "BDX_SOURCE_DIR must name the repository root"

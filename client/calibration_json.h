@@ -1,0 +1,26 @@
+// Reading a calibration JSON (`diagctl calibrate --out`, kind "bdx_calibration/1"): the
+// simulator parameters it carries and its fitted measurement noise. Shared by diagd's
+// regeneration and `diagctl simulate --calibration`.
+#ifndef BEARINGDX_CLIENT_CALIBRATION_JSON_H_
+#define BEARINGDX_CLIENT_CALIBRATION_JSON_H_
+
+#include <string>
+
+#include "engine/core/status.h"
+#include "engine/sim/simulator_options.h"
+
+namespace bdx {
+
+// The simulator parameters of the "simulator" object (rayleigh_alpha_1_s, rayleigh_beta_s,
+// support_radial_stiffness_n_m, support_tangential_stiffness_n_m), applied over *out.
+// *found is false when there is none (e.g. "{}"). InvalidArgument for text that is not a JSON
+// object, an unknown key or a value that is not a positive number.
+Status SimulatorOptionsFromCalibration(const std::string& json, SimulatorOptions* out, bool* found);
+
+// The fitted "noise_g_rms" (g RMS, on the healthy recording). *found is false when there is
+// none. InvalidArgument for text that is not a JSON object or a negative / non-finite value.
+Status CalibrationNoiseGRms(const std::string& json, double* noise_g_rms, bool* found);
+
+}  // namespace bdx
+
+#endif  // BEARINGDX_CLIENT_CALIBRATION_JSON_H_
