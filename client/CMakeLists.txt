@@ -1,9 +1,13 @@
 # diagctl: the command-line client. bdx_client holds everything but main() for the tests.
+# Argument parsing shared by every diagctl command (and the simulate helper library).
+add_library(bdx_command_line command_line.cc)
+target_link_libraries(bdx_command_line PUBLIC bdx_core)
+
 add_library(bdx_client
-  command_line.cc json_writer.cc rpc_client.cc windowing.cc evaluation.cc synthetic_window.cc
+  json_writer.cc rpc_client.cc windowing.cc evaluation.cc synthetic_window.cc
   recording_diagnosis.cc health_command.cc diagnose_command.cc db_command.cc
   evaluate_command.cc bench_command.cc jobs_command.cc regenerate_flags.cc)
-target_link_libraries(bdx_client PUBLIC bdx_proto bdx_core bdx_io bdx_db gRPC::grpc++)
+target_link_libraries(bdx_client PUBLIC bdx_command_line bdx_proto bdx_core bdx_io bdx_db gRPC::grpc++)
 
 # Calibration JSON → simulator options and noise (diagd's regeneration, diagctl simulate).
 if(TARGET bdx_sim AND NOT TARGET bdx_calibration_json)
@@ -18,7 +22,8 @@ target_link_libraries(diagctl PRIVATE bdx_client)
 if(NOT TARGET bdx_simulate_command AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/simulate_command.cc
    AND TARGET bdx_sim)
   add_library(bdx_simulate_command simulate_command.cc)
-  target_link_libraries(bdx_simulate_command PUBLIC bdx_sim bdx_io bdx_core bdx_calibration_json)
+  target_link_libraries(bdx_simulate_command PUBLIC bdx_sim bdx_io bdx_core bdx_calibration_json
+                                                     bdx_command_line)
 endif()
 if(TARGET bdx_simulate_command)
   target_link_libraries(diagctl PRIVATE bdx_simulate_command)

@@ -10,6 +10,7 @@
 #include <sstream>
 
 #include "client/calibration_json.h"
+#include "client/command_line.h"
 #include "engine/core/bearing.h"
 #include "engine/core/location.h"
 #include "engine/io/signal_writer.h"
@@ -47,56 +48,6 @@ constexpr char kHelp[] =
     "example: diagctl simulate --rpm 1797 --defect outer:0.1778:0.2794 --duration 1\n"
     "         --fs 12000 --out or007.csv\n";
 
-struct Flags {
-  std::map<std::string, std::string> single;
-  std::vector<std::string> defects;
-};
-
-bool ParseFlags(const std::vector<std::string>& args, Flags* f, bool* help, std::string* error) {
-  static const char* kKnown[] = {"bearing", "rpm", "load-n",  "defect", "duration",
-                                 "fs",      "out", "noise-g", "seed",   "calibration"};
-  for (size_t i = 0; i < args.size(); ++i) {
-    const std::string& a = args[i];
-    if (a == "--help" || a == "-h") {
-      *help = true;
-      continue;
-    }
-    if (a.rfind("--", 0) != 0) {
-      *error = "unexpected argument '" + a + "'";
-      return false;
-    }
-    std::string name = a.substr(2), value;
-    const size_t eq = name.find('=');
-    bool has_value = false;
-    if (eq != std::string::npos) {
-      value = name.substr(eq + 1);
-      name = name.substr(0, eq);
-      has_value = true;
-    }
-    if (std::find(std::begin(kKnown), std::end(kKnown), name) == std::end(kKnown)) {
-      *error = "unknown flag --" + name;
-      return false;
-    }
-    if (!has_value) {
-      if (i + 1 >= args.size()) {
-        *error = "--" + name + " needs a value";
-        return false;
-      }
-      value = args[++i];
-    }
-    if (name == "defect") {
-      f->defects.push_back(value);
-    } else {
-      if (f->single.count(name)) {
-        *error = "--" + name + " given twice";
-        return false;
-      }
-      f->single[name] = value;
-    }
-  }
-  return true;
-}
-
 bool ParseNumber(const std::string& text, double* out) {
   if (text.empty()) return false;
   char* end = nullptr;
@@ -106,28 +57,22 @@ bool ParseNumber(const std::string& text, double* out) {
   return true;
 }
 
-// Reads a required or optional number flag and checks [lo, hi].
-bool NumberFlag(const Flags& f, const std::string& name, bool required, double fallback, double lo,
-                double hi, double* out, std::string* error) {
-  auto it = f.single.find(name);
-  if (it == f.single.end()) {
-    if (required) {
-      *error = "--" + name + " is required";
-      return false;
-    }
-    *out = fallback;
-    return true;
-  }
-  if (!ParseNumber(it->second, out)) {
-    *error = "--" + name + " '" + it->second + "' is not a number";
-    return false;
-  }
-  if (!(*out >= lo && *out <= hi)) {
-    *error = "--" + name + " " + it->second + " is outside [" + std::to_string(lo) + ", " +
-             std::to_string(hi) + "]";
-    return false;
-  }
-  return true;
+// The flags; --help prints kHelp (with its example) rather than the generated usage.
+const CommandSpec& Spec() {
+  static const CommandSpec spec{"simulate",
+                                "",
+                                "",
+                                {{"bearing", "B", ""},
+                                 {"rpm", "R", ""},
+                                 {"load-n", "N", ""},
+                                 {"defect", "SPEC", "", /*repeatable=*/true},
+                                 {"duration", "S", ""},
+                                 {"fs", "HZ", ""},
+                                 {"out", "FILE", ""},
+                                 {"noise-g", "G", ""},
+                                 {"seed", "N", ""},
+                                 {"calibration", "FILE", ""}}};
+  return spec;
 }
 
 bool ParseDefect(const std::string& spec, DefectSpec* d, std::string* error) {
@@ -186,68 +131,72 @@ std::string LowerExtension(const std::string& path) {
 }  // namespace
 
 int RunSimulateCommand(const std::vector<std::string>& args, std::ostream& out, std::ostream& err) {
-  Flags flags;
-  bool help = false;
-  std::string error;
   auto usage = [&err](const std::string& msg) {
     err << "diagctl simulate: " << msg << "\n(see diagctl simulate --help)\n";
     return kUsage;
   };
-  if (!ParseFlags(args, &flags, &help, &error)) return usage(error);
-  if (help) {
+  ParsedArgs flags;
+  if (Status s = ParseCommandArgs(args, Spec(), &flags); !s.ok()) {
+    err << "diagctl: " << s.message() << "\n";
+    return kUsage;
+  }
+  if (flags.help()) {
     out << kHelp;
     return kOk;
   }
+  for (const char* required : {"rpm", "duration", "fs", "out"}) {
+    if (!flags.Has(required)) return usage(std::string("--") + required + " is required");
+  }
   SimulationRequest req;
-  const std::string bearing = flags.single.count("bearing") ? flags.single["bearing"] : "";
-  if (Status s = FindBearing(bearing, &req.bearing); !s.ok()) return usage(s.message());
+  if (Status s = FindBearing(flags.Get("bearing"), &req.bearing); !s.ok())
+    return usage(s.message());
   double seed = 1;
-  if (!NumberFlag(flags, "rpm", true, 0, 1, 60000, &req.shaft_speed_rpm, &error) ||
-      !NumberFlag(flags, "load-n", false, 0, 0, 1e6, &req.radial_load_n, &error) ||
-      !NumberFlag(flags, "duration", true, 0, 1e-6, 600, &req.duration_s, &error) ||
-      !NumberFlag(flags, "fs", true, 0, 1000, 1e6, &req.sample_rate_hz, &error) ||
-      !NumberFlag(flags, "noise-g", false, 0, 0, 1000, &req.noise_g_rms, &error) ||
-      !NumberFlag(flags, "seed", false, 1, 0, 9007199254740992.0, &seed, &error))
-    return usage(error);
+  Status s = flags.GetDouble("rpm", 0, 1, 60000, &req.shaft_speed_rpm);
+  if (s.ok()) s = flags.GetDouble("load-n", 0, 0, 1e6, &req.radial_load_n);
+  if (s.ok()) s = flags.GetDouble("duration", 0, 1e-6, 600, &req.duration_s);
+  if (s.ok()) s = flags.GetDouble("fs", 0, 1000, 1e6, &req.sample_rate_hz);
+  if (s.ok()) s = flags.GetDouble("noise-g", 0, 0, 1000, &req.noise_g_rms);
+  if (s.ok()) s = flags.GetDouble("seed", 1, 0, 9007199254740992.0, &seed);
+  if (!s.ok()) return usage(s.message());
   if (seed != std::floor(seed)) return usage("--seed must be a whole number");
   req.seed = static_cast<uint64_t>(seed);
-  for (const std::string& spec : flags.defects) {
+  std::string error;
+  for (const std::string& spec : flags.GetAll("defect")) {
     DefectSpec d;
     if (!ParseDefect(spec, &d, &error)) return usage(error);
     req.defects.push_back(d);
   }
-  if (!flags.single.count("out")) return usage("--out is required");
-  const std::string path = flags.single["out"];
+  const std::string path = flags.Get("out");
   const std::string ext = LowerExtension(path);
   if (ext != ".csv" && ext != ".wav") return usage("--out '" + path + "' must end in .csv or .wav");
   if (ext == ".wav" && req.sample_rate_hz != std::floor(req.sample_rate_hz))
     return usage("--fs must be a whole number of Hz for a .wav file");
   SimulatorOptions sim;
-  if (flags.single.count("calibration")) {
-    const std::string cal_path = flags.single["calibration"];
+  if (flags.Has("calibration")) {
+    const std::string cal_path = flags.Get("calibration");
     std::ifstream in(cal_path);
     if (!in) return usage("--calibration: cannot read '" + cal_path + "'");
     std::stringstream text;
     text << in.rdbuf();
     bool found = false, has_noise = false;
     double noise = 0;
-    Status s = SimulatorOptionsFromCalibration(text.str(), &sim, &found);
+    s = SimulatorOptionsFromCalibration(text.str(), &sim, &found);
     if (s.ok()) s = CalibrationNoiseGRms(text.str(), &noise, &has_noise);
     if (!s.ok()) return usage("--calibration " + cal_path + ": " + s.message());
     if (!found) return usage("--calibration " + cal_path + ": no \"simulator\" parameters");
-    if (has_noise && !flags.single.count("noise-g")) req.noise_g_rms = noise;
+    if (has_noise && !flags.Has("noise-g")) req.noise_g_rms = noise;
   }
   if (!req.IsValid(&error)) return usage(error);
 
   const auto start = std::chrono::steady_clock::now();
   std::vector<double> accel;
-  if (Status s = SimulateAcceleration(req, sim, &accel); !s.ok()) {
+  if (s = SimulateAcceleration(req, sim, &accel); !s.ok()) {
     err << "diagctl simulate: simulation failed: " << s.ToString() << "\n";
     return s.code() == Status::Code::kInvalidArgument ? kUsage : kFailure;
   }
   const double seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  if (Status s = WriteSignalFile(path, accel, req.sample_rate_hz); !s.ok()) {
+  if (s = WriteSignalFile(path, accel, req.sample_rate_hz); !s.ok()) {
     err << "diagctl simulate: cannot write " << path << ": " << s.ToString() << "\n";
     return kFailure;
   }

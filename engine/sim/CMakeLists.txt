@@ -14,7 +14,8 @@ bdx_add_test(sim_calibration_test SOURCES calibration_test.cc LIBS bdx_sim LABEL
 
 # `diagctl simulate` (linked into diagctl by client/CMakeLists.txt).
 add_library(bdx_simulate_command ${CMAKE_CURRENT_SOURCE_DIR}/../../client/simulate_command.cc)
-target_link_libraries(bdx_simulate_command PUBLIC bdx_sim bdx_io bdx_core bdx_calibration_json)
+target_link_libraries(bdx_simulate_command PUBLIC bdx_sim bdx_io bdx_core bdx_calibration_json
+                                                   bdx_command_line)
 
 if(BEARINGDX_BUILD_BENCH)
   add_executable(sim_bench ${CMAKE_CURRENT_SOURCE_DIR}/../../bench/sim_bench.cc)
