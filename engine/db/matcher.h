@@ -28,8 +28,8 @@
 //     and gets weight 0.
 //  3. Distance. The root-mean-square of the z-score differences over the features used by the
 //     mode (6 in kPaper, 12 in kIndicesAndEnvelope): d = sqrt(Σ (z_q − z_r)² / n). The
-//     nearest row gives location, width, depth; the range code and its bounds come from the
-//     build's range table (code 0 for a healthy row).
+//     nearest row gives the location (its width and depth are refined in step 4c); the range
+//     code and its bounds come from the build's range table (code 0 for a healthy row).
 //  4. Envelope arbitration (kIndicesAndEnvelope only). A periodic impact train at a bearing's
 //     characteristic frequency is physical evidence of a defect on that surface that no set
 //     of dimensionless indices can overrule: when the query's strongest line among BPFI,
