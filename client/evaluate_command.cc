@@ -134,6 +134,7 @@ int RunEvaluate(const ClientOptions& options, const Args& args, std::ostream& ou
       eval.AddFile(e.file, e.location, e.width_mm, truth_code, outcomes, failed);
       int counts[kLocationCount] = {0, 0, 0, 0};
       for (const WindowOutcome& o : outcomes) ++counts[LocationIndex(o.location)];
+      const MedianSize size = LocatedMedianSize(e.location, outcomes);
       if (json) {
         JsonObject f;
         f.Add("file", e.file)
@@ -146,15 +147,24 @@ int RunEvaluate(const ClientOptions& options, const Args& args, std::ostream& ou
             .Add("inner", counts[1])
             .Add("outer", counts[2])
             .Add("ball", counts[3]);
+        if (size.windows > 0) {
+          f.Add("width_mm_median", size.width_mm).Add("range_code_median", size.range_code);
+        }
         if (files_json->size() > 1) *files_json += ",";
         *files_json += f.str();
       } else {
         char line[256];
         std::snprintf(line, sizeof line,
-                      "%-34s truth %-5s code %d: none %d inner %d outer %d ball %d (failed %lld)\n",
+                      "%-34s truth %-5s code %d: none %d inner %d outer %d ball %d (failed %lld)",
                       e.file.c_str(), std::string(LocationToString(e.location)).c_str(), truth_code,
                       counts[0], counts[1], counts[2], counts[3], static_cast<long long>(failed));
         out << line;
+        if (size.windows > 0) {
+          std::snprintf(line, sizeof line, "; median width %.3f mm (code %d)", size.width_mm,
+                        size.range_code);
+          out << line;
+        }
+        out << "\n";
       }
     }
     *files_json += "]";

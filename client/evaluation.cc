@@ -39,14 +39,24 @@ double FaultClassRatio(const std::array<ClassStats, kLocationCount>& stats, Num 
 
 }  // namespace
 
+MedianSize LocatedMedianSize(Location truth, const std::vector<WindowOutcome>& windows) {
+  if (truth == Location::kNone) return MedianSize();
+  std::vector<double> widths_mm;
+  std::vector<int> codes;
+  for (const WindowOutcome& w : windows) {
+    if (w.location != truth) continue;
+    widths_mm.push_back(w.width_mm);
+    codes.push_back(w.range_code);
+  }
+  return MedianOfWindows(std::move(widths_mm), std::move(codes));
+}
+
 void Evaluation::AddFile(const std::string& file, Location truth, double truth_width_mm,
                          int truth_code, const std::vector<WindowOutcome>& windows,
                          int64_t failed_windows) {
   ClassStats& s = stats_[LocationIndex(truth)];
   s.failed_windows += failed_windows;
   std::vector<int> votes;
-  std::vector<double> located_widths_mm;
-  std::vector<int> located_codes;
   for (const WindowOutcome& w : windows) {
     ++s.windows;
     ++confusion_[LocationIndex(truth)][LocationIndex(w.location)];
@@ -58,12 +68,9 @@ void Evaluation::AddFile(const std::string& file, Location truth, double truth_w
       if (w.range_code == truth_code) ++s.code_correct;
       s.width_abs_error_sum_mm += std::abs(w.width_mm - truth_width_mm);
       if (truth_width_mm >= w.width_low_mm && truth_width_mm <= w.width_high_mm) ++s.interval_hits;
-      located_widths_mm.push_back(w.width_mm);
-      located_codes.push_back(w.range_code);
     }
   }
-  if (!located_widths_mm.empty()) {
-    const MedianSize m = MedianOfWindows(located_widths_mm, located_codes);
+  if (const MedianSize m = LocatedMedianSize(truth, windows); m.windows > 0) {
     ++s.size_files;
     if (m.range_code == truth_code) ++s.size_files_code_correct;
     s.size_files_width_abs_error_sum_mm += std::abs(m.width_mm - truth_width_mm);

@@ -10,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "client/windowing.h"
 #include "engine/core/location.h"
 
 namespace bdx {
@@ -44,6 +45,10 @@ struct ClassStats {
   double size_files_width_abs_error_sum_mm = 0;
   int64_t failed_windows = 0;  // the server answered with an error
 };
+
+// The size answer of a fault file: MedianOfWindows over its windows located as `truth`
+// (windows == 0 when none is, or for a healthy file).
+MedianSize LocatedMedianSize(Location truth, const std::vector<WindowOutcome>& windows);
 
 class Evaluation {
  public:

@@ -68,5 +68,18 @@ TEST(MedianOfWindows, IgnoresAnOutlyingWindowAndTakesTheLowerMedianCode) {
   EXPECT_EQ(none.width_mm, 0);
 }
 
+TEST(LocatedMedianSize, UsesOnlyWindowsLocatedAsTheTruthAndNoneForHealthy) {
+  const std::vector<WindowOutcome> w = {{Location::kInnerRace, 2, 0.18},
+                                        {Location::kBall, 7, 1.5},
+                                        {Location::kInnerRace, 3, 0.30},
+                                        {Location::kInnerRace, 2, 0.17}};
+  const MedianSize m = LocatedMedianSize(Location::kInnerRace, w);
+  EXPECT_EQ(m.windows, 3u);
+  EXPECT_DOUBLE_EQ(m.width_mm, 0.18);
+  EXPECT_EQ(m.range_code, 2);
+  EXPECT_EQ(LocatedMedianSize(Location::kOuterRace, w).windows, 0u);
+  EXPECT_EQ(LocatedMedianSize(Location::kNone, {{Location::kNone, 0, 0}}).windows, 0u);
+}
+
 }  // namespace
 }  // namespace bdx
