@@ -63,14 +63,7 @@ Status Decimate(const std::vector<double>& in, int factor, std::vector<double>* 
 int RunCalibrateCommand(const std::vector<std::string>& args, std::ostream& out,
                         std::ostream& err) {
   ParsedArgs a;
-  if (Status s = ParseCommandArgs(args, kSpec, &a); !s.ok()) {
-    err << "diagctl calibrate: " << s.message() << "\n";
-    return kExitUsage;
-  }
-  if (a.help()) {
-    out << CommandUsage(kSpec);
-    return kExitOk;
-  }
+  if (int code; !ParseCommandArgsOrExit(args, kSpec, out, err, &a, &code)) return code;
   if (a.positionals().size() != 1) {
     err << "diagctl calibrate: expected one FILE\n" << CommandUsage(kSpec);
     return kExitUsage;

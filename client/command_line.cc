@@ -88,8 +88,7 @@ Status ParseCommandArgs(const std::vector<std::string>& args, const CommandSpec&
     const bool has_value = SplitFlagWord(a, &name, &value);
     const FlagSpec* f = FindFlag(spec, name);
     if (!f) {
-      return Status::InvalidArgument("diagctl " + spec.name + ": unknown flag --" + name +
-                                     " (see diagctl " + spec.name + " --help)");
+      return Status::InvalidArgument("unknown flag --" + name);
     }
     if (f->value_name.empty()) {
       if (has_value) {
@@ -111,14 +110,15 @@ Status ParseCommandArgs(const std::vector<std::string>& args, const CommandSpec&
 
 bool ParseCommandArgsOrExit(const std::vector<std::string>& args, const CommandSpec& spec,
                             std::ostream& out, std::ostream& err, ParsedArgs* parsed,
-                            int* exit_code) {
+                            int* exit_code, const std::string& program) {
   if (Status s = ParseCommandArgs(args, spec, parsed); !s.ok()) {
-    err << "diagctl: " << s.message() << "\n";
+    const std::string command = program.substr(0, program.find(' ')) + " " + spec.name;
+    err << command << ": " << s.message() << " (see " << command << " --help)\n";
     *exit_code = kExitUsage;
     return false;
   }
   if (parsed->help()) {
-    out << CommandUsage(spec);
+    out << CommandUsage(spec, program);
     *exit_code = kExitOk;
     return false;
   }

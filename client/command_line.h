@@ -63,17 +63,19 @@ bool SplitFlagWord(const std::string& word, std::string* name, std::string* valu
 Status ParseCommandArgs(const std::vector<std::string>& args, const CommandSpec& spec,
                         ParsedArgs* out);
 
+// The program part of diagctl's usage lines (its global flags).
+inline constexpr char kDiagctlProgram[] = "diagctl [--server HOST:PORT] [--timeout-s S]";
+
 // ParseCommandArgs plus the --help and bad-usage handling every command shares. True: run
 // the command. False: return *exit_code, which is kExitOk after the usage went to `out`
-// (--help) or kExitUsage after the message went to `err`.
+// (--help) or kExitUsage after "PROGRAM NAME: message (see PROGRAM NAME --help)" went to
+// `err` (PROGRAM: the first word of `program`, e.g. diagctl or diagd).
 bool ParseCommandArgsOrExit(const std::vector<std::string>& args, const CommandSpec& spec,
                             std::ostream& out, std::ostream& err, ParsedArgs* parsed,
-                            int* exit_code);
+                            int* exit_code, const std::string& program = kDiagctlProgram);
 
 // "usage: PROGRAM NAME SYNOPSIS\n\nDESCRIPTION\n\nflags:\n  --x V  help\n".
-std::string CommandUsage(
-    const CommandSpec& spec,
-    const std::string& program = "diagctl [--server HOST:PORT] [--timeout-s S]");
+std::string CommandUsage(const CommandSpec& spec, const std::string& program = kDiagctlProgram);
 
 }  // namespace bdx
 

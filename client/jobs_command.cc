@@ -142,14 +142,7 @@ int Fail(const std::string& what, const grpc::Status& st, std::ostream& err) {
 int RunDbRegenerate(const ClientOptions& options, const Args& args, std::ostream& out,
                     std::ostream& err) {
   ParsedArgs a;
-  if (Status s = ParseCommandArgs(args, kRegenerateSpec, &a); !s.ok()) {
-    err << "diagctl db regenerate: " << s.message() << "\n";
-    return kExitUsage;
-  }
-  if (a.help()) {
-    out << CommandUsage(kRegenerateSpec);
-    return kExitOk;
-  }
+  if (int code; !ParseCommandArgsOrExit(args, kRegenerateSpec, out, err, &a, &code)) return code;
   pb::StartRegenerationRequest request;
   request.set_description(a.Get("description"));
   request.set_activate(true);
@@ -234,13 +227,9 @@ int RunJobs(const ClientOptions& options, const Args& args, std::ostream& out, s
                                              : "Cancels a running job.",
                             {{"json", "", "JSON output"}}};
   ParsedArgs a;
-  if (Status s = ParseCommandArgs(Args(args.begin() + 1, args.end()), spec, &a); !s.ok()) {
-    err << "diagctl jobs " << sub << ": " << s.message() << "\n";
-    return kExitUsage;
-  }
-  if (a.help()) {
-    out << CommandUsage(spec);
-    return kExitOk;
+  if (int code;
+      !ParseCommandArgsOrExit(Args(args.begin() + 1, args.end()), spec, out, err, &a, &code)) {
+    return code;
   }
   const size_t want = sub == "list" ? 0 : 1;
   if (a.positionals().size() != want) {

@@ -19,35 +19,6 @@
 namespace bdx {
 namespace {
 
-constexpr int kOk = 0, kFailure = 1, kUsage = 2;
-
-constexpr char kHelp[] =
-    "usage: diagctl simulate --rpm R --duration S --fs HZ --out FILE [--bearing B]\n"
-    "                        [--load-n N] [--defect LOC:WIDTH_MM:DEPTH_MM[@DEG]]...\n"
-    "                        [--noise-g G] [--seed N] [--calibration FILE]\n"
-    "\n"
-    "Runs the rigid-flexible coupling bearing simulator locally (no server) and writes the\n"
-    "housing acceleration at the sensor (12 o'clock), in g.\n"
-    "\n"
-    "  --bearing B      catalog designation (default 6205-2RS)\n"
-    "  --rpm R          shaft speed, rpm (1..60000)\n"
-    "  --load-n N       extra radial load on the shaft, N, downward (default 0; gravity\n"
-    "                   always acts)\n"
-    "  --defect SPEC    LOC:WIDTH_MM:DEPTH_MM[@DEG]; LOC is outer|inner|ball; DEG is the\n"
-    "                   outer-race position from the load centre (0 = 6 o'clock) or the\n"
-    "                   initial phase of an inner/ball defect. Repeatable; none = healthy\n"
-    "  --duration S     recorded length, s (0..600], after the start-up transient\n"
-    "  --fs HZ          output sample rate, Hz (1000..1e6; whole Hz for .wav)\n"
-    "  --out FILE       .csv (header time_s,acceleration_g) or .wav (32-bit float)\n"
-    "  --noise-g G      additive white measurement noise, g RMS (default 0, or the\n"
-    "                   calibration's fitted noise)\n"
-    "  --seed N         noise seed (default 1); same arguments + seed = identical file\n"
-    "  --calibration F  calibration JSON (diagctl calibrate --out): the fitted housing\n"
-    "                   damping and support stiffness, as the database builds use them\n"
-    "\n"
-    "example: diagctl simulate --rpm 1797 --defect outer:0.1778:0.2794 --duration 1\n"
-    "         --fs 12000 --out or007.csv\n";
-
 bool ParseNumber(const std::string& text, double* out) {
   if (text.empty()) return false;
   char* end = nullptr;
@@ -57,21 +28,33 @@ bool ParseNumber(const std::string& text, double* out) {
   return true;
 }
 
-// The flags; --help prints kHelp (with its example) rather than the generated usage.
+// The flags, and the text of --help.
 const CommandSpec& Spec() {
-  static const CommandSpec spec{"simulate",
-                                "",
-                                "",
-                                {{"bearing", "B", ""},
-                                 {"rpm", "R", ""},
-                                 {"load-n", "N", ""},
-                                 {"defect", "SPEC", "", /*repeatable=*/true},
-                                 {"duration", "S", ""},
-                                 {"fs", "HZ", ""},
-                                 {"out", "FILE", ""},
-                                 {"noise-g", "G", ""},
-                                 {"seed", "N", ""},
-                                 {"calibration", "FILE", ""}}};
+  static const CommandSpec spec{
+      "simulate",
+      "--rpm R --duration S --fs HZ --out FILE [--bearing B] [--load-n N]\n"
+      "       [--defect LOC:WIDTH_MM:DEPTH_MM[@DEG]]... [--noise-g G] [--seed N]\n"
+      "       [--calibration FILE]",
+      "Runs the rigid-flexible coupling bearing simulator locally (no server) and writes the\n"
+      "housing acceleration at the sensor (12 o'clock), in g.\n\n"
+      "example: diagctl simulate --rpm 1797 --defect outer:0.1778:0.2794 --duration 1\n"
+      "         --fs 12000 --out or007.csv",
+      {{"bearing", "B", "catalog designation (default 6205-2RS)"},
+       {"rpm", "R", "shaft speed, rpm (1..60000)"},
+       {"load-n", "N", "extra radial load on the shaft, N, downward (default 0; gravity acts)"},
+       {"defect", "SPEC",
+        "LOC:WIDTH_MM:DEPTH_MM[@DEG], LOC outer|inner|ball;\n"
+        "                           DEG: outer-race position from the load centre (0 = 6\n"
+        "                           o'clock) or inner/ball initial phase; none = healthy",
+        /*repeatable=*/true},
+       {"duration", "S", "recorded length, s (0..600], after the start-up transient"},
+       {"fs", "HZ", "output sample rate, Hz (1000..1e6; whole Hz for .wav)"},
+       {"out", "FILE", ".csv (header time_s,acceleration_g) or .wav (32-bit float)"},
+       {"noise-g", "G", "white measurement noise, g RMS (default 0, or the calibration's)"},
+       {"seed", "N", "noise seed (default 1); same arguments + seed = identical file"},
+       {"calibration", "FILE",
+        "calibration JSON (diagctl calibrate --out): the fitted\n"
+        "                           housing, as the database builds use it"}}};
   return spec;
 }
 
@@ -133,16 +116,11 @@ std::string LowerExtension(const std::string& path) {
 int RunSimulateCommand(const std::vector<std::string>& args, std::ostream& out, std::ostream& err) {
   auto usage = [&err](const std::string& msg) {
     err << "diagctl simulate: " << msg << "\n(see diagctl simulate --help)\n";
-    return kUsage;
+    return kExitUsage;
   };
   ParsedArgs flags;
-  if (Status s = ParseCommandArgs(args, Spec(), &flags); !s.ok()) {
-    err << "diagctl: " << s.message() << "\n";
-    return kUsage;
-  }
-  if (flags.help()) {
-    out << kHelp;
-    return kOk;
+  if (int code; !ParseCommandArgsOrExit(args, Spec(), out, err, &flags, &code, "diagctl")) {
+    return code;
   }
   for (const char* required : {"rpm", "duration", "fs", "out"}) {
     if (!flags.Has(required)) return usage(std::string("--") + required + " is required");
@@ -192,13 +170,13 @@ int RunSimulateCommand(const std::vector<std::string>& args, std::ostream& out, 
   std::vector<double> accel;
   if (s = SimulateAcceleration(req, sim, &accel); !s.ok()) {
     err << "diagctl simulate: simulation failed: " << s.ToString() << "\n";
-    return s.code() == Status::Code::kInvalidArgument ? kUsage : kFailure;
+    return s.code() == Status::Code::kInvalidArgument ? kExitUsage : kExitFailure;
   }
   const double seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   if (s = WriteSignalFile(path, accel, req.sample_rate_hz); !s.ok()) {
     err << "diagctl simulate: cannot write " << path << ": " << s.ToString() << "\n";
-    return kFailure;
+    return kExitFailure;
   }
   double sum2 = 0, peak = 0;
   for (double v : accel) {
@@ -212,7 +190,7 @@ int RunSimulateCommand(const std::vector<std::string>& args, std::ostream& out, 
                               : std::to_string(req.defects.size()) + " defect(s)")
       << ") to " << path << ": rms " << std::sqrt(sum2 / accel.size()) << " g, peak " << peak
       << " g, simulated in " << seconds << " s\n";
-  return kOk;
+  return kExitOk;
 }
 
 }  // namespace bdx

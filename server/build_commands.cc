@@ -76,13 +76,8 @@ int BuildShard(const std::vector<std::string>& args, const char* env_index, std:
                std::ostream& err) {
   const CommandSpec& spec_flags = BuildShardSpec();
   ParsedArgs a;
-  if (Status s = ParseCommandArgs(args, spec_flags, &a); !s.ok()) {
-    err << "diagd build-shard: " << s.message() << "\n" << CommandUsage(spec_flags, kProgram);
-    return 2;
-  }
-  if (a.help()) {
-    out << CommandUsage(spec_flags, kProgram);
-    return 0;
+  if (int code; !ParseCommandArgsOrExit(args, spec_flags, out, err, &a, &code, kProgram)) {
+    return code;
   }
   auto usage_error = [&](const std::string& m) {
     err << "diagd build-shard: " << m << "\n";
@@ -185,14 +180,7 @@ int BuildShard(const std::vector<std::string>& args, const char* env_index, std:
 int MergeShardFiles(const std::vector<std::string>& args, std::ostream& out, std::ostream& err) {
   const CommandSpec& spec = MergeShardsSpec();
   ParsedArgs a;
-  if (Status s = ParseCommandArgs(args, spec, &a); !s.ok()) {
-    err << "diagd merge-shards: " << s.message() << "\n" << CommandUsage(spec, kProgram);
-    return 2;
-  }
-  if (a.help()) {
-    out << CommandUsage(spec, kProgram);
-    return 0;
-  }
+  if (int code; !ParseCommandArgsOrExit(args, spec, out, err, &a, &code, kProgram)) return code;
   if (!a.Has("out") || a.positionals().empty()) {
     err << "diagd merge-shards: --out FILE and at least one shard file are required\n";
     return 2;
