@@ -111,46 +111,51 @@ Matcher::Matcher(std::shared_ptr<const Build> build, const MatcherOptions& optio
   }
 }
 
-void Matcher::SizeFromNeighbours(const double* q, int used, const std::vector<size_t>& selected,
-                                 MatchResult* r) const {
-  // The k nearest rows of r->location as a max-heap on distance (k is small: a fixed buffer).
+namespace {
+
+// The k rows nearest the query among those offered (k ≤ kMaxSizeNeighbours): a max-heap on
+// distance in a fixed buffer, so that Match allocates nothing for it.
+class NearestRows {
+ public:
+  explicit NearestRows(int k) : k_(static_cast<size_t>(k)) {}
+  void Offer(double d2, double width_mm, double depth_mm) {
+    if (n_ < k_) {
+      heap_[n_++] = {d2, width_mm, depth_mm};
+      std::push_heap(heap_.begin(), End());
+    } else if (d2 < heap_[0].d2) {
+      std::pop_heap(heap_.begin(), End());
+      heap_[n_ - 1] = {d2, width_mm, depth_mm};
+      std::push_heap(heap_.begin(), End());
+    }
+  }
+  // Step 4c: width and depth of the lower-median row by width (a row's own pair), and the
+  // smallest and largest width; r unchanged when nothing was offered.
+  void SizeInto(MatchResult* r) {
+    if (n_ == 0) return;
+    std::sort(heap_.begin(), End(),
+              [](const Near& a, const Near& b) { return a.width_mm < b.width_mm; });
+    const Near& mid = heap_[(n_ - 1) / 2];
+    r->width_mm = mid.width_mm;
+    r->depth_mm = mid.depth_mm;
+    r->width_low_mm = heap_[0].width_mm;
+    r->width_high_mm = heap_[n_ - 1].width_mm;
+  }
+
+ private:
   struct Near {
     double d2;
     double width_mm, depth_mm;
     bool operator<(const Near& o) const { return d2 < o.d2; }
   };
-  std::array<Near, MatcherOptions::kMaxSizeNeighbours> heap;
-  const size_t k = static_cast<size_t>(options_.size_neighbours);
-  size_t n = 0;
-  const auto& conds = build_->conditions();
-  for (size_t c : selected) {
-    const ConditionRows& cr = conds[c];
-    const double* rows = normalised_[c].data();
-    for (size_t i = 0; i < cr.size(); ++i) {
-      if (cr.location[i] != r->location) continue;
-      const double* f = rows + i * kRowFeatureCount;
-      double d2 = 0;
-      for (int j = 0; j < used; ++j) d2 += (q[j] - f[j]) * (q[j] - f[j]);
-      if (n < k) {
-        heap[n++] = {d2, cr.width_mm[i], cr.depth_mm[i]};
-        std::push_heap(heap.begin(), heap.begin() + static_cast<ptrdiff_t>(n));
-      } else if (d2 < heap[0].d2) {
-        std::pop_heap(heap.begin(), heap.begin() + static_cast<ptrdiff_t>(n));
-        heap[n - 1] = {d2, cr.width_mm[i], cr.depth_mm[i]};
-        std::push_heap(heap.begin(), heap.begin() + static_cast<ptrdiff_t>(n));
-      }
-    }
+  std::array<Near, MatcherOptions::kMaxSizeNeighbours>::iterator End() {
+    return heap_.begin() + static_cast<ptrdiff_t>(n_);
   }
-  if (n == 0) return;
-  auto end = heap.begin() + static_cast<ptrdiff_t>(n);
-  std::sort(heap.begin(), end,
-            [](const Near& a, const Near& b) { return a.width_mm < b.width_mm; });
-  const Near& mid = heap[(n - 1) / 2];  // lower median: a row's own width and depth
-  r->width_mm = mid.width_mm;
-  r->depth_mm = mid.depth_mm;
-  r->width_low_mm = heap[0].width_mm;
-  r->width_high_mm = heap[n - 1].width_mm;
-}
+  size_t k_;
+  size_t n_ = 0;
+  std::array<Near, MatcherOptions::kMaxSizeNeighbours> heap_;
+};
+
+}  // namespace
 
 Status Matcher::Match(const Indices& indices, const EnvelopeEvidence& envelope,
                       const MatchQuery& query, MatchResult* out) const {
@@ -234,6 +239,11 @@ Status Matcher::Match(const Indices& indices, const EnvelopeEvidence& envelope,
   std::array<double, 4> best_loc_sq;
   best_loc_sq.fill(INFINITY);
   std::array<size_t, 4> best_loc_condition{}, best_loc_row{};
+  // Step 4c's neighbours, per location (the answered one is known only after step 4b).
+  const bool size_from_neighbours = options_.size_neighbours > 1;
+  std::array<NearestRows, 4> neighbours = {
+      NearestRows(options_.size_neighbours), NearestRows(options_.size_neighbours),
+      NearestRows(options_.size_neighbours), NearestRows(options_.size_neighbours)};
   for (size_t c : selected) {
     const ConditionRows& cr = conds[c];
     const double* rows = normalised_[c].data();
@@ -243,6 +253,8 @@ Status Matcher::Match(const Indices& indices, const EnvelopeEvidence& envelope,
       double d2 = 0;
       for (int k = 0; k < used; ++k) d2 += (q[k] - f[k]) * (q[k] - f[k]);
       const int li = static_cast<int>(cr.location[i]) - 1;
+      if (size_from_neighbours && cr.location[i] != Location::kNone)
+        neighbours[li].Offer(d2, cr.width_mm[i], cr.depth_mm[i]);
       if (d2 < best_loc_sq[li]) {
         best_loc_sq[li] = d2;
         best_loc_condition[li] = c;
@@ -339,8 +351,8 @@ Status Matcher::Match(const Indices& indices, const EnvelopeEvidence& envelope,
   r.width_mm = r.width_low_mm = r.width_high_mm = win.width_mm[r.row_index];
   r.depth_mm = win.depth_mm[r.row_index];
   r.distance = std::sqrt(best_sq * inv_n);
-  if (r.location != Location::kNone && options_.size_neighbours > 1) {
-    SizeFromNeighbours(q.data(), used, selected, &r);
+  if (r.location != Location::kNone && size_from_neighbours) {
+    neighbours[static_cast<int>(r.location) - 1].SizeInto(&r);
   }
   RangeCode code;
   Status s = r.location == Location::kNone ? build_->range_table().Find(0, &code)

@@ -187,10 +187,6 @@ class Matcher {
  private:
   // Applies the per-feature transform (log for envelope ratios) in place.
   void Transform(double* f) const;
-  // Step 4c: width (median), depth and width interval of the options_.size_neighbours rows of
-  // r->location nearest the normalised query q (first `used` features) in `selected`.
-  void SizeFromNeighbours(const double* q, int used, const std::vector<size_t>& selected,
-                          MatchResult* r) const;
 
   std::shared_ptr<const Build> build_;
   MatcherOptions options_;
