@@ -1,6 +1,7 @@
 // diagctl evaluate MANIFEST.tsv: every recording of a labelled manifest through diagd.
 #include <cstdio>
 #include <filesystem>
+#include <sstream>
 
 #include "client/command_line.h"
 #include "client/commands.h"
@@ -88,50 +89,47 @@ int RunEvaluate(const ClientOptions& options, const Args& args, std::ostream& ou
   const RangeTable ranges = RangeTable::PaperDefault();
 
   int exit_code = kExitOk;
-  // Evaluates every file in one mode; false when the server became unreachable.
-  auto evaluate = [&](pb::MatchMode match_mode, Evaluation* evaluation,
-                      std::string* files_json) -> bool {
-    Evaluation& eval = *evaluation;
-    tmpl.match_mode = match_mode;
-    files_json->assign(1, '[');  // not = "[": GCC 12 -Wrestrict false positive
-    for (const ManifestEntry& e : entries) {
-      const std::string path = (std::filesystem::path(data_dir) / e.file).string();
-      int truth_code = 0;
-      if (e.location != Location::kNone) {
-        RangeCode rc;
-        if (Status s = ranges.CodeForWidth(e.width_mm, &rc); s.ok()) truth_code = rc.code;
-      }
-      ReadOptions read;
-      read.channel = a.Get("channel", "DE");
-      read.sample_rate_hz = e.sample_rate_hz;
-      Recording rec;
-      if (Status s = ReadSignalFile(path, read, &rec); !s.ok()) {
-        err << "diagctl evaluate: " << s.message() << "\n";
-        exit_code = kExitFailure;
-        continue;
-      }
-      if (!(rec.sample_rate_hz > 0)) rec.sample_rate_hz = e.sample_rate_hz;
-      if (!(rec.shaft_speed_rpm > 0)) rec.shaft_speed_rpm = e.rpm;
-      const auto spans = CutWindows(rec.samples_g.size(), rec.sample_rate_hz, window_s);
+  std::vector<Evaluation> evals(modes.size());
+  std::vector<std::string> files_json(modes.size(), std::string(1, '['));
+  std::vector<std::ostringstream> file_lines(modes.size());  // per mode, printed after
+  // Each recording is read once and diagnosed in every mode asked for.
+  for (const ManifestEntry& e : entries) {
+    const std::string path = (std::filesystem::path(data_dir) / e.file).string();
+    int truth_code = 0;
+    if (e.location != Location::kNone) {
+      RangeCode rc;
+      if (Status s = ranges.CodeForWidth(e.width_mm, &rc); s.ok()) truth_code = rc.code;
+    }
+    ReadOptions read;
+    read.channel = a.Get("channel", "DE");
+    read.sample_rate_hz = e.sample_rate_hz;
+    Recording rec;
+    if (Status s = ReadSignalFile(path, read, &rec); !s.ok()) {
+      err << "diagctl evaluate: " << s.message() << "\n";
+      exit_code = kExitFailure;
+      continue;
+    }
+    if (!(rec.sample_rate_hz > 0)) rec.sample_rate_hz = e.sample_rate_hz;
+    if (!(rec.shaft_speed_rpm > 0)) rec.shaft_speed_rpm = e.rpm;
+    const auto spans = CutWindows(rec.samples_g.size(), rec.sample_rate_hz, window_s);
+    for (size_t m = 0; m < modes.size(); ++m) {
+      tmpl.match_mode = modes[m].second;
       std::vector<WindowOutcome> outcomes;
-      int64_t failed = 0;
       grpc::Status st = DiagnoseWindows(
           stub.get(), options, rec, spans, tmpl, [&](size_t, const pb::DiagnoseResponse& r) {
-            if (r.error_code() != 0) {
-              ++failed;
-              return;
-            }
+            if (r.error_code() != 0) return;  // counted below with the unanswered ones
             outcomes.push_back({FromProto(r.location()), r.range_code(), r.width_mm(),
                                 r.width_low_mm(), r.width_high_mm()});
           });
       if (!st.ok()) {
         err << "diagctl evaluate: " << e.file << ": " << FormatStatus(st) << "\n";
-        if (ExitCodeForStatus(st) == kExitUnreachable) return false;
+        if (ExitCodeForStatus(st) == kExitUnreachable) return kExitUnreachable;
         exit_code = kExitFailure;
       }
-      // Windows without an answer (stream cut short) count as failed too.
-      failed = static_cast<int64_t>(spans.size()) - static_cast<int64_t>(outcomes.size());
-      eval.AddFile(e.file, e.location, e.width_mm, truth_code, outcomes, failed);
+      // Windows answered with an error or not at all (stream cut short) count as failed.
+      const int64_t failed =
+          static_cast<int64_t>(spans.size()) - static_cast<int64_t>(outcomes.size());
+      evals[m].AddFile(e.file, e.location, e.width_mm, truth_code, outcomes, failed);
       int counts[kLocationCount] = {0, 0, 0, 0};
       for (const WindowOutcome& o : outcomes) ++counts[LocationIndex(o.location)];
       const MedianSize size = LocatedMedianSize(e.location, outcomes);
@@ -150,33 +148,30 @@ int RunEvaluate(const ClientOptions& options, const Args& args, std::ostream& ou
         if (size.windows > 0) {
           f.Add("width_mm_median", size.width_mm).Add("range_code_median", size.range_code);
         }
-        if (files_json->size() > 1) *files_json += ",";
-        *files_json += f.str();
+        if (files_json[m].size() > 1) files_json[m] += ",";
+        files_json[m] += f.str();
       } else {
         char line[256];
         std::snprintf(line, sizeof line,
                       "%-34s truth %-5s code %d: none %d inner %d outer %d ball %d (failed %lld)",
                       e.file.c_str(), std::string(LocationToString(e.location)).c_str(), truth_code,
                       counts[0], counts[1], counts[2], counts[3], static_cast<long long>(failed));
-        out << line;
+        file_lines[m] << line;
         if (size.windows > 0) {
           std::snprintf(line, sizeof line, "; median width %.3f mm (code %d)", size.width_mm,
                         size.range_code);
-          out << line;
+          file_lines[m] << line;
         }
-        out << "\n";
+        file_lines[m] << "\n";
       }
     }
-    *files_json += "]";
-    return true;
-  };
-  std::vector<Evaluation> evals(modes.size());
-  std::vector<std::string> files_json(modes.size());
+  }
   for (size_t m = 0; m < modes.size(); ++m) {
-    if (!json && modes.size() > 1) out << "==== mode " << modes[m].first << " ====\n";
-    if (!evaluate(modes[m].second, &evals[m], &files_json[m])) return kExitUnreachable;
+    files_json[m] += "]";
     if (evals[m].FailedWindows() > 0) exit_code = kExitFailure;
-    if (!json) out << "\n" << evals[m].ToText() << (modes.size() > 1 ? "\n" : "");
+    if (json) continue;
+    if (modes.size() > 1) out << "==== mode " << modes[m].first << " ====\n";
+    out << file_lines[m].str() << "\n" << evals[m].ToText() << (modes.size() > 1 ? "\n" : "");
   }
   // One report: {... , "files": [...]}; with --mode both {"indices": ..., "indices+envelope": ...}.
   auto report_json = [&](size_t m) {
