@@ -51,7 +51,9 @@ TEST(ValidateWindow, EachBadFieldGetsItsCodeAndAMessageNamingIt) {
     Status s = ValidateWindow(w, limits, &g);
     EXPECT_EQ(s.code(), c.code) << c.name << ": " << s.ToString();
     EXPECT_NE(s.message().find(c.substring), std::string::npos) << c.name << ": " << s.message();
-    if (c.code == Status::Code::kOk) EXPECT_EQ(g.designation, "6205-2RS");
+    if (c.code == Status::Code::kOk) {
+      EXPECT_EQ(g.designation, "6205-2RS");
+    }
   }
 }
 

@@ -26,6 +26,13 @@ struct BearingGeometry {
   bool IsValid(std::string* error) const;
   // γ = (d/D)·cos α, dimensionless.
   double Gamma() const;
+  // Every dimension equal (the designation is not compared).
+  bool SameGeometry(const BearingGeometry& o) const {
+    return num_balls == o.num_balls && ball_diameter_mm == o.ball_diameter_mm &&
+           pitch_diameter_mm == o.pitch_diameter_mm && contact_angle_rad == o.contact_angle_rad &&
+           bore_mm == o.bore_mm && outside_diameter_mm == o.outside_diameter_mm &&
+           width_mm == o.width_mm;
+  }
 };
 
 // Characteristic frequencies, Hz, for a fixed outer ring and a rotating shaft.

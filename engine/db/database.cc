@@ -73,13 +73,6 @@ void ReadJobRow(const Stmt& st, JobRecord* out) {
   out->updated_utc = st.Text(8);
 }
 
-bool SameGeometry(const BearingGeometry& a, const BearingGeometry& b) {
-  return a.num_balls == b.num_balls && a.ball_diameter_mm == b.ball_diameter_mm &&
-         a.pitch_diameter_mm == b.pitch_diameter_mm && a.contact_angle_rad == b.contact_angle_rad &&
-         a.bore_mm == b.bore_mm && a.outside_diameter_mm == b.outside_diameter_mm &&
-         a.width_mm == b.width_mm;
-}
-
 // Closes the handle when an Open fails half-way.
 struct HandleCloser {
   sqlite3* db;
@@ -327,7 +320,7 @@ Status Database::CreateBuild(const NewBuild& build, int64_t* build_id) {
       stored.bore_mm = find.Real(5);
       stored.outside_diameter_mm = find.Real(6);
       stored.width_mm = find.Real(7);
-      if (!SameGeometry(stored, build.bearing)) {
+      if (!stored.SameGeometry(build.bearing)) {
         return Status::InvalidArgument("bearing '" + build.bearing.designation +
                                        "' is already stored with a different geometry; give a "
                                        "custom geometry its own designation");

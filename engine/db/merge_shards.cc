@@ -25,26 +25,6 @@ std::string WholeVersion(const BuildInfo& b) {
   return b.version.substr(0, b.version.size() - suffix.size());
 }
 
-bool SameCodes(const RangeTable& a, const RangeTable& b) {
-  const auto& x = a.codes();
-  const auto& y = b.codes();
-  if (x.size() != y.size()) return false;
-  for (size_t i = 0; i < x.size(); ++i) {
-    if (x[i].code != y[i].code || x[i].lower_mm != y[i].lower_mm ||
-        x[i].upper_mm != y[i].upper_mm || x[i].upper_inclusive != y[i].upper_inclusive) {
-      return false;
-    }
-  }
-  return true;
-}
-
-bool SameBearing(const BearingGeometry& a, const BearingGeometry& b) {
-  return a.designation == b.designation && a.num_balls == b.num_balls &&
-         a.ball_diameter_mm == b.ball_diameter_mm && a.pitch_diameter_mm == b.pitch_diameter_mm &&
-         a.contact_angle_rad == b.contact_angle_rad && a.bore_mm == b.bore_mm &&
-         a.outside_diameter_mm == b.outside_diameter_mm && a.width_mm == b.width_mm;
-}
-
 Status ReadShard(const std::string& path, Shard* out) {
   DatabaseOptions o;
   o.create_if_missing = false;
@@ -105,8 +85,11 @@ Status CheckCompatible(const Shard& first, const Shard& s) {
     return differs("simulator parameters");
   }
   if (s.build.calibration_json != first.build.calibration_json) return differs("calibration");
-  if (!SameBearing(s.build.bearing, first.build.bearing)) return differs("bearing");
-  if (!SameCodes(s.range_table, first.range_table)) return differs("range table");
+  if (s.build.bearing.designation != first.build.bearing.designation ||
+      !s.build.bearing.SameGeometry(first.build.bearing)) {
+    return differs("bearing");
+  }
+  if (s.range_table.codes() != first.range_table.codes()) return differs("range table");
   if (s.conditions.size() != first.conditions.size()) return differs("condition list");
   for (size_t c = 0; c < s.conditions.size(); ++c) {
     if (s.conditions[c].shaft_speed_rpm != first.conditions[c].shaft_speed_rpm ||

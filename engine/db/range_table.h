@@ -17,6 +17,7 @@ struct RangeCode {
   double lower_mm = 0;  // defect width, mm
   double upper_mm = 0;  // defect width, mm
   bool upper_inclusive = false;
+  bool operator==(const RangeCode&) const = default;
 };
 
 // An ordered set of codes: code 0 (healthy) plus defect codes with contiguous,
