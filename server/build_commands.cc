@@ -141,10 +141,7 @@ int BuildShard(const std::vector<std::string>& args, const char* env_index, std:
 
   const std::string path = a.Get("out");
   // The version this run's build has in the file, so that a rerun finds it and resumes.
-  const std::string version =
-      gen.shard_count > 1
-          ? ShardedBuildVersion(spec) + ShardVersionSuffix(gen.shard_index, gen.shard_count)
-          : spec.version;
+  const std::string version = PlannedBuildVersion(spec, gen);
   GenerateResult result;
   Status s = WriteDatabaseFile(path, a.Has("force"), PartialFile::kResume, [&](Database* db) {
     BuildInfo info;

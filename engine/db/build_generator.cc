@@ -301,6 +301,11 @@ std::string ShardedBuildVersion(const BuildSpec& spec) {
   return spec.bearing + "-" + hex;
 }
 
+std::string PlannedBuildVersion(const BuildSpec& spec, const GeneratorOptions& options) {
+  if (options.shard_count <= 1) return spec.version;
+  return ShardedBuildVersion(spec) + ShardVersionSuffix(options.shard_index, options.shard_count);
+}
+
 std::string BuildSpec::ToJson() const {
   std::ostringstream o;
   o << "{\"bearing\":" << JsonString(bearing) << ",\"locations\":[";
@@ -371,13 +376,9 @@ Status StartBuild(Database* db, const BuildSpec& spec, const GeneratorOptions& o
   nb.range_table = spec.range_table;
   nb.shard_index = options.shard_index;
   nb.shard_count = options.shard_count;
-  const bool sharded = options.shard_count > 1;
-  const bool auto_version = spec.version.empty() && !sharded;
-  const std::string base =
-      sharded
-          ? ShardedBuildVersion(spec) + ShardVersionSuffix(options.shard_index, options.shard_count)
-      : auto_version ? nb.bearing.designation + "-" + CompactUtcNow()
-                     : spec.version;
+  const std::string planned = PlannedBuildVersion(spec, options);
+  const bool auto_version = planned.empty();
+  const std::string base = auto_version ? nb.bearing.designation + "-" + CompactUtcNow() : planned;
   Status s;
   for (int attempt = 0; attempt < 100; ++attempt) {
     nb.version = attempt == 0 ? base : base + "-" + std::to_string(attempt + 1);

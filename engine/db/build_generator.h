@@ -112,6 +112,11 @@ struct GeneratorOptions {
 // themselves are named "<version>.shard-<index>-of-<count>".
 std::string ShardedBuildVersion(const BuildSpec& spec);
 
+// The version the build of `spec` with options.shard_index/shard_count gets: the shard's name
+// for a sharded build, spec.version otherwise; empty when the spec leaves it to StartBuild
+// ("<bearing>-<UTC time>"). Lets a caller find that build again to resume it.
+std::string PlannedBuildVersion(const BuildSpec& spec, const GeneratorOptions& options);
+
 struct GenerateResult {
   int64_t build_id = 0;
   std::string version;
