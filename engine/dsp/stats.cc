@@ -1,5 +1,7 @@
 #include "engine/dsp/stats.h"
 
+#include <cmath>
+
 namespace bdx {
 
 double Mean(const double* x, size_t n) {
@@ -7,6 +9,14 @@ double Mean(const double* x, size_t n) {
   double s = 0.0;
   for (size_t i = 0; i < n; ++i) s += x[i];
   return s / static_cast<double>(n);
+}
+
+double StandardDeviation(const double* x, size_t n) {
+  if (n == 0) return 0.0;
+  const double mu = Mean(x, n);
+  double ss = 0.0;
+  for (size_t i = 0; i < n; ++i) ss += (x[i] - mu) * (x[i] - mu);
+  return std::sqrt(ss / static_cast<double>(n));
 }
 
 double Kurtosis(const double* x, size_t n) {

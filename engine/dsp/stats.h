@@ -7,6 +7,8 @@
 namespace bdx {
 
 double Mean(const double* x, size_t n);
+// Root-mean-square about the mean (population standard deviation); 0 when n == 0.
+double StandardDeviation(const double* x, size_t n);
 // Kurtosis E[(x − μ)⁴] / E[(x − μ)²]², 3 for a Gaussian, 1.5 for a sine; 0 when n < 2 or the
 // signal is constant.
 double Kurtosis(const double* x, size_t n);

@@ -7,6 +7,7 @@
 #include <string>
 
 #include "engine/dsp/fft.h"
+#include "engine/dsp/stats.h"
 
 namespace bdx {
 
@@ -144,14 +145,8 @@ Status CalibrateToHealthyRecording(const SimulationRequest& request,
   // fitted model's is taken as additive noise, in quadrature (healthy data only).
   std::vector<double> fitted;
   BDX_RETURN_IF_ERROR(SimulateAcceleration(sim, out->options, &fitted));
-  auto rms = [](const std::vector<double>& v) {
-    double m = 0, ss = 0;
-    for (double e : v) m += e / static_cast<double>(v.size());
-    for (double e : v) ss += (e - m) * (e - m);
-    return v.empty() ? 0.0 : std::sqrt(ss / static_cast<double>(v.size()));
-  };
-  out->measured_rms_g = rms(measured_g);
-  out->simulated_rms_g = rms(fitted);
+  out->measured_rms_g = StandardDeviation(measured_g.data(), measured_g.size());
+  out->simulated_rms_g = StandardDeviation(fitted.data(), fitted.size());
   out->noise_g_rms = std::sqrt(std::max(0.0, out->measured_rms_g * out->measured_rms_g -
                                                  out->simulated_rms_g * out->simulated_rms_g));
   return Status::Ok();
