@@ -123,21 +123,28 @@ class SizingSimulated : public ::testing::Test {
 std::shared_ptr<const Build>* SizingSimulated::build_ = nullptr;
 
 TEST_F(SizingSimulated, HeldOutWindowsAreLocatedAndSizedWithAnIntervalThatHoldsTheTruth) {
-  MatcherOptions one_row;
-  one_row.size_neighbours = 1;
-  const Matcher nearest(*build_, one_row), neighbours(*build_);
-  const std::vector<SizingFigures> f = Run({&nearest, &neighbours});
+  // The nearest row alone, the default (MatcherOptions().size_neighbours) and two other counts
+  // for comparison: the figures that chose the default are printed here.
+  const std::vector<int> counts = {1, 3, MatcherOptions().size_neighbours, 63};
+  std::vector<std::unique_ptr<Matcher>> matchers;
+  std::vector<const Matcher*> views;
+  for (int k : counts) {
+    MatcherOptions o;
+    o.size_neighbours = k;
+    matchers.push_back(std::make_unique<Matcher>(*build_, o));
+    views.push_back(matchers.back().get());
+  }
+  const std::vector<SizingFigures> f = Run(views);
   for (size_t i = 0; i < f.size(); ++i) {
     const SizingFigures& s = f[i];
     ASSERT_GT(s.located, 0);
     std::printf(
-        "%s: %d windows, located %.1f %%, range code %.1f %%, mean |width error| %.4f mm, "
-        "truth inside [low, high] %.1f %%\n",
-        i == 0 ? "nearest row" : "median of the size neighbours", s.windows,
-        100.0 * s.located / s.windows, 100.0 * s.code_right / s.located, s.abs_error_mm / s.located,
-        100.0 * s.inside / s.located);
+        "size from %d nearest row(s): %d windows, located %.1f %%, range code %.1f %%, mean "
+        "|width error| %.4f mm, truth inside [low, high] %.1f %%\n",
+        counts[i], s.windows, 100.0 * s.located / s.windows, 100.0 * s.code_right / s.located,
+        s.abs_error_mm / s.located, 100.0 * s.inside / s.located);
   }
-  const SizingFigures& d = f[1];  // the default matcher
+  const SizingFigures& d = f[2];  // the default matcher
   // Measured (this test's output): located 90.9 %, code 95.8 %, 0.019 mm, inside 96.7 %; the
   // nearest row alone: code 97.5 %, 0.020 mm, inside 0 %.
   EXPECT_GE(d.located, 0.85 * d.windows);

@@ -108,10 +108,10 @@ struct MatcherOptions {
   // Size (file comment, step 4c): how many nearest rows of the answered location the width is
   // the median of, 1..kMaxSizeNeighbours; 1 = the nearest row's width (the paper). 15 was
   // chosen on held-out simulated windows against the shipped database (new seeds, four
-  // speeds, 0.05–1.8 mm; tests/sizing_simulated_test.cc and a second seed set): the range
-  // code is as good as the nearest row's (96–99 % against 97.5 %), and the truth lies inside
-  // [width_low_mm, width_high_mm] in 93–97 % of windows (3 rows: 55 %, 63 rows: 100 % but
-  // wider).
+  // speeds, 0.05–1.8 mm; tests/sizing_simulated_test.cc prints the figures): range code
+  // 95.8 % against 97.5 % for the nearest row, mean width error 0.019 against 0.020 mm, and the
+  // truth inside [width_low_mm, width_high_mm] in 96.7 % of windows (3 rows: 55.8 %; 63 rows:
+  // 100 %, but a wider interval and a 0.023 mm error).
   int size_neighbours = 15;
   static constexpr int kMaxSizeNeighbours = 256;
   bool IsValid(std::string* error) const;
