@@ -11,6 +11,7 @@
 
 #include "engine/db/build.h"
 #include "engine/db/matcher.h"
+#include "server/log_safe.h"
 
 namespace bdx {
 namespace {
@@ -27,7 +28,7 @@ std::string Lower(std::string s) {
   return s;
 }
 
-bool DeadlinePassed(const grpc::ServerContext* context) {
+bool DeadlinePassed(const grpc::ServerContextBase* context) {
   return context->deadline() <= std::chrono::system_clock::now();
 }
 
@@ -45,20 +46,6 @@ pb::Location ToProto(Location loc) {
   return pb::LOCATION_UNSPECIFIED;
 }
 
-// One line per RPC: method, peer, status, latency, database version.
-void LogRpc(const char* method, const grpc::ServerContext* context, const grpc::Status& status,
-            double latency_ms, const std::string& db_version, const std::string& extra = "") {
-  const std::string code = GrpcCodeName(status.error_code());
-  if (status.ok()) {
-    spdlog::info("rpc={} peer={} code={} latency_ms={:.2f} db={}{}", method, context->peer(), code,
-                 latency_ms, db_version.empty() ? "-" : db_version, extra);
-  } else {
-    spdlog::warn("rpc={} peer={} code={} latency_ms={:.2f} db={}{} error=\"{}\"", method,
-                 context->peer(), code, latency_ms, db_version.empty() ? "-" : db_version, extra,
-                 status.error_message());
-  }
-}
-
 // RAII in-flight gauge.
 class InFlight {
  public:
@@ -71,140 +58,33 @@ class InFlight {
 
 }  // namespace
 
-grpc::Status ToGrpcStatus(const Status& s) {
-  using C = Status::Code;
-  grpc::StatusCode code = grpc::StatusCode::UNKNOWN;
-  switch (s.code()) {
-    case C::kOk:
-      return grpc::Status::OK;
-    case C::kInvalidArgument:
-      code = grpc::StatusCode::INVALID_ARGUMENT;
-      break;
-    case C::kNotFound:
-      code = grpc::StatusCode::NOT_FOUND;
-      break;
-    case C::kFailedPrecondition:
-      code = grpc::StatusCode::FAILED_PRECONDITION;
-      break;
-    case C::kIoError:
-      code = grpc::StatusCode::UNAVAILABLE;
-      break;
-    case C::kCorruption:
-      code = grpc::StatusCode::DATA_LOSS;
-      break;
-    case C::kResourceExhausted:
-      code = grpc::StatusCode::RESOURCE_EXHAUSTED;
-      break;
-    case C::kCancelled:
-      code = grpc::StatusCode::CANCELLED;
-      break;
-    case C::kUnimplemented:
-      code = grpc::StatusCode::UNIMPLEMENTED;
-      break;
-    case C::kInternal:
-      code = grpc::StatusCode::INTERNAL;
-      break;
+void DiagnosisService::LogRpc(const char* method, const grpc::ServerContextBase* context,
+                              const grpc::Status& status, double latency_ms,
+                              const std::string& db_version, const std::string& extra) {
+  const std::string code = GrpcCodeName(status.error_code());
+  const std::string db = db_version.empty() ? "-" : LogSafe(db_version);
+  if (status.ok()) {
+    // Per-request success lines are debug: at info a busy server would log every window.
+    spdlog::debug("rpc={} peer={} code={} latency_ms={:.2f} db={}{}", method,
+                  LogSafe(context->peer()), code, latency_ms, db, extra);
+  } else {
+    spdlog::warn("rpc={} peer={} code={} latency_ms={:.2f} db={}{} error=\"{}\"", method,
+                 LogSafe(context->peer()), code, latency_ms, db, extra,
+                 LogSafe(status.error_message(), 1024));
   }
-  return grpc::Status(code, s.message());
-}
-
-std::string GrpcCodeName(grpc::StatusCode code) {
-  switch (code) {
-    case grpc::StatusCode::OK:
-      return "OK";
-    case grpc::StatusCode::CANCELLED:
-      return "CANCELLED";
-    case grpc::StatusCode::UNKNOWN:
-      return "UNKNOWN";
-    case grpc::StatusCode::INVALID_ARGUMENT:
-      return "INVALID_ARGUMENT";
-    case grpc::StatusCode::DEADLINE_EXCEEDED:
-      return "DEADLINE_EXCEEDED";
-    case grpc::StatusCode::NOT_FOUND:
-      return "NOT_FOUND";
-    case grpc::StatusCode::ALREADY_EXISTS:
-      return "ALREADY_EXISTS";
-    case grpc::StatusCode::PERMISSION_DENIED:
-      return "PERMISSION_DENIED";
-    case grpc::StatusCode::UNAUTHENTICATED:
-      return "UNAUTHENTICATED";
-    case grpc::StatusCode::RESOURCE_EXHAUSTED:
-      return "RESOURCE_EXHAUSTED";
-    case grpc::StatusCode::FAILED_PRECONDITION:
-      return "FAILED_PRECONDITION";
-    case grpc::StatusCode::ABORTED:
-      return "ABORTED";
-    case grpc::StatusCode::OUT_OF_RANGE:
-      return "OUT_OF_RANGE";
-    case grpc::StatusCode::UNIMPLEMENTED:
-      return "UNIMPLEMENTED";
-    case grpc::StatusCode::INTERNAL:
-      return "INTERNAL";
-    case grpc::StatusCode::UNAVAILABLE:
-      return "UNAVAILABLE";
-    case grpc::StatusCode::DATA_LOSS:
-      return "DATA_LOSS";
-    default:
-      return "CODE_" + std::to_string(static_cast<int>(code));
-  }
-}
-
-bool ConstantTimeEquals(std::string_view given, std::string_view secret) {
-  if (secret.empty()) return given.empty();
-  size_t diff = given.size() ^ secret.size();
-  // Every byte of `given` is looked at, against the secret repeated: no early exit.
-  for (size_t i = 0; i < given.size(); ++i) {
-    diff |= static_cast<unsigned char>(given[i]) ^
-            static_cast<unsigned char>(secret[i % secret.size()]);
-  }
-  return diff == 0;
-}
-
-grpc::Status CheckBearerToken(const grpc::ServerContext* context,
-                              const std::vector<std::string>& accepted,
-                              const std::string& service) {
-  bool required = false;
-  for (const std::string& t : accepted) required |= !t.empty();
-  if (!required) return grpc::Status::OK;
-  const auto& md = context->client_metadata();
-  auto it = md.find("authorization");
-  if (it == md.end()) {
-    return grpc::Status(grpc::StatusCode::UNAUTHENTICATED,
-                        service + " needs the metadata 'authorization: Bearer <token>'");
-  }
-  const std::string_view value(it->second.data(), it->second.size());
-  constexpr std::string_view kPrefix = "Bearer ";
-  if (value.substr(0, kPrefix.size()) != kPrefix) {
-    return grpc::Status(grpc::StatusCode::UNAUTHENTICATED,
-                        "authorization metadata must be 'Bearer <token>'");
-  }
-  const std::string_view given = value.substr(kPrefix.size());
-  bool match = false;
-  for (const std::string& t : accepted) {
-    if (!t.empty()) match |= ConstantTimeEquals(given, t);  // no short cut: compare them all
-  }
-  if (!match) {
-    return grpc::Status(grpc::StatusCode::PERMISSION_DENIED, "wrong token for " + service);
-  }
-  return grpc::Status::OK;
-}
-
-bool TokenBucket::TryTake(Clock::time_point now) {
-  if (now > last_) {
-    tokens_ = std::min(burst_,
-                       tokens_ + rate_per_s_ * std::chrono::duration<double>(now - last_).count());
-    last_ = now;
-  }
-  if (tokens_ < 1) return false;
-  tokens_ -= 1;
-  return true;
 }
 
 DiagnosisService::DiagnosisService(DatabaseRegistry* registry, ExtractorPool* pool,
                                    ServerMetrics* metrics, DiagnosisServiceOptions options)
-    : registry_(registry), pool_(pool), metrics_(metrics), options_(std::move(options)) {}
+    : registry_(registry),
+      pool_(pool),
+      metrics_(metrics),
+      options_(std::move(options)),
+      streams_(std::make_unique<StreamHub>(this, options_.streams)) {}
 
-grpc::Status DiagnosisService::Authorize(grpc::ServerContext* context, const char* method) {
+DiagnosisService::~DiagnosisService() { streams_->Shutdown(); }
+
+grpc::Status DiagnosisService::Authorize(grpc::ServerContextBase* context, const char* method) {
   grpc::Status auth = CheckBearerToken(context, options_.tokens, "Diagnosis");
   if (!auth.ok()) {
     metrics_->Record(method, GrpcCodeName(auth.error_code()), 0);
@@ -213,7 +93,7 @@ grpc::Status DiagnosisService::Authorize(grpc::ServerContext* context, const cha
   return auth;
 }
 
-grpc::Status DiagnosisService::DiagnoseOne(grpc::ServerContext* context,
+grpc::Status DiagnosisService::DiagnoseOne(grpc::ServerContextBase* context,
                                            const pb::DiagnoseRequest& request,
                                            pb::DiagnoseResponse* response) {
   const Clock::time_point start = Clock::now();
@@ -364,63 +244,16 @@ grpc::Status DiagnosisService::Diagnose(grpc::ServerContext* context,
   const double ms = MsSince(start);
   metrics_->Record("Diagnose", GrpcCodeName(status.error_code()), ms / 1000.0);
   LogRpc("Diagnose", context, status, ms, response->database_version(),
-         request->window().asset_id().empty() ? "" : " asset=" + request->window().asset_id());
+         request->window().asset_id().empty()
+             ? ""
+             : " asset=\"" + LogSafe(request->window().asset_id()) + "\"");
   if (!status.ok()) response->Clear();
   return status;
 }
 
-grpc::Status DiagnosisService::DiagnoseStream(
-    grpc::ServerContext* context,
-    grpc::ServerReaderWriter<pb::DiagnoseResponse, pb::DiagnoseRequest>* stream) {
-  if (grpc::Status auth = Authorize(context, "DiagnoseStream"); !auth.ok()) return auth;
-  InFlight in_flight(metrics_);
-  const Clock::time_point start = Clock::now();
-  pb::DiagnoseRequest request;
-  int64_t windows = 0, errors = 0;
-  std::string last_version;
-  grpc::Status final_status = grpc::Status::OK;
-  const double rate = options_.max_stream_windows_per_s;
-  TokenBucket bucket(rate, std::max(1.0, rate), start);
-  while (stream->Read(&request)) {
-    const Clock::time_point t0 = Clock::now();
-    // Cheap windows (bad ones are answered in microseconds) must not let one stream flood
-    // the server: past the rate the stream ends, before any work on this window.
-    if (rate > 0 && !bucket.TryTake(t0)) {
-      std::ostringstream msg;
-      msg << "DiagnoseStream sent windows faster than the server's limit of " << rate
-          << " windows/s (--max-stream-windows-per-s); slow down or open more streams";
-      final_status = grpc::Status(grpc::StatusCode::RESOURCE_EXHAUSTED, msg.str());
-      metrics_->Record("DiagnoseStream", GrpcCodeName(final_status.error_code()), 0);
-      break;
-    }
-    pb::DiagnoseResponse response;
-    grpc::Status s = DiagnoseOne(context, request, &response);
-    metrics_->Record("DiagnoseStream", GrpcCodeName(s.error_code()), MsSince(t0) / 1000.0);
-    ++windows;
-    if (!s.ok()) {
-      ++errors;
-      // Problems of the stream itself end it; a bad window only marks its response.
-      if (s.error_code() == grpc::StatusCode::DEADLINE_EXCEEDED ||
-          s.error_code() == grpc::StatusCode::CANCELLED ||
-          s.error_code() == grpc::StatusCode::UNAVAILABLE) {
-        final_status = s;
-        break;
-      }
-      response.Clear();
-      response.set_sequence(request.sequence());
-      response.set_error_code(static_cast<int>(s.error_code()));
-      response.set_error_message(s.error_message());
-    } else {
-      last_version = response.database_version();
-    }
-    if (!stream->Write(response)) {
-      final_status = grpc::Status(grpc::StatusCode::CANCELLED, "client went away");
-      break;
-    }
-  }
-  LogRpc("DiagnoseStream", context, final_status, MsSince(start), last_version,
-         " windows=" + std::to_string(windows) + " window_errors=" + std::to_string(errors));
-  return final_status;
+grpc::ServerBidiReactor<pb::DiagnoseRequest, pb::DiagnoseResponse>*
+DiagnosisService::DiagnoseStream(grpc::CallbackServerContext* context) {
+  return streams_->Open(context);
 }
 
 Status DiagnosisService::FillStatus(const BuildInfo& info, pb::DatabaseStatus* out) {
@@ -511,17 +344,32 @@ grpc::Status DiagnosisService::GetDatabaseStatus(grpc::ServerContext* context,
   return status;
 }
 
+grpc::Status DatabaseAdminService::Authorize(const grpc::ServerContext* context) const {
+  switch (access_) {
+    case AdminAccess::kOpen:
+      return grpc::Status::OK;
+    case AdminAccess::kToken:
+      return CheckBearerToken(context, admin_tokens_, "DatabaseAdmin");
+    case AdminAccess::kDisabled:
+      break;
+  }
+  return grpc::Status(grpc::StatusCode::PERMISSION_DENIED,
+                      "DatabaseAdmin is disabled: diagd was started with --read-token-file but "
+                      "without --admin-token-file; restart it with an admin token to manage "
+                      "the database");
+}
+
 grpc::Status DatabaseAdminService::Finish(grpc::ServerContext* context, const char* method,
                                           const grpc::Status& status, const std::string& job_id) {
   metrics_->Record(method, GrpcCodeName(status.error_code()), 0);
-  LogRpc(method, context, status, 0, job_id.empty() ? "" : "job " + job_id);
+  DiagnosisService::LogRpc(method, context, status, 0, job_id.empty() ? "" : "job " + job_id);
   return status;
 }
 
 grpc::Status DatabaseAdminService::StartRegeneration(grpc::ServerContext* context,
                                                      const pb::StartRegenerationRequest* request,
                                                      pb::Job* response) {
-  if (grpc::Status auth = CheckBearerToken(context, admin_tokens_, "DatabaseAdmin"); !auth.ok())
+  if (grpc::Status auth = Authorize(context); !auth.ok())
     return Finish(context, "StartRegeneration", auth, "");
   grpc::Status status = ToGrpcStatus(jobs_->Start(*request, response));
   return Finish(context, "StartRegeneration", status, response->id());
@@ -529,7 +377,7 @@ grpc::Status DatabaseAdminService::StartRegeneration(grpc::ServerContext* contex
 
 grpc::Status DatabaseAdminService::GetJob(grpc::ServerContext* context,
                                           const pb::GetJobRequest* request, pb::Job* response) {
-  if (grpc::Status auth = CheckBearerToken(context, admin_tokens_, "DatabaseAdmin"); !auth.ok())
+  if (grpc::Status auth = Authorize(context); !auth.ok())
     return Finish(context, "GetJob", auth, "");
   return Finish(context, "GetJob", ToGrpcStatus(jobs_->Get(request->id(), response)),
                 request->id());
@@ -538,7 +386,7 @@ grpc::Status DatabaseAdminService::GetJob(grpc::ServerContext* context,
 grpc::Status DatabaseAdminService::ListJobs(grpc::ServerContext* context,
                                             const pb::ListJobsRequest*,
                                             pb::ListJobsResponse* response) {
-  if (grpc::Status auth = CheckBearerToken(context, admin_tokens_, "DatabaseAdmin"); !auth.ok())
+  if (grpc::Status auth = Authorize(context); !auth.ok())
     return Finish(context, "ListJobs", auth, "");
   std::vector<pb::Job> jobs;
   grpc::Status status = ToGrpcStatus(jobs_->List(&jobs));
@@ -549,7 +397,7 @@ grpc::Status DatabaseAdminService::ListJobs(grpc::ServerContext* context,
 grpc::Status DatabaseAdminService::WatchJob(grpc::ServerContext* context,
                                             const pb::WatchJobRequest* request,
                                             grpc::ServerWriter<pb::Job>* writer) {
-  if (grpc::Status auth = CheckBearerToken(context, admin_tokens_, "DatabaseAdmin"); !auth.ok())
+  if (grpc::Status auth = Authorize(context); !auth.ok())
     return Finish(context, "WatchJob", auth, "");
   uint64_t seq = 0, written = 0;
   while (!context->IsCancelled()) {
@@ -573,7 +421,7 @@ grpc::Status DatabaseAdminService::WatchJob(grpc::ServerContext* context,
 grpc::Status DatabaseAdminService::CancelJob(grpc::ServerContext* context,
                                              const pb::CancelJobRequest* request,
                                              pb::Job* response) {
-  if (grpc::Status auth = CheckBearerToken(context, admin_tokens_, "DatabaseAdmin"); !auth.ok())
+  if (grpc::Status auth = Authorize(context); !auth.ok())
     return Finish(context, "CancelJob", auth, "");
   return Finish(context, "CancelJob", ToGrpcStatus(jobs_->Cancel(request->id(), response)),
                 request->id());

@@ -6,6 +6,7 @@
 #include <cstdlib>
 
 #include "engine/sim/simulate.h"
+#include "server/log_safe.h"
 #include "server/regeneration_request.h"
 
 namespace bdx {
@@ -111,7 +112,8 @@ Status JobManager::ParseId(const std::string& id, int64_t* out) const {
 void JobManager::Persist(Live* live) {
   const JobRecord& r = live->record;
   Status s = db_->UpdateJob(r.id, r.state, r.progress_done, r.progress_total, r.error);
-  if (!s.ok()) spdlog::error("job {}: cannot persist its state: {}", r.id, s.ToString());
+  if (!s.ok())
+    spdlog::error("job {}: cannot persist its state: {}", r.id, LogSafe(s.ToString(), 1024));
   JobRecord stored;
   if (db_->GetJob(r.id, &stored).ok()) live->record.updated_utc = stored.updated_utc;
   ++live->seq;
@@ -178,7 +180,8 @@ Status JobManager::Start(const pb::StartRegenerationRequest& request, pb::Job* j
   live->request = r;
   live->spec = spec;
   Persist(live.get());
-  spdlog::info("job {}: regeneration of {} ({} rows) started", id, spec.bearing, spec.RowCount());
+  spdlog::info("job {}: regeneration of {} ({} rows) started", id, LogSafe(spec.bearing),
+               spec.RowCount());
   Launch(live);
   return Describe(id, job);
 }
@@ -197,7 +200,7 @@ Status JobManager::Recover() {
     if (!s.ok()) {
       live->record.state = JobState::kFailed;
       live->record.error = "cannot resume after a restart: " + s.ToString();
-      spdlog::error("job {}: {}", record.id, live->record.error);
+      spdlog::error("job {}: {}", record.id, LogSafe(live->record.error, 1024));
       live_[record.id] = live;
       Persist(live.get());
       continue;
@@ -279,7 +282,7 @@ void JobManager::Run(std::shared_ptr<Live> live) {
     live->record.state = JobState::kSucceeded;
     live->record.progress_done = live->record.progress_total;
     live->record.error.clear();
-    spdlog::info("job {}: build {} complete and active", id, live->version);
+    spdlog::info("job {}: build {} complete and active", id, LogSafe(live->version));
   } else if (s.code() == Status::Code::kCancelled && live->cancel) {
     live->record.state = JobState::kCancelled;
     live->record.error = "cancelled by CancelJob";
@@ -288,7 +291,7 @@ void JobManager::Run(std::shared_ptr<Live> live) {
   } else {
     live->record.state = JobState::kFailed;
     live->record.error = s.ToString();
-    spdlog::error("job {}: failed: {}", id, live->record.error);
+    spdlog::error("job {}: failed: {}", id, LogSafe(live->record.error, 1024));
   }
   live->eta_s = 0;
   Persist(live.get());

@@ -81,6 +81,10 @@ Status SetOption(const std::string& name, const std::string& value, const std::s
     o->read_token_file = value;
   } else if (name == "max-stream-windows-per-s") {
     if (!ParseDouble(value, &o->max_stream_windows_per_s)) return bad("a number of windows/s");
+  } else if (name == "max-streams") {
+    if (!ParseInt(value, &o->max_streams)) return bad("an integer");
+  } else if (name == "stream-idle-timeout-s") {
+    if (!ParseDouble(value, &o->stream_idle_timeout_s)) return bad("a number of seconds");
   } else if (name == "tls-cert") {
     o->tls_cert = value;
   } else if (name == "tls-key") {
@@ -127,12 +131,19 @@ const std::vector<FlagInfo>& ServerFlags() {
       {"min-window-s", "S", "shortest window accepted, s [0.1]"},
       {"max-stream-windows-per-s", "R",
        "windows/s one DiagnoseStream may send; faster gets RESOURCE_EXHAUSTED; 0: off [1000]"},
+      {"max-streams", "N",
+       "DiagnoseStreams open at once (an idle one holds no thread); more get "
+       "RESOURCE_EXHAUSTED [1000]"},
+      {"stream-idle-timeout-s", "S",
+       "close a DiagnoseStream that sends no window for S s (DEADLINE_EXCEEDED); 0: never [300]"},
       {"log-level", "LEVEL", "trace|debug|info|warn|error|critical|off [info]"},
       {"metrics-listen", "HOST:PORT", "Prometheus /metrics endpoint; empty: off"},
       {"port-file", "PATH", "write the bound gRPC port here once serving"},
-      {"admin-token-file", "PATH", "DatabaseAdmin calls need 'authorization: Bearer <token>'"},
+      {"admin-token-file", "PATH",
+       "DatabaseAdmin calls need 'authorization: Bearer <token>' (file mode 0600)"},
       {"read-token-file", "PATH",
-       "Diagnosis calls need 'authorization: Bearer <token>' (this or the admin token)"},
+       "Diagnosis calls need 'authorization: Bearer <token>' (this or the admin token); "
+       "without --admin-token-file, DatabaseAdmin is then disabled (PERMISSION_DENIED)"},
       {"tls-cert", "PEM", "server certificate chain; with --tls-key turns TLS on"},
       {"tls-key", "PEM", "server private key"},
       {"tls-client-ca", "PEM", "require client certificates signed by this CA (mTLS)"},
@@ -174,6 +185,10 @@ bool ServerOptions::IsValid(std::string* error) const {
   if (!(shutdown_grace_s >= 0)) return fail("--shutdown-grace-s must be >= 0");
   if (!(max_stream_windows_per_s >= 0) || max_stream_windows_per_s > 1e9)
     return fail("--max-stream-windows-per-s must be in [0, 1e9] (0: off)");
+  if (max_streams < 1 || max_streams > 1000000)
+    return fail("--max-streams must be in [1, 1000000], got " + std::to_string(max_streams));
+  if (!(stream_idle_timeout_s >= 0) || stream_idle_timeout_s > 86400)
+    return fail("--stream-idle-timeout-s must be in [0, 86400] (0: never)");
   if (tls_cert.empty() != tls_key.empty())
     return fail("--tls-cert and --tls-key must be given together");
   if (!tls_client_ca.empty() && tls_cert.empty())

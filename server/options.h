@@ -49,10 +49,18 @@ struct ServerOptions {
   // File holding the Diagnosis bearer token; when set, every Diagnosis call needs
   // "authorization: Bearer <token>" with this token or the admin token (missing:
   // UNAUTHENTICATED, wrong: PERMISSION_DENIED). Health and reflection stay open. Empty: open.
+  // Set without admin_token_file, DatabaseAdmin is disabled (every call PERMISSION_DENIED):
+  // configuring read access never leaves the database's management open.
   std::string read_token_file;
   // Windows one DiagnoseStream may send per second (a token bucket holding one second's worth);
   // faster ends the stream with RESOURCE_EXHAUSTED. 0: no limit.
   double max_stream_windows_per_s = 1000;
+  // DiagnoseStreams open at once; one more is refused RESOURCE_EXHAUSTED. An idle stream
+  // holds no thread (gRPC's callback API), only its buffers.
+  int max_streams = 1000;
+  // A DiagnoseStream that sends no window for this long is closed with DEADLINE_EXCEEDED, s.
+  // 0: never.
+  double stream_idle_timeout_s = 300;
   // PEM server certificate chain and private key: both set turns TLS on.
   std::string tls_cert;
   std::string tls_key;

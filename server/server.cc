@@ -13,6 +13,7 @@
 #include <sstream>
 
 #include "engine/db/build_generator.h"
+#include "server/auth.h"
 #include "server/database_registry.h"
 #include "server/diagnosis_service.h"
 #include "server/extractor_pool.h"
@@ -29,19 +30,36 @@ const char* DiagdVersion() { return BDX_VERSION; }
 
 namespace {
 
-// Reads a whole (small) file: a PEM file, or a token file (trailing whitespace dropped).
-// InvalidArgument naming the flag when unreadable or empty.
-Status ReadSecretFile(const std::string& path, const std::string& flag, std::string* out) {
+// Reads a whole (small) PEM file. InvalidArgument naming the flag when unreadable or empty.
+Status ReadPemFile(const std::string& path, const std::string& flag, std::string* out) {
   std::ifstream in(path, std::ios::binary);
   if (!in) return Status::InvalidArgument(flag + " " + path + ": cannot read");
   std::ostringstream ss;
   ss << in.rdbuf();
   *out = ss.str();
-  if (flag == "--admin-token-file" || flag == "--read-token-file") {
-    while (!out->empty() && std::isspace(static_cast<unsigned char>(out->back()))) out->pop_back();
-  }
   if (out->empty()) return Status::InvalidArgument(flag + " " + path + ": file is empty");
   return Status::Ok();
+}
+
+// A token file's token; a warning is logged when other users may read the file.
+Status LoadToken(const std::string& path, const std::string& flag, std::string* token) {
+  if (path.empty()) return Status::Ok();
+  std::string warning;
+  BDX_RETURN_IF_ERROR(ReadTokenFile(path, flag, token, &warning));
+  if (!warning.empty()) spdlog::warn("{}", warning);
+  return Status::Ok();
+}
+
+const char* AdminAccessName(AdminAccess access) {
+  switch (access) {
+    case AdminAccess::kOpen:
+      return "open (no token configured)";
+    case AdminAccess::kToken:
+      return "admin token";
+    case AdminAccess::kDisabled:
+      return "disabled (read token without an admin token)";
+  }
+  return "?";
 }
 
 // Services with their own health entry (besides the overall "" one).
@@ -86,17 +104,17 @@ Status DiagServer::Start(const ServerOptions& options) {
   pool_ = std::make_unique<ExtractorPool>(options.threads, options.max_queue, features);
 
   std::string admin_token, read_token;
-  if (!options.admin_token_file.empty()) {
-    BDX_RETURN_IF_ERROR(
-        ReadSecretFile(options.admin_token_file, "--admin-token-file", &admin_token));
-  }
-  if (!options.read_token_file.empty()) {
-    BDX_RETURN_IF_ERROR(ReadSecretFile(options.read_token_file, "--read-token-file", &read_token));
-  }
+  BDX_RETURN_IF_ERROR(LoadToken(options.admin_token_file, "--admin-token-file", &admin_token));
+  BDX_RETURN_IF_ERROR(LoadToken(options.read_token_file, "--read-token-file", &read_token));
+  const AdminAccess admin_access = AdminAccessFor(admin_token, read_token);
   DiagnosisServiceOptions diagnosis_options;
   diagnosis_options.limits.min_duration_s = options.min_window_s;
   diagnosis_options.limits.max_duration_s = options.max_window_s;
-  diagnosis_options.max_stream_windows_per_s = options.max_stream_windows_per_s;
+  diagnosis_options.streams.max_streams = options.max_streams;
+  diagnosis_options.streams.idle_timeout_s = options.stream_idle_timeout_s;
+  diagnosis_options.streams.max_windows_per_s = options.max_stream_windows_per_s;
+  diagnosis_options.streams.threads = 2 * options.threads;
+  if (!diagnosis_options.streams.IsValid(&error)) return Status::InvalidArgument(error);
   // An operator's admin token works everywhere: it reads too.
   if (!read_token.empty()) diagnosis_options.tokens = {read_token, admin_token};
   diagnosis_ = std::make_unique<DiagnosisService>(registry_.get(), pool_.get(), metrics_.get(),
@@ -111,17 +129,18 @@ Status DiagServer::Start(const ServerOptions& options) {
                                          if (Status r = Reload(); !r.ok())
                                            spdlog::error("reload after a job: {}", r.ToString());
                                        });
-  admin_ = std::make_unique<DatabaseAdminService>(jobs_.get(), metrics_.get(), admin_token);
+  admin_ = std::make_unique<DatabaseAdminService>(jobs_.get(), metrics_.get(), admin_access,
+                                                  admin_token);
   std::shared_ptr<grpc::ServerCredentials> credentials = grpc::InsecureServerCredentials();
   if (!options.tls_cert.empty()) {
     grpc::SslServerCredentialsOptions ssl;
     grpc::SslServerCredentialsOptions::PemKeyCertPair pair;
-    BDX_RETURN_IF_ERROR(ReadSecretFile(options.tls_cert, "--tls-cert", &pair.cert_chain));
-    BDX_RETURN_IF_ERROR(ReadSecretFile(options.tls_key, "--tls-key", &pair.private_key));
+    BDX_RETURN_IF_ERROR(ReadPemFile(options.tls_cert, "--tls-cert", &pair.cert_chain));
+    BDX_RETURN_IF_ERROR(ReadPemFile(options.tls_key, "--tls-key", &pair.private_key));
     ssl.pem_key_cert_pairs.push_back(pair);
     if (!options.tls_client_ca.empty()) {
       BDX_RETURN_IF_ERROR(
-          ReadSecretFile(options.tls_client_ca, "--tls-client-ca", &ssl.pem_root_certs));
+          ReadPemFile(options.tls_client_ca, "--tls-client-ca", &ssl.pem_root_certs));
       ssl.client_certificate_request = GRPC_SSL_REQUEST_AND_REQUIRE_CLIENT_CERTIFICATE_AND_VERIFY;
     }
     credentials = grpc::SslServerCredentials(ssl);
@@ -131,12 +150,15 @@ Status DiagServer::Start(const ServerOptions& options) {
   grpc::reflection::InitProtoReflectionServerBuilderPlugin();
   grpc::ServerBuilder builder;
   builder.AddListeningPort(options.listen, credentials, &port_);
+  // gRPC sets SO_REUSEPORT by default on Linux: a second diagd on the same port would start
+  // and share it, and clients would alternate between two databases. Refuse instead.
+  builder.AddChannelArgument(GRPC_ARG_ALLOW_REUSEPORT, 0);
   const int max_bytes = options.max_message_mb * 1024 * 1024;
   builder.SetMaxReceiveMessageSize(max_bytes);
   builder.SetMaxSendMessageSize(max_bytes);
   // Each sync RPC holds a thread while it waits for a worker: room for the workers, the
   // queue, and a few cheap RPCs (health, status) on top. Past that gRPC itself answers
-  // RESOURCE_EXHAUSTED.
+  // RESOURCE_EXHAUSTED. DiagnoseStream is on the callback API and takes none of these.
   grpc::ResourceQuota quota("diagd");
   quota.SetMaxThreads(options.threads + options.max_queue + 16);
   builder.SetResourceQuota(quota);
@@ -146,7 +168,8 @@ Status DiagServer::Start(const ServerOptions& options) {
   if (!server_ || port_ == 0) {
     server_.reset();
     return Status::InvalidArgument("--listen " + options.listen +
-                                   ": cannot listen (address in use or malformed?)");
+                                   ": cannot listen: address in use (another diagd?) or "
+                                   "malformed");
   }
   {
     std::lock_guard<std::mutex> lock(reload_mu_);
@@ -156,11 +179,15 @@ Status DiagServer::Start(const ServerOptions& options) {
     spdlog::error("resuming the regeneration jobs failed: {}", r.ToString());
   }
   spdlog::info(
-      "diagd {} serving on {} (port {}{}{}), db {}, {} workers, queue {}, admin token {}, read "
-      "token {}",
+      "diagd {} serving on {} (port {}{}{}), db {}, {} workers, queue {}, streams <= {}, "
+      "DatabaseAdmin {}, read token {}",
       DiagdVersion(), options.listen, port_, options.tls_cert.empty() ? "" : ", TLS",
       options.tls_client_ca.empty() ? "" : " + client certificates", options.db, options.threads,
-      options.max_queue, admin_token.empty() ? "off" : "on", read_token.empty() ? "off" : "on");
+      options.max_queue, options.max_streams, AdminAccessName(admin_access),
+      read_token.empty() ? "off" : "on");
+  if (admin_access == AdminAccess::kDisabled) {
+    spdlog::warn("DatabaseAdmin is disabled: --read-token-file is set without --admin-token-file");
+  }
   return Status::Ok();
 }
 
@@ -207,6 +234,7 @@ void DiagServer::Shutdown(double grace_s) {
   server_->Shutdown(deadline);  // waits for in-flight RPCs until the deadline, then cancels
   pool_->Shutdown();
   server_->Wait();
+  diagnosis_->Shutdown();  // the stream threads, once every call has ended
   spdlog::info("shutdown complete");
 }
 

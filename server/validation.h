@@ -7,17 +7,19 @@
 #include <string>
 
 #include "engine/core/bearing.h"
+#include "engine/core/limits.h"
 #include "engine/core/status.h"
 
 namespace bdx {
 
 struct WindowLimits {
-  double min_duration_s = 0.1;         // shorter windows cannot resolve the fault lines
-  double max_duration_s = 10.0;        // protects memory and latency
-  double min_sample_rate_hz = 1000;    // below this the fault band (kHz) is gone
-  double max_sample_rate_hz = 200000;  // above any accelerometer front end we expect
-  double min_shaft_speed_rpm = 30;     // slower: too few shaft turns per window
-  double max_shaft_speed_rpm = 30000;  // faster than any catalog ball bearing runs
+  double min_duration_s = 0.1;   // shorter windows cannot resolve the fault lines
+  double max_duration_s = 10.0;  // protects memory and latency
+  // Rate and speed ranges: engine/core/limits.h.
+  double min_sample_rate_hz = limits::kMinSampleRateHz;
+  double max_sample_rate_hz = limits::kMaxSampleRateHz;
+  double min_shaft_speed_rpm = limits::kMinShaftSpeedRpm;
+  double max_shaft_speed_rpm = limits::kMaxShaftSpeedRpm;
   bool IsValid(std::string* error) const;
 };
 

@@ -146,7 +146,7 @@ class NginxProcess {
   std::string log_;
 };
 
-// How many Diagnose calls diagd logged (one "rpc=Diagnose" line per call at info level).
+// How many Diagnose calls diagd logged (one "rpc=Diagnose" line per call at debug level).
 int DiagnoseCalls(const DiagdProcess& d) {
   const std::string log = d.Log();
   int n = 0;
@@ -167,10 +167,10 @@ TEST(DeployNginx, LoadBalancerSpreadsDiagnoseAndSurvivesTheLossOfOneReplica) {
   ASSERT_TRUE(MakeTestDatabase(db_b).ok());
   DiagdProcess a, b;
   std::string error;
-  ASSERT_TRUE(a.Start(BDX_DIAGD_PATH, {"--db", db_a, "--threads", "1", "--log-level", "info"},
+  ASSERT_TRUE(a.Start(BDX_DIAGD_PATH, {"--db", db_a, "--threads", "1", "--log-level", "debug"},
                       dir.path(), &error))
       << error;
-  ASSERT_TRUE(b.Start(BDX_DIAGD_PATH, {"--db", db_b, "--threads", "1", "--log-level", "info"},
+  ASSERT_TRUE(b.Start(BDX_DIAGD_PATH, {"--db", db_b, "--threads", "1", "--log-level", "debug"},
                       dir.path(), &error))
       << error;
   const int lb_port = FreeLoopbackPort();

@@ -32,6 +32,17 @@ if(TARGET service_integration_test)
   add_dependencies(service_integration_test diagd diagctl)
 endif()
 
+# Security and denial-of-service hardening, against a real diagd.
+bdx_add_test(hardening_integration_test
+  SOURCES hardening_integration_test.cc
+  LIBS bdx_service_test_support bdx_proto
+  LABELS integration)
+if(TARGET hardening_integration_test)
+  target_compile_definitions(hardening_integration_test PRIVATE
+    BDX_DIAGD_PATH="$<TARGET_FILE:diagd>" BDX_DIAGCTL_PATH="$<TARGET_FILE:diagctl>")
+  add_dependencies(hardening_integration_test diagd diagctl)
+endif()
+
 # ---- Python grpcio client -------------------------------------------------------------------
 add_executable(service_make_test_db service_make_test_db.cc)
 target_link_libraries(service_make_test_db PRIVATE bdx_service_test_support)
@@ -68,3 +79,4 @@ add_test(NAME service_python_client
           --work-dir "${CMAKE_CURRENT_BINARY_DIR}")
 set_tests_properties(service_python_client PROPERTIES
   FIXTURES_REQUIRED bdx_service_python_db LABELS integration TIMEOUT 300)
+

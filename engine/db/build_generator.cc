@@ -13,6 +13,8 @@
 #include <sstream>
 #include <thread>
 
+#include "engine/core/limits.h"
+
 namespace bdx {
 namespace {
 
@@ -236,8 +238,9 @@ bool BuildSpec::IsValid(std::string* error) const {
   }
   std::set<double> seen_rpm;
   for (double r : shaft_speeds_rpm) {
-    if (!std::isfinite(r) || r <= 0 || r > 100000) {
-      *error = "shaft_speeds_rpm: " + Num(r) + " is not in (0, 100000]";
+    if (!std::isfinite(r) || r < limits::kMinShaftSpeedRpm || r > limits::kMaxShaftSpeedRpm) {
+      *error = "shaft_speeds_rpm: " + Num(r) + " is not in [" + Num(limits::kMinShaftSpeedRpm) +
+               ", " + Num(limits::kMaxShaftSpeedRpm) + "]";
       return false;
     }
     if (!seen_rpm.insert(r).second) {
@@ -253,8 +256,17 @@ bool BuildSpec::IsValid(std::string* error) const {
     *error = "duration_s must be in (0, 60], got " + Num(duration_s);
     return false;
   }
-  if (!std::isfinite(sample_rate_hz) || sample_rate_hz < 1000 || sample_rate_hz > 1e6) {
-    *error = "sample_rate_hz must be in [1000, 1e6], got " + Num(sample_rate_hz);
+  if (!std::isfinite(sample_rate_hz) || sample_rate_hz < limits::kMinSampleRateHz ||
+      sample_rate_hz > limits::kMaxSampleRateHz) {
+    *error = "sample_rate_hz must be in [" + Num(limits::kMinSampleRateHz) + ", " +
+             Num(limits::kMaxSampleRateHz) + "] Hz, got " + Num(sample_rate_hz);
+    return false;
+  }
+  // One row's record is held in memory (with its feature buffers) while it is analysed.
+  if (duration_s * sample_rate_hz > limits::kMaxSimulatedSamples) {
+    *error = "duration_s * sample_rate_hz must be <= " + Num(limits::kMaxSimulatedSamples) +
+             " samples per row (got " + Num(duration_s * sample_rate_hz) +
+             "): shorten --duration or lower --fs";
     return false;
   }
   if (!std::isfinite(noise_g_rms) || noise_g_rms < 0) {
@@ -500,6 +512,7 @@ Status RunBuild(Database* db, int64_t build_id, const BuildSpec& spec,
         req.sample_rate_hz = spec.sample_rate_hz;
         req.noise_g_rms = spec.noise_g_rms;
         req.seed = task.row.seed;
+        req.cancelled = cancelled;
         const std::string what = std::string(LocationToString(task.row.location)) + " " +
                                  Short(task.row.width_mm) + " mm at " + Short(req.shaft_speed_rpm) +
                                  " rpm";
@@ -512,6 +525,7 @@ Status RunBuild(Database* db, int64_t build_id, const BuildSpec& spec,
           s = WithContext(s, "features of " + what);
         }
         std::lock_guard<std::mutex> lock(mu);
+        if (!s.ok() && s.code() == Status::Code::kCancelled && cancelled()) break;  // not a failure
         if (!s.ok()) {
           if (!failed) first_error = s;
           failed = true;

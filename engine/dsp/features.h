@@ -15,6 +15,7 @@
 #include <string>
 
 #include "engine/core/bearing.h"
+#include "engine/core/limits.h"
 #include "engine/core/status.h"
 
 namespace bdx {
@@ -93,12 +94,12 @@ struct FeatureOptions {
   bool envelope_band_select = true;
   // Envelope: relative search half-width for the bearing lines (rolling-element slip).
   double envelope_slip_tolerance = 0.02;
-  // Shaft speed range accepted, rpm.
-  double min_shaft_speed_rpm = 30.0;
-  double max_shaft_speed_rpm = 60000.0;
-  // Input sample rates accepted, Hz (resampled to analysis_rate_hz).
-  double min_sample_rate_hz = 1000.0;
-  double max_sample_rate_hz = 1.0e6;
+  // Shaft speed range accepted, rpm (engine/core/limits.h).
+  double min_shaft_speed_rpm = limits::kMinShaftSpeedRpm;
+  double max_shaft_speed_rpm = limits::kMaxShaftSpeedRpm;
+  // Input sample rates accepted, Hz (resampled to analysis_rate_hz; engine/core/limits.h).
+  double min_sample_rate_hz = limits::kMinSampleRateHz;
+  double max_sample_rate_hz = limits::kMaxSampleRateHz;
 
   bool IsValid(std::string* error) const;
 };

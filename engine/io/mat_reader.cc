@@ -65,6 +65,8 @@ uint32_t ReadU32(const unsigned char* p, bool little_endian) {
 // holds exactly rows x cols values.
 
 constexpr size_t kPrefixBytes = 4096;  // enough for the flags, dims and name sub-elements
+// Longest array name accepted, bytes (MATLAB's own limit is 63 characters).
+constexpr uint64_t kMaxNameBytes = 1024;
 
 // MATLAB array classes (mxCLASS) that hold numbers.
 bool IsNumericMxClass(uint32_t mx_class) { return mx_class >= 6 && mx_class <= 15; }
@@ -141,6 +143,16 @@ Status CheckMatrixPayload(const std::vector<unsigned char>& prefix, uint64_t pay
     }
     count *= static_cast<uint64_t>(d);
   }
+  // The name comes next in every array class; matio allocates its declared length before it
+  // reads it, so a name claiming gigabytes must be refused here.
+  if (!ReadSubTag(prefix, dims.next, le, &name) || name.type != 1) {
+    return bad("array name sub-element is missing or malformed");
+  }
+  if (name.bytes > kMaxNameBytes || name.data + name.bytes > payload_bytes) {
+    return bad("array name claims " + std::to_string(name.bytes) + " bytes (at most " +
+               std::to_string(kMaxNameBytes) + ", inside the variable's " +
+               std::to_string(payload_bytes) + ")");
+  }
   if (!IsNumericMxClass(mx_class)) {
     // matio allocates for the declared dimensions when it reads the header, so even arrays we
     // never read must not claim more elements than their bytes can hold (each takes at least
@@ -150,9 +162,6 @@ Status CheckMatrixPayload(const std::vector<unsigned char>& prefix, uint64_t pay
                  std::to_string(payload_bytes) + " bytes");
     }
     return Status::Ok();
-  }
-  if (!ReadSubTag(prefix, dims.next, le, &name) || name.type != 1) {
-    return bad("array name sub-element is missing or malformed");
   }
   if (!ReadSubTag(prefix, name.next, le, &real)) return bad("real-part sub-element is missing");
   const size_t value_bytes = MiTypeBytes(real.type);

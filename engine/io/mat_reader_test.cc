@@ -5,7 +5,10 @@
 #include <cmath>
 #include <complex>
 #include <cstdint>
+#include <cstring>
+#include <fstream>
 #include <random>
+#include <sstream>
 #include <string>
 #include <vector>
 
@@ -32,6 +35,20 @@ void AddVar(mat_t* mat, const std::string& name, matio_classes cls, matio_types 
 void AddDoubles(mat_t* mat, const std::string& name, const std::vector<double>& x,
                 matio_compression compression = MAT_COMPRESSION_NONE) {
   AddVar(mat, name, MAT_C_DOUBLE, MAT_T_DOUBLE, x, x.size(), 1, compression);
+}
+
+bool ReadFileBytes(const std::string& path, std::string* out) {
+  std::ifstream in(path, std::ios::binary);
+  std::ostringstream ss;
+  ss << in.rdbuf();
+  *out = ss.str();
+  return static_cast<bool>(in);
+}
+
+bool WriteFileBytes(const std::string& path, const std::string& bytes) {
+  std::ofstream out(path, std::ios::binary | std::ios::trunc);
+  out.write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
+  return static_cast<bool>(out);
 }
 
 mat_t* Create(const std::string& path) { return Mat_CreateVer(path.c_str(), nullptr, MAT_FT_MAT5); }
@@ -220,6 +237,34 @@ TEST(MatReader, EachKindOfBadVariableIsCorruption) {
     const Status s = ReadMatFile(path, {}, &rec);
     EXPECT_EQ(s.code(), Code::kCorruption) << s.ToString();
     EXPECT_NE(s.message().find(c.message_part), std::string::npos) << s.message();
+  }
+}
+
+// An array name claiming gigabytes (fuzz/regressions/fuzz_read_mat-oom-name-length-4146fb7f,
+// a 19-KB file on which matio allocated 3.3 GB) is refused before matio sees the file, for a
+// numeric array and for a class we never read alike.
+TEST(MatReader, NameLongerThanItsVariableIsCorruptionBeforeMatioAllocates) {
+  for (const uint8_t mx_class : {uint8_t{6}, uint8_t{0}}) {
+    SCOPED_TRACE(static_cast<int>(mx_class));
+    testing::TempDir dir;
+    const std::string path = dir.File("name.mat");
+    mat_t* mat = Create(path);
+    AddDoubles(mat, "X001_DE_time", Ramp(300, 1));
+    Mat_Close(mat);
+    std::string bytes;
+    ASSERT_TRUE(ReadFileBytes(path, &bytes));
+    // Header 128, element tag 8, then flags (16 bytes: class in the first byte of its data)
+    // and dims (16 bytes); the name tag (miINT8, 12 bytes) follows at 128 + 8 + 32.
+    constexpr size_t kFlags = 128 + 8 + 8, kNameTag = 128 + 8 + 32;
+    ASSERT_EQ(bytes[kNameTag], 1);  // miINT8
+    bytes[kFlags] = static_cast<char>(mx_class);
+    const uint32_t huge = 0xC5A5000C;
+    std::memcpy(&bytes[kNameTag + 4], &huge, 4);
+    ASSERT_TRUE(WriteFileBytes(path, bytes));
+    Recording rec;
+    const Status s = ReadMatFile(path, {}, &rec);
+    EXPECT_EQ(s.code(), Code::kCorruption) << s.ToString();
+    EXPECT_NE(s.message().find("array name claims"), std::string::npos) << s.message();
   }
 }
 

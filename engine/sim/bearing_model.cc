@@ -508,7 +508,13 @@ Status RunSimulation(const BearingModel& model, SimulationState* state,
   push(0, state->SensorAccelerationG());
   const int64_t last = first + (n_out - 1) * spm + half;
   int64_t k = 0;
+  const std::function<bool()>& cancelled = model.request().cancelled;
   for (int64_t n = 1; n <= last; ++n) {
+    // A row of a long record takes seconds: a cancel must not wait for its end.
+    if ((n & 511) == 0 && cancelled && cancelled()) {
+      return Status::Cancelled("simulation cancelled at t = " + std::to_string(state->time_s()) +
+                               " s");
+    }
     state->Step();
     const double x = state->SensorAccelerationG();
     if (!std::isfinite(x))

@@ -280,7 +280,7 @@ TEST(BearingSimulator, EnergyStaysBoundedWithoutDamping) {
 
 TEST(BearingSimulator, EnergyIsConservedWhenNearlyStatic) {
   SimulationRequest r = Request6205(0.1);
-  r.shaft_speed_rpm = 1;  // quasi-autonomous: the contact geometry hardly moves
+  r.shaft_speed_rpm = 30;  // the slowest accepted: the contact geometry hardly moves
   SimulatorOptions o = Undamped();
   o.cage_initial_angle_deg = 7;  // off-symmetric start: a free oscillation to follow
   BearingModel m;

@@ -1,12 +1,20 @@
 #include "engine/sim/simulate.h"
 
 #include <cmath>
+#include <sstream>
 #include <string>
 
+#include "engine/core/limits.h"
 #include "engine/sim/bearing_model.h"
 
 namespace bdx {
 namespace {
+
+std::string Num(double v) {
+  std::ostringstream s;
+  s << v;
+  return s.str();
+}
 
 bool Fail(std::string* error, std::string msg) {
   if (error) *error = std::move(msg);
@@ -20,8 +28,10 @@ bool SimulationRequest::IsValid(std::string* error) const {
   if (!bearing.IsValid(&err)) return Fail(error, "bearing." + err);
   if (bearing.contact_angle_rad != 0)
     return Fail(error, "bearing.contact_angle_rad must be 0 (radial deep-groove model)");
-  if (!(shaft_speed_rpm >= 1 && shaft_speed_rpm <= 60000))
-    return Fail(error, "shaft_speed_rpm must be in [1, 60000]");
+  if (!(shaft_speed_rpm >= limits::kMinShaftSpeedRpm &&
+        shaft_speed_rpm <= limits::kMaxShaftSpeedRpm))
+    return Fail(error, "shaft_speed_rpm must be in [" + Num(limits::kMinShaftSpeedRpm) + ", " +
+                           Num(limits::kMaxShaftSpeedRpm) + "], got " + Num(shaft_speed_rpm));
   if (!(radial_load_n >= 0 && radial_load_n <= 1e6))
     return Fail(error, "radial_load_n must be in [0, 1e6] N");
   for (size_t i = 0; i < defects.size(); ++i) {
@@ -36,12 +46,16 @@ bool SimulationRequest::IsValid(std::string* error) const {
     if (!std::isfinite(d.angle_deg)) return Fail(error, at + "angle_deg must be finite");
   }
   if (!(duration_s > 0 && duration_s <= 600)) return Fail(error, "duration_s must be in (0, 600]");
-  if (!(sample_rate_hz >= 1000 && sample_rate_hz <= 1e6))
-    return Fail(error, "sample_rate_hz must be in [1000, 1e6]");
+  if (!(sample_rate_hz >= limits::kMinSampleRateHz && sample_rate_hz <= limits::kMaxSampleRateHz))
+    return Fail(error, "sample_rate_hz must be in [" + Num(limits::kMinSampleRateHz) + ", " +
+                           Num(limits::kMaxSampleRateHz) + "] Hz, got " + Num(sample_rate_hz));
   if (!(duration_s * sample_rate_hz >= 1))
     return Fail(error, "duration_s * sample_rate_hz must give at least one sample");
-  if (duration_s * sample_rate_hz > 1e8)
-    return Fail(error, "duration_s * sample_rate_hz must be <= 1e8 samples");
+  if (duration_s * sample_rate_hz > limits::kMaxSimulatedSamples)
+    return Fail(error,
+                "duration_s * sample_rate_hz must be <= " + Num(limits::kMaxSimulatedSamples) +
+                    " samples per record (got " + Num(duration_s * sample_rate_hz) +
+                    "): shorten the record or lower the rate");
   if (!(noise_g_rms >= 0 && noise_g_rms <= 1e3))
     return Fail(error, "noise_g_rms must be in [0, 1000]");
   return true;

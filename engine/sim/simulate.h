@@ -5,6 +5,7 @@
 #define BEARINGDX_ENGINE_SIM_SIMULATE_H_
 
 #include <cstdint>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -39,6 +40,9 @@ struct SimulationRequest {
   double sample_rate_hz = 12000;    // output rate after anti-alias decimation
   double noise_g_rms = 0;           // additive white measurement noise, g RMS
   uint64_t seed = 1;                // noise seed; same request + seed → bit-identical output
+  // Polled every few hundred integration steps (empty: never); when it returns true the run
+  // stops with Cancelled, so that a cancelled job or a shutdown does not wait for a record.
+  std::function<bool()> cancelled;
   bool IsValid(std::string* error) const;
 };
 
