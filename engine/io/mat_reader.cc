@@ -421,10 +421,20 @@ Status CheckNumericVector(const std::string& path, const matvar_t& info, size_t 
   return Status::Ok();
 }
 
-// Reads variable `name` (already checked by CheckNumericVector) as doubles.
+// Reads variable `name` as doubles. Its header is checked first (CheckNumericVector): matio
+// allocates what the header declares when it reads the data, e.g. gigabytes for a sparse
+// array whose dimensions its few bytes do not back.
 Status ReadVector(const std::string& path, mat_t* mat, const std::string& name, size_t max_samples,
                   std::vector<double>* values) {
   t_matio_last_message.clear();
+  {
+    VarPtr info(Mat_VarReadInfo(mat, name.c_str()));
+    if (!info) {
+      return Status::Corruption("'" + path + "': cannot read the header of variable " + name +
+                                MatioDetail());
+    }
+    BDX_RETURN_IF_ERROR(CheckNumericVector(path, *info, max_samples));
+  }
   VarPtr var(Mat_VarRead(mat, name.c_str()));
   if (!var) {
     return Status::Corruption("'" + path + "': cannot read the data of variable " + name +
