@@ -85,12 +85,58 @@ std::string CodesJson(const std::map<std::string, int64_t>& m) {
   return o.str();
 }
 
+// DiagnoseStreams held open, idle, while the bench runs (--idle-streams): each has had one
+// window answered before the load starts and must answer another after it.
+class IdleStreams {
+ public:
+  // Opens `n` streams; the number that answered their first window.
+  int Open(pb::Diagnosis::Stub* stub, const ClientOptions& options, int n,
+           const pb::DiagnoseRequest& window) {
+    int ok = 0;
+    for (int i = 0; i < n; ++i) {
+      auto s = std::make_unique<Stream>();
+      PrepareContext(&s->context, options);
+      s->context.set_deadline(std::chrono::system_clock::time_point::max());
+      s->stream = stub->DiagnoseStream(&s->context);
+      pb::DiagnoseResponse response;
+      s->ok = s->stream->Write(window) && s->stream->Read(&response) && response.error_code() == 0;
+      ok += s->ok;
+      streams_.push_back(std::move(s));
+    }
+    return ok;
+  }
+  // Sends one more window on each, then closes them all; the number that answered it.
+  int AnswerAgainAndClose(const pb::DiagnoseRequest& window) {
+    int ok = 0;
+    for (auto& s : streams_) {
+      pb::DiagnoseResponse response;
+      ok += s->ok && s->stream->Write(window) && s->stream->Read(&response) &&
+            response.error_code() == 0;
+      s->stream->WritesDone();
+      while (s->stream->Read(&response)) {
+      }
+      s->stream->Finish();
+    }
+    streams_.clear();
+    return ok;
+  }
+
+ private:
+  struct Stream {
+    grpc::ClientContext context;
+    std::unique_ptr<grpc::ClientReaderWriter<pb::DiagnoseRequest, pb::DiagnoseResponse>> stream;
+    bool ok = false;
+  };
+  std::vector<std::unique_ptr<Stream>> streams_;
+};
+
 }  // namespace
 
 int RunBench(const ClientOptions& options, const Args& args, std::ostream& out, std::ostream& err) {
   static const CommandSpec kSpec = {
       "bench",
-      "[--concurrency N] [--duration-s S] [--file F] [--malformed-fraction F] [--json]",
+      "[--concurrency N] [--duration-s S] [--file F] [--malformed-fraction F] "
+      "[--idle-streams N] [--json]",
       "Keeps N Diagnose calls in flight for S seconds and reports windows/s, latency\n"
       "percentiles (p50/p90/p99, ms, client side, good windows) and errors by code. The window\n"
       "is the first --window-s of --file (rate and speed as for diagnose), else a synthetic 1 s,\n"
@@ -98,8 +144,10 @@ int RunBench(const ClientOptions& options, const Args& args, std::ostream& out, 
       "--malformed-fraction F sends that fraction of the requests (evenly spread, no\n"
       "randomness) with a malformed window, in rotation: a NaN sample, sample rate 0, no\n"
       "samples, a negative shaft speed. Each must be answered INVALID_ARGUMENT.\n"
-      "Exit: 0 when every good window was answered OK and every malformed one\n"
-      "INVALID_ARGUMENT; 1 otherwise; 3 unreachable.",
+      "--idle-streams N first opens N DiagnoseStreams (one window answered on each) and keeps\n"
+      "them open and idle during the run; after it each must answer one more window.\n"
+      "Exit: 0 when every good window was answered OK, every malformed one\n"
+      "INVALID_ARGUMENT and every idle stream answered twice; 1 otherwise; 3 unreachable.",
       {{"concurrency", "N", "concurrent callers (default 4)"},
        {"duration-s", "S", "how long to run, s (default 10)"},
        {"file", "F", "recording to take the window from"},
@@ -108,10 +156,11 @@ int RunBench(const ClientOptions& options, const Args& args, std::ostream& out, 
        {"fs", "HZ", "sample rate for --file when it does not give one"},
        {"malformed-fraction", "F",
         "fraction of requests with a malformed window, 0..1 (default 0)"},
+       {"idle-streams", "N", "DiagnoseStreams held open and idle during the run (default 0)"},
        {"json", "", "JSON output"}}};
   ParsedArgs a;
   if (int code; !ParseCommandArgsOrExit(args, kSpec, out, err, &a, &code)) return code;
-  int concurrency = 4;
+  int concurrency = 4, idle_streams = 0;
   double duration_s = 10, window_s = 1, malformed_fraction = 0;
   RecordingOptions ropt;
   Status s = a.GetInt("concurrency", 4, 1, 4096, &concurrency);
@@ -120,6 +169,7 @@ int RunBench(const ClientOptions& options, const Args& args, std::ostream& out, 
   if (s.ok()) s = a.GetDouble("rpm", 0, 1e-9, 1e6, &ropt.shaft_speed_rpm);
   if (s.ok()) s = a.GetDouble("fs", 0, 1e-9, 1e9, &ropt.sample_rate_hz);
   if (s.ok()) s = a.GetDouble("malformed-fraction", 0, 0, 1, &malformed_fraction);
+  if (s.ok()) s = a.GetInt("idle-streams", 0, 0, 100000, &idle_streams);
   if (!s.ok()) {
     err << "diagctl: " << s.message() << "\n";
     return kExitUsage;
@@ -151,6 +201,8 @@ int RunBench(const ClientOptions& options, const Args& args, std::ostream& out, 
   auto channel = Connect(options, err);
   if (!channel) return kExitUnreachable;
   auto stub = pb::Diagnosis::NewStub(channel);
+  IdleStreams idle;
+  const int idle_opened = idle.Open(stub.get(), options, idle_streams, request);
 
   using Clock = std::chrono::steady_clock;
   const Clock::time_point start = Clock::now();
@@ -191,6 +243,7 @@ int RunBench(const ClientOptions& options, const Args& args, std::ostream& out, 
   }
   for (auto& t : threads) t.join();
   const double elapsed_s = std::chrono::duration<double>(Clock::now() - start).count();
+  const int idle_served = idle.AnswerAgainAndClose(request);
   std::vector<double>& latencies_ms = total.good_latencies_ms;
   std::sort(latencies_ms.begin(), latencies_ms.end());
   const int64_t good_ok = static_cast<int64_t>(latencies_ms.size());
@@ -219,6 +272,9 @@ int RunBench(const ClientOptions& options, const Args& args, std::ostream& out, 
                .Add("malformed_invalid_argument", total.malformed_invalid_argument)
                .Add("malformed_other", malformed_other)
                .AddRaw("malformed_other_by_code", CodesJson(total.malformed_other))
+               .Add("idle_streams", idle_streams)
+               .Add("idle_streams_opened", idle_opened)
+               .Add("idle_streams_served_after", idle_served)
                .str()
         << "\n";
   } else {
@@ -240,11 +296,19 @@ int RunBench(const ClientOptions& options, const Args& args, std::ostream& out, 
       out << line;
       for (auto& [k, v] : total.malformed_other) out << "  " << k << ": " << v << "\n";
     }
+    if (idle_streams > 0) {
+      std::snprintf(line, sizeof line,
+                    "idle streams: %d opened, %d answered their first window, %d still served "
+                    "after the run\n",
+                    idle_streams, idle_opened, idle_served);
+      out << line;
+    }
   }
   // Every good window answered, every malformed one refused as it should be; and some good
   // window went through unless all were meant to be malformed.
   const bool good_seen = good_ok > 0 || malformed_fraction >= 1;
-  return good_errors == 0 && malformed_other == 0 && good_seen ? kExitOk : kExitFailure;
+  const bool idle_ok = idle_opened == idle_streams && idle_served == idle_streams;
+  return good_errors == 0 && malformed_other == 0 && good_seen && idle_ok ? kExitOk : kExitFailure;
 }
 
 }  // namespace bdx
