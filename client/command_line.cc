@@ -100,9 +100,9 @@ Status ParseCommandArgs(const std::vector<std::string>& args, const CommandSpec&
       value = args[++i];
     }
     auto& list = out->values_[name];
-    if (!list.empty() && !f->repeatable) {
-      return Status::InvalidArgument("--" + name + " given more than once");
-    }
+    // A single-valued flag given again takes the later value, so flags appended to a
+    // recipe file's ($(cat deploy/default-db.args) --version NEW) override it.
+    if (!f->repeatable) list.clear();
     list.push_back(value);
   }
   return Status::Ok();

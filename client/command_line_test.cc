@@ -26,14 +26,20 @@ TEST(ParseCommandArgs, SplitsFlagsValuesAndPositionals) {
   EXPECT_FALSE(a.help());
 }
 
-TEST(ParseCommandArgs, ReportsUnknownMissingRepeatedAndBadValues) {
+TEST(ParseCommandArgs, ASingleValuedFlagGivenTwiceTakesTheLastValue) {
+  // `db regenerate $(cat deploy/default-db.args) --version NEW` overrides the file's version.
+  ParsedArgs a;
+  ASSERT_TRUE(ParseCommandArgs({"--rpm", "1", "--rpm=2"}, kSpec, &a).ok());
+  EXPECT_EQ(a.Get("rpm"), "2");
+  ASSERT_TRUE(ParseCommandArgs({"--defect", "x", "--defect", "y"}, kSpec, &a).ok());
+  EXPECT_EQ(a.GetAll("defect").size(), 2u);  // repeatable flags keep every value
+}
+
+TEST(ParseCommandArgs, ReportsUnknownMissingAndBadValues) {
   ParsedArgs a;
   EXPECT_NE(ParseCommandArgs({"--nope"}, kSpec, &a).message().find("--nope"), std::string::npos);
   EXPECT_NE(ParseCommandArgs({"--rpm"}, kSpec, &a).message().find("missing value"),
             std::string::npos);
-  EXPECT_NE(
-      ParseCommandArgs({"--rpm", "1", "--rpm", "2"}, kSpec, &a).message().find("more than once"),
-      std::string::npos);
   ASSERT_TRUE(ParseCommandArgs({"--rpm", "fast"}, kSpec, &a).ok());
   double rpm = 0;
   Status s = a.GetDouble("rpm", 0, 1, 10, &rpm);

@@ -124,11 +124,14 @@ const CommandSpec kRegenerateSpec = {
     "--bearing B --widths START:STOP:STEP --rpm R1,R2,... [--locations inner,outer,ball]\n"
     "       [--depth-mm H] [--duration S] [--wait] [flags]",
     "Starts a regeneration job on diagd: simulates every (speed, location, width) point and\n"
-    "builds a new damage database, which becomes active when the job completes. Prints the\n"
-    "job id. With --wait, shows a progress bar on stderr until the job ends and exits 0 only\n"
-    "if the new build is active.",
+    "builds a new damage database, which becomes active when the job completes (unless\n"
+    "--no-activate). Prints the job id. With --wait, shows a progress bar on stderr until the\n"
+    "job ends and exits 0 only if the new build is complete (and active, unless\n"
+    "--no-activate). A flag given twice takes its last value, so flags after\n"
+    "$(cat deploy/default-db.args) override the file's.",
     ConcatFlags(RegenerationSpecFlags(),
                 {{"description", "TEXT", "free text kept with the job"},
+                 {"no-activate", "", "leave the new build inactive (db activate it later)"},
                  {"wait", "", "follow the job to its end (progress on stderr)"},
                  {"json", "", "JSON output (the job; with --wait one line per update)"}})};
 
@@ -146,6 +149,7 @@ int RunDbRegenerate(const ClientOptions& options, const Args& args, std::ostream
   pb::StartRegenerationRequest request;
   request.set_description(a.Get("description"));
   request.set_activate(true);
+  request.set_no_activate(a.Has("no-activate"));
   if (Status s = RegenerationRequestFromArgs(a, &request); !s.ok()) {
     err << "diagctl db regenerate: " << s.message() << "\n";
     return kExitUsage;
@@ -187,6 +191,13 @@ int RunDbRegenerate(const ClientOptions& options, const Args& args, std::ostream
   pb::DatabaseStatus status;
   st = diag->GetDatabaseStatus(&context, status_request, &status);
   if (!st.ok()) return Fail("db regenerate (checking the new build)", st, err);
+  if (request.no_activate()) {
+    if (!json) {
+      out << "build " << last.database_version() << " complete (not active): " << status.rows()
+          << " rows; diagctl db activate " << last.database_version() << " serves it\n";
+    }
+    return kExitOk;
+  }
   if (!status.active()) {
     err << "diagctl db regenerate: job " << last.id() << " succeeded but build "
         << last.database_version() << " is not active\n";

@@ -74,9 +74,11 @@ Status EnsureDatabaseFile(const std::string& db_path, const std::string& default
   return Status::Ok();
 }
 
-Status DatabaseRegistry::Open(const std::string& path, std::unique_ptr<DatabaseRegistry>* out) {
+Status DatabaseRegistry::Open(const std::string& path, bool read_only,
+                              std::unique_ptr<DatabaseRegistry>* out) {
   DatabaseOptions options;
   options.create_if_missing = false;
+  options.read_only = read_only;
   std::unique_ptr<Database> db;
   BDX_RETURN_IF_ERROR(Database::Open(path, options, &db));
   out->reset(new DatabaseRegistry(std::move(db)));

@@ -25,8 +25,10 @@ Status EnsureDatabaseFile(const std::string& db_path, const std::string& default
 
 class DatabaseRegistry {
  public:
-  // Opens (and migrates) the database file; loads nothing yet.
-  static Status Open(const std::string& path, std::unique_ptr<DatabaseRegistry>* out);
+  // Opens (and migrates) the database file; loads nothing yet. `read_only`: opened without
+  // ever writing (no migration; the file or its folder may be read-only).
+  static Status Open(const std::string& path, bool read_only,
+                     std::unique_ptr<DatabaseRegistry>* out);
 
   // Loads the active build of every bearing that has one and swaps them in. Builds that fail
   // to load keep their previous matcher; the first error is returned. OK with nothing loaded

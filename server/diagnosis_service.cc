@@ -256,16 +256,37 @@ DiagnosisService::DiagnoseStream(grpc::CallbackServerContext* context) {
   return streams_->Open(context);
 }
 
-Status DiagnosisService::FillStatus(const BuildInfo& info, pb::DatabaseStatus* out) {
+void FillBuildStatus(const BuildInfo& info, pb::DatabaseStatus* out) {
   out->set_version(info.version);
   out->set_bearing(info.bearing.designation);
   out->set_rows(info.row_count);
   out->set_active(info.active);
   out->set_simulator_version(info.simulator_version);
+  out->set_description(info.description);
+  out->set_spec_json(info.spec_json);
+  out->set_calibration_json(info.calibration_json);
+  out->set_rows_checksum(info.rows_checksum);
   google::protobuf::Timestamp ts;
   if (google::protobuf::util::TimeUtil::FromString(info.created_utc, &ts)) {
     *out->mutable_created() = ts;
   }
+  switch (info.state) {
+    case BuildState::kBuilding:
+      out->set_state(pb::DATABASE_STATE_BUILDING);
+      break;
+    case BuildState::kComplete:
+      out->set_state(pb::DATABASE_STATE_READY);
+      break;
+    case BuildState::kFailed:
+    case BuildState::kCancelled:
+      out->set_state(pb::DATABASE_STATE_FAILED);
+      out->set_error(info.error);
+      break;
+  }
+}
+
+Status DiagnosisService::FillStatus(const BuildInfo& info, pb::DatabaseStatus* out) {
+  FillBuildStatus(info, out);
   // Loaded in memory? Then per-condition row counts come from the loaded build.
   std::shared_ptr<const Matcher> loaded;
   if (info.active && registry_->Active(info.bearing.designation, &loaded).ok() &&
@@ -279,25 +300,13 @@ Status DiagnosisService::FillStatus(const BuildInfo& info, pb::DatabaseStatus* o
     }
     return Status::Ok();
   }
-  switch (info.state) {
-    case BuildState::kBuilding:
-      out->set_state(pb::DATABASE_STATE_BUILDING);
-      break;
-    case BuildState::kComplete:
-      out->set_state(pb::DATABASE_STATE_READY);
-      break;
-    case BuildState::kFailed:
-    case BuildState::kCancelled:
-      out->set_state(pb::DATABASE_STATE_FAILED);
-      out->set_description(info.error);
-      break;
-  }
   std::vector<ConditionInfo> conditions;
   BDX_RETURN_IF_ERROR(registry_->database()->ListConditions(info.id, &conditions));
   for (const ConditionInfo& c : conditions) {
     pb::Condition* pc = out->add_conditions();
     pc->set_shaft_speed_rpm(c.shaft_speed_rpm);
     pc->set_radial_load_n(c.radial_load_n);
+    pc->set_rows(c.row_count);  // committed rows: they add up to the build's total
   }
   return Status::Ok();
 }
@@ -345,18 +354,25 @@ grpc::Status DiagnosisService::GetDatabaseStatus(grpc::ServerContext* context,
 }
 
 grpc::Status DatabaseAdminService::Authorize(const grpc::ServerContext* context) const {
+  grpc::Status auth;
   switch (access_) {
     case AdminAccess::kOpen:
-      return grpc::Status::OK;
-    case AdminAccess::kToken:
-      return CheckBearerToken(context, admin_tokens_, "DatabaseAdmin");
-    case AdminAccess::kDisabled:
       break;
+    case AdminAccess::kToken:
+      auth = CheckBearerToken(context, admin_tokens_, "DatabaseAdmin");
+      break;
+    case AdminAccess::kDisabled:
+      return grpc::Status(grpc::StatusCode::PERMISSION_DENIED,
+                          "DatabaseAdmin is disabled: diagd was started with --read-token-file "
+                          "but without --admin-token-file; restart it with an admin token to "
+                          "manage the database");
   }
-  return grpc::Status(grpc::StatusCode::PERMISSION_DENIED,
-                      "DatabaseAdmin is disabled: diagd was started with --read-token-file but "
-                      "without --admin-token-file; restart it with an admin token to manage "
-                      "the database");
+  if (auth.ok() && jobs_ == nullptr) {
+    return grpc::Status(grpc::StatusCode::FAILED_PRECONDITION,
+                        "this diagd is a read-only replica (--read-only): manage the database "
+                        "through the writer");
+  }
+  return auth;
 }
 
 grpc::Status DatabaseAdminService::Finish(grpc::ServerContext* context, const char* method,
@@ -416,6 +432,32 @@ grpc::Status DatabaseAdminService::WatchJob(grpc::ServerContext* context,
   return Finish(context, "WatchJob",
                 grpc::Status(grpc::StatusCode::CANCELLED, "the watch was cancelled"),
                 request->id());
+}
+
+grpc::Status DatabaseAdminService::ActivateDatabase(grpc::ServerContext* context,
+                                                    const pb::ActivateDatabaseRequest* request,
+                                                    pb::DatabaseStatus* response) {
+  if (grpc::Status auth = Authorize(context); !auth.ok())
+    return Finish(context, "ActivateDatabase", auth, "");
+  BuildInfo info;
+  grpc::Status status = ToGrpcStatus(jobs_->Activate(request->version(), &info));
+  if (status.ok()) FillBuildStatus(info, response);
+  return Finish(context, "ActivateDatabase", status, "");
+}
+
+grpc::Status DatabaseAdminService::DeleteDatabase(grpc::ServerContext* context,
+                                                  const pb::DeleteDatabaseRequest* request,
+                                                  pb::DeleteDatabaseResponse* response) {
+  if (grpc::Status auth = Authorize(context); !auth.ok())
+    return Finish(context, "DeleteDatabase", auth, "");
+  int64_t rows = 0, bytes = 0;
+  grpc::Status status = ToGrpcStatus(jobs_->Delete(request->version(), &rows, &bytes));
+  if (status.ok()) {
+    response->set_version(request->version());
+    response->set_rows_deleted(rows);
+    response->set_bytes_reclaimed(bytes);
+  }
+  return Finish(context, "DeleteDatabase", status, "");
 }
 
 grpc::Status DatabaseAdminService::CancelJob(grpc::ServerContext* context,

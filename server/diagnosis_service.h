@@ -88,10 +88,14 @@ class DiagnosisService final : public bearingdx::v1::Diagnosis::WithCallbackMeth
   std::unique_ptr<StreamHub> streams_;
 };
 
+// The fields of a DatabaseStatus that the stored build gives (no per-condition rows).
+void FillBuildStatus(const BuildInfo& info, bearingdx::v1::DatabaseStatus* out);
+
 // Regeneration jobs (server/job_manager.h). Every call checks access first (server/auth.h).
 class DatabaseAdminService final : public bearingdx::v1::DatabaseAdmin::Service {
  public:
-  // `admin_token` is required when `access` is kToken. `jobs` and `metrics` are not owned.
+  // `admin_token` is required when `access` is kToken. `jobs` and `metrics` are not owned;
+  // `jobs` is null on a read-only replica, whose every call is FAILED_PRECONDITION.
   DatabaseAdminService(JobManager* jobs, ServerMetrics* metrics, AdminAccess access,
                        std::string admin_token)
       : jobs_(jobs), metrics_(metrics), access_(access), admin_tokens_{std::move(admin_token)} {}
@@ -108,6 +112,12 @@ class DatabaseAdminService final : public bearingdx::v1::DatabaseAdmin::Service 
   grpc::Status CancelJob(grpc::ServerContext* context,
                          const bearingdx::v1::CancelJobRequest* request,
                          bearingdx::v1::Job* response) override;
+  grpc::Status ActivateDatabase(grpc::ServerContext* context,
+                                const bearingdx::v1::ActivateDatabaseRequest* request,
+                                bearingdx::v1::DatabaseStatus* response) override;
+  grpc::Status DeleteDatabase(grpc::ServerContext* context,
+                              const bearingdx::v1::DeleteDatabaseRequest* request,
+                              bearingdx::v1::DeleteDatabaseResponse* response) override;
 
  private:
   // The access check every call starts with (OK, or the refusal to return).

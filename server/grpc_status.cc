@@ -14,6 +14,9 @@ grpc::Status ToGrpcStatus(const Status& s) {
     case C::kNotFound:
       code = grpc::StatusCode::NOT_FOUND;
       break;
+    case C::kAlreadyExists:
+      code = grpc::StatusCode::ALREADY_EXISTS;
+      break;
     case C::kFailedPrecondition:
       code = grpc::StatusCode::FAILED_PRECONDITION;
       break;

@@ -109,7 +109,7 @@ Status JobManager::ParseId(const std::string& id, int64_t* out) const {
   return Status::Ok();
 }
 
-void JobManager::Persist(Live* live) {
+Status JobManager::Persist(Live* live) {
   const JobRecord& r = live->record;
   Status s = db_->UpdateJob(r.id, r.state, r.progress_done, r.progress_total, r.error);
   if (!s.ok())
@@ -118,6 +118,28 @@ void JobManager::Persist(Live* live) {
   if (db_->GetJob(r.id, &stored).ok()) live->record.updated_utc = stored.updated_utc;
   ++live->seq;
   changed_.notify_all();
+  return s;
+}
+
+void JobManager::PersistEnd(Live* live) {
+  if (Persist(live).ok() || live->record.build_id == 0 ||
+      live->record.state == JobState::kSucceeded) {
+    return;
+  }
+  // The build never completed; a building one is ended first so that it may be deleted.
+  (void)db_->FinishBuild(live->record.build_id, BuildState::kFailed, live->record.error);
+  int64_t freed = 0;
+  Status d = db_->DeleteBuild(live->record.build_id, &freed);
+  if (!d.ok()) {
+    spdlog::error("job {}: cannot free its build's rows either: {}", live->record.id,
+                  LogSafe(d.ToString(), 1024));
+    return;
+  }
+  live->record.error += " (its unfinished build was deleted to free space)";
+  live->record.build_id = 0;
+  spdlog::warn("job {}: deleted its unfinished build ({} bytes) to record the failure",
+               live->record.id, freed);
+  (void)Persist(live);
 }
 
 Status JobManager::Describe(int64_t id, pb::Job* job) {
@@ -167,6 +189,21 @@ Status JobManager::Start(const pb::StartRegenerationRequest& request, pb::Job* j
   BDX_RETURN_IF_ERROR(SpecFromRequest(r, &spec));
   std::lock_guard<std::mutex> lock(mu_);
   if (shut_down_) return Status::FailedPrecondition("diagd is shutting down");
+  if (!spec.version.empty()) {
+    // Refused now, not when the job would create its build minutes later.
+    BuildInfo existing;
+    if (db_->GetBuildByVersion(spec.version, &existing).ok()) {
+      return Status::AlreadyExists("a build named '" + spec.version + "' exists already (" +
+                                   std::string(BuildStateToString(existing.state)) +
+                                   "); choose another --version, or db delete it first");
+    }
+    for (const auto& [job_id, other] : live_) {
+      if (!Ended(other->record.state) && other->spec.version == spec.version) {
+        return Status::AlreadyExists("job " + std::to_string(job_id) + " is building version '" +
+                                     spec.version + "' already");
+      }
+    }
+  }
   if (RunningCount() >= options_.max_jobs) {
     return Status::ResourceExhausted(std::to_string(RunningCount()) +
                                      " regeneration job(s) already running (--max-jobs " +
@@ -224,6 +261,7 @@ void JobManager::Run(std::shared_ptr<Live> live) {
   g.batch_rows = options_.batch_rows;
   g.cancel = &live->cancel;
   g.interrupt = &interrupt_;
+  g.activate = !live->request.no_activate();
   // A calibration with simulator parameters runs the simulator with them (checked when the
   // job was accepted).
   (void)GeneratorOptionsForSpec(live->spec, g, &g);
@@ -276,13 +314,15 @@ void JobManager::Run(std::shared_ptr<Live> live) {
     spdlog::info("job {}: interrupted by shutdown; it resumes when diagd restarts", id);
     return;
   }
-  if (s.ok() && on_activated_) on_activated_();  // swap the matcher before reporting success
+  // Swap the matcher before reporting success.
+  if (s.ok() && on_activated_ && !live->request.no_activate()) on_activated_();
   std::lock_guard<std::mutex> lock(mu_);
   if (s.ok()) {
     live->record.state = JobState::kSucceeded;
     live->record.progress_done = live->record.progress_total;
     live->record.error.clear();
-    spdlog::info("job {}: build {} complete and active", id, LogSafe(live->version));
+    spdlog::info("job {}: build {} complete{}", id, LogSafe(live->version),
+                 live->request.no_activate() ? " (left inactive: --no-activate)" : " and active");
   } else if (s.code() == Status::Code::kCancelled && live->cancel) {
     live->record.state = JobState::kCancelled;
     live->record.error = "cancelled by CancelJob";
@@ -294,7 +334,38 @@ void JobManager::Run(std::shared_ptr<Live> live) {
     spdlog::error("job {}: failed: {}", id, LogSafe(live->record.error, 1024));
   }
   live->eta_s = 0;
-  Persist(live.get());
+  PersistEnd(live.get());
+}
+
+Status JobManager::Activate(const std::string& version, BuildInfo* activated) {
+  BDX_RETURN_IF_ERROR(db_->GetBuildByVersion(version, activated));
+  BDX_RETURN_IF_ERROR(db_->Activate(activated->id));
+  BDX_RETURN_IF_ERROR(db_->GetBuild(activated->id, activated));
+  spdlog::info("build {} activated for {}", LogSafe(version),
+               LogSafe(activated->bearing.designation));
+  if (on_activated_) on_activated_();
+  return Status::Ok();
+}
+
+Status JobManager::Delete(const std::string& version, int64_t* rows_deleted,
+                          int64_t* bytes_reclaimed) {
+  BuildInfo info;
+  BDX_RETURN_IF_ERROR(db_->GetBuildByVersion(version, &info));
+  {
+    std::lock_guard<std::mutex> lock(mu_);
+    for (const auto& [job_id, live] : live_) {
+      if (!Ended(live->record.state) && live->record.build_id == info.id) {
+        return Status::FailedPrecondition("job " + std::to_string(job_id) + " is writing build " +
+                                          version + "; cancel it first (jobs cancel " +
+                                          std::to_string(job_id) + ")");
+      }
+    }
+  }
+  BDX_RETURN_IF_ERROR(db_->DeleteBuild(info.id, bytes_reclaimed));
+  *rows_deleted = info.row_count;
+  spdlog::info("build {} deleted ({} rows, {} bytes reclaimed)", LogSafe(version), info.row_count,
+               *bytes_reclaimed);
+  return Status::Ok();
 }
 
 Status JobManager::Get(const std::string& id, pb::Job* job) {

@@ -51,7 +51,8 @@ class JobManager {
   Status Recover();
 
   // Validates, persists and starts a job. InvalidArgument / NotFound for a bad request,
-  // ResourceExhausted when max_jobs are running.
+  // AlreadyExists for a version that a build or a running job has already, ResourceExhausted
+  // when max_jobs are running.
   Status Start(const bearingdx::v1::StartRegenerationRequest& request, bearingdx::v1::Job* job);
   // NotFound for an unknown id (the message names it).
   Status Get(const std::string& id, bearingdx::v1::Job* job);
@@ -65,6 +66,13 @@ class JobManager {
   Status WaitForChange(const std::string& id, uint64_t* seq, std::chrono::milliseconds timeout,
                        bearingdx::v1::Job* job);
 
+  // Makes the complete build `version` the active one of its bearing, then runs on_activated.
+  // NotFound / FailedPrecondition as Database::Activate.
+  Status Activate(const std::string& version, BuildInfo* activated);
+  // Deletes build `version` (Database::DeleteBuild); FailedPrecondition while a job of this
+  // process writes it.
+  Status Delete(const std::string& version, int64_t* rows_deleted, int64_t* bytes_reclaimed);
+
   // Interrupts running jobs (left resumable) and joins their threads. Safe to call twice.
   void Shutdown();
 
@@ -75,7 +83,12 @@ class JobManager {
   Status Describe(int64_t id, bearingdx::v1::Job* job);  // mu_ held
   void Launch(std::shared_ptr<Live> live);               // mu_ held
   void Run(std::shared_ptr<Live> live);
-  void Persist(Live* live);  // writes the job's state (mu_ held)
+  // Writes the job's state (mu_ held); the write's status (also logged when it fails).
+  Status Persist(Live* live);
+  // Records a job's end; when the write fails (a full disk) and its build did not complete,
+  // deletes that build's rows to make room and writes again, so a restart does not retry
+  // a job that ended (mu_ held).
+  void PersistEnd(Live* live);
   int RunningCount() const;  // mu_ held
 
   Database* db_;

@@ -95,6 +95,10 @@ Status SetOption(const std::string& name, const std::string& value, const std::s
     o->port_file = value;
   } else if (name == "shutdown-grace-s") {
     if (!ParseDouble(value, &o->shutdown_grace_s)) return bad("a number of seconds");
+  } else if (name == "read-only") {
+    if (!ParseBool(value, &o->read_only)) return bad("a boolean");
+  } else if (name == "reload-interval-s") {
+    if (!ParseDouble(value, &o->reload_interval_s)) return bad("a number of seconds");
   } else if (name == "help") {
     if (!ParseBool(value, &o->help)) return bad("a boolean");
   } else if (name == "version") {
@@ -105,7 +109,9 @@ Status SetOption(const std::string& name, const std::string& value, const std::s
   return Status::Ok();
 }
 
-bool IsBoolFlag(const std::string& name) { return name == "help" || name == "version"; }
+bool IsBoolFlag(const std::string& name) {
+  return name == "help" || name == "version" || name == "read-only";
+}
 
 bool IsKnownFlag(const std::string& name) {
   for (const FlagInfo& f : ServerFlags()) {
@@ -148,6 +154,10 @@ const std::vector<FlagInfo>& ServerFlags() {
       {"tls-key", "PEM", "server private key"},
       {"tls-client-ca", "PEM", "require client certificates signed by this CA (mTLS)"},
       {"shutdown-grace-s", "S", "time in-flight work gets after SIGTERM, s [10]"},
+      {"read-only", "",
+       "serve --db without writing to it (a replica; DatabaseAdmin: FAILED_PRECONDITION)"},
+      {"reload-interval-s", "S",
+       "load a newly activated build from the file every S s (replicas); 0: off [0]"},
       {"help", "", "print this help and exit"},
       {"version", "", "print the version and exit"},
   };
@@ -183,6 +193,8 @@ bool ServerOptions::IsValid(std::string* error) const {
   if (!(min_window_s > 0) || !(max_window_s >= min_window_s) || max_window_s > 600)
     return fail("--min-window-s/--max-window-s must satisfy 0 < min <= max <= 600 s");
   if (!(shutdown_grace_s >= 0)) return fail("--shutdown-grace-s must be >= 0");
+  if (!(reload_interval_s >= 0) || reload_interval_s > 86400)
+    return fail("--reload-interval-s must be in [0, 86400] (0: off)");
   if (!(max_stream_windows_per_s >= 0) || max_stream_windows_per_s > 1e9)
     return fail("--max-stream-windows-per-s must be in [0, 1e9] (0: off)");
   if (max_streams < 1 || max_streams > 1000000)

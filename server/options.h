@@ -66,6 +66,12 @@ struct ServerOptions {
   std::string tls_key;
   // PEM CA bundle: when set (with TLS), clients must present a certificate it signed (mTLS).
   std::string tls_client_ca;
+  // Serve the database without ever writing to it (a replica of a file another diagd writes;
+  // the file or its folder may be read-only). DatabaseAdmin answers FAILED_PRECONDITION.
+  bool read_only = false;
+  // Every this many seconds, look for a newly activated build in the file and load it (a
+  // replica follows its writer without a restart; SIGHUP does the same at once), s. 0: off.
+  double reload_interval_s = 0;
   // After SIGTERM/SIGINT, in-flight work gets this long to finish, s; then it is cancelled.
   double shutdown_grace_s = 10.0;
   bool help = false;

@@ -76,6 +76,7 @@ Status SpecFromRequest(const pb::StartRegenerationRequest& r, BuildSpec* spec) {
   s.seed = r.seed();
   s.healthy_rows = r.has_healthy_rows() ? r.healthy_rows() : s.healthy_rows;
   s.version = r.version();
+  s.description = r.description();
   s.calibration_json = r.calibration_json().empty() ? "{}" : r.calibration_json();
   std::string error;
   if (!s.IsValid(&error)) return Status::InvalidArgument(error);

@@ -5,6 +5,7 @@
 #include <prometheus/exposer.h>
 #include <spdlog/spdlog.h>
 
+#include <algorithm>
 #include <cctype>
 #include <chrono>
 #include <cmath>
@@ -74,11 +75,13 @@ Status DiagServer::Start(const ServerOptions& options) {
   std::string error;
   if (!options.IsValid(&error)) return Status::InvalidArgument(error);
 
-  bool copied = false;
-  BDX_RETURN_IF_ERROR(EnsureDatabaseFile(options.db, options.default_db, &copied));
-  if (copied)
-    spdlog::info("created {} from the default database {}", options.db, options.default_db);
-  BDX_RETURN_IF_ERROR(DatabaseRegistry::Open(options.db, &registry_));
+  if (!options.read_only) {  // a replica never creates its writer's file
+    bool copied = false;
+    BDX_RETURN_IF_ERROR(EnsureDatabaseFile(options.db, options.default_db, &copied));
+    if (copied)
+      spdlog::info("created {} from the default database {}", options.db, options.default_db);
+  }
+  BDX_RETURN_IF_ERROR(DatabaseRegistry::Open(options.db, options.read_only, &registry_));
   if (Status s = registry_->ReloadActive(); !s.ok()) {
     spdlog::error("loading the active database build failed: {}", s.ToString());
   }
@@ -124,11 +127,13 @@ Status DiagServer::Start(const ServerOptions& options) {
   job_options.max_jobs = options.max_jobs;
   job_options.batch_rows = options.job_batch_rows;
   if (!job_options.IsValid(&error)) return Status::InvalidArgument(error);
-  jobs_ = std::make_unique<JobManager>(registry_->database(), job_options,
-                                       DefaultGeneratorOptions(), [this] {
-                                         if (Status r = Reload(); !r.ok())
-                                           spdlog::error("reload after a job: {}", r.ToString());
-                                       });
+  if (!options.read_only) {
+    jobs_ = std::make_unique<JobManager>(registry_->database(), job_options,
+                                         DefaultGeneratorOptions(), [this] {
+                                           if (Status r = Reload(); !r.ok())
+                                             spdlog::error("reload after a job: {}", r.ToString());
+                                         });
+  }
   admin_ = std::make_unique<DatabaseAdminService>(jobs_.get(), metrics_.get(), admin_access,
                                                   admin_token);
   std::shared_ptr<grpc::ServerCredentials> credentials = grpc::InsecureServerCredentials();
@@ -175,7 +180,9 @@ Status DiagServer::Start(const ServerOptions& options) {
     std::lock_guard<std::mutex> lock(reload_mu_);
     UpdateHealthAndMetrics();
   }
-  if (Status r = jobs_->Recover(); !r.ok()) {
+  if (jobs_ == nullptr) {
+    spdlog::info("read-only replica: DatabaseAdmin answers FAILED_PRECONDITION");
+  } else if (Status r = jobs_->Recover(); !r.ok()) {
     spdlog::error("resuming the regeneration jobs failed: {}", r.ToString());
   }
   spdlog::info(
@@ -188,7 +195,36 @@ Status DiagServer::Start(const ServerOptions& options) {
   if (admin_access == AdminAccess::kDisabled) {
     spdlog::warn("DatabaseAdmin is disabled: --read-token-file is set without --admin-token-file");
   }
+  if (options.reload_interval_s > 0) {
+    poller_ = std::thread([this, period = options.reload_interval_s] { PollActiveBuilds(period); });
+  }
   return Status::Ok();
+}
+
+std::vector<std::string> DiagServer::ActiveVersions() const {
+  std::vector<std::string> versions;
+  for (const auto& m : registry_->ActiveMatchers()) versions.push_back(m->build().version());
+  std::sort(versions.begin(), versions.end());
+  return versions;
+}
+
+void DiagServer::PollActiveBuilds(double period_s) {
+  const auto period = std::chrono::milliseconds(static_cast<int64_t>(period_s * 1000));
+  std::unique_lock<std::mutex> lock(poll_mu_);
+  while (!poll_cv_.wait_for(lock, period, [this] { return poll_stop_; })) {
+    lock.unlock();
+    {
+      std::lock_guard<std::mutex> reload(reload_mu_);
+      const std::vector<std::string> before = ActiveVersions();
+      Status s = registry_->ReloadActive();  // keeps the builds whose version did not change
+      if (!s.ok()) spdlog::error("reload: {}", s.ToString());
+      if (ActiveVersions() != before) {
+        spdlog::info("a newly activated build was found in the file");
+        UpdateHealthAndMetrics();
+      }
+    }
+    lock.lock();
+  }
 }
 
 void DiagServer::UpdateHealthAndMetrics() {
@@ -227,7 +263,13 @@ void DiagServer::Shutdown(double grace_s) {
   }
   spdlog::info("shutting down: NOT_SERVING, draining in-flight work (grace {} s)", grace_s);
   // Running jobs stop at their next row and stay resumable (they continue at the next start).
-  jobs_->Shutdown();
+  {
+    std::lock_guard<std::mutex> lock(poll_mu_);
+    poll_stop_ = true;
+  }
+  poll_cv_.notify_all();
+  if (poller_.joinable()) poller_.join();
+  if (jobs_) jobs_->Shutdown();
   const auto deadline =
       std::chrono::system_clock::now() +
       std::chrono::milliseconds(static_cast<int64_t>(std::max(0.0, grace_s) * 1000));

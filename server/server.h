@@ -5,9 +5,12 @@
 
 #include <grpcpp/grpcpp.h>
 
+#include <condition_variable>
 #include <memory>
 #include <mutex>
 #include <string>
+#include <thread>
+#include <vector>
 
 #include "engine/core/status.h"
 #include "server/options.h"
@@ -50,6 +53,10 @@ class DiagServer {
 
  private:
   void UpdateHealthAndMetrics();
+  // The versions of the loaded active builds, sorted.
+  std::vector<std::string> ActiveVersions() const;
+  // --reload-interval-s: reloads when the file's active builds change, until Shutdown.
+  void PollActiveBuilds(double period_s);
 
   std::unique_ptr<ServerMetrics> metrics_;
   std::unique_ptr<prometheus::Exposer> exposer_;
@@ -60,6 +67,10 @@ class DiagServer {
   std::unique_ptr<DatabaseAdminService> admin_;
   std::mutex reload_mu_;  // Reload from SIGHUP and from a finished job
   std::unique_ptr<grpc::Server> server_;
+  std::thread poller_;
+  std::mutex poll_mu_;
+  std::condition_variable poll_cv_;
+  bool poll_stop_ = false;
   int port_ = 0;
   bool shut_down_ = false;
 };

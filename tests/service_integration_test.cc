@@ -547,7 +547,8 @@ TEST(ServiceStartup, MissingDbIsCreatedFromTheDefaultDatabaseAndServesWithMetric
     size_t at = metrics.find(series + " ");
     return at == std::string::npos ? std::nan("") : std::stod(metrics.substr(at + series.size()));
   };
-  EXPECT_EQ(sample("bearingdx_rpc_requests_total{code=\"OK\",method=\"GetDatabaseStatus\"}"), 1)
+  // db info with no --version lists the builds to show every active one.
+  EXPECT_EQ(sample("bearingdx_rpc_requests_total{code=\"OK\",method=\"ListDatabases\"}"), 1)
       << metrics;
   EXPECT_EQ(sample("bearingdx_database_rows{bearing=\"6205-2RS\",version=\"default-build\"}"), 11)
       << metrics;

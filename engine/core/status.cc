@@ -10,6 +10,8 @@ std::string_view StatusCodeToString(Status::Code code) {
       return "INVALID_ARGUMENT";
     case Status::Code::kNotFound:
       return "NOT_FOUND";
+    case Status::Code::kAlreadyExists:
+      return "ALREADY_EXISTS";
     case Status::Code::kFailedPrecondition:
       return "FAILED_PRECONDITION";
     case Status::Code::kIoError:

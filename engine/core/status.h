@@ -16,6 +16,7 @@ class Status {
     kOk = 0,
     kInvalidArgument,     // the caller's input is wrong; the message says which field and why
     kNotFound,            // a named thing (file, bearing, database version) does not exist
+    kAlreadyExists,       // a thing to be created under a name exists already (build version)
     kFailedPrecondition,  // the system is not in a state to do this (e.g. no active build)
     kIoError,             // the operating system refused (open, read, write)
     kCorruption,          // a file exists but its content is not what it must be
@@ -31,6 +32,7 @@ class Status {
     return {Code::kInvalidArgument, std::move(msg)};
   }
   static Status NotFound(std::string msg) { return {Code::kNotFound, std::move(msg)}; }
+  static Status AlreadyExists(std::string msg) { return {Code::kAlreadyExists, std::move(msg)}; }
   static Status FailedPrecondition(std::string msg) {
     return {Code::kFailedPrecondition, std::move(msg)};
   }
@@ -48,6 +50,11 @@ class Status {
   const std::string& message() const { return message_; }
   // "INVALID_ARGUMENT: samples[17] is NaN"; "OK" when ok.
   std::string ToString() const;
+  // The same code with "<context>: " in front of the message; OK stays OK.
+  Status WithContext(std::string_view context) const {
+    if (ok()) return *this;
+    return Status(code_, std::string(context) + ": " + message_);
+  }
 
  private:
   Status(Code code, std::string msg) : code_(code), message_(std::move(msg)) {}

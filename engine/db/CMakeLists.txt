@@ -17,6 +17,8 @@ add_custom_command(
 
 add_library(bdx_db
   database.cc
+  database_lifecycle.cc
+  rows_checksum.cc
   migrations.cc
   range_table.cc
   build.cc

@@ -4,6 +4,8 @@
 #include <cmath>
 #include <tuple>
 
+#include "engine/db/rows_checksum.h"
+
 namespace bdx {
 
 FeatureVector ToFeatureVector(const Indices& indices, const EnvelopeEvidence& envelope) {
@@ -79,8 +81,11 @@ Status LoadInfo(Database* db, const BuildInfo& info, std::shared_ptr<const Build
   std::vector<ConditionRows> parts;
   parts.reserve(conds.size());
   std::vector<RowRecord> rows;
+  RowsChecksum checksum;  // of what is loaded, against the one sealed at completion
   for (const ConditionInfo& c : conds) {
     BDX_RETURN_IF_ERROR(db->ReadRows(c.id, &rows));
+    checksum.AddCondition(c);
+    for (const RowRecord& r : rows) checksum.AddRow(r);
     ConditionRows cr;
     cr.condition = c;
     cr.features.reserve(rows.size() * kRowFeatureCount);
@@ -94,6 +99,12 @@ Status LoadInfo(Database* db, const BuildInfo& info, std::shared_ptr<const Build
       cr.grid_index.push_back(r.grid_index);
     }
     parts.push_back(std::move(cr));
+  }
+  if (info.rows_checksum.empty() || checksum.Hex() != info.rows_checksum) {
+    return Status::Corruption(
+        "build " + info.version + ": its rows do not match the checksum sealed when it was built" +
+        " (stored '" + info.rows_checksum + "', computed '" + checksum.Hex() +
+        "'): the file was damaged or edited; the build is not served (delete it, or rebuild it)");
   }
   Status s = Build::FromParts(info, std::move(table), std::move(parts), out);
   if (!s.ok()) return Status::Corruption("build " + info.version + ": " + s.message());

@@ -106,30 +106,7 @@ std::vector<RowRecord> GridOf(const BuildSpec& spec, size_t condition) {
 }
 
 // The same status with `context` in front of its message.
-Status WithContext(const Status& s, const std::string& context) {
-  if (s.ok()) return s;
-  std::string m = context + ": " + s.message();
-  switch (s.code()) {
-    case Status::Code::kInvalidArgument:
-      return Status::InvalidArgument(m);
-    case Status::Code::kNotFound:
-      return Status::NotFound(m);
-    case Status::Code::kFailedPrecondition:
-      return Status::FailedPrecondition(m);
-    case Status::Code::kIoError:
-      return Status::IoError(m);
-    case Status::Code::kCorruption:
-      return Status::Corruption(m);
-    case Status::Code::kResourceExhausted:
-      return Status::ResourceExhausted(m);
-    case Status::Code::kCancelled:
-      return Status::Cancelled(m);
-    case Status::Code::kUnimplemented:
-      return Status::Unimplemented(m);
-    default:
-      return Status::Internal(m);
-  }
-}
+Status WithContext(const Status& s, const std::string& context) { return s.WithContext(context); }
 
 }  // namespace
 
@@ -388,6 +365,7 @@ Status StartBuild(Database* db, const BuildSpec& spec, const GeneratorOptions& o
   nb.range_table = spec.range_table;
   nb.shard_index = options.shard_index;
   nb.shard_count = options.shard_count;
+  nb.description = spec.description;
   const std::string planned = PlannedBuildVersion(spec, options);
   const bool auto_version = planned.empty();
   const std::string base = auto_version ? nb.bearing.designation + "-" + CompactUtcNow() : planned;
@@ -604,9 +582,12 @@ Status RunBuild(Database* db, int64_t build_id, const BuildSpec& spec,
     return Status::Cancelled("build " + info.version + " cancelled after " + std::to_string(done) +
                              " of " + std::to_string(total) + " rows");
   }
-  BDX_RETURN_IF_ERROR(db->CompleteAndActivate(build_id));
+  BDX_RETURN_IF_ERROR(options.activate ? db->CompleteAndActivate(build_id)
+                                       : db->Complete(build_id));
   spdlog::info("build {} complete{}: {} rows", info.version,
-               options.shard_count > 1 ? " (a shard: merge the shards to serve it)" : " and active",
+               options.shard_count > 1 ? " (a shard: merge the shards to serve it)"
+               : options.activate      ? " and active"
+                                       : " (not activated)",
                total);
   return Status::Ok();
 }

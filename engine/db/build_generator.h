@@ -57,6 +57,7 @@ struct BuildSpec {
   int healthy_rows = 2;                 // healthy (no defect) rows per condition, distinct seeds
   std::string version;                  // build version; empty: "<bearing>-<UTC timestamp>"
   std::string calibration_json = "{}";  // calibration applied (recorded with the build)
+  std::string description;              // free text stored with the build (not in ToJson)
   RangeTable range_table = RangeTable::PaperDefault();
 
   bool IsValid(std::string* error) const;
@@ -104,6 +105,8 @@ struct GeneratorOptions {
   // seeds depend on the grid point alone, so merged shards equal a whole build row for row.
   int shard_index = 0;
   int shard_count = 1;
+  // Make the completed build the active one of its bearing; false leaves it inactive.
+  bool activate = true;
   bool IsValid(std::string* error) const;
 };
 

@@ -2,8 +2,10 @@
 
 #include <spdlog/spdlog.h>
 #include <sqlite3.h>
+#include <unistd.h>
 
 #include <cmath>
+#include <cstdio>
 #include <ctime>
 #include <filesystem>
 #include <system_error>
@@ -28,7 +30,7 @@ constexpr const char* kBuildColumns =
     "(SELECT count(*) FROM operating_conditions c WHERE c.build_id = b.id), "
     "(SELECT count(*) FROM rows r JOIN operating_conditions c ON r.condition_id = c.id "
     " WHERE c.build_id = b.id), "
-    "b.shard_index, b.shard_count "
+    "b.shard_index, b.shard_count, b.rows_checksum, b.description "
     "FROM builds b JOIN bearings g ON b.bearing_id = g.id ";
 
 void ReadBuildRow(const Stmt& st, BuildInfo* out) {
@@ -55,6 +57,8 @@ void ReadBuildRow(const Stmt& st, BuildInfo* out) {
   out->row_count = st.Int(20);
   out->shard_index = static_cast<int>(st.Int(21));
   out->shard_count = static_cast<int>(st.Int(22));
+  out->rows_checksum = st.Text(23);
+  out->description = st.Text(24);
 }
 
 constexpr const char* kJobColumns =
@@ -80,6 +84,28 @@ struct HandleCloser {
     if (db != nullptr) sqlite3_close_v2(db);
   }
 };
+
+// True when this process may create files in the folder holding `path`.
+bool FolderWritable(const std::string& path) {
+  std::filesystem::path dir = std::filesystem::path(path).parent_path();
+  if (dir.empty()) dir = ".";
+  return access(dir.c_str(), W_OK) == 0;
+}
+
+// `path` for an SQLite URI: '%', '?' and '#' percent-encoded.
+std::string UriEscape(const std::string& path) {
+  std::string out;
+  for (char c : path) {
+    if (c == '%' || c == '?' || c == '#') {
+      char hex[4];
+      std::snprintf(hex, sizeof hex, "%%%02X", static_cast<unsigned char>(c));
+      out += hex;
+    } else {
+      out += c;
+    }
+  }
+  return out;
+}
 
 }  // namespace
 
@@ -184,8 +210,19 @@ Status Database::Open(const std::string& path, const DatabaseOptions& options,
   int flags = SQLITE_OPEN_FULLMUTEX;
   flags |= options.read_only ? SQLITE_OPEN_READONLY : SQLITE_OPEN_READWRITE;
   if (!options.read_only && options.create_if_missing) flags |= SQLITE_OPEN_CREATE;
+  // A WAL-mode reader needs the -shm file, which SQLite creates beside the database. In a
+  // folder we may not write to and without one, the file can only be read as immutable.
+  std::string target = path;
+  if (options.read_only && !FolderWritable(path) && !std::filesystem::exists(path + "-shm", ec)) {
+    flags |= SQLITE_OPEN_URI;
+    target = "file:" + UriEscape(std::filesystem::absolute(path, ec).string()) + "?immutable=1";
+    spdlog::warn(
+        "database {}: its folder is read-only, so it is read as immutable: a build activated "
+        "in the file later is seen only after a restart",
+        path);
+  }
   sqlite3* raw = nullptr;
-  int rc = sqlite3_open_v2(path.c_str(), &raw, flags, nullptr);
+  int rc = sqlite3_open_v2(target.c_str(), &raw, flags, nullptr);
   HandleCloser closer{raw};
   if (rc != SQLITE_OK) return SqliteError(raw, rc, "opening database " + path);
   sqlite3_extended_result_codes(raw, 1);
@@ -271,7 +308,9 @@ Status Database::Open(const std::string& path, const DatabaseOptions& options,
   BDX_RETURN_IF_ERROR(Exec(raw, "PRAGMA foreign_keys = ON", "configuring " + path));
 
   closer.db = nullptr;
-  out->reset(new Database(raw, path, version));
+  std::unique_ptr<Database> opened(new Database(raw, path, version));
+  if (!options.read_only) BDX_RETURN_IF_ERROR(opened->SealUnsealedBuilds());
+  *out = std::move(opened);
   return Status::Ok();
 }
 
@@ -350,8 +389,8 @@ Status Database::CreateBuild(const NewBuild& build, int64_t* build_id) {
     Stmt ins(db_,
              "INSERT INTO builds (version, bearing_id, simulator_version, simulator_params_json, "
              "calibration_json, spec_json, created_utc, updated_utc, state, active, "
-             "shard_index, shard_count) "
-             "VALUES (?, ?, ?, ?, ?, ?, ?, ?, 'building', 0, ?, ?)");
+             "shard_index, shard_count, description) "
+             "VALUES (?, ?, ?, ?, ?, ?, ?, ?, 'building', 0, ?, ?, ?)");
     ins.Bind(1, build.version);
     ins.Bind(2, bearing_id);
     ins.Bind(3, build.simulator_version);
@@ -362,6 +401,7 @@ Status Database::CreateBuild(const NewBuild& build, int64_t* build_id) {
     ins.Bind(8, now);
     ins.Bind(9, build.shard_index);
     ins.Bind(10, build.shard_count);
+    ins.Bind(11, build.description);
     BDX_RETURN_IF_ERROR(ins.Run("creating build " + build.version));
   }
   const int64_t id = sqlite3_last_insert_rowid(db_);
@@ -415,13 +455,19 @@ Status Database::AddCondition(int64_t build_id, double shaft_speed_rpm, double r
 
 Status Database::ListConditions(int64_t build_id, std::vector<ConditionInfo>* out) {
   std::lock_guard<std::mutex> lock(mu_);
+  return ListConditionsLocked(build_id, out);
+}
+
+Status Database::ListConditionsLocked(int64_t build_id, std::vector<ConditionInfo>* out) {
   out->clear();
   Stmt st(db_,
-          "SELECT id, shaft_speed_rpm, radial_load_n FROM operating_conditions "
-          "WHERE build_id = ? ORDER BY shaft_speed_rpm, radial_load_n");
+          "SELECT c.id, c.shaft_speed_rpm, c.radial_load_n, "
+          "(SELECT count(*) FROM rows r WHERE r.condition_id = c.id) "
+          "FROM operating_conditions c WHERE c.build_id = ? "
+          "ORDER BY c.shaft_speed_rpm, c.radial_load_n");
   st.Bind(1, build_id);
   return st.ForEachRow("listing conditions", [&] {
-    out->push_back({st.Int(0), build_id, st.Real(1), st.Real(2)});
+    out->push_back({st.Int(0), build_id, st.Real(1), st.Real(2), st.Int(3)});
   });
 }
 
@@ -504,6 +550,10 @@ Status Database::InsertRows(int64_t condition_id, const std::vector<RowRecord>& 
 
 Status Database::ReadRows(int64_t condition_id, std::vector<RowRecord>* out) {
   std::lock_guard<std::mutex> lock(mu_);
+  return ReadRowsLocked(condition_id, out);
+}
+
+Status Database::ReadRowsLocked(int64_t condition_id, std::vector<RowRecord>* out) {
   out->clear();
   Stmt st(db_,
           "SELECT grid_index, location, width_mm, depth_mm, range_code, seed, impulse_factor, "
@@ -550,6 +600,15 @@ Status Database::ListGridIndices(int64_t condition_id, std::vector<int64_t>* out
 
 Status Database::CompleteAndActivate(int64_t build_id) {
   std::lock_guard<std::mutex> lock(mu_);
+  return CompleteLocked(build_id, /*activate=*/true);
+}
+
+Status Database::Complete(int64_t build_id) {
+  std::lock_guard<std::mutex> lock(mu_);
+  return CompleteLocked(build_id, /*activate=*/false);
+}
+
+Status Database::CompleteLocked(int64_t build_id, bool activate) {
   Transaction tx(db_);
   BDX_RETURN_IF_ERROR(tx.status());
   BuildInfo info;
@@ -563,13 +622,19 @@ Status Database::CompleteAndActivate(int64_t build_id) {
     return Status::FailedPrecondition("build " + info.version + " has no rows");
   }
   const std::string now = UtcNowIso8601();
-  if (info.shard_count > 1) {  // a shard is complete but never served
-    Stmt done(db_, "UPDATE builds SET state = 'complete', updated_utc = ? WHERE id = ?");
-    done.Bind(1, now);
-    done.Bind(2, build_id);
-    BDX_RETURN_IF_ERROR(done.Run("completing shard build " + info.version));
-    return tx.Commit();
+  if (info.state == BuildState::kBuilding) {
+    // Sealed in the same transaction as the state change: a complete build always has one.
+    std::string checksum;
+    BDX_RETURN_IF_ERROR(ComputeRowsChecksumLocked(build_id, &checksum));
+    Stmt done(db_,
+              "UPDATE builds SET state = 'complete', rows_checksum = ?, updated_utc = ? "
+              "WHERE id = ?");
+    done.Bind(1, checksum);
+    done.Bind(2, now);
+    done.Bind(3, build_id);
+    BDX_RETURN_IF_ERROR(done.Run("completing build " + info.version));
   }
+  if (!activate || info.shard_count > 1) return tx.Commit();  // a shard is never served
   Stmt off(db_,
            "UPDATE builds SET active = 0, updated_utc = ? WHERE active = 1 AND bearing_id = "
            "(SELECT bearing_id FROM builds WHERE id = ?) AND id <> ?");
@@ -577,7 +642,7 @@ Status Database::CompleteAndActivate(int64_t build_id) {
   off.Bind(2, build_id);
   off.Bind(3, build_id);
   BDX_RETURN_IF_ERROR(off.Run("deactivating the previous build"));
-  Stmt on(db_, "UPDATE builds SET state = 'complete', active = 1, updated_utc = ? WHERE id = ?");
+  Stmt on(db_, "UPDATE builds SET active = 1, updated_utc = ? WHERE id = ?");
   on.Bind(1, now);
   on.Bind(2, build_id);
   BDX_RETURN_IF_ERROR(on.Run("activating build " + info.version));

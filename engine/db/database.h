@@ -66,6 +66,7 @@ struct NewBuild {
   // never activated (diagd merge-shards joins the shards). A whole build is shard 0 of 1.
   int shard_index = 0;
   int shard_count = 1;
+  std::string description;  // free text from whoever asked for the build
 };
 
 // A build as stored.
@@ -86,6 +87,9 @@ struct BuildInfo {
   int shard_count = 1;
   int64_t condition_count = 0;
   int64_t row_count = 0;  // rows committed so far
+  // RowsChecksum of the rows, sealed when the build completed; empty while building.
+  std::string rows_checksum;
+  std::string description;
 };
 
 // One operating condition of a build.
@@ -94,6 +98,7 @@ struct ConditionInfo {
   int64_t build_id = 0;
   double shaft_speed_rpm = 0;
   double radial_load_n = 0;  // extra radial load, N (as given to the simulator)
+  int64_t row_count = 0;     // rows committed for it
 };
 
 // One row: the features of one simulated (condition, location, width) point.
@@ -164,15 +169,25 @@ class Database {
   // The grid indices already committed for a condition, ascending (for resume).
   Status ListGridIndices(int64_t condition_id, std::vector<int64_t>* out);
 
-  // Marks a building build complete and makes it the active build of its bearing, in one
-  // transaction (the previous active build of that bearing is deactivated). A shard build
-  // (shard_count > 1) is marked complete and stays inactive.
+  // Marks a building build complete, sealing its rows' checksum, and makes it the active build
+  // of its bearing, in one transaction (the previous active build of that bearing is
+  // deactivated). A shard build (shard_count > 1) is marked complete and stays inactive.
   Status CompleteAndActivate(int64_t build_id);
+  // The same without activating it: the bearing's active build stays as it is.
+  Status Complete(int64_t build_id);
   // Makes a complete build the active one of its bearing (one transaction).
   // FailedPrecondition when the build is not complete.
   Status Activate(int64_t build_id);
   // Ends a building build as failed or cancelled (never touches a complete build).
   Status FinishBuild(int64_t build_id, BuildState state, const std::string& error);
+  // Deletes a build with its conditions, rows and range table, then gives the space back to
+  // the file system (VACUUM). FailedPrecondition for the active build of its bearing and for
+  // a build still building (cancel its job first). *bytes_reclaimed: how much the file
+  // shrank (may be null).
+  Status DeleteBuild(int64_t build_id, int64_t* bytes_reclaimed);
+  // Recomputes a build's RowsChecksum from the file (what loading it compares with the
+  // sealed one).
+  Status ComputeRowsChecksum(int64_t build_id, std::string* hex);
 
   Status GetBuild(int64_t build_id, BuildInfo* out);
   // NotFound naming the version (and the versions that exist) when absent.
@@ -198,6 +213,13 @@ class Database {
   Database(sqlite3* db, std::string path, int version);
   Status GetBuildLocked(int64_t build_id, BuildInfo* out);
   Status ReadRangeTableLocked(int64_t build_id, RangeTable* out);
+  Status ListConditionsLocked(int64_t build_id, std::vector<ConditionInfo>* out);
+  Status ReadRowsLocked(int64_t condition_id, std::vector<RowRecord>* out);
+  Status ComputeRowsChecksumLocked(int64_t build_id, std::string* hex);
+  // Complete (and with `activate`, activate) under mu_.
+  Status CompleteLocked(int64_t build_id, bool activate);
+  // Seals the complete builds of a file from before schema 4 (no checksum yet).
+  Status SealUnsealedBuilds();
 
   sqlite3* db_;
   std::string path_;

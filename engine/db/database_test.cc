@@ -157,6 +157,8 @@ TEST(DatabaseMigrations, AppliesOnlyTheMissingOnes) {
   // Roll the file back to schema 1 by hand, as if written by an older binary.
   ASSERT_EQ(RawExec(path,
                     "DROP TRIGGER shard_builds_are_never_active; "
+                    "ALTER TABLE builds DROP COLUMN rows_checksum; "
+                    "ALTER TABLE builds DROP COLUMN description; "
                     "ALTER TABLE builds DROP COLUMN shard_index; "
                     "ALTER TABLE builds DROP COLUMN shard_count; "
                     "DROP TABLE jobs; DELETE FROM schema_migrations WHERE version > 1; "
