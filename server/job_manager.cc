@@ -122,23 +122,25 @@ Status JobManager::Persist(Live* live) {
 }
 
 void JobManager::PersistEnd(Live* live) {
+  if (Persist(live).ok()) return;
+  // A full disk: the write-ahead log holds the job's last rows; moving it into the file
+  // frees its space. Then the unfinished build's rows, whose pages the file reuses.
+  (void)db_->CheckpointWal();
   if (Persist(live).ok() || live->record.build_id == 0 ||
       live->record.state == JobState::kSucceeded) {
     return;
   }
-  // The build never completed; a building one is ended first so that it may be deleted.
   (void)db_->FinishBuild(live->record.build_id, BuildState::kFailed, live->record.error);
-  int64_t freed = 0;
-  Status d = db_->DeleteBuild(live->record.build_id, &freed);
+  Status d = db_->DeleteBuild(live->record.build_id, /*reclaim=*/false, nullptr);
+  if (d.ok()) d = db_->CheckpointWal();
   if (!d.ok()) {
     spdlog::error("job {}: cannot free its build's rows either: {}", live->record.id,
                   LogSafe(d.ToString(), 1024));
     return;
   }
-  live->record.error += " (its unfinished build was deleted to free space)";
+  live->record.error += " (its unfinished build was deleted to make room for this record)";
   live->record.build_id = 0;
-  spdlog::warn("job {}: deleted its unfinished build ({} bytes) to record the failure",
-               live->record.id, freed);
+  spdlog::warn("job {}: deleted its unfinished build to record the failure", live->record.id);
   (void)Persist(live);
 }
 
@@ -361,7 +363,7 @@ Status JobManager::Delete(const std::string& version, int64_t* rows_deleted,
       }
     }
   }
-  BDX_RETURN_IF_ERROR(db_->DeleteBuild(info.id, bytes_reclaimed));
+  BDX_RETURN_IF_ERROR(db_->DeleteBuild(info.id, /*reclaim=*/true, bytes_reclaimed));
   *rows_deleted = info.row_count;
   spdlog::info("build {} deleted ({} rows, {} bytes reclaimed)", LogSafe(version), info.row_count,
                *bytes_reclaimed);

@@ -35,3 +35,11 @@ foreach(t fault_injection_test deploy_nginx_lb_test)
     add_dependencies(${t} diagd diagctl)
   endif()
 endforeach()
+
+# The README's commands, as written, against a real diagd serving the shipped database.
+if(TARGET diagd AND TARGET diagctl)
+  add_test(NAME readme_commands
+    COMMAND python3 "${CMAKE_CURRENT_SOURCE_DIR}/readme_commands_test.py"
+            "${CMAKE_SOURCE_DIR}" "$<TARGET_FILE:diagd>" "$<TARGET_FILE:diagctl>")
+  set_tests_properties(readme_commands PROPERTIES LABELS integration TIMEOUT 300)
+endif()

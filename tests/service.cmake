@@ -32,6 +32,17 @@ if(TARGET service_integration_test)
   add_dependencies(service_integration_test diagd diagctl)
 endif()
 
+# The database's lifecycle (activate, delete, checksums, read-only replicas, disk full).
+bdx_add_test(lifecycle_integration_test
+  SOURCES lifecycle_integration_test.cc
+  LIBS bdx_service_test_support bdx_proto SQLite::SQLite3
+  LABELS integration)
+if(TARGET lifecycle_integration_test)
+  target_compile_definitions(lifecycle_integration_test PRIVATE
+    BDX_DIAGD_PATH="$<TARGET_FILE:diagd>" BDX_DIAGCTL_PATH="$<TARGET_FILE:diagctl>")
+  add_dependencies(lifecycle_integration_test diagd diagctl)
+endif()
+
 # Security and denial-of-service hardening, against a real diagd.
 bdx_add_test(hardening_integration_test
   SOURCES hardening_integration_test.cc

@@ -180,11 +180,15 @@ class Database {
   Status Activate(int64_t build_id);
   // Ends a building build as failed or cancelled (never touches a complete build).
   Status FinishBuild(int64_t build_id, BuildState state, const std::string& error);
-  // Deletes a build with its conditions, rows and range table, then gives the space back to
-  // the file system (VACUUM). FailedPrecondition for the active build of its bearing and for
-  // a build still building (cancel its job first). *bytes_reclaimed: how much the file
-  // shrank (may be null).
-  Status DeleteBuild(int64_t build_id, int64_t* bytes_reclaimed);
+  // Deletes a build with its conditions, rows and range table; with `reclaim`, then gives the
+  // space back to the file system (VACUUM, which needs free disk space of the file's size;
+  // without it the pages are only free for reuse inside the file). FailedPrecondition for
+  // the active build of its bearing and for a build still building (cancel its job first).
+  // *bytes_reclaimed: how much the file shrank (may be null).
+  Status DeleteBuild(int64_t build_id, bool reclaim, int64_t* bytes_reclaimed);
+  // Moves the write-ahead log into the file and truncates it (frees the disk space the log
+  // held; a full disk often has its last bytes there).
+  Status CheckpointWal();
   // Recomputes a build's RowsChecksum from the file (what loading it compares with the
   // sealed one).
   Status ComputeRowsChecksum(int64_t build_id, std::string* hex);

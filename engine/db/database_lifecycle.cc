@@ -81,7 +81,12 @@ Status FileBytes(sqlite3* db, int64_t* bytes) {
 
 }  // namespace
 
-Status Database::DeleteBuild(int64_t build_id, int64_t* bytes_reclaimed) {
+Status Database::CheckpointWal() {
+  std::lock_guard<std::mutex> lock(mu_);
+  return Exec(db_, "PRAGMA wal_checkpoint(TRUNCATE)", "checkpointing " + path_);
+}
+
+Status Database::DeleteBuild(int64_t build_id, bool reclaim, int64_t* bytes_reclaimed) {
   std::lock_guard<std::mutex> lock(mu_);
   int64_t before = 0, after = 0;
   BDX_RETURN_IF_ERROR(FileBytes(db_, &before));
@@ -109,8 +114,12 @@ Status Database::DeleteBuild(int64_t build_id, int64_t* bytes_reclaimed) {
     BDX_RETURN_IF_ERROR(del.Run("deleting build " + info.version));
     BDX_RETURN_IF_ERROR(tx.Commit());
   }
-  // Gives the freed pages back to the file system (outside any transaction).
-  BDX_RETURN_IF_ERROR(Exec(db_, "VACUUM", "vacuuming " + path_));
+  if (reclaim) {
+    // Gives the freed pages back to the file system (outside any transaction), and the log
+    // that VACUUM wrote with them.
+    BDX_RETURN_IF_ERROR(Exec(db_, "VACUUM", "vacuuming " + path_));
+    BDX_RETURN_IF_ERROR(Exec(db_, "PRAGMA wal_checkpoint(TRUNCATE)", "checkpointing " + path_));
+  }
   BDX_RETURN_IF_ERROR(FileBytes(db_, &after));
   if (bytes_reclaimed != nullptr) *bytes_reclaimed = before - after;
   return Status::Ok();
