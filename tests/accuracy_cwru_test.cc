@@ -282,16 +282,33 @@ class AccuracyCwru : public ::testing::Test {
       std::printf("(BEARINGDX_ACCURACY_DB set: regression guard not asserted)\n");
       return;
     }
-    auto at_least = [](double v, double) { return std::isfinite(v) ? v : 0.0; };
-    EXPECT_GE(at_least(all.OverallWindowAccuracy(), 0), guard.overall_window_accuracy);
-    EXPECT_GE(at_least(all.WindowAccuracy(Location::kInnerRace), 0), guard.inner_window_accuracy);
-    EXPECT_GE(at_least(all.WindowAccuracy(Location::kOuterRace), 0), guard.outer_window_accuracy);
-    EXPECT_GE(at_least(all.RangeCodeAccuracy(), 0), guard.range_code_accuracy);
-    const double werr = all.MeanWidthErrorMm();
-    EXPECT_TRUE(std::isfinite(werr));
-    EXPECT_LE(werr, guard.mean_width_error_mm);
-    EXPECT_GE(at_least(all.WindowAccuracy(Location::kBall), 0), guard.ball_window_accuracy);
-    EXPECT_LE(all.HealthyFalseAlarmRate(), guard.healthy_false_alarm_rate);
+    // A NaN (no window of a class) fails: it is no evidence of accuracy.
+    auto at_least = [](const char* what, double v, double floor) {
+      EXPECT_TRUE(std::isfinite(v)) << what << " is " << v;
+      EXPECT_GE(v, floor) << what;
+    };
+    auto at_most = [](const char* what, double v, double ceiling) {
+      EXPECT_TRUE(std::isfinite(v)) << what << " is " << v;
+      EXPECT_LE(v, ceiling) << what;
+    };
+    at_least("overall window accuracy", all.OverallWindowAccuracy(), guard.overall_window_accuracy);
+    at_least("inner window accuracy", all.WindowAccuracy(Location::kInnerRace),
+             guard.inner_window_accuracy);
+    at_least("outer window accuracy", all.WindowAccuracy(Location::kOuterRace),
+             guard.outer_window_accuracy);
+    at_least("ball window accuracy", all.WindowAccuracy(Location::kBall),
+             guard.ball_window_accuracy);
+    at_least("range-code accuracy", all.RangeCodeAccuracy(), guard.range_code_accuracy);
+    at_most("mean width error, mm", all.MeanWidthErrorMm(), guard.mean_width_error_mm);
+    if (guard.healthy_false_alarm_rate < 1) {
+      at_most("healthy false-alarm rate", all.HealthyFalseAlarmRate(),
+              guard.healthy_false_alarm_rate);
+    } else {
+      // A ceiling of 100 % cannot fail; this mode answers every healthy window as a fault
+      // today, which the report above shows. No guard rather than one that cannot fail.
+      std::printf("(healthy false-alarm rate %.0f %%: not guarded in this mode)\n",
+                  100 * all.HealthyFalseAlarmRate());
+    }
   }
 
   static std::vector<FileFeatures>* files_;
@@ -311,13 +328,13 @@ TEST_F(AccuracyCwru, EnvelopeModeHoldsMeasuredAccuracy) {
   // 0.8 %, width error 0.458 mm (the median of 15 neighbours; the nearest row alone: 0 %,
   // 0.583 mm). Margin ≈ 3 windows per class (the pipeline is deterministic; the margin absorbs
   // floating-point differences across machines).
-  Check(MatchMode::kIndicesAndEnvelope, Guard{0.69, 0.95, 0.60, 0.0, 0.52, 0.48, 0.0});
+  Check(MatchMode::kIndicesAndEnvelope, Guard{0.69, 0.95, 0.60, 0.004, 0.52, 0.48, 0.0});
 }
 
 TEST_F(AccuracyCwru, PaperModeHoldsMeasuredAccuracy) {
   // Measured: overall 39.6 %, inner 11.7 %, outer 53.3 %, ball 55.0 %, code 2.8 %, width
   // error 0.318 mm; the single healthy record is a false alarm in both windows.
-  Check(MatchMode::kPaper, Guard{0.35, 0.06, 0.47, 0.0, 0.37, 0.48, 1.0});
+  Check(MatchMode::kPaper, Guard{0.35, 0.06, 0.47, 0.02, 0.37, 0.48, 1.0});
 }
 
 }  // namespace

@@ -23,14 +23,26 @@ inline std::string CwruFile(const std::string& name) {
   return (std::filesystem::path(CwruDir()) / name).string();
 }
 
+// True under CI (CI=true), where the recordings must be present: a real-data test that
+// would be skipped fails instead, so a missing data folder cannot pass green.
+inline bool CwruRequired() {
+  const char* ci = std::getenv("CI");
+  return ci != nullptr && std::string(ci) == "true";
+}
+
 }  // namespace bdx::testing
 
-// Skips (loudly) a test that needs the real recordings when they are absent.
-#define BDX_REQUIRE_CWRU()                                                          \
-  do {                                                                              \
-    if (!::bdx::testing::CwruAvailable())                                           \
-      GTEST_SKIP() << "CWRU recordings not found at '" << ::bdx::testing::CwruDir() \
-                   << "' (set BEARINGDX_CWRU_DIR; see README 'Real data')";         \
+// Skips (loudly) a test that needs the real recordings when they are absent; fails under CI.
+#define BDX_REQUIRE_CWRU()                                                                    \
+  do {                                                                                        \
+    if (!::bdx::testing::CwruAvailable()) {                                                   \
+      if (::bdx::testing::CwruRequired()) {                                                   \
+        FAIL() << "CI=true but the CWRU recordings are not at '" << ::bdx::testing::CwruDir() \
+               << "' (set BEARINGDX_CWRU_DIR)";                                               \
+      }                                                                                       \
+      GTEST_SKIP() << "CWRU recordings not found at '" << ::bdx::testing::CwruDir()           \
+                   << "' (set BEARINGDX_CWRU_DIR; see README 'Real data')";                   \
+    }                                                                                         \
   } while (0)
 
 #endif  // BEARINGDX_TESTS_CWRU_DATA_H_
