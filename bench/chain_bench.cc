@@ -26,7 +26,7 @@ namespace {
 
 std::vector<double> Synthetic(double fs, double seconds, double rpm) {
   bdx::BearingGeometry g;
-  bdx::FindBearing("6205-2RS", &g);
+  (void)bdx::FindBearing("6205-2RS", &g);  // built in
   const auto ff = bdx::ComputeFaultFrequencies(g, rpm);
   std::mt19937 rng(1);
   std::normal_distribution<double> noise(0.0, 0.2);
@@ -58,7 +58,7 @@ double ThreadCpuMs() {
 
 Timing Time(const std::vector<double>& x, double fs, double rpm, int repeat) {
   bdx::BearingGeometry g;
-  bdx::FindBearing("6205-2RS", &g);
+  (void)bdx::FindBearing("6205-2RS", &g);  // built in
   bdx::FeatureExtractor fx;
   const size_t w = static_cast<size_t>(fs);  // 1 s
   std::vector<double> ms, cpu;

@@ -14,7 +14,7 @@ namespace {
 
 SimulationRequest Request(Location loc, double fs) {
   SimulationRequest r;
-  FindBearing("6205-2RS", &r.bearing);
+  (void)FindBearing("6205-2RS", &r.bearing);  // built in
   r.shaft_speed_rpm = 1797;
   r.duration_s = 1.0;
   r.sample_rate_hz = fs;

@@ -60,7 +60,8 @@ std::string RecipeLine(const pb::DatabaseStatus& d) {
   std::string locations;
   if (auto it = spec.fields().find("locations"); it != spec.fields().end()) {
     for (const auto& v : it->second.list_value().values()) {
-      locations += (locations.empty() ? "" : ",") + v.string_value();
+      if (!locations.empty()) locations += ',';
+      locations += v.string_value();
     }
   }
   std::string speeds;
@@ -68,7 +69,8 @@ std::string RecipeLine(const pb::DatabaseStatus& d) {
     for (const auto& v : it->second.list_value().values()) {
       char n[32];
       std::snprintf(n, sizeof n, "%g", v.number_value());
-      speeds += (speeds.empty() ? "" : ",") + std::string(n);
+      if (!speeds.empty()) speeds += ',';
+      speeds += n;
     }
   }
   google::protobuf::Struct widths;
@@ -146,6 +148,21 @@ void PrintStatus(const pb::DatabaseStatus& d, std::ostream& out) {
                   c.radial_load_n(), static_cast<long long>(c.rows()));
     out << line;
   }
+}
+
+// The spec of db info (`info`) or db list.
+CommandSpec InfoOrListSpec(bool info) {
+  if (info) {
+    return {"db info",
+            "[--version V] [--json]",
+            "Describes every active database build (one per bearing), or build V.",
+            {{"version", "V", "build version (default: every active build)"},
+             {"json", "", "JSON output"}}};
+  }
+  return {"db list",
+          "[--json]",
+          "Lists every database build the server knows.",
+          {{"json", "", "JSON lines output"}}};
 }
 
 // db activate VERSION / db delete VERSION.
@@ -238,13 +255,7 @@ int RunDb(const ClientOptions& options, const Args& args, std::ostream& out, std
     err << "diagctl db: unknown subcommand '" << sub << "'\n" << CommandUsage(kGroup);
     return kExitUsage;
   }
-  const CommandSpec spec = {
-      "db " + sub, sub == "info" ? "[--version V] [--json]" : "[--json]",
-      sub == "info" ? "Describes the active database build (or build V)."
-                    : "Lists every database build the server knows.",
-      sub == "info" ? std::vector<FlagSpec>{{"version", "V", "build version (default: active)"},
-                                            {"json", "", "JSON output"}}
-                    : std::vector<FlagSpec>{{"json", "", "JSON lines output"}}};
+  const CommandSpec spec = InfoOrListSpec(sub == "info");
   ParsedArgs a;
   if (int code; !ParseCommandArgsOrExit(rest, spec, out, err, &a, &code)) return code;
   auto channel = Connect(options, err);

@@ -14,7 +14,7 @@ std::vector<float> MakeSyntheticWindow(const SyntheticWindowOptions& o) {
   std::mt19937_64 rng(o.seed);
   std::normal_distribution<double> noise(0.0, o.noise_g_rms);
   BearingGeometry g;
-  FindBearing("6205-2RS", &g);
+  if (!FindBearing("6205-2RS", &g).ok()) return {};  // built in: cannot fail
   const double period_s = 1.0 / ComputeFaultFrequencies(g, o.shaft_speed_rpm).bpfo_hz;
   for (size_t i = 0; i < n; ++i) {
     const double t = i / o.sample_rate_hz;

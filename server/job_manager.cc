@@ -218,7 +218,7 @@ Status JobManager::Start(const pb::StartRegenerationRequest& request, pb::Job* j
   live->record.progress_total = spec.RowCount();
   live->request = r;
   live->spec = spec;
-  Persist(live.get());
+  (void)Persist(live.get());  // logs its own failure
   spdlog::info("job {}: regeneration of {} ({} rows) started", id, LogSafe(spec.bearing),
                spec.RowCount());
   Launch(live);
@@ -241,7 +241,7 @@ Status JobManager::Recover() {
       live->record.error = "cannot resume after a restart: " + s.ToString();
       spdlog::error("job {}: {}", record.id, LogSafe(live->record.error, 1024));
       live_[record.id] = live;
-      Persist(live.get());
+      (void)Persist(live.get());  // logs its own failure
       continue;
     }
     spdlog::info("job {}: left {} by a previous diagd ({} of {} rows); resuming", record.id,
@@ -256,7 +256,7 @@ void JobManager::Run(std::shared_ptr<Live> live) {
   {
     std::lock_guard<std::mutex> lock(mu_);
     live->record.state = JobState::kRunning;
-    Persist(live.get());
+    (void)Persist(live.get());  // logs its own failure
   }
   GeneratorOptions g = backends_;
   g.threads = options_.workers;
@@ -282,7 +282,7 @@ void JobManager::Run(std::shared_ptr<Live> live) {
     }
     live->record.progress_done = done;
     live->record.progress_total = total;
-    Persist(live.get());
+    (void)Persist(live.get());  // logs its own failure
   };
 
   int64_t build_id = live->record.build_id;

@@ -9,7 +9,7 @@
 
 namespace bdx {
 
-class Status {
+class [[nodiscard]] Status {
  public:
   // Codes mirror the gRPC ones the server maps them to.
   enum class Code {
@@ -50,6 +50,12 @@ class Status {
   const std::string& message() const { return message_; }
   // "INVALID_ARGUMENT: samples[17] is NaN"; "OK" when ok.
   std::string ToString() const;
+  // The same code with "; <note>" after the message; OK stays OK. For a second failure met
+  // while handling this one (it must not be dropped, nor hide the first).
+  Status WithNote(std::string_view note) const {
+    if (ok()) return *this;
+    return Status(code_, message_ + "; " + std::string(note));
+  }
   // The same code with "<context>: " in front of the message; OK stays OK.
   Status WithContext(std::string_view context) const {
     if (ok()) return *this;

@@ -381,8 +381,8 @@ Status StartBuild(Database* db, const BuildSpec& spec, const GeneratorOptions& o
     int64_t cond = 0;
     Status c = db->AddCondition(*build_id, rpm, spec.radial_load_n, &cond);
     if (!c.ok()) {
-      db->FinishBuild(*build_id, BuildState::kFailed, c.message());
-      return c;
+      const Status f = db->FinishBuild(*build_id, BuildState::kFailed, c.message());
+      return f.ok() ? c : c.WithNote("marking the build failed: " + f.message());
     }
   }
   return Status::Ok();
@@ -568,7 +568,10 @@ Status RunBuild(Database* db, int64_t build_id, const BuildSpec& spec,
   for (auto& w : workers) w.join();
 
   if (failed) {
-    db->FinishBuild(build_id, BuildState::kFailed, first_error.ToString());
+    if (Status f = db->FinishBuild(build_id, BuildState::kFailed, first_error.ToString());
+        !f.ok()) {
+      first_error = first_error.WithNote("marking the build failed: " + f.message());
+    }
     spdlog::error("build {} failed: {}", info.version, first_error.ToString());
     return first_error;
   }
@@ -578,7 +581,9 @@ Status RunBuild(Database* db, int64_t build_id, const BuildSpec& spec,
                              std::to_string(done) + " of " + std::to_string(total) + " rows");
   }
   if (done < total) {  // only a cancel stops early without an error
-    db->FinishBuild(build_id, BuildState::kCancelled, "cancelled");
+    if (Status f = db->FinishBuild(build_id, BuildState::kCancelled, "cancelled"); !f.ok()) {
+      return f.WithContext("build " + info.version + " cancelled, but not recorded as such");
+    }
     return Status::Cancelled("build " + info.version + " cancelled after " + std::to_string(done) +
                              " of " + std::to_string(total) + " rows");
   }

@@ -269,7 +269,7 @@ TEST(BuildGenerator, ResumesAfterACrashWithoutRecomputingCommittedRows) {
           return FakeSimulate(r, out);
         };
         GenerateResult res;
-        GenerateBuild(db.get(), spec, o, &res);
+        (void)GenerateBuild(db.get(), spec, o, &res);  // the child is killed mid-build
         std::_Exit(0);
       },
       ::testing::ExitedWithCode(7), "");

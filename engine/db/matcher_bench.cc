@@ -3,6 +3,7 @@
 #include <benchmark/benchmark.h>
 
 #include <cmath>
+#include <cstdlib>
 #include <random>
 
 #include "engine/db/matcher.h"
@@ -28,7 +29,7 @@ std::shared_ptr<const Build> SyntheticBuild(int widths_per_location, int conditi
         cr.width_mm.push_back(w);
         cr.depth_mm.push_back(0.28);
         RangeCode rc{};
-        if (loc != 1) table.CodeForWidth(w, &rc);
+        if (loc != 1) (void)table.CodeForWidth(w, &rc);  // widths inside the table
         cr.range_code.push_back(rc.code);
         cr.grid_index.push_back(i);
       }
@@ -38,7 +39,7 @@ std::shared_ptr<const Build> SyntheticBuild(int widths_per_location, int conditi
   BuildInfo info;
   info.version = "bench";
   std::shared_ptr<const Build> b;
-  Build::FromParts(info, table, std::move(conds), &b);
+  if (!Build::FromParts(info, table, std::move(conds), &b).ok()) std::abort();
   return b;
 }
 
@@ -50,7 +51,7 @@ void BM_Match(benchmark::State& state) {
   MatchResult r;
   for (auto _ : state) {
     // Between two speeds: two conditions are searched.
-    m.Match(idx, env, {1760, NAN, mode}, &r);
+    (void)m.Match(idx, env, {1760, NAN, mode}, &r);  // valid by construction
     benchmark::DoNotOptimize(r.distance);
   }
   state.counters["rows_searched"] = static_cast<double>(2 * (4 + 3 * state.range(0)));

@@ -165,8 +165,8 @@ Status MergeShards(const std::vector<std::string>& shard_paths, Database* out,
   }
   if (s.ok()) s = out->CompleteAndActivate(build_id);
   if (!s.ok()) {
-    out->FinishBuild(build_id, BuildState::kFailed, s.message());
-    return s;
+    const Status f = out->FinishBuild(build_id, BuildState::kFailed, s.message());
+    return f.ok() ? s : s.WithNote("marking the merged build failed: " + f.message());
   }
   summary->version = nb.version;
   summary->build_id = build_id;

@@ -190,7 +190,9 @@ TEST(FeatureExtractor, ExtractorsOnSeveralThreadsMatchASingleThread) {
   for (int t = 0; t < 3; ++t)
     threads.emplace_back([&, t] {
       FeatureExtractor fx;  // plan creation races here are what the FFTW mutex prevents
-      for (int k = 0; k < 2; ++k) fx.Extract(x.data(), x.size(), 12000, 1797, g, &got[t]);
+      for (int k = 0; k < 2; ++k) {
+        EXPECT_TRUE(fx.Extract(x.data(), x.size(), 12000, 1797, g, &got[t]).ok());
+      }
     });
   for (auto& th : threads) th.join();
   for (const auto& f : got) {
