@@ -46,6 +46,11 @@ pb::Location ToProto(Location loc) {
   return pb::LOCATION_UNSPECIFIED;
 }
 
+// When the DatabaseAdmin call this thread serves began: every method starts with Authorize
+// (which sets it) and ends with Finish (which reads it). The synchronous API serves one call
+// on one thread from start to end, so a thread-local is the call's own.
+thread_local Clock::time_point g_admin_call_start = Clock::now();
+
 // RAII in-flight gauge.
 class InFlight {
  public:
@@ -231,6 +236,8 @@ grpc::Status DiagnosisService::DiagnoseOne(grpc::ServerContextBase* context,
       break;
   }
   response->set_processing_ms(MsSince(start));
+  metrics_->RecordAnswer(matcher->build().bearing().designation,
+                         std::string(LocationToString(match.location)), match.range_code);
   return grpc::Status::OK;
 }
 
@@ -345,6 +352,7 @@ grpc::Status DiagnosisService::GetDatabaseStatus(grpc::ServerContext* context,
 }
 
 grpc::Status DatabaseAdminService::Authorize(const grpc::ServerContext* context) const {
+  g_admin_call_start = Clock::now();
   switch (access_) {
     case AdminAccess::kOpen:
       return grpc::Status::OK;
@@ -361,8 +369,9 @@ grpc::Status DatabaseAdminService::Authorize(const grpc::ServerContext* context)
 
 grpc::Status DatabaseAdminService::Finish(grpc::ServerContext* context, const char* method,
                                           const grpc::Status& status, const std::string& job_id) {
-  metrics_->Record(method, GrpcCodeName(status.error_code()), 0);
-  DiagnosisService::LogRpc(method, context, status, 0, job_id.empty() ? "" : "job " + job_id);
+  const double ms = MsSince(g_admin_call_start);
+  metrics_->Record(method, GrpcCodeName(status.error_code()), ms / 1000.0);
+  DiagnosisService::LogRpc(method, context, status, ms, job_id.empty() ? "" : "job " + job_id);
   return status;
 }
 

@@ -62,13 +62,27 @@ const char* AdminAccessName(AdminAccess access) {
   return "?";
 }
 
+// bearingdx_regeneration_jobs' state label: JOB_STATE_RUNNING → "running".
+std::string JobStateLabel(bearingdx::v1::JobState state) {
+  std::string name = bearingdx::v1::JobState_Name(state);
+  const std::string prefix = "JOB_STATE_";
+  if (name.rfind(prefix, 0) == 0) name = name.substr(prefix.size());
+  for (char& c : name) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  return name;
+}
+
 // Services with their own health entry (besides the overall "" one).
 constexpr const char* kHealthServices[] = {"bearingdx.v1.Diagnosis", "bearingdx.v1.DatabaseAdmin"};
 }  // namespace
 
 DiagServer::DiagServer() = default;
 
-DiagServer::~DiagServer() { Shutdown(0); }
+DiagServer::~DiagServer() {
+  Shutdown(0);
+  // A scrape must not sample the parts destroyed below.
+  if (metrics_) metrics_->SetSampler(nullptr);
+  exposer_.reset();
+}
 
 Status DiagServer::Start(const ServerOptions& options) {
   std::string error;
@@ -83,7 +97,7 @@ Status DiagServer::Start(const ServerOptions& options) {
     spdlog::error("loading the active database build failed: {}", s.ToString());
   }
 
-  metrics_ = std::make_unique<ServerMetrics>();
+  metrics_ = std::make_unique<ServerMetrics>(DiagdVersion());
   if (!options.metrics_listen.empty()) {
     try {
       exposer_ = std::make_unique<prometheus::Exposer>(options.metrics_listen);
@@ -91,7 +105,7 @@ Status DiagServer::Start(const ServerOptions& options) {
       return Status::InvalidArgument("--metrics-listen " + options.metrics_listen +
                                      ": cannot listen: " + e.what());
     }
-    exposer_->RegisterCollectable(metrics_->registry());
+    exposer_->RegisterCollectable(metrics_->collectable());
     spdlog::info("metrics on http://{}/metrics", options.metrics_listen);
   }
 
@@ -131,6 +145,10 @@ Status DiagServer::Start(const ServerOptions& options) {
                                        });
   admin_ = std::make_unique<DatabaseAdminService>(jobs_.get(), metrics_.get(), admin_access,
                                                   admin_token);
+  metrics_->SetSampler([this, max_queue = options.max_queue,
+                        max_streams = options.max_streams](ServerMetrics::Runtime* rt) {
+    SampleRuntime(max_queue, max_streams, rt);
+  });
   std::shared_ptr<grpc::ServerCredentials> credentials = grpc::InsecureServerCredentials();
   if (!options.tls_cert.empty()) {
     grpc::SslServerCredentialsOptions ssl;
@@ -189,6 +207,25 @@ Status DiagServer::Start(const ServerOptions& options) {
     spdlog::warn("DatabaseAdmin is disabled: --read-token-file is set without --admin-token-file");
   }
   return Status::Ok();
+}
+
+void DiagServer::SampleRuntime(int max_queue, int max_streams, ServerMetrics::Runtime* rt) {
+  rt->workers = pool_->workers();
+  rt->queue_depth = pool_->waiting();
+  rt->busy_workers = pool_->busy() - rt->queue_depth;  // busy() counts the waiting callers too
+  rt->queue_capacity = max_queue;
+  rt->open_streams = diagnosis_->open_streams();
+  rt->max_streams = max_streams;
+  std::vector<bearingdx::v1::Job> jobs;
+  if (Status s = jobs_->List(&jobs); !s.ok()) {
+    spdlog::warn("metrics: cannot list the regeneration jobs: {}", s.ToString());
+    return;
+  }
+  rt->jobs_known = true;
+  for (const bearingdx::v1::Job& j : jobs) {
+    rt->jobs.push_back({j.id(), j.database_version(), JobStateLabel(j.state()),
+                        static_cast<double>(j.rows_done()), static_cast<double>(j.rows_total())});
+  }
 }
 
 void DiagServer::UpdateHealthAndMetrics() {

@@ -10,6 +10,7 @@
 #include <string>
 
 #include "engine/core/status.h"
+#include "server/metrics.h"
 #include "server/options.h"
 
 namespace prometheus {
@@ -20,7 +21,6 @@ namespace bdx {
 
 class DatabaseRegistry;
 class ExtractorPool;
-class ServerMetrics;
 class DiagnosisService;
 class DatabaseAdminService;
 class JobManager;
@@ -50,6 +50,8 @@ class DiagServer {
 
  private:
   void UpdateHealthAndMetrics();
+  // What a metrics scrape reads: the pool, the streams and the jobs (ServerMetrics::Sample).
+  void SampleRuntime(int max_queue, int max_streams, ServerMetrics::Runtime* rt);
 
   std::unique_ptr<ServerMetrics> metrics_;
   std::unique_ptr<prometheus::Exposer> exposer_;

@@ -43,6 +43,16 @@ if(TARGET hardening_integration_test)
   add_dependencies(hardening_integration_test diagd diagctl)
 endif()
 
+# The metrics operators alert on, scraped from a real diagd's --metrics-listen.
+bdx_add_test(metrics_integration_test
+  SOURCES metrics_integration_test.cc
+  LIBS bdx_service_test_support bdx_proto
+  LABELS integration)
+if(TARGET metrics_integration_test)
+  target_compile_definitions(metrics_integration_test PRIVATE BDX_DIAGD_PATH="$<TARGET_FILE:diagd>")
+  add_dependencies(metrics_integration_test diagd)
+endif()
+
 # ---- Python grpcio client -------------------------------------------------------------------
 add_executable(service_make_test_db service_make_test_db.cc)
 target_link_libraries(service_make_test_db PRIVATE bdx_service_test_support)

@@ -1,0 +1,300 @@
+// The metrics an operator alerts on, scraped over HTTP from a real diagd's --metrics-listen on
+// loopback: answers by bearing, location and range code; the extractor pool's busy workers and
+// queue depth; open DiagnoseStreams; regeneration jobs by state with their progress; diagd's
+// version; DatabaseAdmin latency (measured, not 0).
+#include <arpa/inet.h>
+#include <grpcpp/grpcpp.h>
+#include <gtest/gtest.h>
+#include <netinet/in.h>
+#include <sys/socket.h>
+#include <unistd.h>
+
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <functional>
+#include <map>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "bearingdx/v1/database_admin.grpc.pb.h"
+#include "bearingdx/v1/diagnosis.grpc.pb.h"
+#include "tests/service_process.h"
+#include "tests/service_test_db.h"
+
+namespace bdx::testing {
+namespace {
+
+namespace pb = bearingdx::v1;
+
+int FreePort() {
+  int fd = socket(AF_INET, SOCK_STREAM, 0);
+  sockaddr_in addr{};
+  addr.sin_family = AF_INET;
+  addr.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+  bind(fd, reinterpret_cast<sockaddr*>(&addr), sizeof addr);
+  socklen_t len = sizeof addr;
+  getsockname(fd, reinterpret_cast<sockaddr*>(&addr), &len);
+  close(fd);
+  return ntohs(addr.sin_port);
+}
+
+// GET http://127.0.0.1:port/metrics, the whole response ("" on failure).
+std::string Scrape(int port) {
+  int fd = socket(AF_INET, SOCK_STREAM, 0);
+  sockaddr_in addr{};
+  addr.sin_family = AF_INET;
+  addr.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+  addr.sin_port = htons(static_cast<uint16_t>(port));
+  if (connect(fd, reinterpret_cast<sockaddr*>(&addr), sizeof addr) != 0) {
+    close(fd);
+    return "";
+  }
+  const std::string req = "GET /metrics HTTP/1.0\r\nHost: 127.0.0.1\r\n\r\n";
+  std::string out;
+  if (write(fd, req.data(), req.size()) == static_cast<ssize_t>(req.size())) {
+    char buf[4096];
+    for (ssize_t n; (n = read(fd, buf, sizeof buf)) > 0;) out.append(buf, n);
+  }
+  close(fd);
+  return out;
+}
+
+// The value of one series ("name{labels}" as exposed), NaN when absent.
+double Sample(const std::string& metrics, const std::string& series) {
+  const size_t at = metrics.find("\n" + series + " ");
+  return at == std::string::npos ? std::nan("") : std::stod(metrics.substr(at + series.size() + 2));
+}
+
+// Scrapes until `pred` holds (up to `timeout_s`); the last scrape.
+std::string ScrapeUntil(int port, const std::function<bool(const std::string&)>& pred,
+                        double timeout_s) {
+  const auto deadline = std::chrono::steady_clock::now() +
+                        std::chrono::milliseconds(static_cast<int64_t>(timeout_s * 1000));
+  std::string m;
+  do {
+    m = Scrape(port);
+    if (pred(m)) return m;
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  } while (std::chrono::steady_clock::now() < deadline);
+  return m;
+}
+
+const char* LocationLabel(pb::Location l) {
+  switch (l) {
+    case pb::LOCATION_NONE:
+      return "none";
+    case pb::LOCATION_INNER_RACE:
+      return "inner";
+    case pb::LOCATION_OUTER_RACE:
+      return "outer";
+    case pb::LOCATION_BALL:
+      return "ball";
+    default:
+      return "?";
+  }
+}
+
+struct Server {
+  TempDir dir;
+  DiagdProcess diagd;
+  int metrics_port = 0;
+  std::shared_ptr<grpc::Channel> channel;
+
+  void Start(const std::vector<std::string>& extra) {
+    const std::string db = dir.File("test.db");
+    ASSERT_TRUE(MakeTestDatabase(db).ok());
+    metrics_port = FreePort();
+    std::vector<std::string> args = {"--db", db, "--metrics-listen",
+                                     "127.0.0.1:" + std::to_string(metrics_port)};
+    args.insert(args.end(), extra.begin(), extra.end());
+    std::string error;
+    ASSERT_TRUE(diagd.Start(BDX_DIAGD_PATH, args, dir.path(), &error)) << error;
+    channel = diagd.Connect();
+    ASSERT_NE(channel, nullptr);
+  }
+};
+
+TEST(MetricsAlerting, AnswersByBearingLocationAndRangeCodeAndTheServersCapacity) {
+  Server s;
+  ASSERT_NO_FATAL_FAILURE(s.Start({"--threads", "1", "--max-queue", "5", "--max-streams", "7"}));
+  std::string m = Scrape(s.metrics_port);
+  ASSERT_FALSE(m.empty());
+  EXPECT_EQ(Sample(m, "bearingdx_extractor_workers"), 1) << m;
+  EXPECT_EQ(Sample(m, "bearingdx_extractor_queue_capacity"), 5);
+  EXPECT_EQ(Sample(m, "bearingdx_diagnose_streams_max"), 7);
+  EXPECT_EQ(Sample(m, "bearingdx_diagnose_streams_open"), 0);
+  EXPECT_EQ(Sample(m, "bearingdx_extractor_busy_workers"), 0);
+  EXPECT_EQ(Sample(m, "bearingdx_extractor_queue_depth"), 0);
+  EXPECT_EQ(Sample(m, "bearingdx_database_active{bearing=\"6205-2RS\",version=\"test-build-1\"}"),
+            1);
+  EXPECT_NE(m.find("\nbearingdx_diagd_info{version=\""), std::string::npos) << m;
+
+  // Answers: each distinct (location, range code) the server gave is counted under its labels.
+  auto stub = pb::Diagnosis::NewStub(s.channel);
+  std::map<std::string, int> expected;
+  const std::vector<std::pair<Location, double>> windows = {{Location::kInnerRace, 0.3},
+                                                            {Location::kInnerRace, 0.3},
+                                                            {Location::kOuterRace, 0.6},
+                                                            {Location::kNone, 0}};
+  for (size_t i = 0; i < windows.size(); ++i) {
+    grpc::ClientContext ctx;
+    ctx.set_deadline(DeadlineIn(30));
+    pb::DiagnoseResponse resp;
+    grpc::Status st = stub->Diagnose(
+        &ctx, SyntheticWindowRequest(windows[i].first, windows[i].second, 0.5, i + 1), &resp);
+    ASSERT_TRUE(st.ok()) << st.error_message();
+    ++expected["bearingdx_diagnoses_total{bearing=\"6205-2RS\",location=\"" +
+               std::string(LocationLabel(resp.location())) + "\",range_code=\"" +
+               std::to_string(resp.range_code()) + "\"}"];
+  }
+  // A rejected window is no answer.
+  {
+    grpc::ClientContext ctx;
+    ctx.set_deadline(DeadlineIn(30));
+    pb::DiagnoseRequest bad = SyntheticWindowRequest(Location::kNone, 0, 0.5);
+    bad.mutable_window()->set_sample_rate_hz(-1);
+    pb::DiagnoseResponse resp;
+    EXPECT_FALSE(stub->Diagnose(&ctx, bad, &resp).ok());
+  }
+  m = Scrape(s.metrics_port);
+  int total = 0;
+  for (const auto& [series, n] : expected) {
+    EXPECT_EQ(Sample(m, series), n) << series << "\n" << m;
+    total += n;
+  }
+  EXPECT_EQ(total, 4);
+  EXPECT_GE(expected.size(), 2u) << "inner-race and healthy windows got one answer";
+  size_t answer_series = 0;
+  for (size_t at = m.find("\nbearingdx_diagnoses_total{"); at != std::string::npos;
+       at = m.find("\nbearingdx_diagnoses_total{", at + 1)) {
+    ++answer_series;
+  }
+  EXPECT_EQ(answer_series, expected.size()) << m;
+
+  // Open streams: two idle DiagnoseStreams are counted while open.
+  {
+    grpc::ClientContext c1, c2;
+    auto s1 = stub->DiagnoseStream(&c1);
+    auto s2 = stub->DiagnoseStream(&c2);
+    m = ScrapeUntil(
+        s.metrics_port,
+        [](const std::string& x) { return Sample(x, "bearingdx_diagnose_streams_open") == 2; }, 10);
+    EXPECT_EQ(Sample(m, "bearingdx_diagnose_streams_open"), 2) << m;
+    s1->WritesDone();
+    s2->WritesDone();
+    EXPECT_TRUE(s1->Finish().ok());
+    EXPECT_TRUE(s2->Finish().ok());
+  }
+  m = ScrapeUntil(
+      s.metrics_port,
+      [](const std::string& x) { return Sample(x, "bearingdx_diagnose_streams_open") == 0; }, 10);
+  EXPECT_EQ(Sample(m, "bearingdx_diagnose_streams_open"), 0);
+
+  // One worker, six callers sending 10-s windows: a scrape sees the worker busy and callers
+  // queued; when they are done, both are 0 again.
+  std::atomic<bool> stop{false};
+  std::vector<std::thread> callers;
+  for (int c = 0; c < 6; ++c) {
+    callers.emplace_back([&, c] {
+      const pb::DiagnoseRequest req = SyntheticWindowRequest(Location::kBall, 0.4, 10, 100 + c);
+      for (int k = 0; k < 4 && !stop; ++k) {
+        grpc::ClientContext ctx;
+        ctx.set_deadline(DeadlineIn(60));
+        pb::DiagnoseResponse resp;
+        stub->Diagnose(&ctx, req, &resp);
+      }
+    });
+  }
+  m = ScrapeUntil(
+      s.metrics_port,
+      [](const std::string& x) {
+        return Sample(x, "bearingdx_extractor_busy_workers") == 1 &&
+               Sample(x, "bearingdx_extractor_queue_depth") >= 1;
+      },
+      60);
+  stop = true;
+  EXPECT_EQ(Sample(m, "bearingdx_extractor_busy_workers"), 1) << m;
+  EXPECT_GE(Sample(m, "bearingdx_extractor_queue_depth"), 1);
+  EXPECT_LE(Sample(m, "bearingdx_extractor_queue_depth"), 5);
+  for (std::thread& t : callers) t.join();
+  m = Scrape(s.metrics_port);
+  EXPECT_EQ(Sample(m, "bearingdx_extractor_busy_workers"), 0);
+  EXPECT_EQ(Sample(m, "bearingdx_extractor_queue_depth"), 0);
+}
+
+// A regeneration job: counted as running with its planned rows and progress while it runs,
+// as cancelled once cancelled (its per-job series gone); every admin call's latency measured.
+TEST(MetricsAlerting, RegenerationJobStateProgressAndAdminLatency) {
+  Server s;
+  ASSERT_NO_FATAL_FAILURE(s.Start({"--workers", "1", "--job-batch-rows", "1"}));
+  std::string m = Scrape(s.metrics_port);
+  for (const char* state : {"queued", "running", "succeeded", "failed", "cancelled"}) {
+    EXPECT_EQ(Sample(m, "bearingdx_regeneration_jobs{state=\"" + std::string(state) + "\"}"), 0)
+        << state << "\n"
+        << m;
+  }
+  auto admin = pb::DatabaseAdmin::NewStub(s.channel);
+  // 1 healthy + 2 locations × 20 widths = 41 rows: far longer than the test watches.
+  pb::StartRegenerationRequest r;
+  r.set_bearing("6205-2RS");
+  r.mutable_widths()->set_start_mm(0.1);
+  r.mutable_widths()->set_stop_mm(2.0);
+  r.mutable_widths()->set_step_mm(0.1);
+  r.add_shaft_speed_rpm(1797);
+  r.add_locations(pb::LOCATION_INNER_RACE);
+  r.add_locations(pb::LOCATION_OUTER_RACE);
+  r.set_healthy_rows(1);
+  r.set_duration_s(0.2);
+  r.set_version("metrics-regen");
+  pb::Job job;
+  {
+    grpc::ClientContext ctx;
+    ctx.set_deadline(DeadlineIn(30));
+    grpc::Status st = admin->StartRegeneration(&ctx, r, &job);
+    ASSERT_TRUE(st.ok()) << st.error_message();
+  }
+  const std::string labels = "{job_id=\"" + job.id() + "\",version=\"metrics-regen\"}";
+  // Running, with rows written (the first row committed: progress above 0).
+  m = ScrapeUntil(
+      s.metrics_port,
+      [&](const std::string& x) {
+        return Sample(x, "bearingdx_regeneration_job_rows_done" + labels) >= 1;
+      },
+      120);
+  EXPECT_EQ(Sample(m, "bearingdx_regeneration_jobs{state=\"running\"}"), 1) << m;
+  EXPECT_EQ(Sample(m, "bearingdx_regeneration_job_rows_planned" + labels), 41) << m;
+  const double done = Sample(m, "bearingdx_regeneration_job_rows_done" + labels);
+  EXPECT_GE(done, 1);
+  EXPECT_LT(done, 41);
+  EXPECT_NEAR(Sample(m, "bearingdx_regeneration_job_progress_ratio" + labels), done / 41, 1e-9);
+
+  {
+    grpc::ClientContext ctx;
+    ctx.set_deadline(DeadlineIn(30));
+    pb::CancelJobRequest req;
+    req.set_id(job.id());
+    ASSERT_TRUE(admin->CancelJob(&ctx, req, &job).ok());
+  }
+  m = ScrapeUntil(
+      s.metrics_port,
+      [](const std::string& x) {
+        return Sample(x, "bearingdx_regeneration_jobs{state=\"cancelled\"}") == 1;
+      },
+      120);
+  EXPECT_EQ(Sample(m, "bearingdx_regeneration_jobs{state=\"cancelled\"}"), 1) << m;
+  EXPECT_EQ(Sample(m, "bearingdx_regeneration_jobs{state=\"running\"}"), 0);
+  EXPECT_TRUE(std::isnan(Sample(m, "bearingdx_regeneration_job_rows_done" + labels))) << m;
+  EXPECT_TRUE(std::isnan(Sample(m, "bearingdx_regeneration_job_progress_ratio" + labels)));
+
+  // Admin latency: counted per call and measured (StartRegeneration writes the file: > 0).
+  EXPECT_EQ(Sample(m, "bearingdx_rpc_latency_seconds_count{method=\"StartRegeneration\"}"), 1);
+  EXPECT_GT(Sample(m, "bearingdx_rpc_latency_seconds_sum{method=\"StartRegeneration\"}"), 0) << m;
+  EXPECT_GT(Sample(m, "bearingdx_rpc_latency_seconds_sum{method=\"CancelJob\"}"), 0);
+  EXPECT_LT(Sample(m, "bearingdx_rpc_latency_seconds_sum{method=\"StartRegeneration\"}"), 30);
+  EXPECT_EQ(Sample(m, "bearingdx_rpc_requests_total{code=\"OK\",method=\"StartRegeneration\"}"), 1);
+}
+
+}  // namespace
+}  // namespace bdx::testing
