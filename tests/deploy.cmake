@@ -4,18 +4,27 @@ if(NOT BEARINGDX_BUILD_TESTS)
   return()
 endif()
 
-# deploy/docker-compose.yml parses (default and --profile lb); skipped without docker-compose.
-add_test(NAME deploy_compose_config
-  COMMAND sh "${CMAKE_CURRENT_SOURCE_DIR}/deploy_compose_test.sh" "${CMAKE_SOURCE_DIR}/deploy")
-set_tests_properties(deploy_compose_config PROPERTIES
-  LABELS integration SKIP_RETURN_CODE 77 TIMEOUT 60)
-
-# deploy/k8s: the Indexed Job, the merge Job and diagd's build-shard flags agree.
+# deploy/docker-compose.yml, nginx-grpc.conf and prometheus.yml: one writer, read-only
+# replicas on its volume, nginx routes, Prometheus targets (skipped without docker-compose).
 if(TARGET diagd)
+  add_test(NAME deploy_compose_config
+    COMMAND python3 "${CMAKE_CURRENT_SOURCE_DIR}/deploy_compose_test.py"
+            "${CMAKE_SOURCE_DIR}/deploy" "$<TARGET_FILE:diagd>")
+  set_tests_properties(deploy_compose_config PROPERTIES
+    LABELS integration SKIP_RETURN_CODE 77 TIMEOUT 60)
+
+  # deploy/k8s/build: the Indexed Job, the merge Job and diagd's build-shard flags agree.
   add_test(NAME deploy_k8s_manifests
     COMMAND python3 "${CMAKE_CURRENT_SOURCE_DIR}/deploy_k8s_test.py"
             "${CMAKE_SOURCE_DIR}/deploy" "$<TARGET_FILE:diagd>")
   set_tests_properties(deploy_k8s_manifests PROPERTIES LABELS integration TIMEOUT 60)
+
+  # deploy/k8s rendered by kubectl kustomize: writer, replicas, probes, ports, Services.
+  add_test(NAME deploy_k8s_serving
+    COMMAND python3 "${CMAKE_CURRENT_SOURCE_DIR}/deploy_k8s_serving_test.py"
+            "${CMAKE_SOURCE_DIR}/deploy" "$<TARGET_FILE:diagd>")
+  set_tests_properties(deploy_k8s_serving PROPERTIES
+    LABELS integration SKIP_RETURN_CODE 77 TIMEOUT 60)
 endif()
 
 if(NOT (TARGET bdx_service_test_support AND TARGET diagd AND TARGET diagctl))
@@ -23,9 +32,14 @@ if(NOT (TARGET bdx_service_test_support AND TARGET diagd AND TARGET diagctl))
   return()
 endif()
 
-foreach(t fault_injection_test deploy_nginx_lb_test)
+# The nginx tests share tests/nginx_process.cc (nginx + the shipped config on loopback).
+foreach(t fault_injection_test deploy_nginx_lb_test deploy_nginx_routing_test)
+  set(extra_sources "")
+  if(t MATCHES "^deploy_nginx_")
+    set(extra_sources nginx_process.cc)
+  endif()
   bdx_add_test(${t}
-    SOURCES ${t}.cc
+    SOURCES ${t}.cc ${extra_sources}
     LIBS bdx_service_test_support bdx_proto bdx_io SQLite::SQLite3
     LABELS integration)
   if(TARGET ${t})

@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""deploy/k8s: the manifests parse and agree with each other and with diagd's flags.
+"""deploy/k8s/build (the sharded database build): the manifests parse and agree with each other and with diagd's flags.
 
 The shard Job is an Indexed Job whose completions, parallelism and --shard-count agree; each
 pod writes shard-$(JOB_COMPLETION_INDEX).db; the merge Job lists exactly those files; both
@@ -22,7 +22,7 @@ def fail(msg):
 
 def main():
     deploy, diagd = sys.argv[1], sys.argv[2]
-    k8s = os.path.join(deploy, "k8s")
+    k8s = os.path.join(deploy, "k8s", "build")
     docs = {}
     for name in sorted(os.listdir(k8s)):
         if name.endswith(".yaml"):

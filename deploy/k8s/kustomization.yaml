@@ -1,7 +1,10 @@
-# kubectl apply -k deploy/k8s   creates the volume and starts the shard Job;
-# the merge Job is applied by build-database.sh once the shards are done.
+# kubectl apply -k deploy/k8s   serves the database: the volume, the writer diagd, the
+# read-only replicas and their Services. Building a database on the cluster (sharded):
+# deploy/k8s/build/ (kubectl apply -k deploy/k8s/build, or build/build-database.sh).
 apiVersion: kustomize.config.k8s.io/v1beta1
 kind: Kustomization
 resources:
-  - shards-pvc.yaml
-  - build-shards-job.yaml
+  - data-pvc.yaml
+  - diagd-writer.yaml
+  - diagd-replicas.yaml
+  - services.yaml

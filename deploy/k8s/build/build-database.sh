@@ -2,7 +2,7 @@
 # Builds the damage database on a Kubernetes cluster: the volume and the Indexed Job of
 # shards, a wait for all of them, then the merge Job. The image bearingdx:latest must be
 # reachable by the cluster (docker build -f deploy/Dockerfile -t bearingdx .).
-#   deploy/k8s/build-database.sh [--timeout 2h]
+#   deploy/k8s/build/build-database.sh [--timeout 2h]
 # The result is /shards/bearingdx.db on the bearingdx-shards volume; copy it out with
 #   kubectl cp <a pod mounting the volume>:/shards/bearingdx.db bearingdx.db
 set -eu

@@ -1,6 +1,6 @@
 # Joins the shard files of build-shards-job.yaml into one database (diagd merge-shards),
 # written to /shards/bearingdx.db only once complete. Apply it after the shard Job completes
-# (deploy/k8s/build-database.sh waits for that). merge-shards refuses a missing, repeated or
+# (deploy/k8s/build/build-database.sh waits for that). merge-shards refuses a missing, repeated or
 # unfinished shard, and shards of different specs, before it writes anything.
 apiVersion: batch/v1
 kind: Job
