@@ -1,7 +1,8 @@
 // The metrics an operator alerts on, scraped over HTTP from a real diagd's --metrics-listen on
 // loopback: answers by bearing, location and range code; the extractor pool's busy workers and
 // queue depth; open DiagnoseStreams; regeneration jobs by state with their progress; diagd's
-// version; DatabaseAdmin latency (measured, not 0).
+// version; DatabaseAdmin latency (measured, not 0). Every metric deploy/prometheus-alerts.yml
+// uses is exposed, and `promtool check metrics` (when installed) accepts the exposition.
 #include <arpa/inet.h>
 #include <grpcpp/grpcpp.h>
 #include <gtest/gtest.h>
@@ -12,8 +13,13 @@
 #include <atomic>
 #include <chrono>
 #include <cmath>
+#include <fstream>
 #include <functional>
+#include <iostream>
 #include <map>
+#include <regex>
+#include <set>
+#include <sstream>
 #include <string>
 #include <thread>
 #include <vector>
@@ -79,6 +85,27 @@ std::string ScrapeUntil(int port, const std::function<bool(const std::string&)>&
     std::this_thread::sleep_for(std::chrono::milliseconds(10));
   } while (std::chrono::steady_clock::now() < deadline);
   return m;
+}
+
+// The exposition body of a scrape (after the HTTP headers).
+std::string Body(const std::string& scrape) {
+  const size_t at = scrape.find("\r\n\r\n");
+  return at == std::string::npos ? "" : scrape.substr(at + 4);
+}
+
+// Every bearingdx_* name deploy/prometheus-alerts.yml uses.
+std::set<std::string> AlertRuleMetrics() {
+  std::ifstream in(BDX_DEPLOY_DIR "/prometheus-alerts.yml");
+  std::stringstream ss;
+  ss << in.rdbuf();
+  const std::string text = ss.str();
+  std::set<std::string> names;
+  const std::regex re("bearingdx_[a-z_]+");
+  for (auto it = std::sregex_iterator(text.begin(), text.end(), re); it != std::sregex_iterator();
+       ++it) {
+    names.insert(it->str());
+  }
+  return names;
 }
 
 const char* LocationLabel(pb::Location l) {
@@ -235,6 +262,14 @@ TEST(MetricsAlerting, RegenerationJobStateProgressAndAdminLatency) {
         << state << "\n"
         << m;
   }
+  {  // one answer, so that the per-call series exist too
+    grpc::ClientContext ctx;
+    ctx.set_deadline(DeadlineIn(30));
+    pb::DiagnoseResponse resp;
+    ASSERT_TRUE(pb::Diagnosis::NewStub(s.channel)
+                    ->Diagnose(&ctx, SyntheticWindowRequest(Location::kInnerRace, 0.3, 0.5), &resp)
+                    .ok());
+  }
   auto admin = pb::DatabaseAdmin::NewStub(s.channel);
   // 1 healthy + 2 locations × 20 widths = 41 rows: far longer than the test watches.
   pb::StartRegenerationRequest r;
@@ -269,6 +304,25 @@ TEST(MetricsAlerting, RegenerationJobStateProgressAndAdminLatency) {
   EXPECT_GE(done, 1);
   EXPECT_LT(done, 41);
   EXPECT_NEAR(Sample(m, "bearingdx_regeneration_job_progress_ratio" + labels), done / 41, 1e-9);
+
+  // With a job running every family is populated: each metric the shipped alert rules use is
+  // exposed, and promtool's linter (naming: _total, units) accepts the whole exposition.
+  const std::set<std::string> used = AlertRuleMetrics();
+  EXPECT_GE(used.size(), 8u);
+  for (const std::string& name : used) {
+    EXPECT_TRUE(m.find("\n" + name + "{") != std::string::npos ||
+                m.find("\n" + name + " ") != std::string::npos)
+        << "deploy/prometheus-alerts.yml uses " << name << ", which diagd does not expose";
+  }
+  if (access("/usr/bin/promtool", X_OK) == 0) {
+    std::ofstream(s.dir.File("metrics.txt")) << Body(m);
+    CommandResult lint = RunCommand(
+        "/bin/sh", {"-c", "/usr/bin/promtool check metrics < " + s.dir.File("metrics.txt")},
+        s.dir.path());
+    EXPECT_EQ(lint.exit_code, 0) << lint.out << lint.err;
+  } else {
+    std::cout << "promtool not installed (Debian package prometheus): exposition not linted\n";
+  }
 
   {
     grpc::ClientContext ctx;

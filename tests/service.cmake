@@ -49,7 +49,8 @@ bdx_add_test(metrics_integration_test
   LIBS bdx_service_test_support bdx_proto
   LABELS integration)
 if(TARGET metrics_integration_test)
-  target_compile_definitions(metrics_integration_test PRIVATE BDX_DIAGD_PATH="$<TARGET_FILE:diagd>")
+  target_compile_definitions(metrics_integration_test PRIVATE BDX_DIAGD_PATH="$<TARGET_FILE:diagd>"
+    BDX_DEPLOY_DIR="${CMAKE_SOURCE_DIR}/deploy")
   add_dependencies(metrics_integration_test diagd)
 endif()
 
