@@ -5,6 +5,7 @@
 #include <prometheus/exposer.h>
 #include <spdlog/spdlog.h>
 
+#include <algorithm>
 #include <cctype>
 #include <chrono>
 #include <cmath>
@@ -212,10 +213,12 @@ Status DiagServer::Start(const ServerOptions& options) {
 void DiagServer::SampleRuntime(int max_queue, int max_streams, ServerMetrics::Runtime* rt) {
   rt->workers = pool_->workers();
   rt->queue_depth = pool_->waiting();
-  rt->busy_workers = pool_->busy() - rt->queue_depth;  // busy() counts the waiting callers too
+  // busy() counts the waiting callers too; the two reads are not atomic together: clamp.
+  rt->busy_workers = std::clamp(pool_->busy() - rt->queue_depth, 0, rt->workers);
   rt->queue_capacity = max_queue;
   rt->open_streams = diagnosis_->open_streams();
   rt->max_streams = max_streams;
+  if (!jobs_) return;  // no job manager: the job gauges stay as they are
   std::vector<bearingdx::v1::Job> jobs;
   if (Status s = jobs_->List(&jobs); !s.ok()) {
     spdlog::warn("metrics: cannot list the regeneration jobs: {}", s.ToString());
