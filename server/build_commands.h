@@ -1,5 +1,5 @@
 // diagd's offline commands: building a damage database (or one shard of it) into a file, and
-// merging shard files, without starting the server (deploy/k8s/ runs them as an Indexed Job).
+// merging shard files, without starting the server (deploy/k8s/build/ runs them as an Indexed Job).
 //
 //   diagd build-shard --out FILE [--shard-index I] [--shard-count N] [build flags]
 //   diagd merge-shards --out FILE SHARD.db...

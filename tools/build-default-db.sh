@@ -3,7 +3,7 @@
 # deploy/default-db.args (the paper's grid on the CWRU speeds, calibrated on the healthy CWRU
 # baseline by deploy/calibration/normal-97-part1.json). It runs SHARDS `diagd build-shard`
 # processes side by side (one per core by default) and joins them with `diagd merge-shards`,
-# the same path as the Kubernetes Job of deploy/k8s/.
+# the same path as the Kubernetes Job of deploy/k8s/build/.
 #   tools/build-default-db.sh [--shards N] [--diagd PATH] [--out FILE]
 # A run that is interrupted resumes where it stopped when started again (work in progress is
 # kept in build/default-db-shards/).

@@ -1,5 +1,5 @@
 // Joining the shard builds of one spec (diagd build-shard) into one whole build
-// (diagd merge-shards), so that a database can be built on many machines (deploy/k8s/).
+// (diagd merge-shards), so that a database can be built on many machines (deploy/k8s/build/).
 #ifndef BEARINGDX_ENGINE_DB_MERGE_SHARDS_H_
 #define BEARINGDX_ENGINE_DB_MERGE_SHARDS_H_
 
