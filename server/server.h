@@ -5,9 +5,12 @@
 
 #include <grpcpp/grpcpp.h>
 
+#include <condition_variable>
 #include <memory>
 #include <mutex>
 #include <string>
+#include <thread>
+#include <vector>
 
 #include "engine/core/status.h"
 #include "server/metrics.h"
@@ -52,6 +55,10 @@ class DiagServer {
   void UpdateHealthAndMetrics();
   // What a metrics scrape reads: the pool, the streams and the jobs (ServerMetrics::Sample).
   void SampleRuntime(int max_queue, int max_streams, ServerMetrics::Runtime* rt);
+  // The versions of the loaded active builds, sorted.
+  std::vector<std::string> ActiveVersions() const;
+  // --reload-interval-s: reloads when the file's active builds change, until Shutdown.
+  void PollActiveBuilds(double period_s);
 
   std::unique_ptr<ServerMetrics> metrics_;
   std::unique_ptr<prometheus::Exposer> exposer_;
@@ -62,6 +69,10 @@ class DiagServer {
   std::unique_ptr<DatabaseAdminService> admin_;
   std::mutex reload_mu_;  // Reload from SIGHUP and from a finished job
   std::unique_ptr<grpc::Server> server_;
+  std::thread poller_;
+  std::mutex poll_mu_;
+  std::condition_variable poll_cv_;
+  bool poll_stop_ = false;
   int port_ = 0;
   bool shut_down_ = false;
 };
