@@ -47,7 +47,7 @@ groups:
           summary: "regeneration job {{ $labels.job_id }} wrote no row for 30 min"
       - alert: DiagdAdminSlow
         expr: |
-          histogram_quantile(0.99, sum by (le, method) (rate(bearingdx_rpc_latency_seconds_bucket{method=~"StartRegeneration|GetJob|ListJobs|CancelJob"}[10m]))) > 2
+          histogram_quantile(0.99, sum by (le, method) (rate(bearingdx_rpc_latency_seconds_bucket{method=~"StartRegeneration|GetJob|ListJobs|CancelJob|ActivateDatabase|DeleteDatabase"}[10m]))) > 2
         for: 10m
         annotations:
           summary: "DatabaseAdmin {{ $labels.method }} p99 latency over 2 s"

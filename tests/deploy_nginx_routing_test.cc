@@ -25,8 +25,9 @@ namespace {
 namespace pb = bearingdx::v1;
 using grpc::StatusCode;
 
-constexpr const char* kAdminMethods[] = {"StartRegeneration", "GetJob", "ListJobs", "WatchJob",
-                                         "CancelJob"};
+constexpr const char* kAdminMethods[] = {"StartRegeneration", "GetJob",    "ListJobs",
+                                         "WatchJob",          "CancelJob", "ActivateDatabase",
+                                         "DeleteDatabase"};
 
 // 1 healthy + 2 locations × 1 width at 1797 rpm, 0.2-s records: a few seconds of simulation.
 pb::StartRegenerationRequest TinyRegeneration(const std::string& version) {
@@ -128,7 +129,9 @@ TEST(DeployNginxRouting, AdminCallsReachTheWriterOnlyAndAreNeverReplayed) {
   EXPECT_EQ(LoggedCalls(lb.diagd[0], "StartRegeneration"), 1) << lb.diagd[0].Log();
   EXPECT_EQ(AdminCalls(lb.diagd[0]), 13);
   for (int i = 0; i < 3; ++i) {
-    if (i > 0) EXPECT_EQ(AdminCalls(lb.diagd[i]), 0) << lb.diagd[i].Log();
+    if (i > 0) {
+      EXPECT_EQ(AdminCalls(lb.diagd[i]), 0) << lb.diagd[i].Log();
+    }
     EXPECT_GT(LoggedCalls(lb.diagd[i], "Diagnose"), 0) << LbDeployment::kNames[i];
   }
   // One StartRegeneration, one job.
