@@ -9,7 +9,8 @@ namespace {
 
 std::mutex g_db_gauges_mu;  // SetDatabases may race with itself on concurrent reloads
 
-// Every job state, so that a state with no job reads 0 rather than vanishing.
+// Every job state, so that a state with no job reads 0 rather than vanishing (once a job
+// manager has been sampled: replicas export none).
 constexpr const char* kJobStates[] = {"queued", "running", "succeeded", "failed", "cancelled"};
 
 // The registry, sampled first: what the Exposer scrapes.
@@ -77,11 +78,11 @@ ServerMetrics::ServerMetrics(const std::string& diagd_version)
                              "DiagnoseStreams open at the scrape");
   max_streams_ = PlainGauge(*registry_, "bearingdx_diagnose_streams_max",
                             "DiagnoseStreams that may be open at once (--max-streams)");
-  jobs_by_state_ = &prometheus::BuildGauge()
-                        .Name("bearingdx_regeneration_jobs")
-                        .Help("Regeneration jobs in the database by state")
-                        .Register(*registry_);
-  for (const char* state : kJobStates) jobs_by_state_->Add({{"state", state}});
+  jobs_by_state_ =
+      &prometheus::BuildGauge()
+           .Name("bearingdx_regeneration_jobs")
+           .Help("Regeneration jobs in the database by state (the writer; replicas run none)")
+           .Register(*registry_);
   job_rows_done_ = &prometheus::BuildGauge()
                         .Name("bearingdx_regeneration_job_rows_done")
                         .Help("Rows written so far by each queued or running regeneration job")

@@ -56,14 +56,16 @@ class ServerMetrics {
     double rows_planned = 0;
   };
   struct Runtime {
-    int workers = 0;          // extractor-pool workers (--threads)
-    int busy_workers = 0;     // workers analysing a window now
-    int queue_depth = 0;      // requests waiting for a worker
-    int queue_capacity = 0;   // most that may wait (--max-queue)
-    int open_streams = 0;     // DiagnoseStreams open now
-    int max_streams = 0;      // most that may be open (--max-streams)
-    bool jobs_known = false;  // false: the job list could not be read (job gauges kept)
-    std::vector<Job> jobs;    // every job in the database, any state
+    int workers = 0;         // extractor-pool workers (--threads)
+    int busy_workers = 0;    // workers analysing a window now
+    int queue_depth = 0;     // requests waiting for a worker
+    int queue_capacity = 0;  // most that may wait (--max-queue)
+    int open_streams = 0;    // DiagnoseStreams open now
+    int max_streams = 0;     // most that may be open (--max-streams)
+    // false: no job list (a read-only replica runs no jobs and exports no job gauges, or the
+    // list could not be read: the job gauges keep their last values).
+    bool jobs_known = false;
+    std::vector<Job> jobs;  // every job in the database, any state
   };
   // Called (under a lock, on the scraping thread) before each scrape renders; nullptr stops
   // sampling (the server clears it before its parts are destroyed).

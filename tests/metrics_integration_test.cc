@@ -350,5 +350,20 @@ TEST(MetricsAlerting, RegenerationJobStateProgressAndAdminLatency) {
   EXPECT_EQ(Sample(m, "bearingdx_rpc_requests_total{code=\"OK\",method=\"StartRegeneration\"}"), 1);
 }
 
+// A read-only replica serves the same capacity and build metrics but runs no jobs: it exports no
+// job gauges (the writer's are the only ones), and sampling it works without a job manager.
+TEST(MetricsAlerting, ReadOnlyReplicaExportsNoJobGauges) {
+  Server s;
+  ASSERT_NO_FATAL_FAILURE(s.Start({"--read-only=true", "--threads", "1"}));
+  for (int i = 0; i < 2; ++i) {  // twice: the second scrape samples an already-sampled server
+    const std::string m = Scrape(s.metrics_port);
+    EXPECT_EQ(Sample(m, "bearingdx_extractor_workers"), 1) << m;
+    EXPECT_EQ(Sample(m, "bearingdx_database_active{bearing=\"6205-2RS\",version=\"test-build-1\"}"),
+              1)
+        << m;
+    EXPECT_EQ(m.find("bearingdx_regeneration_job"), std::string::npos) << m;
+  }
+}
+
 }  // namespace
 }  // namespace bdx::testing
