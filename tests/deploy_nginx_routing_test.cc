@@ -1,8 +1,9 @@
 // DatabaseAdmin through the shipped nginx configuration (deploy/nginx-grpc.conf, compose
 // profile "lb"): calls reach the writer alone, are never replayed on a replica (with the
 // writer gone they fail UNAVAILABLE, and Diagnosis goes on); the replicas (--read-only
-// --reload-interval-s) serve the build a regeneration through nginx activates. Real nginx and
-// real diagd on loopback; skipped when nginx is absent.
+// --reload-interval-s) serve the build a regeneration through nginx activates, also from a
+// read-only mount of the writer's folder. Real nginx and real diagd on loopback; the nginx
+// tests are skipped when nginx is absent.
 #include <grpcpp/grpcpp.h>
 #include <gtest/gtest.h>
 #include <signal.h>
@@ -10,6 +11,7 @@
 #include <unistd.h>
 
 #include <chrono>
+#include <filesystem>
 #include <string>
 #include <thread>
 
@@ -207,6 +209,58 @@ TEST(DeployNginxRouting, ReplicasServeTheBuildTheWriterActivates) {
     EXPECT_EQ(s.error_code(), StatusCode::FAILED_PRECONDITION) << s.error_message();
     EXPECT_NE(s.error_message().find("read-only"), std::string::npos) << s.error_message();
   }
+}
+
+// The compose replica exactly: the database folder mounted read-only for it (a private mount
+// namespace: `unshare --mount`, then a read-only bind mount of the folder over itself) while
+// the writer writes it. The replica opens the live WAL file read-only (not as immutable), and
+// a build the writer activates is served by the replica within its reload interval.
+// Skipped where mount namespaces are not allowed (not root, or a container that forbids it).
+TEST(DeployReplicas, ReplicaOnAReadOnlyMountLoadsTheWritersNewBuild) {
+  TempDir dir;
+  const std::string data = dir.File("data");
+  std::filesystem::create_directories(data);
+  const std::string db = data + "/shared.db";
+  ASSERT_TRUE(MakeTestDatabase(db).ok());
+  const std::string ro_mount =
+      "mount --bind " + data + " " + data + " && mount -o remount,bind,ro " + data + " && ";
+  CommandResult probe = RunCommand(
+      "/usr/bin/unshare",
+      {"--mount", "--propagation", "private", "/bin/sh", "-c", ro_mount + "! touch " + data + "/x"},
+      dir.path());
+  if (probe.exit_code != 0) {
+    GTEST_SKIP() << "cannot mount a read-only folder in a private mount namespace here: "
+                 << probe.err;
+  }
+  DiagdProcess writer, replica;
+  std::string error;
+  ASSERT_TRUE(writer.Start(BDX_DIAGD_PATH, {"--db", db, "--threads", "1", "--workers", "1"},
+                           dir.path(), &error))
+      << error;
+  // unshare → sh → exec diagd: the pid DiagdProcess holds is diagd's own.
+  ASSERT_TRUE(replica.Start("/usr/bin/unshare",
+                            {"--mount", "--propagation", "private", "/bin/sh", "-c",
+                             ro_mount + "exec \"$@\"", "sh", BDX_DIAGD_PATH, "--db", db,
+                             "--threads", "1", "--read-only=true", "--reload-interval-s", "1"},
+                            dir.path(), &error))
+      << error;
+  EXPECT_EQ(replica.Log().find("immutable"), std::string::npos) << replica.Log();
+  Clients to_writer(writer.address()), to_replica(replica.address());
+  pb::Job job;
+  grpc::Status s = to_writer.Start(TinyRegeneration("regen-ro-mount"), &job);
+  ASSERT_TRUE(s.ok()) << s.error_message();
+  job = to_writer.WaitForEnd(job.id(), 300);
+  ASSERT_EQ(job.state(), pb::JOB_STATE_SUCCEEDED) << job.error_message();
+  pb::DiagnoseResponse resp;
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(10);
+  do {
+    ASSERT_TRUE(to_replica.Diagnose(&resp).ok());
+    if (resp.database_version() == "regen-ro-mount") break;
+    std::this_thread::sleep_for(std::chrono::milliseconds(100));
+  } while (std::chrono::steady_clock::now() < deadline);
+  EXPECT_EQ(resp.database_version(), "regen-ro-mount") << replica.Log();
+  pb::ListJobsResponse jobs;
+  EXPECT_EQ(to_replica.List(&jobs).error_code(), StatusCode::FAILED_PRECONDITION);
 }
 
 }  // namespace
