@@ -8,7 +8,7 @@
 # within 5 s (--reload-interval-s 5), so every diagd behind nginx serves the same build.
 # nginx (deploy/nginx-grpc.conf) sends DatabaseAdmin to the writer only, without retry, and
 # Diagnosis round robin to all three. Prometheus (deploy/prometheus.yml) scrapes every diagd.
-# tests/deploy_compose_test.sh checks this file with `docker-compose config`.
+# tests/deploy_compose_test.py checks this file with `docker-compose config`.
 version: "3.8"
 
 x-diagd: &diagd
