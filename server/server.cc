@@ -63,13 +63,27 @@ const char* AdminAccessName(AdminAccess access) {
   return "?";
 }
 
+// bearingdx_regeneration_jobs' state label: JOB_STATE_RUNNING → "running".
+std::string JobStateLabel(bearingdx::v1::JobState state) {
+  std::string name = bearingdx::v1::JobState_Name(state);
+  const std::string prefix = "JOB_STATE_";
+  if (name.rfind(prefix, 0) == 0) name = name.substr(prefix.size());
+  for (char& c : name) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  return name;
+}
+
 // Services with their own health entry (besides the overall "" one).
 constexpr const char* kHealthServices[] = {"bearingdx.v1.Diagnosis", "bearingdx.v1.DatabaseAdmin"};
 }  // namespace
 
 DiagServer::DiagServer() = default;
 
-DiagServer::~DiagServer() { Shutdown(0); }
+DiagServer::~DiagServer() {
+  Shutdown(0);
+  // A scrape must not sample the parts destroyed below.
+  if (metrics_) metrics_->SetSampler(nullptr);
+  exposer_.reset();
+}
 
 Status DiagServer::Start(const ServerOptions& options) {
   std::string error;
@@ -86,7 +100,7 @@ Status DiagServer::Start(const ServerOptions& options) {
     spdlog::error("loading the active database build failed: {}", s.ToString());
   }
 
-  metrics_ = std::make_unique<ServerMetrics>();
+  metrics_ = std::make_unique<ServerMetrics>(DiagdVersion());
   if (!options.metrics_listen.empty()) {
     try {
       exposer_ = std::make_unique<prometheus::Exposer>(options.metrics_listen);
@@ -94,7 +108,7 @@ Status DiagServer::Start(const ServerOptions& options) {
       return Status::InvalidArgument("--metrics-listen " + options.metrics_listen +
                                      ": cannot listen: " + e.what());
     }
-    exposer_->RegisterCollectable(metrics_->registry());
+    exposer_->RegisterCollectable(metrics_->collectable());
     spdlog::info("metrics on http://{}/metrics", options.metrics_listen);
   }
 
@@ -136,6 +150,10 @@ Status DiagServer::Start(const ServerOptions& options) {
   }
   admin_ = std::make_unique<DatabaseAdminService>(jobs_.get(), metrics_.get(), admin_access,
                                                   admin_token);
+  metrics_->SetSampler([this, max_queue = options.max_queue,
+                        max_streams = options.max_streams](ServerMetrics::Runtime* rt) {
+    SampleRuntime(max_queue, max_streams, rt);
+  });
   std::shared_ptr<grpc::ServerCredentials> credentials = grpc::InsecureServerCredentials();
   if (!options.tls_cert.empty()) {
     grpc::SslServerCredentialsOptions ssl;
@@ -199,6 +217,27 @@ Status DiagServer::Start(const ServerOptions& options) {
     poller_ = std::thread([this, period = options.reload_interval_s] { PollActiveBuilds(period); });
   }
   return Status::Ok();
+}
+
+void DiagServer::SampleRuntime(int max_queue, int max_streams, ServerMetrics::Runtime* rt) {
+  rt->workers = pool_->workers();
+  rt->queue_depth = pool_->waiting();
+  // busy() counts the waiting callers too; the two reads are not atomic together: clamp.
+  rt->busy_workers = std::clamp(pool_->busy() - rt->queue_depth, 0, rt->workers);
+  rt->queue_capacity = max_queue;
+  rt->open_streams = diagnosis_->open_streams();
+  rt->max_streams = max_streams;
+  if (!jobs_) return;  // no job manager: the job gauges stay as they are
+  std::vector<bearingdx::v1::Job> jobs;
+  if (Status s = jobs_->List(&jobs); !s.ok()) {
+    spdlog::warn("metrics: cannot list the regeneration jobs: {}", s.ToString());
+    return;
+  }
+  rt->jobs_known = true;
+  for (const bearingdx::v1::Job& j : jobs) {
+    rt->jobs.push_back({j.id(), j.database_version(), JobStateLabel(j.state()),
+                        static_cast<double>(j.rows_done()), static_cast<double>(j.rows_total())});
+  }
 }
 
 std::vector<std::string> DiagServer::ActiveVersions() const {

@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "engine/core/status.h"
+#include "server/metrics.h"
 #include "server/options.h"
 
 namespace prometheus {
@@ -23,7 +24,6 @@ namespace bdx {
 
 class DatabaseRegistry;
 class ExtractorPool;
-class ServerMetrics;
 class DiagnosisService;
 class DatabaseAdminService;
 class JobManager;
@@ -53,6 +53,8 @@ class DiagServer {
 
  private:
   void UpdateHealthAndMetrics();
+  // What a metrics scrape reads: the pool, the streams and the jobs (ServerMetrics::Sample).
+  void SampleRuntime(int max_queue, int max_streams, ServerMetrics::Runtime* rt);
   // The versions of the loaded active builds, sorted.
   std::vector<std::string> ActiveVersions() const;
   // --reload-interval-s: reloads when the file's active builds change, until Shutdown.
