@@ -1,6 +1,8 @@
 #include "client/calibrate_command.h"
 
+#include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <fstream>
 #include <sstream>
 
@@ -19,21 +21,26 @@ constexpr double kModelRateHz = 12000;
 
 const CommandSpec kSpec = {
     "calibrate",
-    "FILE [--fs HZ] [--rpm R] [--bearing B] [--seconds S] [--max-evaluations N] [--json]\n"
-    "       [--out FILE]",
-    "Fits the simulator's Rayleigh damping (alpha_R, beta_R) and housing support stiffness so\n"
-    "that the simulated HEALTHY spectrum is closest to the recording's by the J-divergence\n"
-    "(paper eq. 15), locally. FILE must be a healthy recording (.mat/.csv/.wav); a rate above\n"
-    "12 kHz that is an integer multiple of it is decimated (anti-alias FIR) first. Prints J\n"
-    "before and after and the fitted parameters.",
+    "FILE [--fs HZ] [--rpm R] [--bearing B] [--seconds S] [--global-evaluations N]\n"
+    "       [--local-evaluations N] [--json] [--out FILE]",
+    "Fits the simulator's transfer path (Rayleigh damping alpha_R, beta_R, housing support\n"
+    "stiffness, sensor-mount resonator) so that the shape of the path from the load-zone\n"
+    "contact to the sensor is closest to the HEALTHY recording's spectrum by the J-divergence\n"
+    "(paper eq. 15): a global search (DIRECT-L) then a local one (BOBYQA) to convergence. Then\n"
+    "fits the recording's coloured background (an AR model) and its level. FILE must be a\n"
+    "healthy recording (.mat/.csv/.wav); a rate above 12 kHz that is an integer multiple of it\n"
+    "is decimated (anti-alias FIR) first. Prints J before and after, per band, and the fit.",
     {{"fs", "HZ", "sample rate of FILE when it carries none (CWRU .mat: 12000 or 48000)"},
      {"rpm", "R", "shaft speed, rpm (default: from the file, e.g. CWRU X<nnn>RPM)"},
      {"bearing", "B", "bearing designation [6205-2RS]"},
      {"channel", "CH", "channel: DE|FE|BA for .mat, a column for CSV [DE]"},
      {"seconds", "S", "use at most the first S seconds of the recording [10]"},
      {"load-n", "N", "extra radial load, N [0]"},
-     {"max-evaluations", "N", "simulations in the search [60]"},
-     {"record-s", "S", "simulated record per evaluation, s [0.5]"},
+     {"global-evaluations", "N", "evaluations of the global stage [1500]"},
+     {"local-evaluations", "N", "most evaluations of the local stage [1500]"},
+     {"max-evaluations", "N", "caps both stages at N (quick runs)"},
+     {"record-s", "S", "simulated healthy record for the model's own RMS, s [0.5]"},
+     {"row-s", "S", "simulated healthy row for the row J figures, s (0: skip) [5]"},
      {"out", "FILE", "write the calibration JSON (for db regenerate --calibration)"},
      {"json", "", "JSON output"}}};
 
@@ -69,13 +76,15 @@ int RunCalibrateCommand(const std::vector<std::string>& args, std::ostream& out,
     return kExitUsage;
   }
   const std::string file = a.positionals()[0];
-  double fs = 0, rpm = 0, seconds = 0, load = 0, record_s = 0;
-  int max_evaluations = 0;
+  double fs = 0, rpm = 0, seconds = 0, load = 0, record_s = 0, row_s = 0;
+  int global_evaluations = 0, local_evaluations = 0, max_evaluations = 0;
   for (Status s :
        {a.GetDouble("fs", 0, 1000, 1e6, &fs), a.GetDouble("rpm", 0, 1, 60000, &rpm),
         a.GetDouble("seconds", 10, 0.1, 3600, &seconds), a.GetDouble("load-n", 0, 0, 1e7, &load),
-        a.GetDouble("record-s", 0.5, 0.05, 10, &record_s),
-        a.GetInt("max-evaluations", 60, 1, 10000, &max_evaluations)}) {
+        a.GetDouble("record-s", 0.5, 0.05, 10, &record_s), a.GetDouble("row-s", 5, 0, 60, &row_s),
+        a.GetInt("global-evaluations", 1500, 0, 100000, &global_evaluations),
+        a.GetInt("local-evaluations", 1500, 1, 100000, &local_evaluations),
+        a.GetInt("max-evaluations", 100000, 1, 100000, &max_evaluations)}) {
     if (!s.ok()) {
       err << "diagctl calibrate: " << s.message() << "\n";
       return kExitUsage;
@@ -132,7 +141,9 @@ int RunCalibrateCommand(const std::vector<std::string>& args, std::ostream& out,
   request.duration_s = record_s;
   CalibrationOptions co;
   co.record_s = record_s;
-  co.max_evaluations = max_evaluations;
+  co.row_s = row_s;
+  co.global_evaluations = std::min(global_evaluations, max_evaluations);
+  co.local_max_evaluations = std::min(local_evaluations, max_evaluations);
   CalibrationResult result;
   const SimulatorOptions start;
   if (Status s = CalibrateToHealthyRecording(request, measured, start, co, &result); !s.ok()) {
@@ -146,10 +157,42 @@ int RunCalibrateCommand(const std::vector<std::string>& args, std::ostream& out,
           .Add("rayleigh_beta_s", f.rayleigh_beta_s)
           .Add("support_radial_stiffness_n_m", f.support_radial_stiffness_n_m)
           .Add("support_tangential_stiffness_n_m", f.support_tangential_stiffness_n_m)
+          .Add("sensor_mount_hz", f.sensor_mount_hz)
+          .Add("sensor_mount_damping_ratio", f.sensor_mount_damping_ratio)
           .str();
+  // Full precision: an AR filter with poles near the unit circle needs every digit.
+  std::string ar = "[";
+  for (size_t i = 0; i < result.background_ar.size(); ++i) {
+    char buf[32];
+    std::snprintf(buf, sizeof(buf), "%.17g", result.background_ar[i]);
+    ar += (i ? "," : "") + std::string(buf);
+  }
+  ar += "]";
+  const std::string background = JsonObject()
+                                     .Add("model", "ar")
+                                     .Add("fitted_on", "healthy recording")
+                                     .Add("sample_rate_hz", kModelRateHz)
+                                     .Add("order", static_cast<int>(result.background_ar.size()))
+                                     .AddRaw("ar_coefficients", ar)
+                                     .str();
+  std::string bands = "[";
+  for (size_t i = 0; i < result.bands.size(); ++i) {
+    const BandFit& b = result.bands[i];
+    bands += (i ? "," : "") + JsonObject()
+                                  .Add("lo_hz", b.lo_hz)
+                                  .Add("hi_hz", std::round(b.hi_hz))
+                                  .Add("measured_db", b.measured_db)
+                                  .Add("path_start_db", b.path_start_db)
+                                  .Add("path_db", b.path_db)
+                                  .Add("row_db", b.row_db)
+                                  .Add("j_path_start", b.j_path_start)
+                                  .Add("j_path", b.j_path)
+                                  .str();
+  }
+  bands += "]";
   const std::string calibration =
       JsonObject()
-          .Add("kind", "bdx_calibration/1")
+          .Add("kind", "bdx_calibration/2")
           .Add("fitted_on", "healthy recording")
           .Add("source", file)
           .Add("bearing", request.bearing.designation)
@@ -157,13 +200,22 @@ int RunCalibrateCommand(const std::vector<std::string>& args, std::ostream& out,
           .Add("sample_rate_hz", kModelRateHz)
           .Add("band_hz", std::to_string(static_cast<int>(co.min_hz)) + "-" +
                               std::to_string(static_cast<int>(co.max_hz)))
+          .Add("objective", "transfer-path shape, scaled J-divergence")
           .Add("j_divergence_start", result.j_divergence_start)
           .Add("j_divergence", result.j_divergence)
           .Add("evaluations", result.evaluations)
+          .Add("global_evaluations", result.global_evaluations)
+          .Add("local_evaluations", result.local_evaluations)
+          .Add("local_converged", result.local_converged)
+          .Add("j_row_start_white", result.j_row_start_white)
+          .Add("j_row_white", result.j_row_white)
+          .Add("j_row", result.j_row)
           .Add("measured_rms_g", result.measured_rms_g)
           .Add("simulated_rms_g", result.simulated_rms_g)
           .Add("noise_g_rms", result.noise_g_rms)
           .AddRaw("simulator", simulator)
+          .AddRaw("background", background)
+          .AddRaw("bands", bands)
           .str();
   if (a.Has("out")) {
     const std::string path = a.Get("out");
@@ -179,9 +231,13 @@ int RunCalibrateCommand(const std::vector<std::string>& args, std::ostream& out,
   } else {
     out << "recording:   " << file << " (" << rec.variable << ", " << rec.sample_rate_hz << " Hz"
         << (factor > 1 ? " decimated to 12000 Hz" : "") << ", " << rpm << " rpm)\n"
-        << "J before:    " << JsonNumber(result.j_divergence_start) << "\n"
-        << "J after:     " << JsonNumber(result.j_divergence) << "  (" << result.evaluations
-        << " simulations)\n"
+        << "path J:      " << JsonNumber(result.j_divergence_start) << " -> "
+        << JsonNumber(result.j_divergence) << "  (" << result.global_evaluations << " global + "
+        << result.local_evaluations << " local evaluations, local stage "
+        << (result.local_converged ? "converged" : "stopped at its cap") << ")\n"
+        << "row J:       " << JsonNumber(result.j_row_start_white) << " (start, white noise) -> "
+        << JsonNumber(result.j_row_white) << " (fitted, white) -> " << JsonNumber(result.j_row)
+        << " (fitted, AR background order " << result.background_ar.size() << ")\n"
         << "alpha_R:     " << JsonNumber(f.rayleigh_alpha_1_s) << " 1/s (start "
         << JsonNumber(start.rayleigh_alpha_1_s) << ")\n"
         << "beta_R:      " << JsonNumber(f.rayleigh_beta_s) << " s (start "
@@ -190,9 +246,19 @@ int RunCalibrateCommand(const std::vector<std::string>& args, std::ostream& out,
         << JsonNumber(start.support_radial_stiffness_n_m) << ")\n"
         << "support k_t: " << JsonNumber(f.support_tangential_stiffness_n_m) << " N/m (start "
         << JsonNumber(start.support_tangential_stiffness_n_m) << ")\n"
+        << "mount:       " << JsonNumber(f.sensor_mount_hz) << " Hz, zeta "
+        << JsonNumber(f.sensor_mount_damping_ratio) << " (start: rigid)\n"
         << "noise:       " << JsonNumber(result.noise_g_rms) << " g RMS (measured "
         << JsonNumber(result.measured_rms_g) << " g, fitted model "
-        << JsonNumber(result.simulated_rms_g) << " g, in quadrature)\n";
+        << JsonNumber(result.simulated_rms_g) << " g, in quadrature)\n"
+        << "band Hz        measured dB  path start  path fit   row dB   J start  J fit\n";
+    for (const BandFit& b : result.bands) {
+      char line[160];
+      std::snprintf(line, sizeof(line),
+                    "%5.0f-%-5.0f  %10.1f  %10.1f  %8.1f  %7.1f  %8.3g  %6.3g\n", b.lo_hz, b.hi_hz,
+                    b.measured_db, b.path_start_db, b.path_db, b.row_db, b.j_path_start, b.j_path);
+      out << line;
+    }
     if (a.Has("out")) out << "wrote " << a.Get("out") << "\n";
   }
   return kExitOk;

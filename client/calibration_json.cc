@@ -5,6 +5,8 @@
 
 #include <cmath>
 
+#include "engine/sim/background.h"
+
 namespace bdx {
 namespace {
 
@@ -34,7 +36,9 @@ Status SimulatorOptionsFromCalibration(const std::string& json, SimulatorOptions
                      : key == "support_radial_stiffness_n_m" ? &o.support_radial_stiffness_n_m
                      : key == "support_tangential_stiffness_n_m"
                          ? &o.support_tangential_stiffness_n_m
-                         : nullptr;
+                     : key == "sensor_mount_hz"            ? &o.sensor_mount_hz
+                     : key == "sensor_mount_damping_ratio" ? &o.sensor_mount_damping_ratio
+                                                           : nullptr;
     if (target == nullptr) {
       return Status::InvalidArgument("calibration_json: simulator." + key +
                                      " is not a calibrated parameter");
@@ -66,6 +70,67 @@ Status CalibrationNoiseGRms(const std::string& json, double* noise_g_rms, bool* 
   }
   *noise_g_rms = g;
   *found = true;
+  return Status::Ok();
+}
+
+Status CalibrationBackgroundAr(const std::string& json, std::vector<double>* ar,
+                               double* sample_rate_hz, bool* found) {
+  *found = false;
+  google::protobuf::Struct root;
+  BDX_RETURN_IF_ERROR(ParseObject(json, &root));
+  auto it = root.fields().find("background");
+  if (it == root.fields().end()) return Status::Ok();
+  if (!it->second.has_struct_value()) {
+    return Status::InvalidArgument("calibration_json: \"background\" must be an object");
+  }
+  const auto& f = it->second.struct_value().fields();
+  auto model = f.find("model");
+  if (model == f.end() || model->second.string_value() != "ar") {
+    return Status::InvalidArgument("calibration_json: background.model must be \"ar\"");
+  }
+  auto rate = f.find("sample_rate_hz");
+  if (rate == f.end() || rate->second.kind_case() != google::protobuf::Value::kNumberValue ||
+      !(rate->second.number_value() > 0) || !std::isfinite(rate->second.number_value())) {
+    return Status::InvalidArgument(
+        "calibration_json: background.sample_rate_hz must be a positive number");
+  }
+  auto coeffs = f.find("ar_coefficients");
+  if (coeffs == f.end() || !coeffs->second.has_list_value()) {
+    return Status::InvalidArgument(
+        "calibration_json: background.ar_coefficients must be a list of numbers");
+  }
+  std::vector<double> a;
+  for (const auto& v : coeffs->second.list_value().values()) {
+    if (v.kind_case() != google::protobuf::Value::kNumberValue) {
+      return Status::InvalidArgument(
+          "calibration_json: background.ar_coefficients must be a list of numbers");
+    }
+    a.push_back(v.number_value());
+  }
+  double gain = 0;
+  if (Status s = ArProcessGain(a, &gain); !s.ok()) {
+    return Status::InvalidArgument("calibration_json: background: " + s.message());
+  }
+  *ar = std::move(a);
+  *sample_rate_hz = rate->second.number_value();
+  *found = true;
+  return Status::Ok();
+}
+
+Status CalibrationBackgroundForRate(const std::string& json, double sample_rate_hz,
+                                    std::vector<double>* ar) {
+  ar->clear();
+  std::vector<double> a;
+  double rate = 0;
+  bool found = false;
+  BDX_RETURN_IF_ERROR(CalibrationBackgroundAr(json, &a, &rate, &found));
+  if (!found) return Status::Ok();
+  if (std::fabs(rate - sample_rate_hz) > 1e-9 * sample_rate_hz) {
+    return Status::InvalidArgument("calibration_json: the background model was fitted at " +
+                                   std::to_string(rate) + " Hz, the simulation runs at " +
+                                   std::to_string(sample_rate_hz) + " Hz");
+  }
+  *ar = std::move(a);
   return Status::Ok();
 }
 

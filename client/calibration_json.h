@@ -5,6 +5,7 @@
 #define BEARINGDX_CLIENT_CALIBRATION_JSON_H_
 
 #include <string>
+#include <vector>
 
 #include "engine/core/status.h"
 #include "engine/sim/simulator_options.h"
@@ -20,6 +21,20 @@ Status SimulatorOptionsFromCalibration(const std::string& json, SimulatorOptions
 // The fitted "noise_g_rms" (g RMS, on the healthy recording). *found is false when there is
 // none. InvalidArgument for text that is not a JSON object or a negative / non-finite value.
 Status CalibrationNoiseGRms(const std::string& json, double* noise_g_rms, bool* found);
+
+// The fitted background model, "background": {"model": "ar", "sample_rate_hz": FS,
+// "ar_coefficients": [a_1, …, a_p], …} (engine/sim/background.h): the AR colouring of the
+// noise_g_rms background at FS. *found is false when there is none (a white-noise calibration,
+// kind bdx_calibration/1). InvalidArgument for another model, a missing or non-positive rate,
+// or coefficients that are not numbers or not a stable filter.
+Status CalibrationBackgroundAr(const std::string& json, std::vector<double>* ar,
+                               double* sample_rate_hz, bool* found);
+
+// The background for a simulation at sample_rate_hz: *ar from the calibration (empty when it
+// has none). InvalidArgument when its model was fitted at another rate (an AR model holds for
+// its own rate only).
+Status CalibrationBackgroundForRate(const std::string& json, double sample_rate_hz,
+                                    std::vector<double>* ar);
 
 }  // namespace bdx
 

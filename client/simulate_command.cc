@@ -50,7 +50,9 @@ const CommandSpec& Spec() {
        {"duration", "S", "recorded length, s (0..600], after the start-up transient"},
        {"fs", "HZ", "output sample rate, Hz (1000..1e6; whole Hz for .wav)"},
        {"out", "FILE", ".csv (header time_s,acceleration_g) or .wav (32-bit float)"},
-       {"noise-g", "G", "white measurement noise, g RMS (default 0, or the calibration's)"},
+       {"noise-g", "G",
+        "background noise, g RMS (default 0, or the calibration's); white,\n"
+        "                           or coloured by the calibration's background model"},
        {"seed", "N", "noise seed (default 1); same arguments + seed = identical file"},
        {"calibration", "FILE",
         "calibration JSON (diagctl calibrate --out): the fitted\n"
@@ -163,6 +165,9 @@ int RunSimulateCommand(const std::vector<std::string>& args, std::ostream& out, 
     if (!s.ok()) return usage("--calibration " + cal_path + ": " + s.message());
     if (!found) return usage("--calibration " + cal_path + ": no \"simulator\" parameters");
     if (has_noise && !flags.Has("noise-g")) req.noise_g_rms = noise;
+    // The calibration's coloured background (its healthy recording's AR model).
+    s = CalibrationBackgroundForRate(text.str(), req.sample_rate_hz, &req.noise_ar);
+    if (!s.ok()) return usage("--calibration " + cal_path + ": " + s.message());
   }
   if (!req.IsValid(&error)) return usage(error);
 

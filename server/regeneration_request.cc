@@ -88,6 +88,9 @@ Status SpecFromRequest(const pb::StartRegenerationRequest& r, BuildSpec* spec) {
     BDX_RETURN_IF_ERROR(CalibrationNoiseGRms(s.calibration_json, &noise, &has_noise));
     if (has_noise) s.noise_g_rms = noise;
   }
+  // The calibration's background colouring (fitted on its healthy recording), if any.
+  BDX_RETURN_IF_ERROR(
+      CalibrationBackgroundForRate(s.calibration_json, s.sample_rate_hz, &s.noise_ar));
   *spec = std::move(s);
   return Status::Ok();
 }

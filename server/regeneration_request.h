@@ -21,7 +21,9 @@ void FillRegenerationDefaults(bearingdx::v1::StartRegenerationRequest* request);
 // The build spec of a (defaulted) request. InvalidArgument naming the field at fault (a bad
 // grid, a repeated speed, more than one load, a calibration that is not a JSON object),
 // NotFound for an unknown bearing. A request without noise (0) takes the calibration's
-// fitted "noise_g_rms" when it has one (diagctl calibrate fits it on the healthy recording).
+// fitted "noise_g_rms" when it has one (diagctl calibrate fits it on the healthy recording),
+// and the background's AR colouring from its "background" (InvalidArgument when that was
+// fitted at another rate than the build's).
 Status SpecFromRequest(const bearingdx::v1::StartRegenerationRequest& request, BuildSpec* spec);
 
 // `base` with its simulate back end running the simulator with the parameters of

@@ -77,5 +77,45 @@ TEST(RegenerationRequest, CalibrationSimulatorParametersAreAppliedAndChecked) {
   EXPECT_FALSE(SimulatorOptionsFromCalibration("[]", &o, &found).ok());
 }
 
+TEST(RegenerationRequest, CalibrationBackgroundColoursTheBuildsNoise) {
+  pb::StartRegenerationRequest r = Minimal();
+  FillRegenerationDefaults(&r);
+  r.set_calibration_json(
+      R"({"kind":"bdx_calibration/2","noise_g_rms":0.06,"simulator":{"sensor_mount_hz":3000,)"
+      R"("sensor_mount_damping_ratio":0.1},"background":{"model":"ar","sample_rate_hz":12000,)"
+      R"("ar_coefficients":[1.2,-0.6]}})");
+  BuildSpec spec;
+  ASSERT_TRUE(SpecFromRequest(r, &spec).ok());
+  EXPECT_EQ(spec.noise_g_rms, 0.06);
+  EXPECT_EQ(spec.noise_ar, (std::vector<double>{1.2, -0.6}));
+  EXPECT_NE(spec.ToJson().find("\"noise_ar\":[1.2,-0.59999999999999998]"), std::string::npos)
+      << spec.ToJson();
+  SimulatorOptions o;
+  bool found = false;
+  ASSERT_TRUE(SimulatorOptionsFromCalibration(r.calibration_json(), &o, &found).ok());
+  EXPECT_EQ(o.sensor_mount_hz, 3000);
+  EXPECT_EQ(o.sensor_mount_damping_ratio, 0.1);
+
+  // A white calibration (kind 1) leaves the spec as it always was: no noise_ar key.
+  r.set_calibration_json(R"({"kind":"bdx_calibration/1","noise_g_rms":0.06})");
+  ASSERT_TRUE(SpecFromRequest(r, &spec).ok());
+  EXPECT_TRUE(spec.noise_ar.empty());
+  EXPECT_EQ(spec.ToJson().find("noise_ar"), std::string::npos);
+
+  // Fitted at another rate, unstable, or not an AR model: refused, saying why.
+  r.set_sample_rate_hz(48000);
+  r.set_calibration_json(
+      R"({"background":{"model":"ar","sample_rate_hz":12000,"ar_coefficients":[0.5]}})");
+  Status s = SpecFromRequest(r, &spec);
+  EXPECT_EQ(s.code(), Status::Code::kInvalidArgument);
+  EXPECT_NE(s.message().find("12000"), std::string::npos) << s.message();
+  r.set_sample_rate_hz(12000);
+  r.set_calibration_json(
+      R"({"background":{"model":"ar","sample_rate_hz":12000,"ar_coefficients":[1.5]}})");
+  EXPECT_EQ(SpecFromRequest(r, &spec).code(), Status::Code::kInvalidArgument);
+  r.set_calibration_json(R"({"background":{"model":"psd","sample_rate_hz":12000}})");
+  EXPECT_EQ(SpecFromRequest(r, &spec).code(), Status::Code::kInvalidArgument);
+}
+
 }  // namespace
 }  // namespace bdx

@@ -165,5 +165,32 @@ TEST(SimulateCommand, CalibrationSetsTheHousingAndSuppliesTheFittedNoise) {
   for (const std::string& p : {cal, plain, housing, noisy}) std::remove(p.c_str());
 }
 
+// A calibration with a background model colours the noise: the same seed gives another record
+// than white noise, of the same RMS; a model fitted at another rate is refused.
+TEST(SimulateCommand, CalibrationBackgroundColoursTheNoise) {
+  const std::string white = TempPath("white.json"), coloured = TempPath("coloured.json");
+  {
+    std::ofstream f(white);
+    f << R"({"kind":"bdx_calibration/1","noise_g_rms":0.5,"simulator":{}})";
+    std::ofstream g(coloured);
+    g << R"({"kind":"bdx_calibration/2","noise_g_rms":0.5,"simulator":{},)"
+      << R"("background":{"model":"ar","sample_rate_hz":12000,"ar_coefficients":[1.2,-0.6]}})";
+  }
+  auto run = [&](const std::string& cal, const std::string& fs, const std::string& out) {
+    return RunCommand(
+        {"--rpm", "1797", "--duration", "1", "--fs", fs, "--calibration", cal, "--out", out});
+  };
+  const std::string a = TempPath("white.wav"), b = TempPath("coloured.wav");
+  const Result ra = run(white, "12000", a), rb = run(coloured, "12000", b);
+  ASSERT_EQ(ra.code, 0) << ra.err;
+  ASSERT_EQ(rb.code, 0) << rb.err;
+  EXPECT_NE(ReadAll(a), ReadAll(b));
+  EXPECT_NEAR(PrintedRms(rb.out), PrintedRms(ra.out), 0.1 * PrintedRms(ra.out)) << rb.out;
+  const Result wrong_rate = run(coloured, "24000", b);
+  EXPECT_EQ(wrong_rate.code, 2);
+  EXPECT_NE(wrong_rate.err.find("12000"), std::string::npos) << wrong_rate.err;
+  for (const std::string& p : {white, coloured, a, b}) std::remove(p.c_str());
+}
+
 }  // namespace
 }  // namespace bdx

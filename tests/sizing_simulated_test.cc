@@ -78,6 +78,8 @@ class SizingSimulated : public ::testing::Test {
     const double noise_g = SpecNumber(b.info().spec_json, "noise_g_rms");
     const double depth_mm = SpecNumber(b.info().spec_json, "depth_mm");
     const double fs_hz = SpecNumber(b.info().spec_json, "sample_rate_hz");
+    std::vector<double> noise_ar;  // the calibration's coloured background, as the rows got it
+    EXPECT_TRUE(CalibrationBackgroundForRate(b.info().calibration_json, fs_hz, &noise_ar).ok());
     FeatureExtractor extractor;
     std::vector<SizingFigures> out(matchers.size());
     uint64_t seed = 0xB0A7'1000'0001;  // not a row seed of the build (those are SplitMix hashes)
@@ -92,6 +94,7 @@ class SizingSimulated : public ::testing::Test {
           r.duration_s = 1;
           r.sample_rate_hz = fs_hz;
           r.noise_g_rms = noise_g;
+          r.noise_ar = noise_ar;
           r.seed = seed++;
           r.defects.push_back({loc, w, depth_mm, 0});
           std::vector<double> y;

@@ -13,6 +13,8 @@
 #include <sstream>
 #include <thread>
 
+#include "engine/sim/background.h"
+
 namespace bdx {
 namespace {
 
@@ -261,6 +263,10 @@ bool BuildSpec::IsValid(std::string* error) const {
     *error = "noise_g_rms must be finite and >= 0";
     return false;
   }
+  if (double gain = 0; noise_ar.size() > 512 || !ArProcessGain(noise_ar, &gain).ok()) {
+    *error = "noise_ar must be a stable AR filter of at most 512 coefficients";
+    return false;
+  }
   if (healthy_rows < 0 || healthy_rows > 1000) {
     *error = "healthy_rows must be in [0, 1000], got " + std::to_string(healthy_rows);
     return false;
@@ -320,8 +326,13 @@ std::string BuildSpec::ToJson() const {
     o << (i ? "," : "") << Num(shaft_speeds_rpm[i]);
   }
   o << "],\"radial_load_n\":" << Num(radial_load_n) << ",\"duration_s\":" << Num(duration_s)
-    << ",\"sample_rate_hz\":" << Num(sample_rate_hz) << ",\"noise_g_rms\":" << Num(noise_g_rms)
-    << ",\"seed\":" << seed << ",\"healthy_rows\":" << healthy_rows
+    << ",\"sample_rate_hz\":" << Num(sample_rate_hz) << ",\"noise_g_rms\":" << Num(noise_g_rms);
+  if (!noise_ar.empty()) {  // absent when white, so that older specs read back unchanged
+    o << ",\"noise_ar\":[";
+    for (size_t i = 0; i < noise_ar.size(); ++i) o << (i ? "," : "") << Num(noise_ar[i]);
+    o << "]";
+  }
+  o << ",\"seed\":" << seed << ",\"healthy_rows\":" << healthy_rows
     << ",\"calibration\":" << (calibration_json.empty() ? "{}" : calibration_json)
     << ",\"range_codes\":[";
   const auto& codes = range_table.codes();
@@ -499,6 +510,7 @@ Status RunBuild(Database* db, int64_t build_id, const BuildSpec& spec,
         req.duration_s = spec.duration_s;
         req.sample_rate_hz = spec.sample_rate_hz;
         req.noise_g_rms = spec.noise_g_rms;
+        req.noise_ar = spec.noise_ar;
         req.seed = task.row.seed;
         const std::string what = std::string(LocationToString(task.row.location)) + " " +
                                  Short(task.row.width_mm) + " mm at " + Short(req.shaft_speed_rpm) +

@@ -49,10 +49,13 @@ struct BuildSpec {
   double depth_mm = 0.2794;     // defect depth, mm (CWRU EDM: 0.011 inch)
   double defect_angle_deg = 0;  // outer: position from the load centre; inner/ball: phase
   std::vector<double> shaft_speeds_rpm = {1797, 1772, 1750, 1730};  // one condition each
-  double radial_load_n = 0;             // extra radial load for every condition, N
-  double duration_s = 1.0;              // simulated record length per row, s
-  double sample_rate_hz = 12000;        // simulated output rate, Hz
-  double noise_g_rms = 0;               // additive measurement noise, g RMS
+  double radial_load_n = 0;       // extra radial load for every condition, N
+  double duration_s = 1.0;        // simulated record length per row, s
+  double sample_rate_hz = 12000;  // simulated output rate, Hz
+  double noise_g_rms = 0;         // additive background, g RMS
+  // AR colouring of that background at sample_rate_hz (SimulationRequest::noise_ar; from the
+  // calibration's "background"); empty: white.
+  std::vector<double> noise_ar;
   uint64_t seed = 1;                    // base of the per-row seeds
   int healthy_rows = 2;                 // healthy (no defect) rows per condition, distinct seeds
   std::string version;                  // build version; empty: "<bearing>-<UTC timestamp>"

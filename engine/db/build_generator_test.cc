@@ -248,6 +248,29 @@ TEST(BuildGenerator, SimulatorErrorFailsTheBuild) {
   EXPECT_EQ(db->GetActiveBuild("", &info).code(), Status::Code::kFailedPrecondition);
 }
 
+TEST(BuildGenerator, EveryRowGetsTheSpecsBackgroundColouring) {
+  ScopedDir dir;
+  auto db = Open(dir.File("coloured.db"));
+  GeneratorOptions o = FakeOptions();
+  BuildSpec spec = SmallSpec();
+  spec.noise_g_rms = 0.07;
+  spec.noise_ar = {1.2, -0.6};
+  std::atomic<int> wrong{0}, calls{0};
+  o.simulate = [&](const SimulationRequest& r, std::vector<double>* out) {
+    ++calls;
+    if (r.noise_ar != spec.noise_ar || r.noise_g_rms != 0.07) ++wrong;
+    return FakeSimulate(r, out);
+  };
+  GenerateResult res;
+  ASSERT_TRUE(GenerateBuild(db.get(), spec, o, &res).ok());
+  EXPECT_EQ(calls.load(), 16);
+  EXPECT_EQ(wrong.load(), 0);
+  std::string error;
+  spec.noise_ar = {1.5};  // |k| > 1: not a stable filter
+  EXPECT_FALSE(spec.IsValid(&error));
+  EXPECT_NE(error.find("noise_ar"), std::string::npos) << error;
+}
+
 TEST(BuildGenerator, ResumesAfterACrashWithoutRecomputingCommittedRows) {
   ScopedDir dir;
   const std::string path = dir.File("crash.db");

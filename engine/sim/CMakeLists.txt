@@ -1,6 +1,6 @@
 # The rigid-flexible coupling bearing simulator (DESIGN §1.1, paper §2–4).
 add_library(bdx_sim hertz.cc ring_fe.cc load_distribution.cc decimator.cc bearing_model.cc
-                    simulate.cc calibration.cc)
+                    simulate.cc calibration.cc background.cc)
 target_link_libraries(bdx_sim PUBLIC bdx_core bdx_dsp Eigen3::Eigen PRIVATE NLopt::nlopt)
 
 bdx_add_test(sim_hertz_test SOURCES hertz_test.cc LIBS bdx_sim LABELS physics)
@@ -10,6 +10,8 @@ bdx_add_test(sim_load_distribution_test SOURCES load_distribution_test.cc LIBS b
 bdx_add_test(sim_decimator_test SOURCES decimator_test.cc LIBS bdx_sim LABELS unit)
 bdx_add_test(sim_bearing_model_test SOURCES bearing_model_test.cc
              LIBS bdx_sim PkgConfig::FFTW3 LABELS physics)
+bdx_add_test(sim_background_test SOURCES background_test.cc LIBS bdx_sim LABELS physics)
+bdx_add_test(sim_transfer_path_test SOURCES transfer_path_test.cc LIBS bdx_sim LABELS physics)
 bdx_add_test(sim_calibration_test SOURCES calibration_test.cc LIBS bdx_sim LABELS physics)
 
 # `diagctl simulate` (linked into diagctl by client/CMakeLists.txt).

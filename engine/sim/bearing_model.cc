@@ -2,9 +2,9 @@
 
 #include <algorithm>
 #include <cmath>
-#include <random>
 #include <string>
 
+#include "engine/sim/background.h"
 #include "engine/sim/decimator.h"
 #include "engine/sim/load_distribution.h"
 
@@ -22,14 +22,6 @@ inline double PitGap(DefectProfile profile, double x, double a, double h, double
   if (e <= 0) return 0;
   if (profile == DefectProfile::kInstantaneous) return h;
   return std::min(h, e * e / (2 * rx));
-}
-
-// Standard normal from two 53-bit uniforms (Box–Muller): portable, unlike
-// std::normal_distribution whose algorithm is up to the library.
-double Gaussian(std::mt19937_64* rng) {
-  const double u1 = (static_cast<double>((*rng)() >> 11) + 0.5) * 0x1.0p-53;
-  const double u2 = (static_cast<double>((*rng)() >> 11) + 0.5) * 0x1.0p-53;
-  return std::sqrt(-2 * std::log(u1)) * std::cos(kTwoPi * u2);
 }
 
 }  // namespace
@@ -214,7 +206,59 @@ Status BearingModel::Create(const SimulationRequest& request, const SimulatorOpt
   m.transient_steps_ = (transient + spm - 1) / spm * spm;
   m.n_out_ = static_cast<int64_t>(std::llround(request.duration_s * fs));
   if (m.n_out_ < 1) return Status::InvalidArgument("duration_s * sample_rate_hz must be >= 1");
+
+  // Sensor mount: T(s) = (2ζω s + ω²) / (s² + 2ζω s + ω²), s = K (1 − z⁻¹)/(1 + z⁻¹) with
+  // K = ω / tan(ω Δt / 2), so that the digital resonance sits exactly at ω_n.
+  if (options.sensor_mount_hz > 0) {
+    const double w = kTwoPi * options.sensor_mount_hz;
+    if (!(w * m.dt_ < 0.5 * M_PI))
+      return Status::InvalidArgument(
+          "simulator options: sensor_mount_hz must be below a quarter "
+          "of the integration rate");
+    const double k = w / std::tan(0.5 * w * m.dt_), c = 2 * options.sensor_mount_damping_ratio * w;
+    const double w2 = w * w, d0 = k * k + c * k + w2;
+    m.has_mount_ = true;
+    m.mount_b_[0] = (c * k + w2) / d0;
+    m.mount_b_[1] = 2 * w2 / d0;
+    m.mount_b_[2] = (w2 - c * k) / d0;
+    m.mount_a_[0] = (2 * w2 - 2 * k * k) / d0;
+    m.mount_a_[1] = (k * k - c * k + w2) / d0;
+  }
   return Status::Ok();
+}
+
+std::complex<double> BearingModel::SensorMountResponse(double f_hz) const {
+  if (!has_mount_) return 1.0;
+  const double w = kTwoPi * options_.sensor_mount_hz, zeta = options_.sensor_mount_damping_ratio;
+  const std::complex<double> s(0, kTwoPi * f_hz);
+  return (2 * zeta * w * s + w * w) / (s * s + 2 * zeta * w * s + w * w);
+}
+
+void BearingModel::ContactToSensorResponse(double contact_deg, const std::vector<double>& f_hz,
+                                           std::vector<std::complex<double>>* h) const {
+  // Radial shape of every mode at the contact (Hermite in the element, as in the contacts).
+  double theta = -M_PI / 2 + contact_deg * M_PI / 180;
+  theta -= std::floor(theta / kTwoPi) * kTwoPi;
+  double u = theta / element_angle_;
+  const int e = std::min(static_cast<int>(u), n_nodes_ - 1);
+  const double x = u - e, x2 = x * x, x3 = x2 * x;
+  const double h0 = 1 - 3 * x2 + 2 * x3, h1 = (x - 2 * x2 + x3) * element_angle_;
+  const double h2 = 3 * x2 - 2 * x3, h3 = (-x2 + x3) * element_angle_;
+  const double* a = &node_shape_[static_cast<size_t>(2 * e) * n_modes_];
+  const double* b = &node_shape_[static_cast<size_t>(2 * ((e + 1) % n_nodes_)) * n_modes_];
+  std::vector<double> gain(n_modes_);
+  for (int k = 0; k < n_modes_; ++k)
+    gain[k] = sensor_shape_[k] *
+              (h0 * a[k] + h1 * a[n_modes_ + k] + h2 * b[k] + h3 * b[n_modes_ + k]) /
+              kStandardGravity;
+  h->assign(f_hz.size(), 0.0);
+  for (size_t j = 0; j < f_hz.size(); ++j) {
+    const double w = kTwoPi * f_hz[j];
+    std::complex<double> sum = 0;
+    for (int k = 0; k < n_modes_; ++k)
+      sum += gain[k] * (-w * w) / std::complex<double>(omega2_[k] - w * w, w * modal_c_[k]);
+    (*h)[j] = sum * SensorMountResponse(f_hz[j]);
+  }
 }
 
 double BearingModel::highest_mode_hz() const {
@@ -505,12 +549,21 @@ Status RunSimulation(const BearingModel& model, SimulationState* state,
     history[n & mask] = x;
     history[(n & mask) + ring] = x;
   };
-  push(0, state->SensorAccelerationG());
+  // The sensor mount (identity when rigid), from rest: the state starts in equilibrium.
+  double mx1 = 0, mx2 = 0, my1 = 0, my2 = 0;
+  auto mount = [&](double x) {
+    if (!model.has_mount_) return x;
+    const double y = model.mount_b_[0] * x + model.mount_b_[1] * mx1 + model.mount_b_[2] * mx2 -
+                     model.mount_a_[0] * my1 - model.mount_a_[1] * my2;
+    mx2 = mx1, mx1 = x, my2 = my1, my1 = y;
+    return y;
+  };
+  push(0, mount(state->SensorAccelerationG()));
   const int64_t last = first + (n_out - 1) * spm + half;
   int64_t k = 0;
   for (int64_t n = 1; n <= last; ++n) {
     state->Step();
-    const double x = state->SensorAccelerationG();
+    const double x = mount(state->SensorAccelerationG());
     if (!std::isfinite(x))
       return Status::Internal("simulation diverged at t = " + std::to_string(state->time_s()) +
                               " s");
@@ -523,12 +576,9 @@ Status RunSimulation(const BearingModel& model, SimulationState* state,
       (*accel_g)[k++] = y;
     }
   }
-  const double noise = model.request().noise_g_rms;
-  if (noise > 0) {
-    std::mt19937_64 rng(model.request().seed);
-    for (double& y : *accel_g) y += noise * Gaussian(&rng);
-  }
-  return Status::Ok();
+  // The background: white, or coloured by the healthy record's AR model (background.h).
+  const SimulationRequest& r = model.request();
+  return AddArBackground(r.noise_ar, r.noise_g_rms, r.seed, accel_g);
 }
 
 }  // namespace bdx

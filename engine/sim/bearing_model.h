@@ -30,6 +30,7 @@
 #ifndef BEARINGDX_ENGINE_SIM_BEARING_MODEL_H_
 #define BEARINGDX_ENGINE_SIM_BEARING_MODEL_H_
 
+#include <complex>
 #include <cstdint>
 #include <vector>
 
@@ -40,6 +41,11 @@
 #include "engine/sim/simulator_options.h"
 
 namespace bdx {
+
+class SimulationState;
+class BearingModel;
+Status RunSimulation(const BearingModel& model, SimulationState* state,
+                     std::vector<double>* accel_g);
 
 class BearingModel {
  public:
@@ -65,8 +71,21 @@ class BearingModel {
   double ball_mass_kg() const { return m_b_; }
   double ring_mass_kg() const { return ring_mass_; }
 
+  // The sensor mount's transmissibility T(i 2π f) (SimulatorOptions::sensor_mount_hz; 1 for a
+  // rigid mount), in closed form.
+  std::complex<double> SensorMountResponse(double f_hz) const;
+  // The linear transfer path from a radial (outward) force on the outer raceway at
+  // contact_deg (degrees from the load centre; 0 = 6:00) to the sensor's reading, g/N, at each
+  // frequency: Σ_k W_k(sensor) W_k(contact) (−ω²) / (ω_k² − ω² + i ω c_k) · T(iω), over the
+  // retained ring modes, before the anti-alias filter (flat in its pass band). This is the
+  // path every impact of a defect travels; the calibration fits its shape to the healthy
+  // spectrum.
+  void ContactToSensorResponse(double contact_deg, const std::vector<double>& f_hz,
+                               std::vector<std::complex<double>>* h) const;
+
  private:
   friend class SimulationState;
+  friend Status RunSimulation(const BearingModel&, SimulationState*, std::vector<double>*);
 
   // One defect in model terms.
   struct Defect {
@@ -106,6 +125,10 @@ class BearingModel {
   std::vector<double> taps_;
   // Static equilibrium (rigid ring) the state starts from.
   double shaft0_x_ = 0, shaft0_y_ = 0;
+  // Sensor mount resonator, bilinear (Tustin, prewarped at ω_n) at the integration rate:
+  // y = b0 x + b1 x₋₁ + b2 x₋₂ − a1 y₋₁ − a2 y₋₂. has_mount_ false: y = x.
+  bool has_mount_ = false;
+  double mount_b_[3] = {1, 0, 0}, mount_a_[2] = {0, 0};
 };
 
 class SimulationState {

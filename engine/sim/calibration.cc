@@ -1,15 +1,88 @@
 #include "engine/sim/calibration.h"
 
 #include <algorithm>
-#include <array>
 #include <cmath>
+#include <complex>
 #include <nlopt.hpp>
 #include <string>
 
 #include "engine/dsp/fft.h"
 #include "engine/dsp/stats.h"
+#include "engine/sim/bearing_model.h"
 
 namespace bdx {
+namespace {
+
+constexpr int kParams = 5;  // log α_R, log β_R, log support scale, log mount Hz, log mount ζ
+
+// Frequencies of BandSpectrum's lines.
+std::vector<double> LineFrequencies(double fs, const CalibrationOptions& o) {
+  const size_t n = static_cast<size_t>(o.segment);
+  const size_t lo = static_cast<size_t>(std::ceil(o.min_hz * n / fs));
+  const size_t hi = static_cast<size_t>(std::floor(o.max_hz * n / fs));
+  std::vector<double> f;
+  for (size_t k = lo; k <= hi; ++k) f.push_back(k * fs / n);
+  return f;
+}
+
+double MeanDb(const std::vector<double>& lines, const std::vector<double>& f, double lo, double hi,
+              double scale = 1) {
+  double e = 0;
+  int n = 0;
+  for (size_t k = 0; k < f.size(); ++k)
+    if (f[k] >= lo && f[k] < hi) e += scale * scale * lines[k] * lines[k], ++n;
+  return n ? 10 * std::log10(e / n) : 0;
+}
+
+double BandJ(const std::vector<double>& a, const std::vector<double>& b,
+             const std::vector<double>& f, double lo, double hi, double scale) {
+  std::vector<double> x, y;
+  for (size_t k = 0; k < f.size(); ++k)
+    if (f[k] >= lo && f[k] < hi) x.push_back(scale * a[k]), y.push_back(b[k]);
+  return JDivergence(x, y);
+}
+
+SimulatorOptions Apply(const SimulatorOptions& start, const double* p) {
+  SimulatorOptions o = start;
+  o.rayleigh_alpha_1_s = std::exp(p[0]);
+  o.rayleigh_beta_s = std::exp(p[1]);
+  o.support_radial_stiffness_n_m = start.support_radial_stiffness_n_m * std::exp(p[2]);
+  o.support_tangential_stiffness_n_m = start.support_tangential_stiffness_n_m * std::exp(p[2]);
+  o.sensor_mount_hz = std::exp(p[3]);
+  o.sensor_mount_damping_ratio = std::exp(p[4]);
+  return o;
+}
+
+// A row's J against the recording's lines: the healthy model plus `noise_ar` background.
+Status RowJ(const SimulationRequest& request, const SimulatorOptions& options, double noise_g,
+            const std::vector<double>& noise_ar, const std::vector<double>& target,
+            const CalibrationOptions& co, double* j, std::vector<double>* lines) {
+  SimulationRequest r = request;
+  r.duration_s = co.row_s;
+  r.noise_g_rms = noise_g;
+  r.noise_ar = noise_ar;
+  r.seed = 1;
+  std::vector<double> y;
+  BDX_RETURN_IF_ERROR(SimulateAcceleration(r, options, &y));
+  BDX_RETURN_IF_ERROR(BandSpectrum(y, r.sample_rate_hz, co, lines));
+  *j = JDivergence(target, *lines);
+  return Status::Ok();
+}
+
+// RMS of the model's own (noise-free) healthy record.
+Status ModelRms(const SimulationRequest& request, const SimulatorOptions& options,
+                const CalibrationOptions& co, double* rms) {
+  SimulationRequest r = request;
+  r.duration_s = co.record_s;
+  r.noise_g_rms = 0;
+  r.noise_ar.clear();
+  std::vector<double> y;
+  BDX_RETURN_IF_ERROR(SimulateAcceleration(r, options, &y));
+  *rms = StandardDeviation(y.data(), y.size());
+  return Status::Ok();
+}
+
+}  // namespace
 
 bool CalibrationOptions::IsValid(std::string* error) const {
   auto fail = [error](const char* m) {
@@ -21,7 +94,18 @@ bool CalibrationOptions::IsValid(std::string* error) const {
     return fail("segment must be a power of two >= 64");
   if (!(floor_fraction > 0 && floor_fraction < 1)) return fail("floor_fraction must be in (0, 1)");
   if (!(record_s > 0 && record_s <= 60)) return fail("record_s must be in (0, 60]");
-  if (max_evaluations < 4) return fail("max_evaluations must be >= 4");
+  if (!(row_s >= 0 && row_s <= 60)) return fail("row_s must be in [0, 60]");
+  if (global_evaluations < 0) return fail("global_evaluations must be >= 0");
+  if (local_max_evaluations < 1) return fail("local_max_evaluations must be >= 1");
+  if (!(local_xtol > 0)) return fail("local_xtol must be > 0");
+  if (!(local_ftol > 0)) return fail("local_ftol must be > 0");
+  if (!(factor > 1)) return fail("factor must be > 1");
+  if (!(mount_min_hz > 0 && mount_max_hz > mount_min_hz))
+    return fail("mount_max_hz must be > mount_min_hz > 0");
+  if (!(mount_min_zeta > 0 && mount_max_zeta > mount_min_zeta && mount_max_zeta <= 1))
+    return fail("mount_min_zeta, mount_max_zeta must satisfy 0 < min < max <= 1");
+  std::string e;
+  if (!background.IsValid(&e)) return fail("background: invalid AR order range");
   return true;
 }
 
@@ -30,6 +114,17 @@ double JDivergence(const std::vector<double>& q1, const std::vector<double>& q2)
   double sum = 0;
   for (size_t j = 0; j < m; ++j) sum += q1[j] / q2[j] + q2[j] / q1[j] - 2;
   return m ? sum / (2.0 * m) : 0;
+}
+
+double ScaledJDivergence(const std::vector<double>& q1, const std::vector<double>& q2,
+                         double* scale) {
+  const size_t m = std::min(q1.size(), q2.size());
+  double a = 0, b = 0;  // Σ q1/q2, Σ q2/q1
+  for (size_t j = 0; j < m; ++j) a += q1[j] / q2[j], b += q2[j] / q1[j];
+  const double c = m ? std::sqrt(b / a) : 1;
+  if (scale) *scale = c;
+  // J(c q1, q2) = (c a + b / c − 2m) / 2m = (2 √(a b) − 2m) / 2m.
+  return m ? (c * a + b / c - 2.0 * m) / (2.0 * m) : 0;
 }
 
 Status BandSpectrum(const std::vector<double>& x, double fs, const CalibrationOptions& o,
@@ -65,90 +160,174 @@ Status BandSpectrum(const std::vector<double>& x, double fs, const CalibrationOp
   return Status::Ok();
 }
 
-Status CalibrateToHealthyRecording(const SimulationRequest& request,
-                                   const std::vector<double>& measured_g,
-                                   const SimulatorOptions& start, const CalibrationOptions& options,
-                                   CalibrationResult* out) {
+Status TransferPathSpectrum(const SimulationRequest& request, const SimulatorOptions& options,
+                            const CalibrationOptions& co, std::vector<double>* lines) {
+  std::string err;
+  if (!co.IsValid(&err)) return Status::InvalidArgument("calibration options: " + err);
+  SimulationRequest r = request;
+  r.defects.clear();
+  r.noise_g_rms = 0;
+  r.noise_ar.clear();
+  BearingModel model;
+  BDX_RETURN_IF_ERROR(BearingModel::Create(r, options, &model));
+  const std::vector<double> f = LineFrequencies(r.sample_rate_hz, co);
+  std::vector<std::complex<double>> h;
+  model.ContactToSensorResponse(0, f, &h);
+  const std::vector<double>& taps = model.antialias_taps();
+  const double dt = model.step_s();
+  lines->resize(f.size());
+  double top = 0;
+  for (size_t k = 0; k < f.size(); ++k) {
+    // Anti-alias FIR response at f (its linear phase does not matter for a magnitude).
+    const std::complex<double> step = std::polar(1.0, -2 * M_PI * f[k] * dt);
+    std::complex<double> z = 1, aa = 0;
+    for (double t : taps) aa += t * z, z *= step;
+    (*lines)[k] = std::abs(h[k]) * std::abs(aa);
+    top = std::max(top, (*lines)[k]);
+  }
+  const double floor = std::max(top * co.floor_fraction, 1e-300);
+  for (double& v : *lines) v = std::max(v, floor);
+  return Status::Ok();
+}
+
+Status FitTransferPath(const SimulationRequest& request, const std::vector<double>& target,
+                       const SimulatorOptions& start, const CalibrationOptions& co,
+                       CalibrationResult* out) {
+  std::string err;
+  if (!co.IsValid(&err)) return Status::InvalidArgument("calibration options: " + err);
   if (!request.defects.empty())
     return Status::InvalidArgument("calibration request must describe a healthy bearing");
-  std::vector<double> target;
-  BDX_RETURN_IF_ERROR(BandSpectrum(measured_g, request.sample_rate_hz, options, &target));
-  SimulationRequest sim = request;
-  sim.duration_s = options.record_s;
-  sim.noise_g_rms = 0;
-  // Parameters in log space: α_R, β_R, support-stiffness scale.
-  auto apply = [&start](const std::array<double, 3>& p) {
-    SimulatorOptions o = start;
-    o.rayleigh_alpha_1_s = std::exp(p[0]);
-    o.rayleigh_beta_s = std::exp(p[1]);
-    o.support_radial_stiffness_n_m = start.support_radial_stiffness_n_m * std::exp(p[2]);
-    o.support_tangential_stiffness_n_m = start.support_tangential_stiffness_n_m * std::exp(p[2]);
-    return o;
-  };
-  int evaluations = 0;
   Status failure;
-  auto cost = [&](const std::array<double, 3>& p) {
+  int evaluations = 0;
+  auto cost = [&](const double* p) {
     ++evaluations;
-    std::vector<double> y, lines;
-    Status s = SimulateAcceleration(sim, apply(p), &y);
-    if (s.ok()) s = BandSpectrum(y, sim.sample_rate_hz, options, &lines);
-    if (!s.ok()) {
-      failure = s;
+    std::vector<double> lines;
+    Status s = TransferPathSpectrum(request, Apply(start, p), co, &lines);
+    if (!s.ok() || lines.size() != target.size()) {
+      if (failure.ok()) failure = s.ok() ? Status::Internal("line count mismatch") : s;
       return 1e300;
     }
-    return JDivergence(target, lines);
+    return ScaledJDivergence(lines, target);
   };
-  // NLopt's Nelder–Mead in log space from the start, initial steps of a factor e^0.7 ≈ 2,
-  // bounded to a factor 100 either side of the start (a damping or a stiffness off by more is
-  // a model error, not a calibration).
-  const std::vector<double> x0 = {std::log(std::max(start.rayleigh_alpha_1_s, 1e-3)),
-                                  std::log(std::max(start.rayleigh_beta_s, 1e-12)), 0.0};
-  std::vector<double> x = x0;
-  nlopt::opt opt(nlopt::LN_NELDERMEAD, 3);
-  std::vector<double> lower(3), upper(3);
-  for (int d = 0; d < 3; ++d) {
-    lower[d] = x0[d] - std::log(100.0);
-    upper[d] = x0[d] + std::log(100.0);
-  }
-  opt.set_lower_bounds(lower);
-  opt.set_upper_bounds(upper);
-  opt.set_initial_step(0.7);
-  opt.set_maxeval(options.max_evaluations);
-  opt.set_ftol_rel(1e-6);
+  std::vector<double> start_lines;
+  BDX_RETURN_IF_ERROR(TransferPathSpectrum(request, start, co, &start_lines));
+  if (start_lines.size() != target.size())
+    return Status::InvalidArgument("target has " + std::to_string(target.size()) +
+                                   " lines, the band " + std::to_string(start_lines.size()));
+  out->j_divergence_start = ScaledJDivergence(start_lines, target);
+
+  const double lf = std::log(co.factor);
+  const double a0 = std::log(std::max(start.rayleigh_alpha_1_s, 1e-3));
+  const double b0 = std::log(std::max(start.rayleigh_beta_s, 1e-12));
+  std::vector<double> lower = {a0 - lf, b0 - lf, -lf, std::log(co.mount_min_hz),
+                               std::log(co.mount_min_zeta)};
+  std::vector<double> upper = {a0 + lf, b0 + lf, lf, std::log(co.mount_max_hz),
+                               std::log(co.mount_max_zeta)};
   // NLopt takes a C callback: it reaches the lambda through this.
   using Cost = decltype(cost);
-  struct Objective {
-    Cost* evaluate;
-    double first = -1;  // J at the start point (NLopt evaluates it first)
-  } objective{&cost};
-  opt.set_min_objective(static_cast<nlopt::vfunc>([](const std::vector<double>& p,
-                                                     std::vector<double>& /*grad*/, void* data) {
-                          auto* o = static_cast<Objective*>(data);
-                          const double j = (*o->evaluate)({p[0], p[1], p[2]});
-                          if (o->first < 0) o->first = j;
-                          return j;
-                        }),
-                        &objective);
-  double best = 0;
+  auto trampoline = [](const std::vector<double>& p, std::vector<double>& /*grad*/, void* data) {
+    return (*static_cast<Cost*>(data))(p.data());
+  };
+  std::vector<double> x = {a0, b0, 0, std::log(0.5 * (co.mount_min_hz + co.mount_max_hz)),
+                           std::log(0.05)};
+  double best = cost(x.data());
   try {
-    opt.optimize(x, best);
+    if (co.global_evaluations > 0) {
+      nlopt::opt global(nlopt::GN_DIRECT_L, kParams);
+      global.set_lower_bounds(lower);
+      global.set_upper_bounds(upper);
+      global.set_maxeval(co.global_evaluations);
+      global.set_min_objective(static_cast<nlopt::vfunc>(trampoline), &cost);
+      std::vector<double> g = x;
+      double jg = 0;
+      const int before = evaluations;
+      global.optimize(g, jg);
+      out->global_evaluations = evaluations - before;
+      if (jg < best) best = jg, x = g;
+    }
+    nlopt::opt local(nlopt::LN_BOBYQA, kParams);
+    local.set_lower_bounds(lower);
+    local.set_upper_bounds(upper);
+    local.set_maxeval(co.local_max_evaluations);
+    local.set_xtol_abs(co.local_xtol);
+    local.set_ftol_rel(co.local_ftol);
+    local.set_initial_step(0.1);
+    local.set_min_objective(static_cast<nlopt::vfunc>(trampoline), &cost);
+    const int before = evaluations;
+    double jl = 0;
+    std::vector<double> l = x;
+    const nlopt::result res = local.optimize(l, jl);
+    out->local_evaluations = evaluations - before;
+    // Any stop but the evaluation cap: its tolerances (BOBYQA reports its trust region's
+    // final radius as plain SUCCESS).
+    out->local_converged =
+        res > 0 && res != nlopt::MAXEVAL_REACHED && res != nlopt::MAXTIME_REACHED;
+    if (jl < best) best = jl, x = l;
   } catch (const std::exception& e) {
     if (failure.ok()) return Status::Internal(std::string("NLopt: ") + e.what());
   }
   if (!failure.ok()) return failure;
-  out->j_divergence_start = objective.first;
-  out->options = apply({x[0], x[1], x[2]});
+  out->options = Apply(start, x.data());
   out->j_divergence = best;
   out->evaluations = evaluations;
+  return Status::Ok();
+}
 
-  // The model carries no sensor or background noise; what the measured RMS has beyond the
-  // fitted model's is taken as additive noise, in quadrature (healthy data only).
-  std::vector<double> fitted;
-  BDX_RETURN_IF_ERROR(SimulateAcceleration(sim, out->options, &fitted));
+Status CalibrateToHealthyRecording(const SimulationRequest& request,
+                                   const std::vector<double>& measured_g,
+                                   const SimulatorOptions& start, const CalibrationOptions& co,
+                                   CalibrationResult* out) {
+  if (!request.defects.empty())
+    return Status::InvalidArgument("calibration request must describe a healthy bearing");
+  const double fs = request.sample_rate_hz;
+  std::vector<double> target;
+  BDX_RETURN_IF_ERROR(BandSpectrum(measured_g, fs, co, &target));
+  BDX_RETURN_IF_ERROR(FitTransferPath(request, target, start, co, out));
+
+  // The background: what the recording has beyond the fitted model's own healthy vibration.
+  double start_rms = 0;
+  BDX_RETURN_IF_ERROR(ModelRms(request, start, co, &start_rms));
+  BDX_RETURN_IF_ERROR(ModelRms(request, out->options, co, &out->simulated_rms_g));
   out->measured_rms_g = StandardDeviation(measured_g.data(), measured_g.size());
-  out->simulated_rms_g = StandardDeviation(fitted.data(), fitted.size());
-  out->noise_g_rms = std::sqrt(std::max(0.0, out->measured_rms_g * out->measured_rms_g -
-                                                 out->simulated_rms_g * out->simulated_rms_g));
+  auto gap = [&](double model_rms) {
+    return std::sqrt(
+        std::max(0.0, out->measured_rms_g * out->measured_rms_g - model_rms * model_rms));
+  };
+  out->noise_g_rms = gap(out->simulated_rms_g);
+  BDX_RETURN_IF_ERROR(FitBackgroundAr(measured_g, co.background, &out->background_ar));
+
+  // Per band: the path's shape before and after, and the calibrated row.
+  const std::vector<double> f = LineFrequencies(fs, co);
+  std::vector<double> path0, path1, row;
+  BDX_RETURN_IF_ERROR(TransferPathSpectrum(request, start, co, &path0));
+  BDX_RETURN_IF_ERROR(TransferPathSpectrum(request, out->options, co, &path1));
+  double c0 = 1, c1 = 1;
+  ScaledJDivergence(path0, target, &c0);
+  ScaledJDivergence(path1, target, &c1);
+  if (co.row_s > 0) {
+    std::vector<double> unused;
+    BDX_RETURN_IF_ERROR(
+        RowJ(request, start, gap(start_rms), {}, target, co, &out->j_row_start_white, &unused));
+    BDX_RETURN_IF_ERROR(
+        RowJ(request, out->options, out->noise_g_rms, {}, target, co, &out->j_row_white, &unused));
+    BDX_RETURN_IF_ERROR(RowJ(request, out->options, out->noise_g_rms, out->background_ar, target,
+                             co, &out->j_row, &row));
+  }
+  out->bands.clear();
+  const double edges[] = {500, 1000, 2000, 3000, 4000, co.max_hz + 1e-9};
+  for (int b = 0; b + 1 < 6; ++b) {
+    BandFit bf;
+    bf.lo_hz = std::max(edges[b], co.min_hz);
+    bf.hi_hz = std::min(edges[b + 1], co.max_hz + 1e-9);
+    if (bf.hi_hz <= bf.lo_hz) continue;
+    bf.measured_db = MeanDb(target, f, bf.lo_hz, bf.hi_hz);
+    bf.path_start_db = MeanDb(path0, f, bf.lo_hz, bf.hi_hz, c0);
+    bf.path_db = MeanDb(path1, f, bf.lo_hz, bf.hi_hz, c1);
+    bf.row_db = row.empty() ? 0 : MeanDb(row, f, bf.lo_hz, bf.hi_hz);
+    bf.j_path_start = BandJ(path0, target, f, bf.lo_hz, bf.hi_hz, c0);
+    bf.j_path = BandJ(path1, target, f, bf.lo_hz, bf.hi_hz, c1);
+    out->bands.push_back(bf);
+  }
   return Status::Ok();
 }
 

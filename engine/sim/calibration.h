@@ -1,13 +1,27 @@
-// Calibration of the model's transmission path on a measured healthy recording (paper
-// §3.3): the Rayleigh damping (α_R, β_R) and the housing support stiffness are tuned so
-// that the simulated healthy spectrum is closest to the measured one by the J-divergence
-// of paper eq. 15.
+// Calibration of the model on a measured healthy recording (paper §3.3), two parts:
+//
+// 1. The transfer path. The healthy spectrum constrains the path that every impact travels:
+//    the housing's resonances and damping and the sensor mount. The model's path from a radial
+//    force on the outer raceway at the load centre to the sensor, |H(f)| (BearingModel::
+//    ContactToSensorResponse, times the anti-alias filter), is fitted in shape to the measured
+//    amplitude spectrum, taking the machine's broadband background as the excitation. The
+//    objective is the J-divergence of paper eq. 15 at the best scale factor (the excitation's
+//    level is not a model parameter): a global stage (NLopt DIRECT-L) then a local one
+//    (BOBYQA) to a tolerance, over log α_R, log β_R, log support stiffness (radial and
+//    tangential), log sensor-mount frequency and damping ratio.
+// 2. The background. The machine's healthy vibration that the model does not carry is an AR
+//    model of the recording (background.h) at the RMS that closes the gap between the
+//    recording and the fitted model's own healthy record, in quadrature.
+//
+// Radial load and clearance do not enter the linear path; the healthy model's own vibration is
+// ≈ 1 % of the recording's power, so they are left at their defaults.
 #ifndef BEARINGDX_ENGINE_SIM_CALIBRATION_H_
 #define BEARINGDX_ENGINE_SIM_CALIBRATION_H_
 
 #include <vector>
 
 #include "engine/core/status.h"
+#include "engine/sim/background.h"
 #include "engine/sim/simulate.h"
 #include "engine/sim/simulator_options.h"
 
@@ -16,6 +30,10 @@ namespace bdx {
 // J(y₁, y₂) = 1/(2m) Σ_j (Q₁ⱼ/Q₂ⱼ + Q₂ⱼ/Q₁ⱼ − 2) over m lines (paper eq. 15); both spectra
 // must have the same length and positive lines (see BandSpectrum's floor).
 double JDivergence(const std::vector<double>& q1, const std::vector<double>& q2);
+// min over c > 0 of J(c·q1, q2), with c = √(Σ q₂/q₁ / Σ q₁/q₂) in closed form: the distance of
+// the spectra's shapes. *scale (optional) receives c.
+double ScaledJDivergence(const std::vector<double>& q1, const std::vector<double>& q2,
+                         double* scale = nullptr);
 
 struct CalibrationOptions {
   // Band compared, Hz: below it the recording holds shaft/electrical lines the model does
@@ -25,34 +43,83 @@ struct CalibrationOptions {
   int segment = 1024;  // Welch segment (power of two), samples; Hann, 50 % overlap
   // Lines below floor_fraction × the largest line are raised to it (zero-line guard).
   double floor_fraction = 1e-4;
-  double record_s = 0.5;     // simulated record per evaluation, s
-  int max_evaluations = 60;  // simulations in the Nelder–Mead search
+  // Simulated healthy record for the model's own RMS (the noise gap), s.
+  double record_s = 0.5;
+  // Simulated healthy row (model + background) on which the result's row J figures are taken,
+  // s; longer gives a steadier Welch estimate. 0 skips them.
+  double row_s = 5;
+  // Evaluations of the global (DIRECT-L) stage; the local (BOBYQA) stage then runs until a
+  // step changes every log parameter by less than local_xtol or J by less than local_ftol
+  // (relative), or local_max_evaluations.
+  int global_evaluations = 1500;
+  int local_max_evaluations = 1500;
+  double local_xtol = 1e-5;
+  double local_ftol = 1e-9;
+  // Search box, factors either side of the start for the damping and support stiffness; the
+  // mount's frequency in [mount_min_hz, mount_max_hz] and ζ in [mount_min_zeta, mount_max_zeta].
+  double factor = 100;
+  double mount_min_hz = 300;
+  double mount_max_hz = 6000;
+  double mount_min_zeta = 0.005;
+  double mount_max_zeta = 0.5;
+  BackgroundFitOptions background;  // the AR background model
   bool IsValid(std::string* error) const;
 };
 
 // Amplitude spectrum (√ Welch PSD) of x at fs, lines in [min_hz, max_hz].
 Status BandSpectrum(const std::vector<double>& x, double fs, const CalibrationOptions& options,
                     std::vector<double>* lines);
+// The model's transfer path |H(f)| · |anti-alias filter| at the lines of BandSpectrum, g/N
+// (the load-centre contact to the sensor; see the file comment).
+Status TransferPathSpectrum(const SimulationRequest& request, const SimulatorOptions& options,
+                            const CalibrationOptions& calibration, std::vector<double>* lines);
+
+// The fit in one band of the compared range.
+struct BandFit {
+  double lo_hz = 0, hi_hz = 0;
+  double measured_db = 0;    // mean power of the recording's lines, dB re 1 g²
+  double path_start_db = 0;  // of the scaled transfer path, start parameters
+  double path_db = 0;        // of the scaled transfer path, fitted parameters
+  double row_db = 0;         // of the calibrated healthy row (model + background)
+  double j_path_start = 0;   // J of the path's shape over this band's lines, start
+  double j_path = 0;         // the same, fitted
+};
 
 struct CalibrationResult {
-  SimulatorOptions options;       // start with the fitted α_R, β_R and support stiffness
-  double j_divergence_start = 0;  // J of the starting parameters
-  double j_divergence = 0;        // J of the fitted ones
-  int evaluations = 0;
-  double measured_rms_g = 0;   // RMS of the measured recording, g
-  double simulated_rms_g = 0;  // RMS of the fitted model's healthy record (no noise), g
-  // Additive measurement noise that closes the RMS gap: √(measured² − simulated²), g RMS.
+  SimulatorOptions options;       // start with the fitted path parameters
+  double j_divergence_start = 0;  // transfer-path J (ScaledJDivergence) at the start
+  double j_divergence = 0;        // the same, fitted
+  int global_evaluations = 0;     // evaluations of each stage
+  int local_evaluations = 0;
+  int evaluations = 0;           // both
+  bool local_converged = false;  // the local stage stopped on its tolerance, not its cap
+  double measured_rms_g = 0;     // RMS of the measured recording, g
+  double simulated_rms_g = 0;    // RMS of the fitted model's healthy record (no noise), g
+  // Background that closes the RMS gap: √(measured² − simulated²), g RMS.
   double noise_g_rms = 0;
+  std::vector<double> background_ar;  // its AR colouring at the request's rate
+  // J of a simulated healthy row against the recording (row_s > 0): the start parameters with
+  // white noise (the uncalibrated model), the fitted ones with white noise (the model before the
+  // coloured background) and with the coloured background (what the database rows get).
+  double j_row_start_white = 0;
+  double j_row_white = 0;
+  double j_row = 0;
+  std::vector<BandFit> bands;  // 500–1000, 1000–2000, 2000–3000, 3000–4000, 4000–max Hz
 };
 
 // request: the healthy recording's conditions (bearing, speed, load; defects must be empty;
-// its sample_rate_hz must equal the recording's). Searches log α_R, log β_R and log of the
-// support stiffness (radial and tangential scaled together) from `start` with NLopt's
-// Nelder–Mead, then fits the additive noise RMS (see CalibrationResult).
+// its sample_rate_hz must equal the recording's). Fits the transfer path from `start`, then
+// the background (see the file comment).
 Status CalibrateToHealthyRecording(const SimulationRequest& request,
                                    const std::vector<double>& measured_g,
                                    const SimulatorOptions& start, const CalibrationOptions& options,
                                    CalibrationResult* out);
+
+// Part 1 alone, against given target lines (BandSpectrum of a recording): fills options, the
+// J figures and the evaluation counts of *out.
+Status FitTransferPath(const SimulationRequest& request, const std::vector<double>& target,
+                       const SimulatorOptions& start, const CalibrationOptions& options,
+                       CalibrationResult* out);
 
 }  // namespace bdx
 

@@ -28,28 +28,101 @@ TEST(BandSpectrum, FindsASineInItsBin) {
   EXPECT_EQ(peak + lo, static_cast<size_t>(f0 * o.segment / fs));
 }
 
-TEST(Calibration, RecoversTheHousingOfASimulatedRecording) {
-  // "Measured": the model with a stiffer support and more damping than the defaults.
+TEST(ScaledJDivergence, IsTheMinimumOverTheScaleFactor) {
+  const std::vector<double> a = {1, 2, 4, 0.5, 3}, b = {2, 2, 1, 1, 0.7};
+  double c = 0;
+  const double j = ScaledJDivergence(a, b, &c);
+  double best = 1e300, best_c = 0;
+  for (double x = 0.01; x < 10; x *= 1.0001) {
+    std::vector<double> s = a;
+    for (double& v : s) v *= x;
+    if (JDivergence(s, b) < best) best = JDivergence(s, b), best_c = x;
+  }
+  EXPECT_NEAR(j, best, 1e-6);
+  EXPECT_NEAR(c, best_c, 1e-3 * best_c);
+  std::vector<double> a3 = a;
+  for (double& v : a3) v *= 3.7;
+  EXPECT_NEAR(ScaledJDivergence(a3, a), 0, 1e-12);  // the scale alone costs nothing
+}
+
+SimulationRequest HealthyRequest() {
   SimulationRequest r;
-  ASSERT_TRUE(FindBearing("6205-2RS", &r.bearing).ok());
+  EXPECT_TRUE(FindBearing("6205-2RS", &r.bearing).ok());
   r.duration_s = 0.4;
+  return r;
+}
+
+// A known path (stiffer support, other damping, a mount at 3.3 kHz) seen at an arbitrary
+// scale: the fit from the defaults finds it.
+TEST(FitTransferPath, RecoversAKnownPath) {
+  const SimulationRequest r = HealthyRequest();
   SimulatorOptions truth;
   truth.support_radial_stiffness_n_m *= 1.6;
   truth.support_tangential_stiffness_n_m *= 1.6;
   truth.rayleigh_alpha_1_s = 150;
   truth.rayleigh_beta_s = 2.5e-6;
-  std::vector<double> measured;
-  ASSERT_TRUE(SimulateAcceleration(r, truth, &measured).ok());
+  truth.sensor_mount_hz = 3300;
+  truth.sensor_mount_damping_ratio = 0.06;
   CalibrationOptions o;
-  o.record_s = 0.4;
-  o.max_evaluations = 45;
+  o.global_evaluations = 300;
+  o.local_max_evaluations = 1000;
+  std::vector<double> target;
+  ASSERT_TRUE(TransferPathSpectrum(r, truth, o, &target).ok());
+  for (double& v : target) v *= 3.7e-3;
   CalibrationResult result;
-  ASSERT_TRUE(CalibrateToHealthyRecording(r, measured, SimulatorOptions(), o, &result).ok());
-  EXPECT_LT(result.j_divergence, 0.1 * result.j_divergence_start)
+  ASSERT_TRUE(FitTransferPath(r, target, SimulatorOptions(), o, &result).ok());
+  EXPECT_LT(result.j_divergence, 1e-3 * result.j_divergence_start)
       << "start " << result.j_divergence_start << " end " << result.j_divergence;
+  EXPECT_TRUE(result.local_converged);
+  EXPECT_EQ(result.evaluations, 1 + result.global_evaluations + result.local_evaluations);
+  EXPECT_LE(result.global_evaluations, o.global_evaluations);
+  EXPECT_NEAR(result.options.sensor_mount_hz / truth.sensor_mount_hz, 1.0, 0.02);
+  // The mount's ζ trades against the ring's damping near it; the path itself is what must
+  // match: every line within 0.5 dB of the truth's at the fitted scale.
+  std::vector<double> fitted;
+  ASSERT_TRUE(TransferPathSpectrum(r, result.options, o, &fitted).ok());
+  double c = 0;
+  ScaledJDivergence(fitted, target, &c);
+  for (size_t k = 0; k < fitted.size(); k += 4)
+    EXPECT_NEAR(20 * std::log10(c * fitted[k] / target[k]), 0, 0.5) << "line " << k;
   EXPECT_NEAR(result.options.support_radial_stiffness_n_m / truth.support_radial_stiffness_n_m, 1.0,
               0.1);
-  EXPECT_LE(result.evaluations, o.max_evaluations + 3);
+}
+
+// A "recording": the known model's healthy record plus a coloured background. The calibration
+// lowers the path J, fits a stable background, and its coloured row is closer to the
+// recording than a white one.
+TEST(Calibration, FitsPathAndBackgroundOfASyntheticRecording) {
+  SimulationRequest r = HealthyRequest();
+  r.duration_s = 3;
+  SimulatorOptions truth;
+  truth.sensor_mount_hz = 2800;
+  truth.sensor_mount_damping_ratio = 0.1;
+  r.noise_g_rms = 0.05;
+  r.noise_ar = {1.3, -0.8, 0.2};
+  r.seed = 77;
+  std::vector<double> measured;
+  ASSERT_TRUE(SimulateAcceleration(r, truth, &measured).ok());
+  r.noise_g_rms = 0;
+  r.noise_ar.clear();
+  CalibrationOptions o;
+  o.global_evaluations = 150;
+  o.local_max_evaluations = 150;
+  o.row_s = 2;
+  CalibrationResult result;
+  ASSERT_TRUE(CalibrateToHealthyRecording(r, measured, SimulatorOptions(), o, &result).ok());
+  EXPECT_LT(result.j_divergence, result.j_divergence_start);
+  EXPECT_FALSE(result.background_ar.empty());
+  double gain = 0;
+  EXPECT_TRUE(ArProcessGain(result.background_ar, &gain).ok());
+  EXPECT_NEAR(result.noise_g_rms,
+              std::sqrt(result.measured_rms_g * result.measured_rms_g -
+                        result.simulated_rms_g * result.simulated_rms_g),
+              1e-12);
+  EXPECT_LT(result.j_row, 0.5 * result.j_row_white)
+      << "coloured " << result.j_row << " white " << result.j_row_white;
+  ASSERT_EQ(result.bands.size(), 5u);
+  for (const BandFit& b : result.bands) EXPECT_LT(b.lo_hz, b.hi_hz);
 }
 
 TEST(Calibration, RefusesAFaultyRequest) {

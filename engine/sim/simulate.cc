@@ -3,6 +3,7 @@
 #include <cmath>
 #include <string>
 
+#include "engine/sim/background.h"
 #include "engine/sim/bearing_model.h"
 
 namespace bdx {
@@ -44,6 +45,10 @@ bool SimulationRequest::IsValid(std::string* error) const {
     return Fail(error, "duration_s * sample_rate_hz must be <= 1e8 samples");
   if (!(noise_g_rms >= 0 && noise_g_rms <= 1e3))
     return Fail(error, "noise_g_rms must be in [0, 1000]");
+  if (noise_ar.size() > 512) return Fail(error, "noise_ar must hold at most 512 coefficients");
+  double gain = 0;
+  if (Status s = ArProcessGain(noise_ar, &gain); !s.ok())
+    return Fail(error, "noise_ar: " + s.message());
   return true;
 }
 
@@ -88,6 +93,9 @@ bool SimulatorOptions::IsValid(std::string* error) const {
   if (!std::isfinite(cage_initial_angle_deg))
     return Fail(error, "cage_initial_angle_deg must be finite");
   if (!std::isfinite(sensor_angle_deg)) return Fail(error, "sensor_angle_deg must be finite");
+  if (!nonneg(sensor_mount_hz, "sensor_mount_hz")) return false;
+  if (!(sensor_mount_damping_ratio > 0 && sensor_mount_damping_ratio <= 1))
+    return Fail(error, "sensor_mount_damping_ratio must be in (0, 1]");
   if (!(max_step_s > 0 && max_step_s <= 1e-4))
     return Fail(error, "max_step_s must be in (0, 1e-4] s");
   if (defect_steps < 1) return Fail(error, "defect_steps must be >= 1");

@@ -37,8 +37,13 @@ struct SimulationRequest {
   std::vector<DefectSpec> defects;  // empty: healthy bearing
   double duration_s = 1.0;          // recorded length after the start-up transient is discarded
   double sample_rate_hz = 12000;    // output rate after anti-alias decimation
-  double noise_g_rms = 0;           // additive white measurement noise, g RMS
-  uint64_t seed = 1;                // noise seed; same request + seed → bit-identical output
+  // Additive background (the machine's vibration the model does not carry, plus sensor
+  // noise), g RMS: white, or coloured by noise_ar.
+  double noise_g_rms = 0;
+  // AR coefficients a_1 … a_p of the background at sample_rate_hz (engine/sim/background.h;
+  // diagctl calibrate fits them on the healthy recording); must be stable. Empty: white.
+  std::vector<double> noise_ar;
+  uint64_t seed = 1;  // noise seed; same request + seed → bit-identical output
   bool IsValid(std::string* error) const;
 };
 

@@ -93,6 +93,15 @@ struct SimulatorOptions {
   // Accelerometer position on the housing, degrees from the load centre: 180 = 12 o'clock
   // (CWRU drive-end sensor).
   double sensor_angle_deg = 180;
+  // The transfer path from the housing to the accelerometer as a single-DOF resonator (the
+  // sensor and its mount, Sawalhi & Randall 2008): the sensor reads the absolute acceleration
+  // of a mass on a spring-damper whose base is the housing at the sensor angle,
+  //   T(s) = (2ζω_n s + ω_n²) / (s² + 2ζω_n s + ω_n²).
+  // Natural frequency, Hz; 0 = rigidly mounted (T = 1, the model without it). Fitted by the
+  // calibration on the healthy spectrum.
+  double sensor_mount_hz = 0;
+  // ζ of that resonator (fraction of critical damping), in (0, 1].
+  double sensor_mount_damping_ratio = 0.05;
 
   // --- Numerics ---
   // Largest integration step, s. The step is also shortened so that the shortest defect
