@@ -1,9 +1,12 @@
 #include "engine/sim/background.h"
 
+#include <algorithm>
 #include <cmath>
+#include <limits>
 #include <random>
 
 #include "engine/dsp/ar.h"
+#include "engine/dsp/fft.h"
 #include "engine/dsp/stats.h"
 
 namespace bdx {
@@ -75,6 +78,75 @@ Status FitBackgroundAr(const std::vector<double>& x, const BackgroundFitOptions&
   model.Fit(x.data(), x.size(), o);
   if (model.order() < 1) return Status::InvalidArgument("background fit: no AR order fits");
   ar->assign(model.coefficients(), model.coefficients() + model.order());
+  double unused = 0;
+  return ArProcessGain(*ar, &unused);
+}
+
+namespace {
+
+// Two-sided Welch PSD of x on `n` bins (Hann, 50 % overlap, segment means removed), scaled so
+// that Σ_k psd[k] / n is the variance.
+void WelchPsd(const std::vector<double>& x, size_t n, std::vector<double>* psd) {
+  const RealFft fft(n);
+  AlignedVector<double> seg(n);
+  AlignedVector<Complex> bins(fft.bins());
+  std::vector<double> w(n);
+  double w2 = 0;
+  for (size_t i = 0; i < n; ++i) w[i] = 0.5 - 0.5 * std::cos(2 * M_PI * i / n), w2 += w[i] * w[i];
+  psd->assign(n / 2 + 1, 0.0);
+  int segments = 0;
+  for (size_t start = 0; start + n <= x.size(); start += n / 2, ++segments) {
+    const double mean = Mean(&x[start], n);
+    for (size_t i = 0; i < n; ++i) seg[i] = (x[start + i] - mean) * w[i];
+    fft.Forward(seg.data(), bins.data());
+    for (size_t k = 0; k <= n / 2; ++k) (*psd)[k] += std::norm(bins[k]);
+  }
+  for (double& v : *psd) v /= segments * w2;
+}
+
+}  // namespace
+
+Status FitResidualBackgroundAr(const std::vector<double>& record,
+                               const std::vector<double>& model_part,
+                               const BackgroundFitOptions& options, std::vector<double>* ar,
+                               double* rms_g, int segment, double floor_fraction) {
+  std::string error;
+  if (!options.IsValid(&error)) return Status::InvalidArgument("background fit: " + error);
+  const size_t n = static_cast<size_t>(segment);
+  if (segment < 64 || (n & (n - 1)) != 0 || n < 2 * static_cast<size_t>(options.max_order))
+    return Status::InvalidArgument(
+        "background fit: segment must be a power of two >= 2 × max_order");
+  if (!(floor_fraction > 0 && floor_fraction < 1))
+    return Status::InvalidArgument("background fit: floor_fraction must be in (0, 1)");
+  if (record.size() < std::max(n, 16 * static_cast<size_t>(options.max_order)) ||
+      model_part.size() < n)
+    return Status::InvalidArgument("background fit: records shorter than one segment");
+  if (!(StandardDeviation(record.data(), record.size()) > 0))
+    return Status::InvalidArgument("background fit: the record is constant");
+  std::vector<double> pr, pm;
+  WelchPsd(record, n, &pr);
+  WelchPsd(model_part, n, &pm);
+  // Autocorrelation r(m) = (1/n) Σ_k S_k e^{i2πkm/n} of the residual spectrum (real, even).
+  const RealFft fft(n);
+  AlignedVector<Complex> spectrum(fft.bins());
+  AlignedVector<double> r(n);
+  for (size_t k = 0; k <= n / 2; ++k)
+    spectrum[k] = Complex(std::max(pr[k] - pm[k], floor_fraction * pr[k]) / n, 0.0);
+  fft.Inverse(spectrum.data(), r.data());  // unnormalised inverse: Σ_k, as the forward
+  const int max_order = options.max_order;
+  std::vector<double> table(static_cast<size_t>(max_order + 1) * (max_order + 1)),
+      sigma2(max_order + 1);
+  const int reached = LevinsonDurbin(r.data(), max_order, table.data(), sigma2.data());
+  if (reached < 1) return Status::InvalidArgument("background fit: no AR order fits");
+  int best_p = std::min(options.min_order, reached);
+  double best = std::numeric_limits<double>::infinity();
+  for (int p = best_p; p <= reached; ++p) {
+    const double aic = static_cast<double>(record.size()) * std::log(sigma2[p]) + 2.0 * p;
+    if (aic < best) best = aic, best_p = p;
+  }
+  const double* a = &table[static_cast<size_t>(best_p) * (max_order + 1) + 1];
+  ar->assign(a, a + best_p);
+  *rms_g = std::sqrt(r[0]);
   double unused = 0;
   return ArProcessGain(*ar, &unused);
 }

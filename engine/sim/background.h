@@ -40,6 +40,18 @@ Status ArProcessGain(const std::vector<double>& ar, double* variance_per_unit_in
 Status FitBackgroundAr(const std::vector<double>& x, const BackgroundFitOptions& options,
                        std::vector<double>* ar);
 
+// Fits the AR background to what the record has beyond `model_part` (the simulator's own
+// healthy vibration at the same rate): the Welch power spectrum (Hann, `segment` samples, 50 %
+// overlap) of the record less that of model_part, floored at floor_fraction of the record's,
+// turned into an autocorrelation (inverse FFT) and solved by Levinson–Durbin (AIC order over
+// the record's length). Model plus this background then has the record's spectrum in every
+// band, instead of the model's share counted twice. *rms_g: the background's RMS, √r(0).
+// InvalidArgument for records shorter than `segment` or than 16 × max_order.
+Status FitResidualBackgroundAr(const std::vector<double>& record,
+                               const std::vector<double>& model_part,
+                               const BackgroundFitOptions& options, std::vector<double>* ar,
+                               double* rms_g, int segment = 1024, double floor_fraction = 0.01);
+
 // Adds the coloured background of RMS rms_g (the process's RMS, not one realisation's) to
 // *signal, drawn from `seed`: deterministic, bit-identical for the same arguments. The filter
 // starts from rest and runs `burn_in` samples before the first one kept, so that the start-up

@@ -147,5 +147,38 @@ TEST(FitBackgroundAr, RejectsShortOrConstantRecords) {
   EXPECT_FALSE(FitBackgroundAr(std::vector<double>(5000, 1.0), bad, &ar).ok());
 }
 
+// Record = a model part (a strong narrow-band vibration at 1.5 kHz) + a known coloured
+// background. The residual fit finds the background alone: its RMS within 5 % and its spectrum
+// within 2 dB in every band, also in the model's band, where the plain fit on the record is
+// far above it.
+TEST(FitResidualBackgroundAr, RecoversTheBackgroundUnderTheModelsPart) {
+  const size_t n = 60000;
+  std::vector<double> background(n, 0.0), model(n, 0.0);
+  const std::vector<double> truth = {0.9, -0.5, 0.1};
+  ASSERT_TRUE(AddArBackground(truth, 0.05, 21, &background).ok());
+  GaussianSource g(4);
+  const double r = std::exp(-0.02 * 2 * M_PI * 1500 / kFs), th = 2 * M_PI * 1500 / kFs;
+  double y1 = 0, y2 = 0;
+  for (size_t i = 0; i < n; ++i) {
+    const double y = 2 * r * std::cos(th) * y1 - r * r * y2 + 0.02 * g.Next();
+    y2 = y1, y1 = y, model[i] = y;
+  }
+  std::vector<double> record(n);
+  for (size_t i = 0; i < n; ++i) record[i] = model[i] + background[i];
+  std::vector<double> ar, plain;
+  double rms = 0;
+  ASSERT_TRUE(FitResidualBackgroundAr(record, model, BackgroundFitOptions(), &ar, &rms).ok());
+  EXPECT_NEAR(rms, 0.05, 0.05 * 0.05);
+  ASSERT_TRUE(FitBackgroundAr(record, BackgroundFitOptions(), &plain).ok());
+  std::vector<double> fitted(n, 0.0), plain_bg(n, 0.0);
+  ASSERT_TRUE(AddArBackground(ar, rms, 5, &fitted).ok());
+  ASSERT_TRUE(AddArBackground(plain, StandardDeviation(record.data(), n), 5, &plain_bg).ok());
+  const std::vector<double> want = BandLevelsDb(background), got = BandLevelsDb(fitted),
+                            whole = BandLevelsDb(plain_bg);
+  for (size_t b = 0; b < want.size(); ++b)
+    EXPECT_NEAR(got[b], want[b], 2.0) << "band from " << 500 + 250 * b << " Hz";
+  EXPECT_GT(whole[4] - want[4], 6) << "the 1.5 kHz band: the plain fit carries the model's part";
+}
+
 }  // namespace
 }  // namespace bdx

@@ -69,9 +69,9 @@ Status RowJ(const SimulationRequest& request, const SimulatorOptions& options, d
   return Status::Ok();
 }
 
-// RMS of the model's own (noise-free) healthy record.
+// RMS of the model's own (noise-free) healthy record, and (optionally) the record.
 Status ModelRms(const SimulationRequest& request, const SimulatorOptions& options,
-                const CalibrationOptions& co, double* rms) {
+                const CalibrationOptions& co, double* rms, std::vector<double>* record = nullptr) {
   SimulationRequest r = request;
   r.duration_s = co.record_s;
   r.noise_g_rms = 0;
@@ -79,6 +79,7 @@ Status ModelRms(const SimulationRequest& request, const SimulatorOptions& option
   std::vector<double> y;
   BDX_RETURN_IF_ERROR(SimulateAcceleration(r, options, &y));
   *rms = StandardDeviation(y.data(), y.size());
+  if (record) *record = std::move(y);
   return Status::Ok();
 }
 
@@ -284,17 +285,19 @@ Status CalibrateToHealthyRecording(const SimulationRequest& request,
   BDX_RETURN_IF_ERROR(BandSpectrum(measured_g, fs, co, &target));
   BDX_RETURN_IF_ERROR(FitTransferPath(request, target, start, co, out));
 
-  // The background: what the recording has beyond the fitted model's own healthy vibration.
+  // The background: what the recording has beyond the fitted model's own healthy vibration,
+  // band by band (FitResidualBackgroundAr).
   double start_rms = 0;
+  std::vector<double> model_part;
   BDX_RETURN_IF_ERROR(ModelRms(request, start, co, &start_rms));
-  BDX_RETURN_IF_ERROR(ModelRms(request, out->options, co, &out->simulated_rms_g));
+  BDX_RETURN_IF_ERROR(ModelRms(request, out->options, co, &out->simulated_rms_g, &model_part));
   out->measured_rms_g = StandardDeviation(measured_g.data(), measured_g.size());
-  auto gap = [&](double model_rms) {
+  auto gap = [&](double model_rms) {  // the white background's level: the RMS gap
     return std::sqrt(
         std::max(0.0, out->measured_rms_g * out->measured_rms_g - model_rms * model_rms));
   };
-  out->noise_g_rms = gap(out->simulated_rms_g);
-  BDX_RETURN_IF_ERROR(FitBackgroundAr(measured_g, co.background, &out->background_ar));
+  BDX_RETURN_IF_ERROR(FitResidualBackgroundAr(measured_g, model_part, co.background,
+                                              &out->background_ar, &out->noise_g_rms));
 
   // Per band: the path's shape before and after, and the calibrated row.
   const std::vector<double> f = LineFrequencies(fs, co);

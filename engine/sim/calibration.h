@@ -10,8 +10,8 @@
 //    (BOBYQA) to a tolerance, over log α_R, log β_R, log support stiffness (radial and
 //    tangential), log sensor-mount frequency and damping ratio.
 // 2. The background. The machine's healthy vibration that the model does not carry is an AR
-//    model of the recording (background.h) at the RMS that closes the gap between the
-//    recording and the fitted model's own healthy record, in quadrature.
+//    model (background.h) of the recording's power spectrum less that of the fitted model's
+//    own healthy record, so that model + background has the recording's spectrum.
 //
 // Radial load and clearance do not enter the linear path; the healthy model's own vibration is
 // ≈ 1 % of the recording's power, so they are left at their defaults.
@@ -95,7 +95,9 @@ struct CalibrationResult {
   bool local_converged = false;  // the local stage stopped on its tolerance, not its cap
   double measured_rms_g = 0;     // RMS of the measured recording, g
   double simulated_rms_g = 0;    // RMS of the fitted model's healthy record (no noise), g
-  // Background that closes the RMS gap: √(measured² − simulated²), g RMS.
+  // The background, g RMS: the recording's power spectrum less the fitted model's, band by
+  // band (FitResidualBackgroundAr); ≈ √(measured² − simulated²) where the model nowhere
+  // exceeds the recording.
   double noise_g_rms = 0;
   std::vector<double> background_ar;  // its AR colouring at the request's rate
   // J of a simulated healthy row against the recording (row_s > 0): the start parameters with

@@ -115,10 +115,11 @@ TEST(Calibration, FitsPathAndBackgroundOfASyntheticRecording) {
   EXPECT_FALSE(result.background_ar.empty());
   double gain = 0;
   EXPECT_TRUE(ArProcessGain(result.background_ar, &gain).ok());
-  EXPECT_NEAR(result.noise_g_rms,
-              std::sqrt(result.measured_rms_g * result.measured_rms_g -
-                        result.simulated_rms_g * result.simulated_rms_g),
-              1e-12);
+  // The spectral residual's RMS is close to the RMS gap (they differ where the fitted model
+  // exceeds the recording in some band, and by the Welch estimates' scatter).
+  const double gap = std::sqrt(result.measured_rms_g * result.measured_rms_g -
+                               result.simulated_rms_g * result.simulated_rms_g);
+  EXPECT_NEAR(result.noise_g_rms, gap, 0.1 * gap);
   EXPECT_LT(result.j_row, 0.5 * result.j_row_white)
       << "coloured " << result.j_row << " white " << result.j_row_white;
   ASSERT_EQ(result.bands.size(), 5u);
