@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <fstream>
 #include <sstream>
 
@@ -41,6 +42,7 @@ const CommandSpec kSpec = {
      {"max-evaluations", "N", "caps both stages at N (quick runs)"},
      {"record-s", "S", "simulated healthy record for the model's own RMS, s [0.5]"},
      {"row-s", "S", "simulated healthy row for the row J figures, s (0: skip) [5]"},
+     {"mount-hz", "LO:HI", "search range of the sensor-mount resonance, Hz [2000:6000]"},
      {"out", "FILE", "write the calibration JSON (for db regenerate --calibration)"},
      {"json", "", "JSON output"}}};
 
@@ -142,6 +144,18 @@ int RunCalibrateCommand(const std::vector<std::string>& args, std::ostream& out,
   CalibrationOptions co;
   co.record_s = record_s;
   co.row_s = row_s;
+  if (a.Has("mount-hz")) {
+    const std::string m = a.Get("mount-hz");
+    char* end = nullptr;
+    const double lo = std::strtod(m.c_str(), &end);
+    const double hi = (end && *end == ':') ? std::strtod(end + 1, &end) : 0;
+    if (!end || *end != '\0' || !(lo > 0 && hi > lo)) {
+      err << "diagctl calibrate: --mount-hz must be LO:HI with 0 < LO < HI\n";
+      return kExitUsage;
+    }
+    co.mount_min_hz = lo;
+    co.mount_max_hz = hi;
+  }
   co.global_evaluations = std::min(global_evaluations, max_evaluations);
   co.local_max_evaluations = std::min(local_evaluations, max_evaluations);
   CalibrationResult result;
@@ -203,6 +217,8 @@ int RunCalibrateCommand(const std::vector<std::string>& args, std::ostream& out,
           .Add("objective", "transfer-path shape, scaled J-divergence")
           .Add("j_divergence_start", result.j_divergence_start)
           .Add("j_divergence", result.j_divergence)
+          .Add("own_excess_start_np", result.own_excess_start)
+          .Add("own_excess_np", result.own_excess)
           .Add("evaluations", result.evaluations)
           .Add("global_evaluations", result.global_evaluations)
           .Add("local_evaluations", result.local_evaluations)
@@ -235,6 +251,9 @@ int RunCalibrateCommand(const std::vector<std::string>& args, std::ostream& out,
         << JsonNumber(result.j_divergence) << "  (" << result.global_evaluations << " global + "
         << result.local_evaluations << " local evaluations, local stage "
         << (result.local_converged ? "converged" : "stopped at its cap") << ")\n"
+        << "model excess:" << JsonNumber(result.own_excess_start) << " -> "
+        << JsonNumber(result.own_excess)
+        << " Np (mean excess of the model's own healthy spectrum over the recording)\n"
         << "row J:       " << JsonNumber(result.j_row_start_white) << " (start, white noise) -> "
         << JsonNumber(result.j_row_white) << " (fitted, white) -> " << JsonNumber(result.j_row)
         << " (fitted, AR background order " << result.background_ar.size() << ")\n"

@@ -28,20 +28,42 @@ TEST(JobsCalibrateRealData, CalibrationOnTheNormalBaselineLowersJ) {
   if (!std::ifstream(file)) GTEST_SKIP() << file << " not found";
   TempDir dir;
   const std::string out = dir.File("calibration.json");
-  CommandResult r = RunCommand(BDX_DIAGCTL_PATH,
-                               {"calibrate", file, "--fs", "48000", "--max-evaluations", "10",
-                                "--record-s", "0.3", "--json", "--out", out},
-                               dir.path());
+  CommandResult r = RunCommand(
+      BDX_DIAGCTL_PATH,
+      {"calibrate", file, "--fs", "48000", "--global-evaluations", "100", "--local-evaluations",
+       "100", "--record-s", "0.3", "--row-s", "2", "--json", "--out", out},
+      dir.path());
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const double j0 = JsonNumberField(r.out, "j_divergence_start");
   const double j1 = JsonNumberField(r.out, "j_divergence");
   EXPECT_GT(j0, 0) << r.out;
   EXPECT_LT(j1, j0) << r.out;
+  // The row the database would get (model + the record's AR background) is at least 2x closer
+  // to the recording than the uncalibrated model with white noise (measured: 0.10 vs 0.82).
+  const double row0 = JsonNumberField(r.out, "j_row_start_white");
+  const double row1 = JsonNumberField(r.out, "j_row");
+  EXPECT_GT(row0, 0) << r.out;
+  EXPECT_LT(row1, 0.5 * row0) << r.out;
+  // Band by band (500-1000-2000-3000-4000-5500 Hz) the calibrated row's power is within 3 dB
+  // of the recording's (measured: within 0.3 dB where the fitted model stays under the
+  // recording, 1.3 dB in 1-2 kHz where its own vibration exceeds it). 100 + 100 evaluations
+  // reach the J of the full 1500-evaluation search (0.2293) in 10 s.
+  int bands = 0;
+  for (size_t at = r.out.find("\"measured_db\":"); at != std::string::npos;
+       at = r.out.find("\"measured_db\":", at + 1), ++bands) {
+    const std::string rest = r.out.substr(at);
+    const double measured = JsonNumberField(rest, "measured_db");
+    const double row = JsonNumberField(rest, "row_db");
+    EXPECT_NEAR(row, measured, 3.0) << rest.substr(0, 200);
+  }
+  EXPECT_EQ(bands, 5) << r.out;
   std::ifstream in(out);
   std::stringstream text;
   text << in.rdbuf();
   EXPECT_NE(text.str().find("\"fitted_on\":\"healthy recording\""), std::string::npos);
   EXPECT_NE(text.str().find("\"rayleigh_alpha_1_s\":"), std::string::npos);
+  EXPECT_NE(text.str().find("\"sensor_mount_hz\":"), std::string::npos);
+  EXPECT_NE(text.str().find("\"background\":{\"model\":\"ar\""), std::string::npos);
 }
 
 TEST(JobsCalibrate, HelpAndUsageErrors) {

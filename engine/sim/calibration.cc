@@ -101,6 +101,9 @@ bool CalibrationOptions::IsValid(std::string* error) const {
   if (!(local_xtol > 0)) return fail("local_xtol must be > 0");
   if (!(local_ftol > 0)) return fail("local_ftol must be > 0");
   if (!(factor > 1)) return fail("factor must be > 1");
+  if (!(damping_factor > 1)) return fail("damping_factor must be > 1");
+  if (!(own_excess_weight >= 0)) return fail("own_excess_weight must be >= 0");
+  if (!(own_record_s > 0 && own_record_s <= 60)) return fail("own_record_s must be in (0, 60]");
   if (!(mount_min_hz > 0 && mount_max_hz > mount_min_hz))
     return fail("mount_max_hz must be > mount_min_hz > 0");
   if (!(mount_min_zeta > 0 && mount_max_zeta > mount_min_zeta && mount_max_zeta <= 1))
@@ -200,15 +203,35 @@ Status FitTransferPath(const SimulationRequest& request, const std::vector<doubl
     return Status::InvalidArgument("calibration request must describe a healthy bearing");
   Status failure;
   int evaluations = 0;
+  // Mean excess (nepers) of the options' own healthy spectrum over the target.
+  auto own_excess = [&](const SimulatorOptions& o, double* excess) -> Status {
+    *excess = 0;
+    if (co.own_excess_weight <= 0) return Status::Ok();
+    SimulationRequest r = request;
+    r.duration_s = co.own_record_s;
+    r.noise_g_rms = 0;
+    r.noise_ar.clear();
+    std::vector<double> y, lines;
+    BDX_RETURN_IF_ERROR(SimulateAcceleration(r, o, &y));
+    BDX_RETURN_IF_ERROR(BandSpectrum(y, r.sample_rate_hz, co, &lines));
+    if (lines.size() != target.size()) return Status::Internal("line count mismatch");
+    for (size_t k = 0; k < lines.size(); ++k)
+      *excess += std::max(0.0, std::log(lines[k] / target[k])) / lines.size();
+    return Status::Ok();
+  };
   auto cost = [&](const double* p) {
     ++evaluations;
     std::vector<double> lines;
-    Status s = TransferPathSpectrum(request, Apply(start, p), co, &lines);
-    if (!s.ok() || lines.size() != target.size()) {
-      if (failure.ok()) failure = s.ok() ? Status::Internal("line count mismatch") : s;
+    const SimulatorOptions o = Apply(start, p);
+    Status s = TransferPathSpectrum(request, o, co, &lines);
+    double excess = 0;
+    if (s.ok() && lines.size() != target.size()) s = Status::Internal("line count mismatch");
+    if (s.ok()) s = own_excess(o, &excess);
+    if (!s.ok()) {
+      if (failure.ok()) failure = s;
       return 1e300;
     }
-    return ScaledJDivergence(lines, target);
+    return ScaledJDivergence(lines, target) + co.own_excess_weight * excess;
   };
   std::vector<double> start_lines;
   BDX_RETURN_IF_ERROR(TransferPathSpectrum(request, start, co, &start_lines));
@@ -216,13 +239,14 @@ Status FitTransferPath(const SimulationRequest& request, const std::vector<doubl
     return Status::InvalidArgument("target has " + std::to_string(target.size()) +
                                    " lines, the band " + std::to_string(start_lines.size()));
   out->j_divergence_start = ScaledJDivergence(start_lines, target);
+  BDX_RETURN_IF_ERROR(own_excess(start, &out->own_excess_start));
 
-  const double lf = std::log(co.factor);
+  const double lf = std::log(co.factor), ld = std::log(co.damping_factor);
   const double a0 = std::log(std::max(start.rayleigh_alpha_1_s, 1e-3));
   const double b0 = std::log(std::max(start.rayleigh_beta_s, 1e-12));
-  std::vector<double> lower = {a0 - lf, b0 - lf, -lf, std::log(co.mount_min_hz),
+  std::vector<double> lower = {a0 - ld, b0 - ld, -lf, std::log(co.mount_min_hz),
                                std::log(co.mount_min_zeta)};
-  std::vector<double> upper = {a0 + lf, b0 + lf, lf, std::log(co.mount_max_hz),
+  std::vector<double> upper = {a0 + ld, b0 + ld, lf, std::log(co.mount_max_hz),
                                std::log(co.mount_max_zeta)};
   // NLopt takes a C callback: it reaches the lambda through this.
   using Cost = decltype(cost);
@@ -269,7 +293,10 @@ Status FitTransferPath(const SimulationRequest& request, const std::vector<doubl
   }
   if (!failure.ok()) return failure;
   out->options = Apply(start, x.data());
-  out->j_divergence = best;
+  std::vector<double> fitted;
+  BDX_RETURN_IF_ERROR(TransferPathSpectrum(request, out->options, co, &fitted));
+  out->j_divergence = ScaledJDivergence(fitted, target);
+  BDX_RETURN_IF_ERROR(own_excess(out->options, &out->own_excess));
   out->evaluations = evaluations;
   return Status::Ok();
 }

@@ -1,6 +1,8 @@
 // Calibration of the model on a measured healthy recording (paper §3.3), two parts:
 //
 // 1. The transfer path. The healthy spectrum constrains the path that every impact travels:
+//    (and bounds the model's own healthy vibration, which may not exceed it; see
+//    CalibrationOptions::own_excess_weight)
 //    the housing's resonances and damping and the sensor mount. The model's path from a radial
 //    force on the outer raceway at the load centre to the sensor, |H(f)| (BearingModel::
 //    ContactToSensorResponse, times the anti-alias filter), is fitted in shape to the measured
@@ -57,11 +59,24 @@ struct CalibrationOptions {
   double local_ftol = 1e-9;
   // Search box, factors either side of the start for the damping and support stiffness; the
   // mount's frequency in [mount_min_hz, mount_max_hz] and ζ in [mount_min_zeta, mount_max_zeta].
+  // A prior, not a fit: magnetic-base and adhesive accelerometer mounts resonate at 2–7 kHz or
+  // above (stud mounts far above the band). Without it the healthy spectrum's downward tilt is
+  // matched by a 550 Hz "mount" acting as a low-pass, which strips the impacts of their
+  // high-frequency content (see the issue-12 note in README).
+  // The Rayleigh damping's box is damping_factor either side of the start (a prior as well: the
+  // start's ζ ≈ 1–2 % at 3 kHz times 10 covers bolted steel housings' 1–10 %; with 100 the fit
+  // reaches ζ > 0.5, a dashpot rather than a structure).
   double factor = 100;
-  double mount_min_hz = 300;
+  double damping_factor = 10;
+  double mount_min_hz = 2000;
   double mount_max_hz = 6000;
   double mount_min_zeta = 0.005;
   double mount_max_zeta = 0.5;
+  // The fitted model's own healthy vibration (noise-free, own_record_s of it) may not exceed
+  // the recording's spectrum: the objective adds own_excess_weight × the mean over the lines
+  // of max(0, ln(own / recording)) (nepers). 0 switches the bound off (and the simulations).
+  double own_excess_weight = 1;
+  double own_record_s = 0.25;
   BackgroundFitOptions background;  // the AR background model
   bool IsValid(std::string* error) const;
 };
@@ -89,7 +104,12 @@ struct CalibrationResult {
   SimulatorOptions options;       // start with the fitted path parameters
   double j_divergence_start = 0;  // transfer-path J (ScaledJDivergence) at the start
   double j_divergence = 0;        // the same, fitted
-  int global_evaluations = 0;     // evaluations of each stage
+  // Mean excess of the model's own healthy spectrum over the recording's, nepers (see
+  // CalibrationOptions::own_excess_weight), at the start and fitted; the objective minimised
+  // is j_divergence + own_excess_weight × own_excess.
+  double own_excess_start = 0;
+  double own_excess = 0;
+  int global_evaluations = 0;  // evaluations of each stage
   int local_evaluations = 0;
   int evaluations = 0;           // both
   bool local_converged = false;  // the local stage stopped on its tolerance, not its cap

@@ -66,6 +66,7 @@ TEST(FitTransferPath, RecoversAKnownPath) {
   CalibrationOptions o;
   o.global_evaluations = 300;
   o.local_max_evaluations = 1000;
+  o.own_excess_weight = 0;  // the target is a bare path, at an arbitrary scale
   std::vector<double> target;
   ASSERT_TRUE(TransferPathSpectrum(r, truth, o, &target).ok());
   for (double& v : target) v *= 3.7e-3;
@@ -111,7 +112,8 @@ TEST(Calibration, FitsPathAndBackgroundOfASyntheticRecording) {
   o.row_s = 2;
   CalibrationResult result;
   ASSERT_TRUE(CalibrateToHealthyRecording(r, measured, SimulatorOptions(), o, &result).ok());
-  EXPECT_LT(result.j_divergence, result.j_divergence_start);
+  EXPECT_LT(result.j_divergence + result.own_excess,
+            result.j_divergence_start + result.own_excess_start);
   EXPECT_FALSE(result.background_ar.empty());
   double gain = 0;
   EXPECT_TRUE(ArProcessGain(result.background_ar, &gain).ok());
