@@ -38,7 +38,10 @@ Status SimulatorOptionsFromCalibration(const std::string& json, SimulatorOptions
                          ? &o.support_tangential_stiffness_n_m
                      : key == "sensor_mount_hz"            ? &o.sensor_mount_hz
                      : key == "sensor_mount_damping_ratio" ? &o.sensor_mount_damping_ratio
-                                                           : nullptr;
+                     // Not fitted: model options a calibration file may carry with its build.
+                     : key == "cage_slip_jitter"        ? &o.cage_slip_jitter
+                     : key == "cage_slip_correlation_s" ? &o.cage_slip_correlation_s
+                                                        : nullptr;
     if (target == nullptr) {
       return Status::InvalidArgument("calibration_json: simulator." + key +
                                      " is not a calibrated parameter");

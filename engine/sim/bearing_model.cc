@@ -207,6 +207,28 @@ Status BearingModel::Create(const SimulationRequest& request, const SimulatorOpt
   m.n_out_ = static_cast<int64_t>(std::llround(request.duration_s * fs));
   if (m.n_out_ < 1) return Status::InvalidArgument("duration_s * sample_rate_hz must be >= 1");
 
+  // Cage slip: ε by the exact OU recursion on a 0.1 ms grid (stationary start), integrated
+  // by the trapezoid rule; its own stream of the request's seed (not the background's draws).
+  if (options.cage_slip_jitter > 0) {
+    const double h = m.cage_delay_step_;
+    // (The balls ride in the cage frame; its angular acceleration ω_c σ / T ≈ 75 rad/s² at
+    // σ = 2 %, T = 20 ms adds < 2 m/s² of frame force: neglected.)
+    const double total = static_cast<double>(m.transient_steps_ + (m.n_out_ + 1) * spm +
+                                             static_cast<int64_t>(m.taps_.size())) *
+                         m.dt_;
+    const size_t n = static_cast<size_t>(std::ceil(total / h)) + 2;
+    const double a = std::exp(-h / options.cage_slip_correlation_s);
+    const double sigma = options.cage_slip_jitter, drive = sigma * std::sqrt(1 - a * a);
+    GaussianSource gauss(request.seed ^ 0x9e3779b97f4a7c15ull);
+    m.cage_delay_.assign(n, 0.0);
+    double eps = sigma * gauss.Next();
+    for (size_t k = 1; k < n; ++k) {
+      const double next = a * eps + drive * gauss.Next();
+      m.cage_delay_[k] = m.cage_delay_[k - 1] + 0.5 * h * (eps + next);
+      eps = next;
+    }
+  }
+
   // Sensor mount: T(s) = (2ζω s + ω²) / (s² + 2ζω s + ω²), s = K (1 − z⁻¹)/(1 + z⁻¹) with
   // K = ω / tan(ω Δt / 2), so that the digital resonance sits exactly at ω_n.
   if (options.sensor_mount_hz > 0) {
@@ -374,7 +396,8 @@ void SimulationState::ExtraGaps(int ball, double theta, double c, double s, doub
       }
       case Location::kBall: {
         if (ball != 0) break;  // the defective ball is ball 0
-        const double spin = std::remainder(d.angle_rad + m.omega_spin_ * time_s(), 2 * M_PI);
+        const double spin =
+            std::remainder(d.angle_rad + m.omega_spin_ * m.CageTime(time_s()), 2 * M_PI);
         const double rb = 0.5 * m.ball_d_;
         // Facing the outer race at spin 0, the inner race half a turn later: 2 × BSF.
         *extra_out += PitGap(m.options_.defect_profile, rb * spin, d.half_width_m, d.depth_m,
@@ -403,7 +426,7 @@ void SimulationState::Accelerations() {
   const double k_in = m.hertz_.inner.stiffness_n_m15, k_out = m.hertz_.outer.stiffness_n_m15;
   const double cc = o.contact_damping_n_s_m;
   const double centrifugal = m.m_b_ * m.omega_c_ * m.omega_c_ * m.pitch_r_;
-  const double cage = std::remainder(m.cage_angle0_ + m.omega_c_ * t, 2 * M_PI);
+  const double cage = std::remainder(m.cage_angle0_ + m.omega_c_ * m.CageTime(t), 2 * M_PI);
   const double cage_c = std::cos(cage), cage_s = std::sin(cage);
   const bool any_defect = !m.defects_.empty();
   if (any_defect) UpdateDefectAngles();
@@ -515,7 +538,7 @@ double SimulationState::MechanicalEnergyJ() const {
   for (int k = 0; k < m.n_modes_; ++k) e += 0.5 * (qv_[k] * qv_[k] + m.omega2_[k] * q_[k] * q_[k]);
   e += 0.5 * m.m_s_ * (sv_[0] * sv_[0] + sv_[1] * sv_[1]) + m.shaft_load_n_ * s_[1];
   const double centrifugal = m.m_b_ * m.omega_c_ * m.omega_c_ * m.pitch_r_;
-  const double cage = m.cage_angle0_ + m.omega_c_ * time_s();
+  const double cage = m.cage_angle0_ + m.omega_c_ * m.CageTime(time_s());
   for (int i = 0; i < m.z_; ++i) {
     const size_t ix = 2 * static_cast<size_t>(i), iy = ix + 1;  // ball i's x, y slots
     const double th = cage + 2 * M_PI * i / m.z_;

@@ -30,6 +30,7 @@
 #ifndef BEARINGDX_ENGINE_SIM_BEARING_MODEL_H_
 #define BEARINGDX_ENGINE_SIM_BEARING_MODEL_H_
 
+#include <algorithm>
 #include <complex>
 #include <cstdint>
 #include <vector>
@@ -74,6 +75,16 @@ class BearingModel {
   // The sensor mount's transmissibility T(i 2π f) (SimulatorOptions::sensor_mount_hz; 1 for a
   // rigid mount), in closed form.
   std::complex<double> SensorMountResponse(double f_hz) const;
+  // The cage's clock at time t, s: t + ∫₀ᵗ ε dt' (SimulatorOptions::cage_slip_jitter); the
+  // cage angle is θ₀ + ω_c · CageTime(t) and the balls' spin ω_spin · CageTime(t). t without
+  // slip.
+  double CageTime(double t) const {
+    if (cage_delay_.empty()) return t;
+    const double u = t / cage_delay_step_;
+    const size_t k = std::min(static_cast<size_t>(u), cage_delay_.size() - 2);
+    const double f = u - static_cast<double>(k);
+    return t + (1 - f) * cage_delay_[k] + f * cage_delay_[k + 1];
+  }
   // The linear transfer path from a radial (outward) force on the outer raceway at
   // contact_deg (degrees from the load centre; 0 = 6:00) to the sensor's reading, g/N, at each
   // frequency: Σ_k W_k(sensor) W_k(contact) (−ω²) / (ω_k² − ω² + i ω c_k) · T(iω), over the
@@ -127,6 +138,9 @@ class BearingModel {
   double shaft0_x_ = 0, shaft0_y_ = 0;
   // Sensor mount resonator, bilinear (Tustin, prewarped at ω_n) at the integration rate:
   // y = b0 x + b1 x₋₁ + b2 x₋₂ − a1 y₋₁ − a2 y₋₂. has_mount_ false: y = x.
+  // Cage slip: ∫ε dt on a grid of cage_delay_step_ (empty: no slip).
+  std::vector<double> cage_delay_;
+  double cage_delay_step_ = 1e-4;
   bool has_mount_ = false;
   double mount_b_[3] = {1, 0, 0}, mount_a_[2] = {0, 0};
 };

@@ -94,6 +94,9 @@ bool SimulatorOptions::IsValid(std::string* error) const {
     return Fail(error, "cage_initial_angle_deg must be finite");
   if (!std::isfinite(sensor_angle_deg)) return Fail(error, "sensor_angle_deg must be finite");
   if (!nonneg(sensor_mount_hz, "sensor_mount_hz")) return false;
+  if (!(cage_slip_jitter >= 0 && cage_slip_jitter <= 0.2))
+    return Fail(error, "cage_slip_jitter must be in [0, 0.2]");
+  if (!positive(cage_slip_correlation_s, "cage_slip_correlation_s")) return false;
   if (!(sensor_mount_damping_ratio > 0 && sensor_mount_damping_ratio <= 1))
     return Fail(error, "sensor_mount_damping_ratio must be in (0, 1]");
   if (!(max_step_s > 0 && max_step_s <= 1e-4))

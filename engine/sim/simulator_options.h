@@ -88,6 +88,12 @@ struct SimulatorOptions {
   DefectProfile defect_profile = DefectProfile::kCurvatureLimited;
 
   // --- Kinematics and sensor ---
+  // Cage slip: the cage (and the balls' roll) runs at ω_c (1 + ε(t)), ε an Ornstein–Uhlenbeck
+  // process of this RMS (relative; real bearings slip 1–2 %) and correlation time, drawn from
+  // the request's seed, so that defect impacts are not a perfectly periodic train. The shaft
+  // keeps its speed. 0 = rigid kinematics (the model without it, unchanged output).
+  double cage_slip_jitter = 0;
+  double cage_slip_correlation_s = 0.02;
   // Angle of ball 0 at t = 0, degrees from the load centre (0 = ball at 6:00).
   double cage_initial_angle_deg = 0;
   // Accelerometer position on the housing, degrees from the load centre: 180 = 12 o'clock

@@ -126,5 +126,65 @@ TEST(TransferPath, SimulatedRecordIsFilteredByTheMount) {
   }
 }
 
+// Cage slip: the cage clock's rate 1 + ε has ε of the requested RMS, is seeded, and off by
+// default (the clock is t, the record unchanged).
+TEST(CageSlip, ClockRateHasTheRequestedJitterAndIsSeeded) {
+  SimulationRequest r = Request();
+  r.duration_s = 4;
+  SimulatorOptions o;
+  BearingModel rigid;
+  ASSERT_TRUE(BearingModel::Create(r, o, &rigid).ok());
+  EXPECT_EQ(rigid.CageTime(0.123), 0.123);
+  o.cage_slip_jitter = 0.015;
+  o.cage_slip_correlation_s = 0.02;
+  BearingModel a, b, c;
+  ASSERT_TRUE(BearingModel::Create(r, o, &a).ok());
+  ASSERT_TRUE(BearingModel::Create(r, o, &b).ok());
+  r.seed = 2;
+  ASSERT_TRUE(BearingModel::Create(r, o, &c).ok());
+  double sum = 0, sum2 = 0;
+  int n = 0;
+  const double h = 1e-3;
+  for (double t = 0; t + h < 4; t += h, ++n) {
+    const double e = (a.CageTime(t + h) - a.CageTime(t)) / h - 1;
+    sum += e, sum2 += e * e;
+  }
+  const double mean = sum / n, rms = std::sqrt(sum2 / n - mean * mean);
+  // 4 s hold 200 correlation times: the RMS within 20 %, the mean near 0.
+  EXPECT_NEAR(rms, 0.015, 0.003);
+  EXPECT_LT(std::fabs(mean), 0.005);
+  EXPECT_EQ(a.CageTime(1.5), b.CageTime(1.5));
+  EXPECT_NE(a.CageTime(1.5), c.CageTime(1.5));
+}
+
+// With slip an outer-race fault's impacts are no longer a strict BPFO train: the record
+// differs from the rigid one, and the envelope's BPFO line is lower (energy spread into
+// neighbouring bins) while the impact count stays.
+TEST(CageSlip, SmearsTheOuterRaceImpactTrain) {
+  SimulationRequest r = Request();
+  r.duration_s = 2;
+  r.defects.push_back({Location::kOuterRace, 0.3, 0.2794, 0});
+  SimulatorOptions o;
+  std::vector<double> rigid, slip;
+  ASSERT_TRUE(SimulateAcceleration(r, o, &rigid).ok());
+  o.cage_slip_jitter = 0.02;
+  ASSERT_TRUE(SimulateAcceleration(r, o, &slip).ok());
+  ASSERT_EQ(rigid.size(), slip.size());
+  EXPECT_NE(rigid, slip);
+  // |x|² envelope proxy, DFT at BPFO (one bin of a 2-s record: 0.5 Hz).
+  const double bpfo = ComputeFaultFrequencies(r.bearing, r.shaft_speed_rpm).bpfo_hz;
+  auto line = [&](const std::vector<double>& x) {
+    std::complex<double> acc = 0;
+    double total = 0;
+    for (size_t i = 0; i < x.size(); ++i) {
+      const double e = x[i] * x[i];
+      acc += e * std::polar(1.0, -2 * M_PI * bpfo * i / r.sample_rate_hz);
+      total += e;
+    }
+    return std::abs(acc) / total;
+  };
+  EXPECT_LT(line(slip), 0.7 * line(rigid)) << "rigid " << line(rigid) << " slip " << line(slip);
+}
+
 }  // namespace
 }  // namespace bdx
