@@ -179,7 +179,8 @@ int RunCalibrateCommand(const std::vector<std::string>& args, std::ostream& out,
   for (size_t i = 0; i < result.background_ar.size(); ++i) {
     char buf[32];
     std::snprintf(buf, sizeof(buf), "%.17g", result.background_ar[i]);
-    ar += (i ? "," : "") + std::string(buf);
+    if (i) ar += ',';
+    ar += buf;
   }
   ar += "]";
   const std::string background = JsonObject()
@@ -192,16 +193,17 @@ int RunCalibrateCommand(const std::vector<std::string>& args, std::ostream& out,
   std::string bands = "[";
   for (size_t i = 0; i < result.bands.size(); ++i) {
     const BandFit& b = result.bands[i];
-    bands += (i ? "," : "") + JsonObject()
-                                  .Add("lo_hz", b.lo_hz)
-                                  .Add("hi_hz", std::round(b.hi_hz))
-                                  .Add("measured_db", b.measured_db)
-                                  .Add("path_start_db", b.path_start_db)
-                                  .Add("path_db", b.path_db)
-                                  .Add("row_db", b.row_db)
-                                  .Add("j_path_start", b.j_path_start)
-                                  .Add("j_path", b.j_path)
-                                  .str();
+    if (i) bands += ',';
+    bands += JsonObject()
+                 .Add("lo_hz", b.lo_hz)
+                 .Add("hi_hz", std::round(b.hi_hz))
+                 .Add("measured_db", b.measured_db)
+                 .Add("path_start_db", b.path_start_db)
+                 .Add("path_db", b.path_db)
+                 .Add("row_db", b.row_db)
+                 .Add("j_path_start", b.j_path_start)
+                 .Add("j_path", b.j_path)
+                 .str();
   }
   bands += "]";
   const std::string calibration =

@@ -1,6 +1,6 @@
 # The rigid-flexible coupling bearing simulator (DESIGN §1.1, paper §2–4).
 add_library(bdx_sim hertz.cc ring_fe.cc load_distribution.cc decimator.cc bearing_model.cc
-                    simulate.cc calibration.cc background.cc)
+                    simulate.cc calibration.cc background.cc transfer_path.cc)
 target_link_libraries(bdx_sim PUBLIC bdx_core bdx_dsp Eigen3::Eigen PRIVATE NLopt::nlopt)
 
 bdx_add_test(sim_hertz_test SOURCES hertz_test.cc LIBS bdx_sim LABELS physics)
