@@ -40,9 +40,11 @@ const CommandSpec kSpec = {
      {"global-evaluations", "N", "evaluations of the global stage [1500]"},
      {"local-evaluations", "N", "most evaluations of the local stage [1500]"},
      {"max-evaluations", "N", "caps both stages at N (quick runs)"},
-     {"record-s", "S", "simulated healthy record for the model's own RMS, s [0.5]"},
+     {"record-s", "S", "simulated healthy record for the model's own RMS and spectrum, s [2]"},
      {"row-s", "S", "simulated healthy row for the row J figures, s (0: skip) [5]"},
      {"mount-hz", "LO:HI", "search range of the sensor-mount resonance, Hz [2000:6000]"},
+     {"ar-max-order", "P", "largest order of the background's AR model (AIC picks) [256]"},
+     {"ar-segment", "N", "Welch segment of the background's spectrum, samples [4096]"},
      {"out", "FILE", "write the calibration JSON (for db regenerate --calibration)"},
      {"json", "", "JSON output"}}};
 
@@ -79,14 +81,17 @@ int RunCalibrateCommand(const std::vector<std::string>& args, std::ostream& out,
   }
   const std::string file = a.positionals()[0];
   double fs = 0, rpm = 0, seconds = 0, load = 0, record_s = 0, row_s = 0;
-  int global_evaluations = 0, local_evaluations = 0, max_evaluations = 0;
+  int global_evaluations = 0, local_evaluations = 0, max_evaluations = 0, ar_order = 0,
+      ar_segment = 0;
   for (Status s :
        {a.GetDouble("fs", 0, 1000, 1e6, &fs), a.GetDouble("rpm", 0, 1, 60000, &rpm),
         a.GetDouble("seconds", 10, 0.1, 3600, &seconds), a.GetDouble("load-n", 0, 0, 1e7, &load),
-        a.GetDouble("record-s", 0.5, 0.05, 10, &record_s), a.GetDouble("row-s", 5, 0, 60, &row_s),
+        a.GetDouble("record-s", 2, 0.05, 10, &record_s), a.GetDouble("row-s", 5, 0, 60, &row_s),
         a.GetInt("global-evaluations", 1500, 0, 100000, &global_evaluations),
         a.GetInt("local-evaluations", 1500, 1, 100000, &local_evaluations),
-        a.GetInt("max-evaluations", 100000, 1, 100000, &max_evaluations)}) {
+        a.GetInt("max-evaluations", 100000, 1, 100000, &max_evaluations),
+        a.GetInt("ar-max-order", 256, 8, 512, &ar_order),
+        a.GetInt("ar-segment", 4096, 64, 65536, &ar_segment)}) {
     if (!s.ok()) {
       err << "diagctl calibrate: " << s.message() << "\n";
       return kExitUsage;
@@ -144,6 +149,8 @@ int RunCalibrateCommand(const std::vector<std::string>& args, std::ostream& out,
   CalibrationOptions co;
   co.record_s = record_s;
   co.row_s = row_s;
+  co.background.max_order = ar_order;
+  co.background_segment = ar_segment;
   if (a.Has("mount-hz")) {
     const std::string m = a.Get("mount-hz");
     char* end = nullptr;

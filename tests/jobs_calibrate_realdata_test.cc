@@ -31,7 +31,7 @@ TEST(JobsCalibrateRealData, CalibrationOnTheNormalBaselineLowersJ) {
   CommandResult r = RunCommand(
       BDX_DIAGCTL_PATH,
       {"calibrate", file, "--fs", "48000", "--global-evaluations", "100", "--local-evaluations",
-       "100", "--record-s", "0.3", "--row-s", "2", "--json", "--out", out},
+       "100", "--record-s", "0.5", "--row-s", "2", "--json", "--out", out},
       dir.path());
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const double j0 = JsonNumberField(r.out, "j_divergence_start");

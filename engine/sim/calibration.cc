@@ -324,7 +324,8 @@ Status CalibrateToHealthyRecording(const SimulationRequest& request,
         std::max(0.0, out->measured_rms_g * out->measured_rms_g - model_rms * model_rms));
   };
   BDX_RETURN_IF_ERROR(FitResidualBackgroundAr(measured_g, model_part, co.background,
-                                              &out->background_ar, &out->noise_g_rms));
+                                              &out->background_ar, &out->noise_g_rms,
+                                              co.background_segment));
 
   // Per band: the path's shape before and after, and the calibrated row.
   const std::vector<double> f = LineFrequencies(fs, co);

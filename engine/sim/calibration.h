@@ -45,8 +45,9 @@ struct CalibrationOptions {
   int segment = 1024;  // Welch segment (power of two), samples; Hann, 50 % overlap
   // Lines below floor_fraction × the largest line are raised to it (zero-line guard).
   double floor_fraction = 1e-4;
-  // Simulated healthy record for the model's own RMS (the noise gap), s.
-  double record_s = 0.5;
+  // Simulated healthy record for the model's own RMS and spectrum (the background's
+  // residual), s.
+  double record_s = 2;
   // Simulated healthy row (model + background) on which the result's row J figures are taken,
   // s; longer gives a steadier Welch estimate. 0 skips them.
   double row_s = 5;
@@ -77,7 +78,13 @@ struct CalibrationOptions {
   // of max(0, ln(own / recording)) (nepers). 0 switches the bound off (and the simulations).
   double own_excess_weight = 1;
   double own_record_s = 0.25;
-  BackgroundFitOptions background;  // the AR background model
+  // The AR background model. Order up to 256 on a 4096-sample (0.34 s, 2.9 Hz) Welch segment
+  // keeps the record's narrow lines (a simulated healthy row's J to the record: 0.033, against
+  // 0.117 with order 64 on 1024 samples), at 256 multiply-adds a sample.
+  BackgroundFitOptions background{/*min_order=*/8, /*max_order=*/256};
+  // Welch segment of the background's residual spectrum, samples (power of two ≥ 2 × its max
+  // order); the model's own record (record_s) must hold at least one.
+  int background_segment = 4096;
   bool IsValid(std::string* error) const;
 };
 
