@@ -165,8 +165,14 @@ int RunSimulateCommand(const std::vector<std::string>& args, std::ostream& out, 
     if (!s.ok()) return usage("--calibration " + cal_path + ": " + s.message());
     if (!found) return usage("--calibration " + cal_path + ": no \"simulator\" parameters");
     if (has_noise && !flags.Has("noise-g")) req.noise_g_rms = noise;
-    // The calibration's coloured background (its healthy recording's AR model).
-    s = CalibrationBackgroundForRate(text.str(), req.sample_rate_hz, &req.noise_ar);
+    // The calibration's coloured background (its healthy recording's AR model), when there is
+    // a background to colour.
+    std::vector<double> ar;
+    double ar_rate = 0;
+    bool has_ar = false;
+    s = CalibrationBackgroundAr(text.str(), &ar, &ar_rate, &has_ar);  // checked in any case
+    if (s.ok() && req.noise_g_rms > 0)
+      s = CalibrationBackgroundForRate(text.str(), req.sample_rate_hz, &req.noise_ar);
     if (!s.ok()) return usage("--calibration " + cal_path + ": " + s.message());
   }
   if (!req.IsValid(&error)) return usage(error);

@@ -88,9 +88,16 @@ Status SpecFromRequest(const pb::StartRegenerationRequest& r, BuildSpec* spec) {
     BDX_RETURN_IF_ERROR(CalibrationNoiseGRms(s.calibration_json, &noise, &has_noise));
     if (has_noise) s.noise_g_rms = noise;
   }
-  // The calibration's background colouring (fitted on its healthy recording), if any.
-  BDX_RETURN_IF_ERROR(
-      CalibrationBackgroundForRate(s.calibration_json, s.sample_rate_hz, &s.noise_ar));
+  // The calibration's background colouring (fitted on its healthy recording), if any and if
+  // there is a background to colour.
+  std::vector<double> ar;
+  double ar_rate = 0;
+  bool has_ar = false;
+  BDX_RETURN_IF_ERROR(CalibrationBackgroundAr(s.calibration_json, &ar, &ar_rate, &has_ar));
+  if (s.noise_g_rms > 0) {
+    BDX_RETURN_IF_ERROR(
+        CalibrationBackgroundForRate(s.calibration_json, s.sample_rate_hz, &s.noise_ar));
+  }
   *spec = std::move(s);
   return Status::Ok();
 }

@@ -103,12 +103,17 @@ TEST(RegenerationRequest, CalibrationBackgroundColoursTheBuildsNoise) {
   EXPECT_EQ(spec.ToJson().find("noise_ar"), std::string::npos);
 
   // Fitted at another rate, unstable, or not an AR model: refused, saying why.
+  r.set_noise_g_rms(0.05);
   r.set_sample_rate_hz(48000);
   r.set_calibration_json(
       R"({"background":{"model":"ar","sample_rate_hz":12000,"ar_coefficients":[0.5]}})");
   Status s = SpecFromRequest(r, &spec);
   EXPECT_EQ(s.code(), Status::Code::kInvalidArgument);
   EXPECT_NE(s.message().find("12000"), std::string::npos) << s.message();
+  // With no background to colour (noise 0) the model's rate does not matter.
+  r.set_noise_g_rms(0);
+  ASSERT_TRUE(SpecFromRequest(r, &spec).ok());
+  EXPECT_TRUE(spec.noise_ar.empty());
   r.set_sample_rate_hz(12000);
   r.set_calibration_json(
       R"({"background":{"model":"ar","sample_rate_hz":12000,"ar_coefficients":[1.5]}})");

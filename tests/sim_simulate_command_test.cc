@@ -189,6 +189,11 @@ TEST(SimulateCommand, CalibrationBackgroundColoursTheNoise) {
   const Result wrong_rate = run(coloured, "24000", b);
   EXPECT_EQ(wrong_rate.code, 2);
   EXPECT_NE(wrong_rate.err.find("12000"), std::string::npos) << wrong_rate.err;
+  // Without a background (--noise-g 0) the model's rate does not matter.
+  EXPECT_EQ(RunCommand({"--rpm", "1797", "--duration", "0.05", "--fs", "24000", "--noise-g", "0",
+                        "--calibration", coloured, "--out", b})
+                .code,
+            0);
   for (const std::string& p : {white, coloured, a, b}) std::remove(p.c_str());
 }
 
