@@ -41,6 +41,7 @@ Status SimulatorOptionsFromCalibration(const std::string& json, SimulatorOptions
                      // Not fitted: model options a calibration file may carry with its build.
                      : key == "cage_slip_jitter"        ? &o.cage_slip_jitter
                      : key == "cage_slip_correlation_s" ? &o.cage_slip_correlation_s
+                     : key == "diametral_clearance_um"  ? &o.diametral_clearance_um
                                                         : nullptr;
     if (target == nullptr) {
       return Status::InvalidArgument("calibration_json: simulator." + key +

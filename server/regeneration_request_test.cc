@@ -95,6 +95,12 @@ TEST(RegenerationRequest, CalibrationBackgroundColoursTheBuildsNoise) {
   ASSERT_TRUE(SimulatorOptionsFromCalibration(r.calibration_json(), &o, &found).ok());
   EXPECT_EQ(o.sensor_mount_hz, 3000);
   EXPECT_EQ(o.sensor_mount_damping_ratio, 0.1);
+  ASSERT_TRUE(
+      SimulatorOptionsFromCalibration(
+          R"({"simulator":{"cage_slip_jitter":0.015,"diametral_clearance_um":2}})", &o, &found)
+          .ok());
+  EXPECT_EQ(o.cage_slip_jitter, 0.015);
+  EXPECT_EQ(o.diametral_clearance_um, 2);
 
   // A white calibration (kind 1) leaves the spec as it always was: no noise_ar key.
   r.set_calibration_json(R"({"kind":"bdx_calibration/1","noise_g_rms":0.06})");
