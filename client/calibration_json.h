@@ -5,6 +5,7 @@
 #define BEARINGDX_CLIENT_CALIBRATION_JSON_H_
 
 #include <string>
+#include <vector>
 
 #include "engine/core/status.h"
 #include "engine/sim/simulator_options.h"
@@ -12,7 +13,10 @@
 namespace bdx {
 
 // The simulator parameters of the "simulator" object (rayleigh_alpha_1_s, rayleigh_beta_s,
-// support_radial_stiffness_n_m, support_tangential_stiffness_n_m), applied over *out.
+// support_radial_stiffness_n_m, support_tangential_stiffness_n_m, sensor_mount_hz,
+// sensor_mount_damping_ratio; and the model options cage_slip_jitter, cage_slip_correlation_s,
+// diametral_clearance_um),
+// applied over *out.
 // *found is false when there is none (e.g. "{}"). InvalidArgument for text that is not a JSON
 // object, an unknown key or a value that is not a positive number.
 Status SimulatorOptionsFromCalibration(const std::string& json, SimulatorOptions* out, bool* found);
@@ -20,6 +24,20 @@ Status SimulatorOptionsFromCalibration(const std::string& json, SimulatorOptions
 // The fitted "noise_g_rms" (g RMS, on the healthy recording). *found is false when there is
 // none. InvalidArgument for text that is not a JSON object or a negative / non-finite value.
 Status CalibrationNoiseGRms(const std::string& json, double* noise_g_rms, bool* found);
+
+// The fitted background model, "background": {"model": "ar", "sample_rate_hz": FS,
+// "ar_coefficients": [a_1, …, a_p], …} (engine/sim/background.h): the AR colouring of the
+// noise_g_rms background at FS. *found is false when there is none (a white-noise calibration,
+// kind bdx_calibration/1). InvalidArgument for another model, a missing or non-positive rate,
+// or coefficients that are not numbers or not a stable filter.
+Status CalibrationBackgroundAr(const std::string& json, std::vector<double>* ar,
+                               double* sample_rate_hz, bool* found);
+
+// The background for a simulation at sample_rate_hz: *ar from the calibration (empty when it
+// has none). InvalidArgument when its model was fitted at another rate (an AR model holds for
+// its own rate only).
+Status CalibrationBackgroundForRate(const std::string& json, double sample_rate_hz,
+                                    std::vector<double>* ar);
 
 }  // namespace bdx
 

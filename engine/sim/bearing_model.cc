@@ -2,9 +2,9 @@
 
 #include <algorithm>
 #include <cmath>
-#include <random>
 #include <string>
 
+#include "engine/sim/background.h"
 #include "engine/sim/decimator.h"
 #include "engine/sim/load_distribution.h"
 
@@ -22,14 +22,6 @@ inline double PitGap(DefectProfile profile, double x, double a, double h, double
   if (e <= 0) return 0;
   if (profile == DefectProfile::kInstantaneous) return h;
   return std::min(h, e * e / (2 * rx));
-}
-
-// Standard normal from two 53-bit uniforms (Box–Muller): portable, unlike
-// std::normal_distribution whose algorithm is up to the library.
-double Gaussian(std::mt19937_64* rng) {
-  const double u1 = (static_cast<double>((*rng)() >> 11) + 0.5) * 0x1.0p-53;
-  const double u2 = (static_cast<double>((*rng)() >> 11) + 0.5) * 0x1.0p-53;
-  return std::sqrt(-2 * std::log(u1)) * std::cos(kTwoPi * u2);
 }
 
 }  // namespace
@@ -214,6 +206,46 @@ Status BearingModel::Create(const SimulationRequest& request, const SimulatorOpt
   m.transient_steps_ = (transient + spm - 1) / spm * spm;
   m.n_out_ = static_cast<int64_t>(std::llround(request.duration_s * fs));
   if (m.n_out_ < 1) return Status::InvalidArgument("duration_s * sample_rate_hz must be >= 1");
+
+  // Cage slip: ε by the exact OU recursion on a 0.1 ms grid (stationary start), integrated
+  // by the trapezoid rule; its own stream of the request's seed (not the background's draws).
+  if (options.cage_slip_jitter > 0) {
+    const double h = m.cage_delay_step_;
+    // (The balls ride in the cage frame; its angular acceleration ω_c σ / T ≈ 75 rad/s² at
+    // σ = 2 %, T = 20 ms adds < 2 m/s² of frame force: neglected.)
+    const double total = static_cast<double>(m.transient_steps_ + (m.n_out_ + 1) * spm +
+                                             static_cast<int64_t>(m.taps_.size())) *
+                         m.dt_;
+    const size_t n = static_cast<size_t>(std::ceil(total / h)) + 2;
+    const double a = std::exp(-h / options.cage_slip_correlation_s);
+    const double sigma = options.cage_slip_jitter, drive = sigma * std::sqrt(1 - a * a);
+    GaussianSource gauss(request.seed ^ 0x9e3779b97f4a7c15ull);
+    m.cage_delay_.assign(n, 0.0);
+    double eps = sigma * gauss.Next();
+    for (size_t k = 1; k < n; ++k) {
+      const double next = a * eps + drive * gauss.Next();
+      m.cage_delay_[k] = m.cage_delay_[k - 1] + 0.5 * h * (eps + next);
+      eps = next;
+    }
+  }
+
+  // Sensor mount: T(s) = (2ζω s + ω²) / (s² + 2ζω s + ω²), s = K (1 − z⁻¹)/(1 + z⁻¹) with
+  // K = ω / tan(ω Δt / 2), so that the digital resonance sits exactly at ω_n.
+  if (options.sensor_mount_hz > 0) {
+    const double w = kTwoPi * options.sensor_mount_hz;
+    if (!(w * m.dt_ < 0.5 * M_PI))
+      return Status::InvalidArgument(
+          "simulator options: sensor_mount_hz must be below a quarter "
+          "of the integration rate");
+    const double k = w / std::tan(0.5 * w * m.dt_), c = 2 * options.sensor_mount_damping_ratio * w;
+    const double w2 = w * w, d0 = k * k + c * k + w2;
+    m.has_mount_ = true;
+    m.mount_b_[0] = (c * k + w2) / d0;
+    m.mount_b_[1] = 2 * w2 / d0;
+    m.mount_b_[2] = (w2 - c * k) / d0;
+    m.mount_a_[0] = (2 * w2 - 2 * k * k) / d0;
+    m.mount_a_[1] = (k * k - c * k + w2) / d0;
+  }
   return Status::Ok();
 }
 
@@ -330,7 +362,8 @@ void SimulationState::ExtraGaps(int ball, double theta, double c, double s, doub
       }
       case Location::kBall: {
         if (ball != 0) break;  // the defective ball is ball 0
-        const double spin = std::remainder(d.angle_rad + m.omega_spin_ * time_s(), 2 * M_PI);
+        const double spin =
+            std::remainder(d.angle_rad + m.omega_spin_ * m.CageTime(time_s()), 2 * M_PI);
         const double rb = 0.5 * m.ball_d_;
         // Facing the outer race at spin 0, the inner race half a turn later: 2 × BSF.
         *extra_out += PitGap(m.options_.defect_profile, rb * spin, d.half_width_m, d.depth_m,
@@ -359,7 +392,7 @@ void SimulationState::Accelerations() {
   const double k_in = m.hertz_.inner.stiffness_n_m15, k_out = m.hertz_.outer.stiffness_n_m15;
   const double cc = o.contact_damping_n_s_m;
   const double centrifugal = m.m_b_ * m.omega_c_ * m.omega_c_ * m.pitch_r_;
-  const double cage = std::remainder(m.cage_angle0_ + m.omega_c_ * t, 2 * M_PI);
+  const double cage = std::remainder(m.cage_angle0_ + m.omega_c_ * m.CageTime(t), 2 * M_PI);
   const double cage_c = std::cos(cage), cage_s = std::sin(cage);
   const bool any_defect = !m.defects_.empty();
   if (any_defect) UpdateDefectAngles();
@@ -471,7 +504,7 @@ double SimulationState::MechanicalEnergyJ() const {
   for (int k = 0; k < m.n_modes_; ++k) e += 0.5 * (qv_[k] * qv_[k] + m.omega2_[k] * q_[k] * q_[k]);
   e += 0.5 * m.m_s_ * (sv_[0] * sv_[0] + sv_[1] * sv_[1]) + m.shaft_load_n_ * s_[1];
   const double centrifugal = m.m_b_ * m.omega_c_ * m.omega_c_ * m.pitch_r_;
-  const double cage = m.cage_angle0_ + m.omega_c_ * time_s();
+  const double cage = m.cage_angle0_ + m.omega_c_ * m.CageTime(time_s());
   for (int i = 0; i < m.z_; ++i) {
     const size_t ix = 2 * static_cast<size_t>(i), iy = ix + 1;  // ball i's x, y slots
     const double th = cage + 2 * M_PI * i / m.z_;
@@ -505,7 +538,16 @@ Status RunSimulation(const BearingModel& model, SimulationState* state,
     history[n & mask] = x;
     history[(n & mask) + ring] = x;
   };
-  push(0, state->SensorAccelerationG());
+  // The sensor mount (identity when rigid), from rest: the state starts in equilibrium.
+  double mx1 = 0, mx2 = 0, my1 = 0, my2 = 0;
+  auto mount = [&](double x) {
+    if (!model.has_mount_) return x;
+    const double y = model.mount_b_[0] * x + model.mount_b_[1] * mx1 + model.mount_b_[2] * mx2 -
+                     model.mount_a_[0] * my1 - model.mount_a_[1] * my2;
+    mx2 = mx1, mx1 = x, my2 = my1, my1 = y;
+    return y;
+  };
+  push(0, mount(state->SensorAccelerationG()));
   const int64_t last = first + (n_out - 1) * spm + half;
   int64_t k = 0;
   const std::function<bool()>& cancelled = model.request().cancelled;
@@ -516,7 +558,7 @@ Status RunSimulation(const BearingModel& model, SimulationState* state,
                                " s");
     }
     state->Step();
-    const double x = state->SensorAccelerationG();
+    const double x = mount(state->SensorAccelerationG());
     if (!std::isfinite(x))
       return Status::Internal("simulation diverged at t = " + std::to_string(state->time_s()) +
                               " s");
@@ -529,12 +571,9 @@ Status RunSimulation(const BearingModel& model, SimulationState* state,
       (*accel_g)[k++] = y;
     }
   }
-  const double noise = model.request().noise_g_rms;
-  if (noise > 0) {
-    std::mt19937_64 rng(model.request().seed);
-    for (double& y : *accel_g) y += noise * Gaussian(&rng);
-  }
-  return Status::Ok();
+  // The background: white, or coloured by the healthy record's AR model (background.h).
+  const SimulationRequest& r = model.request();
+  return AddArBackground(r.noise_ar, r.noise_g_rms, r.seed, accel_g);
 }
 
 }  // namespace bdx

@@ -88,11 +88,26 @@ struct SimulatorOptions {
   DefectProfile defect_profile = DefectProfile::kCurvatureLimited;
 
   // --- Kinematics and sensor ---
+  // Cage slip: the cage (and the balls' roll) runs at ω_c (1 + ε(t)), ε an Ornstein–Uhlenbeck
+  // process of this RMS (relative; real bearings slip 1–2 %) and correlation time, drawn from
+  // the request's seed, so that defect impacts are not a perfectly periodic train. The shaft
+  // keeps its speed. 0 = rigid kinematics (the model without it, unchanged output).
+  double cage_slip_jitter = 0;
+  double cage_slip_correlation_s = 0.02;
   // Angle of ball 0 at t = 0, degrees from the load centre (0 = ball at 6:00).
   double cage_initial_angle_deg = 0;
   // Accelerometer position on the housing, degrees from the load centre: 180 = 12 o'clock
   // (CWRU drive-end sensor).
   double sensor_angle_deg = 180;
+  // The transfer path from the housing to the accelerometer as a single-DOF resonator (the
+  // sensor and its mount, Sawalhi & Randall 2008): the sensor reads the absolute acceleration
+  // of a mass on a spring-damper whose base is the housing at the sensor angle,
+  //   T(s) = (2ζω_n s + ω_n²) / (s² + 2ζω_n s + ω_n²).
+  // Natural frequency, Hz; 0 = rigidly mounted (T = 1, the model without it). Fitted by the
+  // calibration on the healthy spectrum.
+  double sensor_mount_hz = 0;
+  // ζ of that resonator (fraction of critical damping), in (0, 1].
+  double sensor_mount_damping_ratio = 0.05;
 
   // --- Numerics ---
   // Largest integration step, s. The step is also shortened so that the shortest defect
