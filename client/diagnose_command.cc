@@ -14,6 +14,31 @@
 namespace bdx {
 namespace {
 
+// The answer's range codes spanned, as a JSON array and as text ("1-7", "2,3").
+std::string CodesJson(const bearingdx::v1::DiagnoseResponse& r) {
+  std::string j = "[";
+  for (int c : r.range_codes_spanned()) {
+    if (j.size() > 1) j += ",";
+    j += std::to_string(c);
+  }
+  return j + "]";
+}
+
+std::string CodesText(const bearingdx::v1::DiagnoseResponse& r) {
+  const auto& c = r.range_codes_spanned();
+  if (c.empty()) return "?";
+  bool contiguous = true;
+  for (int k = 1; k < c.size(); ++k) contiguous &= c[k] == c[k - 1] + 1;
+  if (contiguous && c.size() > 2)
+    return std::to_string(c[0]) + "-" + std::to_string(c[c.size() - 1]);
+  std::string t;
+  for (int v : c) {
+    if (!t.empty()) t += ',';
+    t += std::to_string(v);
+  }
+  return t;
+}
+
 namespace pb = bearingdx::v1;
 
 const CommandSpec& Spec() {
@@ -141,6 +166,8 @@ int RunDiagnose(const ClientOptions& options, const Args& args, std::ostream& ou
                        .Add("width_mm", r.width_mm())
                        .Add("width_low_mm", r.width_low_mm())
                        .Add("width_high_mm", r.width_high_mm())
+                       .Add("size_determined", r.size_determined())
+                       .AddRaw("range_codes_spanned", CodesJson(r))
                        .Add("range_min_mm", r.range_min_mm())
                        .Add("range_max_mm", r.range_max_mm())
                        .Add("distance", r.distance())
@@ -158,14 +185,32 @@ int RunDiagnose(const ClientOptions& options, const Args& args, std::ostream& ou
                        .str()
                 << "\n";
           } else {
-            char line[400];
-            std::snprintf(line, sizeof line,
-                          "%s window %zu [%.2f s]: %s, code %d [%.3g-%.3g mm), width %.4f mm "
-                          "(%.3f-%.3f), distance %.3f, confidence %.3f, by %s%s\n",
-                          file.c_str(), i, start_s, loc.c_str(), r.range_code(), r.range_min_mm(),
-                          r.range_max_mm(), r.width_mm(), r.width_low_mm(), r.width_high_mm(),
-                          r.distance(), r.confidence(), BasisName(r.decision_basis()).c_str(),
-                          r.evidence_disagrees() ? " (indices and envelope disagree)" : "");
+            char line[512];
+            if (loc == "none") {
+              std::snprintf(line, sizeof line,
+                            "%s window %zu [%.2f s]: none (no defect evidence), distance %.3f, "
+                            "confidence %.3f, by %s\n",
+                            file.c_str(), i, start_s, r.distance(), r.confidence(),
+                            BasisName(r.decision_basis()).c_str());
+            } else if (!r.size_determined()) {
+              // The signatures do not tell the size apart: no single confident code.
+              std::snprintf(line, sizeof line,
+                            "%s window %zu [%.2f s]: %s, size not determined: codes %s "
+                            "(width %.3f-%.3f mm, median %.4f mm), distance %.3f, confidence "
+                            "%.3f, by %s%s\n",
+                            file.c_str(), i, start_s, loc.c_str(), CodesText(r).c_str(),
+                            r.width_low_mm(), r.width_high_mm(), r.width_mm(), r.distance(),
+                            r.confidence(), BasisName(r.decision_basis()).c_str(),
+                            r.evidence_disagrees() ? " (indices and envelope disagree)" : "");
+            } else {
+              std::snprintf(line, sizeof line,
+                            "%s window %zu [%.2f s]: %s, code %d [%.3g-%.3g mm), width %.4f mm "
+                            "(%.3f-%.3f), distance %.3f, confidence %.3f, by %s%s\n",
+                            file.c_str(), i, start_s, loc.c_str(), r.range_code(), r.range_min_mm(),
+                            r.range_max_mm(), r.width_mm(), r.width_low_mm(), r.width_high_mm(),
+                            r.distance(), r.confidence(), BasisName(r.decision_basis()).c_str(),
+                            r.evidence_disagrees() ? " (indices and envelope disagree)" : "");
+            }
             out << line;
           }
         });

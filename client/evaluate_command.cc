@@ -119,7 +119,7 @@ int RunEvaluate(const ClientOptions& options, const Args& args, std::ostream& ou
           stub.get(), options, rec, spans, tmpl, [&](size_t, const pb::DiagnoseResponse& r) {
             if (r.error_code() != 0) return;  // counted below with the unanswered ones
             outcomes.push_back({FromProto(r.location()), r.range_code(), r.width_mm(),
-                                r.width_low_mm(), r.width_high_mm()});
+                                r.width_low_mm(), r.width_high_mm(), r.size_determined()});
           });
       if (!st.ok()) {
         err << "diagctl evaluate: " << e.file << ": " << FormatStatus(st) << "\n";

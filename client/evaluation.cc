@@ -68,6 +68,10 @@ void Evaluation::AddFile(const std::string& file, Location truth, double truth_w
       if (w.range_code == truth_code) ++s.code_correct;
       s.width_abs_error_sum_mm += std::abs(w.width_mm - truth_width_mm);
       if (truth_width_mm >= w.width_low_mm && truth_width_mm <= w.width_high_mm) ++s.interval_hits;
+      if (w.size_determined) {
+        ++s.determined_windows;
+        if (w.range_code == truth_code) ++s.determined_code_correct;
+      }
     }
   }
   if (const MedianSize m = LocatedMedianSize(truth, windows); m.windows > 0) {
@@ -96,6 +100,15 @@ double Evaluation::RangeCodeAccuracy() const {
 
 double Evaluation::MeanWidthErrorMm() const {
   return FaultClassRatio(stats_, &ClassStats::width_abs_error_sum_mm, &ClassStats::code_windows);
+}
+
+double Evaluation::SizeDeterminedRate() const {
+  return FaultClassRatio(stats_, &ClassStats::determined_windows, &ClassStats::code_windows);
+}
+
+double Evaluation::DeterminedRangeCodeAccuracy() const {
+  return FaultClassRatio(stats_, &ClassStats::determined_code_correct,
+                         &ClassStats::determined_windows);
 }
 
 double Evaluation::WidthIntervalCoverage() const {
@@ -162,6 +175,8 @@ std::string Evaluation::ToText() const {
   }
   os << "\ntrue width inside the answer's width interval (located fault windows): "
      << Pct(WidthIntervalCoverage());
+  os << "\nsize determined (interval within one code; located fault windows): "
+     << Pct(SizeDeterminedRate()) << ", its code right: " << Pct(DeterminedRangeCodeAccuracy());
   os << "\nrange-code accuracy (per file: median of its located windows): "
      << Pct(FileRangeCodeAccuracy()) << "\n"
      << "mean |width error| (per file: median of its located windows): ";
@@ -233,6 +248,8 @@ std::string Evaluation::ToJson() const {
       .Add("range_code_accuracy", RangeCodeAccuracy())
       .Add("mean_width_error_mm", MeanWidthErrorMm())
       .Add("width_interval_coverage", WidthIntervalCoverage())
+      .Add("size_determined_rate", SizeDeterminedRate())
+      .Add("determined_range_code_accuracy", DeterminedRangeCodeAccuracy())
       .Add("file_range_code_accuracy", FileRangeCodeAccuracy())
       .Add("file_median_width_error_mm", FileMedianWidthErrorMm())
       .Add("healthy_false_alarm_rate", HealthyFalseAlarmRate())

@@ -22,6 +22,7 @@ struct WindowOutcome {
   double width_mm = 0;
   double width_low_mm = 0;  // the answer's width interval, mm (DiagnoseResponse)
   double width_high_mm = 0;
+  bool size_determined = true;  // the interval lies within one range code
 };
 
 // Index of a location in the per-class arrays: none, inner, outer, ball.
@@ -37,7 +38,9 @@ struct ClassStats {
   int64_t code_windows = 0;
   int64_t code_correct = 0;
   double width_abs_error_sum_mm = 0;
-  int64_t interval_hits = 0;  // truth width inside [width_low_mm, width_high_mm]
+  int64_t interval_hits = 0;            // truth width inside [width_low_mm, width_high_mm]
+  int64_t determined_windows = 0;       // of those, the size determined (one code)
+  int64_t determined_code_correct = 0;  // and that code right
   // Fault classes, one size answer per file (MedianOfWindows over its correctly located
   // windows): files with at least one such window, code right, |median width − truth|.
   int64_t size_files = 0;
@@ -70,6 +73,11 @@ class Evaluation {
   double FileRangeCodeAccuracy() const;
   // Fraction of correctly located fault windows whose width interval holds the true width.
   double WidthIntervalCoverage() const;
+  // Fraction of correctly located fault windows whose size the answer says is determined (one
+  // range code), and the code accuracy among those: how often a confident code is given and
+  // how often it is right.
+  double SizeDeterminedRate() const;
+  double DeterminedRangeCodeAccuracy() const;
   double FileMedianWidthErrorMm() const;
   double HealthyFalseAlarmRate() const;
   double OverallWindowAccuracy() const;

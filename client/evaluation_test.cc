@@ -55,6 +55,21 @@ TEST(Evaluation, CountsAccuracyCodeWidthErrorFalseAlarmsAndConfusion) {
   EXPECT_NE(e.ToText().find("confusion"), std::string::npos);
 }
 
+TEST(Evaluation, CountsHowOftenTheSizeIsDeterminedAndRightWhenItIs) {
+  Evaluation e;
+  // Located windows: determined & right, determined & wrong, not determined (right code).
+  e.AddFile("ir", Location::kInnerRace, 0.1778, 2,
+            {{Location::kInnerRace, 2, 0.18, 0.15, 0.19, true},
+             {Location::kInnerRace, 7, 0.9, 0.8, 1.0, true},
+             {Location::kInnerRace, 2, 0.18, 0.05, 0.9, false},
+             {Location::kBall, 2, 0.2, 0.1, 0.3, true}},  // mislocated: not counted
+            0);
+  EXPECT_DOUBLE_EQ(e.SizeDeterminedRate(), 2.0 / 3.0);
+  EXPECT_DOUBLE_EQ(e.DeterminedRangeCodeAccuracy(), 0.5);
+  Evaluation none;
+  EXPECT_TRUE(std::isnan(none.DeterminedRangeCodeAccuracy()));
+}
+
 TEST(MedianOfWindows, IgnoresAnOutlyingWindowAndTakesTheLowerMedianCode) {
   const MedianSize m = MedianOfWindows({0.087, 0.831, 0.087, 0.098}, {1, 7, 1, 1});
   EXPECT_EQ(m.windows, 4u);

@@ -186,6 +186,8 @@ grpc::Status DiagnosisService::DiagnoseOne(grpc::ServerContextBase* context,
   response->set_width_mm(match.width_mm);
   response->set_width_low_mm(match.width_low_mm);
   response->set_width_high_mm(match.width_high_mm);
+  response->set_size_determined(match.size_determined());
+  for (int code : match.codes_spanned) response->add_range_codes_spanned(code);
   response->set_range_min_mm(match.range_lower_mm);
   response->set_range_max_mm(match.range_upper_mm);
   response->set_distance(match.distance);

@@ -136,7 +136,8 @@ Evaluation Evaluate(const Matcher& matcher, const std::vector<FileFeatures>& fil
         ++failed;
         continue;
       }
-      outcomes.push_back({r.location, r.range_code, r.width_mm, r.width_low_mm, r.width_high_mm});
+      outcomes.push_back({r.location, r.range_code, r.width_mm, r.width_low_mm, r.width_high_mm,
+                          r.size_determined()});
     }
     ev.AddFile(f.entry.file, f.entry.location, f.entry.width_mm, truth_code, outcomes, failed);
   }

@@ -41,10 +41,12 @@ double SpecNumber(const std::string& spec_json, const std::string& key) {
 
 struct SizingFigures {
   int windows = 0;
-  int located = 0;          // location right
-  int code_right = 0;       // among located
-  int inside = 0;           // truth within [width_low_mm, width_high_mm], among located
-  double abs_error_mm = 0;  // sum over located
+  int located = 0;           // location right
+  int code_right = 0;        // among located
+  int inside = 0;            // truth within [width_low_mm, width_high_mm], among located
+  double abs_error_mm = 0;   // sum over located
+  int determined = 0;        // among located: the interval within one range code
+  int determined_right = 0;  // and that code right
 };
 
 class SizingSimulated : public ::testing::Test {
@@ -113,6 +115,10 @@ class SizingSimulated : public ::testing::Test {
             s.code_right += m.range_code == truth.code;
             s.inside += w >= m.width_low_mm && w <= m.width_high_mm;
             s.abs_error_mm += std::abs(m.width_mm - w);
+            if (m.size_determined()) {
+              ++s.determined;
+              s.determined_right += m.range_code == truth.code;
+            }
           }
         }
       }
@@ -143,9 +149,11 @@ TEST_F(SizingSimulated, HeldOutWindowsAreLocatedAndSizedWithAnIntervalThatHoldsT
     ASSERT_GT(s.located, 0);
     std::printf(
         "size from %d nearest row(s): %d windows, located %.1f %%, range code %.1f %%, mean "
-        "|width error| %.4f mm, truth inside [low, high] %.1f %%\n",
+        "|width error| %.4f mm, truth inside [low, high] %.1f %%, size determined %.1f %% "
+        "(its code right %.1f %%)\n",
         counts[i], s.windows, 100.0 * s.located / s.windows, 100.0 * s.code_right / s.located,
-        s.abs_error_mm / s.located, 100.0 * s.inside / s.located);
+        s.abs_error_mm / s.located, 100.0 * s.inside / s.located, 100.0 * s.determined / s.located,
+        s.determined > 0 ? 100.0 * s.determined_right / s.determined : NAN);
   }
   const SizingFigures& d = f[2];  // the default matcher
   // Measured (this test's output): located 90.9 %, code 95.8 %, 0.019 mm, inside 96.7 %; the
@@ -156,6 +164,9 @@ TEST_F(SizingSimulated, HeldOutWindowsAreLocatedAndSizedWithAnIntervalThatHoldsT
   EXPECT_GE(d.inside, 0.85 * d.located);
   // One nearest row gives a point, no interval: the truth is almost never exactly on it.
   EXPECT_LT(f[0].inside, d.inside);
+  // When the answer says the size is determined (one code), the code is right.
+  ASSERT_GT(d.determined, 0);
+  EXPECT_GE(d.determined_right, 0.95 * d.determined);
 }
 
 }  // namespace

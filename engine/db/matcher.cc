@@ -53,6 +53,23 @@ const char* DecisionBasisToString(DecisionBasis b) {
 
 namespace {
 
+// The codes of the range table whose intervals meet [width_low_mm, width_high_mm] (healthy:
+// the answer's code alone).
+std::vector<int> CodesSpanned(const RangeTable& table, const MatchResult& r) {
+  if (r.location == Location::kNone) return {r.range_code};
+  std::vector<int> codes;
+  for (const RangeCode& c : table.codes()) {
+    if (c.code == 0) continue;
+    const bool below =
+        c.upper_inclusive ? r.width_low_mm > c.upper_mm : r.width_low_mm >= c.upper_mm;
+    if (below || r.width_high_mm < c.lower_mm) continue;
+    codes.push_back(c.code);
+  }
+  if (codes.empty()) codes.push_back(r.range_code);  // outside the table: the answer's own
+  std::sort(codes.begin(), codes.end());
+  return codes;
+}
+
 // Feature offsets of the three defect line families in a row (EnvelopeEvidence order).
 constexpr int kBpfoFeature = kIndexFeatureCount + 0;
 constexpr int kBpfiFeature = kIndexFeatureCount + 1;
@@ -296,6 +313,7 @@ Status Matcher::Match(const Indices& indices, const EnvelopeEvidence& envelope,
     r.range_code = code.code;
     r.range_lower_mm = code.lower_mm;
     r.range_upper_mm = code.upper_mm;
+    r.codes_spanned = {code.code};
     r.confidence = std::clamp((options_.detection_kurtosis - query.residual_kurtosis) /
                                   (options_.detection_kurtosis - 3.0),
                               0.0, 1.0);
@@ -362,6 +380,7 @@ Status Matcher::Match(const Indices& indices, const EnvelopeEvidence& envelope,
   r.range_code = code.code;
   r.range_lower_mm = code.lower_mm;
   r.range_upper_mm = code.upper_mm;
+  r.codes_spanned = CodesSpanned(build_->range_table(), r);
 
   // 5. Confidence from the margin to the best row of another location.
   double other = INFINITY;

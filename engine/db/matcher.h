@@ -146,6 +146,11 @@ struct MatchResult {
   int range_code = 0;         // from the build's range table; 0 healthy
   double range_lower_mm = 0;  // bounds of that code's interval, mm
   double range_upper_mm = 0;
+  // The range codes that [width_low_mm, width_high_mm] touches, ascending ({0} for healthy).
+  // More than one: the signatures do not tell the size apart across those codes, and the
+  // answer's range_code is only the median's.
+  std::vector<int> codes_spanned;
+  bool size_determined() const { return codes_spanned.size() == 1; }
   double distance = 0;    // RMS z-score distance to the nearest row (dimensionless)
   double confidence = 0;  // in [0, 1], see the file comment
   // True when the envelope line overruled the nearest row's location (file comment, step 4):

@@ -519,6 +519,21 @@ TEST(MatcherSize, NeighboursAreOnlyRowsOfTheAnsweredLocation) {
   EXPECT_DOUBLE_EQ(all.width_high_mm, 0.54);
 }
 
+TEST(MatcherSize, AnIntervalWithinOneCodeIsDeterminedAndOneAcrossCodesIsNot) {
+  // 0.50-0.54 mm lies in code 5 [0.5, 0.6): determined.
+  const MatchResult three = MatchSize(3, 4.9);
+  EXPECT_TRUE(three.size_determined());
+  EXPECT_EQ(three.codes_spanned, (std::vector<int>{5}));
+  // 0.3-0.54 mm meets code 3 [0.2, 0.4), 4 [0.4, 0.5) and 5: not determined, all three named.
+  const MatchResult four = MatchSize(4, 4.9);
+  EXPECT_FALSE(four.size_determined());
+  EXPECT_EQ(four.codes_spanned, (std::vector<int>{3, 4, 5}));
+  EXPECT_EQ(four.range_code, 5);  // the median's code, still reported
+  // 0.1-0.54 mm: codes 2 (0.1 is code 2's lower bound, not code 1's) to 5.
+  const MatchResult all = MatchSize(50, 4.9);
+  EXPECT_EQ(all.codes_spanned, (std::vector<int>{2, 3, 4, 5}));
+}
+
 TEST(MatcherSize, RejectsNeighbourCountsOutsideTheRange) {
   std::string error;
   MatcherOptions o;
