@@ -6,8 +6,9 @@ target_link_libraries(bdx_command_line PUBLIC bdx_core)
 add_library(bdx_client
   json_writer.cc rpc_client.cc windowing.cc evaluation.cc synthetic_window.cc
   recording_diagnosis.cc health_command.cc diagnose_command.cc db_command.cc
-  evaluate_command.cc bench_command.cc jobs_command.cc regenerate_flags.cc)
-target_link_libraries(bdx_client PUBLIC bdx_command_line bdx_proto bdx_core bdx_io bdx_db gRPC::grpc++)
+  evaluate_command.cc bench_command.cc jobs_command.cc regenerate_flags.cc fidelity.cc
+  fidelity_command.cc)
+target_link_libraries(bdx_client PUBLIC bdx_command_line bdx_proto bdx_core bdx_io bdx_db bdx_dsp gRPC::grpc++)
 
 # Calibration JSON → simulator options and noise (diagd's regeneration, diagctl simulate).
 if(TARGET bdx_sim AND NOT TARGET bdx_calibration_json)
@@ -32,6 +33,7 @@ endif()
 
 bdx_add_test(client_test
   SOURCES command_line_test.cc json_writer_test.cc windowing_test.cc evaluation_test.cc
+          fidelity_test.cc
   LIBS bdx_client LABELS unit)
 # `diagctl calibrate`: the simulator calibration on a healthy recording (needs bdx_sim).
 if(TARGET bdx_sim)

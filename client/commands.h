@@ -22,6 +22,8 @@ int RunEvaluate(const ClientOptions& options, const Args& args, std::ostream& ou
 int RunBench(const ClientOptions& options, const Args& args, std::ostream& out, std::ostream& err);
 int RunDbRegenerate(const ClientOptions& options, const Args& args, std::ostream& out,
                     std::ostream& err);
+// Local (no server): reads the database file directly.
+int RunFidelity(const Args& args, std::ostream& out, std::ostream& err);
 int RunJobs(const ClientOptions& options, const Args& args, std::ostream& out, std::ostream& err);
 
 }  // namespace bdx

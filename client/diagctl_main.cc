@@ -31,6 +31,7 @@ const char kUsage[] =
     "  db info|list                the server's database builds\n"
     "  db regenerate ...           start a database regeneration job (--wait: follow it)\n"
     "  evaluate MANIFEST.tsv       accuracy over a labelled set of recordings\n"
+    "  fidelity MANIFEST.tsv       real vs simulated features per recording (local)\n"
     "  bench                       load generator: windows/s and latency percentiles\n"
     "  simulate ...                run the bearing simulator locally (no server)\n"
     "  calibrate FILE              fit the simulator to a healthy recording (local)\n"
@@ -112,6 +113,7 @@ int main(int argc, char** argv) {
   if (command == "diagnose") return bdx::RunDiagnose(options, args, std::cout, std::cerr);
   if (command == "db") return bdx::RunDb(options, args, std::cout, std::cerr);
   if (command == "evaluate") return bdx::RunEvaluate(options, args, std::cout, std::cerr);
+  if (command == "fidelity") return bdx::RunFidelity(args, std::cout, std::cerr);
   if (command == "bench") return bdx::RunBench(options, args, std::cout, std::cerr);
   if (command == "jobs") return bdx::RunJobs(options, args, std::cout, std::cerr);
   if (command == "calibrate") {

@@ -27,3 +27,17 @@ if(TARGET bdx_calibration_json AND TARGET bdx_db)
     target_compile_definitions(sizing_simulated_test PRIVATE BDX_SOURCE_DIR="${bdx_size_repo_root}")
   endif()
 endif()
+
+# `diagctl fidelity` on the real CWRU recordings against the shipped database (label
+# realdata): the report's structure and consistency, and its per-class summary printed.
+if(TARGET diagctl)
+  get_filename_component(bdx_fid_repo_root "${CMAKE_CURRENT_LIST_DIR}/.." ABSOLUTE)
+  bdx_add_test(fidelity_realdata_test
+    SOURCES ${CMAKE_CURRENT_LIST_DIR}/fidelity_realdata_test.cc
+    LABELS realdata)
+  if(TARGET fidelity_realdata_test)
+    add_dependencies(fidelity_realdata_test diagctl)
+    target_compile_definitions(fidelity_realdata_test PRIVATE
+      BDX_SOURCE_DIR="${bdx_fid_repo_root}" BDX_DIAGCTL_PATH="$<TARGET_FILE:diagctl>")
+  endif()
+endif()

@@ -1,0 +1,239 @@
+#include "client/fidelity.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <numeric>
+#include <sstream>
+
+#include "client/json_writer.h"
+
+namespace bdx {
+
+const std::array<const char*, kFidelityFeatureCount> kFidelityFeatureNames = {
+    "impulse_factor", "margin_factor", "mean_frequency", "spectral_skewness", "spectral_kurtosis",
+    "rms_ratio",      "bpfo",          "bpfi",           "bpfi_sidebands",    "bsf2"};
+
+namespace {
+
+// Short column headings for the text tables, in kFidelityFeatureNames order.
+constexpr std::array<const char*, kFidelityFeatureCount> kShort = {
+    "impulse",  "margin", "meanfreq", "skew",    "kurt",
+    "rmsratio", "BPFO",   "BPFI",     "BPFI-sb", "2xBSF"};
+
+std::string Row(const char* label, const FidelityVector& v, const char* format) {
+  std::string line;
+  char cell[64];
+  std::snprintf(cell, sizeof cell, "  %-18s", label);
+  line += cell;
+  for (double x : v) {
+    std::snprintf(cell, sizeof cell, format, x);
+    line += cell;
+  }
+  return line + "\n";
+}
+
+std::string Header(const char* label) {
+  std::string line;
+  char cell[64];
+  std::snprintf(cell, sizeof cell, "  %-18s", label);
+  line += cell;
+  for (const char* name : kShort) {
+    std::snprintf(cell, sizeof cell, " %9s", name);
+    line += cell;
+  }
+  return line + "\n";
+}
+
+}  // namespace
+
+FidelityVector FidelityFeatures(const double* row) {
+  FidelityVector v;
+  std::copy(row, row + kFidelityFeatureCount, v.begin());
+  return v;
+}
+
+double FiniteMedian(std::vector<double> values) {
+  values.erase(
+      std::remove_if(values.begin(), values.end(), [](double x) { return !std::isfinite(x); }),
+      values.end());
+  if (values.empty()) return std::nan("");
+  std::sort(values.begin(), values.end());
+  const size_t n = values.size();
+  return n % 2 == 1 ? values[n / 2] : 0.5 * (values[n / 2 - 1] + values[n / 2]);
+}
+
+FidelityVector FeatureMedians(const std::vector<FidelityVector>& vectors) {
+  FidelityVector out;
+  for (int f = 0; f < kFidelityFeatureCount; ++f) {
+    std::vector<double> column;
+    column.reserve(vectors.size());
+    for (const FidelityVector& v : vectors) column.push_back(v[f]);
+    out[f] = FiniteMedian(std::move(column));
+  }
+  return out;
+}
+
+Status FindSimulatedReference(const std::vector<ConditionRows>& conditions, Location location,
+                              double width_mm, double rpm, int k, SimulatedReference* out) {
+  if (conditions.empty()) return Status::InvalidArgument("the build has no condition");
+  if (k < 1) return Status::InvalidArgument("neighbours must be at least 1");
+  const ConditionRows* best = &conditions[0];
+  for (const ConditionRows& c : conditions) {
+    if (std::abs(c.condition.shaft_speed_rpm - rpm) <
+        std::abs(best->condition.shaft_speed_rpm - rpm)) {
+      best = &c;
+    }
+  }
+  std::vector<size_t> candidates;
+  for (size_t i = 0; i < best->size(); ++i) {
+    if (best->location[i] == location) candidates.push_back(i);
+  }
+  if (candidates.empty()) {
+    char rpm_text[32];
+    std::snprintf(rpm_text, sizeof rpm_text, "%.0f", best->condition.shaft_speed_rpm);
+    return Status::NotFound("the build has no " + FidelityClassName(location) +
+                            " row at its condition of " + rpm_text + " rpm");
+  }
+  std::stable_sort(candidates.begin(), candidates.end(), [&](size_t a, size_t b) {
+    return std::abs(best->width_mm[a] - width_mm) < std::abs(best->width_mm[b] - width_mm);
+  });
+  candidates.resize(std::min(candidates.size(), static_cast<size_t>(k)));
+  std::vector<FidelityVector> rows;
+  SimulatedReference ref;
+  ref.width_min_mm = best->width_mm[candidates[0]];
+  ref.width_max_mm = ref.width_min_mm;
+  for (size_t i : candidates) {
+    rows.push_back(FidelityFeatures(best->row(i)));
+    ref.width_min_mm = std::min(ref.width_min_mm, best->width_mm[i]);
+    ref.width_max_mm = std::max(ref.width_max_mm, best->width_mm[i]);
+  }
+  ref.median = FeatureMedians(rows);
+  ref.condition_rpm = best->condition.shaft_speed_rpm;
+  ref.condition_load = best->condition.radial_load_n;
+  ref.rows = static_cast<int>(rows.size());
+  *out = ref;
+  return Status::Ok();
+}
+
+void ComputeRatios(FidelityRecord* record) {
+  for (int f = 0; f < kFidelityFeatureCount; ++f) {
+    const double real = record->real[f];
+    const double sim = record->sim.median[f];
+    const bool ok = std::isfinite(real) && std::isfinite(sim) && sim != 0;
+    const double ratio = ok ? real / sim : std::nan("");
+    record->ratio[f] = ratio;
+    record->abs_log_ratio[f] =
+        std::isfinite(ratio) && ratio > 0 ? std::abs(std::log(ratio)) : std::nan("");
+  }
+}
+
+std::string FidelityClassName(Location location) {
+  return location == Location::kNone ? "normal" : std::string(LocationToString(location));
+}
+
+std::vector<FidelitySummary> Summarise(const std::vector<FidelityRecord>& records) {
+  std::vector<FidelitySummary> out;
+  auto summarise = [&](const std::string& name, auto selected) {
+    FidelitySummary s;
+    s.name = name;
+    std::vector<FidelityVector> ratios, logs;
+    for (const FidelityRecord& r : records) {
+      if (!selected(r)) continue;
+      ratios.push_back(r.ratio);
+      logs.push_back(r.abs_log_ratio);
+    }
+    if (ratios.empty()) return;
+    s.recordings = static_cast<int>(ratios.size());
+    s.median_ratio = FeatureMedians(ratios);
+    s.median_abs_log_ratio = FeatureMedians(logs);
+    out.push_back(s);
+  };
+  for (Location l :
+       {Location::kNone, Location::kInnerRace, Location::kOuterRace, Location::kBall}) {
+    summarise(FidelityClassName(l), [l](const FidelityRecord& r) { return r.location == l; });
+  }
+  summarise("all_faults", [](const FidelityRecord& r) { return r.location != Location::kNone; });
+  return out;
+}
+
+bool IndicesWithinTarget(const FidelitySummary& all_faults) {
+  const double target = std::log(kFidelityIndexTargetRatio);
+  for (int f = 0; f < kFidelityIndexCount; ++f) {
+    if (!(all_faults.median_abs_log_ratio[f] <= target)) return false;
+  }
+  return true;
+}
+
+std::string RecordJson(const FidelityRecord& r) {
+  JsonObject o;
+  o.Add("type", "recording")
+      .Add("file", r.file)
+      .Add("class", FidelityClassName(r.location))
+      .Add("width_mm", r.width_mm)
+      .Add("rpm", r.rpm)
+      .Add("windows", r.windows)
+      .Add("failed_windows", r.failed_windows)
+      .Add("sim_condition_rpm", r.sim.condition_rpm)
+      .Add("sim_condition_load_n", r.sim.condition_load)
+      .Add("sim_rows", r.sim.rows)
+      .Add("sim_width_min_mm", r.sim.width_min_mm)
+      .Add("sim_width_max_mm", r.sim.width_max_mm);
+  for (int f = 0; f < kFidelityFeatureCount; ++f) {
+    const std::string stem = kFidelityFeatureNames[f];
+    o.Add(stem + "_real", r.real[f])
+        .Add(stem + "_sim", r.sim.median[f])
+        .Add(stem + "_ratio", r.ratio[f])
+        .Add(stem + "_abs_log_ratio", r.abs_log_ratio[f]);
+  }
+  return o.str();
+}
+
+std::string SummaryJson(const FidelitySummary& s) {
+  JsonObject o;
+  o.Add("type", "summary").Add("class", s.name).Add("recordings", s.recordings);
+  for (int f = 0; f < kFidelityFeatureCount; ++f) {
+    const std::string stem = kFidelityFeatureNames[f];
+    o.Add(stem + "_median_ratio", s.median_ratio[f])
+        .Add(stem + "_median_abs_log_ratio", s.median_abs_log_ratio[f]);
+  }
+  if (s.name == "all_faults") {
+    o.Add("index_target_abs_log_ratio", std::log(kFidelityIndexTargetRatio))
+        .Add("indices_within_target", IndicesWithinTarget(s));
+  }
+  return o.str();
+}
+
+std::string FidelityText(const std::vector<FidelityRecord>& records,
+                         const std::vector<FidelitySummary>& summaries) {
+  std::ostringstream out;
+  for (const FidelityRecord& r : records) {
+    char line[320];
+    std::snprintf(line, sizeof line,
+                  "%s: %s, width %.4f mm, %.0f rpm, %d windows (%d failed); sim: %d rows at "
+                  "%.0f rpm / %.0f N, widths %.4f-%.4f mm\n",
+                  r.file.c_str(), FidelityClassName(r.location).c_str(), r.width_mm, r.rpm,
+                  r.windows, r.failed_windows, r.sim.rows, r.sim.condition_rpm,
+                  r.sim.condition_load, r.sim.width_min_mm, r.sim.width_max_mm);
+    out << line << Header("") << Row("real", r.real, " %9.4g") << Row("sim", r.sim.median, " %9.4g")
+        << Row("real/sim", r.ratio, " %9.3f") << "\n";
+  }
+  out << "median real/sim over each class's recordings\n" << Header("class (recordings)");
+  for (const FidelitySummary& s : summaries) {
+    const std::string label = s.name + " (" + std::to_string(s.recordings) + ")";
+    out << Row(label.c_str(), s.median_ratio, " %9.3f");
+  }
+  out << "\nmedian |ln(real/sim)| over each class's recordings (target for the indices over "
+         "all faults: <= ln 1.5 = 0.405)\n"
+      << Header("class (recordings)");
+  for (const FidelitySummary& s : summaries) {
+    const std::string label = s.name + " (" + std::to_string(s.recordings) + ")";
+    out << Row(label.c_str(), s.median_abs_log_ratio, " %9.3f");
+    if (s.name == "all_faults") {
+      out << "  indices within target: " << (IndicesWithinTarget(s) ? "yes" : "no") << "\n";
+    }
+  }
+  return out.str();
+}
+
+}  // namespace bdx

@@ -1,0 +1,101 @@
+// The arithmetic of `diagctl fidelity` (DESIGN §3): real recordings' features beside those of
+// the database rows at the same location, width and speed, their ratios, and per-class
+// summaries. Pure: no files, no signal processing (client/fidelity_command.cc does those).
+#ifndef BEARINGDX_CLIENT_FIDELITY_H_
+#define BEARINGDX_CLIENT_FIDELITY_H_
+
+#include <array>
+#include <string>
+#include <vector>
+
+#include "engine/core/location.h"
+#include "engine/core/status.h"
+#include "engine/db/build.h"
+
+namespace bdx {
+
+// The compared features: the six indices, then the BPFO, BPFI, BPFI-sideband and 2×BSF
+// envelope ratios. These are the first ten entries of a row's FeatureVector (build.h).
+inline constexpr int kFidelityFeatureCount = 10;
+inline constexpr int kFidelityIndexCount = 6;  // the first six are the indices
+using FidelityVector = std::array<double, kFidelityFeatureCount>;
+// JSON key stems, e.g. "impulse_factor" -> impulse_factor_real / _sim / _ratio.
+extern const std::array<const char*, kFidelityFeatureCount> kFidelityFeatureNames;
+
+// The target for each index: median |log(real/sim)| <= log 1.5 over fault recordings.
+inline constexpr double kFidelityIndexTargetRatio = 1.5;
+
+// The ten compared features of a full feature vector (indices then envelope).
+FidelityVector FidelityFeatures(const double* row);
+
+// Median of the finite values (the mean of the two middle ones for an even count); NaN when
+// there is none.
+double FiniteMedian(std::vector<double> values);
+
+// Per-feature FiniteMedian over `vectors` (all NaN when empty).
+FidelityVector FeatureMedians(const std::vector<FidelityVector>& vectors);
+
+// The database rows a recording is compared with.
+struct SimulatedReference {
+  FidelityVector median{};    // per-feature median over the chosen rows
+  double condition_rpm = 0;   // shaft speed of the condition used, rev/min
+  double condition_load = 0;  // its radial load, N
+  int rows = 0;               // rows the median is over (<= k)
+  double width_min_mm = 0;    // narrowest width among them, mm
+  double width_max_mm = 0;    // widest width among them, mm
+};
+
+// Of `conditions`, the one whose rpm is nearest `rpm` (the first on a tie); of its rows at
+// `location` (kNone: the healthy rows), the `k` whose width is nearest `width_mm` (earlier
+// rows first on a tie); their per-feature median. NotFound when that condition has no row at
+// `location`; InvalidArgument when `conditions` is empty or k < 1.
+Status FindSimulatedReference(const std::vector<ConditionRows>& conditions, Location location,
+                              double width_mm, double rpm, int k, SimulatedReference* out);
+
+// One recording's comparison.
+struct FidelityRecord {
+  std::string file;
+  Location location = Location::kNone;  // the manifest's class
+  double width_mm = 0;                  // the manifest's fault width, mm (0 for normal)
+  double rpm = 0;                       // shaft speed used, rev/min
+  int windows = 0;                      // windows whose features went into `real`
+  int failed_windows = 0;               // windows the feature chain rejected
+  FidelityVector real{};                // per-feature median over the windows
+  SimulatedReference sim;
+  FidelityVector ratio{};          // real / sim (NaN when sim is 0 or either is not finite)
+  FidelityVector abs_log_ratio{};  // |ln(real / sim)| (NaN when the ratio is not > 0)
+};
+
+// Fills record->ratio and record->abs_log_ratio from real and sim.median.
+void ComputeRatios(FidelityRecord* record);
+
+// Per-class (or all-fault) summary of the recordings' ratios.
+struct FidelitySummary {
+  std::string name;  // "normal", "inner", "outer", "ball" or "all_faults"
+  int recordings = 0;
+  FidelityVector median_ratio{};          // median over recordings of real/sim
+  FidelityVector median_abs_log_ratio{};  // median over recordings of |ln(real/sim)|
+};
+
+// "normal" for kNone, else LocationToString.
+std::string FidelityClassName(Location location);
+
+// One summary per class present, in the order normal, inner, outer, ball; then one named
+// "all_faults" over every fault recording (when there is any).
+std::vector<FidelitySummary> Summarise(const std::vector<FidelityRecord>& records);
+
+// True when every index's median |log ratio| of `all_faults` is <= ln 1.5.
+bool IndicesWithinTarget(const FidelitySummary& all_faults);
+
+// One JSON object (no newline), "type": "recording" / "summary"; keys in fidelity.cc.
+std::string RecordJson(const FidelityRecord& record);
+std::string SummaryJson(const FidelitySummary& summary);
+
+// The readable report: a block per recording (real, sim, ratio per feature) and the summary
+// tables.
+std::string FidelityText(const std::vector<FidelityRecord>& records,
+                         const std::vector<FidelitySummary>& summaries);
+
+}  // namespace bdx
+
+#endif  // BEARINGDX_CLIENT_FIDELITY_H_

@@ -1,0 +1,181 @@
+// diagctl fidelity MANIFEST.tsv: real recordings' features beside the database rows at the
+// same location, width and speed (local: no server). Arithmetic in client/fidelity.cc.
+#include <filesystem>
+#include <memory>
+
+#include "client/command_line.h"
+#include "client/commands.h"
+#include "client/fidelity.h"
+#include "client/windowing.h"
+#include "engine/core/bearing.h"
+#include "engine/db/build.h"
+#include "engine/db/database.h"
+#include "engine/dsp/features.h"
+#include "engine/io/manifest.h"
+#include "engine/io/signal_file.h"
+
+namespace bdx {
+namespace {
+
+// Per-feature median over the recording's windows; counts the windows the chain rejected.
+Status RealFeatures(const Recording& rec, double rpm, double window_s,
+                    const BearingGeometry& bearing, FeatureExtractor* fx, FidelityRecord* out) {
+  std::vector<FidelityVector> windows;
+  Status last = Status::Ok();
+  for (const WindowSpan& w : CutWindows(rec.samples_g.size(), rec.sample_rate_hz, window_s)) {
+    Features f;
+    last =
+        fx->Extract(rec.samples_g.data() + w.start, w.length, rec.sample_rate_hz, rpm, bearing, &f);
+    if (!last.ok()) {
+      ++out->failed_windows;
+      continue;
+    }
+    windows.push_back(FidelityFeatures(ToFeatureVector(f.indices, f.envelope).data()));
+  }
+  out->windows = static_cast<int>(windows.size());
+  if (windows.empty()) {
+    return last.ok() ? Status::InvalidArgument("no whole window in the recording") : last;
+  }
+  out->real = FeatureMedians(windows);
+  return Status::Ok();
+}
+
+}  // namespace
+
+int RunFidelity(const Args& args, std::ostream& out, std::ostream& err) {
+  static const CommandSpec kSpec = {
+      "fidelity",
+      "MANIFEST.tsv [--db FILE] [--bearing B | --version V] [--neighbours K] [--json]",
+      "Measures the model gap: for each labelled recording of a manifest (the format of the\n"
+      "CWRU MANIFEST.tsv: file, location, diameter_mm, rpm, sample_rate_hz, ...), the median\n"
+      "over its windows of the six indices and the BPFO, BPFI, BPFI-sideband and 2xBSF\n"
+      "envelope ratios, computed locally with the diagnosis feature chain, beside the median\n"
+      "of the same features over the database rows at the recording's location (healthy rows\n"
+      "for normal recordings), of the condition nearest its speed, whose width is nearest its\n"
+      "manifest width (the K nearest); and real/sim per feature. Then, per class and feature,\n"
+      "the median real/sim and the median |ln(real/sim)| over the class's recordings, and over\n"
+      "all fault recordings (target for each index: <= ln 1.5). No server: the database file\n"
+      "is read directly. Speed: the file's, else the manifest's; rate: likewise.",
+      {{"db", "FILE", "database file, opened read-only (default: deploy/default.db)"},
+       {"bearing", "B", "bearing whose active build is compared (default 6205-2RS)"},
+       {"version", "V", "compare this build version instead of the active one"},
+       {"neighbours", "K", "database rows per recording, nearest widths (default 5)"},
+       {"data-dir", "DIR", "folder of the recordings (default: the manifest's folder)"},
+       {"window-s", "S", "window length, s (default 1)"},
+       {"channel", "CH", "CWRU channel (default DE)"},
+       {"json", "", "one JSON object per line: each recording, then each class summary"}}};
+  ParsedArgs a;
+  if (int code; !ParseCommandArgsOrExit(args, kSpec, out, err, &a, &code)) return code;
+  if (a.positionals().size() != 1) {
+    err << "diagctl fidelity: give exactly one MANIFEST.tsv (see --help)\n";
+    return kExitUsage;
+  }
+  double window_s = 1;
+  int neighbours = 5;
+  if (Status s = a.GetDouble("window-s", 1, 1e-3, 600, &window_s); !s.ok()) {
+    err << "diagctl fidelity: " << s.message() << "\n";
+    return kExitUsage;
+  }
+  if (Status s = a.GetInt("neighbours", 5, 1, 1000000, &neighbours); !s.ok()) {
+    err << "diagctl fidelity: " << s.message() << "\n";
+    return kExitUsage;
+  }
+  if (a.Has("version") && a.Has("bearing")) {
+    err << "diagctl fidelity: give --bearing or --version, not both\n";
+    return kExitUsage;
+  }
+  const std::string manifest_path = a.positionals()[0];
+  std::vector<ManifestEntry> entries;
+  if (Status s = ReadManifest(manifest_path, &entries); !s.ok()) {
+    err << "diagctl fidelity: " << s.message() << "\n";
+    return kExitFailure;
+  }
+  const std::string data_dir =
+      a.Get("data-dir", std::filesystem::path(manifest_path).parent_path().string());
+  if (!data_dir.empty() && !std::filesystem::is_directory(data_dir)) {
+    err << "diagctl fidelity: data folder '" << data_dir << "' does not exist\n";
+    return kExitFailure;
+  }
+  const std::string bearing_name = a.Get("bearing", "6205-2RS");
+  BearingGeometry bearing;
+  if (Status s = FindBearing(bearing_name, &bearing); !s.ok()) {
+    err << "diagctl fidelity: " << s.message() << "\n";
+    return kExitUsage;
+  }
+
+  const std::string db_path = a.Get("db", "deploy/default.db");
+  DatabaseOptions dbo;
+  dbo.read_only = true;
+  dbo.create_if_missing = false;
+  std::unique_ptr<Database> db;
+  if (Status s = Database::Open(db_path, dbo, &db); !s.ok()) {
+    err << "diagctl fidelity: " << db_path << ": " << s.message() << "\n";
+    return kExitFailure;
+  }
+  std::shared_ptr<const Build> build;
+  const Status bs = a.Has("version") ? Build::LoadVersion(db.get(), a.Get("version"), &build)
+                                     : Build::LoadActive(db.get(), bearing_name, &build);
+  if (!bs.ok()) {
+    err << "diagctl fidelity: " << db_path << ": "
+        << (a.Has("version") ? "version '" + a.Get("version") + "'" : "bearing " + bearing_name)
+        << ": " << bs.message() << "\n";
+    return kExitFailure;
+  }
+  // The features of the real windows are computed for the build's bearing.
+  bearing = build->bearing();
+
+  const bool json = a.Has("json");
+  int exit_code = kExitOk;
+  FeatureExtractor fx;
+  std::vector<FidelityRecord> records;
+  for (const ManifestEntry& e : entries) {
+    FidelityRecord r;
+    r.file = e.file;
+    r.location = e.location;
+    r.width_mm = e.width_mm;
+    ReadOptions read;
+    read.channel = a.Get("channel", "DE");
+    read.sample_rate_hz = e.sample_rate_hz;
+    Recording rec;
+    if (Status s = ReadSignalFile((std::filesystem::path(data_dir) / e.file).string(), read, &rec);
+        !s.ok()) {
+      err << "diagctl fidelity: " << s.message() << "\n";
+      exit_code = kExitFailure;
+      continue;
+    }
+    if (!(rec.sample_rate_hz > 0)) rec.sample_rate_hz = e.sample_rate_hz;
+    r.rpm = rec.shaft_speed_rpm > 0 ? rec.shaft_speed_rpm : e.rpm;
+    if (!(r.rpm > 0)) {
+      err << "diagctl fidelity: " << e.file << ": no shaft speed in the file or the manifest\n";
+      exit_code = kExitFailure;
+      continue;
+    }
+    if (Status s = FindSimulatedReference(build->conditions(), e.location, e.width_mm, r.rpm,
+                                          neighbours, &r.sim);
+        !s.ok()) {
+      err << "diagctl fidelity: " << e.file << ": build " << build->version() << ": " << s.message()
+          << "\n";
+      exit_code = kExitFailure;
+      continue;
+    }
+    if (Status s = RealFeatures(rec, r.rpm, window_s, bearing, &fx, &r); !s.ok()) {
+      err << "diagctl fidelity: " << e.file << ": " << s.message() << "\n";
+      exit_code = kExitFailure;
+      continue;
+    }
+    ComputeRatios(&r);
+    if (json) out << RecordJson(r) << "\n" << std::flush;
+    records.push_back(std::move(r));
+  }
+  const std::vector<FidelitySummary> summaries = Summarise(records);
+  if (json) {
+    for (const FidelitySummary& s : summaries) out << SummaryJson(s) << "\n";
+  } else {
+    out << "database " << db_path << ", build " << build->version() << ", " << neighbours
+        << " nearest-width rows per recording\n\n"
+        << FidelityText(records, summaries);
+  }
+  return exit_code;
+}
+
+}  // namespace bdx

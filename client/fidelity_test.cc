@@ -1,0 +1,173 @@
+#include "client/fidelity.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <string>
+#include <vector>
+
+namespace bdx {
+namespace {
+
+FidelityVector Filled(double v) {
+  FidelityVector out;
+  out.fill(v);
+  return out;
+}
+
+// A condition at `rpm` whose row i has every feature equal to `value[i]`.
+ConditionRows Condition(double rpm, const std::vector<Location>& loc,
+                        const std::vector<double>& width, const std::vector<double>& value) {
+  ConditionRows c;
+  c.condition.shaft_speed_rpm = rpm;
+  c.condition.radial_load_n = 10;
+  for (size_t i = 0; i < loc.size(); ++i) {
+    c.location.push_back(loc[i]);
+    c.width_mm.push_back(width[i]);
+    c.depth_mm.push_back(0.28);
+    c.range_code.push_back(1);
+    c.grid_index.push_back(static_cast<int64_t>(i));
+    for (int f = 0; f < kRowFeatureCount; ++f) c.features.push_back(value[i]);
+  }
+  return c;
+}
+
+TEST(FiniteMedianTest, OddEvenEmptyAndNonFinite) {
+  EXPECT_DOUBLE_EQ(FiniteMedian({3, 1, 2}), 2);
+  EXPECT_DOUBLE_EQ(FiniteMedian({4, 1, 3, 2}), 2.5);
+  EXPECT_DOUBLE_EQ(FiniteMedian({NAN, 5, INFINITY, 1}), 3);
+  EXPECT_TRUE(std::isnan(FiniteMedian({})));
+  EXPECT_TRUE(std::isnan(FiniteMedian({NAN})));
+}
+
+TEST(FeatureMediansTest, MedianPerFeature) {
+  FidelityVector a = Filled(1), b = Filled(2), c = Filled(10);
+  a[3] = 7;
+  const FidelityVector m = FeatureMedians({a, b, c});
+  EXPECT_DOUBLE_EQ(m[0], 2);
+  EXPECT_DOUBLE_EQ(m[3], 7);
+  EXPECT_TRUE(std::isnan(FeatureMedians({})[0]));
+}
+
+TEST(FidelityFeaturesTest, TakesIndicesThenFirstFourEnvelopeRatios) {
+  Indices ix{1, 2, 3, 4, 5, 6};
+  EnvelopeEvidence env{7, 8, 9, 10, 11, 12};
+  const FeatureVector row = ToFeatureVector(ix, env);
+  const FidelityVector v = FidelityFeatures(row.data());
+  for (int f = 0; f < kFidelityFeatureCount; ++f) EXPECT_DOUBLE_EQ(v[f], f + 1.0);
+  EXPECT_STREQ(kFidelityFeatureNames[6], "bpfo");
+  EXPECT_STREQ(kFidelityFeatureNames[9], "bsf2");
+}
+
+TEST(FindSimulatedReferenceTest, NearestSpeedLocationAndKNearestWidths) {
+  const auto I = Location::kInnerRace, B = Location::kBall, N = Location::kNone;
+  std::vector<ConditionRows> conds;
+  conds.push_back(Condition(1730, {I, I}, {0.2, 0.3}, {1000, 1000}));
+  conds.push_back(
+      Condition(1797, {N, I, I, I, I, B}, {0, 0.05, 0.2, 0.35, 0.5, 0.2}, {1, 10, 20, 30, 40, 99}));
+  SimulatedReference ref;
+  ASSERT_TRUE(FindSimulatedReference(conds, I, 0.3, 1790, 3, &ref).ok());
+  // Nearest widths to 0.3: 0.35, 0.2, 0.5 -> values 30, 20, 40 -> median 30.
+  EXPECT_DOUBLE_EQ(ref.condition_rpm, 1797);
+  EXPECT_EQ(ref.rows, 3);
+  EXPECT_DOUBLE_EQ(ref.median[0], 30);
+  EXPECT_DOUBLE_EQ(ref.width_min_mm, 0.2);
+  EXPECT_DOUBLE_EQ(ref.width_max_mm, 0.5);
+  // k larger than the rows at the location: all of them (even count: mean of the middle two).
+  ASSERT_TRUE(FindSimulatedReference(conds, I, 0.3, 1790, 10, &ref).ok());
+  EXPECT_EQ(ref.rows, 4);
+  EXPECT_DOUBLE_EQ(ref.median[5], 25);
+  // Healthy recordings compare with healthy rows.
+  ASSERT_TRUE(FindSimulatedReference(conds, N, 0, 1800, 5, &ref).ok());
+  EXPECT_EQ(ref.rows, 1);
+  EXPECT_DOUBLE_EQ(ref.median[0], 1);
+  // The slower condition when it is nearer.
+  ASSERT_TRUE(FindSimulatedReference(conds, I, 0.2, 1740, 1, &ref).ok());
+  EXPECT_DOUBLE_EQ(ref.condition_rpm, 1730);
+  EXPECT_DOUBLE_EQ(ref.median[0], 1000);
+}
+
+TEST(FindSimulatedReferenceTest, LocationMissingFromConditionIsNotFound) {
+  std::vector<ConditionRows> conds = {Condition(1797, {Location::kInnerRace}, {0.2}, {1})};
+  SimulatedReference ref;
+  const Status s = FindSimulatedReference(conds, Location::kOuterRace, 0.2, 1797, 5, &ref);
+  EXPECT_EQ(s.code(), Status::Code::kNotFound);
+  EXPECT_NE(s.message().find("outer"), std::string::npos) << s.message();
+  EXPECT_FALSE(FindSimulatedReference({}, Location::kInnerRace, 0.2, 1797, 5, &ref).ok());
+  EXPECT_FALSE(FindSimulatedReference(conds, Location::kInnerRace, 0.2, 1797, 0, &ref).ok());
+}
+
+TEST(ComputeRatiosTest, RatioAndAbsLogRatioWithUndefinedCases) {
+  FidelityRecord r;
+  r.real = Filled(2);
+  r.sim.median = Filled(8);
+  r.sim.median[1] = 0;  // division by zero -> NaN
+  r.real[2] = -1;       // negative ratio -> no log
+  r.real[3] = 8;        // equal -> log 0
+  ComputeRatios(&r);
+  EXPECT_DOUBLE_EQ(r.ratio[0], 0.25);
+  EXPECT_NEAR(r.abs_log_ratio[0], std::log(4.0), 1e-12);
+  EXPECT_TRUE(std::isnan(r.ratio[1]));
+  EXPECT_TRUE(std::isnan(r.abs_log_ratio[1]));
+  EXPECT_DOUBLE_EQ(r.ratio[2], -0.125);
+  EXPECT_TRUE(std::isnan(r.abs_log_ratio[2]));
+  EXPECT_DOUBLE_EQ(r.abs_log_ratio[3], 0);
+}
+
+FidelityRecord Rec(Location loc, double ratio) {
+  FidelityRecord r;
+  r.location = loc;
+  r.real = Filled(ratio);
+  r.sim.median = Filled(1);
+  ComputeRatios(&r);
+  return r;
+}
+
+TEST(SummariseTest, PerClassMediansInOrderThenAllFaults) {
+  const std::vector<FidelityRecord> records = {
+      Rec(Location::kBall, 4),        Rec(Location::kInnerRace, 0.25), Rec(Location::kNone, 1),
+      Rec(Location::kInnerRace, 0.5), Rec(Location::kInnerRace, 2),    Rec(Location::kBall, 1)};
+  const std::vector<FidelitySummary> s = Summarise(records);
+  ASSERT_EQ(s.size(), 4u);  // normal, inner, ball (no outer), all_faults
+  EXPECT_EQ(s[0].name, "normal");
+  EXPECT_EQ(s[1].name, "inner");
+  EXPECT_EQ(s[2].name, "ball");
+  EXPECT_EQ(s[3].name, "all_faults");
+  EXPECT_EQ(s[1].recordings, 3);
+  EXPECT_DOUBLE_EQ(s[1].median_ratio[0], 0.5);
+  EXPECT_NEAR(s[1].median_abs_log_ratio[0], std::log(2.0), 1e-12);  // of ln4, ln2, ln2
+  EXPECT_NEAR(s[2].median_ratio[4], 2.5, 1e-12);
+  EXPECT_EQ(s[3].recordings, 5);
+  EXPECT_DOUBLE_EQ(s[3].median_ratio[0], 1);                        // 0.25 0.5 1 2 4
+  EXPECT_NEAR(s[3].median_abs_log_ratio[0], std::log(2.0), 1e-12);  // 0 ln2 ln2 ln4 ln4
+  EXPECT_FALSE(IndicesWithinTarget(s[3]));
+}
+
+TEST(SummariseTest, IndicesWithinTargetIgnoresEnvelopeRatios) {
+  FidelityRecord r = Rec(Location::kOuterRace, 1.2);
+  r.real[7] = 100;  // BPFI far off: not an index
+  ComputeRatios(&r);
+  const std::vector<FidelitySummary> s = Summarise({r});
+  ASSERT_EQ(s.back().name, "all_faults");
+  EXPECT_TRUE(IndicesWithinTarget(s.back()));
+}
+
+TEST(FidelityJsonTest, KeysNameTheirMeaning) {
+  FidelityRecord r = Rec(Location::kInnerRace, 0.5);
+  r.file = "x.mat";
+  const std::string j = RecordJson(r);
+  for (const char* key : {"\"type\":\"recording\"", "\"file\":\"x.mat\"", "\"class\":\"inner\"",
+                          "\"impulse_factor_real\":0.5", "\"impulse_factor_sim\":1",
+                          "\"impulse_factor_ratio\":0.5", "\"bsf2_abs_log_ratio\""}) {
+    EXPECT_NE(j.find(key), std::string::npos) << key << " in " << j;
+  }
+  const std::string sj = SummaryJson(Summarise({r}).back());
+  EXPECT_NE(sj.find("\"class\":\"all_faults\""), std::string::npos) << sj;
+  EXPECT_NE(sj.find("\"impulse_factor_median_ratio\":0.5"), std::string::npos) << sj;
+  EXPECT_NE(sj.find("\"indices_within_target\":false"), std::string::npos) << sj;
+  const std::string text = FidelityText({r}, Summarise({r}));
+  EXPECT_NE(text.find("all_faults (1)"), std::string::npos) << text;
+}
+
+}  // namespace
+}  // namespace bdx

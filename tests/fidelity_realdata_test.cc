@@ -1,0 +1,161 @@
+// `diagctl fidelity MANIFEST.tsv --json` on the real CWRU recordings against the shipped
+// database (a private copy): one object per recording and one per class, every number
+// finite, ratio == real/sim, and the per-class summary printed for the README.
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <array>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <regex>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "tests/cwru_data.h"
+
+namespace bdx {
+namespace {
+
+namespace fs = std::filesystem;
+
+const char* const kFeatures[] = {
+    "impulse_factor", "margin_factor", "mean_frequency", "spectral_skewness", "spectral_kurtosis",
+    "rms_ratio",      "bpfo",          "bpfi",           "bpfi_sidebands",    "bsf2"};
+
+// Flat JSON object -> key -> raw value text (strings without their quotes).
+std::map<std::string, std::string> ParseFlat(const std::string& line) {
+  static const std::regex kPair(R"re("([a-z0-9_]+)":("([^"]*)"|[^,}]+))re");
+  std::map<std::string, std::string> out;
+  for (auto it = std::sregex_iterator(line.begin(), line.end(), kPair);
+       it != std::sregex_iterator(); ++it) {
+    const std::smatch& m = *it;
+    out[m[1]] = m[3].matched ? m[3].str() : m[2].str();
+  }
+  return out;
+}
+
+double Number(const std::map<std::string, std::string>& o, const std::string& key) {
+  auto it = o.find(key);
+  if (it == o.end() || it->second == "null") return std::nan("");
+  return std::stod(it->second);
+}
+
+// Runs `command`, returns its stdout; *rc gets the exit status.
+std::string RunCommand(const std::string& command, int* rc) {
+  std::string out;
+  FILE* p = popen(command.c_str(), "r");
+  if (p == nullptr) return out;
+  std::array<char, 65536> buf;
+  size_t n;
+  while ((n = fread(buf.data(), 1, buf.size(), p)) > 0) out.append(buf.data(), n);
+  const int status = pclose(p);
+  *rc = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  return out;
+}
+
+// A private copy of the shipped database: opening (WAL) must not touch the shipped file.
+fs::path PrivateDatabaseCopy() {
+  const fs::path source = fs::path(BDX_SOURCE_DIR) / "deploy" / "default.db";
+  EXPECT_TRUE(fs::exists(source)) << source;
+  const fs::path copy =
+      fs::path(::testing::TempDir()) / ("bdx_fidelity_" + std::to_string(::getpid()) + ".db");
+  fs::copy_file(source, copy, fs::copy_options::overwrite_existing);
+  return copy;
+}
+
+TEST(FidelityRealDataTest, JsonReportIsCompleteFiniteAndConsistent) {
+  BDX_REQUIRE_CWRU();
+  const fs::path copy = PrivateDatabaseCopy();
+  const std::string manifest = testing::CwruFile("MANIFEST.tsv");
+  int rc = -1;
+  const std::string out = RunCommand(std::string(BDX_DIAGCTL_PATH) + " fidelity '" + manifest +
+                                         "' --json --db '" + copy.string() + "'",
+                                     &rc);
+  fs::remove(copy);
+  EXPECT_EQ(rc, 0);
+
+  int manifest_rows = 0;
+  {
+    std::ifstream in(manifest);
+    std::string line;
+    while (std::getline(in, line)) manifest_rows += !line.empty() && line[0] != '#';
+    --manifest_rows;  // the header
+  }
+  std::istringstream lines(out);
+  std::string line;
+  int recordings = 0;
+  std::map<std::string, std::map<std::string, std::string>> summaries;
+  while (std::getline(lines, line)) {
+    const auto o = ParseFlat(line);
+    ASSERT_TRUE(o.count("type")) << line;
+    if (o.at("type") == "summary") {
+      summaries[o.at("class")] = o;
+      continue;
+    }
+    ASSERT_EQ(o.at("type"), "recording") << line;
+    ++recordings;
+    EXPECT_GT(Number(o, "windows"), 0) << line;
+    EXPECT_GE(Number(o, "sim_rows"), 1) << line;
+    for (const char* f : kFeatures) {
+      const std::string stem = f;
+      const double real = Number(o, stem + "_real");
+      const double sim = Number(o, stem + "_sim");
+      const double ratio = Number(o, stem + "_ratio");
+      ASSERT_TRUE(std::isfinite(real) && std::isfinite(sim) && std::isfinite(ratio))
+          << stem << " in " << line;
+      EXPECT_NEAR(ratio, real / sim, 1e-4 * std::abs(real / sim)) << stem << " in " << line;
+      if (ratio > 0) {
+        EXPECT_NEAR(Number(o, stem + "_abs_log_ratio"), std::abs(std::log(ratio)), 1e-4)
+            << stem << " in " << line;
+      }
+    }
+  }
+  EXPECT_EQ(recordings, manifest_rows);
+  for (const char* cls : {"normal", "inner", "outer", "ball", "all_faults"}) {
+    ASSERT_TRUE(summaries.count(cls)) << cls << " summary missing:\n" << out;
+  }
+  std::printf("median real/sim (median |ln real/sim|) per class, shipped database:\n%-18s",
+              "feature");
+  for (const auto& [cls, o] : summaries) std::printf(" %20s", cls.c_str());
+  std::printf("\n");
+  for (const char* f : kFeatures) {
+    std::printf("%-18s", f);
+    for (const auto& [cls, o] : summaries) {
+      const double r = Number(o, std::string(f) + "_median_ratio");
+      const double l = Number(o, std::string(f) + "_median_abs_log_ratio");
+      EXPECT_TRUE(std::isfinite(r) && r > 0) << cls << " " << f;
+      std::printf(" %11.3f (%6.3f)", r, l);
+    }
+    std::printf("\n");
+  }
+  std::printf("indices within ln 1.5 over all faults: %s\n",
+              summaries["all_faults"]["indices_within_target"].c_str());
+}
+
+TEST(FidelityRealDataTest, MissingManifestAndUnknownVersionAreClearFailures) {
+  int rc = -1;
+  RunCommand(std::string(BDX_DIAGCTL_PATH) + " fidelity /nonexistent/MANIFEST.tsv 2>/dev/null",
+             &rc);
+  EXPECT_EQ(rc, 1);
+  RunCommand(std::string(BDX_DIAGCTL_PATH) + " fidelity 2>/dev/null", &rc);
+  EXPECT_EQ(rc, 2);
+  const std::string help = RunCommand(std::string(BDX_DIAGCTL_PATH) + " fidelity --help", &rc);
+  EXPECT_EQ(rc, 0);
+  EXPECT_NE(help.find("deploy/default.db"), std::string::npos) << help;
+  BDX_REQUIRE_CWRU();
+  const fs::path copy = PrivateDatabaseCopy();
+  const std::string cmd = std::string(BDX_DIAGCTL_PATH) + " fidelity '" +
+                          testing::CwruFile("MANIFEST.tsv") + "' --db '" + copy.string() +
+                          "' --version no-such-version 2>&1";
+  const std::string err = RunCommand(cmd, &rc);
+  fs::remove(copy);
+  EXPECT_EQ(rc, 1);
+  EXPECT_NE(err.find("no-such-version"), std::string::npos) << err;
+}
+
+}  // namespace
+}  // namespace bdx
