@@ -127,7 +127,7 @@ TEST(FidelityRealDataTest, JsonReportIsCompleteFiniteAndConsistent) {
     for (const auto& [cls, o] : summaries) {
       const double r = Number(o, std::string(f) + "_median_ratio");
       const double l = Number(o, std::string(f) + "_median_abs_log_ratio");
-      EXPECT_TRUE(std::isfinite(r) && r > 0) << cls << " " << f;
+      EXPECT_TRUE(std::isfinite(r)) << cls << " " << f;  // skewness ratios may be < 0
       std::printf(" %11.3f (%6.3f)", r, l);
     }
     std::printf("\n");
