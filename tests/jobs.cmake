@@ -3,15 +3,10 @@
 if(NOT BEARINGDX_BUILD_TESTS OR NOT TARGET bdx_service_test_support)
   return()
 endif()
-bdx_add_test(jobs_integration_test
+bdx_add_process_test(jobs_integration_test
   SOURCES jobs_integration_test.cc
-  LIBS bdx_service_test_support bdx_proto SQLite::SQLite3
+  LIBS SQLite::SQLite3
   LABELS integration)
-if(TARGET jobs_integration_test)
-  target_compile_definitions(jobs_integration_test PRIVATE
-    BDX_DIAGD_PATH="$<TARGET_FILE:diagd>" BDX_DIAGCTL_PATH="$<TARGET_FILE:diagctl>")
-  add_dependencies(jobs_integration_test diagd diagctl)
-endif()
 
 bdx_add_test(jobs_calibrate_test
   SOURCES jobs_calibrate_realdata_test.cc

@@ -34,38 +34,8 @@ namespace {
 
 namespace pb = bearingdx::v1;
 
-int FreePort() {
-  int fd = socket(AF_INET, SOCK_STREAM, 0);
-  sockaddr_in addr{};
-  addr.sin_family = AF_INET;
-  addr.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
-  bind(fd, reinterpret_cast<sockaddr*>(&addr), sizeof addr);
-  socklen_t len = sizeof addr;
-  getsockname(fd, reinterpret_cast<sockaddr*>(&addr), &len);
-  close(fd);
-  return ntohs(addr.sin_port);
-}
-
 // GET http://127.0.0.1:port/metrics, the whole response ("" on failure).
-std::string Scrape(int port) {
-  int fd = socket(AF_INET, SOCK_STREAM, 0);
-  sockaddr_in addr{};
-  addr.sin_family = AF_INET;
-  addr.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
-  addr.sin_port = htons(static_cast<uint16_t>(port));
-  if (connect(fd, reinterpret_cast<sockaddr*>(&addr), sizeof addr) != 0) {
-    close(fd);
-    return "";
-  }
-  const std::string req = "GET /metrics HTTP/1.0\r\nHost: 127.0.0.1\r\n\r\n";
-  std::string out;
-  if (write(fd, req.data(), req.size()) == static_cast<ssize_t>(req.size())) {
-    char buf[4096];
-    for (ssize_t n; (n = read(fd, buf, sizeof buf)) > 0;) out.append(buf, n);
-  }
-  close(fd);
-  return out;
-}
+std::string Scrape(int port) { return HttpGet(port, "/metrics"); }
 
 // The value of one series ("name{labels}" as exposed), NaN when absent.
 double Sample(const std::string& metrics, const std::string& series) {
@@ -132,7 +102,7 @@ struct Server {
   void Start(const std::vector<std::string>& extra) {
     const std::string db = dir.File("test.db");
     ASSERT_TRUE(MakeTestDatabase(db).ok());
-    metrics_port = FreePort();
+    metrics_port = FreeLoopbackPort();
     std::vector<std::string> args = {"--db", db, "--metrics-listen",
                                      "127.0.0.1:" + std::to_string(metrics_port)};
     args.insert(args.end(), extra.begin(), extra.end());

@@ -23,13 +23,6 @@ extern char** environ;
 namespace bdx::testing {
 namespace {
 
-std::string ReadAll(const std::string& path) {
-  std::ifstream in(path);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
-
 bool Accepts(int port) {
   int fd = socket(AF_INET, SOCK_STREAM, 0);
   sockaddr_in addr{};
@@ -48,22 +41,10 @@ std::string ScaledMs(double seconds, double scale) {
 
 }  // namespace
 
-int FreeLoopbackPort() {
-  int fd = socket(AF_INET, SOCK_STREAM, 0);
-  sockaddr_in addr{};
-  addr.sin_family = AF_INET;
-  addr.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
-  bind(fd, reinterpret_cast<sockaddr*>(&addr), sizeof addr);
-  socklen_t len = sizeof addr;
-  getsockname(fd, reinterpret_cast<sockaddr*>(&addr), &len);
-  close(fd);
-  return ntohs(addr.sin_port);
-}
-
 bool ShippedNginxServerConf(const std::string& path,
                             const std::map<std::string, std::string>& hosts, int listen_port,
                             double timeout_scale, std::string* conf, std::string* error) {
-  const std::string text = ReadAll(path);
+  const std::string text = ReadFileText(path);
   if (text.empty()) {
     *error = "cannot read " + path;
     return false;
@@ -171,17 +152,17 @@ bool NginxProcess::Start(const std::string& dir, const std::string& server_conf,
     int status = 0;
     if (waitpid(pid_, &status, WNOHANG) == pid_) {
       pid_ = -1;
-      *error = "nginx exited: " + ReadAll(out_path) + ReadAll(log_);
+      *error = "nginx exited: " + ReadFileText(out_path) + ReadFileText(log_);
       return false;
     }
     if (Accepts(listen_port)) return true;
     std::this_thread::sleep_for(std::chrono::milliseconds(20));
   }
-  *error = "nginx did not listen within 30 s: " + ReadAll(log_);
+  *error = "nginx did not listen within 30 s: " + ReadFileText(log_);
   return false;
 }
 
-std::string NginxProcess::Log() const { return ReadAll(log_); }
+std::string NginxProcess::Log() const { return ReadFileText(log_); }
 
 bool LbDeployment::Start(const std::string& dir,
                          const std::array<std::vector<std::string>, 3>& args, double timeout_scale,

@@ -17,9 +17,6 @@ namespace bdx::testing {
 
 inline constexpr char kNginxPath[] = "/usr/sbin/nginx";
 
-// A loopback TCP port that was free a moment ago.
-int FreeLoopbackPort();
-
 // deploy/nginx-grpc.conf's text with every "HOST:50051" of `hosts` replaced by its value (a
 // loopback HOST:PORT) and its listener moved to 127.0.0.1:`listen_port`. Every "<name>_timeout
 // <N>s" is multiplied by `timeout_scale` (in ms), so a test can check the timing of idle

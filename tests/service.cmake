@@ -22,48 +22,40 @@ target_compile_options(bdx_service_reflection_proto PRIVATE -w)
 target_include_directories(bdx_service_reflection_proto PUBLIC "${CMAKE_CURRENT_BINARY_DIR}/gen")
 target_link_libraries(bdx_service_reflection_proto PUBLIC protobuf::libprotobuf gRPC::grpc++)
 
-bdx_add_test(service_integration_test
+# A test that drives real diagd/diagctl processes: BDX_DIAGD_PATH and BDX_DIAGCTL_PATH name
+# them (and BDX_DEPLOY_DIR the deploy folder), and they are built first.
+function(bdx_add_process_test name)
+  cmake_parse_arguments(T "" "" "SOURCES;LIBS;LABELS" ${ARGN})
+  bdx_add_test(${name} SOURCES ${T_SOURCES} LIBS bdx_service_test_support bdx_proto ${T_LIBS}
+               LABELS ${T_LABELS})
+  if(TARGET ${name})
+    target_compile_definitions(${name} PRIVATE
+      BDX_DIAGD_PATH="$<TARGET_FILE:diagd>" BDX_DIAGCTL_PATH="$<TARGET_FILE:diagctl>"
+      BDX_DEPLOY_DIR="${CMAKE_SOURCE_DIR}/deploy")
+    add_dependencies(${name} diagd diagctl)
+  endif()
+endfunction()
+
+bdx_add_process_test(service_integration_test
   SOURCES service_integration_test.cc
-  LIBS bdx_service_test_support bdx_service_reflection_proto bdx_proto
+  LIBS bdx_service_reflection_proto
   LABELS integration)
-if(TARGET service_integration_test)
-  target_compile_definitions(service_integration_test PRIVATE
-    BDX_DIAGD_PATH="$<TARGET_FILE:diagd>" BDX_DIAGCTL_PATH="$<TARGET_FILE:diagctl>")
-  add_dependencies(service_integration_test diagd diagctl)
-endif()
 
 # The database's lifecycle (activate, delete, checksums, read-only replicas, disk full).
-bdx_add_test(lifecycle_integration_test
+bdx_add_process_test(lifecycle_integration_test
   SOURCES lifecycle_integration_test.cc
-  LIBS bdx_service_test_support bdx_proto SQLite::SQLite3
+  LIBS SQLite::SQLite3
   LABELS integration)
-if(TARGET lifecycle_integration_test)
-  target_compile_definitions(lifecycle_integration_test PRIVATE
-    BDX_DIAGD_PATH="$<TARGET_FILE:diagd>" BDX_DIAGCTL_PATH="$<TARGET_FILE:diagctl>")
-  add_dependencies(lifecycle_integration_test diagd diagctl)
-endif()
 
 # Security and denial-of-service hardening, against a real diagd.
-bdx_add_test(hardening_integration_test
+bdx_add_process_test(hardening_integration_test
   SOURCES hardening_integration_test.cc
-  LIBS bdx_service_test_support bdx_proto
   LABELS integration)
-if(TARGET hardening_integration_test)
-  target_compile_definitions(hardening_integration_test PRIVATE
-    BDX_DIAGD_PATH="$<TARGET_FILE:diagd>" BDX_DIAGCTL_PATH="$<TARGET_FILE:diagctl>")
-  add_dependencies(hardening_integration_test diagd diagctl)
-endif()
 
 # The metrics operators alert on, scraped from a real diagd's --metrics-listen.
-bdx_add_test(metrics_integration_test
+bdx_add_process_test(metrics_integration_test
   SOURCES metrics_integration_test.cc
-  LIBS bdx_service_test_support bdx_proto
   LABELS integration)
-if(TARGET metrics_integration_test)
-  target_compile_definitions(metrics_integration_test PRIVATE BDX_DIAGD_PATH="$<TARGET_FILE:diagd>"
-    BDX_DEPLOY_DIR="${CMAKE_SOURCE_DIR}/deploy")
-  add_dependencies(metrics_integration_test diagd)
-endif()
 
 # ---- Python grpcio client -------------------------------------------------------------------
 add_executable(service_make_test_db service_make_test_db.cc)

@@ -485,50 +485,13 @@ TEST_F(ServiceTest, DiagctlBenchCountsMalformedWindowsSeparatelyFromGoodOnes) {
 
 // ---- separate servers: first start from the default database, shutdown under load --------
 
-// A loopback port that was free a moment ago (the metrics exposer reports no bound port).
-int FreePort() {
-  int fd = socket(AF_INET, SOCK_STREAM, 0);
-  sockaddr_in addr{};
-  addr.sin_family = AF_INET;
-  addr.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
-  addr.sin_port = 0;
-  bind(fd, reinterpret_cast<sockaddr*>(&addr), sizeof addr);
-  socklen_t len = sizeof addr;
-  getsockname(fd, reinterpret_cast<sockaddr*>(&addr), &len);
-  close(fd);
-  return ntohs(addr.sin_port);
-}
-
-// GET http://127.0.0.1:port/path, whole response ("" on failure).
-std::string HttpGet(int port, const std::string& path) {
-  int fd = socket(AF_INET, SOCK_STREAM, 0);
-  sockaddr_in addr{};
-  addr.sin_family = AF_INET;
-  addr.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
-  addr.sin_port = htons(static_cast<uint16_t>(port));
-  if (connect(fd, reinterpret_cast<sockaddr*>(&addr), sizeof addr) != 0) {
-    close(fd);
-    return "";
-  }
-  const std::string req = "GET " + path + " HTTP/1.0\r\nHost: 127.0.0.1\r\n\r\n";
-  if (write(fd, req.data(), req.size()) != static_cast<ssize_t>(req.size())) {
-    close(fd);
-    return "";
-  }
-  std::string out;
-  char buf[4096];
-  for (ssize_t n; (n = read(fd, buf, sizeof buf)) > 0;) out.append(buf, n);
-  close(fd);
-  return out;
-}
-
 TEST(ServiceStartup, MissingDbIsCreatedFromTheDefaultDatabaseAndServesWithMetrics) {
   TempDir dir;
   const std::string default_db = dir.File("default.db");
   Status made = MakeTestDatabase(default_db, "default-build");
   ASSERT_TRUE(made.ok()) << made.ToString();
   const std::string db = dir.File("var/sub/new.db");
-  const int metrics_port = FreePort();
+  const int metrics_port = FreeLoopbackPort();
   DiagdProcess diagd;
   std::string error;
   ASSERT_TRUE(diagd.Start(BDX_DIAGD_PATH,

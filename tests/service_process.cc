@@ -1,8 +1,11 @@
 #include "tests/service_process.h"
 
+#include <arpa/inet.h>
 #include <fcntl.h>
+#include <netinet/in.h>
 #include <signal.h>
 #include <stdlib.h>
+#include <sys/socket.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -18,13 +21,6 @@ extern char** environ;
 
 namespace bdx::testing {
 namespace {
-
-std::string ReadAll(const std::string& path) {
-  std::ifstream in(path);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
 
 // fork + exec with stdout/stderr redirected; returns the child's pid (-1 on failure).
 pid_t Spawn(const std::string& binary, const std::vector<std::string>& args,
@@ -119,7 +115,7 @@ int DiagdProcess::SignalAndWait(int signal) {
   return -1;
 }
 
-std::string DiagdProcess::Log() const { return ReadAll(log_path_); }
+std::string DiagdProcess::Log() const { return ReadFileText(log_path_); }
 
 std::shared_ptr<grpc::Channel> DiagdProcess::Connect(double timeout_s) const {
   auto channel = grpc::CreateChannel(address(), grpc::InsecureChannelCredentials());
@@ -176,9 +172,49 @@ CommandResult RunCommand(const std::string& binary, const std::vector<std::strin
   int status = 0;
   waitpid(pid, &status, 0);
   if (WIFEXITED(status)) r.exit_code = WEXITSTATUS(status);
-  r.out = ReadAll(out);
-  r.err = ReadAll(err);
+  r.out = ReadFileText(out);
+  r.err = ReadFileText(err);
   return r;
+}
+
+std::string ReadFileText(const std::string& path) {
+  std::ifstream in(path);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+int FreeLoopbackPort() {
+  int fd = socket(AF_INET, SOCK_STREAM, 0);
+  sockaddr_in addr{};
+  addr.sin_family = AF_INET;
+  addr.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+  addr.sin_port = 0;
+  bind(fd, reinterpret_cast<sockaddr*>(&addr), sizeof addr);
+  socklen_t len = sizeof addr;
+  getsockname(fd, reinterpret_cast<sockaddr*>(&addr), &len);
+  close(fd);
+  return ntohs(addr.sin_port);
+}
+
+std::string HttpGet(int port, const std::string& path) {
+  int fd = socket(AF_INET, SOCK_STREAM, 0);
+  sockaddr_in addr{};
+  addr.sin_family = AF_INET;
+  addr.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+  addr.sin_port = htons(static_cast<uint16_t>(port));
+  if (connect(fd, reinterpret_cast<sockaddr*>(&addr), sizeof addr) != 0) {
+    close(fd);
+    return "";
+  }
+  const std::string req = "GET " + path + " HTTP/1.0\r\nHost: 127.0.0.1\r\n\r\n";
+  std::string out;
+  if (write(fd, req.data(), req.size()) == static_cast<ssize_t>(req.size())) {
+    char buf[4096];
+    for (ssize_t n; (n = read(fd, buf, sizeof buf)) > 0;) out.append(buf, n);
+  }
+  close(fd);
+  return out;
 }
 
 }  // namespace bdx::testing

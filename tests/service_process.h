@@ -55,6 +55,13 @@ class DiagdProcess {
   std::string log_path_;
 };
 
+// A loopback TCP port that was free a moment ago (for servers that report no bound port).
+int FreeLoopbackPort();
+// GET http://127.0.0.1:`port``path` over HTTP/1.0: the whole response ("" on failure).
+std::string HttpGet(int port, const std::string& path);
+// The whole content of a text file ("" when it cannot be read).
+std::string ReadFileText(const std::string& path);
+
 // now + `s` seconds (negative: already past), for ClientContext::set_deadline.
 std::chrono::system_clock::time_point DeadlineIn(double s);
 
