@@ -14,6 +14,7 @@ build_pkgs=(
   libgtest-dev libgmock-dev libbenchmark-dev
   zlib1g-dev libmatio-dev libsndfile1-dev libsoxr-dev libnlopt-cxx-dev prometheus-cpp-dev
   python3 python3-grpcio python3-protobuf python3-numpy python3-yaml openssl docker-compose nginx-light
+  prometheus
   clang-14 libclang-rt-14-dev
 )
 runtime_pkgs=(
