@@ -246,7 +246,7 @@ int RunDb(const ClientOptions& options, const Args& args, std::ostream& out, std
     (args.empty() ? err : out) << CommandUsage(kGroup);
     return args.empty() ? kExitUsage : kExitOk;
   }
-  const std::string sub = args[0];
+  const std::string& sub = args[0];
   const Args rest(args.begin() + 1, args.end());
   if (sub == "regenerate") return RunDbRegenerate(options, rest, out, err);
   if (sub == "activate" || sub == "delete")

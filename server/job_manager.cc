@@ -179,7 +179,7 @@ Status JobManager::Describe(int64_t id, pb::Job* job) {
   return Status::Ok();
 }
 
-void JobManager::Launch(std::shared_ptr<Live> live) {
+void JobManager::Launch(const std::shared_ptr<Live>& live) {
   live_[live->record.id] = live;
   threads_.emplace_back([this, live] { Run(live); });
 }
@@ -251,7 +251,7 @@ Status JobManager::Recover() {
   return Status::Ok();
 }
 
-void JobManager::Run(std::shared_ptr<Live> live) {
+void JobManager::Run(const std::shared_ptr<Live>& live) {
   const int64_t id = live->record.id;
   {
     std::lock_guard<std::mutex> lock(mu_);

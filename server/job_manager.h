@@ -81,8 +81,8 @@ class JobManager {
 
   Status ParseId(const std::string& id, int64_t* out) const;
   Status Describe(int64_t id, bearingdx::v1::Job* job);  // mu_ held
-  void Launch(std::shared_ptr<Live> live);               // mu_ held
-  void Run(std::shared_ptr<Live> live);
+  void Launch(const std::shared_ptr<Live>& live);        // mu_ held
+  void Run(const std::shared_ptr<Live>& live);
   // Writes the job's state (mu_ held); the write's status (also logged when it fails).
   Status Persist(Live* live);
   // Records a job's end; when the write fails (a full disk) and its build did not complete,
