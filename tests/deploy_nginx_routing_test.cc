@@ -31,22 +31,6 @@ constexpr const char* kAdminMethods[] = {"StartRegeneration", "GetJob",    "List
                                          "WatchJob",          "CancelJob", "ActivateDatabase",
                                          "DeleteDatabase"};
 
-// 1 healthy + 2 locations × 1 width at 1797 rpm, 0.2-s records: a few seconds of simulation.
-pb::StartRegenerationRequest TinyRegeneration(const std::string& version) {
-  pb::StartRegenerationRequest r;
-  r.set_bearing("6205-2RS");
-  r.mutable_widths()->set_start_mm(0.1);
-  r.mutable_widths()->set_stop_mm(0.1);
-  r.mutable_widths()->set_step_mm(0.1);
-  r.add_shaft_speed_rpm(1797);
-  r.add_locations(pb::LOCATION_INNER_RACE);
-  r.add_locations(pb::LOCATION_OUTER_RACE);
-  r.set_healthy_rows(1);
-  r.set_duration_s(0.2);
-  r.set_version(version);
-  return r;
-}
-
 int AdminCalls(const DiagdProcess& d) {
   int n = 0;
   for (const char* m : kAdminMethods) n += LoggedCalls(d, m);
@@ -118,7 +102,7 @@ TEST(DeployNginxRouting, AdminCallsReachTheWriterOnlyAndAreNeverReplayed) {
   Clients through(lb.address());
 
   pb::Job job;
-  grpc::Status s = through.Start(TinyRegeneration("regen-routing"), &job);
+  grpc::Status s = through.Start(TinyRegenerationRequest("regen-routing", 0.1), &job);
   ASSERT_TRUE(s.ok()) << s.error_code() << " " << s.error_message() << "\n" << lb.nginx.Log();
   for (int i = 0; i < 6; ++i) {
     pb::ListJobsResponse jobs;
@@ -145,7 +129,7 @@ TEST(DeployNginxRouting, AdminCallsReachTheWriterOnlyAndAreNeverReplayed) {
   // The writer dies: an admin call through nginx fails UNAVAILABLE instead of landing on a
   // replica (which would start a second writer of the file); Diagnosis carries on.
   ASSERT_TRUE(WIFSIGNALED(lb.diagd[0].SignalAndWait(SIGKILL)));
-  s = through.Start(TinyRegeneration("regen-after-writer"), &job);
+  s = through.Start(TinyRegenerationRequest("regen-after-writer", 0.1), &job);
   EXPECT_EQ(s.error_code(), StatusCode::UNAVAILABLE) << s.error_message();
   EXPECT_NE(s.error_message().find("writer"), std::string::npos) << s.error_message();
   s = through.List(&jobs);
@@ -185,7 +169,7 @@ TEST(DeployNginxRouting, ReplicasServeTheBuildTheWriterActivates) {
   EXPECT_EQ(resp.database_version(), "test-build-1");
 
   pb::Job job;
-  grpc::Status s = through.Start(TinyRegeneration("regen-2"), &job);
+  grpc::Status s = through.Start(TinyRegenerationRequest("regen-2", 0.1), &job);
   ASSERT_TRUE(s.ok()) << s.error_code() << " " << s.error_message();
   job = through.WaitForEnd(job.id(), 300);
   ASSERT_EQ(job.state(), pb::JOB_STATE_SUCCEEDED) << job.error_message();
@@ -247,7 +231,7 @@ TEST(DeployReplicas, ReplicaOnAReadOnlyMountLoadsTheWritersNewBuild) {
   EXPECT_EQ(replica.Log().find("immutable"), std::string::npos) << replica.Log();
   Clients to_writer(writer.address()), to_replica(replica.address());
   pb::Job job;
-  grpc::Status s = to_writer.Start(TinyRegeneration("regen-ro-mount"), &job);
+  grpc::Status s = to_writer.Start(TinyRegenerationRequest("regen-ro-mount", 0.1), &job);
   ASSERT_TRUE(s.ok()) << s.error_message();
   job = to_writer.WaitForEnd(job.id(), 300);
   ASSERT_EQ(job.state(), pb::JOB_STATE_SUCCEEDED) << job.error_message();

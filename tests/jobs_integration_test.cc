@@ -27,23 +27,6 @@ namespace {
 namespace pb = bearingdx::v1;
 using grpc::StatusCode;
 
-// A tiny grid: `widths` × `locations` + healthy rows at 1797 rpm, 0.2 s records.
-pb::StartRegenerationRequest TinyRequest(const std::string& version, double stop_mm = 0.2,
-                                         int healthy_rows = 1) {
-  pb::StartRegenerationRequest r;
-  r.set_bearing("6205-2RS");
-  r.mutable_widths()->set_start_mm(0.1);
-  r.mutable_widths()->set_stop_mm(stop_mm);
-  r.mutable_widths()->set_step_mm(0.1);
-  r.add_shaft_speed_rpm(1797);
-  r.add_locations(pb::LOCATION_INNER_RACE);
-  r.add_locations(pb::LOCATION_OUTER_RACE);
-  r.set_healthy_rows(healthy_rows);
-  r.set_duration_s(0.2);
-  r.set_version(version);
-  return r;
-}
-
 // A 0.5 s window of the synthetic inner-race model at 12 kHz.
 pb::DiagnoseRequest Window() { return SyntheticWindowRequest(Location::kInnerRace, 0.3, 0.5, 7); }
 
@@ -141,7 +124,7 @@ TEST_F(JobsTest, JobRunsToCompletionActivatesItsBuildAndDiagnoseUsesIt) {
   StartDiagd();
   ASSERT_EQ(ActiveVersion(), "test-build-1");
   pb::Job job;
-  grpc::Status s = StartJob(TinyRequest("regen-1"), &job);
+  grpc::Status s = StartJob(TinyRegenerationRequest("regen-1"), &job);
   ASSERT_TRUE(s.ok()) << s.error_message();
   EXPECT_FALSE(job.id().empty());
   EXPECT_EQ(job.rows_total(), 5);  // 1 healthy + 2 locations × 2 widths
@@ -194,24 +177,24 @@ TEST_F(JobsTest, JobRunsToCompletionActivatesItsBuildAndDiagnoseUsesIt) {
 
 TEST_F(JobsTest, BadRequestsNameTheFieldAndUnknownBearingIsNotFound) {
   StartDiagd();
-  pb::StartRegenerationRequest r = TinyRequest("bad");
+  pb::StartRegenerationRequest r = TinyRegenerationRequest("bad");
   r.mutable_widths()->set_step_mm(0);
   pb::Job job;
   grpc::Status s = StartJob(r, &job);
   EXPECT_EQ(s.error_code(), StatusCode::INVALID_ARGUMENT);
   EXPECT_NE(s.error_message().find("step_mm"), std::string::npos) << s.error_message();
-  r = TinyRequest("bad");
+  r = TinyRegenerationRequest("bad");
   r.clear_shaft_speed_rpm();
   s = StartJob(r, &job);
   EXPECT_EQ(s.error_code(), StatusCode::INVALID_ARGUMENT);
   EXPECT_NE(s.error_message().find("shaft_speeds_rpm"), std::string::npos) << s.error_message();
-  r = TinyRequest("bad");
+  r = TinyRegenerationRequest("bad");
   r.set_bearing("9999-ZZ");
   EXPECT_EQ(StartJob(r, &job).error_code(), StatusCode::NOT_FOUND);
-  r = TinyRequest("bad");
+  r = TinyRegenerationRequest("bad");
   r.set_calibration_json("[1,2]");
   EXPECT_EQ(StartJob(r, &job).error_code(), StatusCode::INVALID_ARGUMENT);
-  r = TinyRequest("bad");
+  r = TinyRegenerationRequest("bad");
   r.set_calibration_json(R"({"simulator":{"rayleigh_gamma":1}})");
   s = StartJob(r, &job);
   EXPECT_EQ(s.error_code(), StatusCode::INVALID_ARGUMENT);
@@ -227,10 +210,10 @@ TEST_F(JobsTest, CancelStopsTheJobAndThePreviousBuildStaysActive) {
   StartDiagd({"--max-jobs", "1", "--job-batch-rows", "1"});
   pb::Job job;
   // 1 healthy + 2 × 20 widths: far longer than the test waits.
-  ASSERT_TRUE(StartJob(TinyRequest("long-1", 2.0), &job).ok());
+  ASSERT_TRUE(StartJob(TinyRegenerationRequest("long-1", 2.0), &job).ok());
   // A second job beyond --max-jobs is refused while the first runs.
   pb::Job second;
-  grpc::Status s = StartJob(TinyRequest("long-2"), &second);
+  grpc::Status s = StartJob(TinyRegenerationRequest("long-2"), &second);
   EXPECT_EQ(s.error_code(), StatusCode::RESOURCE_EXHAUSTED) << s.error_message();
   EXPECT_NE(s.error_message().find("--max-jobs"), std::string::npos) << s.error_message();
 
@@ -255,7 +238,7 @@ TEST_F(JobsTest, CancelStopsTheJobAndThePreviousBuildStaysActive) {
   EXPECT_EQ(info.state, BuildState::kCancelled);
   EXPECT_FALSE(info.active);
   // A new job may start now.
-  EXPECT_TRUE(StartJob(TinyRequest("after-cancel", 0.1, 0), &second).ok());
+  EXPECT_TRUE(StartJob(TinyRegenerationRequest("after-cancel", 0.1, 0), &second).ok());
   EXPECT_EQ(Watch(second.id()).back().state(), pb::JOB_STATE_SUCCEEDED);
 }
 
@@ -263,7 +246,7 @@ TEST_F(JobsTest, SigkillMidJobLeavesThePreviousBuildActiveAndTheJobResumesOnRest
   StartDiagd({"--job-batch-rows", "1"});
   pb::Job job;
   // 2 healthy + 2 locations × 4 widths = 10 rows.
-  ASSERT_TRUE(StartJob(TinyRequest("resumed-1", 0.4, 2), &job).ok());
+  ASSERT_TRUE(StartJob(TinyRegenerationRequest("resumed-1", 0.4, 2), &job).ok());
   ASSERT_EQ(job.rows_total(), 10);
   int64_t done = 0;
   for (int i = 0; i < 1200 && (done = Get(job.id()).rows_done()) < 2; ++i) {
@@ -312,7 +295,7 @@ TEST_F(JobsTest, SigkillMidJobLeavesThePreviousBuildActiveAndTheJobResumesOnRest
 
 TEST_F(JobsTest, ACalibratedRegenerationStoresItsCalibrationWithTheBuild) {
   StartDiagd();
-  pb::StartRegenerationRequest r = TinyRequest("calibrated-1", 0.1, 0);
+  pb::StartRegenerationRequest r = TinyRegenerationRequest("calibrated-1", 0.1, 0);
   const std::string calibration =
       R"({"kind":"bdx_calibration/1","fitted_on":"healthy recording",)"
       R"("simulator":{"rayleigh_alpha_1_s":64,"rayleigh_beta_s":7.6e-07,)"
@@ -336,7 +319,7 @@ TEST_F(JobsTest, ACalibratedRegenerationStoresItsCalibrationWithTheBuild) {
 TEST_F(JobsTest, SigtermMidJobLeavesItResumableAndRestartFinishesIt) {
   StartDiagd({"--job-batch-rows", "1"});
   pb::Job job;
-  ASSERT_TRUE(StartJob(TinyRequest("interrupted-1", 0.4, 2), &job).ok());
+  ASSERT_TRUE(StartJob(TinyRegenerationRequest("interrupted-1", 0.4, 2), &job).ok());
   for (int i = 0; i < 1200 && Get(job.id()).rows_done() < 1; ++i) {
     std::this_thread::sleep_for(std::chrono::milliseconds(25));
   }
@@ -363,7 +346,7 @@ TEST_F(JobsTest, SigtermMidJobLeavesItResumableAndRestartFinishesIt) {
 TEST_F(JobsTest, HotSwapUnderConcurrentDiagnoseLoadFailsNoRequest) {
   StartDiagd();
   pb::Job job;
-  ASSERT_TRUE(StartJob(TinyRequest("swapped-1"), &job).ok());
+  ASSERT_TRUE(StartJob(TinyRegenerationRequest("swapped-1"), &job).ok());
   std::atomic<bool> stop{false};
   std::atomic<int> failures{0}, answered{0};
   std::mutex mu;

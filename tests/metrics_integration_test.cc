@@ -26,6 +26,7 @@
 
 #include "bearingdx/v1/database_admin.grpc.pb.h"
 #include "bearingdx/v1/diagnosis.grpc.pb.h"
+#include "client/recording_diagnosis.h"
 #include "tests/service_process.h"
 #include "tests/service_test_db.h"
 
@@ -78,21 +79,6 @@ std::set<std::string> AlertRuleMetrics() {
   return names;
 }
 
-const char* LocationLabel(pb::Location l) {
-  switch (l) {
-    case pb::LOCATION_NONE:
-      return "none";
-    case pb::LOCATION_INNER_RACE:
-      return "inner";
-    case pb::LOCATION_OUTER_RACE:
-      return "outer";
-    case pb::LOCATION_BALL:
-      return "ball";
-    default:
-      return "?";
-  }
-}
-
 struct Server {
   TempDir dir;
   DiagdProcess diagd;
@@ -143,7 +129,7 @@ TEST(MetricsAlerting, AnswersByBearingLocationAndRangeCodeAndTheServersCapacity)
         &ctx, SyntheticWindowRequest(windows[i].first, windows[i].second, 0.5, i + 1), &resp);
     ASSERT_TRUE(st.ok()) << st.error_message();
     ++expected["bearingdx_diagnoses_total{bearing=\"6205-2RS\",location=\"" +
-               std::string(LocationLabel(resp.location())) + "\",range_code=\"" +
+               LocationName(resp.location()) + "\",range_code=\"" +
                std::to_string(resp.range_code()) + "\"}"];
   }
   // A rejected window is no answer.
@@ -242,17 +228,7 @@ TEST(MetricsAlerting, RegenerationJobStateProgressAndAdminLatency) {
   }
   auto admin = pb::DatabaseAdmin::NewStub(s.channel);
   // 1 healthy + 2 locations × 20 widths = 41 rows: far longer than the test watches.
-  pb::StartRegenerationRequest r;
-  r.set_bearing("6205-2RS");
-  r.mutable_widths()->set_start_mm(0.1);
-  r.mutable_widths()->set_stop_mm(2.0);
-  r.mutable_widths()->set_step_mm(0.1);
-  r.add_shaft_speed_rpm(1797);
-  r.add_locations(pb::LOCATION_INNER_RACE);
-  r.add_locations(pb::LOCATION_OUTER_RACE);
-  r.set_healthy_rows(1);
-  r.set_duration_s(0.2);
-  r.set_version("metrics-regen");
+  const pb::StartRegenerationRequest r = TinyRegenerationRequest("metrics-regen", 2.0);
   pb::Job job;
   {
     grpc::ClientContext ctx;

@@ -55,6 +55,7 @@ bdx_add_process_test(hardening_integration_test
 # The metrics operators alert on, scraped from a real diagd's --metrics-listen.
 bdx_add_process_test(metrics_integration_test
   SOURCES metrics_integration_test.cc
+  LIBS bdx_client
   LABELS integration)
 
 # ---- Python grpcio client -------------------------------------------------------------------

@@ -217,4 +217,20 @@ std::string HttpGet(int port, const std::string& path) {
   return out;
 }
 
+bearingdx::v1::StartRegenerationRequest TinyRegenerationRequest(const std::string& version,
+                                                                double stop_mm, int healthy_rows) {
+  bearingdx::v1::StartRegenerationRequest r;
+  r.set_bearing("6205-2RS");
+  r.mutable_widths()->set_start_mm(0.1);
+  r.mutable_widths()->set_stop_mm(stop_mm);
+  r.mutable_widths()->set_step_mm(0.1);
+  r.add_shaft_speed_rpm(1797);
+  r.add_locations(bearingdx::v1::LOCATION_INNER_RACE);
+  r.add_locations(bearingdx::v1::LOCATION_OUTER_RACE);
+  r.set_healthy_rows(healthy_rows);
+  r.set_duration_s(0.2);
+  r.set_version(version);
+  return r;
+}
+
 }  // namespace bdx::testing

@@ -12,6 +12,7 @@
 #include <string>
 #include <vector>
 
+#include "bearingdx/v1/database_admin.pb.h"
 #include "bearingdx/v1/diagnosis.pb.h"
 #include "engine/core/location.h"
 
@@ -69,6 +70,12 @@ std::chrono::system_clock::time_point DeadlineIn(double s);
 // 6205-2RS at 1797 rpm, 12 kHz, with one defect of `width_mm` at `location` (kNone: healthy).
 bearingdx::v1::DiagnoseRequest SyntheticWindowRequest(Location location, double width_mm,
                                                       double duration_s, uint64_t seed = 1);
+
+// A small regeneration for job tests: inner and outer widths 0.1 mm to `stop_mm` in 0.1-mm
+// steps plus `healthy_rows` healthy rows, at 1797 rpm, 0.2-s records.
+bearingdx::v1::StartRegenerationRequest TinyRegenerationRequest(const std::string& version,
+                                                                double stop_mm = 0.2,
+                                                                int healthy_rows = 1);
 
 // A request carrying `samples` at 12 kHz, 1797 rpm.
 bearingdx::v1::DiagnoseRequest RequestForSamples(const std::vector<double>& samples);
