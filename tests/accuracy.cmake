@@ -4,7 +4,7 @@
 if(TARGET bdx_io AND TARGET bdx_db AND TARGET bdx_dsp)
   get_filename_component(bdx_acc_repo_root "${CMAKE_CURRENT_LIST_DIR}/.." ABSOLUTE)
   bdx_add_test(accuracy_cwru_test
-    SOURCES ${CMAKE_CURRENT_LIST_DIR}/accuracy_cwru_test.cc
+    SOURCES ${CMAKE_CURRENT_LIST_DIR}/accuracy_cwru_test.cc ${CMAKE_CURRENT_LIST_DIR}/cwru_features.cc
             ${bdx_acc_repo_root}/client/evaluation.cc
             ${bdx_acc_repo_root}/client/json_writer.cc
             ${bdx_acc_repo_root}/client/windowing.cc
@@ -13,6 +13,18 @@ if(TARGET bdx_io AND TARGET bdx_db AND TARGET bdx_dsp)
   if(TARGET accuracy_cwru_test)
     target_compile_definitions(accuracy_cwru_test PRIVATE BDX_SOURCE_DIR="${bdx_acc_repo_root}")
   endif()
+endif()
+
+# Every answer of the shipped database on the development recordings, against the recorded
+# ones (tests/data/default_db_answers.tsv): refactorings must not change them.
+if(TARGET bdx_io AND TARGET bdx_db AND TARGET bdx_dsp)
+  bdx_add_test(answers_unchanged_test
+    SOURCES ${CMAKE_CURRENT_LIST_DIR}/answers_unchanged_test.cc
+            ${CMAKE_CURRENT_LIST_DIR}/cwru_features.cc
+            ${bdx_acc_repo_root}/client/windowing.cc
+    LIBS bdx_db bdx_dsp bdx_io
+    LABELS realdata)
+  target_compile_definitions(answers_unchanged_test PRIVATE BDX_SOURCE_DIR="${bdx_acc_repo_root}")
 endif()
 
 # Sizing on held-out simulated windows against the shipped database (label accuracy): the

@@ -29,15 +29,13 @@
 #include <vector>
 
 #include "client/evaluation.h"
-#include "client/windowing.h"
-#include "engine/core/bearing.h"
 #include "engine/db/build.h"
 #include "engine/db/database.h"
 #include "engine/db/matcher.h"
 #include "engine/dsp/features.h"
 #include "engine/io/manifest.h"
-#include "engine/io/signal_file.h"
 #include "tests/cwru_data.h"
+#include "tests/cwru_features.h"
 
 #ifndef BDX_SOURCE_DIR
 #error "BDX_SOURCE_DIR must name the repository root"
@@ -48,19 +46,8 @@ namespace {
 
 namespace fs = std::filesystem;
 
-constexpr double kWindowS = 1.0;
-
-// Features of one window, extracted once and matched in both modes.
-struct WindowFeatures {
-  Features features;
-  double rpm = 0;
-};
-
-struct FileFeatures {
-  ManifestEntry entry;
-  std::vector<WindowFeatures> windows;
-  int64_t failed = 0;
-};
+using testing::FileFeatures;
+using testing::WindowFeatures;
 
 const char* ClassName(Location l) {
   switch (l) {
@@ -75,39 +62,6 @@ const char* ClassName(Location l) {
     default:
       return "?";
   }
-}
-
-// Runs every manifest file through the feature chain once (the slow part).
-std::vector<FileFeatures> ExtractAll(const std::vector<ManifestEntry>& manifest) {
-  BearingGeometry bearing;
-  EXPECT_TRUE(FindBearing("6205-2RS", &bearing).ok());
-  FeatureExtractor fx;
-  std::vector<FileFeatures> out;
-  for (const ManifestEntry& e : manifest) {
-    FileFeatures ff;
-    ff.entry = e;
-    ReadOptions ro;
-    ro.sample_rate_hz = e.sample_rate_hz;  // .mat files carry no rate: the manifest's
-    Recording rec;
-    const Status s = ReadSignalFile(testing::CwruFile(e.file), ro, &rec);
-    EXPECT_TRUE(s.ok()) << s.ToString();
-    if (!s.ok()) continue;
-    const double rpm = rec.shaft_speed_rpm > 0 ? rec.shaft_speed_rpm : e.rpm;
-    for (const WindowSpan& w : CutWindows(rec.samples_g.size(), rec.sample_rate_hz, kWindowS)) {
-      WindowFeatures wf;
-      wf.rpm = rpm;
-      const Status st = fx.Extract(rec.samples_g.data() + w.start, w.length, rec.sample_rate_hz,
-                                   rpm, bearing, &wf.features);
-      EXPECT_TRUE(st.ok()) << e.file << ": " << st.ToString();
-      if (st.ok()) {
-        ff.windows.push_back(wf);
-      } else {
-        ++ff.failed;
-      }
-    }
-    out.push_back(std::move(ff));
-  }
-  return out;
 }
 
 // Evaluates one mode; `load_hp` < 0 takes every file, else only files at that load.
@@ -228,7 +182,7 @@ class AccuracyCwru : public ::testing::Test {
     std::vector<ManifestEntry> manifest;
     const Status ms = ReadManifest(testing::CwruFile("MANIFEST.tsv"), &manifest);
     ASSERT_TRUE(ms.ok()) << ms.ToString();
-    files_ = new std::vector<FileFeatures>(ExtractAll(manifest));
+    files_ = new std::vector<FileFeatures>(testing::ExtractAll(manifest));
   }
   static void TearDownTestSuite() {
     delete files_;

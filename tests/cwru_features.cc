@@ -1,0 +1,47 @@
+#include "tests/cwru_features.h"
+
+#include <gtest/gtest.h>
+
+#include <utility>
+
+#include "client/windowing.h"
+#include "engine/core/bearing.h"
+#include "engine/io/signal_file.h"
+#include "tests/cwru_data.h"
+
+namespace bdx::testing {
+
+std::vector<FileFeatures> ExtractAll(const std::vector<ManifestEntry>& manifest) {
+  BearingGeometry bearing;
+  EXPECT_TRUE(FindBearing("6205-2RS", &bearing).ok());
+  FeatureExtractor fx;
+  std::vector<FileFeatures> out;
+  for (const ManifestEntry& e : manifest) {
+    FileFeatures ff;
+    ff.entry = e;
+    ReadOptions ro;
+    ro.sample_rate_hz = e.sample_rate_hz;  // .mat files carry no rate: the manifest's
+    Recording rec;
+    const Status s = ReadSignalFile(CwruFile(e.file), ro, &rec);
+    EXPECT_TRUE(s.ok()) << s.ToString();
+    if (!s.ok()) continue;
+    const double rpm = rec.shaft_speed_rpm > 0 ? rec.shaft_speed_rpm : e.rpm;
+    for (const WindowSpan& w :
+         CutWindows(rec.samples_g.size(), rec.sample_rate_hz, kCwruWindowS)) {
+      WindowFeatures wf;
+      wf.rpm = rpm;
+      const Status st = fx.Extract(rec.samples_g.data() + w.start, w.length, rec.sample_rate_hz,
+                                   rpm, bearing, &wf.features);
+      EXPECT_TRUE(st.ok()) << e.file << ": " << st.ToString();
+      if (st.ok()) {
+        ff.windows.push_back(wf);
+      } else {
+        ++ff.failed;
+      }
+    }
+    out.push_back(std::move(ff));
+  }
+  return out;
+}
+
+}  // namespace bdx::testing

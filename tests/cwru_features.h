@@ -1,0 +1,35 @@
+// The development recordings (tests/cwru_data.h) cut into 1-s windows and run through the
+// feature chain once: what the real-data tests of the shipped database match, in both modes.
+#ifndef BEARINGDX_TESTS_CWRU_FEATURES_H_
+#define BEARINGDX_TESTS_CWRU_FEATURES_H_
+
+#include <cstdint>
+#include <vector>
+
+#include "engine/dsp/features.h"
+#include "engine/io/manifest.h"
+
+namespace bdx::testing {
+
+// Non-overlapping window length of the real-data tests, s (the diagctl default).
+inline constexpr double kCwruWindowS = 1.0;
+
+// Features of one window, extracted once and matched in both modes.
+struct WindowFeatures {
+  Features features;
+  double rpm = 0;  // the file's speed (its RPM variable, else the manifest's), rpm
+};
+
+struct FileFeatures {
+  ManifestEntry entry;
+  std::vector<WindowFeatures> windows;
+  int64_t failed = 0;  // windows the chain refused
+};
+
+// Reads every file of `manifest` (from CwruDir()) and extracts the features of each window
+// for the 6205-2RS. A file or window that fails is reported with ADD_FAILURE and counted.
+std::vector<FileFeatures> ExtractAll(const std::vector<ManifestEntry>& manifest);
+
+}  // namespace bdx::testing
+
+#endif  // BEARINGDX_TESTS_CWRU_FEATURES_H_
