@@ -8,7 +8,7 @@ add_library(bdx_client
   recording_diagnosis.cc health_command.cc diagnose_command.cc db_command.cc
   evaluate_command.cc bench_command.cc jobs_command.cc regenerate_flags.cc fidelity.cc
   fidelity_command.cc)
-target_link_libraries(bdx_client PUBLIC bdx_command_line bdx_proto bdx_core bdx_io bdx_db bdx_dsp gRPC::grpc++)
+target_link_libraries(bdx_client PUBLIC bdx_command_line bdx_proto bdx_core bdx_io bdx_match bdx_dsp gRPC::grpc++)
 
 # Calibration JSON → simulator options and noise (diagd's regeneration, diagctl simulate).
 if(TARGET bdx_sim AND NOT TARGET bdx_calibration_json)

@@ -8,7 +8,7 @@
 #include "client/evaluation.h"
 #include "client/json_writer.h"
 #include "client/recording_diagnosis.h"
-#include "engine/db/range_table.h"
+#include "engine/core/range_table.h"
 #include "engine/io/manifest.h"
 
 namespace bdx {

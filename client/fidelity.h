@@ -10,7 +10,7 @@
 
 #include "engine/core/location.h"
 #include "engine/core/status.h"
-#include "engine/db/build.h"
+#include "engine/store/build.h"
 
 namespace bdx {
 

@@ -20,9 +20,9 @@ bdx_add_fuzzer(fuzz_diagnose
 bdx_add_fuzzer(fuzz_read_mat SOURCES fuzz_read_signal.cc LIBS bdx_io DEFINES BDX_FUZZ_READER=0)
 bdx_add_fuzzer(fuzz_read_csv SOURCES fuzz_read_signal.cc LIBS bdx_io DEFINES BDX_FUZZ_READER=1)
 bdx_add_fuzzer(fuzz_read_wav SOURCES fuzz_read_signal.cc LIBS bdx_io DEFINES BDX_FUZZ_READER=2)
-bdx_add_fuzzer(fuzz_database SOURCES fuzz_database.cc LIBS bdx_db bdx_dsp)
+bdx_add_fuzzer(fuzz_database SOURCES fuzz_database.cc LIBS bdx_match bdx_dsp)
 
 # The seed corpora generator (an ordinary program).
 add_executable(make_fuzz_seeds make_fuzz_seeds.cc)
-target_link_libraries(make_fuzz_seeds PRIVATE bdx_db PkgConfig::MATIO PkgConfig::SNDFILE
+target_link_libraries(make_fuzz_seeds PRIVATE bdx_match PkgConfig::MATIO PkgConfig::SNDFILE
                                                SQLite::SQLite3)

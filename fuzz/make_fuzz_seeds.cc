@@ -19,8 +19,8 @@
 #include <vector>
 
 #include "engine/core/bearing.h"
-#include "engine/db/database.h"
-#include "engine/db/migrations.h"
+#include "engine/store/database.h"
+#include "engine/store/migrations.h"
 
 namespace {
 

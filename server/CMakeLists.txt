@@ -5,8 +5,8 @@ add_library(bdx_server options.cc validation.cc database_registry.cc extractor_p
                        regeneration_request.cc job_manager.cc build_commands.cc)
 target_compile_definitions(bdx_server PRIVATE BDX_VERSION="${PROJECT_VERSION}")
 target_link_libraries(bdx_server
-  PUBLIC bdx_proto bdx_core bdx_db bdx_dsp gRPC::grpc++ spdlog::spdlog
-         prometheus-cpp::core prometheus-cpp::pull bdx_dbgen bdx_client bdx_calibration_json
+  PUBLIC bdx_proto bdx_core bdx_match bdx_dsp gRPC::grpc++ spdlog::spdlog
+         prometheus-cpp::core prometheus-cpp::pull bdx_build bdx_client bdx_calibration_json
   PRIVATE gRPC::grpc++_reflection)
 
 add_executable(diagd diagd_main.cc)

@@ -11,9 +11,9 @@
 
 #include "client/command_line.h"
 #include "client/regenerate_flags.h"
-#include "engine/db/build_generator.h"
-#include "engine/db/database_file.h"
-#include "engine/db/merge_shards.h"
+#include "engine/build/build_generator.h"
+#include "engine/store/database_file.h"
+#include "engine/build/merge_shards.h"
 #include "server/regeneration_request.h"
 
 namespace bdx {

@@ -9,7 +9,7 @@
 #include <filesystem>
 #include <fstream>
 
-#include "engine/db/build.h"
+#include "engine/store/build.h"
 
 namespace bdx {
 namespace {

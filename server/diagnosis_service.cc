@@ -9,8 +9,8 @@
 #include <sstream>
 #include <utility>
 
-#include "engine/db/build.h"
-#include "engine/db/matcher.h"
+#include "engine/store/build.h"
+#include "engine/match/matcher.h"
 #include "server/log_safe.h"
 
 namespace bdx {

@@ -1,4 +1,4 @@
-// diagd's regeneration jobs: each job runs the build generator (engine/db/build_generator.h)
+// diagd's regeneration jobs: each job runs the build generator (engine/build/build_generator.h)
 // into a new build on `workers` threads, persists its state and progress in the jobs table,
 // and when the build completes (RunBuild activates it in one transaction) tells the server to
 // swap its matcher. At most `max_jobs` jobs run at once.
@@ -24,8 +24,8 @@
 
 #include "bearingdx/v1/database_admin.pb.h"
 #include "engine/core/status.h"
-#include "engine/db/build_generator.h"
-#include "engine/db/database.h"
+#include "engine/build/build_generator.h"
+#include "engine/store/database.h"
 
 namespace bdx {
 

@@ -9,7 +9,7 @@
 #include "bearingdx/v1/database_admin.pb.h"
 #include "client/calibration_json.h"  // SimulatorOptionsFromCalibration
 #include "engine/core/status.h"
-#include "engine/db/build_generator.h"
+#include "engine/build/build_generator.h"
 #include "engine/sim/simulator_options.h"
 
 namespace bdx {

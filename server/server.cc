@@ -13,7 +13,7 @@
 #include <fstream>
 #include <sstream>
 
-#include "engine/db/build_generator.h"
+#include "engine/build/build_generator.h"
 #include "server/auth.h"
 #include "server/database_registry.h"
 #include "server/diagnosis_service.h"

@@ -1,14 +1,14 @@
 # Diagnosis accuracy on the real CWRU recordings (label realdata): the shipped default database
 # with the in-process feature chain and matcher. The aggregation is diagctl's own
 # (client/evaluation.cc and its two pure helpers), compiled in so that the test needs no gRPC.
-if(TARGET bdx_io AND TARGET bdx_db AND TARGET bdx_dsp)
+if(TARGET bdx_io AND TARGET bdx_match AND TARGET bdx_dsp)
   get_filename_component(bdx_acc_repo_root "${CMAKE_CURRENT_LIST_DIR}/.." ABSOLUTE)
   bdx_add_test(accuracy_cwru_test
     SOURCES ${CMAKE_CURRENT_LIST_DIR}/accuracy_cwru_test.cc ${CMAKE_CURRENT_LIST_DIR}/cwru_features.cc
             ${bdx_acc_repo_root}/client/evaluation.cc
             ${bdx_acc_repo_root}/client/json_writer.cc
             ${bdx_acc_repo_root}/client/windowing.cc
-    LIBS bdx_db bdx_dsp bdx_io
+    LIBS bdx_match bdx_dsp bdx_io
     LABELS realdata)
   if(TARGET accuracy_cwru_test)
     target_compile_definitions(accuracy_cwru_test PRIVATE BDX_SOURCE_DIR="${bdx_acc_repo_root}")
@@ -17,23 +17,23 @@ endif()
 
 # Every answer of the shipped database on the development recordings, against the recorded
 # ones (tests/data/default_db_answers.tsv): refactorings must not change them.
-if(TARGET bdx_io AND TARGET bdx_db AND TARGET bdx_dsp)
+if(TARGET bdx_io AND TARGET bdx_match AND TARGET bdx_dsp)
   bdx_add_test(answers_unchanged_test
     SOURCES ${CMAKE_CURRENT_LIST_DIR}/answers_unchanged_test.cc
             ${CMAKE_CURRENT_LIST_DIR}/cwru_features.cc
             ${bdx_acc_repo_root}/client/windowing.cc
-    LIBS bdx_db bdx_dsp bdx_io
+    LIBS bdx_match bdx_dsp bdx_io
     LABELS realdata)
   target_compile_definitions(answers_unchanged_test PRIVATE BDX_SOURCE_DIR="${bdx_acc_repo_root}")
 endif()
 
 # Sizing on held-out simulated windows against the shipped database (label accuracy): the
 # estimator checked where the model is exact (tests/sizing_simulated_test.cc).
-if(TARGET bdx_calibration_json AND TARGET bdx_db)
+if(TARGET bdx_calibration_json AND TARGET bdx_match)
   get_filename_component(bdx_size_repo_root "${CMAKE_CURRENT_LIST_DIR}/.." ABSOLUTE)
   bdx_add_test(sizing_simulated_test
     SOURCES ${CMAKE_CURRENT_LIST_DIR}/sizing_simulated_test.cc
-    LIBS bdx_calibration_json bdx_db bdx_sim bdx_dsp
+    LIBS bdx_calibration_json bdx_match bdx_sim bdx_dsp
     LABELS accuracy)
   if(TARGET sizing_simulated_test)
     target_compile_definitions(sizing_simulated_test PRIVATE BDX_SOURCE_DIR="${bdx_size_repo_root}")

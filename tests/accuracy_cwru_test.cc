@@ -1,5 +1,5 @@
 // Diagnosis accuracy of the shipped default database on the real CWRU recordings (DESIGN §4),
-// measured in-process: deploy/default.db (engine/db Build + Matcher) against every file of the
+// measured in-process: deploy/default.db (engine/store Build + engine/match Matcher) against every file of the
 // manifest, cut into 1-s non-overlapping windows, through the FeatureExtractor and the matcher
 // in both modes. Aggregation is client/evaluation.h, the same code as `diagctl evaluate`.
 //
@@ -29,9 +29,9 @@
 #include <vector>
 
 #include "client/evaluation.h"
-#include "engine/db/build.h"
-#include "engine/db/database.h"
-#include "engine/db/matcher.h"
+#include "engine/store/build.h"
+#include "engine/store/database.h"
+#include "engine/match/matcher.h"
 #include "engine/dsp/features.h"
 #include "engine/io/manifest.h"
 #include "tests/cwru_data.h"

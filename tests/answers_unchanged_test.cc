@@ -21,9 +21,9 @@
 #include <vector>
 
 #include "engine/core/location.h"
-#include "engine/db/build.h"
-#include "engine/db/database.h"
-#include "engine/db/matcher.h"
+#include "engine/store/build.h"
+#include "engine/store/database.h"
+#include "engine/match/matcher.h"
 #include "engine/io/manifest.h"
 #include "tests/cwru_data.h"
 #include "tests/cwru_features.h"

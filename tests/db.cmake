@@ -1,14 +1,14 @@
-# Cross-module tests of engine/db: the generator with the real simulator and feature chain,
+# Cross-module tests of engine/build: the generator with the real simulator and feature chain,
 # diagd's offline build commands and the database they shipped.
-if(TARGET bdx_dbgen)
+if(TARGET bdx_build)
   bdx_add_test(db_generator_integration_test
     SOURCES ${CMAKE_CURRENT_LIST_DIR}/db_generator_integration_test.cc
-    LIBS bdx_dbgen
+    LIBS bdx_build bdx_match
     LABELS integration)
   # diagd build-shard / merge-shards, and the database they shipped (deploy/default.db).
   bdx_add_test(db_build_shard_test
     SOURCES ${CMAKE_CURRENT_LIST_DIR}/db_build_shard_test.cc
-    LIBS bdx_db
+    LIBS bdx_match
     LABELS integration)
   if(TARGET db_build_shard_test)
     add_dependencies(db_build_shard_test diagd)

@@ -14,8 +14,8 @@
 #include <string>
 #include <vector>
 
-#include "engine/db/build.h"
-#include "engine/db/database.h"
+#include "engine/store/build.h"
+#include "engine/store/database.h"
 
 #ifndef BDX_DIAGD_PATH
 #error "BDX_DIAGD_PATH must name the diagd binary"

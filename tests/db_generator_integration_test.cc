@@ -5,9 +5,9 @@
 
 #include <filesystem>
 
-#include "engine/db/build.h"
-#include "engine/db/build_generator.h"
-#include "engine/db/matcher.h"
+#include "engine/store/build.h"
+#include "engine/build/build_generator.h"
+#include "engine/match/matcher.h"
 #include "engine/dsp/features.h"
 #include "engine/sim/simulate.h"
 

@@ -22,7 +22,7 @@
 #include <vector>
 
 #include "bearingdx/v1/diagnosis.grpc.pb.h"
-#include "engine/db/database.h"
+#include "engine/store/database.h"
 #include "engine/io/signal_writer.h"
 #include "grpc/health/v1/health.grpc.pb.h"
 #include "tests/service_process.h"

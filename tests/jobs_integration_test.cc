@@ -17,7 +17,7 @@
 #include "bearingdx/v1/database_admin.grpc.pb.h"
 #include "bearingdx/v1/diagnosis.grpc.pb.h"
 #include "engine/core/bearing.h"
-#include "engine/db/database.h"
+#include "engine/store/database.h"
 #include "tests/service_process.h"
 #include "tests/service_test_db.h"
 

@@ -4,14 +4,14 @@
 if(NOT BEARINGDX_BUILD_TESTS)
   return()
 endif()
-if(NOT (TARGET bdx_dbgen AND TARGET diagd AND TARGET diagctl))
-  message(STATUS "service tests skipped: bdx_dbgen, diagd or diagctl is not defined")
+if(NOT (TARGET bdx_build AND TARGET diagd AND TARGET diagctl))
+  message(STATUS "service tests skipped: bdx_build, diagd or diagctl is not defined")
   return()
 endif()
 
 # The test database: the real generator + FeatureExtractor, fed by a fast synthetic model.
 add_library(bdx_service_test_support STATIC service_test_db.cc service_process.cc)
-target_link_libraries(bdx_service_test_support PUBLIC bdx_dbgen bdx_core bdx_proto gRPC::grpc++)
+target_link_libraries(bdx_service_test_support PUBLIC bdx_build bdx_core bdx_proto gRPC::grpc++)
 
 # grpc.reflection.v1alpha (list_services subset) for the test client only.
 bdx_generate_proto(bdx_service_reflection_srcs

@@ -5,7 +5,7 @@
 #include <numbers>
 #include <random>
 
-#include "engine/db/database.h"
+#include "engine/store/database.h"
 
 namespace bdx::testing {
 

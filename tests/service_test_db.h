@@ -9,7 +9,7 @@
 #include <vector>
 
 #include "engine/core/status.h"
-#include "engine/db/build_generator.h"
+#include "engine/build/build_generator.h"
 #include "engine/sim/simulate.h"
 
 namespace bdx::testing {

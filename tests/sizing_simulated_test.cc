@@ -15,9 +15,9 @@
 #include <vector>
 
 #include "client/calibration_json.h"
-#include "engine/db/build.h"
-#include "engine/db/database.h"
-#include "engine/db/matcher.h"
+#include "engine/store/build.h"
+#include "engine/store/database.h"
+#include "engine/match/matcher.h"
 #include "engine/dsp/features.h"
 #include "engine/sim/simulate.h"
 

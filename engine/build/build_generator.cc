@@ -1,0 +1,620 @@
+#include "engine/build/build_generator.h"
+
+#include <spdlog/spdlog.h>
+
+#include <algorithm>
+#include <cmath>
+#include <condition_variable>
+#include <cstdio>
+#include <ctime>
+#include <map>
+#include <mutex>
+#include <set>
+#include <sstream>
+#include <thread>
+
+#include "engine/core/limits.h"
+#include "engine/sim/background.h"
+
+namespace bdx {
+namespace {
+
+std::string Num(double v) {
+  char buf[32];
+  std::snprintf(buf, sizeof(buf), "%.17g", v);
+  return buf;
+}
+
+// A JSON string literal (quotes, backslashes and control characters escaped).
+std::string JsonString(const std::string& v) {
+  std::string o = "\"";
+  for (char c : v) {
+    if (c == '"' || c == '\\') {
+      o += '\\';
+      o += c;
+    } else if (static_cast<unsigned char>(c) < 0x20) {
+      char buf[8];
+      std::snprintf(buf, sizeof(buf), "\\u%04x", c);
+      o += buf;
+    } else {
+      o += c;
+    }
+  }
+  return o + "\"";
+}
+
+// For messages: 6 significant digits ("0.3", not "0.29999999999999999").
+std::string Short(double v) {
+  char buf[32];
+  std::snprintf(buf, sizeof(buf), "%.6g", v);
+  return buf;
+}
+
+// SplitMix64: a well-mixed 64-bit hash, for per-row seeds independent of task order.
+uint64_t Mix(uint64_t x) {
+  x += 0x9e3779b97f4a7c15ull;
+  x = (x ^ (x >> 30)) * 0xbf58476d1ce4e5b9ull;
+  x = (x ^ (x >> 27)) * 0x94d049bb133111ebull;
+  return x ^ (x >> 31);
+}
+
+uint64_t RowSeed(uint64_t base, size_t condition, int64_t grid_index) {
+  return Mix(Mix(Mix(base) ^ static_cast<uint64_t>(condition)) ^ static_cast<uint64_t>(grid_index));
+}
+
+std::string CompactUtcNow() {
+  std::time_t t = std::time(nullptr);
+  std::tm tm{};
+  gmtime_r(&t, &tm);
+  char buf[32];
+  std::strftime(buf, sizeof(buf), "%Y%m%dT%H%M%SZ", &tm);
+  return buf;
+}
+
+// One point to compute.
+struct Task {
+  size_t condition = 0;  // index into the spec's speeds
+  int64_t condition_id = 0;
+  RowRecord row;  // everything but the features
+};
+
+// The task list of one condition, in grid-index order: healthy rows, then each location's
+// widths.
+std::vector<RowRecord> GridOf(const BuildSpec& spec, size_t condition) {
+  std::vector<RowRecord> out;
+  int64_t g = 0;
+  for (int h = 0; h < spec.healthy_rows; ++h) {
+    RowRecord r;
+    r.grid_index = g++;
+    r.location = Location::kNone;
+    out.push_back(r);
+  }
+  const std::vector<double> widths = spec.widths.Values();
+  for (Location loc : spec.locations) {
+    for (double w : widths) {
+      RowRecord r;
+      r.grid_index = g++;
+      r.location = loc;
+      r.width_mm = w;
+      r.depth_mm = spec.depth_mm;
+      RangeCode rc;
+      if (spec.range_table.CodeForWidth(w, &rc).ok()) r.range_code = rc.code;
+      out.push_back(r);
+    }
+  }
+  for (RowRecord& r : out) r.seed = RowSeed(spec.seed, condition, r.grid_index);
+  return out;
+}
+
+// The same status with `context` in front of its message.
+Status WithContext(const Status& s, const std::string& context) { return s.WithContext(context); }
+
+}  // namespace
+
+bool WidthGrid::IsValid(std::string* error) const {
+  if (!std::isfinite(start_mm) || !std::isfinite(stop_mm) || !std::isfinite(step_mm)) {
+    *error = "widths: start, stop and step must be finite";
+    return false;
+  }
+  if (start_mm <= 0) {
+    *error =
+        "widths: start_mm must be > 0 (a defect of width 0 is a healthy bearing; use "
+        "healthy_rows), got " +
+        Num(start_mm);
+    return false;
+  }
+  if (stop_mm < start_mm) {
+    *error = "widths: stop_mm " + Num(stop_mm) + " is below start_mm " + Num(start_mm);
+    return false;
+  }
+  if (step_mm <= 0) {
+    *error = "widths: step_mm must be > 0, got " + Num(step_mm);
+    return false;
+  }
+  if ((stop_mm - start_mm) / step_mm > 100000) {
+    *error = "widths: more than 100000 widths";
+    return false;
+  }
+  return true;
+}
+
+std::vector<double> WidthGrid::Values() const {
+  std::vector<double> v;
+  const int64_t n = static_cast<int64_t>(std::floor((stop_mm - start_mm) / step_mm + 1e-9)) + 1;
+  for (int64_t i = 0; i < n; ++i) {
+    // Rounded to 1 nm so that 0.05 + 2·0.05 is stored as 0.15, not 0.15000000000000002.
+    v.push_back(std::round((start_mm + static_cast<double>(i) * step_mm) * 1e6) / 1e6);
+  }
+  return v;
+}
+
+Status WidthGrid::Parse(const std::string& text, WidthGrid* out) {
+  std::vector<double> parts;
+  std::stringstream ss(text);
+  std::string item;
+  while (std::getline(ss, item, ':')) {
+    char* end = nullptr;
+    const double v = std::strtod(item.c_str(), &end);
+    if (item.empty() || end == nullptr || *end != '\0') {
+      return Status::InvalidArgument("widths '" + text + "': '" + item + "' is not a number");
+    }
+    parts.push_back(v);
+  }
+  WidthGrid g;
+  if (parts.size() == 1) {
+    g = {parts[0], parts[0], 1.0};
+  } else if (parts.size() == 3) {
+    g = {parts[0], parts[1], parts[2]};
+  } else {
+    return Status::InvalidArgument("widths '" + text + "' must be START:STOP:STEP (mm)");
+  }
+  std::string error;
+  if (!g.IsValid(&error)) return Status::InvalidArgument(error);
+  *out = g;
+  return Status::Ok();
+}
+
+bool BuildSpec::IsValid(std::string* error) const {
+  if (bearing.empty()) {
+    *error = "bearing is empty";
+    return false;
+  }
+  std::set<int> seen_loc;
+  for (Location l : locations) {
+    if (l == Location::kNone) {
+      *error = "locations: 'none' is not a defect location (use healthy_rows)";
+      return false;
+    }
+    if (!seen_loc.insert(static_cast<int>(l)).second) {
+      *error = "locations: " + std::string(LocationToString(l)) + " is listed twice";
+      return false;
+    }
+  }
+  if (!locations.empty() && !widths.IsValid(error)) return false;
+  if (!range_table.IsValid(error)) return false;
+  if (!locations.empty()) {
+    for (double w : widths.Values()) {
+      RangeCode rc;
+      Status s = range_table.CodeForWidth(w, &rc);
+      if (!s.ok()) {
+        *error = "widths: " + s.message();
+        return false;
+      }
+    }
+  }
+  if (!std::isfinite(depth_mm) || depth_mm <= 0 || depth_mm > 10) {
+    *error = "depth_mm must be in (0, 10], got " + Num(depth_mm);
+    return false;
+  }
+  if (!std::isfinite(defect_angle_deg)) {
+    *error = "defect_angle_deg must be finite";
+    return false;
+  }
+  if (shaft_speeds_rpm.empty()) {
+    *error = "shaft_speeds_rpm is empty";
+    return false;
+  }
+  std::set<double> seen_rpm;
+  for (double r : shaft_speeds_rpm) {
+    if (!std::isfinite(r) || r < limits::kMinShaftSpeedRpm || r > limits::kMaxShaftSpeedRpm) {
+      *error = "shaft_speeds_rpm: " + Num(r) + " is not in [" + Num(limits::kMinShaftSpeedRpm) +
+               ", " + Num(limits::kMaxShaftSpeedRpm) + "]";
+      return false;
+    }
+    if (!seen_rpm.insert(r).second) {
+      *error = "shaft_speeds_rpm: " + Num(r) + " is listed twice";
+      return false;
+    }
+  }
+  if (!std::isfinite(radial_load_n) || radial_load_n < 0) {
+    *error = "radial_load_n must be finite and >= 0";
+    return false;
+  }
+  if (!std::isfinite(duration_s) || duration_s <= 0 || duration_s > 60) {
+    *error = "duration_s must be in (0, 60], got " + Num(duration_s);
+    return false;
+  }
+  if (!std::isfinite(sample_rate_hz) || sample_rate_hz < limits::kMinSampleRateHz ||
+      sample_rate_hz > limits::kMaxSampleRateHz) {
+    *error = "sample_rate_hz must be in [" + Num(limits::kMinSampleRateHz) + ", " +
+             Num(limits::kMaxSampleRateHz) + "] Hz, got " + Num(sample_rate_hz);
+    return false;
+  }
+  // One row's record is held in memory (with its feature buffers) while it is analysed.
+  if (duration_s * sample_rate_hz > limits::kMaxSimulatedSamples) {
+    *error = "duration_s * sample_rate_hz must be <= " + Num(limits::kMaxSimulatedSamples) +
+             " samples per row (got " + Num(duration_s * sample_rate_hz) +
+             "): shorten --duration or lower --fs";
+    return false;
+  }
+  if (!std::isfinite(noise_g_rms) || noise_g_rms < 0) {
+    *error = "noise_g_rms must be finite and >= 0";
+    return false;
+  }
+  if (double gain = 0; noise_ar.size() > 512 || !ArProcessGain(noise_ar, &gain).ok()) {
+    *error = "noise_ar must be a stable AR filter of at most 512 coefficients";
+    return false;
+  }
+  if (healthy_rows < 0 || healthy_rows > 1000) {
+    *error = "healthy_rows must be in [0, 1000], got " + std::to_string(healthy_rows);
+    return false;
+  }
+  const size_t first = calibration_json.find_first_not_of(" \t\r\n");
+  const size_t last = calibration_json.find_last_not_of(" \t\r\n");
+  if (!calibration_json.empty() && (first == std::string::npos || calibration_json[first] != '{' ||
+                                    calibration_json[last] != '}')) {
+    *error = "calibration_json must be a JSON object";
+    return false;
+  }
+  if (RowCount() == 0) {
+    *error = "the spec produces no rows (no locations and healthy_rows = 0)";
+    return false;
+  }
+  return true;
+}
+
+int64_t BuildSpec::RowCount(int shard_index, int shard_count) const {
+  const int64_t widths_n = locations.empty() ? 0 : static_cast<int64_t>(widths.Values().size());
+  const int64_t per_condition = healthy_rows + static_cast<int64_t>(locations.size()) * widths_n;
+  // Grid indices 0..per_condition-1 with index % count == shard.
+  const int64_t in_shard = shard_count <= 1
+                               ? per_condition
+                               : (per_condition - shard_index + shard_count - 1) / shard_count;
+  return static_cast<int64_t>(shaft_speeds_rpm.size()) * std::max<int64_t>(in_shard, 0);
+}
+
+std::string ShardedBuildVersion(const BuildSpec& spec) {
+  if (!spec.version.empty()) return spec.version;
+  uint64_t h = 1469598103934665603ull;  // FNV-1a, 64 bit
+  for (unsigned char c : spec.ToJson()) {
+    h ^= c;
+    h *= 1099511628211ull;
+  }
+  char hex[17];
+  std::snprintf(hex, sizeof(hex), "%016llx", static_cast<unsigned long long>(h));
+  return spec.bearing + "-" + hex;
+}
+
+std::string PlannedBuildVersion(const BuildSpec& spec, const GeneratorOptions& options) {
+  if (options.shard_count <= 1) return spec.version;
+  return ShardedBuildVersion(spec) + ShardVersionSuffix(options.shard_index, options.shard_count);
+}
+
+std::string BuildSpec::ToJson() const {
+  std::ostringstream o;
+  o << "{\"bearing\":" << JsonString(bearing) << ",\"locations\":[";
+  for (size_t i = 0; i < locations.size(); ++i) {
+    o << (i ? "," : "") << '"' << LocationToString(locations[i]) << '"';
+  }
+  o << "],\"widths_mm\":{\"start\":" << Num(widths.start_mm) << ",\"stop\":" << Num(widths.stop_mm)
+    << ",\"step\":" << Num(widths.step_mm) << "}"
+    << ",\"depth_mm\":" << Num(depth_mm) << ",\"defect_angle_deg\":" << Num(defect_angle_deg)
+    << ",\"shaft_speeds_rpm\":[";
+  for (size_t i = 0; i < shaft_speeds_rpm.size(); ++i) {
+    o << (i ? "," : "") << Num(shaft_speeds_rpm[i]);
+  }
+  o << "],\"radial_load_n\":" << Num(radial_load_n) << ",\"duration_s\":" << Num(duration_s)
+    << ",\"sample_rate_hz\":" << Num(sample_rate_hz) << ",\"noise_g_rms\":" << Num(noise_g_rms);
+  if (!noise_ar.empty()) {  // absent when white, so that older specs read back unchanged
+    o << ",\"noise_ar\":[";
+    for (size_t i = 0; i < noise_ar.size(); ++i) o << (i ? "," : "") << Num(noise_ar[i]);
+    o << "]";
+  }
+  o << ",\"seed\":" << seed << ",\"healthy_rows\":" << healthy_rows
+    << ",\"calibration\":" << (calibration_json.empty() ? "{}" : calibration_json)
+    << ",\"range_codes\":[";
+  const auto& codes = range_table.codes();
+  for (size_t i = 0; i < codes.size(); ++i) {
+    o << (i ? "," : "") << "{\"code\":" << codes[i].code
+      << ",\"lower_mm\":" << Num(codes[i].lower_mm) << ",\"upper_mm\":" << Num(codes[i].upper_mm)
+      << ",\"upper_inclusive\":" << (codes[i].upper_inclusive ? "true" : "false") << "}";
+  }
+  o << "]}";
+  return o.str();
+}
+
+bool GeneratorOptions::IsValid(std::string* error) const {
+  if (threads < 1 || threads > 256) {
+    *error = "threads must be in [1, 256], got " + std::to_string(threads);
+    return false;
+  }
+  if (batch_rows < 1 || batch_rows > 100000) {
+    *error = "batch_rows must be in [1, 100000], got " + std::to_string(batch_rows);
+    return false;
+  }
+  if (shard_count < 1 || shard_count > 10000 || shard_index < 0 || shard_index >= shard_count) {
+    *error = "shard_index must be in [0, shard_count) and shard_count in [1, 10000], got " +
+             std::to_string(shard_index) + " of " + std::to_string(shard_count);
+    return false;
+  }
+  if (!simulate || !featurizer) {
+    *error = "simulate and featurizer must be set (DefaultGeneratorOptions() sets both)";
+    return false;
+  }
+  return true;
+}
+
+Status StartBuild(Database* db, const BuildSpec& spec, const GeneratorOptions& options,
+                  int64_t* build_id) {
+  std::string error;
+  if (!spec.IsValid(&error)) return Status::InvalidArgument("build spec: " + error);
+  NewBuild nb;
+  BDX_RETURN_IF_ERROR(FindBearing(spec.bearing, &nb.bearing));
+  nb.simulator_version = options.simulator_version;
+  std::ostringstream params;
+  params << "{\"duration_s\":" << Num(spec.duration_s)
+         << ",\"sample_rate_hz\":" << Num(spec.sample_rate_hz)
+         << ",\"noise_g_rms\":" << Num(spec.noise_g_rms)
+         << ",\"radial_load_n\":" << Num(spec.radial_load_n)
+         << ",\"depth_mm\":" << Num(spec.depth_mm)
+         << ",\"defect_angle_deg\":" << Num(spec.defect_angle_deg) << ",\"seed\":" << spec.seed
+         << "}";
+  nb.simulator_params_json = params.str();
+  nb.calibration_json = spec.calibration_json.empty() ? "{}" : spec.calibration_json;
+  nb.spec_json = spec.ToJson();
+  nb.range_table = spec.range_table;
+  nb.shard_index = options.shard_index;
+  nb.shard_count = options.shard_count;
+  nb.description = spec.description;
+  const std::string planned = PlannedBuildVersion(spec, options);
+  const bool auto_version = planned.empty();
+  const std::string base = auto_version ? nb.bearing.designation + "-" + CompactUtcNow() : planned;
+  Status s;
+  for (int attempt = 0; attempt < 100; ++attempt) {
+    nb.version = attempt == 0 ? base : base + "-" + std::to_string(attempt + 1);
+    s = db->CreateBuild(nb, build_id);
+    // Only a generated name may be varied to dodge a clash.
+    if (s.ok() || !auto_version || s.code() != Status::Code::kInvalidArgument) break;
+  }
+  BDX_RETURN_IF_ERROR(s);
+  for (double rpm : spec.shaft_speeds_rpm) {
+    int64_t cond = 0;
+    Status c = db->AddCondition(*build_id, rpm, spec.radial_load_n, &cond);
+    if (!c.ok()) {
+      const Status f = db->FinishBuild(*build_id, BuildState::kFailed, c.message());
+      return f.ok() ? c : c.WithNote("marking the build failed: " + f.message());
+    }
+  }
+  return Status::Ok();
+}
+
+Status RunBuild(Database* db, int64_t build_id, const BuildSpec& spec,
+                const GeneratorOptions& options, GenerateResult* result) {
+  std::string error;
+  if (!spec.IsValid(&error)) return Status::InvalidArgument("build spec: " + error);
+  if (!options.IsValid(&error)) return Status::InvalidArgument("generator options: " + error);
+  BuildInfo info;
+  BDX_RETURN_IF_ERROR(db->GetBuild(build_id, &info));
+  if (info.state != BuildState::kBuilding) {
+    return Status::FailedPrecondition("build " + info.version + " is " +
+                                      std::string(BuildStateToString(info.state)) +
+                                      "; only a build in state building can be run or resumed");
+  }
+  if (info.shard_index != options.shard_index || info.shard_count != options.shard_count) {
+    return Status::FailedPrecondition(
+        "build " + info.version + " is shard " + std::to_string(info.shard_index) + " of " +
+        std::to_string(info.shard_count) + ", not " + std::to_string(options.shard_index) + " of " +
+        std::to_string(options.shard_count));
+  }
+  if (info.spec_json != spec.ToJson()) {
+    return Status::FailedPrecondition("build " + info.version +
+                                      " was started with a different spec; resume it with the "
+                                      "spec stored in the build");
+  }
+  std::vector<ConditionInfo> conds;
+  BDX_RETURN_IF_ERROR(db->ListConditions(build_id, &conds));
+
+  // Every point not yet committed.
+  std::vector<Task> pending;
+  for (size_t ci = 0; ci < spec.shaft_speeds_rpm.size(); ++ci) {
+    const double rpm = spec.shaft_speeds_rpm[ci];
+    auto it = std::find_if(conds.begin(), conds.end(), [&](const ConditionInfo& c) {
+      return c.shaft_speed_rpm == rpm && c.radial_load_n == spec.radial_load_n;
+    });
+    if (it == conds.end()) {
+      return Status::Corruption("build " + info.version + " lacks its condition at " + Num(rpm) +
+                                " rpm");
+    }
+    std::vector<int64_t> done;
+    BDX_RETURN_IF_ERROR(db->ListGridIndices(it->id, &done));
+    const std::set<int64_t> done_set(done.begin(), done.end());
+    for (RowRecord& r : GridOf(spec, ci)) {
+      if (r.grid_index % options.shard_count != options.shard_index) continue;
+      if (done_set.count(r.grid_index)) continue;
+      pending.push_back({ci, it->id, r});
+    }
+  }
+  const int64_t total = spec.RowCount(options.shard_index, options.shard_count);
+  int64_t done = total - static_cast<int64_t>(pending.size());
+  result->build_id = build_id;
+  result->version = info.version;
+  result->rows_total = total;
+  result->rows_computed = 0;
+  if (options.progress) options.progress(done, total);
+  if (done > 0) {
+    spdlog::info("build {}: resuming, {} of {} rows already committed", info.version, done, total);
+  }
+
+  // Workers compute; this thread commits. The queue holds finished rows.
+  std::mutex mu;
+  std::condition_variable cv;
+  std::vector<std::pair<int64_t, RowRecord>> finished;  // (condition id, row)
+  Status first_error;
+  bool failed = false;
+  size_t next = 0;
+  int running = 0;
+  auto interrupted = [&] { return options.interrupt != nullptr && options.interrupt->load(); };
+  auto cancelled = [&] {
+    return (options.cancel != nullptr && options.cancel->load()) || interrupted();
+  };
+
+  const int n_threads =
+      static_cast<int>(std::min<size_t>(static_cast<size_t>(options.threads), pending.size()));
+  std::vector<std::thread> workers;
+  running = n_threads;
+  for (int t = 0; t < n_threads; ++t) {
+    workers.emplace_back([&] {
+      std::unique_ptr<RowFeaturizer> featurizer = options.featurizer();
+      std::vector<double> accel;
+      for (;;) {
+        size_t i;
+        {
+          std::lock_guard<std::mutex> lock(mu);
+          if (failed || next >= pending.size() || cancelled()) break;
+          i = next++;
+        }
+        const Task& task = pending[i];
+        SimulationRequest req;
+        req.bearing = info.bearing;
+        req.shaft_speed_rpm = spec.shaft_speeds_rpm[task.condition];
+        req.radial_load_n = spec.radial_load_n;
+        if (task.row.location != Location::kNone) {
+          DefectSpec d;
+          d.location = task.row.location;
+          d.width_mm = task.row.width_mm;
+          d.depth_mm = task.row.depth_mm;
+          d.angle_deg = spec.defect_angle_deg;
+          req.defects.push_back(d);
+        }
+        req.duration_s = spec.duration_s;
+        req.sample_rate_hz = spec.sample_rate_hz;
+        req.noise_g_rms = spec.noise_g_rms;
+        req.noise_ar = spec.noise_ar;
+        req.seed = task.row.seed;
+        req.cancelled = cancelled;
+        const std::string what = std::string(LocationToString(task.row.location)) + " " +
+                                 Short(task.row.width_mm) + " mm at " + Short(req.shaft_speed_rpm) +
+                                 " rpm";
+        Status s = WithContext(options.simulate(req, &accel), "simulating " + what);
+        Features f;
+        if (s.ok()) {
+          s = featurizer ? featurizer->Compute(accel, spec.sample_rate_hz, req.shaft_speed_rpm,
+                                               info.bearing, &f)
+                         : Status::Internal("featurizer factory returned null");
+          s = WithContext(s, "features of " + what);
+        }
+        std::lock_guard<std::mutex> lock(mu);
+        if (!s.ok() && s.code() == Status::Code::kCancelled && cancelled()) break;  // not a failure
+        if (!s.ok()) {
+          if (!failed) first_error = s;
+          failed = true;
+          break;
+        }
+        RowRecord row = task.row;
+        row.indices = f.indices;
+        row.envelope = f.envelope;
+        finished.emplace_back(task.condition_id, row);
+        cv.notify_one();
+      }
+      std::lock_guard<std::mutex> lock(mu);
+      --running;
+      cv.notify_one();
+    });
+  }
+
+  // Commits rows of `batch` grouped by condition, one transaction per condition.
+  auto commit = [&](std::vector<std::pair<int64_t, RowRecord>>* batch) -> Status {
+    std::map<int64_t, std::vector<RowRecord>> by_cond;
+    for (auto& [cond, row] : *batch) by_cond[cond].push_back(row);
+    for (auto& [cond, rows] : by_cond) BDX_RETURN_IF_ERROR(db->InsertRows(cond, rows));
+    done += static_cast<int64_t>(batch->size());
+    result->rows_computed += static_cast<int64_t>(batch->size());
+    batch->clear();
+    if (options.progress) options.progress(done, total);
+    return Status::Ok();
+  };
+  Status commit_error;
+  std::vector<std::pair<int64_t, RowRecord>> batch;
+  for (;;) {
+    bool workers_done = false;
+    {
+      std::unique_lock<std::mutex> lock(mu);
+      cv.wait(lock, [&] {
+        return running == 0 || failed || finished.size() >= static_cast<size_t>(options.batch_rows);
+      });
+      workers_done = running == 0;
+      if (failed) break;
+      batch.insert(batch.end(), std::make_move_iterator(finished.begin()),
+                   std::make_move_iterator(finished.end()));
+      finished.clear();
+    }
+    if (cancelled()) break;
+    // Full batches now; the remainder once the workers are done.
+    while (batch.size() >= static_cast<size_t>(options.batch_rows) ||
+           (workers_done && !batch.empty())) {
+      const size_t n = std::min(batch.size(), static_cast<size_t>(options.batch_rows));
+      std::vector<std::pair<int64_t, RowRecord>> part(batch.begin(), batch.begin() + n);
+      batch.erase(batch.begin(), batch.begin() + n);
+      commit_error = commit(&part);
+      if (!commit_error.ok()) break;
+    }
+    if (!commit_error.ok()) {
+      std::lock_guard<std::mutex> lock(mu);
+      failed = true;
+      first_error = commit_error;
+      break;
+    }
+    if (workers_done) break;
+  }
+  for (auto& w : workers) w.join();
+
+  if (failed) {
+    if (Status f = db->FinishBuild(build_id, BuildState::kFailed, first_error.ToString());
+        !f.ok()) {
+      first_error = first_error.WithNote("marking the build failed: " + f.message());
+    }
+    spdlog::error("build {} failed: {}", info.version, first_error.ToString());
+    return first_error;
+  }
+  if (done < total && interrupted()) {  // left building: a later RunBuild resumes it
+    spdlog::info("build {} interrupted after {} of {} rows; resumable", info.version, done, total);
+    return Status::Cancelled("build " + info.version + " interrupted after " +
+                             std::to_string(done) + " of " + std::to_string(total) + " rows");
+  }
+  if (done < total) {  // only a cancel stops early without an error
+    if (Status f = db->FinishBuild(build_id, BuildState::kCancelled, "cancelled"); !f.ok()) {
+      return f.WithContext("build " + info.version + " cancelled, but not recorded as such");
+    }
+    return Status::Cancelled("build " + info.version + " cancelled after " + std::to_string(done) +
+                             " of " + std::to_string(total) + " rows");
+  }
+  BDX_RETURN_IF_ERROR(options.activate ? db->CompleteAndActivate(build_id)
+                                       : db->Complete(build_id));
+  spdlog::info("build {} complete{}: {} rows", info.version,
+               options.shard_count > 1 ? " (a shard: merge the shards to serve it)"
+               : options.activate      ? " and active"
+                                       : " (not activated)",
+               total);
+  return Status::Ok();
+}
+
+Status GenerateBuild(Database* db, const BuildSpec& spec, const GeneratorOptions& options,
+                     GenerateResult* result) {
+  std::string error;
+  if (!options.IsValid(&error)) return Status::InvalidArgument("generator options: " + error);
+  int64_t id = 0;
+  BDX_RETURN_IF_ERROR(StartBuild(db, spec, options, &id));
+  return RunBuild(db, id, spec, options, result);
+}
+
+}  // namespace bdx

@@ -1,0 +1,71 @@
+// The value types of a window's signature, shared by every layer: the paper's six
+// dimensionless indices, the envelope evidence, everything the enhancement chain reports for
+// one window (engine/dsp/features.h computes them), and the 12-feature layout of a database
+// row (engine/store, engine/match).
+#ifndef BEARINGDX_ENGINE_CORE_SIGNATURE_H_
+#define BEARINGDX_ENGINE_CORE_SIGNATURE_H_
+
+#include <array>
+
+#include "engine/core/bearing.h"
+
+namespace bdx {
+
+// The paper's six dimensionless indices (§6.2). Formulas are documented in indices.h.
+struct Indices {
+  double impulse_factor = 0;     // max|x| / mean|x|
+  double margin_factor = 0;      // max|x| / (mean √|x|)²
+  double mean_frequency = 0;     // spectral centroid / analysis Nyquist, dimensionless
+  double spectral_skewness = 0;  // of the amplitude-spectrum line values
+  double spectral_kurtosis = 0;  // of the amplitude-spectrum line values
+  double rms_ratio = 0;          // RMS frequency / spectral centroid, dimensionless
+  static constexpr int kCount = 6;
+  std::array<double, kCount> AsArray() const {
+    return {impulse_factor,    margin_factor,     mean_frequency,
+            spectral_skewness, spectral_kurtosis, rms_ratio};
+  }
+};
+
+// Strength of the characteristic lines in the squared-envelope spectrum of the enhanced
+// signal, each a dimensionless ratio of the line's peak (searched within a tolerance of the
+// expected frequency) to the median of the local background around it. ~1–3 means "no line"
+// (the largest noise value in the search interval); details and the harmonic weighting in
+// envelope.h.
+struct EnvelopeEvidence {
+  double bpfo = 0;            // outer-race pass line (harmonics 1..3 combined, weights 1/h)
+  double bpfi = 0;            // inner-race pass line (harmonics 1..3 combined)
+  double bpfi_sidebands = 0;  // BPFI ± f_r sidebands combined
+  double bsf2 = 0;            // 2×BSF (ball defect striking both races), harmonics 1..3
+  double ftf = 0;             // cage line
+  double shaft = 0;           // f_r line
+  static constexpr int kCount = 6;
+  std::array<double, kCount> AsArray() const {
+    return {bpfo, bpfi, bpfi_sidebands, bsf2, ftf, shaft};
+  }
+};
+
+// Everything the chain computes for one window.
+struct Features {
+  Indices indices;
+  EnvelopeEvidence envelope;
+  FaultFrequencies frequencies;  // the characteristic frequencies used, Hz
+  int ar_order = 0;              // chosen AR order p
+  int eva_filter_length = 0;     // chosen EVA equalizer length L
+  double kurtosis_input = 0;     // kurtosis of the resampled input (3 for Gaussian)
+  double kurtosis_ar = 0;        // kurtosis of the AR residual
+  double kurtosis_enhanced = 0;  // kurtosis of the EVA output
+};
+
+// Feature vector layout of a row: the six indices (Indices::AsArray order) followed by the
+// six envelope-evidence ratios (EnvelopeEvidence::AsArray order).
+inline constexpr int kIndexFeatureCount = Indices::kCount;                           // 6
+inline constexpr int kEnvelopeFeatureCount = EnvelopeEvidence::kCount;               // 6
+inline constexpr int kRowFeatureCount = kIndexFeatureCount + kEnvelopeFeatureCount;  // 12
+using FeatureVector = std::array<double, kRowFeatureCount>;
+
+// Indices then envelope, in the layout above.
+FeatureVector ToFeatureVector(const Indices& indices, const EnvelopeEvidence& envelope);
+
+}  // namespace bdx
+
+#endif  // BEARINGDX_ENGINE_CORE_SIGNATURE_H_

@@ -1,0 +1,208 @@
+// Nearest-signature matching of a measured window's features against a build (paper §6.3,
+// DESIGN §1.3).
+//
+// Method (all choices documented here, none hidden in the code):
+//  0. Detection (kIndicesAndEnvelope, when the query carries the AR residual's kurtosis). A
+//     local defect shows itself by impacts: they make the prewhitened (AR residual) signal
+//     non-Gaussian and put a line at a characteristic frequency in the envelope spectrum.
+//     When neither is there (residual kurtosis ≤ `detection_kurtosis` and no BPFO, BPFI or
+//     2×BSF line reaching the line threshold of step 4), the answer is "none" whatever the
+//     nearest signature: the simulated healthy rows do not carry the real machine's
+//     background (a real healthy window's impulse factor and spectral kurtosis lie far from
+//     every simulated healthy row's), so distances to them cannot tell healthy from faulty.
+//     Otherwise a defect is present and steps 2–4 search the defect rows only. The
+//     confidence of a "none" is (detection_kurtosis − κ) / (detection_kurtosis − 3).
+//  1. Operating condition. The conditions are searched by shaft speed first: the condition(s)
+//     at the speed nearest the query's are taken (when the query names a load, only the
+//     condition with the load nearest the query's among them; otherwise all conditions at
+//     that speed). When the query's speed lies farther than `exact_rpm_tolerance` from that
+//     speed and the build also has a speed on the other side of the query, the nearest
+//     condition(s) on that side are merged in as well: the query is bracketed by the two
+//     neighbouring speeds and its signature is searched among the rows of both (a
+//     nearest-neighbour form of interpolation that needs no assumption about how a feature
+//     varies with speed).
+//  2. Normalisation. Each feature is transformed (envelope ratios by log, since they are
+//     positive ratios spread over decades; indices as they are), then z-scored with the mean
+//     and standard deviation of that feature over ALL rows of the build, computed once when
+//     the Matcher is built. A feature that is constant over the build carries no information
+//     and gets weight 0.
+//  3. Distance. The root-mean-square of the z-score differences over the features used by the
+//     mode (6 in kPaper, 12 in kIndicesAndEnvelope): d = sqrt(Σ (z_q − z_r)² / n). The
+//     nearest row gives the location (its width and depth are refined in step 4c); the range
+//     code and its bounds come from the build's range table (code 0 for a healthy row).
+//  4. Envelope arbitration (kIndicesAndEnvelope only). A periodic impact train at a bearing's
+//     characteristic frequency is physical evidence of a defect on that surface that no set
+//     of dimensionless indices can overrule: when the query's strongest line among BPFI,
+//     BPFO and 2×BSF stands out (its ratio is at least `envelope_line_min_ratio`, at least
+//     the largest such ratio of any healthy row of the build — the noise ceiling measured on
+//     healthy signals — and at least `envelope_line_dominance` times each of the other two)
+//     and the nearest row's location is another one, the line decides: the nearest row of the
+//     line's location gives location, width and code, and the confidence is multiplied by
+//     `envelope_override_confidence_factor` (the evidence disagreed). `envelope_overridden` in
+//     the result says that this happened.
+//  4b. Impacts without a race line (detection on): a window that step 0 found impulsive but
+//     that shows no line at all is answered with the nearest ball row. A race defect struck
+//     by every ball gives a regular train at BPFO or BPFI; a ball defect meets the races only
+//     while it faces them, its spin axis wanders and it passes through the load zone at the
+//     cage rate, so its train is irregular and 2×BSF is often smeared (Randall & Antoni 2011,
+//     §4). Confidence: envelope_override_confidence_factor × (1 − detection_kurtosis / κ).
+//  4c. Size. The width is the median width of the `size_neighbours` rows of the answered
+//     location nearest the query (in the searched conditions, same distance as step 3), and
+//     [width_low_mm, width_high_mm] the smallest and largest width among them: where the
+//     signatures of many widths look alike (the model's 12 kHz indices barely change past
+//     ≈ 0.3 mm) one nearest row is a lottery over them, while the neighbours' median is a
+//     stable estimate and their spread says how well the width is determined. The depth and
+//     the range code follow the median width (the code of its interval).
+//  5. Confidence. With d1 the best distance and d2 the best distance among rows of ANY OTHER
+//     location, confidence = 1 − d1 / d2, in [0, 1]: 1 when the query sits on a row and far
+//     from every other location, 0 when another location is as close. A build with a single
+//     location gives confidence 1 when d1 = 0 and 1 / (1 + d1) otherwise.
+//
+// Thread-safety: a Matcher is immutable after construction; Match may be called from any
+// number of threads at once. Match allocates nothing but the result's small vectors.
+#ifndef BEARINGDX_ENGINE_MATCH_MATCHER_H_
+#define BEARINGDX_ENGINE_MATCH_MATCHER_H_
+
+#include <array>
+#include <cmath>
+#include <limits>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "engine/core/location.h"
+#include "engine/core/status.h"
+#include "engine/store/build.h"
+#include "engine/core/signature.h"
+
+namespace bdx {
+
+enum class MatchMode {
+  kPaper,               // the six dimensionless indices only (the paper)
+  kIndicesAndEnvelope,  // the six indices plus the six envelope-evidence ratios (default)
+};
+
+struct MatcherOptions {
+  // Within this many rpm of a condition's speed the query is "at" that condition and no
+  // bracketing neighbour is merged in.
+  double exact_rpm_tolerance = 5.0;
+  // Envelope ratios are floored at this before the log transform (a ratio is ≥ 0; a chain
+  // that found nothing reports ~1).
+  double envelope_floor = 1e-3;
+  // Envelope arbitration (see the file comment, step 4). A line ratio is the line's peak over
+  // the median of its local background (envelope.h): for a noise-only squared envelope the
+  // bins are ~exponential, and the best of the few bins searched lies ~3 medians up (CWRU's
+  // healthy baseline gives 1.8–2.6), so 6 is a line, not noise. 0 turns arbitration off.
+  double envelope_line_min_ratio = 6.0;
+  // The line must exceed each of the other two families by this factor: harmonics of BPFO and
+  // BPFI nearly coincide (3·BPFO lies 0.7 % from 2·BPFI), so a real BPFI train lifts BPFO too.
+  double envelope_line_dominance = 1.5;
+  // Confidence is multiplied by this when the line overrules the nearest row, in [0, 1].
+  double envelope_override_confidence_factor = 0.5;
+  // Detection (file comment, step 0): largest kurtosis of the AR residual with which a
+  // window without a fault line is answered "none". A Gaussian 1-s window at 12 kHz has
+  // kurtosis 3 ± 0.045 (√(24/N)); the CWRU healthy baseline (normal 97, the only healthy
+  // recording, 0 hp) gives 3.19 in both of its windows. 3.5 leaves room for other healthy
+  // machines and shorter windows (±0.14 at 0.1 s). 0 turns detection off.
+  double detection_kurtosis = 3.5;
+  // Size (file comment, step 4c): how many nearest rows of the answered location the width is
+  // the median of, 1..kMaxSizeNeighbours; 1 = the nearest row's width (the paper). 15 was
+  // chosen on held-out simulated windows against the shipped database (new seeds, four
+  // speeds, 0.05–1.8 mm; tests/sizing_simulated_test.cc prints the figures): range code
+  // 95.8 % against 97.5 % for the nearest row, mean width error 0.019 against 0.020 mm, and the
+  // truth inside [width_low_mm, width_high_mm] in 96.7 % of windows (3 rows: 55.8 %; 63 rows:
+  // 100 %, but a wider interval and a 0.023 mm error).
+  int size_neighbours = 15;
+  static constexpr int kMaxSizeNeighbours = 256;
+  bool IsValid(std::string* error) const;
+};
+
+struct MatchQuery {
+  double shaft_speed_rpm = 0;  // > 0
+  // Extra radial load, N; NaN when unknown (then load does not steer condition choice).
+  double radial_load_n = std::numeric_limits<double>::quiet_NaN();
+  MatchMode mode = MatchMode::kIndicesAndEnvelope;
+  // Kurtosis of the window's AR residual (Features::kurtosis_ar, 3 for Gaussian); NaN:
+  // unknown, detection (file comment, step 0) off.
+  double residual_kurtosis = std::numeric_limits<double>::quiet_NaN();
+};
+
+// What decided a result's location.
+enum class DecisionBasis {
+  kSignature,                // the nearest database row (steps 2–3)
+  kEnvelopeLine,             // a dominant envelope line overruled the nearest row (step 4)
+  kNoDefectEvidence,         // no impulsive content and no fault line (step 0)
+  kImpulsesWithoutRaceLine,  // impulsive, but no line: a ball defect (step 4b)
+};
+// "signature", "envelope_line", "no_defect_evidence", "impulses_without_race_line".
+const char* DecisionBasisToString(DecisionBasis b);
+
+struct MatchResult {
+  Location location = Location::kNone;
+  double width_mm = 0;      // size estimate (step 4c), mm; 0 for healthy
+  double width_low_mm = 0;  // smallest / largest width among the size neighbours, mm
+  double width_high_mm = 0;
+  double depth_mm = 0;        // of the nearest row (0 for healthy)
+  int range_code = 0;         // from the build's range table; 0 healthy
+  double range_lower_mm = 0;  // bounds of that code's interval, mm
+  double range_upper_mm = 0;
+  // The range codes that [width_low_mm, width_high_mm] touches, ascending ({0} for healthy).
+  // More than one: the signatures do not tell the size apart across those codes, and the
+  // answer's range_code is only the median's.
+  std::vector<int> codes_spanned;
+  bool size_determined() const { return codes_spanned.size() == 1; }
+  double distance = 0;    // RMS z-score distance to the nearest row (dimensionless)
+  double confidence = 0;  // in [0, 1], see the file comment
+  // True when the envelope line overruled the nearest row's location (file comment, step 4):
+  // the indices and the envelope disagreed.
+  bool envelope_overridden = false;
+  DecisionBasis basis = DecisionBasis::kSignature;
+  // Best distance among rows of each location, indexed by static_cast<int>(Location) − 1
+  // (none, inner, outer, ball); +infinity where the searched conditions have no such row.
+  std::array<double, 4> best_distance_by_location{};
+  // The conditions searched (their rpm), and which condition/row won.
+  std::vector<double> condition_rpms;
+  size_t condition_index = 0;  // into build->conditions()
+  size_t row_index = 0;        // into that condition's rows
+};
+
+class Matcher {
+ public:
+  // Computes the per-feature normalisation over all rows of `build` (non-null). Options that
+  // fail IsValid are replaced by the defaults (check them first where they come from a user).
+  explicit Matcher(std::shared_ptr<const Build> build, const MatcherOptions& options = {});
+
+  // InvalidArgument for a non-finite feature or a speed ≤ 0 / non-finite;
+  // FailedPrecondition when the build has no rows.
+  Status Match(const Indices& indices, const EnvelopeEvidence& envelope, const MatchQuery& query,
+               MatchResult* out) const;
+  // The same with the query's residual kurtosis taken from `features` when it is NaN.
+  Status Match(const Features& features, const MatchQuery& query, MatchResult* out) const {
+    MatchQuery q = query;
+    if (std::isnan(q.residual_kurtosis)) q.residual_kurtosis = features.kurtosis_ar;
+    return Match(features.indices, features.envelope, q, out);
+  }
+
+  const Build& build() const { return *build_; }
+  const std::shared_ptr<const Build>& build_ptr() const { return build_; }
+  // Normalisation in the transformed space (see the file comment), per feature.
+  const FeatureVector& feature_mean() const { return mean_; }
+  const FeatureVector& feature_inverse_scale() const { return inv_scale_; }
+
+ private:
+  // Applies the per-feature transform (log for envelope ratios) in place.
+  void Transform(double* f) const;
+
+  std::shared_ptr<const Build> build_;
+  MatcherOptions options_;
+  FeatureVector mean_{};
+  FeatureVector inv_scale_{};  // 1/σ, or 0 for a constant feature
+  // Largest BPFO, BPFI or 2×BSF ratio over the build's healthy rows (0 without any).
+  double healthy_line_ceiling_ = 0;
+  // Normalised (transformed, z-scored) features of every row, per condition, row-major.
+  std::vector<std::vector<double>> normalised_;
+};
+
+}  // namespace bdx
+
+#endif  // BEARINGDX_ENGINE_MATCH_MATCHER_H_

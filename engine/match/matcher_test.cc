@@ -1,0 +1,550 @@
+#include "engine/match/matcher.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <limits>
+#include <thread>
+#include <utility>
+
+namespace bdx {
+namespace {
+
+// Appends one row to a condition.
+void AddRow(ConditionRows* c, Location loc, double width_mm, const RangeTable& table,
+            const FeatureVector& f) {
+  c->features.insert(c->features.end(), f.begin(), f.end());
+  c->location.push_back(loc);
+  c->width_mm.push_back(width_mm);
+  c->depth_mm.push_back(loc == Location::kNone ? 0 : 0.28);
+  RangeCode rc{};
+  if (loc != Location::kNone) {
+    EXPECT_TRUE(table.CodeForWidth(width_mm, &rc).ok());
+  }
+  c->range_code.push_back(rc.code);
+  c->grid_index.push_back(static_cast<int64_t>(c->grid_index.size()));
+}
+
+// Features that vary smoothly with width and clearly with location (a stand-in for the chain).
+FeatureVector SyntheticFeatures(Location loc, double width_mm, double rpm) {
+  const double l = static_cast<int>(loc);
+  FeatureVector f{};
+  for (int k = 0; k < kRowFeatureCount; ++k) {
+    f[k] = 2.0 + std::sin(1.3 * k + 2.1 * l) * (1.0 + 3.0 * width_mm) + 0.001 * rpm * (k % 3);
+  }
+  for (int k = kIndexFeatureCount; k < kRowFeatureCount; ++k) f[k] = std::abs(f[k]) + 1.0;
+  return f;
+}
+
+ConditionRows MakeCondition(int64_t id, double rpm, double load_n, const RangeTable& table) {
+  ConditionRows c;
+  c.condition.id = id;
+  c.condition.shaft_speed_rpm = rpm;
+  c.condition.radial_load_n = load_n;
+  AddRow(&c, Location::kNone, 0, table, SyntheticFeatures(Location::kNone, 0, rpm));
+  for (Location loc : {Location::kInnerRace, Location::kOuterRace, Location::kBall}) {
+    for (double w = 0.05; w <= 0.7 + 1e-9; w += 0.05) {
+      AddRow(&c, loc, w, table, SyntheticFeatures(loc, w, rpm));
+    }
+  }
+  return c;
+}
+
+std::shared_ptr<const Build> MakeBuild(std::vector<ConditionRows> conds,
+                                       RangeTable table = RangeTable::PaperDefault()) {
+  BuildInfo info;
+  info.version = "synthetic";
+  info.state = BuildState::kComplete;
+  std::shared_ptr<const Build> b;
+  Status s = Build::FromParts(info, std::move(table), std::move(conds), &b);
+  EXPECT_TRUE(s.ok()) << s.ToString();
+  return b;
+}
+
+// The nearest row alone gives the size (step 4c off): the tests of steps 0–5 check which row.
+MatcherOptions NearestRow() {
+  MatcherOptions o;
+  o.size_neighbours = 1;
+  return o;
+}
+
+void SplitFeatures(const double* f, Indices* idx, EnvelopeEvidence* env) {
+  *idx = {f[0], f[1], f[2], f[3], f[4], f[5]};
+  *env = {f[6], f[7], f[8], f[9], f[10], f[11]};
+}
+
+TEST(Matcher, QueryEqualToARowReturnsThatRow) {
+  const RangeTable t = RangeTable::PaperDefault();
+  auto build = MakeBuild({MakeCondition(1, 1797, 0, t), MakeCondition(2, 1730, 0, t)});
+  Matcher m(build, NearestRow());
+  for (MatchMode mode : {MatchMode::kPaper, MatchMode::kIndicesAndEnvelope}) {
+    const ConditionRows& c = build->conditions()[1];  // 1797 (sorted by rpm)
+    ASSERT_EQ(c.condition.shaft_speed_rpm, 1797);
+    for (size_t i = 0; i < c.size(); ++i) {
+      Indices idx;
+      EnvelopeEvidence env;
+      SplitFeatures(c.row(i), &idx, &env);
+      MatchQuery q;
+      q.shaft_speed_rpm = 1797;
+      q.mode = mode;
+      MatchResult r;
+      ASSERT_TRUE(m.Match(idx, env, q, &r).ok());
+      EXPECT_EQ(r.condition_index, 1u);
+      EXPECT_EQ(r.row_index, i);
+      EXPECT_EQ(r.location, c.location[i]);
+      EXPECT_EQ(r.width_mm, c.width_mm[i]);
+      EXPECT_EQ(r.range_code, c.range_code[i]);
+      EXPECT_NEAR(r.distance, 0.0, 1e-12);
+      EXPECT_NEAR(r.confidence, 1.0, 1e-9);
+      EXPECT_EQ(r.best_distance_by_location[static_cast<int>(c.location[i]) - 1], r.distance);
+      ASSERT_EQ(r.condition_rpms, std::vector<double>{1797});
+    }
+  }
+}
+
+TEST(Matcher, DistanceIsRmsOfZScores) {
+  // Two rows, one feature varying: z-scores are ±1, so a query at row 0 is sqrt(4/1) = 2 from
+  // row 1 in the one informative feature (the other features are constant: weight 0).
+  const RangeTable t = RangeTable::PaperDefault();
+  ConditionRows c;
+  c.condition.shaft_speed_rpm = 1797;
+  FeatureVector a{}, b{};
+  a.fill(1.0);
+  b.fill(1.0);
+  b[0] = 3.0;
+  AddRow(&c, Location::kInnerRace, 0.1, t, a);
+  AddRow(&c, Location::kOuterRace, 0.1, t, b);
+  Matcher m(MakeBuild({c}), NearestRow());
+  EXPECT_EQ(m.feature_inverse_scale()[1], 0.0);
+  EXPECT_DOUBLE_EQ(m.feature_inverse_scale()[0], 1.0);  // σ of {1, 3}
+  Indices idx;
+  EnvelopeEvidence env;
+  SplitFeatures(a.data(), &idx, &env);
+  MatchResult r;
+  ASSERT_TRUE(m.Match(idx, env, {1797, NAN, MatchMode::kPaper}, &r).ok());
+  EXPECT_EQ(r.location, Location::kInnerRace);
+  EXPECT_DOUBLE_EQ(r.best_distance_by_location[static_cast<int>(Location::kOuterRace) - 1], 2.0);
+  EXPECT_TRUE(std::isinf(r.best_distance_by_location[static_cast<int>(Location::kBall) - 1]));
+  // Halfway between: equal distance to both locations, no confidence.
+  idx.impulse_factor = 2.0;
+  ASSERT_TRUE(m.Match(idx, env, {1797, NAN, MatchMode::kPaper}, &r).ok());
+  EXPECT_DOUBLE_EQ(r.distance, 1.0);
+  EXPECT_DOUBLE_EQ(r.confidence, 0.0);
+  // A quarter of the way from row 0: d1 = 0.5, d2 = 1.5, confidence = 1 − 1/3.
+  idx.impulse_factor = 1.5;
+  ASSERT_TRUE(m.Match(idx, env, {1797, NAN, MatchMode::kPaper}, &r).ok());
+  EXPECT_DOUBLE_EQ(r.distance, 0.5);
+  EXPECT_NEAR(r.confidence, 2.0 / 3.0, 1e-12);
+}
+
+TEST(Matcher, PicksTheNearestConditionBySpeed) {
+  const RangeTable t = RangeTable::PaperDefault();
+  // The same feature vector means "inner 0.1 mm" at 1797 rpm but "ball 0.6 mm" at 1730 rpm.
+  const FeatureVector f = SyntheticFeatures(Location::kOuterRace, 0.33, 0);
+  ConditionRows fast = MakeCondition(1, 1797, 0, t);
+  ConditionRows slow = MakeCondition(2, 1730, 0, t);
+  AddRow(&fast, Location::kInnerRace, 0.1, t, f);
+  AddRow(&slow, Location::kBall, 0.6, t, f);
+  Matcher m(MakeBuild({fast, slow}), NearestRow());
+  Indices idx;
+  EnvelopeEvidence env;
+  SplitFeatures(f.data(), &idx, &env);
+  MatchResult r;
+  ASSERT_TRUE(m.Match(idx, env, {1794, NAN, MatchMode::kIndicesAndEnvelope}, &r).ok());
+  EXPECT_EQ(r.location, Location::kInnerRace);
+  EXPECT_EQ(r.condition_rpms, std::vector<double>{1797});
+  ASSERT_TRUE(m.Match(idx, env, {1733, NAN, MatchMode::kIndicesAndEnvelope}, &r).ok());
+  EXPECT_EQ(r.location, Location::kBall);
+  EXPECT_EQ(r.width_mm, 0.6);
+  EXPECT_EQ(r.condition_rpms, std::vector<double>{1730});
+  // Between the two speeds (beyond the tolerance of either) both are searched.
+  ASSERT_TRUE(m.Match(idx, env, {1760, NAN, MatchMode::kIndicesAndEnvelope}, &r).ok());
+  EXPECT_EQ(r.condition_rpms.size(), 2u);
+  EXPECT_NEAR(r.distance, 0.0, 1e-12);
+  // Beyond the fastest speed there is no bracketing neighbour.
+  ASSERT_TRUE(m.Match(idx, env, {1900, NAN, MatchMode::kIndicesAndEnvelope}, &r).ok());
+  EXPECT_EQ(r.condition_rpms, std::vector<double>{1797});
+}
+
+TEST(Matcher, KnownLoadPicksTheNearestLoad) {
+  const RangeTable t = RangeTable::PaperDefault();
+  const FeatureVector f = SyntheticFeatures(Location::kOuterRace, 0.33, 0);
+  ConditionRows light = MakeCondition(1, 1797, 0, t);
+  ConditionRows heavy = MakeCondition(2, 1797, 500, t);
+  AddRow(&light, Location::kInnerRace, 0.1, t, f);
+  AddRow(&heavy, Location::kOuterRace, 0.45, t, f);
+  Matcher m(MakeBuild({light, heavy}), NearestRow());
+  Indices idx;
+  EnvelopeEvidence env;
+  SplitFeatures(f.data(), &idx, &env);
+  MatchResult r;
+  ASSERT_TRUE(m.Match(idx, env, {1797, 400, MatchMode::kIndicesAndEnvelope}, &r).ok());
+  EXPECT_EQ(r.location, Location::kOuterRace);
+  EXPECT_EQ(r.range_code, 4);
+  ASSERT_TRUE(m.Match(idx, env, {1797, 10, MatchMode::kIndicesAndEnvelope}, &r).ok());
+  EXPECT_EQ(r.location, Location::kInnerRace);
+  // Unknown load: both conditions at that speed are searched.
+  ASSERT_TRUE(m.Match(idx, env, {1797, NAN, MatchMode::kIndicesAndEnvelope}, &r).ok());
+  EXPECT_EQ(r.condition_rpms.size(), 2u);
+}
+
+TEST(Matcher, PaperAndEnvelopeModesDifferWhenOnlyTheEnvelopeSeparates) {
+  const RangeTable t = RangeTable::PaperDefault();
+  ConditionRows c = MakeCondition(1, 1797, 0, t);
+  // Two rows whose indices are almost equal but whose envelope evidence differs strongly.
+  FeatureVector inner = SyntheticFeatures(Location::kNone, 1.5, 0);
+  FeatureVector outer = inner;
+  outer[0] += 0.02;  // a hair away in the indices
+  for (int k = kIndexFeatureCount; k < kRowFeatureCount; ++k) {
+    inner[k] = k == kIndexFeatureCount + 1 ? 40.0 : 1.0;  // strong BPFI line
+    outer[k] = k == kIndexFeatureCount ? 40.0 : 1.0;      // strong BPFO line
+  }
+  AddRow(&c, Location::kInnerRace, 0.15, t, inner);
+  AddRow(&c, Location::kOuterRace, 0.35, t, outer);
+  Matcher m(MakeBuild({c}), NearestRow());
+  // Query: the inner row's indices, the outer row's envelope.
+  FeatureVector q = inner;
+  for (int k = kIndexFeatureCount; k < kRowFeatureCount; ++k) q[k] = outer[k];
+  Indices idx;
+  EnvelopeEvidence env;
+  SplitFeatures(q.data(), &idx, &env);
+  MatchResult paper, full;
+  ASSERT_TRUE(m.Match(idx, env, {1797, NAN, MatchMode::kPaper}, &paper).ok());
+  ASSERT_TRUE(m.Match(idx, env, {1797, NAN, MatchMode::kIndicesAndEnvelope}, &full).ok());
+  EXPECT_EQ(paper.location, Location::kInnerRace);
+  EXPECT_EQ(paper.range_code, 2);
+  EXPECT_EQ(full.location, Location::kOuterRace);
+  EXPECT_EQ(full.range_code, 3);
+}
+
+TEST(Matcher, RangeCodeComesFromTheBuildsTable) {
+  const RangeTable custom({{0, 0, 0, false}, {10, 0.0, 0.3, false}, {20, 0.3, 1.0, true}});
+  ConditionRows c = MakeCondition(1, 1797, 0, custom);
+  Matcher m(MakeBuild({c}, custom), NearestRow());
+  for (size_t i = 0; i < c.size(); ++i) {
+    Indices idx;
+    EnvelopeEvidence env;
+    SplitFeatures(c.row(i), &idx, &env);
+    MatchResult r;
+    ASSERT_TRUE(m.Match(idx, env, {1797, NAN, MatchMode::kIndicesAndEnvelope}, &r).ok());
+    if (c.location[i] == Location::kNone) {
+      EXPECT_EQ(r.range_code, 0);
+      EXPECT_EQ(r.range_upper_mm, 0);
+    } else if (c.width_mm[i] < 0.3 - 1e-12) {
+      EXPECT_EQ(r.range_code, 10) << c.width_mm[i];
+      EXPECT_EQ(r.range_upper_mm, 0.3);
+    } else {
+      EXPECT_EQ(r.range_code, 20) << c.width_mm[i];
+      EXPECT_EQ(r.range_lower_mm, 0.3);
+      EXPECT_EQ(r.range_upper_mm, 1.0);
+    }
+  }
+}
+
+TEST(Matcher, RejectsBadQueries) {
+  const RangeTable t = RangeTable::PaperDefault();
+  Matcher m(MakeBuild({MakeCondition(1, 1797, 0, t)}), NearestRow());
+  Indices idx{1, 2, 0.1, 0.5, 3, 1.2};
+  EnvelopeEvidence env{1, 1, 1, 1, 1, 1};
+  MatchResult r;
+  EXPECT_EQ(m.Match(idx, env, {0, NAN, MatchMode::kPaper}, &r).code(),
+            Status::Code::kInvalidArgument);
+  EXPECT_EQ(m.Match(idx, env, {1797, -5, MatchMode::kPaper}, &r).code(),
+            Status::Code::kInvalidArgument);
+  idx.margin_factor = std::numeric_limits<double>::infinity();
+  EXPECT_EQ(m.Match(idx, env, {1797, NAN, MatchMode::kPaper}, &r).code(),
+            Status::Code::kInvalidArgument);
+  Matcher empty(MakeBuild({}));
+  idx.margin_factor = 2;
+  EXPECT_EQ(empty.Match(idx, env, {1797, NAN, MatchMode::kPaper}, &r).code(),
+            Status::Code::kFailedPrecondition);
+}
+
+TEST(Matcher, ConcurrentMatchesAgreeWithSerialOnes) {
+  const RangeTable t = RangeTable::PaperDefault();
+  auto build = MakeBuild({MakeCondition(1, 1797, 0, t), MakeCondition(2, 1750, 0, t)});
+  const Matcher m(build, NearestRow());
+  const ConditionRows& c = build->conditions()[0];
+  std::vector<MatchResult> serial(c.size());
+  auto query = [&](size_t i, MatchResult* r) {
+    Indices idx;
+    EnvelopeEvidence env;
+    SplitFeatures(c.row(i), &idx, &env);
+    idx.impulse_factor *= 1.01;  // off-row, so distances are not all 0
+    return m.Match(idx, env, {1760, NAN, MatchMode::kIndicesAndEnvelope}, r);
+  };
+  for (size_t i = 0; i < c.size(); ++i) ASSERT_TRUE(query(i, &serial[i]).ok());
+  std::vector<std::thread> threads;
+  std::vector<int> mismatches(4, 0);
+  for (int t_id = 0; t_id < 4; ++t_id) {
+    threads.emplace_back([&, t_id] {
+      for (int rep = 0; rep < 20; ++rep) {
+        for (size_t i = 0; i < c.size(); ++i) {
+          MatchResult r;
+          if (!query(i, &r).ok() || r.row_index != serial[i].row_index ||
+              r.distance != serial[i].distance) {
+            ++mismatches[t_id];
+          }
+        }
+      }
+    });
+  }
+  for (auto& th : threads) th.join();
+  for (int n : mismatches) EXPECT_EQ(n, 0);
+}
+
+// Envelope arbitration (matcher.h, step 4): a query whose indices sit on an outer-race row but
+// whose envelope shows a dominant BPFI line is diagnosed inner race, with lowered confidence.
+ConditionRows ArbitrationCondition(const RangeTable& t) {
+  ConditionRows c;
+  c.condition.id = 1;
+  c.condition.shaft_speed_rpm = 1797;
+  FeatureVector healthy{}, inner{}, outer{};
+  for (int k = 0; k < kIndexFeatureCount; ++k) {
+    healthy[k] = 1.0 + 0.1 * k;
+    inner[k] = 3.0 + 0.2 * k;
+    outer[k] = 5.0 - 0.3 * k;
+  }
+  for (int k = kIndexFeatureCount; k < kRowFeatureCount; ++k) healthy[k] = inner[k] = outer[k] = 2;
+  // BPFO, BPFI: the inner row has a clean BPFI line, the outer row both lines alike.
+  inner[kIndexFeatureCount] = 2;
+  inner[kIndexFeatureCount + 1] = 40;
+  outer[kIndexFeatureCount] = 8;
+  outer[kIndexFeatureCount + 1] = 8;
+  AddRow(&c, Location::kNone, 0, t, healthy);
+  AddRow(&c, Location::kInnerRace, 0.3, t, inner);
+  AddRow(&c, Location::kOuterRace, 0.15, t, outer);
+  return c;
+}
+
+TEST(Matcher, DominantEnvelopeLineOverrulesIndicesAndLowersConfidence) {
+  const RangeTable t = RangeTable::PaperDefault();
+  const ConditionRows c = ArbitrationCondition(t);
+  FeatureVector q{};
+  for (int k = 0; k < kRowFeatureCount; ++k) q[k] = c.row(2)[k];  // the outer row ...
+  q[kIndexFeatureCount] = 5;                                      // ... BPFO 5,
+  q[kIndexFeatureCount + 1] = 12;                                 // BPFI 12: dominant
+  Indices idx;
+  EnvelopeEvidence env;
+  SplitFeatures(q.data(), &idx, &env);
+
+  MatcherOptions off;
+  off.envelope_line_min_ratio = 0;
+  MatchResult plain, arbitrated;
+  ASSERT_TRUE(Matcher(MakeBuild({c}), off)
+                  .Match(idx, env, {1797, NAN, MatchMode::kIndicesAndEnvelope}, &plain)
+                  .ok());
+  EXPECT_EQ(plain.location, Location::kOuterRace);
+  EXPECT_FALSE(plain.envelope_overridden);
+
+  Matcher m(MakeBuild({c}), NearestRow());
+  ASSERT_TRUE(m.Match(idx, env, {1797, NAN, MatchMode::kIndicesAndEnvelope}, &arbitrated).ok());
+  EXPECT_EQ(arbitrated.location, Location::kInnerRace);
+  EXPECT_TRUE(arbitrated.envelope_overridden);
+  EXPECT_DOUBLE_EQ(arbitrated.width_mm, 0.3);
+  EXPECT_EQ(arbitrated.range_code, 3);
+  EXPECT_LE(arbitrated.confidence, MatcherOptions().envelope_override_confidence_factor);
+  EXPECT_GT(arbitrated.distance, plain.distance);  // the inner row is farther in features
+
+  // The paper mode never looks at the envelope.
+  MatchResult paper;
+  ASSERT_TRUE(m.Match(idx, env, {1797, NAN, MatchMode::kPaper}, &paper).ok());
+  EXPECT_EQ(paper.location, Location::kOuterRace);
+  EXPECT_FALSE(paper.envelope_overridden);
+}
+
+TEST(Matcher, LineBelowThresholdOrNotDominantLeavesTheNearestRow) {
+  const RangeTable t = RangeTable::PaperDefault();
+  Matcher m(MakeBuild({ArbitrationCondition(t)}), NearestRow());
+  for (const auto& [bpfo, bpfi] : {std::pair{2.0, 5.0}, std::pair{9.0, 12.0}}) {
+    FeatureVector q{};
+    for (int k = 0; k < kRowFeatureCount; ++k) q[k] = m.build().conditions()[0].row(2)[k];
+    q[kIndexFeatureCount] = bpfo;
+    q[kIndexFeatureCount + 1] = bpfi;
+    Indices idx;
+    EnvelopeEvidence env;
+    SplitFeatures(q.data(), &idx, &env);
+    MatchResult r;
+    ASSERT_TRUE(m.Match(idx, env, {1797, NAN, MatchMode::kIndicesAndEnvelope}, &r).ok());
+    EXPECT_EQ(r.location, Location::kOuterRace) << "BPFO " << bpfo << " BPFI " << bpfi;
+    EXPECT_FALSE(r.envelope_overridden);
+  }
+}
+
+// Healthy, inner, outer and ball rows; every envelope ratio 2 (no line) but each race row's own.
+ConditionRows DetectionCondition(const RangeTable& t) {
+  ConditionRows c;
+  c.condition.id = 1;
+  c.condition.shaft_speed_rpm = 1797;
+  FeatureVector rows[4] = {};
+  for (int l = 0; l < 4; ++l) {
+    for (int k = 0; k < kIndexFeatureCount; ++k) rows[l][k] = 1.0 + l + 0.1 * k * (l + 1);
+    for (int k = kIndexFeatureCount; k < kRowFeatureCount; ++k) rows[l][k] = 2;
+  }
+  rows[1][kIndexFeatureCount + 1] = 30;  // inner: BPFI
+  rows[2][kIndexFeatureCount] = 30;      // outer: BPFO
+  AddRow(&c, Location::kNone, 0, t, rows[0]);
+  AddRow(&c, Location::kInnerRace, 0.3, t, rows[1]);
+  AddRow(&c, Location::kOuterRace, 0.15, t, rows[2]);
+  AddRow(&c, Location::kBall, 0.55, t, rows[3]);
+  return c;
+}
+
+// The query: row `from`'s indices with every envelope ratio 2, then the given overrides.
+MatchResult MatchDetection(const Matcher& m, size_t from, double kurtosis, double bpfi = 2) {
+  FeatureVector q{};
+  for (int k = 0; k < kIndexFeatureCount; ++k) q[k] = m.build().conditions()[0].row(from)[k];
+  for (int k = kIndexFeatureCount; k < kRowFeatureCount; ++k) q[k] = 2;
+  q[kIndexFeatureCount + 1] = bpfi;
+  Indices idx;
+  EnvelopeEvidence env;
+  SplitFeatures(q.data(), &idx, &env);
+  MatchQuery query;
+  query.shaft_speed_rpm = 1797;
+  query.residual_kurtosis = kurtosis;
+  MatchResult r;
+  EXPECT_TRUE(m.Match(idx, env, query, &r).ok());
+  return r;
+}
+
+TEST(MatcherDetection, NoImpulsesAndNoLineIsNoneWhateverTheNearestRow) {
+  Matcher m(MakeBuild({DetectionCondition(RangeTable::PaperDefault())}), NearestRow());
+  const MatchResult r = MatchDetection(m, 2, 3.1);  // the outer row's indices, no line
+  EXPECT_EQ(r.location, Location::kNone);
+  EXPECT_EQ(r.basis, DecisionBasis::kNoDefectEvidence);
+  EXPECT_EQ(r.range_code, 0);
+  EXPECT_EQ(r.width_mm, 0);
+  EXPECT_NEAR(r.confidence, (3.5 - 3.1) / 0.5, 1e-12);
+  EXPECT_STREQ(DecisionBasisToString(r.basis), "no_defect_evidence");
+}
+
+TEST(MatcherDetection, ImpulsiveWindowIsNeverAnsweredHealthy) {
+  Matcher m(MakeBuild({DetectionCondition(RangeTable::PaperDefault())}), NearestRow());
+  // Exactly the healthy row's features, but impulsive and without a line: a ball defect.
+  const MatchResult r = MatchDetection(m, 0, 8.0);
+  EXPECT_EQ(r.location, Location::kBall);
+  EXPECT_EQ(r.basis, DecisionBasis::kImpulsesWithoutRaceLine);
+  EXPECT_DOUBLE_EQ(r.width_mm, 0.55);
+  EXPECT_NEAR(r.confidence, 0.5 * (1 - 3.5 / 8.0), 1e-12);
+}
+
+TEST(MatcherDetection, ALineRevealsADefectWithoutImpulsiveness) {
+  Matcher m(MakeBuild({DetectionCondition(RangeTable::PaperDefault())}), NearestRow());
+  const MatchResult r = MatchDetection(m, 0, 3.1, /*bpfi=*/20);
+  EXPECT_EQ(r.location, Location::kInnerRace);
+  EXPECT_NE(r.basis, DecisionBasis::kNoDefectEvidence);
+}
+
+TEST(MatcherDetection, OffWithoutTheResidualKurtosisOrInPaperMode) {
+  Matcher m(MakeBuild({DetectionCondition(RangeTable::PaperDefault())}), NearestRow());
+  MatchResult r = MatchDetection(m, 0, NAN);  // the healthy row itself
+  EXPECT_EQ(r.location, Location::kNone);
+  EXPECT_EQ(r.basis, DecisionBasis::kSignature);
+  r = MatchDetection(m, 3, NAN);  // the ball row (its envelope is all 2 too)
+  EXPECT_EQ(r.location, Location::kBall);
+  MatcherOptions off;
+  off.detection_kurtosis = 0;
+  Matcher m_off(MakeBuild({DetectionCondition(RangeTable::PaperDefault())}), off);
+  EXPECT_EQ(MatchDetection(m_off, 3, 3.1).location, Location::kBall);
+}
+
+TEST(MatcherDetection, RejectsAThresholdAtOrBelowTheGaussianKurtosis) {
+  MatcherOptions o;
+  o.detection_kurtosis = 3.0;
+  std::string error;
+  EXPECT_FALSE(o.IsValid(&error));
+  EXPECT_NE(error.find("detection_kurtosis"), std::string::npos) << error;
+}
+
+// One informative feature, f0 = 10 · width: unevenly spaced inner rows and one outer row.
+std::shared_ptr<const Build> SizeBuild() {
+  const RangeTable t = RangeTable::PaperDefault();
+  ConditionRows c;
+  c.condition.shaft_speed_rpm = 1797;
+  for (double w : {0.1, 0.2, 0.3, 0.5, 0.52, 0.54}) {
+    FeatureVector f{};
+    f.fill(1.0);
+    f[0] = 10 * w;
+    AddRow(&c, Location::kInnerRace, w, t, f);
+  }
+  FeatureVector outer{};
+  outer.fill(1.0);
+  outer[0] = 4.0;  // nearer the query below than the inner 0.3 mm row
+  AddRow(&c, Location::kOuterRace, 1.5, t, outer);
+  return MakeBuild({c});
+}
+
+MatchResult MatchSize(int neighbours, double f0) {
+  MatcherOptions o;
+  o.size_neighbours = neighbours;
+  const Matcher m(SizeBuild(), o);
+  FeatureVector q{};
+  q.fill(1.0);
+  q[0] = f0;
+  Indices idx;
+  EnvelopeEvidence env;
+  SplitFeatures(q.data(), &idx, &env);
+  MatchResult r;
+  EXPECT_TRUE(m.Match(idx, env, {1797, NAN, MatchMode::kPaper}, &r).ok());
+  return r;
+}
+
+TEST(MatcherSize, WidthIsTheMedianOfTheNearestRowsAndTheirSpreadItsInterval) {
+  // Query 4.9: nearest inner rows 0.50 (0.1 away), 0.52 (0.3), 0.54 (0.5).
+  const MatchResult one = MatchSize(1, 4.9);
+  EXPECT_EQ(one.location, Location::kInnerRace);
+  EXPECT_DOUBLE_EQ(one.width_mm, 0.5);
+  EXPECT_DOUBLE_EQ(one.width_low_mm, 0.5);
+  EXPECT_DOUBLE_EQ(one.width_high_mm, 0.5);
+  EXPECT_EQ(one.range_code, 5);
+  const MatchResult three = MatchSize(3, 4.9);
+  EXPECT_EQ(three.location, Location::kInnerRace);
+  EXPECT_DOUBLE_EQ(three.width_mm, 0.52);
+  EXPECT_DOUBLE_EQ(three.width_low_mm, 0.5);
+  EXPECT_DOUBLE_EQ(three.width_high_mm, 0.54);
+  EXPECT_EQ(three.range_code, 5);
+  EXPECT_DOUBLE_EQ(three.distance, one.distance);  // the answer's distance is still the nearest
+}
+
+TEST(MatcherSize, NeighboursAreOnlyRowsOfTheAnsweredLocation) {
+  // The outer row (0.9 away) is nearer than the inner 0.3 mm row (1.9) but is not inner.
+  const MatchResult r = MatchSize(4, 4.9);
+  EXPECT_EQ(r.location, Location::kInnerRace);
+  EXPECT_DOUBLE_EQ(r.width_low_mm, 0.3);
+  EXPECT_DOUBLE_EQ(r.width_high_mm, 0.54);
+  EXPECT_DOUBLE_EQ(r.width_mm, 0.5);  // lower median of {0.3, 0.5, 0.52, 0.54}
+  // More neighbours than rows of the location: all of them.
+  const MatchResult all = MatchSize(50, 4.9);
+  EXPECT_DOUBLE_EQ(all.width_low_mm, 0.1);
+  EXPECT_DOUBLE_EQ(all.width_high_mm, 0.54);
+}
+
+TEST(MatcherSize, AnIntervalWithinOneCodeIsDeterminedAndOneAcrossCodesIsNot) {
+  // 0.50-0.54 mm lies in code 5 [0.5, 0.6): determined.
+  const MatchResult three = MatchSize(3, 4.9);
+  EXPECT_TRUE(three.size_determined());
+  EXPECT_EQ(three.codes_spanned, (std::vector<int>{5}));
+  // 0.3-0.54 mm meets code 3 [0.2, 0.4), 4 [0.4, 0.5) and 5: not determined, all three named.
+  const MatchResult four = MatchSize(4, 4.9);
+  EXPECT_FALSE(four.size_determined());
+  EXPECT_EQ(four.codes_spanned, (std::vector<int>{3, 4, 5}));
+  EXPECT_EQ(four.range_code, 5);  // the median's code, still reported
+  // 0.1-0.54 mm: codes 2 (0.1 is code 2's lower bound, not code 1's) to 5.
+  const MatchResult all = MatchSize(50, 4.9);
+  EXPECT_EQ(all.codes_spanned, (std::vector<int>{2, 3, 4, 5}));
+}
+
+TEST(MatcherSize, RejectsNeighbourCountsOutsideTheRange) {
+  std::string error;
+  MatcherOptions o;
+  o.size_neighbours = 0;
+  EXPECT_FALSE(o.IsValid(&error));
+  EXPECT_NE(error.find("size_neighbours"), std::string::npos) << error;
+  o.size_neighbours = MatcherOptions::kMaxSizeNeighbours + 1;
+  EXPECT_FALSE(o.IsValid(&error));
+  o.size_neighbours = MatcherOptions::kMaxSizeNeighbours;
+  EXPECT_TRUE(o.IsValid(&error)) << error;
+}
+
+}  // namespace
+}  // namespace bdx
