@@ -66,8 +66,10 @@ endfunction()
 
 add_subdirectory(engine)
 add_subdirectory(proto)
+add_subdirectory(cli)
 add_subdirectory(server)
 add_subdirectory(client)
+add_subdirectory(offline)
 add_subdirectory(bench)
 add_subdirectory(tests)
 # libFuzzer targets: only with clang (tools/fuzz.sh configures such a build).

@@ -1,5 +1,5 @@
 // diagctl's commands. Each takes the words after its name and returns an exit code
-// (client/command_line.h: 0 ok, 1 failure, 2 usage, 3 server unreachable).
+// (cli/command_line.h: 0 ok, 1 failure, 2 usage, 3 server unreachable).
 #ifndef BEARINGDX_CLIENT_COMMANDS_H_
 #define BEARINGDX_CLIENT_COMMANDS_H_
 

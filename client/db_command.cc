@@ -7,9 +7,9 @@
 
 #include "bearingdx/v1/database_admin.grpc.pb.h"
 #include "bearingdx/v1/diagnosis.grpc.pb.h"
-#include "client/command_line.h"
+#include "cli/command_line.h"
 #include "client/commands.h"
-#include "client/json_writer.h"
+#include "cli/json_writer.h"
 
 namespace bdx {
 namespace {

@@ -9,15 +9,13 @@
 #include <string>
 #include <vector>
 
-#include "client/command_line.h"
+#include "cli/command_line.h"
 #include "client/commands.h"
 
-#ifdef BDX_HAVE_SIMULATE_COMMAND
-#include "client/simulate_command.h"
-#endif
-#ifdef BDX_HAVE_CALIBRATE_COMMAND
-#include "client/calibrate_command.h"
-#endif
+// simulate and calibrate are bdxtool's (offline/); diagctl runs the same code under the
+// names the interface contract gives them.
+#include "offline/calibrate_command.h"
+#include "offline/simulate_command.h"
 
 namespace {
 
@@ -33,8 +31,8 @@ const char kUsage[] =
     "  evaluate MANIFEST.tsv       accuracy over a labelled set of recordings\n"
     "  fidelity MANIFEST.tsv       real vs simulated features per recording (local)\n"
     "  bench                       load generator: windows/s and latency percentiles\n"
-    "  simulate ...                run the bearing simulator locally (no server)\n"
-    "  calibrate FILE              fit the simulator to a healthy recording (local)\n"
+    "  simulate ...                run the bearing simulator locally (= bdxtool simulate)\n"
+    "  calibrate FILE              fit the simulator to a healthy recording (= bdxtool calibrate)\n"
     "  jobs list|get|watch|cancel  regeneration jobs: list, describe, follow, cancel\n"
     "\n"
     "global flags:\n"
@@ -116,23 +114,8 @@ int main(int argc, char** argv) {
   if (command == "fidelity") return bdx::RunFidelity(args, std::cout, std::cerr);
   if (command == "bench") return bdx::RunBench(options, args, std::cout, std::cerr);
   if (command == "jobs") return bdx::RunJobs(options, args, std::cout, std::cerr);
-  if (command == "calibrate") {
-#ifdef BDX_HAVE_CALIBRATE_COMMAND
-    return bdx::RunCalibrateCommand(args, std::cout, std::cerr);
-#else
-    std::cerr << "diagctl calibrate: this build has no simulator\n";
-    return bdx::kExitFailure;
-#endif
-  }
-  if (command == "simulate") {
-#ifdef BDX_HAVE_SIMULATE_COMMAND
-    using namespace bdx;  // NOLINT: found whether it is declared in bdx or globally
-    return RunSimulateCommand(args, std::cout, std::cerr);
-#else
-    std::cerr << "diagctl simulate: this build has no simulator command\n";
-    return bdx::kExitFailure;
-#endif
-  }
+  if (command == "calibrate") return bdx::RunCalibrateCommand(args, std::cout, std::cerr);
+  if (command == "simulate") return bdx::RunSimulateCommand(args, std::cout, std::cerr);
   std::cerr << "diagctl: unknown command '" << command << "'\n" << kUsage;
   return bdx::kExitUsage;
 }

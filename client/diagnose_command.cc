@@ -5,9 +5,9 @@
 #include <string>
 #include <vector>
 
-#include "client/command_line.h"
+#include "cli/command_line.h"
 #include "client/commands.h"
-#include "client/json_writer.h"
+#include "cli/json_writer.h"
 #include "client/recording_diagnosis.h"
 #include "client/windowing.h"
 

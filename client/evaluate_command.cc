@@ -3,10 +3,11 @@
 #include <filesystem>
 #include <sstream>
 
-#include "client/command_line.h"
+#include "cli/command_line.h"
 #include "client/commands.h"
+#include "proto/location_convert.h"
 #include "client/evaluation.h"
-#include "client/json_writer.h"
+#include "cli/json_writer.h"
 #include "client/recording_diagnosis.h"
 #include "engine/core/range_table.h"
 #include "engine/io/manifest.h"
@@ -17,16 +18,8 @@ namespace {
 namespace pb = bearingdx::v1;
 
 Location FromProto(pb::Location l) {
-  switch (l) {
-    case pb::LOCATION_INNER_RACE:
-      return Location::kInnerRace;
-    case pb::LOCATION_OUTER_RACE:
-      return Location::kOuterRace;
-    case pb::LOCATION_BALL:
-      return Location::kBall;
-    default:
-      return Location::kNone;
-  }
+  Location out = Location::kNone;
+  return LocationFromProto(l, &out) ? out : Location::kNone;
 }
 
 }  // namespace

@@ -5,7 +5,7 @@
 #include <limits>
 #include <sstream>
 
-#include "client/json_writer.h"
+#include "cli/json_writer.h"
 #include "client/windowing.h"
 
 namespace bdx {

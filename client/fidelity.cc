@@ -6,7 +6,7 @@
 #include <numeric>
 #include <sstream>
 
-#include "client/json_writer.h"
+#include "cli/json_writer.h"
 
 namespace bdx {
 

@@ -3,7 +3,7 @@
 #include <filesystem>
 #include <memory>
 
-#include "client/command_line.h"
+#include "cli/command_line.h"
 #include "client/commands.h"
 #include "client/fidelity.h"
 #include "client/windowing.h"

@@ -9,10 +9,11 @@
 
 #include "bearingdx/v1/database_admin.grpc.pb.h"
 #include "bearingdx/v1/diagnosis.grpc.pb.h"
-#include "client/command_line.h"
+#include "cli/command_line.h"
 #include "client/commands.h"
-#include "client/json_writer.h"
-#include "client/regenerate_flags.h"
+#include "cli/json_writer.h"
+#include "proto/location_convert.h"
+#include "cli/build_spec_flags.h"
 
 namespace bdx {
 namespace {
@@ -129,11 +130,32 @@ const CommandSpec kRegenerateSpec = {
     "job ends and exits 0 only if the new build is complete (and active, unless\n"
     "--no-activate). A flag given twice takes its last value, so flags after\n"
     "$(cat deploy/default-db.args) override the file's.",
-    ConcatFlags(RegenerationSpecFlags(),
+    ConcatFlags(BuildSpecFlags(),
                 {{"description", "TEXT", "free text kept with the job"},
                  {"no-activate", "", "leave the new build inactive (db activate it later)"},
                  {"wait", "", "follow the job to its end (progress on stderr)"},
                  {"json", "", "JSON output (the job; with --wait one line per update)"}})};
+
+// The request that asks diagd for `spec` (every field set; the server checks it again).
+pb::StartRegenerationRequest RegenerationRequestForSpec(const BuildSpec& spec) {
+  pb::StartRegenerationRequest r;
+  r.set_bearing(spec.bearing);
+  for (Location l : spec.locations) r.add_locations(LocationToProto(l));
+  r.mutable_widths()->set_start_mm(spec.widths.start_mm);
+  r.mutable_widths()->set_stop_mm(spec.widths.stop_mm);
+  r.mutable_widths()->set_step_mm(spec.widths.step_mm);
+  for (double rpm : spec.shaft_speeds_rpm) r.add_shaft_speed_rpm(rpm);
+  if (spec.radial_load_n != 0) r.add_radial_load_n(spec.radial_load_n);
+  r.set_depth_mm(spec.depth_mm);
+  r.set_duration_s(spec.duration_s);
+  r.set_sample_rate_hz(spec.sample_rate_hz);
+  r.set_noise_g_rms(spec.noise_g_rms);
+  r.set_seed(spec.seed);
+  r.set_healthy_rows(spec.healthy_rows);
+  r.set_version(spec.version);
+  r.set_calibration_json(spec.calibration_json);
+  return r;
+}
 
 int Fail(const std::string& what, const grpc::Status& st, std::ostream& err) {
   err << "diagctl " << what << ": " << FormatStatus(st) << "\n";
@@ -146,14 +168,15 @@ int RunDbRegenerate(const ClientOptions& options, const Args& args, std::ostream
                     std::ostream& err) {
   ParsedArgs a;
   if (int code; !ParseCommandArgsOrExit(args, kRegenerateSpec, out, err, &a, &code)) return code;
-  pb::StartRegenerationRequest request;
-  request.set_description(a.Get("description"));
-  request.set_activate(true);
-  request.set_no_activate(a.Has("no-activate"));
-  if (Status s = RegenerationRequestFromArgs(a, &request); !s.ok()) {
+  BuildSpec spec;
+  if (Status s = BuildSpecFromArgs(a, &spec); !s.ok()) {
     err << "diagctl db regenerate: " << s.message() << "\n";
     return kExitUsage;
   }
+  pb::StartRegenerationRequest request = RegenerationRequestForSpec(spec);
+  request.set_description(a.Get("description"));
+  request.set_activate(true);
+  request.set_no_activate(a.Has("no-activate"));
   auto channel = Connect(options, err);
   if (!channel) return kExitUnreachable;
   auto stub = pb::DatabaseAdmin::NewStub(channel);

@@ -8,14 +8,15 @@ RUN bash deploy/install-deps.sh && rm -rf /var/lib/apt/lists/*
 COPY . .
 RUN cmake -S . -B build -G Ninja -DCMAKE_BUILD_TYPE=Release -DBEARINGDX_BUILD_TESTS=OFF \
       -DBEARINGDX_BUILD_BENCH=OFF \
- && cmake --build build --target diagd diagctl
+ && cmake --build build --target diagd diagctl bdxtool
 
 FROM debian:12 AS runtime
 COPY deploy/install-deps.sh /tmp/install-deps.sh
 RUN bash /tmp/install-deps.sh --runtime && rm -rf /var/lib/apt/lists/* /tmp/install-deps.sh \
  && useradd --system --uid 10001 --home-dir /var/lib/bearingdx --create-home bearingdx \
  && mkdir -p /var/lib/bearingdx/data && chown bearingdx /var/lib/bearingdx/data
-COPY --from=build /src/build/server/diagd /src/build/client/diagctl /usr/local/bin/
+COPY --from=build /src/build/server/diagd /src/build/client/diagctl /src/build/offline/bdxtool \
+     /usr/local/bin/
 COPY deploy/default.db /usr/local/share/bearingdx/default.db
 COPY deploy/calibration /usr/local/share/bearingdx/calibration
 USER bearingdx

@@ -1,4 +1,4 @@
--- Sharded builds (diagd build-shard / merge-shards). A shard build holds the grid points
+-- Sharded builds (bdxtool build-shard / merge-shards). A shard build holds the grid points
 -- whose grid_index ≡ shard_index (mod shard_count) of one build spec; shards are merged into
 -- one whole build and are never served themselves. A whole build is shard 0 of 1.
 ALTER TABLE builds ADD COLUMN shard_count INTEGER NOT NULL DEFAULT 1 CHECK (shard_count >= 1);

@@ -2,11 +2,11 @@
 add_library(bdx_server options.cc validation.cc database_registry.cc extractor_pool.cc
                        auth.cc grpc_status.cc log_safe.cc diagnose_stream.cc
                        metrics.cc diagnosis_service.cc server.cc
-                       regeneration_request.cc job_manager.cc build_commands.cc)
+                       regeneration_request.cc job_manager.cc)
 target_compile_definitions(bdx_server PRIVATE BDX_VERSION="${PROJECT_VERSION}")
 target_link_libraries(bdx_server
-  PUBLIC bdx_proto bdx_core bdx_match bdx_dsp gRPC::grpc++ spdlog::spdlog
-         prometheus-cpp::core prometheus-cpp::pull bdx_build bdx_client bdx_calibration_json
+  PUBLIC bdx_proto bdx_proto_convert bdx_cli bdx_core bdx_match bdx_build bdx_dsp gRPC::grpc++
+         spdlog::spdlog prometheus-cpp::core prometheus-cpp::pull
   PRIVATE gRPC::grpc++_reflection)
 
 add_executable(diagd diagd_main.cc)

@@ -6,8 +6,7 @@
 //   SIGTERM/SIGINT: health NOT_SERVING, drain in-flight work (--shutdown-grace-s), exit 0.
 //   SIGHUP: reload the active database builds from --db.
 // Exit codes: 0 clean shutdown (or --help/--version), 1 start-up failure, 2 bad flags.
-// `diagd build-shard` and `diagd merge-shards` build database files offline
-// (server/build_commands.h).
+// Database files are built offline by bdxtool build-shard / merge-shards (offline/).
 #include <signal.h>
 #include <spdlog/sinks/stdout_color_sinks.h>
 #include <spdlog/spdlog.h>
@@ -21,7 +20,6 @@
 #include <thread>
 #include <vector>
 
-#include "server/build_commands.h"
 #include "server/options.h"
 #include "server/server.h"
 
@@ -53,13 +51,12 @@ int main(int argc, char** argv) {
   sigaddset(&signals, SIGHUP);
   pthread_sigmask(SIG_BLOCK, &signals, nullptr);
 
-  // Offline commands (diagd build-shard / merge-shards) run without a server.
-  if (argc > 1 && bdx::IsBuildCommand(argv[1])) {
-    auto logger = spdlog::stderr_color_mt("diagd");
-    spdlog::set_default_logger(logger);
-    spdlog::set_pattern("%Y-%m-%dT%H:%M:%S.%eZ %^%l%$ %v", spdlog::pattern_time_type::utc);
-    return bdx::RunBuildCommand(std::vector<std::string>(argv + 1, argv + argc),
-                                std::getenv("JOB_COMPLETION_INDEX"), std::cout, std::cerr);
+  // The offline database commands moved to bdxtool (offline/): say so rather than parse them
+  // as server flags.
+  if (argc > 1 && (std::string(argv[1]) == "build-shard" || std::string(argv[1]) == "merge-shards")) {
+    std::cerr << "diagd " << argv[1] << " moved to the offline tool: bdxtool " << argv[1]
+              << " (same flags)\n";
+    return 2;
   }
 
   bdx::ServerOptions options;

@@ -11,6 +11,7 @@
 
 #include "engine/store/build.h"
 #include "engine/match/matcher.h"
+#include "proto/location_convert.h"
 #include "server/log_safe.h"
 
 namespace bdx {
@@ -30,20 +31,6 @@ std::string Lower(std::string s) {
 
 bool DeadlinePassed(const grpc::ServerContextBase* context) {
   return context->deadline() <= std::chrono::system_clock::now();
-}
-
-pb::Location ToProto(Location loc) {
-  switch (loc) {
-    case Location::kNone:
-      return pb::LOCATION_NONE;
-    case Location::kInnerRace:
-      return pb::LOCATION_INNER_RACE;
-    case Location::kOuterRace:
-      return pb::LOCATION_OUTER_RACE;
-    case Location::kBall:
-      return pb::LOCATION_BALL;
-  }
-  return pb::LOCATION_UNSPECIFIED;
 }
 
 // When the DatabaseAdmin call this thread serves began: every method starts with Authorize
@@ -181,7 +168,7 @@ grpc::Status DiagnosisService::DiagnoseOne(grpc::ServerContextBase* context,
   MatchResult match;
   if (Status s = matcher->Match(features, query, &match); !s.ok()) return ToGrpcStatus(s);
 
-  response->set_location(ToProto(match.location));
+  response->set_location(LocationToProto(match.location));
   response->set_range_code(match.range_code);
   response->set_width_mm(match.width_mm);
   response->set_width_low_mm(match.width_low_mm);

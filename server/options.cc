@@ -5,7 +5,7 @@
 #include <cstdlib>
 #include <sstream>
 
-#include "client/command_line.h"
+#include "cli/command_line.h"
 
 extern char** environ;
 
@@ -259,8 +259,7 @@ std::map<std::string, std::string> BearingdxEnvironment() {
 std::string ServerUsage() {
   std::ostringstream os;
   os << "usage: diagd --listen HOST:PORT --db PATH [flags]\n"
-        "       diagd build-shard --out FILE [build flags]   (diagd build-shard --help)\n"
-        "       diagd merge-shards --out FILE SHARD.db...    (diagd merge-shards --help)\n\n"
+        "(database files are built offline: bdxtool build-shard / merge-shards --help)\n\n"
         "Serves bearingdx.v1.Diagnosis (and DatabaseAdmin), grpc.health.v1.Health and server\n"
         "reflection. Every flag may also be set by an environment variable BEARINGDX_<FLAG>\n"
         "(upper case, dashes as underscores, e.g. BEARINGDX_MAX_QUEUE); flags win.\n"

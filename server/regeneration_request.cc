@@ -4,31 +4,23 @@
 
 #include <cmath>
 
-#include "client/calibration_json.h"
+#include "engine/build/calibrated_spec.h"
 #include "engine/core/bearing.h"
-#include "engine/sim/simulate.h"
+#include "proto/location_convert.h"
 
 namespace bdx {
 namespace {
 
 namespace pb = bearingdx::v1;
 
-Status LocationFromProto(int value, Location* out) {
-  switch (value) {
-    case pb::LOCATION_INNER_RACE:
-      *out = Location::kInnerRace;
-      return Status::Ok();
-    case pb::LOCATION_OUTER_RACE:
-      *out = Location::kOuterRace;
-      return Status::Ok();
-    case pb::LOCATION_BALL:
-      *out = Location::kBall;
-      return Status::Ok();
-    default:
-      return Status::InvalidArgument(
-          "locations: only inner race, outer race and ball are defect locations, got " +
-          std::to_string(value));
+// A defect location of the request (not none, not unspecified).
+Status DefectLocationFromProto(int value, Location* out) {
+  if (!LocationFromProto(value, out) || *out == Location::kNone) {
+    return Status::InvalidArgument(
+        "locations: only inner race, outer race and ball are defect locations, got " +
+        std::to_string(value));
   }
+  return Status::Ok();
 }
 
 }  // namespace
@@ -58,7 +50,7 @@ Status SpecFromRequest(const pb::StartRegenerationRequest& r, BuildSpec* spec) {
   s.locations.clear();
   for (int loc : r.locations()) {
     Location l;
-    BDX_RETURN_IF_ERROR(LocationFromProto(loc, &l));
+    BDX_RETURN_IF_ERROR(DefectLocationFromProto(loc, &l));
     s.locations.push_back(l);
   }
   if (!r.has_widths()) return Status::InvalidArgument("widths: START:STOP:STEP is required");
@@ -80,40 +72,8 @@ Status SpecFromRequest(const pb::StartRegenerationRequest& r, BuildSpec* spec) {
   s.calibration_json = r.calibration_json().empty() ? "{}" : r.calibration_json();
   std::string error;
   if (!s.IsValid(&error)) return Status::InvalidArgument(error);
-  SimulatorOptions unused;
-  bool found = false;
-  BDX_RETURN_IF_ERROR(SimulatorOptionsFromCalibration(s.calibration_json, &unused, &found));
-  if (s.noise_g_rms == 0) {
-    double noise = 0;
-    bool has_noise = false;
-    BDX_RETURN_IF_ERROR(CalibrationNoiseGRms(s.calibration_json, &noise, &has_noise));
-    if (has_noise) s.noise_g_rms = noise;
-  }
-  // The calibration's background colouring (fitted on its healthy recording), if any and if
-  // there is a background to colour.
-  std::vector<double> ar;
-  double ar_rate = 0;
-  bool has_ar = false;
-  BDX_RETURN_IF_ERROR(CalibrationBackgroundAr(s.calibration_json, &ar, &ar_rate, &has_ar));
-  if (s.noise_g_rms > 0) {
-    BDX_RETURN_IF_ERROR(
-        CalibrationBackgroundForRate(s.calibration_json, s.sample_rate_hz, &s.noise_ar));
-  }
+  BDX_RETURN_IF_ERROR(ApplyCalibrationBackground(&s));
   *spec = std::move(s);
-  return Status::Ok();
-}
-
-Status GeneratorOptionsForSpec(const BuildSpec& spec, const GeneratorOptions& base,
-                               GeneratorOptions* out) {
-  SimulatorOptions calibrated;
-  bool found = false;
-  BDX_RETURN_IF_ERROR(SimulatorOptionsFromCalibration(spec.calibration_json, &calibrated, &found));
-  *out = base;
-  if (found) {
-    out->simulate = [calibrated](const SimulationRequest& req, std::vector<double>* accel_g) {
-      return SimulateAcceleration(req, calibrated, accel_g);
-    };
-  }
   return Status::Ok();
 }
 

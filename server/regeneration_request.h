@@ -7,10 +7,9 @@
 #include <string>
 
 #include "bearingdx/v1/database_admin.pb.h"
-#include "client/calibration_json.h"  // SimulatorOptionsFromCalibration
 #include "engine/core/status.h"
-#include "engine/build/build_generator.h"
-#include "engine/sim/simulator_options.h"
+#include "engine/build/build_spec.h"
+#include "engine/build/calibrated_spec.h"  // GeneratorOptionsForSpec
 
 namespace bdx {
 
@@ -25,12 +24,6 @@ void FillRegenerationDefaults(bearingdx::v1::StartRegenerationRequest* request);
 // and the background's AR colouring from its "background" (InvalidArgument when that was
 // fitted at another rate than the build's).
 Status SpecFromRequest(const bearingdx::v1::StartRegenerationRequest& request, BuildSpec* spec);
-
-// `base` with its simulate back end running the simulator with the parameters of
-// spec.calibration_json when it carries any (else `base` unchanged). InvalidArgument as
-// SimulatorOptionsFromCalibration (client/calibration_json.h).
-Status GeneratorOptionsForSpec(const BuildSpec& spec, const GeneratorOptions& base,
-                               GeneratorOptions* out);
 
 // Canonical JSON text of a request, and back. Corruption when the text does not parse.
 std::string RequestToJson(const bearingdx::v1::StartRegenerationRequest& request);

@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include "engine/sim/calibration_json.h"
+
 namespace bdx {
 namespace {
 

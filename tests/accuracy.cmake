@@ -6,7 +6,7 @@ if(TARGET bdx_io AND TARGET bdx_match AND TARGET bdx_dsp)
   bdx_add_test(accuracy_cwru_test
     SOURCES ${CMAKE_CURRENT_LIST_DIR}/accuracy_cwru_test.cc ${CMAKE_CURRENT_LIST_DIR}/cwru_features.cc
             ${bdx_acc_repo_root}/client/evaluation.cc
-            ${bdx_acc_repo_root}/client/json_writer.cc
+            ${bdx_acc_repo_root}/cli/json_writer.cc
             ${bdx_acc_repo_root}/client/windowing.cc
     LIBS bdx_match bdx_dsp bdx_io
     LABELS realdata)
@@ -29,11 +29,11 @@ endif()
 
 # Sizing on held-out simulated windows against the shipped database (label accuracy): the
 # estimator checked where the model is exact (tests/sizing_simulated_test.cc).
-if(TARGET bdx_calibration_json AND TARGET bdx_match)
+if(TARGET bdx_sim AND TARGET bdx_match)
   get_filename_component(bdx_size_repo_root "${CMAKE_CURRENT_LIST_DIR}/.." ABSOLUTE)
   bdx_add_test(sizing_simulated_test
     SOURCES ${CMAKE_CURRENT_LIST_DIR}/sizing_simulated_test.cc
-    LIBS bdx_calibration_json bdx_match bdx_sim bdx_dsp
+    LIBS bdx_match bdx_sim bdx_dsp
     LABELS accuracy)
   if(TARGET sizing_simulated_test)
     target_compile_definitions(sizing_simulated_test PRIVATE BDX_SOURCE_DIR="${bdx_size_repo_root}")

@@ -5,16 +5,16 @@ if(TARGET bdx_build)
     SOURCES ${CMAKE_CURRENT_LIST_DIR}/db_generator_integration_test.cc
     LIBS bdx_build bdx_match
     LABELS integration)
-  # diagd build-shard / merge-shards, and the database they shipped (deploy/default.db).
+  # bdxtool build-shard / merge-shards, and the database they shipped (deploy/default.db).
   bdx_add_test(db_build_shard_test
     SOURCES ${CMAKE_CURRENT_LIST_DIR}/db_build_shard_test.cc
     LIBS bdx_match
     LABELS integration)
   if(TARGET db_build_shard_test)
-    add_dependencies(db_build_shard_test diagd)
+    add_dependencies(db_build_shard_test bdxtool)
     get_filename_component(bdx_db_repo_root "${CMAKE_CURRENT_LIST_DIR}/.." ABSOLUTE)
     target_compile_definitions(db_build_shard_test PRIVATE
-      BDX_DIAGD_PATH="$<TARGET_FILE:diagd>"
+      BDX_BDXTOOL_PATH="$<TARGET_FILE:bdxtool>"
       BDX_SOURCE_DIR="${bdx_db_repo_root}")
   endif()
 endif()

@@ -1,4 +1,4 @@
-// diagd build-shard / merge-shards (server/build_commands.h) with the real simulator and
+// bdxtool build-shard / merge-shards (offline/build_commands.h) with the real simulator and
 // feature chain, and the database they shipped (deploy/default.db).
 #include <gtest/gtest.h>
 #include <sqlite3.h>
@@ -17,8 +17,8 @@
 #include "engine/store/build.h"
 #include "engine/store/database.h"
 
-#ifndef BDX_DIAGD_PATH
-#error "BDX_DIAGD_PATH must name the diagd binary"
+#ifndef BDX_BDXTOOL_PATH
+#error "BDX_BDXTOOL_PATH must name the bdxtool binary"
 #endif
 #ifndef BDX_SOURCE_DIR
 #error "BDX_SOURCE_DIR must name the repository root"
@@ -46,9 +46,9 @@ class TempFolder {
   fs::path path_;
 };
 
-// Runs diagd with `args` (output discarded); its exit code.
-int Diagd(const std::string& args, const std::string& env = "") {
-  const std::string cmd = env + " " + BDX_DIAGD_PATH + " " + args + " >/dev/null 2>&1";
+// Runs bdxtool with `args` (output discarded); its exit code.
+int Bdxtool(const std::string& args, const std::string& env = "") {
+  const std::string cmd = env + " " + BDX_BDXTOOL_PATH + " " + args + " >/dev/null 2>&1";
   const int rc = std::system(cmd.c_str());
   return WIFEXITED(rc) ? WEXITSTATUS(rc) : -1;
 }
@@ -133,12 +133,12 @@ TEST(BuildShard, WritesASelfContainedActiveDatabase) {
   const std::string args = "build-shard --out " + out +
                            " --bearing 6205-2RS --widths 0.2 --rpm 1797 --locations outer"
                            " --healthy-rows 1 --duration 0.3 --threads 1 --version tiny --quiet";
-  ASSERT_EQ(Diagd(args), 0);
+  ASSERT_EQ(Bdxtool(args), 0);
   EXPECT_FALSE(fs::exists(out + "-wal"));
   EXPECT_FALSE(fs::exists(out + ".building"));
   EXPECT_EQ(JournalMode(out), "delete");
   // A second run refuses to replace it without --force.
-  EXPECT_EQ(Diagd(args), 1);
+  EXPECT_EQ(Bdxtool(args), 1);
 
   std::unique_ptr<Database> db;
   ASSERT_TRUE(Database::Open(out, DatabaseOptions(), &db).ok());
@@ -153,10 +153,10 @@ TEST(BuildShard, WritesASelfContainedActiveDatabase) {
 
 TEST(BuildShard, RejectsAShardIndexOutsideTheCount) {
   TempFolder dir;
-  EXPECT_EQ(Diagd("build-shard --out " + dir.File("x.db") + " " + kSmallGrid +
+  EXPECT_EQ(Bdxtool("build-shard --out " + dir.File("x.db") + " " + kSmallGrid +
                   " --shard-count 3 --shard-index 3"),
             2);
-  EXPECT_EQ(Diagd("build-shard --out " + dir.File("x.db") + " " + kSmallGrid + " --shard-count 3",
+  EXPECT_EQ(Bdxtool("build-shard --out " + dir.File("x.db") + " " + kSmallGrid + " --shard-count 3",
                   "JOB_COMPLETION_INDEX=5"),
             2);
   EXPECT_FALSE(fs::exists(dir.File("x.db")));
@@ -164,16 +164,16 @@ TEST(BuildShard, RejectsAShardIndexOutsideTheCount) {
 
 TEST(MergeShards, MergedShardsEqualASingleBuildRowForRow) {
   TempFolder dir;
-  ASSERT_EQ(Diagd("build-shard --out " + dir.File("whole.db") + " --version grid " + kSmallGrid),
+  ASSERT_EQ(Bdxtool("build-shard --out " + dir.File("whole.db") + " --version grid " + kSmallGrid),
             0);
   // Three shards; shard 2 takes its index from the Indexed-Job variable.
-  ASSERT_EQ(Diagd("build-shard --out " + dir.File("s0.db") + " --version grid --shard-count 3 " +
+  ASSERT_EQ(Bdxtool("build-shard --out " + dir.File("s0.db") + " --version grid --shard-count 3 " +
                   "--shard-index 0 " + kSmallGrid),
             0);
-  ASSERT_EQ(Diagd("build-shard --out " + dir.File("s1.db") + " --version grid --shard-count 3 " +
+  ASSERT_EQ(Bdxtool("build-shard --out " + dir.File("s1.db") + " --version grid --shard-count 3 " +
                   "--shard-index 1 " + kSmallGrid),
             0);
-  ASSERT_EQ(Diagd("build-shard --out " + dir.File("s2.db") + " --version grid --shard-count 3 " +
+  ASSERT_EQ(Bdxtool("build-shard --out " + dir.File("s2.db") + " --version grid --shard-count 3 " +
                       kSmallGrid,
                   "JOB_COMPLETION_INDEX=2"),
             0);
@@ -184,7 +184,7 @@ TEST(MergeShards, MergedShardsEqualASingleBuildRowForRow) {
     BuildInfo b;
     EXPECT_FALSE(db->GetActiveBuild("6205-2RS", &b).ok());
   }
-  ASSERT_EQ(Diagd("merge-shards --out " + dir.File("merged.db") + " " + dir.File("s2.db") + " " +
+  ASSERT_EQ(Bdxtool("merge-shards --out " + dir.File("merged.db") + " " + dir.File("s2.db") + " " +
                   dir.File("s0.db") + " " + dir.File("s1.db")),
             0);
   const Rows whole = ReadActive(dir.File("whole.db"));
@@ -207,14 +207,14 @@ TEST(MergeShards, MergedShardsEqualASingleBuildRowForRow) {
 TEST(MergeShards, RefusesAMissingShardOrShardsOfDifferentSpecs) {
   TempFolder dir;
   const std::string grid = " --version g --shard-count 2 " + kSmallGrid;
-  ASSERT_EQ(Diagd("build-shard --out " + dir.File("s0.db") + " --shard-index 0" + grid), 0);
+  ASSERT_EQ(Bdxtool("build-shard --out " + dir.File("s0.db") + " --shard-index 0" + grid), 0);
   ASSERT_EQ(
-      Diagd("build-shard --out " + dir.File("s1.db") + " --shard-index 1" + grid + " --seed 7"), 0);
-  EXPECT_EQ(Diagd("merge-shards --out " + dir.File("m.db") + " " + dir.File("s0.db")), 1);
-  EXPECT_EQ(Diagd("merge-shards --out " + dir.File("m.db") + " " + dir.File("s0.db") + " " +
+      Bdxtool("build-shard --out " + dir.File("s1.db") + " --shard-index 1" + grid + " --seed 7"), 0);
+  EXPECT_EQ(Bdxtool("merge-shards --out " + dir.File("m.db") + " " + dir.File("s0.db")), 1);
+  EXPECT_EQ(Bdxtool("merge-shards --out " + dir.File("m.db") + " " + dir.File("s0.db") + " " +
                   dir.File("s1.db")),
             1);
-  EXPECT_EQ(Diagd("merge-shards --out " + dir.File("m.db") + " " + dir.File("s0.db") + " " +
+  EXPECT_EQ(Bdxtool("merge-shards --out " + dir.File("m.db") + " " + dir.File("s0.db") + " " +
                   dir.File("s0.db")),
             1);
   EXPECT_FALSE(fs::exists(dir.File("m.db")));
@@ -269,7 +269,7 @@ TEST(DefaultDatabase, ASampleOfTheShippedRowsSimulatesAgainToTheSameFeatures) {
       shipped.rows.size() / static_cast<size_t>(shipped.build.condition_count);
   const size_t count = (per_condition + 3) / 4;
   const std::string sample = dir.File("sample.db");
-  ASSERT_EQ(Diagd("build-shard --out " + sample + " --shard-count " + std::to_string(count) +
+  ASSERT_EQ(Bdxtool("build-shard --out " + sample + " --shard-count " + std::to_string(count) +
                       " --shard-index 7 --threads 2 --quiet" + args,
                   "cd " + root.string() + " &&"),
             0);

@@ -16,7 +16,7 @@ if(TARGET diagd)
   # deploy/k8s/build: the Indexed Job, the merge Job and diagd's build-shard flags agree.
   add_test(NAME deploy_k8s_manifests
     COMMAND python3 "${CMAKE_CURRENT_SOURCE_DIR}/deploy_k8s_test.py"
-            "${CMAKE_SOURCE_DIR}/deploy" "$<TARGET_FILE:diagd>")
+            "${CMAKE_SOURCE_DIR}/deploy" "$<TARGET_FILE:bdxtool>")
   set_tests_properties(deploy_k8s_manifests PROPERTIES LABELS integration TIMEOUT 60)
 
   # deploy/k8s rendered by kubectl kustomize: writer, replicas, probes, ports, Services.

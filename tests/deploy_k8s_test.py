@@ -1,10 +1,10 @@
 #!/usr/bin/env python3
-"""deploy/k8s/build (the sharded database build): the manifests parse and agree with each other and with diagd's flags.
+"""deploy/k8s/build (the sharded database build): the manifests parse and agree with each other and with bdxtool's flags.
 
 The shard Job is an Indexed Job whose completions, parallelism and --shard-count agree; each
 pod writes shard-$(JOB_COMPLETION_INDEX).db; the merge Job lists exactly those files; both
 mount the same claim; the calibration file it names exists in deploy/calibration (the image
-copies that folder); the build flags are those of deploy/default-db.args; every build flag is one `diagd build-shard --help` lists.
+copies that folder); the build flags are those of deploy/default-db.args; every build flag is one `bdxtool build-shard --help` lists.
 Usage: deploy_k8s_test.py DEPLOY_DIR DIAGD
 """
 import os
@@ -21,7 +21,7 @@ def fail(msg):
 
 
 def main():
-    deploy, diagd = sys.argv[1], sys.argv[2]
+    deploy, bdxtool = sys.argv[1], sys.argv[2]
     k8s = os.path.join(deploy, "k8s", "build")
     docs = {}
     for name in sorted(os.listdir(k8s)):
@@ -43,8 +43,8 @@ def main():
     pod = build["spec"]["template"]["spec"]
     c = pod["containers"][0]
     args = c["args"]
-    if args[0] != "build-shard":
-        fail("the shard pods do not run diagd build-shard")
+    if c.get("command") != ["bdxtool"] or args[0] != "build-shard":
+        fail("the shard pods do not run bdxtool build-shard")
     flags = dict(a[2:].split("=", 1) if "=" in a else (a[2:], "") for a in args[1:])
     if int(flags.get("shard-count", "0")) != n:
         fail("--shard-count %s != completions %s" % (flags.get("shard-count"), n))
@@ -54,12 +54,12 @@ def main():
         fail("unexpected --out " + str(flags.get("out")))
     if pod.get("restartPolicy") != "OnFailure":
         fail("shard pods must restart in place to resume their shard")
-    help_text = subprocess.run([diagd, "build-shard", "--help"], capture_output=True,
+    help_text = subprocess.run([bdxtool, "build-shard", "--help"], capture_output=True,
                                text=True, check=True).stdout
     known = set(re.findall(r"^\s+--([a-z-]+)", help_text, re.M))
     for f in flags:
         if f not in known:
-            fail("--%s is not a diagd build-shard flag" % f)
+            fail("--%s is not a bdxtool build-shard flag" % f)
     cal = flags.get("calibration", "")
     prefix = "/usr/local/share/bearingdx/calibration/"
     if not cal.startswith(prefix) or not os.path.exists(
@@ -80,7 +80,7 @@ def main():
         fail("the Job's build flags %s differ from deploy/default-db.args %s" % (job_spec, shipped))
     margs = merge["spec"]["template"]["spec"]["containers"][0]["args"]
     if margs[0] != "merge-shards":
-        fail("the merge Job does not run diagd merge-shards")
+        fail("the merge Job does not run bdxtool merge-shards")
     shards = [a for a in margs[1:] if not a.startswith("--")]
     want = ["/shards/shard-%d.db" % i for i in range(n)]
     if shards != want:

@@ -1,6 +1,4 @@
-# Simulator tests that cross module lines (engine/sim + engine/io through diagctl simulate).
-if(TARGET bdx_simulate_command)
-  bdx_add_test(sim_simulate_command_test
-    SOURCES ${CMAKE_CURRENT_LIST_DIR}/sim_simulate_command_test.cc
-    LIBS bdx_simulate_command LABELS unit)
-endif()
+# Simulator tests that cross module lines (engine/sim + engine/io through bdxtool simulate).
+bdx_add_test(sim_simulate_command_test
+  SOURCES ${CMAKE_CURRENT_LIST_DIR}/sim_simulate_command_test.cc
+  LIBS bdx_offline LABELS unit)

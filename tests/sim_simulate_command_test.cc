@@ -9,7 +9,7 @@
 #include <string>
 #include <vector>
 
-#include "client/simulate_command.h"
+#include "offline/simulate_command.h"
 
 namespace bdx {
 namespace {

@@ -14,7 +14,7 @@
 #include <string>
 #include <vector>
 
-#include "client/calibration_json.h"
+#include "engine/sim/calibration_json.h"
 #include "engine/store/build.h"
 #include "engine/store/database.h"
 #include "engine/match/matcher.h"

@@ -22,55 +22,11 @@
 #include "engine/core/location.h"
 #include "engine/core/status.h"
 #include "engine/store/database.h"
-#include "engine/core/range_table.h"
+#include "engine/build/build_spec.h"
 #include "engine/dsp/features.h"
 #include "engine/sim/simulate.h"
 
 namespace bdx {
-
-// An inclusive grid START:STOP:STEP of defect widths, mm. Values are start + i·step for
-// i = 0.. while ≤ stop (+ a tolerance of step·1e-9 so 0.05:0.7:0.05 ends at 0.7).
-struct WidthGrid {
-  double start_mm = 0.05;
-  double stop_mm = 0.7;
-  double step_mm = 0.05;
-  bool IsValid(std::string* error) const;
-  std::vector<double> Values() const;
-  // Parses "0.05:0.7:0.05" (or a single value "0.1"). InvalidArgument saying what is wrong.
-  static Status Parse(const std::string& text, WidthGrid* out);
-};
-
-// What to build.
-struct BuildSpec {
-  std::string bearing = "6205-2RS";  // catalog designation (FindBearing)
-  // Defect locations simulated at every width (kInnerRace, kOuterRace, kBall).
-  std::vector<Location> locations = {Location::kInnerRace, Location::kOuterRace, Location::kBall};
-  WidthGrid widths;             // defect widths, mm
-  double depth_mm = 0.2794;     // defect depth, mm (CWRU EDM: 0.011 inch)
-  double defect_angle_deg = 0;  // outer: position from the load centre; inner/ball: phase
-  std::vector<double> shaft_speeds_rpm = {1797, 1772, 1750, 1730};  // one condition each
-  double radial_load_n = 0;       // extra radial load for every condition, N
-  double duration_s = 1.0;        // simulated record length per row, s
-  double sample_rate_hz = 12000;  // simulated output rate, Hz
-  double noise_g_rms = 0;         // additive background, g RMS
-  // AR colouring of that background at sample_rate_hz (SimulationRequest::noise_ar; from the
-  // calibration's "background"); empty: white.
-  std::vector<double> noise_ar;
-  uint64_t seed = 1;                    // base of the per-row seeds
-  int healthy_rows = 2;                 // healthy (no defect) rows per condition, distinct seeds
-  std::string version;                  // build version; empty: "<bearing>-<UTC timestamp>"
-  std::string calibration_json = "{}";  // calibration applied (recorded with the build)
-  std::string description;              // free text stored with the build (not in ToJson)
-  RangeTable range_table = RangeTable::PaperDefault();
-
-  bool IsValid(std::string* error) const;
-  // Canonical JSON of every field that changes the rows (not `version`): stored with the
-  // build, compared on resume.
-  std::string ToJson() const;
-  // Number of rows the spec produces: conditions × (healthy + locations × widths); with
-  // shard_count > 1, the rows of shard `shard_index` only.
-  int64_t RowCount(int shard_index = 0, int shard_count = 1) const;
-};
 
 // Computes the features of one simulated signal. One instance per worker thread.
 class RowFeaturizer {
@@ -103,7 +59,7 @@ struct GeneratorOptions {
   // Version recorded as the build's simulator version (DefaultGeneratorOptions: the
   // simulator's kSimulatorVersion).
   std::string simulator_version = "unknown";
-  // Sharded builds (diagd build-shard): this process computes only the points whose grid
+  // Sharded builds (bdxtool build-shard): this process computes only the points whose grid
   // index ≡ shard_index (mod shard_count), into a shard build that MergeShards joins. Row
   // seeds depend on the grid point alone, so merged shards equal a whole build row for row.
   int shard_index = 0;
@@ -112,11 +68,6 @@ struct GeneratorOptions {
   bool activate = true;
   bool IsValid(std::string* error) const;
 };
-
-// The version of a sharded build: spec.version, or when empty "<bearing>-<16 hex digits of a
-// hash of spec.ToJson()>", the same in every shard process of one spec. The shard builds
-// themselves are named "<version>.shard-<index>-of-<count>".
-std::string ShardedBuildVersion(const BuildSpec& spec);
 
 // The version the build of `spec` with options.shard_index/shard_count gets: the shard's name
 // for a sharded build, spec.version otherwise; empty when the spec leaves it to StartBuild

@@ -1,5 +1,5 @@
-// Joining the shard builds of one spec (diagd build-shard) into one whole build
-// (diagd merge-shards), so that a database can be built on many machines (deploy/k8s/build/).
+// Joining the shard builds of one spec (bdxtool build-shard) into one whole build
+// (bdxtool merge-shards), so that a database can be built on many machines (deploy/k8s/build/).
 #ifndef BEARINGDX_ENGINE_BUILD_MERGE_SHARDS_H_
 #define BEARINGDX_ENGINE_BUILD_MERGE_SHARDS_H_
 
@@ -20,7 +20,7 @@ struct MergeSummary {
   int64_t rows = 0;
 };
 
-// Reads the shard files (each holding one complete shard build, as diagd build-shard writes
+// Reads the shard files (each holding one complete shard build, as bdxtool build-shard writes
 // them) and writes their rows as one whole build into `out`, which becomes the active build of
 // its bearing. Everything is checked before anything is written: every file holds exactly one
 // complete shard build; all share the shard count N, version, spec, simulator, calibration,

@@ -1,7 +1,8 @@
 # The rigid-flexible coupling bearing simulator (DESIGN §1.1, paper §2–4).
 add_library(bdx_sim hertz.cc ring_fe.cc load_distribution.cc decimator.cc bearing_model.cc
-                    simulate.cc calibration.cc background.cc transfer_path.cc)
-target_link_libraries(bdx_sim PUBLIC bdx_core bdx_dsp Eigen3::Eigen PRIVATE NLopt::nlopt)
+                    simulate.cc calibration.cc background.cc transfer_path.cc
+                    calibration_json.cc)
+target_link_libraries(bdx_sim PUBLIC bdx_core bdx_dsp Eigen3::Eigen PRIVATE NLopt::nlopt protobuf::libprotobuf)
 
 bdx_add_test(sim_hertz_test SOURCES hertz_test.cc LIBS bdx_sim LABELS physics)
 bdx_add_test(sim_ring_fe_test SOURCES ring_fe_test.cc LIBS bdx_sim LABELS physics)
@@ -13,11 +14,6 @@ bdx_add_test(sim_bearing_model_test SOURCES bearing_model_test.cc
 bdx_add_test(sim_background_test SOURCES background_test.cc LIBS bdx_sim LABELS physics)
 bdx_add_test(sim_transfer_path_test SOURCES transfer_path_test.cc LIBS bdx_sim LABELS physics)
 bdx_add_test(sim_calibration_test SOURCES calibration_test.cc LIBS bdx_sim LABELS physics)
-
-# `diagctl simulate` (linked into diagctl by client/CMakeLists.txt).
-add_library(bdx_simulate_command ${CMAKE_CURRENT_SOURCE_DIR}/../../client/simulate_command.cc)
-target_link_libraries(bdx_simulate_command PUBLIC bdx_sim bdx_io bdx_core bdx_calibration_json
-                                                   bdx_command_line)
 
 if(BEARINGDX_BUILD_BENCH)
   add_executable(sim_bench ${CMAKE_CURRENT_SOURCE_DIR}/../../bench/sim_bench.cc)

@@ -661,7 +661,7 @@ Status Database::Activate(int64_t build_id) {
     }
     if (info.shard_count > 1) {
       return Status::FailedPrecondition("build " + info.version +
-                                        " is a shard; merge the shards (diagd merge-shards) and "
+                                        " is a shard; merge the shards (bdxtool merge-shards) and "
                                         "activate the merged build");
     }
   }

@@ -63,7 +63,7 @@ struct NewBuild {
   std::string spec_json = "{}";              // the generator spec (used to check a resume matches)
   RangeTable range_table = RangeTable::PaperDefault();  // stored with the build
   // A shard build holds the grid points with grid_index % shard_count == shard_index and is
-  // never activated (diagd merge-shards joins the shards). A whole build is shard 0 of 1.
+  // never activated (bdxtool merge-shards joins the shards). A whole build is shard 0 of 1.
   int shard_index = 0;
   int shard_count = 1;
   std::string description;  // free text from whoever asked for the build

@@ -1,5 +1,5 @@
 # Builds the damage database in SHARDS pieces in parallel: a Kubernetes Indexed Job, one pod
-# per shard. Each pod runs `diagd build-shard`, which takes its shard index from
+# per shard. Each pod runs `bdxtool build-shard`, which takes its shard index from
 # JOB_COMPLETION_INDEX (set by Kubernetes for Indexed Jobs) and writes
 # /shards/shard-<index>.db on the shared volume. A pod that dies (node drained, OOM) restarts
 # in place and resumes from the rows its shard already committed (shard-<index>.db.building).
@@ -34,7 +34,7 @@ spec:
         - name: build-shard
           image: bearingdx:latest
           imagePullPolicy: IfNotPresent
-          command: ["diagd"]
+          command: ["bdxtool"]
           # The shipped default database's spec: deploy/default-db.args, with the calibration
           # file's path in the image (tests/deploy_k8s_test.py checks that they agree).
           args:

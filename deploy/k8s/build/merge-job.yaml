@@ -1,4 +1,4 @@
-# Joins the shard files of build-shards-job.yaml into one database (diagd merge-shards),
+# Joins the shard files of build-shards-job.yaml into one database (bdxtool merge-shards),
 # written to /shards/bearingdx.db only once complete. Apply it after the shard Job completes
 # (deploy/k8s/build/build-database.sh waits for that). merge-shards refuses a missing, repeated or
 # unfinished shard, and shards of different specs, before it writes anything.
@@ -26,7 +26,7 @@ spec:
         - name: merge-shards
           image: bearingdx:latest
           imagePullPolicy: IfNotPresent
-          command: ["diagd"]
+          command: ["bdxtool"]
           args:
             - merge-shards
             - --out=/shards/bearingdx.db

@@ -1,4 +1,4 @@
-#include "client/simulate_command.h"
+#include "offline/simulate_command.h"
 
 #include <algorithm>
 #include <cctype>
@@ -9,8 +9,8 @@
 #include <map>
 #include <sstream>
 
-#include "client/calibration_json.h"
-#include "client/command_line.h"
+#include "engine/sim/calibration_json.h"
+#include "cli/command_line.h"
 #include "engine/core/bearing.h"
 #include "engine/core/location.h"
 #include "engine/io/signal_writer.h"

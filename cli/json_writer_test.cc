@@ -1,4 +1,4 @@
-#include "client/json_writer.h"
+#include "cli/json_writer.h"
 
 #include <gtest/gtest.h>
 

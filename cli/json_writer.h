@@ -1,6 +1,6 @@
 // A tiny JSON object writer for diagctl's --json output (one object per line).
-#ifndef BEARINGDX_CLIENT_JSON_WRITER_H_
-#define BEARINGDX_CLIENT_JSON_WRITER_H_
+#ifndef BEARINGDX_CLI_JSON_WRITER_H_
+#define BEARINGDX_CLI_JSON_WRITER_H_
 
 #include <cstdint>
 #include <string>
@@ -39,4 +39,4 @@ std::string JsonNumber(double v);
 
 }  // namespace bdx
 
-#endif  // BEARINGDX_CLIENT_JSON_WRITER_H_
+#endif  // BEARINGDX_CLI_JSON_WRITER_H_

@@ -1,8 +1,8 @@
 // Reading a calibration JSON (`diagctl calibrate --out`, kind "bdx_calibration/1"): the
 // simulator parameters it carries and its fitted measurement noise. Shared by diagd's
 // regeneration and `diagctl simulate --calibration`.
-#ifndef BEARINGDX_CLIENT_CALIBRATION_JSON_H_
-#define BEARINGDX_CLIENT_CALIBRATION_JSON_H_
+#ifndef BEARINGDX_ENGINE_SIM_CALIBRATION_JSON_H_
+#define BEARINGDX_ENGINE_SIM_CALIBRATION_JSON_H_
 
 #include <string>
 #include <vector>
@@ -41,4 +41,4 @@ Status CalibrationBackgroundForRate(const std::string& json, double sample_rate_
 
 }  // namespace bdx
 
-#endif  // BEARINGDX_CLIENT_CALIBRATION_JSON_H_
+#endif  // BEARINGDX_ENGINE_SIM_CALIBRATION_JSON_H_

@@ -1,7 +1,7 @@
 // Argument parsing for diagctl's commands: "--flag value", "--flag=value", boolean flags,
 // positionals; every command gets --help from its spec.
-#ifndef BEARINGDX_CLIENT_COMMAND_LINE_H_
-#define BEARINGDX_CLIENT_COMMAND_LINE_H_
+#ifndef BEARINGDX_CLI_COMMAND_LINE_H_
+#define BEARINGDX_CLI_COMMAND_LINE_H_
 
 #include <map>
 #include <ostream>
@@ -79,4 +79,4 @@ std::string CommandUsage(const CommandSpec& spec, const std::string& program = k
 
 }  // namespace bdx
 
-#endif  // BEARINGDX_CLIENT_COMMAND_LINE_H_
+#endif  // BEARINGDX_CLI_COMMAND_LINE_H_

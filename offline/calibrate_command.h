@@ -3,8 +3,8 @@
 // recording, locally (no server), and prints the J-divergence before and after and the
 // fitted parameters. `--out FILE` writes the calibration JSON that `diagctl db regenerate
 // --calibration FILE` sends to the server (the build stores it and simulates with it).
-#ifndef BEARINGDX_CLIENT_CALIBRATE_COMMAND_H_
-#define BEARINGDX_CLIENT_CALIBRATE_COMMAND_H_
+#ifndef BEARINGDX_OFFLINE_CALIBRATE_COMMAND_H_
+#define BEARINGDX_OFFLINE_CALIBRATE_COMMAND_H_
 
 #include <ostream>
 #include <string>
@@ -17,4 +17,4 @@ int RunCalibrateCommand(const std::vector<std::string>& args, std::ostream& out,
 
 }  // namespace bdx
 
-#endif  // BEARINGDX_CLIENT_CALIBRATE_COMMAND_H_
+#endif  // BEARINGDX_OFFLINE_CALIBRATE_COMMAND_H_

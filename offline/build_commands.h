@@ -1,12 +1,12 @@
-// diagd's offline commands: building a damage database (or one shard of it) into a file, and
+// bdxtool's database commands: building a damage database (or one shard of it) into a file, and
 // merging shard files, without starting the server (deploy/k8s/build/ runs them as an Indexed Job).
 //
-//   diagd build-shard --out FILE [--shard-index I] [--shard-count N] [build flags]
-//   diagd merge-shards --out FILE SHARD.db...
+//   bdxtool build-shard --out FILE [--shard-index I] [--shard-count N] [build flags]
+//   bdxtool merge-shards --out FILE SHARD.db...
 //
 // The build flags are those of `diagctl db regenerate`, with the same defaults and checks.
-#ifndef BEARINGDX_SERVER_BUILD_COMMANDS_H_
-#define BEARINGDX_SERVER_BUILD_COMMANDS_H_
+#ifndef BEARINGDX_OFFLINE_BUILD_COMMANDS_H_
+#define BEARINGDX_OFFLINE_BUILD_COMMANDS_H_
 
 #include <iosfwd>
 #include <string>
@@ -27,4 +27,4 @@ int RunBuildCommand(const std::vector<std::string>& args, const char* env_shard_
 
 }  // namespace bdx
 
-#endif  // BEARINGDX_SERVER_BUILD_COMMANDS_H_
+#endif  // BEARINGDX_OFFLINE_BUILD_COMMANDS_H_

@@ -1,7 +1,7 @@
 // `diagctl simulate`: runs the bearing simulator locally (no server) and writes the sensor
 // acceleration to a CSV or WAV file (DESIGN §3).
-#ifndef BEARINGDX_CLIENT_SIMULATE_COMMAND_H_
-#define BEARINGDX_CLIENT_SIMULATE_COMMAND_H_
+#ifndef BEARINGDX_OFFLINE_SIMULATE_COMMAND_H_
+#define BEARINGDX_OFFLINE_SIMULATE_COMMAND_H_
 
 #include <ostream>
 #include <string>
@@ -14,4 +14,4 @@ int RunSimulateCommand(const std::vector<std::string>& args, std::ostream& out, 
 
 }  // namespace bdx
 
-#endif  // BEARINGDX_CLIENT_SIMULATE_COMMAND_H_
+#endif  // BEARINGDX_OFFLINE_SIMULATE_COMMAND_H_

@@ -1,4 +1,4 @@
-#include "client/calibrate_command.h"
+#include "offline/calibrate_command.h"
 
 #include <algorithm>
 #include <cmath>
@@ -7,8 +7,8 @@
 #include <fstream>
 #include <sstream>
 
-#include "client/command_line.h"
-#include "client/json_writer.h"
+#include "cli/command_line.h"
+#include "cli/json_writer.h"
 #include "engine/core/bearing.h"
 #include "engine/io/signal_file.h"
 #include "engine/sim/calibration.h"

@@ -1,4 +1,4 @@
-#include "client/calibration_json.h"
+#include "engine/sim/calibration_json.h"
 
 #include <google/protobuf/struct.pb.h>
 #include <google/protobuf/util/json_util.h>

@@ -1,14 +1,15 @@
-#include "client/regenerate_flags.h"
+#include "cli/build_spec_flags.h"
 
 #include <cmath>
 #include <fstream>
 #include <sstream>
+#include <string>
+
+#include "engine/core/location.h"
 
 namespace bdx {
 
-namespace pb = bearingdx::v1;
-
-const std::vector<FlagSpec>& RegenerationSpecFlags() {
+const std::vector<FlagSpec>& BuildSpecFlags() {
   static const std::vector<FlagSpec> flags = {
       {"bearing", "B", "bearing designation, e.g. 6205-2RS (required)"},
       {"widths", "START:STOP:STEP", "defect widths, mm, inclusive (required)"},
@@ -22,7 +23,7 @@ const std::vector<FlagSpec>& RegenerationSpecFlags() {
       {"seed", "N", "base of the per-row seeds [1]"},
       {"healthy-rows", "N", "healthy rows per condition [2]"},
       {"version", "V", "the new build's version [<bearing>-<UTC time>]"},
-      {"calibration", "FILE", "calibration JSON (diagctl calibrate --out) stored with the build"},
+      {"calibration", "FILE", "calibration JSON (bdxtool calibrate --out) stored with the build"},
   };
   return flags;
 }
@@ -57,11 +58,12 @@ Status ParseNumber(const std::string& text, const std::string& flag, double* out
 
 }  // namespace
 
-Status RegenerationRequestFromArgs(const ParsedArgs& a, pb::StartRegenerationRequest* r) {
+Status BuildSpecFromArgs(const ParsedArgs& a, BuildSpec* spec) {
   if (!a.Has("bearing")) return Status::InvalidArgument("--bearing B is required");
   if (!a.Has("widths")) return Status::InvalidArgument("--widths START:STOP:STEP is required");
   if (!a.Has("rpm")) return Status::InvalidArgument("--rpm R1,R2,... is required");
-  r->set_bearing(a.Get("bearing"));
+  BuildSpec s;
+  s.bearing = a.Get("bearing");  // resolved by whoever builds it (the server's catalog)
   // START:STOP:STEP or one width.
   std::vector<double> w;
   std::stringstream ss(a.Get("widths"));
@@ -73,61 +75,50 @@ Status RegenerationRequestFromArgs(const ParsedArgs& a, pb::StartRegenerationReq
   }
   if (w.size() == 1) w = {w[0], w[0], 1.0};
   if (w.size() != 3) return Status::InvalidArgument("--widths must be START:STOP:STEP (mm)");
-  r->mutable_widths()->set_start_mm(w[0]);
-  r->mutable_widths()->set_stop_mm(w[1]);
-  r->mutable_widths()->set_step_mm(w[2]);
+  s.widths = {w[0], w[1], w[2]};
   std::vector<std::string> items;
   BDX_RETURN_IF_ERROR(SplitList(a.Get("rpm"), "rpm", &items));
-  for (const std::string& s : items) {
+  s.shaft_speeds_rpm.clear();
+  for (const std::string& text : items) {
     double v = 0;
-    BDX_RETURN_IF_ERROR(ParseNumber(s, "rpm", &v));
-    r->add_shaft_speed_rpm(v);
+    BDX_RETURN_IF_ERROR(ParseNumber(text, "rpm", &v));
+    s.shaft_speeds_rpm.push_back(v);
   }
   if (a.Has("locations")) {
     items.clear();
     BDX_RETURN_IF_ERROR(SplitList(a.Get("locations"), "locations", &items));
-    for (const std::string& s : items) {
-      if (s == "inner") {
-        r->add_locations(pb::LOCATION_INNER_RACE);
-      } else if (s == "outer") {
-        r->add_locations(pb::LOCATION_OUTER_RACE);
-      } else if (s == "ball") {
-        r->add_locations(pb::LOCATION_BALL);
-      } else {
-        return Status::InvalidArgument("--locations: '" + s + "' is not inner, outer or ball");
+    s.locations.clear();
+    for (const std::string& text : items) {
+      Location l = Location::kNone;
+      if (!LocationFromString(text, &l) || l == Location::kNone) {
+        return Status::InvalidArgument("--locations: '" + text + "' is not inner, outer or ball");
       }
+      s.locations.push_back(l);
     }
   }
-  double v = 0;
-  BDX_RETURN_IF_ERROR(a.GetDouble("depth-mm", 0, 1e-6, 10, &v));
-  r->set_depth_mm(v);
-  BDX_RETURN_IF_ERROR(a.GetDouble("duration", 0, 1e-3, 60, &v));
-  r->set_duration_s(v);
-  BDX_RETURN_IF_ERROR(a.GetDouble("fs", 0, 1000, 1e6, &v));
-  r->set_sample_rate_hz(v);
-  if (a.Has("load-n")) {
-    BDX_RETURN_IF_ERROR(a.GetDouble("load-n", 0, 0, 1e7, &v));
-    r->add_radial_load_n(v);
-  }
-  BDX_RETURN_IF_ERROR(a.GetDouble("noise-g", 0, 0, 1e3, &v));
-  r->set_noise_g_rms(v);
+  BDX_RETURN_IF_ERROR(a.GetDouble("depth-mm", s.depth_mm, 1e-6, 10, &s.depth_mm));
+  BDX_RETURN_IF_ERROR(a.GetDouble("duration", s.duration_s, 1e-3, 60, &s.duration_s));
+  BDX_RETURN_IF_ERROR(a.GetDouble("fs", s.sample_rate_hz, 1000, 1e6, &s.sample_rate_hz));
+  BDX_RETURN_IF_ERROR(a.GetDouble("load-n", s.radial_load_n, 0, 1e7, &s.radial_load_n));
+  BDX_RETURN_IF_ERROR(a.GetDouble("noise-g", s.noise_g_rms, 0, 1e3, &s.noise_g_rms));
   int seed = 0;
-  BDX_RETURN_IF_ERROR(a.GetInt("seed", 0, 0, 2000000000, &seed));
-  r->set_seed(static_cast<uint64_t>(seed));
-  if (a.Has("healthy-rows")) {
-    int h = 0;
-    BDX_RETURN_IF_ERROR(a.GetInt("healthy-rows", 2, 0, 1000, &h));
-    r->set_healthy_rows(h);
-  }
-  r->set_version(a.Get("version"));
+  BDX_RETURN_IF_ERROR(a.GetInt("seed", static_cast<int>(s.seed), 0, 2000000000, &seed));
+  s.seed = seed == 0 ? s.seed : static_cast<uint64_t>(seed);  // 0: the default, as the RPC
+  BDX_RETURN_IF_ERROR(a.GetInt("healthy-rows", s.healthy_rows, 0, 1000, &s.healthy_rows));
+  s.version = a.Get("version");
   if (a.Has("calibration")) {
     std::ifstream in(a.Get("calibration"));
-    if (!in)
+    if (!in) {
       return Status::InvalidArgument("--calibration " + a.Get("calibration") + ": cannot read");
+    }
     std::ostringstream text;
     text << in.rdbuf();
-    r->set_calibration_json(text.str());
+    s.calibration_json = text.str();
+    if (s.calibration_json.empty()) s.calibration_json = "{}";
   }
+  std::string error;
+  if (!s.IsValid(&error)) return Status::InvalidArgument(error);
+  *spec = std::move(s);
   return Status::Ok();
 }
 

@@ -1,4 +1,4 @@
-#include "server/build_commands.h"
+#include "offline/build_commands.h"
 
 #include <signal.h>
 
@@ -9,17 +9,18 @@
 #include <ostream>
 #include <thread>
 
-#include "client/command_line.h"
-#include "client/regenerate_flags.h"
+#include "cli/command_line.h"
+#include "cli/build_spec_flags.h"
+#include "engine/build/calibrated_spec.h"
+#include "engine/core/bearing.h"
 #include "engine/build/build_generator.h"
 #include "engine/store/database_file.h"
 #include "engine/build/merge_shards.h"
-#include "server/regeneration_request.h"
 
 namespace bdx {
 namespace {
 
-constexpr const char* kProgram = "diagd";
+constexpr const char* kProgram = "bdxtool";
 
 const CommandSpec& BuildShardSpec() {
   static const CommandSpec spec = {
@@ -28,11 +29,11 @@ const CommandSpec& BuildShardSpec() {
       "       [--shard-count N] [flags]",
       "Simulates, enhances and indexes the grid points of a damage database into FILE, without\n"
       "a server. With --shard-count N > 1 it computes only shard I (the points whose grid index\n"
-      "is I mod N) into a shard file; `diagd merge-shards` joins the N shard files into one\n"
+      "is I mod N) into a shard file; `bdxtool merge-shards` joins the N shard files into one\n"
       "database, equal row for row to a single build. With N = 1 FILE is a whole database\n"
       "(e.g. deploy/default.db). FILE appears only when complete; work in progress is kept in\n"
       "FILE.building, and a rerun after a crash or SIGTERM resumes from its committed rows.",
-      ConcatFlags(RegenerationSpecFlags(),
+      ConcatFlags(BuildSpecFlags(),
                   {{"out", "FILE", "database file to write (required)"},
                    {"shard-index", "I", "this shard, 0..N-1 [$JOB_COMPLETION_INDEX, else 0]"},
                    {"shard-count", "N", "number of shards [1: a whole database]"},
@@ -46,7 +47,7 @@ const CommandSpec& MergeShardsSpec() {
   static const CommandSpec spec = {
       "merge-shards",
       "--out FILE SHARD.db...",
-      "Joins the shard files written by `diagd build-shard --shard-count N` into one database\n"
+      "Joins the shard files written by `bdxtool build-shard --shard-count N` into one database\n"
       "whose build is active. Refuses shards of different specs, a missing or repeated shard\n"
       "index, and an unfinished shard, before writing anything.",
       {{"out", "FILE", "database file to write (required)"},
@@ -80,7 +81,7 @@ int BuildShard(const std::vector<std::string>& args, const char* env_index, std:
     return code;
   }
   auto usage_error = [&](const std::string& m) {
-    err << "diagd build-shard: " << m << "\n";
+    err << "bdxtool build-shard: " << m << "\n";
     return 2;
   };
   if (!a.positionals().empty()) return usage_error("unexpected argument " + a.positionals()[0]);
@@ -111,11 +112,12 @@ int BuildShard(const std::vector<std::string>& args, const char* env_index, std:
   if (Status s = a.GetInt("threads", cores, 1, 256, &gen.threads); !s.ok()) {
     return usage_error(s.message());
   }
-  bearingdx::v1::StartRegenerationRequest request;
-  if (Status s = RegenerationRequestFromArgs(a, &request); !s.ok()) return usage_error(s.message());
-  FillRegenerationDefaults(&request);
   BuildSpec spec;
-  if (Status s = SpecFromRequest(request, &spec); !s.ok()) return usage_error(s.message());
+  if (Status s = BuildSpecFromArgs(a, &spec); !s.ok()) return usage_error(s.message());
+  BearingGeometry geometry;  // the catalog's spelling, so that every shard names it alike
+  if (Status s = FindBearing(spec.bearing, &geometry); !s.ok()) return usage_error(s.message());
+  spec.bearing = geometry.designation;
+  if (Status s = ApplyCalibrationBackground(&spec); !s.ok()) return usage_error(s.message());
   if (Status s = GeneratorOptionsForSpec(spec, gen, &gen); !s.ok()) {
     return usage_error(s.message());
   }
@@ -159,7 +161,7 @@ int BuildShard(const std::vector<std::string>& args, const char* env_index, std:
     return GenerateBuild(db, spec, gen, &result);
   });
   if (!s.ok()) {
-    err << "diagd build-shard: " << s.message() << "\n";
+    err << "bdxtool build-shard: " << s.message() << "\n";
     if (s.code() == Status::Code::kCancelled) {
       err << "committed rows are kept in " << path << ".building; rerun the same command to "
           << "resume\n";
@@ -179,7 +181,7 @@ int MergeShardFiles(const std::vector<std::string>& args, std::ostream& out, std
   ParsedArgs a;
   if (int code; !ParseCommandArgsOrExit(args, spec, out, err, &a, &code, kProgram)) return code;
   if (!a.Has("out") || a.positionals().empty()) {
-    err << "diagd merge-shards: --out FILE and at least one shard file are required\n";
+    err << "bdxtool merge-shards: --out FILE and at least one shard file are required\n";
     return 2;
   }
   MergeSummary summary;
@@ -187,7 +189,7 @@ int MergeShardFiles(const std::vector<std::string>& args, std::ostream& out, std
       WriteDatabaseFile(a.Get("out"), a.Has("force"), PartialFile::kDiscard,
                         [&](Database* db) { return MergeShards(a.positionals(), db, &summary); });
   if (!s.ok()) {
-    err << "diagd merge-shards: " << s.message() << "\n";
+    err << "bdxtool merge-shards: " << s.message() << "\n";
     return 1;
   }
   out << a.Get("out") << ": build " << summary.version << ", " << summary.rows << " rows from "
@@ -204,7 +206,7 @@ bool IsBuildCommand(const std::string& argv1) {
 int RunBuildCommand(const std::vector<std::string>& args, const char* env_shard_index,
                     std::ostream& out, std::ostream& err) {
   if (args.empty() || !IsBuildCommand(args[0])) {
-    err << "diagd: expected build-shard or merge-shards\n";
+    err << "bdxtool: expected build-shard or merge-shards\n";
     return 2;
   }
   const std::vector<std::string> rest(args.begin() + 1, args.end());
