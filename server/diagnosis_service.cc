@@ -11,7 +11,8 @@
 
 #include "engine/store/build.h"
 #include "engine/match/matcher.h"
-#include "proto/location_convert.h"
+#include "engine/match/diagnoser.h"
+#include "server/diagnose_response.h"
 #include "server/log_safe.h"
 
 namespace bdx {
@@ -152,81 +153,24 @@ grpc::Status DiagnosisService::DiagnoseOne(grpc::ServerContextBase* context,
                         "deadline expired before the window was analysed");
   }
 
-  // 4. Features and the nearest signature.
-  Features features;
-  if (Status s = lease->Extract(view.samples, view.num_samples, view.sample_rate_hz,
-                                view.shaft_speed_rpm, bearing, &features);
-      !s.ok()) {
-    return ToGrpcStatus(s);
-  }
-  lease = ExtractorPool::Lease();  // free the worker before matching (the matcher is shared)
-
-  MatchQuery query;
+  // 4. Features and the nearest signature (engine/match/diagnoser.h).
+  DiagnoseQuery query;
+  query.sample_rate_hz = view.sample_rate_hz;
   query.shaft_speed_rpm = view.shaft_speed_rpm;
   query.mode = request.match_mode() == pb::MATCH_MODE_INDICES ? MatchMode::kPaper
                                                               : MatchMode::kIndicesAndEnvelope;
-  MatchResult match;
-  if (Status s = matcher->Match(features, query, &match); !s.ok()) return ToGrpcStatus(s);
-
-  response->set_location(LocationToProto(match.location));
-  response->set_range_code(match.range_code);
-  response->set_width_mm(match.width_mm);
-  response->set_width_low_mm(match.width_low_mm);
-  response->set_width_high_mm(match.width_high_mm);
-  response->set_size_determined(match.size_determined());
-  for (int code : match.codes_spanned) response->add_range_codes_spanned(code);
-  response->set_range_min_mm(match.range_lower_mm);
-  response->set_range_max_mm(match.range_upper_mm);
-  response->set_distance(match.distance);
-  response->set_confidence(match.confidence);
-  const auto& conditions = matcher->build().conditions();
-  if (match.condition_index < conditions.size()) {
-    response->set_matched_shaft_speed_rpm(
-        conditions[match.condition_index].condition.shaft_speed_rpm);
-    response->set_matched_load_n(conditions[match.condition_index].condition.radial_load_n);
+  Diagnosis diagnosis;
+  if (Status s = Diagnoser(matcher).Diagnose(view.samples, view.num_samples, query, lease.get(),
+                                             &diagnosis);
+      !s.ok()) {
+    return ToGrpcStatus(s);
   }
-  pb::Indices* ix = response->mutable_indices();
-  ix->set_impulse_factor(features.indices.impulse_factor);
-  ix->set_margin_factor(features.indices.margin_factor);
-  ix->set_mean_frequency(features.indices.mean_frequency);
-  ix->set_spectral_skewness(features.indices.spectral_skewness);
-  ix->set_spectral_kurtosis(features.indices.spectral_kurtosis);
-  ix->set_rms_ratio(features.indices.rms_ratio);
-  pb::EnvelopeEvidence* ev = response->mutable_envelope();
-  ev->set_bpfo(features.envelope.bpfo);
-  ev->set_bpfi(features.envelope.bpfi);
-  ev->set_bpfi_sidebands(features.envelope.bpfi_sidebands);
-  ev->set_bsf2(features.envelope.bsf2);
-  ev->set_ftf(features.envelope.ftf);
-  ev->set_shaft(features.envelope.shaft);
-  ev->set_shaft_hz(features.frequencies.shaft_hz);
-  ev->set_ftf_hz(features.frequencies.ftf_hz);
-  ev->set_bpfo_hz(features.frequencies.bpfo_hz);
-  ev->set_bpfi_hz(features.frequencies.bpfi_hz);
-  ev->set_bsf_hz(features.frequencies.bsf_hz);
-  response->set_ar_order(features.ar_order);
-  response->set_eva_filter_length(features.eva_filter_length);
-  response->set_kurtosis_input(features.kurtosis_input);
-  response->set_kurtosis_enhanced(features.kurtosis_enhanced);
-  response->set_kurtosis_residual(features.kurtosis_ar);
-  response->set_evidence_disagrees(match.envelope_overridden);
-  switch (match.basis) {
-    case DecisionBasis::kSignature:
-      response->set_decision_basis(pb::DECISION_BASIS_SIGNATURE);
-      break;
-    case DecisionBasis::kEnvelopeLine:
-      response->set_decision_basis(pb::DECISION_BASIS_ENVELOPE_LINE);
-      break;
-    case DecisionBasis::kNoDefectEvidence:
-      response->set_decision_basis(pb::DECISION_BASIS_NO_DEFECT_EVIDENCE);
-      break;
-    case DecisionBasis::kImpulsesWithoutRaceLine:
-      response->set_decision_basis(pb::DECISION_BASIS_IMPULSES_WITHOUT_RACE_LINE);
-      break;
-  }
+  lease = ExtractorPool::Lease();
+  FillDiagnoseResponse(diagnosis, response);
   response->set_processing_ms(MsSince(start));
   metrics_->RecordAnswer(matcher->build().bearing().designation,
-                         std::string(LocationToString(match.location)), match.range_code);
+                         std::string(LocationToString(diagnosis.match.location)),
+                         diagnosis.match.range_code);
   return grpc::Status::OK;
 }
 

@@ -1,6 +1,6 @@
 // Diagnosis accuracy of the shipped default database on the real CWRU recordings (DESIGN §4),
 // measured in-process: deploy/default.db (engine/store Build + engine/match Matcher) against every file of the
-// manifest, cut into 1-s non-overlapping windows, through the FeatureExtractor and the matcher
+// manifest, cut into 1-s non-overlapping windows, through the engine Diagnoser (features, then the matcher)
 // in both modes. Aggregation is client/evaluation.h, the same code as `diagctl evaluate`.
 //
 // Printed per mode: per-class location accuracy (window and file-majority), range-code
@@ -31,7 +31,7 @@
 #include "client/evaluation.h"
 #include "engine/store/build.h"
 #include "engine/store/database.h"
-#include "engine/match/matcher.h"
+#include "engine/match/diagnoser.h"
 #include "engine/dsp/features.h"
 #include "engine/io/manifest.h"
 #include "tests/cwru_data.h"
@@ -65,7 +65,7 @@ const char* ClassName(Location l) {
 }
 
 // Evaluates one mode; `load_hp` < 0 takes every file, else only files at that load.
-Evaluation Evaluate(const Matcher& matcher, const std::vector<FileFeatures>& files, MatchMode mode,
+Evaluation Evaluate(const Diagnoser& diagnoser, const std::vector<FileFeatures>& files, MatchMode mode,
                     double load_hp) {
   Evaluation ev;
   for (const FileFeatures& f : files) {
@@ -73,18 +73,19 @@ Evaluation Evaluate(const Matcher& matcher, const std::vector<FileFeatures>& fil
     int truth_code = 0;
     if (f.entry.location != Location::kNone) {
       RangeCode rc;
-      const Status s = matcher.build().range_table().CodeForWidth(f.entry.width_mm, &rc);
+      const Status s = diagnoser.build().range_table().CodeForWidth(f.entry.width_mm, &rc);
       EXPECT_TRUE(s.ok()) << s.ToString();
       truth_code = rc.code;
     }
     std::vector<WindowOutcome> outcomes;
     int64_t failed = f.failed;
     for (const WindowFeatures& w : f.windows) {
-      MatchQuery q;
+      DiagnoseQuery q;
       q.shaft_speed_rpm = w.rpm;
       q.mode = mode;
-      MatchResult r;
-      const Status s = matcher.Match(w.features, q, &r);
+      Diagnosis d;
+      const Status s = diagnoser.Decide(w.features, q, &d);
+      const MatchResult& r = d.match;
       EXPECT_TRUE(s.ok()) << s.ToString();
       if (!s.ok()) {
         ++failed;
@@ -209,19 +210,19 @@ class AccuracyCwru : public ::testing::Test {
     ASSERT_TRUE(bs.ok()) << bs.ToString();
     std::printf("database %s: build %s, %zu rows, %zu conditions\n", source.c_str(),
                 build->version().c_str(), build->row_count(), build->conditions().size());
-    matcher_ = std::make_unique<Matcher>(build);
+    diagnoser_ = std::make_unique<Diagnoser>(std::make_shared<const Matcher>(build));
   }
   void TearDown() override {
-    matcher_.reset();
+    diagnoser_.reset();
     db_.reset();
     if (!copy_.empty()) fs::remove(copy_);
   }
 
   void Check(MatchMode mode, const Guard& guard) {
-    const Evaluation all = Evaluate(*matcher_, *files_, mode, -1);
+    const Evaluation all = Evaluate(*diagnoser_, *files_, mode, -1);
     std::printf("==== %s, all files ====\n%s\n", ModeName(mode), all.ToText().c_str());
     for (double hp : {0.0, 1.0}) {
-      const Evaluation part = Evaluate(*matcher_, *files_, mode, hp);
+      const Evaluation part = Evaluate(*diagnoser_, *files_, mode, hp);
       std::printf(
           "---- %s, %g hp fault files only: overall %.1f%%, inner %.1f%%, outer %.1f%%, "
           "ball %.1f%%, code %.1f%%, width err %.3f mm\n",
@@ -270,14 +271,14 @@ class AccuracyCwru : public ::testing::Test {
   bool custom_db_ = false;
   fs::path copy_;
   std::unique_ptr<Database> db_;
-  std::unique_ptr<Matcher> matcher_;
+  std::unique_ptr<Diagnoser> diagnoser_;
 };
 
 std::vector<FileFeatures>* AccuracyCwru::files_ = nullptr;
 
 TEST_F(AccuracyCwru, EnvelopeModeHoldsMeasuredAccuracy) {
   PrintEnvelopeEvidence(*files_);
-  PrintIndexComparison(*files_, matcher_->build());
+  PrintIndexComparison(*files_, diagnoser_->build());
   // Measured with deploy/default.db 6205-2RS-paper-grid-1 (widths 0.001–2 mm): overall
   // 73.1 %, inner 100 %, outer 65.0 %, ball 53.3 %, healthy false alarms 0 %, range code
   // 0.8 %, width error 0.458 mm (the median of 15 neighbours; the nearest row alone: 0 %,

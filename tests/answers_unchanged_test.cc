@@ -1,4 +1,5 @@
-// Every answer the shipped database gives on the development recordings, compared with the
+// Every answer the shipped database gives on the development recordings (through the engine's
+// Diagnoser, the server's path), compared with the
 // answers recorded in tests/data/default_db_answers.tsv: a refactoring, a faster DSP routine or
 // a new layer must not change what a user is told. Location, range code, the codes spanned and
 // the decision basis must be equal; widths, distance and confidence equal to 1e-6 relative
@@ -23,10 +24,13 @@
 #include "engine/core/location.h"
 #include "engine/store/build.h"
 #include "engine/store/database.h"
+#include "engine/match/diagnoser.h"
 #include "engine/match/matcher.h"
 #include "engine/io/manifest.h"
+#include "engine/io/signal_file.h"
+#include "client/windowing.h"
 #include "tests/cwru_data.h"
-#include "tests/cwru_features.h"
+#include "tests/cwru_features.h"  // kCwruWindowS
 
 #ifndef BDX_SOURCE_DIR
 #error "BDX_SOURCE_DIR must name the repository root"
@@ -109,7 +113,6 @@ TEST(AnswersUnchanged, ShippedDatabaseGivesTheRecordedAnswerOnEveryWindow) {
   BDX_REQUIRE_CWRU();
   std::vector<ManifestEntry> manifest;
   ASSERT_TRUE(ReadManifest(testing::CwruFile("MANIFEST.tsv"), &manifest).ok());
-  const std::vector<testing::FileFeatures> files = testing::ExtractAll(manifest);
 
   // A private copy: opening must not touch the shipped file.
   const fs::path copy =
@@ -122,23 +125,38 @@ TEST(AnswersUnchanged, ShippedDatabaseGivesTheRecordedAnswerOnEveryWindow) {
   ASSERT_TRUE(Database::Open(copy.string(), o, &db).ok());
   std::shared_ptr<const Build> build;
   ASSERT_TRUE(Build::LoadActive(db.get(), "6205-2RS", &build).ok());
-  const Matcher matcher(build);
+  const Diagnoser diagnoser(std::make_shared<const Matcher>(build));
+  FeatureExtractor workspace;
 
   const std::string header = "# " + build->version() + " rows " +
                              std::to_string(build->row_count());
   std::vector<Answer> got;
-  for (const testing::FileFeatures& f : files) {
-    for (size_t w = 0; w < f.windows.size(); ++w) {
-      for (MatchMode mode : {MatchMode::kIndicesAndEnvelope, MatchMode::kPaper}) {
-        MatchQuery q;
-        q.shaft_speed_rpm = f.windows[w].rpm;
-        q.mode = mode;
-        MatchResult r;
-        ASSERT_TRUE(matcher.Match(f.windows[w].features, q, &r).ok());
+  for (const ManifestEntry& entry : manifest) {
+    ReadOptions ro;
+    ro.sample_rate_hz = entry.sample_rate_hz;  // .mat files carry no rate: the manifest's
+    Recording rec;
+    ASSERT_TRUE(ReadSignalFile(testing::CwruFile(entry.file), ro, &rec).ok()) << entry.file;
+    DiagnoseQuery query;
+    query.sample_rate_hz = rec.sample_rate_hz;
+    query.shaft_speed_rpm = rec.shaft_speed_rpm > 0 ? rec.shaft_speed_rpm : entry.rpm;
+    const std::vector<WindowSpan> windows =
+        CutWindows(rec.samples_g.size(), rec.sample_rate_hz, testing::kCwruWindowS);
+    for (size_t w = 0; w < windows.size(); ++w) {
+      // The default mode through the whole chain, the paper mode on the same features.
+      Diagnosis by_default, by_paper;
+      query.mode = MatchMode::kIndicesAndEnvelope;
+      ASSERT_TRUE(diagnoser
+                      .Diagnose(rec.samples_g.data() + windows[w].start, windows[w].length,
+                                query, &workspace, &by_default)
+                      .ok());
+      query.mode = MatchMode::kPaper;
+      ASSERT_TRUE(diagnoser.Decide(by_default.features, query, &by_paper).ok());
+      for (const Diagnosis* d : {&by_default, &by_paper}) {
+        const MatchResult& r = d->match;
         Answer a;
-        a.file = f.entry.file;
+        a.file = entry.file;
         a.window = static_cast<int>(w);
-        a.mode = mode == MatchMode::kPaper ? "paper" : "default";
+        a.mode = d == &by_paper ? "paper" : "default";
         a.location = std::string(LocationToString(r.location));
         a.range_code = r.range_code;
         for (int c : r.codes_spanned) a.codes += (a.codes.empty() ? "" : ",") + std::to_string(c);

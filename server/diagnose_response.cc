@@ -1,0 +1,71 @@
+#include "server/diagnose_response.h"
+
+#include "proto/location_convert.h"
+
+namespace bdx {
+
+namespace pb = bearingdx::v1;
+
+namespace {
+
+pb::DecisionBasis BasisToProto(DecisionBasis basis) {
+  switch (basis) {
+    case DecisionBasis::kSignature:
+      return pb::DECISION_BASIS_SIGNATURE;
+    case DecisionBasis::kEnvelopeLine:
+      return pb::DECISION_BASIS_ENVELOPE_LINE;
+    case DecisionBasis::kNoDefectEvidence:
+      return pb::DECISION_BASIS_NO_DEFECT_EVIDENCE;
+    case DecisionBasis::kImpulsesWithoutRaceLine:
+      return pb::DECISION_BASIS_IMPULSES_WITHOUT_RACE_LINE;
+  }
+  return pb::DECISION_BASIS_UNSPECIFIED;
+}
+
+}  // namespace
+
+void FillDiagnoseResponse(const Diagnosis& diagnosis, pb::DiagnoseResponse* response) {
+  const MatchResult& match = diagnosis.match;
+  const Features& features = diagnosis.features;
+  response->set_location(LocationToProto(match.location));
+  response->set_range_code(match.range_code);
+  response->set_width_mm(match.width_mm);
+  response->set_width_low_mm(match.width_low_mm);
+  response->set_width_high_mm(match.width_high_mm);
+  response->set_size_determined(match.size_determined());
+  for (int code : match.codes_spanned) response->add_range_codes_spanned(code);
+  response->set_range_min_mm(match.range_lower_mm);
+  response->set_range_max_mm(match.range_upper_mm);
+  response->set_distance(match.distance);
+  response->set_confidence(match.confidence);
+  response->set_matched_shaft_speed_rpm(diagnosis.matched_shaft_speed_rpm);
+  response->set_matched_load_n(diagnosis.matched_load_n);
+  pb::Indices* ix = response->mutable_indices();
+  ix->set_impulse_factor(features.indices.impulse_factor);
+  ix->set_margin_factor(features.indices.margin_factor);
+  ix->set_mean_frequency(features.indices.mean_frequency);
+  ix->set_spectral_skewness(features.indices.spectral_skewness);
+  ix->set_spectral_kurtosis(features.indices.spectral_kurtosis);
+  ix->set_rms_ratio(features.indices.rms_ratio);
+  pb::EnvelopeEvidence* ev = response->mutable_envelope();
+  ev->set_bpfo(features.envelope.bpfo);
+  ev->set_bpfi(features.envelope.bpfi);
+  ev->set_bpfi_sidebands(features.envelope.bpfi_sidebands);
+  ev->set_bsf2(features.envelope.bsf2);
+  ev->set_ftf(features.envelope.ftf);
+  ev->set_shaft(features.envelope.shaft);
+  ev->set_shaft_hz(features.frequencies.shaft_hz);
+  ev->set_ftf_hz(features.frequencies.ftf_hz);
+  ev->set_bpfo_hz(features.frequencies.bpfo_hz);
+  ev->set_bpfi_hz(features.frequencies.bpfi_hz);
+  ev->set_bsf_hz(features.frequencies.bsf_hz);
+  response->set_ar_order(features.ar_order);
+  response->set_eva_filter_length(features.eva_filter_length);
+  response->set_kurtosis_input(features.kurtosis_input);
+  response->set_kurtosis_enhanced(features.kurtosis_enhanced);
+  response->set_kurtosis_residual(features.kurtosis_ar);
+  response->set_evidence_disagrees(match.envelope_overridden);
+  response->set_decision_basis(BasisToProto(match.basis));
+}
+
+}  // namespace bdx

@@ -1,0 +1,16 @@
+// An engine Diagnosis (engine/match/diagnoser.h) as the DiagnoseResponse the protos define.
+#ifndef BEARINGDX_SERVER_DIAGNOSE_RESPONSE_H_
+#define BEARINGDX_SERVER_DIAGNOSE_RESPONSE_H_
+
+#include "bearingdx/v1/diagnosis.pb.h"
+#include "engine/match/diagnoser.h"
+
+namespace bdx {
+
+// Sets every answer field of `response` from `diagnosis` (not sequence, database_version or
+// processing_ms, which are the call's).
+void FillDiagnoseResponse(const Diagnosis& diagnosis, bearingdx::v1::DiagnoseResponse* response);
+
+}  // namespace bdx
+
+#endif  // BEARINGDX_SERVER_DIAGNOSE_RESPONSE_H_
