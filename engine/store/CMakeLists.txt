@@ -17,6 +17,9 @@ add_custom_command(
 
 add_library(bdx_store
   database.cc
+  database_builds.cc
+  database_rows.cc
+  database_jobs.cc
   database_lifecycle.cc
   rows_checksum.cc
   migrations.cc
