@@ -1,6 +1,6 @@
 # engine/match: nearest-signature matching and its decision policy over a loaded Build, and
 # the Diagnoser (window → features → answer) that the server, evaluator and tests call.
-add_library(bdx_match matcher.cc diagnoser.cc)
+add_library(bdx_match matcher.cc match_decision.cc diagnoser.cc)
 target_link_libraries(bdx_match PUBLIC bdx_store bdx_dsp bdx_core)
 
 bdx_add_test(match_test SOURCES matcher_test.cc LIBS bdx_match LABELS unit)

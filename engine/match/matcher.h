@@ -77,6 +77,10 @@
 
 namespace bdx {
 
+namespace internal {
+struct MatchSearch;  // match_search.h
+}  // namespace internal
+
 enum class MatchMode {
   kPaper,               // the six dimensionless indices only (the paper)
   kIndicesAndEnvelope,  // the six indices plus the six envelope-evidence ratios (default)
@@ -168,8 +172,8 @@ struct MatchResult {
 
 class Matcher {
  public:
-  // Computes the per-feature normalisation over all rows of `build` (non-null). Options that
-  // fail IsValid are replaced by the defaults (check them first where they come from a user).
+  // Computes the per-feature normalisation over all rows of `build` (non-null). With options
+  // that fail IsValid every Match returns InvalidArgument naming the option.
   explicit Matcher(std::shared_ptr<const Build> build, const MatcherOptions& options = {});
 
   // InvalidArgument for a non-finite feature or a speed ≤ 0 / non-finite;
@@ -193,8 +197,25 @@ class Matcher {
   // Applies the per-feature transform (log for envelope ratios) in place.
   void Transform(double* f) const;
 
+  // The steps of Match, in the order of the file comment (matcher.cc, match_decision.cc).
+  Status CheckQuery(const internal::MatchSearch& search, const MatchQuery& query) const;
+  std::vector<size_t> SelectConditions(const MatchQuery& query) const;       // step 1
+  void ScanRows(internal::MatchSearch* search, MatchResult* r) const;        // steps 2–3
+  bool NoDefectEvidence(const EnvelopeEvidence& envelope, const MatchQuery& query,
+                        internal::MatchSearch* search) const;                // step 0
+  Status AnswerNoDefect(const MatchQuery& query, const internal::MatchSearch& search,
+                        MatchResult* r) const;                               // step 0
+  void ArbitrateByEnvelope(const EnvelopeEvidence& envelope, internal::MatchSearch* search,
+                           MatchResult* r) const;                            // step 4
+  void PreferBallWithoutRaceLine(const internal::MatchSearch& search,
+                                 MatchResult* r) const;                      // step 4b
+  Status AnswerWithSize(internal::MatchSearch* search, MatchResult* r) const;  // step 4c
+  void SetConfidence(const EnvelopeEvidence& envelope, const MatchQuery& query,
+                     MatchResult* r) const;                                  // step 5
+
   std::shared_ptr<const Build> build_;
   MatcherOptions options_;
+  std::string invalid_options_;  // why the options given fail IsValid; empty when they pass
   FeatureVector mean_{};
   FeatureVector inv_scale_{};  // 1/σ, or 0 for a constant feature
   // Largest BPFO, BPFI or 2×BSF ratio over the build's healthy rows (0 without any).

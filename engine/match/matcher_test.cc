@@ -448,6 +448,18 @@ TEST(MatcherDetection, OffWithoutTheResidualKurtosisOrInPaperMode) {
   EXPECT_EQ(MatchDetection(m_off, 3, 3.1).location, Location::kBall);
 }
 
+TEST(Matcher, InvalidOptionsMakeEveryMatchInvalidArgumentNamingTheOption) {
+  const RangeTable t = RangeTable::PaperDefault();
+  MatcherOptions o = NearestRow();
+  o.size_neighbours = 0;
+  Matcher m(MakeBuild({MakeCondition(1, 1797, 0, t)}), o);
+  MatchResult r;
+  const Status s = m.Match(Indices{1, 2, 0.1, 0.5, 3, 1.2}, EnvelopeEvidence{1, 1, 1, 1, 1, 1},
+                           {1797, NAN, MatchMode::kPaper}, &r);
+  EXPECT_EQ(s.code(), Status::Code::kInvalidArgument);
+  EXPECT_NE(s.message().find("size_neighbours"), std::string::npos) << s.ToString();
+}
+
 TEST(MatcherDetection, RejectsAThresholdAtOrBelowTheGaussianKurtosis) {
   MatcherOptions o;
   o.detection_kurtosis = 3.0;

@@ -1,0 +1,150 @@
+// Matcher::Match's decision steps (matcher.h file comment, steps 0, 4, 4b, 4c and 5), on the
+// search state the row scan left (match_search.h).
+#include <algorithm>
+#include <cmath>
+
+#include "engine/match/match_search.h"
+#include "engine/match/matcher.h"
+
+namespace bdx {
+
+using internal::LocationSlot;
+using internal::MatchSearch;
+
+bool Matcher::NoDefectEvidence(const EnvelopeEvidence& envelope, const MatchQuery& query,
+                               MatchSearch* s) const {
+  const double top_line = std::max({envelope.bpfo, envelope.bpfi, envelope.bsf2});
+  // (With arbitration off, envelope_line_min_ratio = 0, no line counts and the kurtosis decides.)
+  s->line_present = options_.envelope_line_min_ratio > 0 &&
+                    top_line >= std::max(options_.envelope_line_min_ratio, healthy_line_ceiling_);
+  return s->detect && !s->line_present && query.residual_kurtosis <= options_.detection_kurtosis;
+}
+
+Status Matcher::AnswerNoDefect(const MatchQuery& query, const MatchSearch& s,
+                               MatchResult* r) const {
+  const int none = LocationSlot(Location::kNone);
+  r->basis = DecisionBasis::kNoDefectEvidence;
+  r->location = Location::kNone;
+  r->distance = std::sqrt(s.best_loc_sq[none] * s.inv_n);  // +inf without healthy rows
+  if (std::isfinite(s.best_loc_sq[none])) {
+    r->condition_index = s.best_loc_condition[none];
+    r->row_index = s.best_loc_row[none];
+  }
+  RangeCode code;
+  if (Status st = build_->range_table().Find(0, &code); !st.ok()) {
+    return Status::Internal("build " + build_->version() + ": " + st.message());
+  }
+  r->range_code = code.code;
+  r->range_lower_mm = code.lower_mm;
+  r->range_upper_mm = code.upper_mm;
+  r->codes_spanned = {code.code};
+  r->confidence = std::clamp((options_.detection_kurtosis - query.residual_kurtosis) /
+                                 (options_.detection_kurtosis - 3.0),
+                             0.0, 1.0);
+  return Status::Ok();
+}
+
+void Matcher::ArbitrateByEnvelope(const EnvelopeEvidence& envelope, MatchSearch* s,
+                                  MatchResult* r) const {
+  if (options_.envelope_line_min_ratio <= 0) return;
+  const struct {
+    double ratio;
+    Location location;
+  } lines[3] = {{envelope.bpfo, Location::kOuterRace},
+                {envelope.bpfi, Location::kInnerRace},
+                {envelope.bsf2, Location::kBall}};
+  int top = 0;
+  for (int k = 1; k < 3; ++k) {
+    if (lines[k].ratio > lines[top].ratio) top = k;
+  }
+  bool dominant = lines[top].ratio >= options_.envelope_line_min_ratio &&
+                  lines[top].ratio >= healthy_line_ceiling_;
+  for (int k = 0; k < 3 && dominant; ++k) {
+    if (k != top && lines[top].ratio < options_.envelope_line_dominance * lines[k].ratio)
+      dominant = false;
+  }
+  const int li = LocationSlot(lines[top].location);
+  const Location nearest = build_->conditions()[r->condition_index].location[r->row_index];
+  if (dominant && nearest != lines[top].location && std::isfinite(s->best_loc_sq[li])) {
+    r->envelope_overridden = true;
+    r->basis = DecisionBasis::kEnvelopeLine;
+    r->condition_index = s->best_loc_condition[li];
+    r->row_index = s->best_loc_row[li];
+    s->best_sq = s->best_loc_sq[li];
+  }
+}
+
+void Matcher::PreferBallWithoutRaceLine(const MatchSearch& s, MatchResult* r) const {
+  // A race defect struck by every ball gives a regular train at BPFO or BPFI; a ball defect
+  // meets the races only while it faces them, with a wandering spin axis and a cage-rate
+  // passage through the load zone, so its train is irregular and 2×BSF is often smeared.
+  // Impulsive content with no race line is therefore taken as a ball defect.
+  const int ball = LocationSlot(Location::kBall);
+  if (s.detect && !s.line_present && std::isfinite(s.best_loc_sq[ball]) &&
+      build_->conditions()[r->condition_index].location[r->row_index] != Location::kBall) {
+    r->basis = DecisionBasis::kImpulsesWithoutRaceLine;
+    r->condition_index = s.best_loc_condition[ball];
+    r->row_index = s.best_loc_row[ball];
+  }
+}
+
+Status Matcher::AnswerWithSize(MatchSearch* s, MatchResult* r) const {
+  if (r->basis == DecisionBasis::kImpulsesWithoutRaceLine) {
+    s->best_sq = s->best_loc_sq[LocationSlot(Location::kBall)];
+  }
+  const ConditionRows& win = build_->conditions()[r->condition_index];
+  r->location = win.location[r->row_index];
+  r->width_mm = r->width_low_mm = r->width_high_mm = win.width_mm[r->row_index];
+  r->depth_mm = win.depth_mm[r->row_index];
+  r->distance = std::sqrt(s->best_sq * s->inv_n);
+  if (r->location != Location::kNone && options_.size_neighbours > 1) {
+    s->neighbours[LocationSlot(r->location)].SizeInto(r);
+  }
+  RangeCode code;
+  Status st = r->location == Location::kNone
+                  ? build_->range_table().Find(0, &code)
+                  : build_->range_table().CodeForWidth(r->width_mm, &code);
+  if (!st.ok()) st = build_->range_table().Find(win.range_code[r->row_index], &code);
+  if (!st.ok()) return Status::Internal("build " + build_->version() + ": " + st.message());
+  r->range_code = code.code;
+  r->range_lower_mm = code.lower_mm;
+  r->range_upper_mm = code.upper_mm;
+  r->codes_spanned = internal::CodesSpanned(build_->range_table(), *r);
+  return Status::Ok();
+}
+
+void Matcher::SetConfidence(const EnvelopeEvidence& envelope, const MatchQuery& query,
+                            MatchResult* r) const {
+  // The margin to the best row of another location.
+  double other = INFINITY;
+  for (int l = 0; l < 4; ++l) {
+    if (l != LocationSlot(r->location)) other = std::min(other, r->best_distance_by_location[l]);
+  }
+  if (!std::isfinite(other)) {
+    r->confidence = 1.0 / (1.0 + r->distance);
+  } else if (other <= 0) {
+    r->confidence = 0;
+  } else {
+    r->confidence = std::clamp(1.0 - r->distance / other, 0.0, 1.0);
+  }
+  if (r->basis == DecisionBasis::kImpulsesWithoutRaceLine) {
+    // Only the absence of a race line points at the ball: report how far the impulsiveness
+    // stands above the detection threshold, scaled down like an overruled signature.
+    r->confidence =
+        options_.envelope_override_confidence_factor *
+        std::clamp(1.0 - options_.detection_kurtosis / query.residual_kurtosis, 0.0, 1.0);
+  }
+  if (r->envelope_overridden) {
+    // The indices preferred another location: the margin above is negative (clamped to 0);
+    // report instead how much the line stands out, scaled down for the disagreement.
+    const double top = std::max({envelope.bpfo, envelope.bpfi, envelope.bsf2});
+    double runner_up = 0;
+    for (double v : {envelope.bpfo, envelope.bpfi, envelope.bsf2}) {
+      if (v < top) runner_up = std::max(runner_up, v);
+    }
+    r->confidence = options_.envelope_override_confidence_factor *
+                    std::clamp(1.0 - std::max(runner_up, healthy_line_ceiling_) / top, 0.0, 1.0);
+  }
+}
+
+}  // namespace bdx
