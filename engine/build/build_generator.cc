@@ -1,5 +1,7 @@
 #include "engine/build/build_generator.h"
 
+#include "engine/build/build_plan.h"
+
 #include <spdlog/spdlog.h>
 
 #include <algorithm>
@@ -19,20 +21,12 @@
 namespace bdx {
 namespace {
 
+using internal::PendingTasks;
+using internal::RowRequest;
+using internal::Task;
+
 std::string Num(double v) { return SpecNumber(v); }
 std::string Short(double v) { return ShortNumber(v); }
-
-// SplitMix64: a well-mixed 64-bit hash, for per-row seeds independent of task order.
-uint64_t Mix(uint64_t x) {
-  x += 0x9e3779b97f4a7c15ull;
-  x = (x ^ (x >> 30)) * 0xbf58476d1ce4e5b9ull;
-  x = (x ^ (x >> 27)) * 0x94d049bb133111ebull;
-  return x ^ (x >> 31);
-}
-
-uint64_t RowSeed(uint64_t base, size_t condition, int64_t grid_index) {
-  return Mix(Mix(Mix(base) ^ static_cast<uint64_t>(condition)) ^ static_cast<uint64_t>(grid_index));
-}
 
 std::string CompactUtcNow() {
   std::time_t t = std::time(nullptr);
@@ -43,43 +37,94 @@ std::string CompactUtcNow() {
   return buf;
 }
 
-// One point to compute.
-struct Task {
-  size_t condition = 0;  // index into the spec's speeds
-  int64_t condition_id = 0;
-  RowRecord row;  // everything but the features
-};
-
-// The task list of one condition, in grid-index order: healthy rows, then each location's
-// widths.
-std::vector<RowRecord> GridOf(const BuildSpec& spec, size_t condition) {
-  std::vector<RowRecord> out;
-  int64_t g = 0;
-  for (int h = 0; h < spec.healthy_rows; ++h) {
-    RowRecord r;
-    r.grid_index = g++;
-    r.location = Location::kNone;
-    out.push_back(r);
-  }
-  const std::vector<double> widths = spec.widths.Values();
-  for (Location loc : spec.locations) {
-    for (double w : widths) {
-      RowRecord r;
-      r.grid_index = g++;
-      r.location = loc;
-      r.width_mm = w;
-      r.depth_mm = spec.depth_mm;
-      RangeCode rc;
-      if (spec.range_table.CodeForWidth(w, &rc).ok()) r.range_code = rc.code;
-      out.push_back(r);
-    }
-  }
-  for (RowRecord& r : out) r.seed = RowSeed(spec.seed, condition, r.grid_index);
-  return out;
-}
-
 // The same status with `context` in front of its message.
 Status WithContext(const Status& s, const std::string& context) { return s.WithContext(context); }
+
+// Checks that build `build_id` can be run (or resumed) with `spec` and `options`; its record.
+Status CheckRunnable(Database* db, int64_t build_id, const BuildSpec& spec,
+                     const GeneratorOptions& options, BuildInfo* out) {
+  std::string error;
+  if (!spec.IsValid(&error)) return Status::InvalidArgument("build spec: " + error);
+  if (!options.IsValid(&error)) return Status::InvalidArgument("generator options: " + error);
+    BDX_RETURN_IF_ERROR(db->GetBuild(build_id, out));
+  if (out->state != BuildState::kBuilding) {
+    return Status::FailedPrecondition("build " + out->version + " is " +
+                                      std::string(BuildStateToString(out->state)) +
+                                      "; only a build in state building can be run or resumed");
+  }
+  if (out->shard_index != options.shard_index || out->shard_count != options.shard_count) {
+    return Status::FailedPrecondition(
+        "build " + out->version + " is shard " + std::to_string(out->shard_index) + " of " +
+        std::to_string(out->shard_count) + ", not " + std::to_string(options.shard_index) + " of " +
+        std::to_string(options.shard_count));
+  }
+  if (out->spec_json != spec.ToJson()) {
+    return Status::FailedPrecondition("build " + out->version +
+                                      " was started with a different spec; resume it with the "
+                                      "spec stored in the build");
+  }
+  return Status::Ok();
+}
+
+// Simulates one point and reduces it to its row (features, location, size, seed).
+Status ComputeRow(const BuildInfo& info, const BuildSpec& spec, const GeneratorOptions& options,
+                  const Task& task, const std::function<bool()>& cancelled,
+                  RowFeaturizer* featurizer, std::vector<double>* accel, RowRecord* row) {
+  SimulationRequest req = RowRequest(info, spec, task);
+  req.cancelled = cancelled;
+  const std::string what = std::string(LocationToString(task.row.location)) + " " +
+                           Short(task.row.width_mm) + " mm at " + Short(req.shaft_speed_rpm) +
+                           " rpm";
+  Status s = WithContext(options.simulate(req, accel), "simulating " + what);
+  Features f;
+  if (s.ok()) {
+    s = featurizer ? featurizer->Compute(*accel, spec.sample_rate_hz, req.shaft_speed_rpm,
+                                         info.bearing, &f)
+                   : Status::Internal("featurizer factory returned null");
+    s = WithContext(s, "features of " + what);
+  }
+  BDX_RETURN_IF_ERROR(s);
+  *row = task.row;
+  row->indices = f.indices;
+  row->envelope = f.envelope;
+  return Status::Ok();
+}
+
+// Records how a run ended: failed (with its first error), interrupted (left building to be
+// resumed), cancelled, or complete (and active when options.activate).
+Status FinishRun(Database* db, const BuildInfo& info, const GeneratorOptions& options,
+                 bool failed, Status first_error, bool interrupted, int64_t done, int64_t total) {
+  const int64_t build_id = info.id;
+  if (failed) {
+    if (Status f = db->FinishBuild(build_id, BuildState::kFailed, first_error.ToString());
+        !f.ok()) {
+      first_error = first_error.WithNote("marking the build failed: " + f.message());
+    }
+    spdlog::error("build {} failed: {}", info.version, first_error.ToString());
+    return first_error;
+  }
+  if (done < total && interrupted) {  // left building: a later RunBuild resumes it
+    spdlog::info("build {} interrupted after {} of {} rows; resumable", info.version, done, total);
+    return Status::Cancelled("build " + info.version + " interrupted after " +
+                             std::to_string(done) + " of " + std::to_string(total) + " rows");
+  }
+  if (done < total) {  // only a cancel stops early without an error
+    if (Status f = db->FinishBuild(build_id, BuildState::kCancelled, "cancelled"); !f.ok()) {
+      return f.WithContext("build " + info.version + " cancelled, but not recorded as such");
+    }
+    return Status::Cancelled("build " + info.version + " cancelled after " + std::to_string(done) +
+                             " of " + std::to_string(total) + " rows");
+  }
+  BDX_RETURN_IF_ERROR(options.activate ? db->CompleteAndActivate(build_id)
+                                       : db->Complete(build_id));
+  spdlog::info("build {} complete{}: {} rows", info.version,
+               options.shard_count > 1 ? " (a shard: merge the shards to serve it)"
+               : options.activate      ? " and active"
+                                       : " (not activated)",
+               total);
+  return Status::Ok();
+}
+
 
 }  // namespace
 
@@ -155,50 +200,10 @@ Status StartBuild(Database* db, const BuildSpec& spec, const GeneratorOptions& o
 
 Status RunBuild(Database* db, int64_t build_id, const BuildSpec& spec,
                 const GeneratorOptions& options, GenerateResult* result) {
-  std::string error;
-  if (!spec.IsValid(&error)) return Status::InvalidArgument("build spec: " + error);
-  if (!options.IsValid(&error)) return Status::InvalidArgument("generator options: " + error);
   BuildInfo info;
-  BDX_RETURN_IF_ERROR(db->GetBuild(build_id, &info));
-  if (info.state != BuildState::kBuilding) {
-    return Status::FailedPrecondition("build " + info.version + " is " +
-                                      std::string(BuildStateToString(info.state)) +
-                                      "; only a build in state building can be run or resumed");
-  }
-  if (info.shard_index != options.shard_index || info.shard_count != options.shard_count) {
-    return Status::FailedPrecondition(
-        "build " + info.version + " is shard " + std::to_string(info.shard_index) + " of " +
-        std::to_string(info.shard_count) + ", not " + std::to_string(options.shard_index) + " of " +
-        std::to_string(options.shard_count));
-  }
-  if (info.spec_json != spec.ToJson()) {
-    return Status::FailedPrecondition("build " + info.version +
-                                      " was started with a different spec; resume it with the "
-                                      "spec stored in the build");
-  }
-  std::vector<ConditionInfo> conds;
-  BDX_RETURN_IF_ERROR(db->ListConditions(build_id, &conds));
-
-  // Every point not yet committed.
+  BDX_RETURN_IF_ERROR(CheckRunnable(db, build_id, spec, options, &info));
   std::vector<Task> pending;
-  for (size_t ci = 0; ci < spec.shaft_speeds_rpm.size(); ++ci) {
-    const double rpm = spec.shaft_speeds_rpm[ci];
-    auto it = std::find_if(conds.begin(), conds.end(), [&](const ConditionInfo& c) {
-      return c.shaft_speed_rpm == rpm && c.radial_load_n == spec.radial_load_n;
-    });
-    if (it == conds.end()) {
-      return Status::Corruption("build " + info.version + " lacks its condition at " + Num(rpm) +
-                                " rpm");
-    }
-    std::vector<int64_t> done;
-    BDX_RETURN_IF_ERROR(db->ListGridIndices(it->id, &done));
-    const std::set<int64_t> done_set(done.begin(), done.end());
-    for (RowRecord& r : GridOf(spec, ci)) {
-      if (r.grid_index % options.shard_count != options.shard_index) continue;
-      if (done_set.count(r.grid_index)) continue;
-      pending.push_back({ci, it->id, r});
-    }
-  }
+  BDX_RETURN_IF_ERROR(PendingTasks(db, info, spec, options, &pending));
   const int64_t total = spec.RowCount(options.shard_index, options.shard_count);
   int64_t done = total - static_cast<int64_t>(pending.size());
   result->build_id = build_id;
@@ -238,36 +243,9 @@ Status RunBuild(Database* db, int64_t build_id, const BuildSpec& spec,
           if (failed || next >= pending.size() || cancelled()) break;
           i = next++;
         }
-        const Task& task = pending[i];
-        SimulationRequest req;
-        req.bearing = info.bearing;
-        req.shaft_speed_rpm = spec.shaft_speeds_rpm[task.condition];
-        req.radial_load_n = spec.radial_load_n;
-        if (task.row.location != Location::kNone) {
-          DefectSpec d;
-          d.location = task.row.location;
-          d.width_mm = task.row.width_mm;
-          d.depth_mm = task.row.depth_mm;
-          d.angle_deg = spec.defect_angle_deg;
-          req.defects.push_back(d);
-        }
-        req.duration_s = spec.duration_s;
-        req.sample_rate_hz = spec.sample_rate_hz;
-        req.noise_g_rms = spec.noise_g_rms;
-        req.noise_ar = spec.noise_ar;
-        req.seed = task.row.seed;
-        req.cancelled = cancelled;
-        const std::string what = std::string(LocationToString(task.row.location)) + " " +
-                                 Short(task.row.width_mm) + " mm at " + Short(req.shaft_speed_rpm) +
-                                 " rpm";
-        Status s = WithContext(options.simulate(req, &accel), "simulating " + what);
-        Features f;
-        if (s.ok()) {
-          s = featurizer ? featurizer->Compute(accel, spec.sample_rate_hz, req.shaft_speed_rpm,
-                                               info.bearing, &f)
-                         : Status::Internal("featurizer factory returned null");
-          s = WithContext(s, "features of " + what);
-        }
+        RowRecord row;
+        const Status s =
+            ComputeRow(info, spec, options, pending[i], cancelled, featurizer.get(), &accel, &row);
         std::lock_guard<std::mutex> lock(mu);
         if (!s.ok() && s.code() == Status::Code::kCancelled && cancelled()) break;  // not a failure
         if (!s.ok()) {
@@ -275,10 +253,7 @@ Status RunBuild(Database* db, int64_t build_id, const BuildSpec& spec,
           failed = true;
           break;
         }
-        RowRecord row = task.row;
-        row.indices = f.indices;
-        row.envelope = f.envelope;
-        finished.emplace_back(task.condition_id, row);
+        finished.emplace_back(pending[i].condition_id, row);
         cv.notify_one();
       }
       std::lock_guard<std::mutex> lock(mu);
@@ -333,34 +308,7 @@ Status RunBuild(Database* db, int64_t build_id, const BuildSpec& spec,
   }
   for (auto& w : workers) w.join();
 
-  if (failed) {
-    if (Status f = db->FinishBuild(build_id, BuildState::kFailed, first_error.ToString());
-        !f.ok()) {
-      first_error = first_error.WithNote("marking the build failed: " + f.message());
-    }
-    spdlog::error("build {} failed: {}", info.version, first_error.ToString());
-    return first_error;
-  }
-  if (done < total && interrupted()) {  // left building: a later RunBuild resumes it
-    spdlog::info("build {} interrupted after {} of {} rows; resumable", info.version, done, total);
-    return Status::Cancelled("build " + info.version + " interrupted after " +
-                             std::to_string(done) + " of " + std::to_string(total) + " rows");
-  }
-  if (done < total) {  // only a cancel stops early without an error
-    if (Status f = db->FinishBuild(build_id, BuildState::kCancelled, "cancelled"); !f.ok()) {
-      return f.WithContext("build " + info.version + " cancelled, but not recorded as such");
-    }
-    return Status::Cancelled("build " + info.version + " cancelled after " + std::to_string(done) +
-                             " of " + std::to_string(total) + " rows");
-  }
-  BDX_RETURN_IF_ERROR(options.activate ? db->CompleteAndActivate(build_id)
-                                       : db->Complete(build_id));
-  spdlog::info("build {} complete{}: {} rows", info.version,
-               options.shard_count > 1 ? " (a shard: merge the shards to serve it)"
-               : options.activate      ? " and active"
-                                       : " (not activated)",
-               total);
-  return Status::Ok();
+  return FinishRun(db, info, options, failed, first_error, interrupted(), done, total);
 }
 
 Status GenerateBuild(Database* db, const BuildSpec& spec, const GeneratorOptions& options,
