@@ -3,6 +3,7 @@ add_library(bdx_io
   file_util.cc
   signal_file.cc
   mat_reader.cc
+  mat_structure.cc
   csv_reader.cc
   wav_reader.cc
   signal_writer.cc
