@@ -113,7 +113,7 @@ class StreamReactor final : public StreamHub::Reactor {
       hub_->service_->metrics()->InFlightAdd(-1);
     }
     if (!logged_) {
-      const double ms = std::chrono::duration<double, std::milli>(Clock::now() - start_).count();
+      const double ms = MsSince(start_);
       DiagnosisService::LogRpc(
           "DiagnoseStream", context_, final_status_, ms, last_version_,
           " windows=" + std::to_string(windows_) + " window_errors=" + std::to_string(errors_));

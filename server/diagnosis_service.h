@@ -1,4 +1,5 @@
-// bearingdx.v1.Diagnosis and bearingdx.v1.DatabaseAdmin on gRPC's synchronous API.
+// bearingdx.v1.Diagnosis on gRPC's synchronous API (DiagnoseStream on the callback API,
+// server/diagnose_stream.h); DatabaseAdmin is server/database_admin_service.h.
 //
 // Per window: check the deadline → validate every field (server/validation.h) → pick the
 // build (the named database_version, else the active build of the window's bearing) → take a
@@ -90,46 +91,6 @@ class DiagnosisService final : public bearingdx::v1::Diagnosis::WithCallbackMeth
 
 // The fields of a DatabaseStatus that the stored build gives (no per-condition rows).
 void FillBuildStatus(const BuildInfo& info, bearingdx::v1::DatabaseStatus* out);
-
-// Regeneration jobs (server/job_manager.h). Every call checks access first (server/auth.h).
-class DatabaseAdminService final : public bearingdx::v1::DatabaseAdmin::Service {
- public:
-  // `admin_token` is required when `access` is kToken. `jobs` and `metrics` are not owned;
-  // `jobs` is null on a read-only replica, whose every call is FAILED_PRECONDITION.
-  DatabaseAdminService(JobManager* jobs, ServerMetrics* metrics, AdminAccess access,
-                       std::string admin_token)
-      : jobs_(jobs), metrics_(metrics), access_(access), admin_tokens_{std::move(admin_token)} {}
-  grpc::Status StartRegeneration(grpc::ServerContext* context,
-                                 const bearingdx::v1::StartRegenerationRequest* request,
-                                 bearingdx::v1::Job* response) override;
-  grpc::Status GetJob(grpc::ServerContext* context, const bearingdx::v1::GetJobRequest* request,
-                      bearingdx::v1::Job* response) override;
-  grpc::Status ListJobs(grpc::ServerContext* context, const bearingdx::v1::ListJobsRequest* request,
-                        bearingdx::v1::ListJobsResponse* response) override;
-  // Streams the job on every change until it ends (or the client goes away).
-  grpc::Status WatchJob(grpc::ServerContext* context, const bearingdx::v1::WatchJobRequest* request,
-                        grpc::ServerWriter<bearingdx::v1::Job>* writer) override;
-  grpc::Status CancelJob(grpc::ServerContext* context,
-                         const bearingdx::v1::CancelJobRequest* request,
-                         bearingdx::v1::Job* response) override;
-  grpc::Status ActivateDatabase(grpc::ServerContext* context,
-                                const bearingdx::v1::ActivateDatabaseRequest* request,
-                                bearingdx::v1::DatabaseStatus* response) override;
-  grpc::Status DeleteDatabase(grpc::ServerContext* context,
-                              const bearingdx::v1::DeleteDatabaseRequest* request,
-                              bearingdx::v1::DeleteDatabaseResponse* response) override;
-
- private:
-  // The access check every call starts with (OK, or the refusal to return).
-  grpc::Status Authorize(const grpc::ServerContext* context) const;
-  // Records the metric and the log line of one call; returns `status`.
-  grpc::Status Finish(grpc::ServerContext* context, const char* method, const grpc::Status& status,
-                      const std::string& job_id);
-  JobManager* jobs_;
-  ServerMetrics* metrics_;
-  AdminAccess access_;
-  std::vector<std::string> admin_tokens_;  // one entry: the admin token
-};
 
 }  // namespace bdx
 
