@@ -37,11 +37,6 @@ std::string JobStateName(pb::JobState s) {
   }
 }
 
-bool JobEnded(const pb::Job& j) {
-  return j.state() == pb::JOB_STATE_SUCCEEDED || j.state() == pb::JOB_STATE_FAILED ||
-         j.state() == pb::JOB_STATE_CANCELLED;
-}
-
 std::string Time(const google::protobuf::Timestamp& t, bool has) {
   return has ? google::protobuf::util::TimeUtil::ToString(t) : "";
 }
@@ -324,7 +319,6 @@ int RunJobs(const ClientOptions& options, const Args& args, std::ostream& out, s
     if (sub == "cancel") out << "cancel requested\n";
     PrintJob(job, out);
   }
-  (void)JobEnded;
   return kExitOk;
 }
 

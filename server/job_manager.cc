@@ -162,7 +162,10 @@ Status JobManager::Describe(int64_t id, pb::Job* job) {
       return Status::NotFound("job " + std::to_string(id) + " does not exist");
     }
     BDX_RETURN_IF_ERROR(s);
-    (void)RequestFromJson(record.spec_json, &request);
+    if (Status r = RequestFromJson(record.spec_json, &request); !r.ok()) {
+      // The record itself is still worth showing; its spec fields stay empty.
+      spdlog::warn("job {}: {}", id, LogSafe(r.ToString(), 1024));
+    }
     BuildInfo info;
     if (record.build_id != 0 && db_->GetBuild(record.build_id, &info).ok()) version = info.version;
   }
@@ -264,9 +267,9 @@ void JobManager::Run(const std::shared_ptr<Live>& live) {
   g.cancel = &live->cancel;
   g.interrupt = &interrupt_;
   g.activate = !live->request.no_activate();
-  // A calibration with simulator parameters runs the simulator with them (checked when the
-  // job was accepted).
-  (void)GeneratorOptionsForSpec(live->spec, g, &g);
+  // A calibration with simulator parameters runs the simulator with them. It was checked when
+  // the job was accepted; should it fail now, the job fails rather than run uncalibrated.
+  Status s = GeneratorOptionsForSpec(live->spec, g, &g);
   g.progress = [this, live](int64_t done, int64_t total) {
     std::lock_guard<std::mutex> lock(mu_);
     const auto now = std::chrono::steady_clock::now();
@@ -287,8 +290,7 @@ void JobManager::Run(const std::shared_ptr<Live>& live) {
 
   int64_t build_id = live->record.build_id;
   bool already_complete = false;
-  Status s;
-  if (build_id == 0) {
+  if (s.ok() && build_id == 0) {
     s = StartBuild(db_, live->spec, g, &build_id);
     if (s.ok()) s = db_->SetJobBuild(id, build_id);
   }
