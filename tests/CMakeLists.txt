@@ -1,5 +1,9 @@
 # Cross-module tests (integration, physics verification, real data). Each area keeps its
-# tests in its own fragment so that parallel work does not collide in one file.
+# tests in its own fragment so that parallel work does not collide in one file. Every library
+# and binary is defined before this folder, so the fragments need no guards.
+if(NOT BEARINGDX_BUILD_TESTS)
+  return()
+endif()
 include(${CMAKE_CURRENT_SOURCE_DIR}/dsp.cmake)
 include(${CMAKE_CURRENT_SOURCE_DIR}/sim.cmake)
 include(${CMAKE_CURRENT_SOURCE_DIR}/db.cmake)

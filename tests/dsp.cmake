@@ -1,7 +1,5 @@
 # Real-data checks of the enhancement chain (engine/dsp) on the CWRU recordings.
-if(TARGET bdx_io)
-  bdx_add_test(envelope_cwru_test
-    SOURCES ${CMAKE_CURRENT_LIST_DIR}/envelope_cwru_test.cc
-    LIBS bdx_dsp bdx_io
-    LABELS realdata)
-endif()
+bdx_add_test(envelope_cwru_test
+  SOURCES ${CMAKE_CURRENT_LIST_DIR}/envelope_cwru_test.cc
+  LIBS bdx_dsp bdx_io
+  LABELS realdata)

@@ -1,8 +1,5 @@
 # Regeneration-job integration tests (label integration): a real diagd on loopback runs
 # database regeneration jobs with the real simulator on tiny grids.
-if(NOT BEARINGDX_BUILD_TESTS OR NOT TARGET bdx_service_test_support)
-  return()
-endif()
 bdx_add_process_test(jobs_integration_test
   SOURCES jobs_integration_test.cc
   LIBS SQLite::SQLite3
@@ -12,7 +9,5 @@ bdx_add_test(jobs_calibrate_test
   SOURCES jobs_calibrate_realdata_test.cc
   LIBS bdx_service_test_support
   LABELS integration realdata)
-if(TARGET jobs_calibrate_test)
-  target_compile_definitions(jobs_calibrate_test PRIVATE BDX_DIAGCTL_PATH="$<TARGET_FILE:diagctl>")
-  add_dependencies(jobs_calibrate_test diagctl)
-endif()
+target_compile_definitions(jobs_calibrate_test PRIVATE BDX_DIAGCTL_PATH="$<TARGET_FILE:diagctl>")
+add_dependencies(jobs_calibrate_test diagctl)

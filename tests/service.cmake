@@ -1,13 +1,6 @@
 # Service integration tests (label integration): a real diagd on loopback against a database
 # built through the database API, driven by C++ gRPC stubs, by diagctl, and by a Python
 # grpcio client.
-if(NOT BEARINGDX_BUILD_TESTS)
-  return()
-endif()
-if(NOT (TARGET bdx_build AND TARGET diagd AND TARGET diagctl))
-  message(STATUS "service tests skipped: bdx_build, diagd or diagctl is not defined")
-  return()
-endif()
 
 # The test database: the real generator + FeatureExtractor, fed by a fast synthetic model.
 add_library(bdx_service_test_support STATIC service_test_db.cc service_process.cc)
@@ -28,12 +21,10 @@ function(bdx_add_process_test name)
   cmake_parse_arguments(T "" "" "SOURCES;LIBS;LABELS" ${ARGN})
   bdx_add_test(${name} SOURCES ${T_SOURCES} LIBS bdx_service_test_support bdx_proto ${T_LIBS}
                LABELS ${T_LABELS})
-  if(TARGET ${name})
-    target_compile_definitions(${name} PRIVATE
-      BDX_DIAGD_PATH="$<TARGET_FILE:diagd>" BDX_DIAGCTL_PATH="$<TARGET_FILE:diagctl>"
-      BDX_DEPLOY_DIR="${CMAKE_SOURCE_DIR}/deploy")
-    add_dependencies(${name} diagd diagctl)
-  endif()
+  target_compile_definitions(${name} PRIVATE
+    BDX_DIAGD_PATH="$<TARGET_FILE:diagd>" BDX_DIAGCTL_PATH="$<TARGET_FILE:diagctl>"
+    BDX_DEPLOY_DIR="${CMAKE_SOURCE_DIR}/deploy")
+  add_dependencies(${name} diagd diagctl)
 endfunction()
 
 bdx_add_process_test(service_integration_test
@@ -63,14 +54,20 @@ add_executable(service_make_test_db service_make_test_db.cc)
 target_link_libraries(service_make_test_db PRIVATE bdx_service_test_support)
 
 find_program(BDX_SYSTEM_PYTHON NAMES python3 PATHS /usr/bin NO_DEFAULT_PATH)
+# Under CI (CI=true) a missing Python client is an error, not a skipped test.
+if("$ENV{CI}" STREQUAL "true")
+  set(bdx_py_missing FATAL_ERROR)
+else()
+  set(bdx_py_missing STATUS)
+endif()
 if(NOT BDX_SYSTEM_PYTHON OR NOT BDX_GRPC_PYTHON_PLUGIN)
-  message(STATUS "Python service test skipped: /usr/bin/python3 or grpc_python_plugin missing")
+  message(${bdx_py_missing} "Python service test skipped: /usr/bin/python3 or grpc_python_plugin missing")
   return()
 endif()
 execute_process(COMMAND ${BDX_SYSTEM_PYTHON} -c "import grpc, google.protobuf"
                 RESULT_VARIABLE bdx_py_grpc_rc OUTPUT_QUIET ERROR_QUIET)
 if(NOT bdx_py_grpc_rc EQUAL 0)
-  message(STATUS "Python service test skipped: python3-grpcio / python3-protobuf missing")
+  message(${bdx_py_missing} "Python service test skipped: python3-grpcio / python3-protobuf missing")
   return()
 endif()
 
