@@ -11,3 +11,9 @@ include(${CMAKE_CURRENT_SOURCE_DIR}/service.cmake)
 include(${CMAKE_CURRENT_SOURCE_DIR}/jobs.cmake)
 include(${CMAKE_CURRENT_SOURCE_DIR}/deploy.cmake)
 include(${CMAKE_CURRENT_SOURCE_DIR}/accuracy.cmake)
+
+# The include layering of DESIGN §2 (engine ← cli ← server/offline; server never includes
+# client/; no gRPC in the engine): tools/check-layering.py fails on any violation.
+add_test(NAME layering COMMAND python3 "${CMAKE_SOURCE_DIR}/tools/check-layering.py"
+                               "${CMAKE_SOURCE_DIR}")
+set_tests_properties(layering PROPERTIES LABELS unit TIMEOUT 60)
