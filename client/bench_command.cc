@@ -10,8 +10,8 @@
 #include <thread>
 
 #include "cli/command_line.h"
-#include "client/commands.h"
 #include "cli/json_writer.h"
+#include "client/commands.h"
 #include "client/recording_diagnosis.h"
 #include "client/synthetic_window.h"
 

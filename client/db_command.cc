@@ -8,8 +8,8 @@
 #include "bearingdx/v1/database_admin.grpc.pb.h"
 #include "bearingdx/v1/diagnosis.grpc.pb.h"
 #include "cli/command_line.h"
-#include "client/commands.h"
 #include "cli/json_writer.h"
+#include "client/commands.h"
 
 namespace bdx {
 namespace {

@@ -6,8 +6,8 @@
 #include <vector>
 
 #include "cli/command_line.h"
-#include "client/commands.h"
 #include "cli/json_writer.h"
+#include "client/commands.h"
 #include "client/recording_diagnosis.h"
 #include "client/windowing.h"
 

@@ -4,13 +4,13 @@
 #include <sstream>
 
 #include "cli/command_line.h"
-#include "client/commands.h"
-#include "proto/location_convert.h"
-#include "client/evaluation.h"
 #include "cli/json_writer.h"
+#include "client/commands.h"
+#include "client/evaluation.h"
 #include "client/recording_diagnosis.h"
 #include "engine/core/range_table.h"
 #include "engine/io/manifest.h"
+#include "proto/location_convert.h"
 
 namespace bdx {
 namespace {

@@ -8,11 +8,11 @@
 #include "client/fidelity.h"
 #include "client/windowing.h"
 #include "engine/core/bearing.h"
-#include "engine/store/build.h"
-#include "engine/store/database.h"
 #include "engine/dsp/features.h"
 #include "engine/io/manifest.h"
 #include "engine/io/signal_file.h"
+#include "engine/store/build.h"
+#include "engine/store/database.h"
 
 namespace bdx {
 namespace {

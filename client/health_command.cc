@@ -1,7 +1,7 @@
 // diagctl health: grpc.health.v1.Health/Check.
 #include "cli/command_line.h"
-#include "client/commands.h"
 #include "cli/json_writer.h"
+#include "client/commands.h"
 #include "grpc/health/v1/health.grpc.pb.h"
 
 namespace bdx {

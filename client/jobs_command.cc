@@ -9,11 +9,11 @@
 
 #include "bearingdx/v1/database_admin.grpc.pb.h"
 #include "bearingdx/v1/diagnosis.grpc.pb.h"
-#include "cli/command_line.h"
-#include "client/commands.h"
-#include "cli/json_writer.h"
-#include "proto/location_convert.h"
 #include "cli/build_spec_flags.h"
+#include "cli/command_line.h"
+#include "cli/json_writer.h"
+#include "client/commands.h"
+#include "proto/location_convert.h"
 
 namespace bdx {
 namespace {

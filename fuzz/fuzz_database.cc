@@ -8,9 +8,9 @@
 #include <memory>
 #include <string>
 
+#include "engine/match/matcher.h"
 #include "engine/store/build.h"
 #include "engine/store/database.h"
-#include "engine/match/matcher.h"
 #include "fuzz/fuzz_util.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {

@@ -9,13 +9,13 @@
 #include <ostream>
 #include <thread>
 
-#include "cli/command_line.h"
 #include "cli/build_spec_flags.h"
-#include "engine/build/calibrated_spec.h"
-#include "engine/core/bearing.h"
+#include "cli/command_line.h"
 #include "engine/build/build_generator.h"
-#include "engine/store/database_file.h"
+#include "engine/build/calibrated_spec.h"
 #include "engine/build/merge_shards.h"
+#include "engine/core/bearing.h"
+#include "engine/store/database_file.h"
 
 namespace bdx {
 namespace {

@@ -9,11 +9,11 @@
 #include <map>
 #include <sstream>
 
-#include "engine/sim/calibration_json.h"
 #include "cli/command_line.h"
 #include "engine/core/bearing.h"
 #include "engine/core/location.h"
 #include "engine/io/signal_writer.h"
+#include "engine/sim/calibration_json.h"
 #include "engine/sim/simulate.h"
 
 namespace bdx {

@@ -12,8 +12,8 @@
 #include <vector>
 
 #include "engine/core/status.h"
-#include "engine/store/database.h"
 #include "engine/match/matcher.h"
+#include "engine/store/database.h"
 
 namespace bdx {
 

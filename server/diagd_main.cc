@@ -53,7 +53,8 @@ int main(int argc, char** argv) {
 
   // The offline database commands moved to bdxtool (offline/): say so rather than parse them
   // as server flags.
-  if (argc > 1 && (std::string(argv[1]) == "build-shard" || std::string(argv[1]) == "merge-shards")) {
+  if (argc > 1 &&
+      (std::string(argv[1]) == "build-shard" || std::string(argv[1]) == "merge-shards")) {
     std::cerr << "diagd " << argv[1] << " moved to the offline tool: bdxtool " << argv[1]
               << " (same flags)\n";
     return 2;

@@ -9,9 +9,9 @@
 #include <sstream>
 #include <utility>
 
-#include "engine/store/build.h"
-#include "engine/match/matcher.h"
 #include "engine/match/diagnoser.h"
+#include "engine/match/matcher.h"
+#include "engine/store/build.h"
 #include "server/diagnose_response.h"
 #include "server/log_safe.h"
 

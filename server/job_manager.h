@@ -23,8 +23,8 @@
 #include <vector>
 
 #include "bearingdx/v1/database_admin.pb.h"
-#include "engine/core/status.h"
 #include "engine/build/build_generator.h"
+#include "engine/core/status.h"
 #include "engine/store/database.h"
 
 namespace bdx {

@@ -7,9 +7,9 @@
 #include <string>
 
 #include "bearingdx/v1/database_admin.pb.h"
-#include "engine/core/status.h"
 #include "engine/build/build_spec.h"
 #include "engine/build/calibrated_spec.h"  // GeneratorOptionsForSpec
+#include "engine/core/status.h"
 
 namespace bdx {
 

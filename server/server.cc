@@ -15,8 +15,8 @@
 
 #include "engine/build/build_generator.h"
 #include "server/auth.h"
-#include "server/database_registry.h"
 #include "server/database_admin_service.h"
+#include "server/database_registry.h"
 #include "server/diagnosis_service.h"
 #include "server/extractor_pool.h"
 #include "server/job_manager.h"

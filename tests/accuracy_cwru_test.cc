@@ -1,7 +1,8 @@
 // Diagnosis accuracy of the shipped default database on the real CWRU recordings (DESIGN §4),
-// measured in-process: deploy/default.db (engine/store Build + engine/match Matcher) against every file of the
-// manifest, cut into 1-s non-overlapping windows, through the engine Diagnoser (features, then the matcher)
-// in both modes. Aggregation is client/evaluation.h, the same code as `diagctl evaluate`.
+// measured in-process: deploy/default.db (engine/store Build + engine/match Matcher) against every
+// file of the manifest, cut into 1-s non-overlapping windows, through the engine Diagnoser
+// (features, then the matcher) in both modes. Aggregation is client/evaluation.h, the same code as
+// `diagctl evaluate`.
 //
 // Printed per mode: per-class location accuracy (window and file-majority), range-code
 // accuracy and mean absolute width error among correctly located fault windows, healthy
@@ -29,11 +30,11 @@
 #include <vector>
 
 #include "client/evaluation.h"
-#include "engine/store/build.h"
-#include "engine/store/database.h"
-#include "engine/match/diagnoser.h"
 #include "engine/dsp/features.h"
 #include "engine/io/manifest.h"
+#include "engine/match/diagnoser.h"
+#include "engine/store/build.h"
+#include "engine/store/database.h"
 #include "tests/cwru_data.h"
 #include "tests/cwru_features.h"
 
@@ -65,8 +66,8 @@ const char* ClassName(Location l) {
 }
 
 // Evaluates one mode; `load_hp` < 0 takes every file, else only files at that load.
-Evaluation Evaluate(const Diagnoser& diagnoser, const std::vector<FileFeatures>& files, MatchMode mode,
-                    double load_hp) {
+Evaluation Evaluate(const Diagnoser& diagnoser, const std::vector<FileFeatures>& files,
+                    MatchMode mode, double load_hp) {
   Evaluation ev;
   for (const FileFeatures& f : files) {
     if (load_hp >= 0 && f.entry.load_hp != load_hp) continue;

@@ -21,14 +21,14 @@
 #include <string>
 #include <vector>
 
+#include "client/windowing.h"
 #include "engine/core/location.h"
-#include "engine/store/build.h"
-#include "engine/store/database.h"
-#include "engine/match/diagnoser.h"
-#include "engine/match/matcher.h"
 #include "engine/io/manifest.h"
 #include "engine/io/signal_file.h"
-#include "client/windowing.h"
+#include "engine/match/diagnoser.h"
+#include "engine/match/matcher.h"
+#include "engine/store/build.h"
+#include "engine/store/database.h"
 #include "tests/cwru_data.h"
 #include "tests/cwru_features.h"  // kCwruWindowS
 
@@ -41,7 +41,8 @@ namespace {
 
 namespace fs = std::filesystem;
 
-const fs::path kAnswersPath = fs::path(BDX_SOURCE_DIR) / "tests" / "data" / "default_db_answers.tsv";
+const fs::path kAnswersPath =
+    fs::path(BDX_SOURCE_DIR) / "tests" / "data" / "default_db_answers.tsv";
 constexpr double kRelativeTolerance = 1e-6;
 
 // One answer, in the order of the file's columns.
@@ -53,10 +54,11 @@ struct Answer {
 
 std::string FormatAnswer(const Answer& a) {
   char buf[512];
-  std::snprintf(buf, sizeof buf, "%s\t%d\t%s\t%s\t%d\t%s\t%.10g\t%.10g\t%.10g\t%.10g\t%.10g\t%s\t%d",
-                a.file.c_str(), a.window, a.mode.c_str(), a.location.c_str(), a.range_code,
-                a.codes.c_str(), a.width_mm, a.width_low_mm, a.width_high_mm, a.distance,
-                a.confidence, a.basis.c_str(), a.overridden);
+  std::snprintf(buf, sizeof buf,
+                "%s\t%d\t%s\t%s\t%d\t%s\t%.10g\t%.10g\t%.10g\t%.10g\t%.10g\t%s\t%d", a.file.c_str(),
+                a.window, a.mode.c_str(), a.location.c_str(), a.range_code, a.codes.c_str(),
+                a.width_mm, a.width_low_mm, a.width_high_mm, a.distance, a.confidence,
+                a.basis.c_str(), a.overridden);
   return buf;
 }
 
@@ -66,10 +68,9 @@ bool ParseAnswer(const std::string& line, Answer* a) {
   if (!std::getline(in, a->file, '\t') || !std::getline(in, window, '\t') ||
       !std::getline(in, a->mode, '\t') || !std::getline(in, a->location, '\t') ||
       !std::getline(in, code, '\t') || !std::getline(in, a->codes, '\t') ||
-      !std::getline(in, wid, '\t') || !std::getline(in, lo, '\t') ||
-      !std::getline(in, hi, '\t') || !std::getline(in, dist, '\t') ||
-      !std::getline(in, conf, '\t') || !std::getline(in, a->basis, '\t') ||
-      !std::getline(in, over)) {
+      !std::getline(in, wid, '\t') || !std::getline(in, lo, '\t') || !std::getline(in, hi, '\t') ||
+      !std::getline(in, dist, '\t') || !std::getline(in, conf, '\t') ||
+      !std::getline(in, a->basis, '\t') || !std::getline(in, over)) {
     return false;
   }
   a->window = std::stoi(window);
@@ -99,10 +100,12 @@ std::string Difference(const Answer& want, const Answer& got) {
   if (want.basis != got.basis) d << " basis " << want.basis << "→" << got.basis;
   if (want.overridden != got.overridden) d << " envelope_overridden changed";
   if (!Close(want.width_mm, got.width_mm)) d << " width " << want.width_mm << "→" << got.width_mm;
-  if (!Close(want.width_low_mm, got.width_low_mm) || !Close(want.width_high_mm, got.width_high_mm)) {
+  if (!Close(want.width_low_mm, got.width_low_mm) ||
+      !Close(want.width_high_mm, got.width_high_mm)) {
     d << " width interval changed";
   }
-  if (!Close(want.distance, got.distance)) d << " distance " << want.distance << "→" << got.distance;
+  if (!Close(want.distance, got.distance))
+    d << " distance " << want.distance << "→" << got.distance;
   if (!Close(want.confidence, got.confidence)) {
     d << " confidence " << want.confidence << "→" << got.confidence;
   }
@@ -128,8 +131,8 @@ TEST(AnswersUnchanged, ShippedDatabaseGivesTheRecordedAnswerOnEveryWindow) {
   const Diagnoser diagnoser(std::make_shared<const Matcher>(build));
   FeatureExtractor workspace;
 
-  const std::string header = "# " + build->version() + " rows " +
-                             std::to_string(build->row_count());
+  const std::string header =
+      "# " + build->version() + " rows " + std::to_string(build->row_count());
   std::vector<Answer> got;
   for (const ManifestEntry& entry : manifest) {
     ReadOptions ro;
@@ -146,8 +149,8 @@ TEST(AnswersUnchanged, ShippedDatabaseGivesTheRecordedAnswerOnEveryWindow) {
       Diagnosis by_default, by_paper;
       query.mode = MatchMode::kIndicesAndEnvelope;
       ASSERT_TRUE(diagnoser
-                      .Diagnose(rec.samples_g.data() + windows[w].start, windows[w].length,
-                                query, &workspace, &by_default)
+                      .Diagnose(rec.samples_g.data() + windows[w].start, windows[w].length, query,
+                                &workspace, &by_default)
                       .ok());
       query.mode = MatchMode::kPaper;
       ASSERT_TRUE(diagnoser.Decide(by_default.features, query, &by_paper).ok());

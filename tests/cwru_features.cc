@@ -26,8 +26,7 @@ std::vector<FileFeatures> ExtractAll(const std::vector<ManifestEntry>& manifest)
     EXPECT_TRUE(s.ok()) << s.ToString();
     if (!s.ok()) continue;
     const double rpm = rec.shaft_speed_rpm > 0 ? rec.shaft_speed_rpm : e.rpm;
-    for (const WindowSpan& w :
-         CutWindows(rec.samples_g.size(), rec.sample_rate_hz, kCwruWindowS)) {
+    for (const WindowSpan& w : CutWindows(rec.samples_g.size(), rec.sample_rate_hz, kCwruWindowS)) {
       WindowFeatures wf;
       wf.rpm = rpm;
       const Status st = fx.Extract(rec.samples_g.data() + w.start, w.length, rec.sample_rate_hz,

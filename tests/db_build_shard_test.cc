@@ -154,10 +154,10 @@ TEST(BuildShard, WritesASelfContainedActiveDatabase) {
 TEST(BuildShard, RejectsAShardIndexOutsideTheCount) {
   TempFolder dir;
   EXPECT_EQ(Bdxtool("build-shard --out " + dir.File("x.db") + " " + kSmallGrid +
-                  " --shard-count 3 --shard-index 3"),
+                    " --shard-count 3 --shard-index 3"),
             2);
   EXPECT_EQ(Bdxtool("build-shard --out " + dir.File("x.db") + " " + kSmallGrid + " --shard-count 3",
-                  "JOB_COMPLETION_INDEX=5"),
+                    "JOB_COMPLETION_INDEX=5"),
             2);
   EXPECT_FALSE(fs::exists(dir.File("x.db")));
 }
@@ -168,14 +168,14 @@ TEST(MergeShards, MergedShardsEqualASingleBuildRowForRow) {
             0);
   // Three shards; shard 2 takes its index from the Indexed-Job variable.
   ASSERT_EQ(Bdxtool("build-shard --out " + dir.File("s0.db") + " --version grid --shard-count 3 " +
-                  "--shard-index 0 " + kSmallGrid),
+                    "--shard-index 0 " + kSmallGrid),
             0);
   ASSERT_EQ(Bdxtool("build-shard --out " + dir.File("s1.db") + " --version grid --shard-count 3 " +
-                  "--shard-index 1 " + kSmallGrid),
+                    "--shard-index 1 " + kSmallGrid),
             0);
   ASSERT_EQ(Bdxtool("build-shard --out " + dir.File("s2.db") + " --version grid --shard-count 3 " +
-                      kSmallGrid,
-                  "JOB_COMPLETION_INDEX=2"),
+                        kSmallGrid,
+                    "JOB_COMPLETION_INDEX=2"),
             0);
   // A shard alone is never served.
   {
@@ -185,7 +185,7 @@ TEST(MergeShards, MergedShardsEqualASingleBuildRowForRow) {
     EXPECT_FALSE(db->GetActiveBuild("6205-2RS", &b).ok());
   }
   ASSERT_EQ(Bdxtool("merge-shards --out " + dir.File("merged.db") + " " + dir.File("s2.db") + " " +
-                  dir.File("s0.db") + " " + dir.File("s1.db")),
+                    dir.File("s0.db") + " " + dir.File("s1.db")),
             0);
   const Rows whole = ReadActive(dir.File("whole.db"));
   const Rows merged = ReadActive(dir.File("merged.db"));
@@ -209,13 +209,14 @@ TEST(MergeShards, RefusesAMissingShardOrShardsOfDifferentSpecs) {
   const std::string grid = " --version g --shard-count 2 " + kSmallGrid;
   ASSERT_EQ(Bdxtool("build-shard --out " + dir.File("s0.db") + " --shard-index 0" + grid), 0);
   ASSERT_EQ(
-      Bdxtool("build-shard --out " + dir.File("s1.db") + " --shard-index 1" + grid + " --seed 7"), 0);
+      Bdxtool("build-shard --out " + dir.File("s1.db") + " --shard-index 1" + grid + " --seed 7"),
+      0);
   EXPECT_EQ(Bdxtool("merge-shards --out " + dir.File("m.db") + " " + dir.File("s0.db")), 1);
   EXPECT_EQ(Bdxtool("merge-shards --out " + dir.File("m.db") + " " + dir.File("s0.db") + " " +
-                  dir.File("s1.db")),
+                    dir.File("s1.db")),
             1);
   EXPECT_EQ(Bdxtool("merge-shards --out " + dir.File("m.db") + " " + dir.File("s0.db") + " " +
-                  dir.File("s0.db")),
+                    dir.File("s0.db")),
             1);
   EXPECT_FALSE(fs::exists(dir.File("m.db")));
   EXPECT_FALSE(fs::exists(dir.File("m.db.building")));
@@ -270,8 +271,8 @@ TEST(DefaultDatabase, ASampleOfTheShippedRowsSimulatesAgainToTheSameFeatures) {
   const size_t count = (per_condition + 3) / 4;
   const std::string sample = dir.File("sample.db");
   ASSERT_EQ(Bdxtool("build-shard --out " + sample + " --shard-count " + std::to_string(count) +
-                      " --shard-index 7 --threads 2 --quiet" + args,
-                  "cd " + root.string() + " &&"),
+                        " --shard-index 7 --threads 2 --quiet" + args,
+                    "cd " + root.string() + " &&"),
             0);
   const Rows again = ReadActive(sample, /*newest_any=*/true);
   EXPECT_EQ(again.build.spec_json, shipped.build.spec_json)

@@ -5,11 +5,11 @@
 
 #include <filesystem>
 
-#include "engine/store/build.h"
 #include "engine/build/build_generator.h"
-#include "engine/match/matcher.h"
 #include "engine/dsp/features.h"
+#include "engine/match/matcher.h"
 #include "engine/sim/simulate.h"
+#include "engine/store/build.h"
 
 namespace bdx {
 namespace {

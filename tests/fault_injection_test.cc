@@ -22,8 +22,8 @@
 #include <vector>
 
 #include "bearingdx/v1/diagnosis.grpc.pb.h"
-#include "engine/store/database.h"
 #include "engine/io/signal_writer.h"
+#include "engine/store/database.h"
 #include "grpc/health/v1/health.grpc.pb.h"
 #include "tests/service_process.h"
 #include "tests/service_test_db.h"

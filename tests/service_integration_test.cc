@@ -23,8 +23,8 @@
 
 #include "bearingdx/v1/database_admin.grpc.pb.h"
 #include "bearingdx/v1/diagnosis.grpc.pb.h"
-#include "engine/store/database.h"
 #include "engine/core/range_table.h"
+#include "engine/store/database.h"
 #include "grpc/health/v1/health.grpc.pb.h"
 #include "service_reflection.grpc.pb.h"
 #include "tests/service_process.h"

@@ -8,8 +8,8 @@
 #include <string>
 #include <vector>
 
-#include "engine/core/status.h"
 #include "engine/build/build_generator.h"
+#include "engine/core/status.h"
 #include "engine/sim/simulate.h"
 
 namespace bdx::testing {

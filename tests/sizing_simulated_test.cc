@@ -14,12 +14,12 @@
 #include <string>
 #include <vector>
 
+#include "engine/dsp/features.h"
+#include "engine/match/matcher.h"
 #include "engine/sim/calibration_json.h"
+#include "engine/sim/simulate.h"
 #include "engine/store/build.h"
 #include "engine/store/database.h"
-#include "engine/match/matcher.h"
-#include "engine/dsp/features.h"
-#include "engine/sim/simulate.h"
 
 #ifndef BDX_SOURCE_DIR
 #error "BDX_SOURCE_DIR must name the repository root"

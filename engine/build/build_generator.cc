@@ -1,7 +1,5 @@
 #include "engine/build/build_generator.h"
 
-#include "engine/build/build_plan.h"
-
 #include <spdlog/spdlog.h>
 
 #include <algorithm>
@@ -15,6 +13,7 @@
 #include <sstream>
 #include <thread>
 
+#include "engine/build/build_plan.h"
 #include "engine/core/limits.h"
 #include "engine/sim/background.h"
 
@@ -46,7 +45,7 @@ Status CheckRunnable(Database* db, int64_t build_id, const BuildSpec& spec,
   std::string error;
   if (!spec.IsValid(&error)) return Status::InvalidArgument("build spec: " + error);
   if (!options.IsValid(&error)) return Status::InvalidArgument("generator options: " + error);
-    BDX_RETURN_IF_ERROR(db->GetBuild(build_id, out));
+  BDX_RETURN_IF_ERROR(db->GetBuild(build_id, out));
   if (out->state != BuildState::kBuilding) {
     return Status::FailedPrecondition("build " + out->version + " is " +
                                       std::string(BuildStateToString(out->state)) +
@@ -92,8 +91,8 @@ Status ComputeRow(const BuildInfo& info, const BuildSpec& spec, const GeneratorO
 
 // Records how a run ended: failed (with its first error), interrupted (left building to be
 // resumed), cancelled, or complete (and active when options.activate).
-Status FinishRun(Database* db, const BuildInfo& info, const GeneratorOptions& options,
-                 bool failed, Status first_error, bool interrupted, int64_t done, int64_t total) {
+Status FinishRun(Database* db, const BuildInfo& info, const GeneratorOptions& options, bool failed,
+                 Status first_error, bool interrupted, int64_t done, int64_t total) {
   const int64_t build_id = info.id;
   if (failed) {
     if (Status f = db->FinishBuild(build_id, BuildState::kFailed, first_error.ToString());
@@ -124,7 +123,6 @@ Status FinishRun(Database* db, const BuildInfo& info, const GeneratorOptions& op
                total);
   return Status::Ok();
 }
-
 
 }  // namespace
 

@@ -18,13 +18,13 @@
 #include <string>
 #include <vector>
 
+#include "engine/build/build_spec.h"
 #include "engine/core/bearing.h"
 #include "engine/core/location.h"
 #include "engine/core/status.h"
-#include "engine/store/database.h"
-#include "engine/build/build_spec.h"
 #include "engine/dsp/features.h"
 #include "engine/sim/simulate.h"
+#include "engine/store/database.h"
 
 namespace bdx {
 

@@ -49,7 +49,6 @@ std::vector<RowRecord> GridOf(const BuildSpec& spec, size_t condition) {
   return out;
 }
 
-
 Status PendingTasks(Database* db, const BuildInfo& info, const BuildSpec& spec,
                     const GeneratorOptions& options, std::vector<Task>* pending) {
   const int64_t build_id = info.id;

@@ -263,5 +263,4 @@ std::string BuildSpec::ToJson() const {
   return o.str();
 }
 
-
 }  // namespace bdx

@@ -1,7 +1,8 @@
 // What a damage database build contains: the grid of defect widths, the locations, the
 // operating conditions and the simulated record of every row (BuildSpec), with its validation
 // and the canonical JSON stored with the build (and compared when a build is resumed). Needs
-// only engine/core (and the AR stability check of engine/sim), so that flag parsing (cli/) and the protos' adapters can use it.
+// only engine/core (and the AR stability check of engine/sim), so that flag parsing (cli/) and the
+// protos' adapters can use it.
 #ifndef BEARINGDX_ENGINE_BUILD_BUILD_SPEC_H_
 #define BEARINGDX_ENGINE_BUILD_BUILD_SPEC_H_
 

@@ -24,8 +24,8 @@ Status ApplyCalibrationBackground(BuildSpec* spec) {
   bool has_ar = false;
   BDX_RETURN_IF_ERROR(CalibrationBackgroundAr(spec->calibration_json, &ar, &ar_rate, &has_ar));
   if (spec->noise_g_rms > 0) {
-    BDX_RETURN_IF_ERROR(CalibrationBackgroundForRate(spec->calibration_json,
-                                                     spec->sample_rate_hz, &spec->noise_ar));
+    BDX_RETURN_IF_ERROR(CalibrationBackgroundForRate(spec->calibration_json, spec->sample_rate_hz,
+                                                     &spec->noise_ar));
   }
   return Status::Ok();
 }

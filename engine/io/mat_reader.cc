@@ -302,4 +302,3 @@ Status ReadMatFile(const std::string& path, const ReadOptions& options, Recordin
 }
 
 }  // namespace bdx
-

@@ -17,7 +17,6 @@ constexpr size_t kMatHeaderBytes = 128;
 constexpr uint32_t kMiMatrix = 14;
 constexpr uint32_t kMiCompressed = 15;
 
-
 uint32_t ReadU32(const unsigned char* p, bool little_endian) {
   if (little_endian) return p[0] | (p[1] << 8) | (p[2] << 16) | (uint32_t{p[3]} << 24);
   return (uint32_t{p[0]} << 24) | (p[1] << 16) | (p[2] << 8) | p[3];
@@ -288,7 +287,6 @@ Status CheckMatStructure(const std::string& path, uint64_t size, size_t max_samp
   if (elements == 0) return Status::Corruption("'" + path + "' holds no variables");
   return Status::Ok();
 }
-
 
 }  // namespace internal
 }  // namespace bdx

@@ -5,9 +5,8 @@ namespace bdx {
 template <typename Sample>
 Status Diagnoser::DiagnoseSamples(const Sample* samples_g, size_t n, const DiagnoseQuery& query,
                                   FeatureExtractor* workspace, Diagnosis* out) const {
-  BDX_RETURN_IF_ERROR(workspace->Extract(samples_g, n, query.sample_rate_hz,
-                                         query.shaft_speed_rpm, build().bearing(),
-                                         &out->features));
+  BDX_RETURN_IF_ERROR(workspace->Extract(samples_g, n, query.sample_rate_hz, query.shaft_speed_rpm,
+                                         build().bearing(), &out->features));
   return Decide(out->features, query, out);
 }
 

@@ -38,9 +38,9 @@ Status Matcher::AnswerNoDefect(const MatchQuery& query, const MatchSearch& s,
   r->range_lower_mm = code.lower_mm;
   r->range_upper_mm = code.upper_mm;
   r->codes_spanned = {code.code};
-  r->confidence = std::clamp((options_.detection_kurtosis - query.residual_kurtosis) /
-                                 (options_.detection_kurtosis - 3.0),
-                             0.0, 1.0);
+  r->confidence = std::clamp(
+      (options_.detection_kurtosis - query.residual_kurtosis) / (options_.detection_kurtosis - 3.0),
+      0.0, 1.0);
   return Status::Ok();
 }
 

@@ -59,7 +59,6 @@ class NearestRows {
   std::array<Near, MatcherOptions::kMaxSizeNeighbours> heap_;
 };
 
-
 // Per location, indexed by static_cast<int>(Location) − 1 (none, inner, outer, ball).
 inline int LocationSlot(Location l) { return static_cast<int>(l) - 1; }
 
@@ -75,7 +74,7 @@ struct MatchSearch {
   // Detection on (step 0): "none" is the detector's answer alone, the search is among defect
   // rows.
   bool detect = false;
-  bool line_present = false;  // a BPFO, BPFI or 2×BSF line above the line threshold
+  bool line_present = false;       // a BPFO, BPFI or 2×BSF line above the line threshold
   std::vector<size_t> conditions;  // searched, into build->conditions()
   double best_sq = INFINITY;       // squared distance of the answer's row (× n)
   std::array<double, 4> best_loc_sq;

@@ -120,7 +120,8 @@ Matcher::Matcher(std::shared_ptr<const Build> build, const MatcherOptions& optio
 
 Status Matcher::Match(const Indices& indices, const EnvelopeEvidence& envelope,
                       const MatchQuery& query, MatchResult* out) const {
-  if (!invalid_options_.empty()) return Status::InvalidArgument("matcher options: " + invalid_options_);
+  if (!invalid_options_.empty())
+    return Status::InvalidArgument("matcher options: " + invalid_options_);
   internal::MatchSearch search(options_.size_neighbours);
   search.query = ToFeatureVector(indices, envelope);
   search.used = query.mode == MatchMode::kPaper ? kIndexFeatureCount : kRowFeatureCount;

@@ -71,9 +71,9 @@
 #include <vector>
 
 #include "engine/core/location.h"
+#include "engine/core/signature.h"
 #include "engine/core/status.h"
 #include "engine/store/build.h"
-#include "engine/core/signature.h"
 
 namespace bdx {
 
@@ -199,19 +199,19 @@ class Matcher {
 
   // The steps of Match, in the order of the file comment (matcher.cc, match_decision.cc).
   Status CheckQuery(const internal::MatchSearch& search, const MatchQuery& query) const;
-  std::vector<size_t> SelectConditions(const MatchQuery& query) const;       // step 1
-  void ScanRows(internal::MatchSearch* search, MatchResult* r) const;        // steps 2–3
+  std::vector<size_t> SelectConditions(const MatchQuery& query) const;  // step 1
+  void ScanRows(internal::MatchSearch* search, MatchResult* r) const;   // steps 2–3
   bool NoDefectEvidence(const EnvelopeEvidence& envelope, const MatchQuery& query,
-                        internal::MatchSearch* search) const;                // step 0
+                        internal::MatchSearch* search) const;  // step 0
   Status AnswerNoDefect(const MatchQuery& query, const internal::MatchSearch& search,
-                        MatchResult* r) const;                               // step 0
+                        MatchResult* r) const;  // step 0
   void ArbitrateByEnvelope(const EnvelopeEvidence& envelope, internal::MatchSearch* search,
-                           MatchResult* r) const;                            // step 4
+                           MatchResult* r) const;  // step 4
   void PreferBallWithoutRaceLine(const internal::MatchSearch& search,
-                                 MatchResult* r) const;                      // step 4b
+                                 MatchResult* r) const;                        // step 4b
   Status AnswerWithSize(internal::MatchSearch* search, MatchResult* r) const;  // step 4c
   void SetConfidence(const EnvelopeEvidence& envelope, const MatchQuery& query,
-                     MatchResult* r) const;                                  // step 5
+                     MatchResult* r) const;  // step 5
 
   std::shared_ptr<const Build> build_;
   MatcherOptions options_;

@@ -13,10 +13,10 @@
 
 #include "engine/core/bearing.h"
 #include "engine/core/location.h"
-#include "engine/core/status.h"
-#include "engine/store/database.h"
 #include "engine/core/range_table.h"
 #include "engine/core/signature.h"
+#include "engine/core/status.h"
+#include "engine/store/database.h"
 
 namespace bdx {
 

@@ -54,7 +54,6 @@ std::string UriEscape(const std::string& path) {
 
 }  // namespace
 
-
 std::string ShardVersionSuffix(int shard_index, int shard_count) {
   return ".shard-" + std::to_string(shard_index) + "-of-" + std::to_string(shard_count);
 }

@@ -22,9 +22,9 @@
 
 #include "engine/core/bearing.h"
 #include "engine/core/location.h"
-#include "engine/core/status.h"
 #include "engine/core/range_table.h"
 #include "engine/core/signature.h"
+#include "engine/core/status.h"
 
 struct sqlite3;
 

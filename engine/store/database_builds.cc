@@ -1,6 +1,4 @@
 // Database: builds (create, complete, activate, finish, look up) and their range tables.
-#include "engine/store/database.h"
-
 #include <spdlog/spdlog.h>
 #include <sqlite3.h>
 #include <unistd.h>
@@ -11,6 +9,7 @@
 #include <filesystem>
 #include <system_error>
 
+#include "engine/store/database.h"
 #include "engine/store/migrations.h"
 #include "engine/store/sqlite_util.h"
 

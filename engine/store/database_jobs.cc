@@ -1,6 +1,4 @@
 // Database: the regeneration jobs table.
-#include "engine/store/database.h"
-
 #include <spdlog/spdlog.h>
 #include <sqlite3.h>
 #include <unistd.h>
@@ -11,6 +9,7 @@
 #include <filesystem>
 #include <system_error>
 
+#include "engine/store/database.h"
 #include "engine/store/migrations.h"
 #include "engine/store/sqlite_util.h"
 
@@ -38,7 +37,6 @@ void ReadJobRow(const Stmt& st, JobRecord* out) {
   out->created_utc = st.Text(7);
   out->updated_utc = st.Text(8);
 }
-
 
 }  // namespace
 
