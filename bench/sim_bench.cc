@@ -4,9 +4,11 @@
 //   sim_bench --benchmark_repetitions=5 --benchmark_report_aggregates_only=true
 #include <benchmark/benchmark.h>
 
+#include <memory>
 #include <vector>
 
 #include "engine/sim/bearing_model.h"
+#include "engine/sim/bearing_structure.h"
 #include "engine/sim/simulate.h"
 
 namespace bdx {
@@ -62,7 +64,8 @@ BENCHMARK_CAPTURE(BM_SimulateOneSecond, ball_12k, Location::kBall, 12000)
 BENCHMARK_CAPTURE(BM_SimulateOneSecond, outer_48k, Location::kOuterRace, 48000)
     ->Unit(benchmark::kMillisecond);
 
-// Building the model: ring FE assembly + eigen-decomposition + static equilibrium.
+// Building the model from scratch (the per-row cost before the shared structure): structure
+// (ring FE assembly + eigen-decomposition) + condition (static equilibrium, taps, ...).
 void BM_CreateModel(benchmark::State& state) {
   const SimulationRequest r = Request(Location::kOuterRace, 12000);
   for (auto _ : state) {
@@ -71,6 +74,52 @@ void BM_CreateModel(benchmark::State& state) {
   }
 }
 BENCHMARK(BM_CreateModel)->Unit(benchmark::kMillisecond);
+
+// The request-independent structure alone (once per bearing and option set in a build).
+void BM_CreateStructure(benchmark::State& state) {
+  const SimulationRequest r = Request(Location::kOuterRace, 12000);
+  for (auto _ : state) {
+    std::shared_ptr<const BearingStructure> st;
+    benchmark::DoNotOptimize(BearingStructure::Create(r.bearing, SimulatorOptions(), &st).ok());
+  }
+}
+BENCHMARK(BM_CreateStructure)->Unit(benchmark::kMillisecond);
+
+// One row's condition from a shared structure (the per-row model cost of a database build).
+void BM_CreateConditionFromSharedStructure(benchmark::State& state, Location loc, double load_n) {
+  SimulationRequest r = Request(loc, 12000);
+  r.radial_load_n = load_n;
+  std::shared_ptr<const BearingStructure> st;
+  if (!BearingStructure::Create(r.bearing, SimulatorOptions(), &st).ok()) {
+    state.SkipWithError("structure");
+    return;
+  }
+  for (auto _ : state) {
+    BearingModel model;
+    benchmark::DoNotOptimize(BearingModel::Create(st, r, &model).ok());
+  }
+}
+BENCHMARK_CAPTURE(BM_CreateConditionFromSharedStructure, outer, Location::kOuterRace, 0)
+    ->Unit(benchmark::kMicrosecond);
+BENCHMARK_CAPTURE(BM_CreateConditionFromSharedStructure, outer_500n, Location::kOuterRace, 500)
+    ->Unit(benchmark::kMicrosecond);
+
+// One database row as the default back end computes it: condition from the shared structure,
+// state, 1-s 12 kHz record (the per-row CPU time of a build, less the features).
+void BM_DatabaseRow(benchmark::State& state, Location loc) {
+  const SimulationRequest r = Request(loc, 12000);
+  std::shared_ptr<const BearingStructure> st;
+  if (!BearingStructure::Create(r.bearing, SimulatorOptions(), &st).ok()) {
+    state.SkipWithError("structure");
+    return;
+  }
+  std::vector<double> y;
+  for (auto _ : state) {
+    if (!SimulateAcceleration(st, r, &y).ok()) state.SkipWithError("run");
+    benchmark::DoNotOptimize(y.data());
+  }
+}
+BENCHMARK_CAPTURE(BM_DatabaseRow, inner_12k, Location::kInnerRace)->Unit(benchmark::kMillisecond);
 
 }  // namespace
 }  // namespace bdx

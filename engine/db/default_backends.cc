@@ -1,5 +1,8 @@
 // The real back ends of the generator, kept apart so that a binary injecting its own does not
 // link the simulator or the feature chain.
+#include <memory>
+#include <vector>
+
 #include "engine/db/build_generator.h"
 #include "engine/dsp/features.h"
 #include "engine/sim/simulate.h"
@@ -28,8 +31,12 @@ std::unique_ptr<RowFeaturizer> MakeFeatureExtractorFeaturizer(const FeatureOptio
 
 GeneratorOptions DefaultGeneratorOptions(const FeatureOptions& features) {
   GeneratorOptions o;
-  o.simulate = [](const SimulationRequest& req, std::vector<double>* out) {
-    return SimulateAcceleration(req, out);
+  // One structure (ring FE + reduction, ≈ 10 ms) per bearing geometry, shared by every row
+  // and worker of every build run with these options; bit-identical to
+  // SimulateAcceleration(req, out). The cache lives as long as the last copy of `simulate`.
+  auto structures = std::make_shared<StructureCache>();
+  o.simulate = [structures](const SimulationRequest& req, std::vector<double>* out) {
+    return structures->Simulate(req, SimulatorOptions(), out);
   };
   o.featurizer = [features] { return MakeFeatureExtractorFeaturizer(features); };
   o.simulator_version = kSimulatorVersion;

@@ -1,5 +1,6 @@
 # The rigid-flexible coupling bearing simulator (DESIGN §1.1, paper §2–4).
-add_library(bdx_sim hertz.cc ring_fe.cc load_distribution.cc decimator.cc bearing_model.cc
+add_library(bdx_sim hertz.cc ring_fe.cc load_distribution.cc decimator.cc bearing_structure.cc
+                    bearing_model.cc simulation_state.cc defect_geometry.cc
                     simulate.cc calibration.cc background.cc transfer_path.cc)
 target_link_libraries(bdx_sim PUBLIC bdx_core bdx_dsp Eigen3::Eigen PRIVATE NLopt::nlopt)
 
@@ -10,6 +11,7 @@ bdx_add_test(sim_load_distribution_test SOURCES load_distribution_test.cc LIBS b
 bdx_add_test(sim_decimator_test SOURCES decimator_test.cc LIBS bdx_sim LABELS unit)
 bdx_add_test(sim_bearing_model_test SOURCES bearing_model_test.cc
              LIBS bdx_sim PkgConfig::FFTW3 LABELS physics)
+bdx_add_test(sim_bearing_structure_test SOURCES bearing_structure_test.cc LIBS bdx_sim LABELS physics)
 bdx_add_test(sim_background_test SOURCES background_test.cc LIBS bdx_sim LABELS physics)
 bdx_add_test(sim_transfer_path_test SOURCES transfer_path_test.cc LIBS bdx_sim LABELS physics)
 bdx_add_test(sim_calibration_test SOURCES calibration_test.cc LIBS bdx_sim LABELS physics)

@@ -1,8 +1,14 @@
 // The rigid-flexible coupling model of a deep-groove ball bearing in its housing
-// (DESIGN §1.1, paper §2–4), split into a const BearingModel (geometry, material, masses,
-// reduced ring FE matrices, defects, operating condition, step) that many threads share, and
-// a per-thread SimulationState (displacements, velocities, accelerations, filter history)
-// with every buffer allocated up front.
+// (DESIGN §1.1, paper §2–4), in three layers:
+//   BearingStructure (bearing_structure.h): geometry, material, masses, Hertz stiffness and
+//     the reduced ring FE, built once per (geometry, options) and shared by every row;
+//   BearingModel: one row's condition on a structure (speed, load, defects, record length
+//     and rate, step, anti-alias taps, static equilibrium, cage slip, noise), const and
+//     shared by the threads that run it, built in microseconds;
+//   SimulationState: per-thread displacements, velocities, accelerations and filter
+//     history, every buffer allocated up front.
+// Sources: bearing_structure.cc (structure), bearing_model.cc (condition),
+// simulation_state.cc (integrator and output), defect_geometry.cc (defect clearance).
 //
 // Degrees of freedom, all in a fixed frame (x right, y up, angles counter-clockwise from +x;
 // gravity and the radial load point to 6:00, θ = −π/2):
@@ -33,9 +39,11 @@
 #include <algorithm>
 #include <complex>
 #include <cstdint>
+#include <memory>
 #include <vector>
 
 #include "engine/core/status.h"
+#include "engine/sim/bearing_structure.h"
 #include "engine/sim/hertz.h"
 #include "engine/sim/ring_fe.h"
 #include "engine/sim/simulate.h"
@@ -50,10 +58,16 @@ Status RunSimulation(const BearingModel& model, SimulationState* state,
 
 class BearingModel {
  public:
-  // Builds the model for one request (geometry + condition + defects) and option set.
+  // Builds the condition of `request` on a shared structure (cheap: no FE work). The
+  // request's bearing must have the structure's geometry (BearingGeometry::SameGeometry).
+  static Status Create(std::shared_ptr<const BearingStructure> structure,
+                       const SimulationRequest& request, BearingModel* out);
+  // Builds a structure for request.bearing and options, then the condition on it. Gives
+  // bit-identical output to the overload above with a structure of the same options.
   static Status Create(const SimulationRequest& request, const SimulatorOptions& options,
                        BearingModel* out);
 
+  const std::shared_ptr<const BearingStructure>& structure() const { return structure_; }
   const SimulationRequest& request() const { return request_; }
   const SimulatorOptions& options() const { return options_; }
   const HertzStiffness& hertz() const { return hertz_; }
@@ -107,6 +121,9 @@ class BearingModel {
     double cos_reach;     // cos of the angular half width on its body (quick reject)
   };
 
+  // Values below that come from the structure are copied so that the integrator reads one
+  // object; the structure is kept for its accessors.
+  std::shared_ptr<const BearingStructure> structure_;
   SimulationRequest request_;
   SimulatorOptions options_;
   HertzStiffness hertz_;

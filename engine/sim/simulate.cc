@@ -1,5 +1,6 @@
 #include "engine/sim/simulate.h"
 
+#include <algorithm>
 #include <cmath>
 #include <sstream>
 #include <string>
@@ -134,6 +135,55 @@ Status SimulateAcceleration(const SimulationRequest& request, const SimulatorOpt
   BDX_RETURN_IF_ERROR(BearingModel::Create(request, options, &model));
   SimulationState state(model);
   return RunSimulation(model, &state, accel_g);
+}
+
+Status CreateBearingStructure(const BearingGeometry& bearing, const SimulatorOptions& options,
+                              std::shared_ptr<const BearingStructure>* out) {
+  return BearingStructure::Create(bearing, options, out);
+}
+
+Status SimulateAcceleration(const std::shared_ptr<const BearingStructure>& structure,
+                            const SimulationRequest& request, std::vector<double>* accel_g) {
+  BearingModel model;
+  BDX_RETURN_IF_ERROR(BearingModel::Create(structure, request, &model));
+  SimulationState state(model);
+  return RunSimulation(model, &state, accel_g);
+}
+
+Status StructureCache::Get(const BearingGeometry& bearing, const SimulatorOptions& options,
+                           std::shared_ptr<const BearingStructure>* out) {
+  std::lock_guard<std::mutex> lock(mu_);
+  for (size_t i = 0; i < entries_.size(); ++i) {
+    if (entries_[i].bearing.SameGeometry(bearing) && entries_[i].options == options) {
+      *out = entries_[i].structure;
+      if (i + 1 != entries_.size())
+        std::rotate(entries_.begin() + i, entries_.begin() + i + 1, entries_.end());
+      return Status::Ok();
+    }
+  }
+  // Built under the lock: a second worker asking for the same bearing waits ≈ 10 ms once
+  // instead of building it again.
+  std::shared_ptr<const BearingStructure> built;
+  BDX_RETURN_IF_ERROR(BearingStructure::Create(bearing, options, &built));
+  ++built_;
+  if (entries_.size() >= capacity_) entries_.erase(entries_.begin());
+  entries_.push_back({bearing, options, built});
+  *out = std::move(built);
+  return Status::Ok();
+}
+
+Status StructureCache::Simulate(const SimulationRequest& request, const SimulatorOptions& options,
+                                std::vector<double>* accel_g) {
+  std::string err;
+  if (!request.IsValid(&err)) return Status::InvalidArgument("simulation request: " + err);
+  std::shared_ptr<const BearingStructure> structure;
+  BDX_RETURN_IF_ERROR(Get(request.bearing, options, &structure));
+  return SimulateAcceleration(structure, request, accel_g);
+}
+
+int64_t StructureCache::structures_built() const {
+  std::lock_guard<std::mutex> lock(mu_);
+  return built_;
 }
 
 Status SimulateAcceleration(const SimulationRequest& request, std::vector<double>* accel_g) {

@@ -6,6 +6,8 @@
 
 #include <cstdint>
 #include <functional>
+#include <memory>
+#include <mutex>
 #include <string>
 #include <vector>
 
@@ -55,10 +57,54 @@ struct SimulationRequest {
 // the detailed API) and writes the sensor acceleration in g, sample_rate_hz · duration_s
 // samples.
 Status SimulateAcceleration(const SimulationRequest& request, std::vector<double>* accel_g);
-// The same with an explicit (e.g. calibrated) parameter set; the model itself is in
-// engine/sim/bearing_model.h for callers that reuse one model across threads.
+// The same with an explicit (e.g. calibrated) parameter set. Both build the bearing's
+// structure (ring FE and its reduction, ≈ 10 ms) for this one call; callers simulating many
+// requests of one bearing build it once instead (below).
 Status SimulateAcceleration(const SimulationRequest& request, const SimulatorOptions& options,
                             std::vector<double>* accel_g);
+
+// The request-independent part of the model: geometry, material, masses, Hertz contacts and
+// the reduced ring FE (engine/sim/bearing_structure.h). Immutable once built.
+class BearingStructure;
+
+// Builds the structure of `bearing` under `options`, once for any number of requests.
+Status CreateBearingStructure(const BearingGeometry& bearing, const SimulatorOptions& options,
+                              std::shared_ptr<const BearingStructure>* out);
+// Simulates `request` (whose bearing must have the structure's geometry) with the
+// structure's options: bit-identical to SimulateAcceleration(request, options, accel_g).
+// Thread-safe: any number of threads may share one structure; each call builds its own
+// condition and state, and takes no lock.
+Status SimulateAcceleration(const std::shared_ptr<const BearingStructure>& structure,
+                            const SimulationRequest& request, std::vector<double>* accel_g);
+
+// Structures by (geometry, options), built on first use and then shared: the database
+// builder's simulate back end, so that a build's rows and workers reuse one structure per
+// bearing. Thread-safe (a mutex held only to find or build a structure, once per call, never
+// while simulating). Keeps the `capacity` most recently used structures.
+class StructureCache {
+ public:
+  explicit StructureCache(size_t capacity = 8) : capacity_(capacity < 1 ? 1 : capacity) {}
+  StructureCache(const StructureCache&) = delete;
+  StructureCache& operator=(const StructureCache&) = delete;
+
+  Status Get(const BearingGeometry& bearing, const SimulatorOptions& options,
+             std::shared_ptr<const BearingStructure>* out);
+  Status Simulate(const SimulationRequest& request, const SimulatorOptions& options,
+                  std::vector<double>* accel_g);
+  // Structures built so far (misses), for tests and logs.
+  int64_t structures_built() const;
+
+ private:
+  struct Entry {
+    BearingGeometry bearing;
+    SimulatorOptions options;
+    std::shared_ptr<const BearingStructure> structure;
+  };
+  const size_t capacity_;
+  mutable std::mutex mu_;
+  std::vector<Entry> entries_;  // most recently used last
+  int64_t built_ = 0;
+};
 
 }  // namespace bdx
 

@@ -132,6 +132,8 @@ struct SimulatorOptions {
   double antialias_attenuation_db = 80;
 
   bool IsValid(std::string* error) const;
+  // Every field equal (StructureCache's key).
+  bool operator==(const SimulatorOptions&) const = default;
 };
 
 }  // namespace bdx
