@@ -1,6 +1,8 @@
 // Simulator throughput: simulated seconds per CPU second for the default 6205-2RS model
-// (DESIGN §1.1). Target: a 1-s record at 12 kHz in ≤ 0.25 s of CPU, so that the paper's
-// ≈24,000-record database builds in under an hour on 2 cores. Report the median:
+// (DESIGN §1.1). Target (issue 17): a database row, a 1-s record at 12 kHz, in ≤ 0.1 s of
+// CPU, so that the paper's 24,200-row database builds in ≈ 20 min on 2 cores
+// (BM_DatabaseRow; BM_CreateConditionFromSharedStructure is its model cost). Report the
+// median:
 //   sim_bench --benchmark_repetitions=5 --benchmark_report_aggregates_only=true
 #include <benchmark/benchmark.h>
 

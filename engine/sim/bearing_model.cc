@@ -101,6 +101,8 @@ Status BearingModel::Create(std::shared_ptr<const BearingStructure> structure,
       return Status::InvalidArgument("defect width_mm " + std::to_string(d.width_mm) +
                                      " is too wide for its surface");
     md.cos_reach = std::cos(reach * 1.001);
+    md.cos0 = std::cos(md.angle_rad);
+    md.sin0 = std::sin(md.angle_rad);
     m.defects_.push_back(md);
     // Largest extra clearance the pit can open (the smaller R_x: the deeper drop).
     const double rx = std::min(m.hertz_.inner.rx_m, m.hertz_.outer.rx_m);
@@ -148,8 +150,13 @@ Status BearingModel::Create(std::shared_ptr<const BearingStructure> structure,
     m.shaft0_y_ = -sol.shaft_along_load_m;
     q_max = *std::max_element(sol.ball_load_n.begin(), sol.ball_load_n.end());
   }
-  // Fastest oscillation: highest retained mode, or a ball between its two Hertz contacts
-  // (linearised at twice the static peak load, the margin for impacts).
+  // Fastest oscillation actually present: the highest retained ring mode, or a ball between
+  // its two Hertz contacts (the stiffest rigid-body mode; the shaft on 9 balls is slower),
+  // linearised at twice the static peak load: dQ/dδ = 1.5 K^(2/3) Q^(1/3) per contact.
+  // Central difference (Newmark β = 0, γ = ½) is stable while ω Δt < 2; ω Δt = 2π/mode_steps
+  // here (1.05 at the default 6), and ω grows as Q^(1/6), so impacts up to ≈ 48× the
+  // reference load stay stable (simulator_options.h). Balls outside the load zone have no
+  // contact stiffness (and a lower ω); the cage spring (3e5 N/m) is far softer.
   const double q_ref = std::max(2 * q_max, 1.0);
   auto k_lin = [q_ref](double k) { return 1.5 * k * std::pow(q_ref / k, 1.0 / 3.0); };
   const double omega_ball = std::sqrt(
@@ -161,6 +168,10 @@ Status BearingModel::Create(std::shared_ptr<const BearingStructure> structure,
   const double fs = request.sample_rate_hz;
   m.steps_per_sample_ = std::max(1, static_cast<int>(std::ceil(1.0 / (fs * dt_max) - 1e-9)));
   m.dt_ = 1.0 / (fs * m.steps_per_sample_);
+  const double half_dt = 0.5 * m.dt_;
+  m.inv_ball_mass_ = 1 / m.m_b_;
+  m.inv_shaft_mass_ = 1 / (m.m_s_ + half_dt * options.shaft_damping_n_s_m);
+  for (double c : m.modal_c_) m.inv_modal_mass_.push_back(1 / (1 + half_dt * c));
   DecimatorDesign dd;
   dd.factor = m.steps_per_sample_;
   dd.pass_fraction = options.antialias_pass_fraction;

@@ -119,6 +119,7 @@ class BearingModel {
     double depth_m;       // h
     double angle_rad;     // outer: fixed global angle; inner: angle at t = 0; ball: spin phase
     double cos_reach;     // cos of the angular half width on its body (quick reject)
+    double cos0, sin0;    // of angle_rad
   };
 
   // Values below that come from the structure are copied so that the integrator reads one
@@ -160,6 +161,9 @@ class BearingModel {
   double cage_delay_step_ = 1e-4;
   bool has_mount_ = false;
   double mount_b_[3] = {1, 0, 0}, mount_a_[2] = {0, 0};
+  // Reciprocals the integrator multiplies by: 1/m_b, 1/(m_s + ½Δt c_s), 1/(1 + ½Δt c_m).
+  double inv_ball_mass_ = 0, inv_shaft_mass_ = 0;
+  std::vector<double> inv_modal_mass_;
 };
 
 class SimulationState {
@@ -192,20 +196,37 @@ class SimulationState {
 
  private:
   friend Status RunSimulation(const BearingModel&, SimulationState*, std::vector<double>*);
+  // cos and sin of a slowly turning angle (the shaft's, the cage's), advanced per step by a
+  // rotation through the step's increment Δ instead of two libm calls: the rotation's
+  // cos Δ, sin Δ are 5th-order Taylor polynomials (error < Δ⁶/720 ≈ 1e-21 for the
+  // |Δ| ≤ 1e-3 rad it is used at; a larger Δ, at high speed and a long step, takes the exact
+  // functions), and the pair is recomputed exactly every kExactEvery steps so rounding
+  // cannot drift.
+  struct Turning {
+    double angle = 0, c = 1, s = 0;  // angle unwrapped, rad
+    void Set(double a);
+    void Advance(double a);
+  };
+  static constexpr int64_t kExactEvery = 256;
   void Accelerations();
-  // Per-step trigonometry of the defects (the pit's current angle), then the extra
-  // clearance each defect adds under ball `ball` at angle theta (cos c, sin s).
-  void UpdateDefectAngles();
+  // Per-step angles of the shaft, the cage and the defects (the pit's current angle, the
+  // ball pit's spin phase), then the extra clearance each defect adds under ball `ball` at
+  // angle theta ∈ [0, 2π) (cos c, sin s).
+  void UpdateAngles();
   void ExtraGaps(int ball, double theta, double c, double s, double* extra_in,
                  double* extra_out) const;
 
   const BearingModel& model_;
   int64_t step_ = 0;
-  std::vector<double> q_, qv_, qa_, fq_;         // ring modes
-  double s_[2], sv_[2], sa_[2];                  // shaft
-  std::vector<double> b_, bv_, ba_;              // balls, interleaved x, y
-  std::vector<double> shape_;                    // work: shape of one contact point, per mode
-  std::vector<double> defect_cos_, defect_sin_;  // work: current pit angle of each defect
+  std::vector<double> q_, qv_, qa_, fq_;  // ring modes
+  double s_[2], sv_[2], sa_[2];           // shaft
+  std::vector<double> b_, bv_, ba_;       // balls, interleaved x, y
+  std::vector<double> shape_;             // work: shape of one contact point, per mode
+  Turning shaft_, cage_;                  // ω t and θ₀ + ω_c CageTime(t)
+  double cage_wrapped_ = 0;               // the cage angle in [0, 2π)
+  // Per defect: cos, sin and angle (unwrapped, rad) of the pit now (races), or the ball
+  // pit's spin phase in [−π, π) (ball).
+  std::vector<double> defect_cos_, defect_sin_, defect_angle_;
   // Hertz approach of each ball's inner (2i) and outer (2i+1) contact, m, at the state of
   // the last Accelerations() (the current one after Reset() or Step()).
   std::vector<double> approach_;

@@ -20,7 +20,9 @@ namespace bdx {
 
 // The simulator's model and numerics version, recorded with every build it produces; bump it
 // with any change that alters its output for the same request.
-inline constexpr char kSimulatorVersion[] = "bdx_sim/0.1";
+// 0.2: default step from mode_steps 6 and max_step_s 5 µs (was 10 and 4 µs), incremental
+// shaft/cage trigonometry, reciprocal masses.
+inline constexpr char kSimulatorVersion[] = "bdx_sim/0.2";
 
 // One local defect (paper §4).
 struct DefectSpec {

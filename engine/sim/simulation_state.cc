@@ -28,6 +28,7 @@ SimulationState::SimulationState(const BearingModel& model)
       shape_(model.n_modes_),
       defect_cos_(model.defects_.size()),
       defect_sin_(model.defects_.size()),
+      defect_angle_(model.defects_.size()),
       approach_(2 * static_cast<size_t>(model.z_)) {
   size_t ring = 1;
   while (ring < model.taps_.size()) ring <<= 1;
@@ -94,26 +95,24 @@ void SimulationState::Accelerations() {
   const BearingModel& m = model_;
   const SimulatorOptions& o = m.options_;
   const int nm = m.n_modes_;
-  const double t = time_s();
   std::fill(fq_.begin(), fq_.end(), 0.0);
+  UpdateAngles();
   // Shaft: weight + radial load downward, unbalance rotating with the shaft.
   const double unb = o.unbalance_kg_m * m.omega_ * m.omega_;
-  double fs_x = unb * std::cos(m.omega_ * t),
-         fs_y = -m.shaft_load_n_ + unb * std::sin(m.omega_ * t);
+  double fs_x = unb * shaft_.c, fs_y = -m.shaft_load_n_ + unb * shaft_.s;
   const double k_in = m.hertz_.inner.stiffness_n_m15, k_out = m.hertz_.outer.stiffness_n_m15;
   const double cc = o.contact_damping_n_s_m;
   const double centrifugal = m.m_b_ * m.omega_c_ * m.omega_c_ * m.pitch_r_;
-  const double cage = std::remainder(m.cage_angle0_ + m.omega_c_ * m.CageTime(t), 2 * M_PI);
-  const double cage_c = std::cos(cage), cage_s = std::sin(cage);
+  const double cage = cage_wrapped_;
+  const double cage_c = cage_.c, cage_s = cage_.s;
   const bool any_defect = !m.defects_.empty();
-  if (any_defect) UpdateDefectAngles();
+  const double inv_mb = m.inv_ball_mass_;
   total_outer_force_ = 0;
   for (int i = 0; i < m.z_; ++i) {
     const size_t ix = 2 * static_cast<size_t>(i), iy = ix + 1;  // ball i's x, y slots
     const double c = cage_c * m.ball_cos_[i] - cage_s * m.ball_sin_[i];
     const double s = cage_s * m.ball_cos_[i] + cage_c * m.ball_sin_[i];
     double theta = cage + 2 * M_PI * i / m.z_;
-    if (theta < 0) theta += 2 * M_PI;
     if (theta >= 2 * M_PI) theta -= 2 * M_PI;
     // Ring radial shape at the contact (Hermite in the element, eq. 10).
     double u = theta / m.element_angle_;
@@ -149,21 +148,19 @@ void SimulationState::Accelerations() {
     fs_y -= f_in * s;
     const double fr = f_in - f_out + centrifugal;
     const double ft = -o.cage_stiffness_n_m * bt - o.cage_damping_n_s_m * bvt;
-    ba_[ix] = (fr * c - ft * s) / m.m_b_;
-    ba_[iy] = (fr * s + ft * c) / m.m_b_ - o.gravity_m_s2;
+    ba_[ix] = (fr * c - ft * s) * inv_mb;
+    ba_[iy] = (fr * s + ft * c) * inv_mb - o.gravity_m_s2;
     if (f_out > 0) {
       for (int k = 0; k < nm; ++k) fq_[k] += f_out * shape_[k];
       total_outer_force_ += f_out;
     }
   }
   // Newmark γ = ½ with the damping implicit on the diagonal: (m + ½Δt c) a = f − c ṽ.
-  const double half_dt = 0.5 * m.dt_;
   for (int k = 0; k < nm; ++k)
-    qa_[k] =
-        (fq_[k] - m.omega2_[k] * q_[k] - m.modal_c_[k] * qv_[k]) / (1 + half_dt * m.modal_c_[k]);
+    qa_[k] = (fq_[k] - m.omega2_[k] * q_[k] - m.modal_c_[k] * qv_[k]) * m.inv_modal_mass_[k];
   const double cs = o.shaft_damping_n_s_m;
-  sa_[0] = (fs_x - cs * sv_[0]) / (m.m_s_ + half_dt * cs);
-  sa_[1] = (fs_y - cs * sv_[1]) / (m.m_s_ + half_dt * cs);
+  sa_[0] = (fs_x - cs * sv_[0]) * m.inv_shaft_mass_;
+  sa_[1] = (fs_y - cs * sv_[1]) * m.inv_shaft_mass_;
 }
 
 void SimulationState::Step() {
@@ -261,6 +258,8 @@ Status RunSimulation(const BearingModel& model, SimulationState* state,
   push(0, mount(state->SensorAccelerationG()));
   const int64_t last = first + (n_out - 1) * spm + half;
   int64_t k = 0;
+  int64_t due = first + half;  // the step of the next output
+  while (due < 1) due += spm;  // (the loop starts at step 1)
   const std::function<bool()>& cancelled = model.request().cancelled;
   for (int64_t n = 1; n <= last; ++n) {
     // A row of a long record takes seconds: a cancel must not wait for its end.
@@ -274,8 +273,9 @@ Status RunSimulation(const BearingModel& model, SimulationState* state,
       return Status::Internal("simulation diverged at t = " + std::to_string(state->time_s()) +
                               " s");
     push(n, x);
-    const int64_t centre = n - half;
-    if (centre >= first && (centre - first) % spm == 0) {
+    // Output k is centred on step first + k·spm, i.e. due at n = first + k·spm + half.
+    if (n == due) {
+      due += spm;
       const double* h = &history[(n - len + 1) & mask];
       double y = 0;
       for (int64_t j = 0; j < len; ++j) y += taps[j] * h[j];

@@ -113,15 +113,26 @@ struct SimulatorOptions {
   // Largest integration step, s. The step is also shortened so that the shortest defect
   // passage spans defect_steps steps and the fastest retained mode or ball contact
   // oscillation spans mode_steps steps; then rounded so that an integer number of steps
-  // makes one output sample.
-  double max_step_s = 4e-6;
+  // makes one output sample. 5 µs: the 12 kHz record then takes 18 steps per sample for the
+  // 6205 (the ball contact mode binds, below); the top retained ring mode (25 kHz) has
+  // ω Δt ≤ 0.79 at this cap.
+  double max_step_s = 5e-6;
   int defect_steps = 8;
   // A curvature-limited pit whose largest drop min(h, l²/(8 R_x)) is below this, µm, does
   // not shorten the step: 5 nm is < 1 % of the balls' static Hertz approach under the rotor
   // weight (≈ 0.7 µm), so such a pit hardly changes the contact, and resolving its passage
   // (l = 0.001 mm: 0.6 µs) would cost 20× the run time. 0 = always resolve.
   double defect_resolution_min_drop_um = 0.005;
-  int mode_steps = 10;
+  // Steps per period of the fastest oscillation actually present: the highest retained ring
+  // mode, or a ball between its two Hertz contacts linearised at twice the static peak ball
+  // load (bearing_model.cc). Central difference is stable for ω Δt < 2 (period > π steps);
+  // 6 steps gives ω Δt = 1.05 at that reference load, a factor 1.9 below the limit. The
+  // contact frequency grows only as F^(1/6), so the limit is reached at ≈ 2⁶/1.05⁶ ≈ 48×
+  // the reference load; the 2 mm pits' impacts peak at ≈ 12× (≈ 280 N for the 6205 under
+  // its rotor weight). Against a 6.7× finer step the 12 kHz record keeps its RMS within
+  // 2.5 % and its 500-Hz band spectrum within 0.7 dB (bearing_model_test,
+  // DefaultStepConvergesToAMuchFinerStep). The old default, 10, cost 1.6× the CPU.
+  int mode_steps = 6;
   // Start-up transient simulated and discarded before the record, s. The state starts at
   // the static equilibrium, so only the ring's settling (few ms) must die out.
   double transient_s = 0.05;
