@@ -31,10 +31,12 @@ SimulationRequest Request(Location loc, double fs) {
 }
 
 // One 1-s record from an existing model (the database builder's inner loop).
-void BM_SimulateOneSecond(benchmark::State& state, Location loc, double fs) {
+void BM_SimulateOneSecond(benchmark::State& state, Location loc, double fs, bool ellipse = false) {
   const SimulationRequest r = Request(loc, fs);
+  SimulatorOptions options;
+  options.pit_contact_ellipse = ellipse;  // the 2-D pit (issue 12)
   BearingModel model;
-  if (!BearingModel::Create(r, SimulatorOptions(), &model).ok()) {
+  if (!BearingModel::Create(r, options, &model).ok()) {
     state.SkipWithError("model");
     return;
   }
@@ -64,6 +66,8 @@ BENCHMARK_CAPTURE(BM_SimulateOneSecond, inner_12k, Location::kInnerRace, 12000)
 BENCHMARK_CAPTURE(BM_SimulateOneSecond, ball_12k, Location::kBall, 12000)
     ->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(BM_SimulateOneSecond, outer_48k, Location::kOuterRace, 48000)
+    ->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_SimulateOneSecond, inner_12k_ellipse_pit, Location::kInnerRace, 12000, true)
     ->Unit(benchmark::kMillisecond);
 
 // Building the model from scratch (the per-row cost before the shared structure): structure

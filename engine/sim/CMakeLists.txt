@@ -14,6 +14,7 @@ bdx_add_test(sim_bearing_model_test SOURCES bearing_model_test.cc
 bdx_add_test(sim_bearing_structure_test SOURCES bearing_structure_test.cc LIBS bdx_sim LABELS physics)
 bdx_add_test(sim_step_convergence_test SOURCES step_convergence_test.cc
              LIBS bdx_sim PkgConfig::FFTW3 LABELS physics)
+bdx_add_test(sim_defect_geometry_test SOURCES defect_geometry_test.cc LIBS bdx_sim LABELS physics)
 bdx_add_test(sim_background_test SOURCES background_test.cc LIBS bdx_sim LABELS physics)
 bdx_add_test(sim_transfer_path_test SOURCES transfer_path_test.cc LIBS bdx_sim LABELS physics)
 bdx_add_test(sim_calibration_test SOURCES calibration_test.cc LIBS bdx_sim LABELS physics)

@@ -74,6 +74,7 @@ Status BearingModel::Create(std::shared_ptr<const BearingStructure> structure,
     Defect md;
     md.location = d.location;
     md.half_width_m = 0.5 * d.width_mm * 1e-3;
+    md.half_across_m = 0.5 * (d.across_mm > 0 ? d.across_mm : d.width_mm) * 1e-3;
     md.depth_m = d.depth_mm * 1e-3;
     const double phase = d.angle_deg * M_PI / 180;
     double body_r = 0, speed = 0;
@@ -170,6 +171,12 @@ Status BearingModel::Create(std::shared_ptr<const BearingStructure> structure,
   m.dt_ = 1.0 / (fs * m.steps_per_sample_);
   const double half_dt = 0.5 * m.dt_;
   m.inv_ball_mass_ = 1 / m.m_b_;
+  const HertzContact* contacts[2] = {&m.hertz_.inner, &m.hertz_.outer};
+  for (int side = 0; side < 2; ++side) {
+    const double k13 = std::cbrt(contacts[side]->stiffness_n_m15);  // Q^(1/3) = K^(1/3) √δ
+    m.ellipse_across_per_root_m_[side] = contacts[side]->across_semi_axis_m_n13 * k13;
+    m.ellipse_along_per_root_m_[side] = contacts[side]->along_semi_axis_m_n13 * k13;
+  }
   m.inv_shaft_mass_ = 1 / (m.m_s_ + half_dt * options.shaft_damping_n_s_m);
   for (double c : m.modal_c_) m.inv_modal_mass_.push_back(1 / (1 + half_dt * c));
   DecimatorDesign dd;

@@ -115,11 +115,12 @@ class BearingModel {
   // One defect in model terms.
   struct Defect {
     Location location;
-    double half_width_m;  // l/2 along the rolling surface
-    double depth_m;       // h
-    double angle_rad;     // outer: fixed global angle; inner: angle at t = 0; ball: spin phase
-    double cos_reach;     // cos of the angular half width on its body (quick reject)
-    double cos0, sin0;    // of angle_rad
+    double half_width_m;   // l/2 along the rolling surface
+    double half_across_m;  // w/2 across it (the 2-D pit, pit_contact_ellipse)
+    double depth_m;        // h
+    double angle_rad;      // outer: fixed global angle; inner: angle at t = 0; ball: spin phase
+    double cos_reach;      // cos of the angular half width on its body (quick reject)
+    double cos0, sin0;     // of angle_rad
   };
 
   // Values below that come from the structure are copied so that the integrator reads one
@@ -163,6 +164,9 @@ class BearingModel {
   double mount_b_[3] = {1, 0, 0}, mount_a_[2] = {0, 0};
   // Reciprocals the integrator multiplies by: 1/m_b, 1/(m_s + ½Δt c_s), 1/(1 + ½Δt c_m).
   double inv_ball_mass_ = 0, inv_shaft_mass_ = 0;
+  // Hertz ellipse semi-axes across and along the rolling direction per √(approach), m^½, of
+  // the inner [0] and outer [1] contact: a = this · √δ (HertzContactEllipse).
+  double ellipse_across_per_root_m_[2] = {0, 0}, ellipse_along_per_root_m_[2] = {0, 0};
   std::vector<double> inv_modal_mass_;
 };
 
@@ -213,8 +217,9 @@ class SimulationState {
   // ball pit's spin phase), then the extra clearance each defect adds under ball `ball` at
   // angle theta ∈ [0, 2π) (cos c, sin s).
   void UpdateAngles();
-  void ExtraGaps(int ball, double theta, double c, double s, double* extra_in,
-                 double* extra_out) const;
+  // approach_in/out: the contacts' approach without the defects, m.
+  void ExtraGaps(int ball, double theta, double c, double s, double approach_in,
+                 double approach_out, double* extra_in, double* extra_out) const;
 
   const BearingModel& model_;
   int64_t step_ = 0;

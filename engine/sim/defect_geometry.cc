@@ -1,5 +1,7 @@
 // Defect geometry (simulator_options.h, DefectProfile): the extra clearance a local defect
 // opens under a contact, per integration step. Part of SimulationState (bearing_model.h).
+#include "engine/sim/defect_geometry.h"
+
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
@@ -25,17 +27,29 @@ inline double WrapPi(double a) {
   return r;
 }
 
-// Extra clearance under a contact at distance x (m, along the rolling surface) from the
-// centre of a pit of half width a and depth h; rx is the contact's effective radius in the
-// rolling direction.
-inline double PitGap(DefectProfile profile, double x, double a, double h, double rx) {
-  const double e = a - std::abs(x);  // distance to the nearer edge
-  if (e <= 0) return 0;
-  if (profile == DefectProfile::kInstantaneous) return h;
-  return std::min(h, e * e / (2 * rx));
+// ∫ √(1 − u²) du = (u √(1 − u²) + asin u) / 2, u ∈ [−1, 1].
+inline double HalfDiscArea(double u) {
+  return 0.5 * (u * std::sqrt(std::max(0.0, 1 - u * u)) + std::asin(u));
 }
 
 }  // namespace
+
+double EllipseOverPitFraction(double x_m, double across_semi_m, double along_semi_m,
+                              double pit_length_m, double pit_width_m) {
+  if (!(across_semi_m > 0 && along_semi_m > 0 && pit_length_m > 0 && pit_width_m > 0)) return 0;
+  const double uc = x_m / along_semi_m, half_l = 0.5 * pit_length_m / along_semi_m;
+  const double v = 0.5 * pit_width_m / across_semi_m;
+  const double u1 = std::max(-1.0, uc - half_l), u2 = std::min(1.0, uc + half_l);
+  if (!(u2 > u1)) return 0;
+  // G(u) = ∫₀ᵘ min(√(1 − t²), V) dt (odd): V up to |u| = u*, the disc's edge beyond.
+  const double u_star = v < 1 ? std::sqrt(1 - v * v) : 0;
+  auto g = [&](double u) {
+    const double au = std::abs(u);
+    const double r = au <= u_star ? v * au : v * u_star + HalfDiscArea(au) - HalfDiscArea(u_star);
+    return u < 0 ? -r : r;
+  };
+  return std::clamp(2 / M_PI * (g(u2) - g(u1)), 0.0, 1.0);
+}
 
 void SimulationState::Turning::Set(double a) {
   angle = a;
@@ -87,9 +101,24 @@ void SimulationState::UpdateAngles() {
   }
 }
 
-void SimulationState::ExtraGaps(int ball, double theta, double c, double s, double* extra_in,
-                                double* extra_out) const {
+void SimulationState::ExtraGaps(int ball, double theta, double c, double s, double approach_in,
+                                double approach_out, double* extra_in, double* extra_out) const {
   const BearingModel& m = model_;
+  const DefectProfile profile = m.options_.defect_profile;
+  const bool ellipse = m.options_.pit_contact_ellipse;
+  // Extra clearance of defect d at x along the rolling direction under the inner or outer
+  // contact, whose approach without the pit is `approach` (sizes its Hertz ellipse).
+  auto gap = [&](const BearingModel::Defect& d, double x, bool outer, double approach) {
+    const HertzContact& h = outer ? m.hertz_.outer : m.hertz_.inner;
+    if (!ellipse) return SlotPitGap(profile, x, d.half_width_m, d.depth_m, h.rx_m);
+    if (!(approach > 0)) return 0.0;  // open contact: the clearance does not matter
+    // Q^(1/3) = K^(1/3) √δ, so the semi-axes grow as √δ.
+    const double root = std::sqrt(approach);
+    const int side = outer ? 1 : 0;
+    return EllipsePitGap(profile, x, d.half_width_m, d.half_across_m, d.depth_m, h.rx_m,
+                         m.ellipse_across_per_root_m_[side] * root,
+                         m.ellipse_along_per_root_m_[side] * root);
+  };
   for (size_t k = 0; k < m.defects_.size(); ++k) {
     const BearingModel::Defect& d = m.defects_[k];
     switch (d.location) {
@@ -100,9 +129,11 @@ void SimulationState::ExtraGaps(int ball, double theta, double c, double s, doub
         const bool outer = d.location == Location::kOuterRace;
         const double x =
             (outer ? m.outer_race_r_ : m.inner_race_r_) * WrapPi(theta - defect_angle_[k]);
-        const double gap = PitGap(m.options_.defect_profile, x, d.half_width_m, d.depth_m,
-                                  outer ? m.hertz_.outer.rx_m : m.hertz_.inner.rx_m);
-        (outer ? *extra_out : *extra_in) += gap;
+        if (outer) {
+          *extra_out += gap(d, x, true, approach_out);
+        } else {
+          *extra_in += gap(d, x, false, approach_in);
+        }
         break;
       }
       case Location::kBall: {
@@ -110,11 +141,9 @@ void SimulationState::ExtraGaps(int ball, double theta, double c, double s, doub
         const double spin = defect_angle_[k];
         const double rb = 0.5 * m.ball_d_;
         // Facing the outer race at spin 0, the inner race half a turn later: 2 × BSF.
-        *extra_out += PitGap(m.options_.defect_profile, rb * spin, d.half_width_m, d.depth_m,
-                             m.hertz_.outer.rx_m);
+        *extra_out += gap(d, rb * spin, true, approach_out);
         const double back = spin < 0 ? spin + M_PI : spin - M_PI;  // in [−π, π)
-        *extra_in += PitGap(m.options_.defect_profile, rb * back, d.half_width_m, d.depth_m,
-                            m.hertz_.inner.rx_m);
+        *extra_in += gap(d, rb * back, false, approach_in);
         break;
       }
       default:

@@ -1,5 +1,6 @@
 #include "engine/sim/hertz.h"
 
+#include <algorithm>
 #include <cmath>
 #include <string>
 
@@ -23,10 +24,18 @@ HertzContact MakeContact(double inv_rx, double inv_ry, double e_prime) {
       2.0 * ell_f / M_PI * std::cbrt(M_PI / (2.0 * c.ellipticity * c.ellipticity * ell_e));
   c.stiffness_n_m15 = 2.0 * std::sqrt(2.0) / 3.0 * e_prime / std::sqrt(c.curvature_sum_1_m) /
                       std::pow(c.deflection_coefficient, 1.5);
+  const double k = c.ellipticity, r = 1.0 / c.curvature_sum_1_m;
+  c.across_semi_axis_m_n13 = std::cbrt(6 * k * k * ell_e * r / (M_PI * e_prime));
+  c.along_semi_axis_m_n13 = std::cbrt(6 * ell_e * r / (M_PI * k * e_prime));
   return c;
 }
 
 }  // namespace
+
+ContactEllipse HertzContactEllipse(const HertzContact& contact, double load_n) {
+  const double q13 = std::cbrt(std::max(load_n, 0.0));
+  return {contact.across_semi_axis_m_n13 * q13, contact.along_semi_axis_m_n13 * q13};
+}
 
 Status ComputeHertzStiffness(const BearingGeometry& bearing, double inner_conformity,
                              double outer_conformity, double youngs_modulus_pa,

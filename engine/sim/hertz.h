@@ -18,7 +18,20 @@ struct HertzContact {
   double ellipticity = 0;             // κ = a/b
   double deflection_coefficient = 0;  // δ* (the paper's μ*)
   double stiffness_n_m15 = 0;         // K in Q = K δ^1.5, N/m^1.5
+  // Contact ellipse semi-axes under load Q: a = across · Q^(1/3) across the rolling direction
+  // (the major axis), b = along · Q^(1/3) along it, m/N^(1/3) (HertzContactEllipse).
+  double across_semi_axis_m_n13 = 0;
+  double along_semi_axis_m_n13 = 0;
 };
+
+// Semi-axes of the contact ellipse under load_n (Harris; Hamrock–Brewe):
+//   a = (6 κ² 𝓔 Q R / (π E'))^(1/3),  b = (6 𝓔 Q R / (π κ E'))^(1/3),
+// 1/R = Σρ, E' = E/(1 − ν²), κ = a/b and 𝓔 as in formulas.md.
+struct ContactEllipse {
+  double across_m = 0;  // a, across the rolling direction
+  double along_m = 0;   // b, along it
+};
+ContactEllipse HertzContactEllipse(const HertzContact& contact, double load_n);
 
 struct HertzStiffness {
   HertzContact inner;

@@ -45,6 +45,8 @@ bool SimulationRequest::IsValid(std::string* error) const {
     if (!(d.width_mm > 0 && d.width_mm <= 10))
       return Fail(error, at + "width_mm must be in (0, 10]");
     if (!(d.depth_mm > 0 && d.depth_mm <= 5)) return Fail(error, at + "depth_mm must be in (0, 5]");
+    if (!(d.across_mm >= 0 && d.across_mm <= 10))
+      return Fail(error, at + "across_mm must be in [0, 10] (0: width_mm)");
     if (!std::isfinite(d.angle_deg)) return Fail(error, at + "angle_deg must be finite");
   }
   if (!(duration_s > 0 && duration_s <= 600)) return Fail(error, "duration_s must be in (0, 600]");

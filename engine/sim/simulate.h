@@ -29,6 +29,9 @@ struct DefectSpec {
   Location location = Location::kOuterRace;  // kInnerRace, kOuterRace or kBall
   double width_mm = 0.1778;                  // l, along the rolling direction
   double depth_mm = 0.2794;                  // h
+  // w, across the rolling direction, mm: used by the 2-D pit
+  // (SimulatorOptions::pit_contact_ellipse); 0 = width_mm (a round EDM hole, as CWRU's).
+  double across_mm = 0;
   double angle_deg = 0;  // outer: fixed position from the load direction (0 = load centre,
                          // i.e. 6:00 under gravity); inner/ball: initial phase
                          // (inner: position at t = 0 from the load centre; ball: spin

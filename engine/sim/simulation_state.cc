@@ -136,9 +136,10 @@ void SimulationState::Accelerations() {
     const double bt = -bx * s + by * c, bvt = -bvx * s + bvy * c;
     const double sr = s_[0] * c + s_[1] * s, svr = sv_[0] * c + sv_[1] * s;
     double extra_in = 0, extra_out = 0;
-    if (any_defect) ExtraGaps(i, theta, c, s, &extra_in, &extra_out);
-    const double d_in = sr - br - m.gap_in_ - extra_in;
-    const double d_out = br - w - m.gap_out_ - extra_out;
+    const double d_in0 = sr - br - m.gap_in_, d_out0 = br - w - m.gap_out_;
+    if (any_defect) ExtraGaps(i, theta, c, s, d_in0, d_out0, &extra_in, &extra_out);
+    const double d_in = d_in0 - extra_in;
+    const double d_out = d_out0 - extra_out;
     approach_[ix] = d_in;
     approach_[iy] = d_out;
     double f_in = 0, f_out = 0;
