@@ -24,7 +24,8 @@
 //   δ_out,i = u_b,i·e_i − N(θ_i)·X − P_d/4 − h_out,i(t)
 // N(θ)·X is the ring's radial displacement at the contact from the element shape functions
 // (eq. 10); the outer contact force enters the ring as N(θ_i)ᵀ F_out,i (eq. 3). h(t) is the
-// extra clearance of a defect under the contact (simulator_options.h, DefectProfile).
+// extra clearance of a defect under the contact (defect_geometry.h: the slot, or the 2-D pit
+// against the Hertz ellipse; simulator_options.h, DefectProfile and pit_contact_ellipse).
 //
 // Integration: Newmark with β = 0, γ = ½ (explicit central difference). The contact force
 // depends only on displacements (its small damping term on the predicted velocity), so each

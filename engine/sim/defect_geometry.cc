@@ -59,7 +59,10 @@ void SimulationState::Turning::Set(double a) {
 
 void SimulationState::Turning::Advance(double a) {
   const double d = a - angle, d2 = d * d;
-  if (!(std::abs(d) <= 1e-3)) return Set(a);
+  if (!(std::abs(d) <= 1e-3)) {  // a fast shaft on a long step: exact
+    Set(a);
+    return;
+  }
   const double cd = 1 - d2 * (0.5 - d2 * (1.0 / 24));
   const double sd = d * (1 - d2 * (1.0 / 6 - d2 * (1.0 / 120)));
   const double nc = c * cd - s * sd;
