@@ -112,6 +112,7 @@ TEST(BearingStructure, ThreadsSharingOneStructureMatchASingleThread) {
   ASSERT_TRUE(CreateBearingStructure(rs[0].bearing, SimulatorOptions(), &st).ok());
   std::vector<std::vector<double>> out(rs.size());
   std::vector<std::thread> threads;
+  threads.reserve(2);
   for (int t = 0; t < 2; ++t) {
     threads.emplace_back([&, t] {
       for (size_t i = t; i < rs.size(); i += 2)
@@ -153,6 +154,7 @@ TEST(StructureCache, BuildsEachGeometryAndOptionSetOnceAcrossThreads) {
   const std::vector<SimulationRequest> rs = Requests();
   std::vector<std::vector<double>> out(rs.size());
   std::vector<std::thread> threads;
+  threads.reserve(2);
   for (int t = 0; t < 2; ++t) {
     threads.emplace_back([&, t] {
       for (size_t i = t; i < rs.size(); i += 2)
