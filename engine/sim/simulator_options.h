@@ -137,7 +137,7 @@ struct SimulatorOptions {
   // contact frequency grows only as F^(1/6), so the limit is reached at ≈ 2⁶/1.05⁶ ≈ 48×
   // the reference load; the 2 mm pits' impacts peak at ≈ 12× (≈ 280 N for the 6205 under
   // its rotor weight). Against a 6.7× finer step the 12 kHz record keeps its RMS within
-  // 2.5 % and its 500-Hz band spectrum within 0.7 dB (bearing_model_test,
+  // 2.5 % and its 500-Hz band spectrum within 0.7 dB (step_convergence_test,
   // DefaultStepConvergesToAMuchFinerStep). The old default, 10, cost 1.6× the CPU.
   int mode_steps = 6;
   // Start-up transient simulated and discarded before the record, s. The state starts at
