@@ -136,9 +136,9 @@ struct SimulatorOptions {
   // 6 steps gives ω Δt = 1.05 at that reference load, a factor 1.9 below the limit. The
   // contact frequency grows only as F^(1/6), so the limit is reached at ≈ 2⁶/1.05⁶ ≈ 48×
   // the reference load; the 2 mm pits' impacts peak at ≈ 6× (≈ 280 N for the 6205 under its
-  // rotor weight, measured ω Δt = 1.36). Against a 6.7× finer step the 12 kHz record keeps its RMS
-  // within 2.5 % and its 500-Hz band spectrum within 0.7 dB (step_convergence_test,
-  // DefaultStepConvergesToAMuchFinerStep). The old default, 10, cost 1.6× the CPU.
+  // rotor weight, measured ω Δt = 1.36). Against a 6.7× finer step the 12 kHz record
+  // keeps its RMS within 2.5 % and its 500-Hz band spectrum within 0.7 dB
+  // (step_convergence_test). The old default, 10, cost 1.6× the CPU.
   int mode_steps = 6;
   // Start-up transient simulated and discarded before the record, s. The state starts at
   // the static equilibrium, so only the ring's settling (few ms) must die out.
