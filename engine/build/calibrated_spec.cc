@@ -1,5 +1,6 @@
 #include "engine/build/calibrated_spec.h"
 
+#include <memory>
 #include <vector>
 
 #include "engine/sim/calibration_json.h"
@@ -37,8 +38,11 @@ Status GeneratorOptionsForSpec(const BuildSpec& spec, const GeneratorOptions& ba
   BDX_RETURN_IF_ERROR(SimulatorOptionsFromCalibration(spec.calibration_json, &calibrated, &found));
   *out = base;
   if (found) {
-    out->simulate = [calibrated](const SimulationRequest& req, std::vector<double>* accel_g) {
-      return SimulateAcceleration(req, calibrated, accel_g);
+    // One structure per bearing for every row and worker, as DefaultGeneratorOptions does.
+    auto structures = std::make_shared<StructureCache>();
+    out->simulate = [calibrated, structures](const SimulationRequest& req,
+                                             std::vector<double>* accel_g) {
+      return structures->Simulate(req, calibrated, accel_g);
     };
   }
   return Status::Ok();

@@ -1,8 +1,14 @@
 // The rigid-flexible coupling model of a deep-groove ball bearing in its housing
-// (DESIGN §1.1, paper §2–4), split into a const BearingModel (geometry, material, masses,
-// reduced ring FE matrices, defects, operating condition, step) that many threads share, and
-// a per-thread SimulationState (displacements, velocities, accelerations, filter history)
-// with every buffer allocated up front.
+// (DESIGN §1.1, paper §2–4), in three layers:
+//   BearingStructure (bearing_structure.h): geometry, material, masses, Hertz stiffness and
+//     the reduced ring FE, built once per (geometry, options) and shared by every row;
+//   BearingModel: one row's condition on a structure (speed, load, defects, record length
+//     and rate, step, anti-alias taps, static equilibrium, cage slip, noise), const and
+//     shared by the threads that run it, built in microseconds;
+//   SimulationState: per-thread displacements, velocities, accelerations and filter
+//     history, every buffer allocated up front.
+// Sources: bearing_structure.cc (structure), bearing_model.cc (condition),
+// simulation_state.cc (integrator and output), defect_geometry.cc (defect clearance).
 //
 // Degrees of freedom, all in a fixed frame (x right, y up, angles counter-clockwise from +x;
 // gravity and the radial load point to 6:00, θ = −π/2):
@@ -18,7 +24,8 @@
 //   δ_out,i = u_b,i·e_i − N(θ_i)·X − P_d/4 − h_out,i(t)
 // N(θ)·X is the ring's radial displacement at the contact from the element shape functions
 // (eq. 10); the outer contact force enters the ring as N(θ_i)ᵀ F_out,i (eq. 3). h(t) is the
-// extra clearance of a defect under the contact (simulator_options.h, DefectProfile).
+// extra clearance of a defect under the contact (defect_geometry.h: the slot, or the 2-D pit
+// against the Hertz ellipse; simulator_options.h, DefectProfile and pit_contact_ellipse).
 //
 // Integration: Newmark with β = 0, γ = ½ (explicit central difference). The contact force
 // depends only on displacements (its small damping term on the predicted velocity), so each
@@ -33,9 +40,11 @@
 #include <algorithm>
 #include <complex>
 #include <cstdint>
+#include <memory>
 #include <vector>
 
 #include "engine/core/status.h"
+#include "engine/sim/bearing_structure.h"
 #include "engine/sim/hertz.h"
 #include "engine/sim/ring_fe.h"
 #include "engine/sim/simulate.h"
@@ -50,10 +59,16 @@ Status RunSimulation(const BearingModel& model, SimulationState* state,
 
 class BearingModel {
  public:
-  // Builds the model for one request (geometry + condition + defects) and option set.
+  // Builds the condition of `request` on a shared structure (cheap: no FE work). The
+  // request's bearing must have the structure's geometry (BearingGeometry::SameGeometry).
+  static Status Create(std::shared_ptr<const BearingStructure> structure,
+                       const SimulationRequest& request, BearingModel* out);
+  // Builds a structure for request.bearing and options, then the condition on it. Gives
+  // bit-identical output to the overload above with a structure of the same options.
   static Status Create(const SimulationRequest& request, const SimulatorOptions& options,
                        BearingModel* out);
 
+  const std::shared_ptr<const BearingStructure>& structure() const { return structure_; }
   const SimulationRequest& request() const { return request_; }
   const SimulatorOptions& options() const { return options_; }
   const HertzStiffness& hertz() const { return hertz_; }
@@ -101,12 +116,17 @@ class BearingModel {
   // One defect in model terms.
   struct Defect {
     Location location;
-    double half_width_m;  // l/2 along the rolling surface
-    double depth_m;       // h
-    double angle_rad;     // outer: fixed global angle; inner: angle at t = 0; ball: spin phase
-    double cos_reach;     // cos of the angular half width on its body (quick reject)
+    double half_width_m;   // l/2 along the rolling surface
+    double half_across_m;  // w/2 across it (the 2-D pit, pit_contact_ellipse)
+    double depth_m;        // h
+    double angle_rad;      // outer: fixed global angle; inner: angle at t = 0; ball: spin phase
+    double cos_reach;      // cos of the angular half width on its body (quick reject)
+    double cos0, sin0;     // of angle_rad
   };
 
+  // Values below that come from the structure are copied so that the integrator reads one
+  // object; the structure is kept for its accessors.
+  std::shared_ptr<const BearingStructure> structure_;
   SimulationRequest request_;
   SimulatorOptions options_;
   HertzStiffness hertz_;
@@ -143,6 +163,12 @@ class BearingModel {
   double cage_delay_step_ = 1e-4;
   bool has_mount_ = false;
   double mount_b_[3] = {1, 0, 0}, mount_a_[2] = {0, 0};
+  // Reciprocals the integrator multiplies by: 1/m_b, 1/(m_s + ½Δt c_s), 1/(1 + ½Δt c_m).
+  double inv_ball_mass_ = 0, inv_shaft_mass_ = 0;
+  // Hertz ellipse semi-axes across and along the rolling direction per √(approach), m^½, of
+  // the inner [0] and outer [1] contact: a = this · √δ (HertzContactEllipse).
+  double ellipse_across_per_root_m_[2] = {0, 0}, ellipse_along_per_root_m_[2] = {0, 0};
+  std::vector<double> inv_modal_mass_;
 };
 
 class SimulationState {
@@ -175,20 +201,38 @@ class SimulationState {
 
  private:
   friend Status RunSimulation(const BearingModel&, SimulationState*, std::vector<double>*);
+  // cos and sin of a slowly turning angle (the shaft's, the cage's), advanced per step by a
+  // rotation through the step's increment Δ instead of two libm calls: the rotation's
+  // cos Δ, sin Δ are 5th-order Taylor polynomials (error < Δ⁶/720 ≈ 1e-21 for the
+  // |Δ| ≤ 1e-3 rad it is used at; a larger Δ, at high speed and a long step, takes the exact
+  // functions), and the pair is recomputed exactly every kExactEvery steps so rounding
+  // cannot drift.
+  struct Turning {
+    double angle = 0, c = 1, s = 0;  // angle unwrapped, rad
+    void Set(double a);
+    void Advance(double a);
+  };
+  static constexpr int64_t kExactEvery = 256;
   void Accelerations();
-  // Per-step trigonometry of the defects (the pit's current angle), then the extra
-  // clearance each defect adds under ball `ball` at angle theta (cos c, sin s).
-  void UpdateDefectAngles();
-  void ExtraGaps(int ball, double theta, double c, double s, double* extra_in,
-                 double* extra_out) const;
+  // Per-step angles of the shaft, the cage and the defects (the pit's current angle, the
+  // ball pit's spin phase), then the extra clearance each defect adds under ball `ball` at
+  // angle theta ∈ [0, 2π) (cos c, sin s).
+  void UpdateAngles();
+  // approach_in/out: the contacts' approach without the defects, m.
+  void ExtraGaps(int ball, double theta, double c, double s, double approach_in,
+                 double approach_out, double* extra_in, double* extra_out) const;
 
   const BearingModel& model_;
   int64_t step_ = 0;
-  std::vector<double> q_, qv_, qa_, fq_;         // ring modes
-  double s_[2], sv_[2], sa_[2];                  // shaft
-  std::vector<double> b_, bv_, ba_;              // balls, interleaved x, y
-  std::vector<double> shape_;                    // work: shape of one contact point, per mode
-  std::vector<double> defect_cos_, defect_sin_;  // work: current pit angle of each defect
+  std::vector<double> q_, qv_, qa_, fq_;  // ring modes
+  double s_[2], sv_[2], sa_[2];           // shaft
+  std::vector<double> b_, bv_, ba_;       // balls, interleaved x, y
+  std::vector<double> shape_;             // work: shape of one contact point, per mode
+  Turning shaft_, cage_;                  // ω t and θ₀ + ω_c CageTime(t)
+  double cage_wrapped_ = 0;               // the cage angle in [0, 2π)
+  // Per defect: cos, sin and angle (unwrapped, rad) of the pit now (races), or the ball
+  // pit's spin phase in [−π, π) (ball).
+  std::vector<double> defect_cos_, defect_sin_, defect_angle_;
   // Hertz approach of each ball's inner (2i) and outer (2i+1) contact, m, at the state of
   // the last Accelerations() (the current one after Reset() or Step()).
   std::vector<double> approach_;

@@ -6,6 +6,8 @@
 
 #include <cstdint>
 #include <functional>
+#include <memory>
+#include <mutex>
 #include <string>
 #include <vector>
 
@@ -18,13 +20,18 @@ namespace bdx {
 
 // The simulator's model and numerics version, recorded with every build it produces; bump it
 // with any change that alters its output for the same request.
-inline constexpr char kSimulatorVersion[] = "bdx_sim/0.1";
+// 0.2: default step from mode_steps 6 and max_step_s 5 µs (was 10 and 4 µs), incremental
+// shaft/cage trigonometry, reciprocal masses.
+inline constexpr char kSimulatorVersion[] = "bdx_sim/0.2";
 
 // One local defect (paper §4).
 struct DefectSpec {
   Location location = Location::kOuterRace;  // kInnerRace, kOuterRace or kBall
   double width_mm = 0.1778;                  // l, along the rolling direction
   double depth_mm = 0.2794;                  // h
+  // w, across the rolling direction, mm: used by the 2-D pit
+  // (SimulatorOptions::pit_contact_ellipse); 0 = width_mm (a round EDM hole, as CWRU's).
+  double across_mm = 0;
   double angle_deg = 0;  // outer: fixed position from the load direction (0 = load centre,
                          // i.e. 6:00 under gravity); inner/ball: initial phase
                          // (inner: position at t = 0 from the load centre; ball: spin
@@ -55,10 +62,54 @@ struct SimulationRequest {
 // the detailed API) and writes the sensor acceleration in g, sample_rate_hz · duration_s
 // samples.
 Status SimulateAcceleration(const SimulationRequest& request, std::vector<double>* accel_g);
-// The same with an explicit (e.g. calibrated) parameter set; the model itself is in
-// engine/sim/bearing_model.h for callers that reuse one model across threads.
+// The same with an explicit (e.g. calibrated) parameter set. Both build the bearing's
+// structure (ring FE and its reduction, ≈ 10 ms) for this one call; callers simulating many
+// requests of one bearing build it once instead (below).
 Status SimulateAcceleration(const SimulationRequest& request, const SimulatorOptions& options,
                             std::vector<double>* accel_g);
+
+// The request-independent part of the model: geometry, material, masses, Hertz contacts and
+// the reduced ring FE (engine/sim/bearing_structure.h). Immutable once built.
+class BearingStructure;
+
+// Builds the structure of `bearing` under `options`, once for any number of requests.
+Status CreateBearingStructure(const BearingGeometry& bearing, const SimulatorOptions& options,
+                              std::shared_ptr<const BearingStructure>* out);
+// Simulates `request` (whose bearing must have the structure's geometry) with the
+// structure's options: bit-identical to SimulateAcceleration(request, options, accel_g).
+// Thread-safe: any number of threads may share one structure; each call builds its own
+// condition and state, and takes no lock.
+Status SimulateAcceleration(const std::shared_ptr<const BearingStructure>& structure,
+                            const SimulationRequest& request, std::vector<double>* accel_g);
+
+// Structures by (geometry, options), built on first use and then shared: the database
+// builder's simulate back end, so that a build's rows and workers reuse one structure per
+// bearing. Thread-safe (a mutex held only to find or build a structure, once per call, never
+// while simulating). Keeps the `capacity` most recently used structures.
+class StructureCache {
+ public:
+  explicit StructureCache(size_t capacity = 8) : capacity_(capacity < 1 ? 1 : capacity) {}
+  StructureCache(const StructureCache&) = delete;
+  StructureCache& operator=(const StructureCache&) = delete;
+
+  Status Get(const BearingGeometry& bearing, const SimulatorOptions& options,
+             std::shared_ptr<const BearingStructure>* out);
+  Status Simulate(const SimulationRequest& request, const SimulatorOptions& options,
+                  std::vector<double>* accel_g);
+  // Structures built so far (misses), for tests and logs.
+  int64_t structures_built() const;
+
+ private:
+  struct Entry {
+    BearingGeometry bearing;
+    SimulatorOptions options;
+    std::shared_ptr<const BearingStructure> structure;
+  };
+  const size_t capacity_;
+  mutable std::mutex mu_;
+  std::vector<Entry> entries_;  // most recently used last
+  int64_t built_ = 0;
+};
 
 }  // namespace bdx
 

@@ -86,6 +86,13 @@ struct SimulatorOptions {
 
   // --- Defects ---
   DefectProfile defect_profile = DefectProfile::kCurvatureLimited;
+  // The pit as a 2-D footprint against the Hertz contact ellipse (issue 12; defect_geometry.h,
+  // EllipsePitGap): DefectSpec::width_mm along the rolling direction, across_mm across it,
+  // and the drop weighted by the fraction of the loaded contact ellipse over the pit. CWRU's
+  // EDM holes (0.18–0.53 mm) are narrower than the contact (2a ≈ 0.6–0.8 mm), so the rims
+  // keep carrying part of the load. false: the pit is a slot across the whole groove (the
+  // model without it, unchanged output).
+  bool pit_contact_ellipse = false;
 
   // --- Kinematics and sensor ---
   // Cage slip: the cage (and the balls' roll) runs at ω_c (1 + ε(t)), ε an Ornstein–Uhlenbeck
@@ -113,15 +120,26 @@ struct SimulatorOptions {
   // Largest integration step, s. The step is also shortened so that the shortest defect
   // passage spans defect_steps steps and the fastest retained mode or ball contact
   // oscillation spans mode_steps steps; then rounded so that an integer number of steps
-  // makes one output sample.
-  double max_step_s = 4e-6;
+  // makes one output sample. 5 µs: the 12 kHz record then takes 18 steps per sample for the
+  // 6205 (the ball contact mode binds, below); the top retained ring mode (25 kHz) has
+  // ω Δt ≤ 0.79 at this cap.
+  double max_step_s = 5e-6;
   int defect_steps = 8;
   // A curvature-limited pit whose largest drop min(h, l²/(8 R_x)) is below this, µm, does
   // not shorten the step: 5 nm is < 1 % of the balls' static Hertz approach under the rotor
   // weight (≈ 0.7 µm), so such a pit hardly changes the contact, and resolving its passage
   // (l = 0.001 mm: 0.6 µs) would cost 20× the run time. 0 = always resolve.
   double defect_resolution_min_drop_um = 0.005;
-  int mode_steps = 10;
+  // Steps per period of the fastest oscillation actually present: the highest retained ring
+  // mode, or a ball between its two Hertz contacts linearised at twice the static peak ball
+  // load (bearing_model.cc). Central difference is stable for ω Δt < 2 (period > π steps);
+  // 6 steps gives ω Δt = 1.05 at that reference load, a factor 1.9 below the limit. The
+  // contact frequency grows only as F^(1/6), so the limit is reached at ≈ 2⁶/1.05⁶ ≈ 48×
+  // the reference load; the 2 mm pits' impacts peak at ≈ 6× (≈ 280 N for the 6205 under its
+  // rotor weight, measured ω Δt = 1.36). Against a 6.7× finer step the 12 kHz record
+  // keeps its RMS within 2.5 % and its 500-Hz band spectrum within 0.7 dB
+  // (step_convergence_test). The old default, 10, cost 1.6× the CPU.
+  int mode_steps = 6;
   // Start-up transient simulated and discarded before the record, s. The state starts at
   // the static equilibrium, so only the ring's settling (few ms) must die out.
   double transient_s = 0.05;
@@ -132,6 +150,8 @@ struct SimulatorOptions {
   double antialias_attenuation_db = 80;
 
   bool IsValid(std::string* error) const;
+  // Every field equal (StructureCache's key).
+  bool operator==(const SimulatorOptions&) const = default;
 };
 
 }  // namespace bdx
