@@ -31,6 +31,15 @@ Status SimulatorOptionsFromCalibration(const std::string& json, SimulatorOptions
   }
   SimulatorOptions o = *out;
   for (const auto& [key, value] : it->second.struct_value().fields()) {
+    // The one boolean model option: the pit against the Hertz contact ellipse.
+    if (key == "pit_contact_ellipse") {
+      if (value.kind_case() != google::protobuf::Value::kBoolValue) {
+        return Status::InvalidArgument("calibration_json: simulator." + key +
+                                       " must be true or false");
+      }
+      o.pit_contact_ellipse = value.bool_value();
+      continue;
+    }
     double* target = key == "rayleigh_alpha_1_s"             ? &o.rayleigh_alpha_1_s
                      : key == "rayleigh_beta_s"              ? &o.rayleigh_beta_s
                      : key == "support_radial_stiffness_n_m" ? &o.support_radial_stiffness_n_m

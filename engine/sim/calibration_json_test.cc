@@ -1,0 +1,32 @@
+#include "engine/sim/calibration_json.h"
+
+#include <gtest/gtest.h>
+
+namespace bdx {
+namespace {
+
+TEST(CalibrationJson, PitContactEllipseIsABooleanModelOption) {
+  SimulatorOptions o;
+  bool found = false;
+  ASSERT_TRUE(
+      SimulatorOptionsFromCalibration(R"({"simulator":{"pit_contact_ellipse":true}})", &o, &found)
+          .ok());
+  EXPECT_TRUE(found);
+  EXPECT_TRUE(o.pit_contact_ellipse);
+  const Status s =
+      SimulatorOptionsFromCalibration(R"({"simulator":{"pit_contact_ellipse":1}})", &o, &found);
+  EXPECT_EQ(s.code(), Status::Code::kInvalidArgument);
+  EXPECT_NE(s.message().find("pit_contact_ellipse"), std::string::npos) << s.ToString();
+}
+
+TEST(CalibrationJson, UnknownSimulatorKeyIsRefusedNamingIt) {
+  SimulatorOptions o;
+  bool found = false;
+  const Status s =
+      SimulatorOptionsFromCalibration(R"({"simulator":{"ring_color":2}})", &o, &found);
+  EXPECT_EQ(s.code(), Status::Code::kInvalidArgument);
+  EXPECT_NE(s.message().find("ring_color"), std::string::npos) << s.ToString();
+}
+
+}  // namespace
+}  // namespace bdx
