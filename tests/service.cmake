@@ -31,6 +31,10 @@ bdx_add_process_test(service_integration_test
   SOURCES service_integration_test.cc
   LIBS bdx_service_reflection_proto
   LABELS integration)
+bdx_add_process_test(service_startup_test
+  SOURCES service_startup_test.cc
+  LIBS bdx_service_reflection_proto
+  LABELS integration)
 
 # The database's lifecycle (activate, delete, checksums, read-only replicas, disk full).
 bdx_add_process_test(lifecycle_integration_test
