@@ -3,7 +3,7 @@
 add_library(bdx_match matcher.cc match_decision.cc diagnoser.cc)
 target_link_libraries(bdx_match PUBLIC bdx_store bdx_dsp bdx_core)
 
-bdx_add_test(match_test SOURCES matcher_test.cc LIBS bdx_match LABELS unit)
+bdx_add_test(match_test SOURCES matcher_test.cc diagnoser_test.cc LIBS bdx_match LABELS unit)
 
 if(BEARINGDX_BUILD_BENCH)
   add_executable(matcher_bench matcher_bench.cc)

@@ -35,13 +35,21 @@ struct Diagnosis {
   double matched_load_n = 0;
 };
 
+// How far outside the build's speeds a window may lie, as a fraction of the nearest end of the
+// range: the signatures of a row change with speed (impact energy, line spacing against the
+// ring modes), so a window much faster or slower than every row has no signature to match.
+// 5 % covers a motor's slip between no load and full load around a nominal speed.
+inline constexpr double kSpeedMarginFraction = 0.05;
+
 class Diagnoser {
  public:
   // `matcher` (non-null) holds the build; the window is analysed for that build's bearing.
-  explicit Diagnoser(std::shared_ptr<const Matcher> matcher) : matcher_(std::move(matcher)) {}
+  explicit Diagnoser(std::shared_ptr<const Matcher> matcher);
 
   // Features of the window with `workspace`, then the decision. InvalidArgument for a window
-  // the chain refuses (naming the field), as FeatureExtractor::Extract and Matcher::Match.
+  // the chain refuses (naming the field), as FeatureExtractor::Extract and Matcher::Match;
+  // FailedPrecondition, naming the build's speed range, for a speed more than
+  // kSpeedMarginFraction outside it (never a silent match against rows of another speed).
   Status Diagnose(const float* samples_g, size_t n, const DiagnoseQuery& query,
                   FeatureExtractor* workspace, Diagnosis* out) const;
   Status Diagnose(const double* samples_g, size_t n, const DiagnoseQuery& query,
@@ -50,6 +58,9 @@ class Diagnoser {
   // answered in both modes is analysed once).
   Status Decide(const Features& features, const DiagnoseQuery& query, Diagnosis* out) const;
 
+  // The build's slowest and fastest condition, rpm.
+  double min_speed_rpm() const { return min_rpm_; }
+  double max_speed_rpm() const { return max_rpm_; }
   const Build& build() const { return matcher_->build(); }
   const Matcher& matcher() const { return *matcher_; }
 
@@ -58,7 +69,11 @@ class Diagnoser {
   Status DiagnoseSamples(const Sample* samples_g, size_t n, const DiagnoseQuery& query,
                          FeatureExtractor* workspace, Diagnosis* out) const;
 
+  // OK, or FailedPrecondition for a speed outside the build's range and its margin.
+  Status CheckSpeedCovered(double shaft_speed_rpm) const;
+
   std::shared_ptr<const Matcher> matcher_;
+  double min_rpm_ = 0, max_rpm_ = 0;  // over the build's conditions with rows
 };
 
 }  // namespace bdx
