@@ -8,13 +8,14 @@ add_library(bdx_dsp
   kaiser.cc
   indices.cc
   lag_products.cc
+  lag_products_avx512.cc
   resampler.cc
   stats.cc)
 target_link_libraries(bdx_dsp PUBLIC bdx_core Eigen3::Eigen PRIVATE PkgConfig::FFTW3)
 # Multiply-adds in the SIMD kernels are fused (the vector types are not contracted by
 # -std=c++20 otherwise); results differ from unfused ones only in the last bits.
 # -Wno-psabi: the 64-byte vector helpers are inline, so their ABI never crosses a boundary.
-set_source_files_properties(lag_products.cc PROPERTIES
+set_source_files_properties(lag_products.cc lag_products_avx512.cc PROPERTIES
   COMPILE_OPTIONS "-ffp-contract=fast;-Wno-psabi")
 
 bdx_add_test(dsp_test

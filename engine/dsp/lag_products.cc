@@ -1,5 +1,7 @@
 #include "engine/dsp/lag_products.h"
 
+#include "engine/dsp/lag_products_avx512.h"
+
 #include <algorithm>
 #include <cstddef>
 #include <cstring>
@@ -67,27 +69,68 @@ double Dot(const double* a, const double* b, size_t m) {
 
 BDX_MULTIVERSION
 void FirFilter(const double* x, size_t m, const double* c, int L, double* y) {
-  constexpr size_t kBlock = 1024;
-  for (size_t t0 = 0; t0 < m; t0 += kBlock) {
-    const size_t bl = std::min(kBlock, m - t0);
-    double* yb = y + t0;
-    const double* xb = x + t0;
-    for (size_t t = 0; t < bl; ++t) yb[t] = c[0] * xb[t];
+  // 32 outputs per pass held in registers, taps innermost: one load and one multiply-add per
+  // tap and vector, no store until the output is complete. Every y[t] is formed by the same
+  // operations in the same order as the textbook loop (c_0·x[t], then += c_k·x[t−k] for
+  // k = 1 … L−1), so the result does not depend on the blocking.
+  size_t t = 0;
+  for (; t + 32 <= m; t += 32) {
+    const double* xt = x + t;
+    const double c0 = c[0];
+    V8 a0 = c0 * Load(xt), a1 = c0 * Load(xt + 8), a2 = c0 * Load(xt + 16),
+       a3 = c0 * Load(xt + 24);
     for (int k = 1; k < L; ++k) {
       const double ck = c[k];
-      const double* src = xb - k;
-      for (size_t t = 0; t < bl; ++t) yb[t] += ck * src[t];
+      const double* src = xt - k;
+      a0 += ck * Load(src);
+      a1 += ck * Load(src + 8);
+      a2 += ck * Load(src + 16);
+      a3 += ck * Load(src + 24);
     }
+    std::memcpy(y + t, &a0, sizeof(a0));
+    std::memcpy(y + t + 8, &a1, sizeof(a1));
+    std::memcpy(y + t + 16, &a2, sizeof(a2));
+    std::memcpy(y + t + 24, &a3, sizeof(a3));
+  }
+  // The last < 32 outputs tap by tap through memory, so that each step is one multiply-add
+  // whatever the compiler contracts.
+  for (size_t i = t; i < m; ++i) y[i] = c[0] * x[i];
+  for (int k = 1; k < L; ++k) {
+    const double ck = c[k];
+    for (size_t i = t; i < m; ++i) y[i] += ck * x[static_cast<ptrdiff_t>(i) - k];
   }
 }
 
 BDX_MULTIVERSION
 void LagCorrelation(const double* y, const double* x, size_t m, int L, double* out) {
+  // Four lags per pass over a block share the loads of y; each lag keeps the two 8-lane
+  // accumulators and the final reduction of Dot, so out[i] is the same sum of per-block Dots.
   constexpr size_t kBlock = 1024;
   for (int i = 0; i < L; ++i) out[i] = 0.0;
   for (size_t t0 = 0; t0 < m; t0 += kBlock) {
     const size_t bl = std::min(kBlock, m - t0);
-    for (int i = 0; i < L; ++i) out[i] += Dot(y + t0, x + t0 - i, bl);
+    const double* yb = y + t0;
+    const double* xb = x + t0;
+    int i = 0;
+    for (; i + 4 <= L; i += 4) {
+      V8 acc[4][2] = {};
+      size_t t = 0;
+      for (; t + 16 <= bl; t += 16) {
+        const V8 y0 = Load(yb + t), y1 = Load(yb + t + 8);
+        for (int k = 0; k < 4; ++k) {
+          acc[k][0] += y0 * Load(xb + t - i - k);
+          acc[k][1] += y1 * Load(xb + t + 8 - i - k);
+        }
+      }
+      for (int k = 0; k < 4; ++k) {
+        size_t tk = t;
+        for (; tk + 8 <= bl; tk += 8) acc[k][0] += Load(yb + tk) * Load(xb + tk - i - k);
+        double s = Sum(acc[k][0] + acc[k][1]);
+        for (; tk < bl; ++tk) s += yb[tk] * xb[static_cast<ptrdiff_t>(tk) - i - k];
+        out[i + k] += s;
+      }
+    }
+    for (; i < L; ++i) out[i] += Dot(yb, xb - i, bl);
   }
 }
 
@@ -154,9 +197,11 @@ void WeightedLagProducts(const double* x, const double* w, size_t m, int L, doub
     for (int k = i + 1; k < L; ++k) out[k * ld + i] = out[i * ld + k];
 }
 
+namespace internal {
+
 BDX_MULTIVERSION
-void WeightedLagProductsFloat(const float* x, const float* w, size_t m, int L, float* u,
-                              double* out, int ld) {
+void WeightedLagProductsFloat8(const float* x, const float* w, size_t m, int L, float* u,
+                               double* out, int ld) {
   // As WeightedLagProducts, 8 floats per vector and a 4 (i) × 4 (j) register tile: 8 vector
   // loads per 16 vector FMAs. Each lane sums ≤ 32 products of a 256-sample block in float;
   // blocks are summed in double.
@@ -225,6 +270,17 @@ void WeightedLagProductsFloat(const float* x, const float* w, size_t m, int L, f
   // Rows were filled for j ≥ i − 3 in tiles (entries below the diagonal are overwritten here).
   for (int i = 0; i < L; ++i)
     for (int k = i + 1; k < L; ++k) out[k * ld + i] = out[i * ld + k];
+}
+
+}  // namespace internal
+
+void WeightedLagProductsFloat(const float* x, const float* w, size_t m, int L, float* u,
+                              double* out, int ld) {
+  if (internal::HaveAvx512LagProducts()) {
+    internal::WeightedLagProductsFloatAvx512(x, w, m, L, u, out, ld);
+  } else {
+    internal::WeightedLagProductsFloat8(x, w, m, L, u, out, ld);
+  }
 }
 
 }  // namespace bdx
