@@ -15,6 +15,9 @@ target_link_libraries(bdx_dsp PUBLIC bdx_core Eigen3::Eigen PRIVATE PkgConfig::F
 # Multiply-adds in the SIMD kernels are fused (the vector types are not contracted by
 # -std=c++20 otherwise); results differ from unfused ones only in the last bits.
 # -Wno-psabi: the 64-byte vector helpers are inline, so their ABI never crosses a boundary.
+# ar.cc and stats.cc have AVX2/AVX-512 clones of their loops but keep the separate multiplies
+# and adds of the baseline (SSE2) build, so the AR residual is the same on every machine.
+set_source_files_properties(stats.cc ar.cc PROPERTIES COMPILE_OPTIONS "-ffp-contract=off;-Wno-psabi")
 set_source_files_properties(lag_products.cc lag_products_avx512.cc PROPERTIES
   COMPILE_OPTIONS "-ffp-contract=fast;-Wno-psabi")
 

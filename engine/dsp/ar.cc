@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <limits>
 
 #include "engine/dsp/lag_products.h"
@@ -138,18 +139,62 @@ void ArModel::Fit(const double* x, size_t n, const ArOptions& options) {
   criterion_value_ = best;
 }
 
+namespace {
+
+#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__)
+#define BDX_MULTIVERSION \
+  __attribute__((target_clones("arch=x86-64-v4", "arch=x86-64-v3", "default")))
+#else
+#define BDX_MULTIVERSION
+#endif
+
+typedef double V8 __attribute__((vector_size(64)));
+
+inline V8 Load(const double* p) {
+  V8 v;
+  std::memcpy(&v, p, sizeof(v));
+  return v;
+}
+
+// e[i] = (x[i+p] − μ) − Σ_{k=1}^{p} a_k (x[i+p−k] − μ), i < len, each term subtracted in turn
+// (a[1…p]). 32 outputs at a time stay in registers over the taps; every e[i] goes through the
+// same operations in the same order as the plain loop, so the blocking does not change it.
+BDX_MULTIVERSION
+void WhitenInto(const double* x, size_t len, int p, const double* a, double mean, double* e) {
+  size_t i = 0;
+  for (; i + 32 <= len; i += 32) {
+    const double* xi = x + i + p;
+    V8 e0 = Load(xi) - mean, e1 = Load(xi + 8) - mean, e2 = Load(xi + 16) - mean,
+       e3 = Load(xi + 24) - mean;
+    for (int k = 1; k <= p; ++k) {
+      const double ak = a[k];
+      const double* src = xi - k;
+      e0 -= ak * (Load(src) - mean);
+      e1 -= ak * (Load(src + 8) - mean);
+      e2 -= ak * (Load(src + 16) - mean);
+      e3 -= ak * (Load(src + 24) - mean);
+    }
+    std::memcpy(e + i, &e0, sizeof(e0));
+    std::memcpy(e + i + 8, &e1, sizeof(e1));
+    std::memcpy(e + i + 16, &e2, sizeof(e2));
+    std::memcpy(e + i + 24, &e3, sizeof(e3));
+  }
+  for (size_t j = i; j < len; ++j) e[j] = x[j + p] - mean;
+  for (int k = 1; k <= p; ++k) {
+    const double ak = a[k];
+    const double* src = x + p - k;
+    for (size_t j = i; j < len; ++j) e[j] -= ak * (src[j] - mean);
+  }
+}
+
+}  // namespace
+
 size_t ArModel::Residual(const double* x, size_t n, double* e) const {
   n = std::min(n, max_samples_);
   if (n <= static_cast<size_t>(order_)) return 0;
   // The fitted mean is subtracted on the fly, so any window may be filtered by this model.
   const size_t len = n - order_;
-  const double* a = coefficients() - 1;  // a[1…p]
-  for (size_t i = 0; i < len; ++i) e[i] = x[i + order_] - mean_;
-  for (int k = 1; k <= order_; ++k) {
-    const double ak = a[k];
-    const double* src = x + order_ - k;
-    for (size_t i = 0; i < len; ++i) e[i] -= ak * (src[i] - mean_);
-  }
+  WhitenInto(x, len, order_, coefficients() - 1, mean_, e);
   return len;
 }
 
