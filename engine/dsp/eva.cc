@@ -64,7 +64,7 @@ EvaDeconvolver::EvaDeconvolver(size_t max_samples, int max_length)
   y_.assign(max_samples, 0.0);
   xf_.assign(max_samples, 0.0f);
   wf_.assign(max_samples, 0.0f);
-  uf_.assign(2048, 0.0f);
+  uf_.assign(2064, 0.0f);  // lag_products.h
   r_full_.assign(static_cast<size_t>(max_length) * max_length, 0.0);
   best_filter_.assign(max_length, 0.0);
   init_.assign(max_length, 0.0);

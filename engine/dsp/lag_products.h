@@ -13,7 +13,7 @@ void WeightedLagProducts(const double* x, const double* w, size_t m, int L, doub
                          int ld);
 
 // The same from float data (products and in-block sums in float, block sums in double):
-// relative error ~1e-6 of the largest entry, at twice the speed. u: scratch of ≥ 2048 floats.
+// relative error ~1e-6 of the largest entry, at twice the speed. u: scratch of ≥ 2064 floats.
 // Each of the 8 lanes of an entry sums the float products of every 8th sample of a 256-sample
 // block; the lane sums are added in double. With AVX-512 the same lanes run two entries per
 // 16-float vector (lag_products_avx512.h): same result, up to the order of those double sums.

@@ -19,7 +19,7 @@ bool HaveAvx512LagProducts();
 // (rows r and r + 4 of an 8-row tile), so every lane accumulates exactly the float products the
 // 8-lane kernel does, in the same order, within the same 256-sample blocks: the result is the
 // same up to the order of the (float-valued) double sums of lanes and blocks, i.e. identical in
-// nearly every entry and otherwise within a few ulps of double. u: scratch of ≥ 2048 floats.
+// nearly every entry and otherwise within a few ulps of double. u: scratch of ≥ 2064 floats.
 // Only call when HaveAvx512LagProducts().
 void WeightedLagProductsFloatAvx512(const float* x, const float* w, size_t m, int L, float* u,
                                     double* out, int ld);

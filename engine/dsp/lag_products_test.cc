@@ -25,7 +25,7 @@ TEST_P(LagProductsSizes, MatchNaiveSums) {
   const float* xf = xfbuf.data() + (L - 1);
 
   std::vector<double> d(L * L), df(L * L), u(std::max<size_t>(m, 1024));
-  std::vector<float> uf(2048);
+  std::vector<float> uf(2064);
   WeightedLagProducts(x, w.data(), m, L, u.data(), d.data(), L);
   WeightedLagProductsFloat(xf, wf.data(), m, L, uf.data(), df.data(), L);
   for (int i = 0; i < L; ++i)
