@@ -5,7 +5,6 @@
 #include <cstring>
 #include <limits>
 
-#include "engine/dsp/lag_products.h"
 #include "engine/dsp/stats.h"
 
 namespace bdx {
@@ -59,86 +58,6 @@ int LevinsonDurbin(const double* r, int max_order, double* a_table, double* sigm
   return Levinson(r, max_order, max_order + 1, a_table, sigma2);
 }
 
-ArModel::ArModel(size_t max_samples, int max_order)
-    : max_samples_(max_samples), max_order_(max_order) {
-  const size_t nfft = NextPowerOfTwo(max_samples + max_order + 1);
-  PrepareFftPlans(nfft);
-  centred_.assign(nfft, 0.0);
-  spectrum_.assign(nfft / 2 + 1, Complex());
-  autocorr_.assign(nfft, 0.0);
-  a_table_.assign(static_cast<size_t>(max_order + 1) * (max_order + 1), 0.0);
-  sigma2_.assign(max_order + 1, 0.0);
-  scratch_.assign(max_samples, 0.0);
-  coeff_scratch_.assign(max_order + 1, 0.0);
-}
-
-size_t ArModel::ResidualOfOrder(const double* xc, size_t n, int p, double* e) const {
-  // e(n) = x(n) − Σ a_k x(n−k) = Σ_{k=0}^{p} c_k x(n−k) with c_0 = 1, c_k = −a_k.
-  double* c = coeff_scratch_.data();
-  const double* a = &a_table_[p * (max_order_ + 1)];
-  c[0] = 1.0;
-  for (int k = 1; k <= p; ++k) c[k] = -a[k];
-  FirFilter(xc + p, n - p, c, p + 1, e);
-  return n - p;
-}
-
-void ArModel::Fit(const double* x, size_t n, const ArOptions& options) {
-  n = std::min(n, max_samples_);
-  mean_ = Mean(x, n);
-  // Biased autocorrelation by Wiener–Khinchin; zero padding ≥ N + p_max avoids wrap-around.
-  const size_t nfft = NextPowerOfTwo(n + max_order_ + 1);
-  const RealFft fft(nfft);  // a cached plan (PrepareFftPlans in the constructor)
-  for (size_t i = 0; i < n; ++i) centred_[i] = x[i] - mean_;
-  std::fill(centred_.begin() + n, centred_.begin() + nfft, 0.0);
-  fft.Forward(centred_.data(), spectrum_.data());
-  for (size_t k = 0; k < nfft / 2 + 1; ++k) spectrum_[k] = Complex(std::norm(spectrum_[k]), 0.0);
-  fft.Inverse(spectrum_.data(), autocorr_.data());
-  const double scale = 1.0 / (static_cast<double>(nfft) * static_cast<double>(n));
-  const int p_cap = std::min<int>({max_order_, options.max_order, static_cast<int>(n / 8)});
-  for (int k = 0; k <= p_cap; ++k) autocorr_[k] *= scale;
-
-  fitted_max_ = Levinson(autocorr_.data(), p_cap, max_order_ + 1, a_table_.data(), sigma2_.data());
-
-  const int lo = std::min(std::max(1, options.min_order), fitted_max_);
-  const int hi = fitted_max_;
-  if (hi < 1) {
-    order_ = 0;
-    criterion_value_ = 0;
-    return;
-  }
-  if (options.criterion == ArCriterion::kAic) {
-    double best = std::numeric_limits<double>::infinity();
-    for (int p = lo; p <= hi; ++p) {
-      const double aic = static_cast<double>(n) * std::log(sigma2_[p]) + 2.0 * p;
-      if (aic < best) {
-        best = aic;
-        order_ = p;
-      }
-    }
-    criterion_value_ = best;
-    return;
-  }
-  double best = -1.0;
-  int best_p = lo;
-  auto evaluate = [&](int p) {
-    const size_t len = ResidualOfOrder(centred_.data(), n, p, scratch_.data());
-    const double k = Kurtosis(scratch_.data(), len);
-    if (k > best) {
-      best = k;
-      best_p = p;
-    }
-  };
-  const int step = std::max(1, options.coarse_step);
-  for (int p = lo; p <= hi; p += step) evaluate(p);
-  if (step > 1) {
-    const int centre = best_p;
-    for (int p = std::max(lo, centre - step + 1); p <= std::min(hi, centre + step - 1); ++p)
-      if (p != centre) evaluate(p);
-  }
-  order_ = best_p;
-  criterion_value_ = best;
-}
-
 namespace {
 
 #if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__)
@@ -187,7 +106,114 @@ void WhitenInto(const double* x, size_t len, int p, const double* a, double mean
   }
 }
 
+// One lattice stage in place over samples lo … n−1 (see ArModel::LatticeKurtosis), from the
+// top down so that b[i − 1] is read before it is overwritten.
+BDX_MULTIVERSION
+void LatticeStage(double* f, double* b, size_t lo, size_t n, double k) {
+  size_t i = n;
+  for (; i >= lo + 8; ) {
+    i -= 8;
+    const V8 fo = Load(f + i), bo = Load(b + i - 1);
+    const V8 fn = fo - k * bo, bn = bo - k * fo;
+    std::memcpy(f + i, &fn, sizeof(fn));
+    std::memcpy(b + i, &bn, sizeof(bn));
+  }
+  while (i > lo) {
+    --i;
+    const double fo = f[i], bo = b[i - 1];
+    f[i] = fo - k * bo;
+    b[i] = bo - k * fo;
+  }
+}
+
 }  // namespace
+
+ArModel::ArModel(size_t max_samples, int max_order)
+    : max_samples_(max_samples), max_order_(max_order) {
+  const size_t nfft = NextPowerOfTwo(max_samples + max_order + 1);
+  PrepareFftPlans(nfft);
+  centred_.assign(nfft, 0.0);
+  spectrum_.assign(nfft / 2 + 1, Complex());
+  autocorr_.assign(nfft, 0.0);
+  a_table_.assign(static_cast<size_t>(max_order + 1) * (max_order + 1), 0.0);
+  sigma2_.assign(max_order + 1, 0.0);
+  forward_.assign(max_samples, 0.0);
+  backward_.assign(max_samples, 0.0);
+  kurtosis_.assign(max_order + 1, 0.0);
+}
+
+void ArModel::LatticeKurtosis(size_t n, int hi) {
+  // Order 0: f_0 = b_0 = x. Order p (reflection coefficient k_p = a_p,p), for n ≥ p:
+  //   f_p(n) = f_{p−1}(n) − k_p b_{p−1}(n−1),  b_p(n) = b_{p−1}(n−1) − k_p f_{p−1}(n),
+  // and f_p(n), n = p … N−1, is e(n) of the order-p predictor. In place, high n first (so
+  // b(n−1) is still of order p−1 when read), 8 samples at a time.
+  double* f = forward_.data();
+  double* b = backward_.data();
+  std::copy(centred_.begin(), centred_.begin() + n, f);
+  std::copy(centred_.begin(), centred_.begin() + n, b);
+  for (int p = 1; p <= hi; ++p) {
+    LatticeStage(f, b, static_cast<size_t>(p), n, a_table_[p * (max_order_ + 1) + p]);
+    kurtosis_[p] = Kurtosis(f + p, n - p);
+  }
+}
+
+void ArModel::Fit(const double* x, size_t n, const ArOptions& options) {
+  n = std::min(n, max_samples_);
+  mean_ = Mean(x, n);
+  // Biased autocorrelation by Wiener–Khinchin; zero padding ≥ N + p_max avoids wrap-around.
+  const size_t nfft = NextPowerOfTwo(n + max_order_ + 1);
+  const RealFft fft(nfft);  // a cached plan (PrepareFftPlans in the constructor)
+  for (size_t i = 0; i < n; ++i) centred_[i] = x[i] - mean_;
+  std::fill(centred_.begin() + n, centred_.begin() + nfft, 0.0);
+  fft.Forward(centred_.data(), spectrum_.data());
+  for (size_t k = 0; k < nfft / 2 + 1; ++k) spectrum_[k] = Complex(std::norm(spectrum_[k]), 0.0);
+  fft.Inverse(spectrum_.data(), autocorr_.data());
+  const double scale = 1.0 / (static_cast<double>(nfft) * static_cast<double>(n));
+  const int p_cap = std::min<int>({max_order_, options.max_order, static_cast<int>(n / 8)});
+  for (int k = 0; k <= p_cap; ++k) autocorr_[k] *= scale;
+
+  fitted_max_ = Levinson(autocorr_.data(), p_cap, max_order_ + 1, a_table_.data(), sigma2_.data());
+
+  const int lo = std::min(std::max(1, options.min_order), fitted_max_);
+  const int hi = fitted_max_;
+  if (hi < 1) {
+    order_ = 0;
+    criterion_value_ = 0;
+    return;
+  }
+  if (options.criterion == ArCriterion::kAic) {
+    double best = std::numeric_limits<double>::infinity();
+    for (int p = lo; p <= hi; ++p) {
+      const double aic = static_cast<double>(n) * std::log(sigma2_[p]) + 2.0 * p;
+      if (aic < best) {
+        best = aic;
+        order_ = p;
+      }
+    }
+    criterion_value_ = best;
+    return;
+  }
+  double best = -1.0;
+  int best_p = lo;
+  LatticeKurtosis(n, hi);
+  auto evaluate = [&](int p) {
+    const double k = kurtosis_[p];
+    if (k > best) {
+      best = k;
+      best_p = p;
+    }
+  };
+  const int step = std::max(1, options.coarse_step);
+  for (int p = lo; p <= hi; p += step) evaluate(p);
+  if (step > 1) {
+    const int centre = best_p;
+    for (int p = std::max(lo, centre - step + 1); p <= std::min(hi, centre + step - 1); ++p)
+      if (p != centre) evaluate(p);
+  }
+  order_ = best_p;
+  criterion_value_ = best;
+}
+
 
 size_t ArModel::Residual(const double* x, size_t n, double* e) const {
   n = std::min(n, max_samples_);

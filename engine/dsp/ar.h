@@ -11,7 +11,10 @@
 //   kAic:              p minimising AIC(p) = N ln σ_p² + 2p (σ_p² from Levinson, free);
 //   kResidualKurtosis: p maximising the kurtosis of e(n) (Sawalhi & Randall 2007). Orders are
 //                      scanned coarse-to-fine: every `coarse_step`-th order, then every order
-//                      within ±coarse_step of the best; each evaluation costs N·p.
+//                      within ±coarse_step of the best. The candidates' residuals come from
+//                      one pass of the lattice (prediction-error) filter with Levinson's
+//                      reflection coefficients, 2N multiply-adds per order, instead of a
+//                      direct-form filter of N·p for each (the same residuals up to rounding).
 #ifndef BEARINGDX_ENGINE_DSP_AR_H_
 #define BEARINGDX_ENGINE_DSP_AR_H_
 
@@ -62,7 +65,8 @@ class ArModel {
   double criterion_value() const { return criterion_value_; }
 
  private:
-  size_t ResidualOfOrder(const double* xc, size_t n, int p, double* e) const;
+  // Kurtosis of the order-p residual of the centred window for p = 1 … hi into kurtosis_[p].
+  void LatticeKurtosis(size_t n, int hi);
 
   size_t max_samples_;
   int max_order_;
@@ -75,8 +79,9 @@ class ArModel {
   AlignedVector<double> autocorr_;
   std::vector<double> a_table_;
   std::vector<double> sigma2_;
-  std::vector<double> scratch_;                // residual of a candidate order
-  mutable std::vector<double> coeff_scratch_;  // 1, −a_1, …, −a_p
+  std::vector<double> forward_;   // lattice forward error f_p(n) (the order-p residual)
+  std::vector<double> backward_;  // lattice backward error b_p(n)
+  std::vector<double> kurtosis_;  // residual kurtosis by order
 };
 
 }  // namespace bdx

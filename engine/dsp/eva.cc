@@ -143,8 +143,10 @@ double EvaDeconvolver::RunLength(LengthWorkspace& ws, const double* xw, size_t m
 
   for (int i = 0; i < L; ++i) ws.f(i) = init[i];
   double best_kurtosis = -1.0;
+  bool y_is_current = false;  // y_ = Apply(f) and its kurtosis has been compared
   for (int it = 0; it < options.max_iterations; ++it) {
     Apply(xw, m, ws.f.data(), L, y_.data());
+    y_is_current = true;
     const double k = Kurtosis(y_.data(), m);
     const double gain = (k - best_kurtosis) / k;
     if (k > best_kurtosis) {
@@ -206,14 +208,19 @@ double EvaDeconvolver::RunLength(LengthWorkspace& ws, const double* xw, size_t m
     if (ws.b(argmax) < 0) ws.b = -ws.b;
     const double change = 1.0 - std::fabs(ws.b.dot(ws.f) / ws.f.norm());
     ws.f = ws.b;
+    y_is_current = false;
     ++*iterations;
     if (change < options.tolerance) break;
   }
-  Apply(xw, m, ws.f.data(), L, y_.data());
-  const double k = Kurtosis(y_.data(), m);
-  if (k > best_kurtosis) {
-    best_kurtosis = k;
-    std::copy(ws.f.data(), ws.f.data() + L, best);
+  // The last update's filter, unless the loop stopped before changing f (then it was just
+  // applied and compared).
+  if (!y_is_current) {
+    Apply(xw, m, ws.f.data(), L, y_.data());
+    const double k = Kurtosis(y_.data(), m);
+    if (k > best_kurtosis) {
+      best_kurtosis = k;
+      std::copy(ws.f.data(), ws.f.data() + L, best);
+    }
   }
   return best_kurtosis;
 }
