@@ -1,10 +1,18 @@
 // The whole enhancement chain (resample if needed, AR, EVA, indices, envelope) on 1-s windows,
-// one thread: prints the median and 90th-percentile time per window, ms.
+// one thread: median and 90th-percentile time per window, ms (wall clock and thread CPU).
 //
-//   chain_bench [FILE.mat] [--fs HZ] [--repeat N]      (--fs: the file's rate, default 12000)
-// FILE defaults to the CWRU inner-race record 12k_Drive_End_IR007_0_105.mat when the build has
-// engine/io and the recordings are present; otherwise a synthetic 12 kHz outer-race signal.
-// A second line times 48 kHz windows (the resampling path) from a synthetic signal.
+//   chain_bench [FILE.mat] [--fs HZ] [--repeat N]      (--fs: FILE's rate, default 12000)
+//
+// Lines printed:
+//   synthetic   a 12 kHz outer-race signal (always);
+//   cwru        every 1-s window of every 12 kHz file of MANIFEST.tsv in the CWRU folder
+//               (BEARINGDX_CWRU_DIR, else the CMake cache variable of that name, default
+//               ../shared/data/cwru); skipped with a note when the folder or engine/io is
+//               absent; the 48 kHz files of the manifest on a line of their own;
+//   file        FILE's windows, when FILE is given;
+//   48 kHz      synthetic windows through the resampler;
+//   peak        this core's measured multiply-add throughput (float and double vectors of
+//               the widest kind it runs), the yardstick for the arithmetic limit (README).
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -19,6 +27,7 @@
 #include "engine/core/bearing.h"
 #include "engine/dsp/features.h"
 #ifdef BDX_CHAIN_BENCH_HAVE_IO
+#include "engine/io/manifest.h"
 #include "engine/io/signal_file.h"
 #endif
 
@@ -44,6 +53,13 @@ std::vector<double> Synthetic(double fs, double seconds, double rpm) {
   return x;
 }
 
+// One recording to time: its samples, rate and shaft speed.
+struct Signal {
+  std::vector<double> samples;
+  double fs = 12000;
+  double rpm = 1797;
+};
+
 struct Timing {
   double median_ms = 0, p90_ms = 0;  // wall clock
   double median_cpu_ms = 0;          // this thread's CPU time (robust to a loaded machine)
@@ -56,25 +72,28 @@ double ThreadCpuMs() {
   return ts.tv_sec * 1e3 + ts.tv_nsec * 1e-6;
 }
 
-Timing Time(const std::vector<double>& x, double fs, double rpm, int repeat) {
+// Every non-overlapping 1-s window of every signal, `repeat` times over.
+Timing Time(const std::vector<Signal>& signals, int repeat) {
   bdx::BearingGeometry g;
   (void)bdx::FindBearing("6205-2RS", &g);  // built in
   bdx::FeatureExtractor fx;
-  const size_t w = static_cast<size_t>(fs);  // 1 s
   std::vector<double> ms, cpu;
   bdx::Features f;
   for (int r = 0; r < repeat; ++r)
-    for (size_t start = 0; start + w <= x.size(); start += w) {
-      const double c0 = ThreadCpuMs();
-      const auto t0 = std::chrono::steady_clock::now();
-      const bdx::Status s = fx.Extract(x.data() + start, w, fs, rpm, g, &f);
-      const auto t1 = std::chrono::steady_clock::now();
-      cpu.push_back(ThreadCpuMs() - c0);
-      if (!s.ok()) {
-        std::fprintf(stderr, "Extract failed: %s\n", s.ToString().c_str());
-        std::exit(1);
+    for (const Signal& s : signals) {
+      const size_t w = static_cast<size_t>(s.fs);  // 1 s
+      for (size_t start = 0; start + w <= s.samples.size(); start += w) {
+        const double c0 = ThreadCpuMs();
+        const auto t0 = std::chrono::steady_clock::now();
+        const bdx::Status st = fx.Extract(s.samples.data() + start, w, s.fs, s.rpm, g, &f);
+        const auto t1 = std::chrono::steady_clock::now();
+        cpu.push_back(ThreadCpuMs() - c0);
+        if (!st.ok()) {
+          std::fprintf(stderr, "Extract failed: %s\n", st.ToString().c_str());
+          std::exit(1);
+        }
+        ms.push_back(std::chrono::duration<double, std::milli>(t1 - t0).count());
       }
-      ms.push_back(std::chrono::duration<double, std::milli>(t1 - t0).count());
     }
   std::sort(ms.begin(), ms.end());
   std::sort(cpu.begin(), cpu.end());
@@ -88,11 +107,46 @@ Timing Time(const std::vector<double>& x, double fs, double rpm, int repeat) {
   return t;
 }
 
+void Print(const char* what, const Timing& t) {
+  std::printf("chain %s: median %.2f ms (CPU %.2f ms), p90 %.2f ms over %zu windows\n", what,
+              t.median_ms, t.median_cpu_ms, t.p90_ms, t.windows);
+}
+
+#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__)
+#define BENCH_MULTIVERSION \
+  __attribute__((target_clones("arch=x86-64-v4", "arch=x86-64-v3", "default")))
+#else
+#define BENCH_MULTIVERSION
+#endif
+
+// Multiply-adds per second of 12 independent chains of 64-byte vectors of T (the compiler maps
+// them to the widest registers of the clone that runs; 12 chains hide the FMA latency).
+template <typename T>
+BENCH_MULTIVERSION double PeakMacsPerSecond() {
+  typedef T V __attribute__((vector_size(64)));
+  constexpr int kLanes = 64 / sizeof(T);
+  V a0 = {}, a1 = a0 + T(1e-3), a2 = a0 + T(2e-3), a3 = a0 + T(3e-3), a4 = a0 + T(4e-3),
+    a5 = a0 + T(5e-3), a6 = a0 + T(6e-3), a7 = a0 + T(7e-3), a8 = a0 + T(8e-3),
+    a9 = a0 + T(9e-3), a10 = a0 + T(1e-2), a11 = a0 + T(1.1e-2);
+  const V b = a0 + T(0.999999), c = a0 + T(1e-7);
+  const long n = 20'000'000;
+  const auto t0 = std::chrono::steady_clock::now();
+  for (long k = 0; k < n; ++k) {
+    a0 = a0 * b + c, a1 = a1 * b + c, a2 = a2 * b + c, a3 = a3 * b + c, a4 = a4 * b + c;
+    a5 = a5 * b + c, a6 = a6 * b + c, a7 = a7 * b + c, a8 = a8 * b + c, a9 = a9 * b + c;
+    a10 = a10 * b + c, a11 = a11 * b + c;
+  }
+  const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  const V sum = a0 + a1 + a2 + a3 + a4 + a5 + a6 + a7 + a8 + a9 + a10 + a11;
+  if (sum[0] == T(-1)) std::printf("unreachable\n");
+  return static_cast<double>(n) * 12 * kLanes / s;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
   std::string file;
-  int repeat = 5;
+  int repeat = 3;
   double fs = 12000;
   for (int i = 1; i < argc; ++i) {
     if (!std::strcmp(argv[i], "--repeat") && i + 1 < argc) {
@@ -103,43 +157,62 @@ int main(int argc, char** argv) {
       file = argv[i];
     }
   }
-  std::vector<double> x;
-  double rpm = 1797;
-  std::string what = "synthetic 12 kHz outer-race signal";
+  std::vector<Signal> synthetic(1);
+  synthetic[0].samples = Synthetic(12000, 10, 1797);
+  Print("synthetic 12 kHz outer-race signal", Time(synthetic, repeat * 3));
+
 #ifdef BDX_CHAIN_BENCH_HAVE_IO
-  if (file.empty()) {
-    const char* dir = std::getenv("BEARINGDX_CWRU_DIR");
-    file = std::string(dir && *dir ? dir : BDX_CWRU_DIR) + "/12k_Drive_End_IR007_0_105.mat";
-  }
-  bdx::ReadOptions ro;
-  ro.sample_rate_hz = fs;
-  bdx::Recording rec;
-  const bdx::Status s = bdx::ReadMatFile(file, ro, &rec);
-  if (s.ok()) {
-    x = rec.samples_g;
-    rpm = rec.shaft_speed_rpm > 0 ? rec.shaft_speed_rpm : rpm;
-    what = file;
+  const char* env = std::getenv("BEARINGDX_CWRU_DIR");
+  const std::string dir = env && *env ? env : BDX_CWRU_DIR;
+  std::vector<bdx::ManifestEntry> manifest;
+  const bdx::Status ms = bdx::ReadManifest(dir + "/MANIFEST.tsv", &manifest);
+  if (!ms.ok()) {
+    std::printf("chain cwru: skipped (%s; set BEARINGDX_CWRU_DIR)\n", ms.ToString().c_str());
   } else {
-    std::fprintf(stderr, "note: %s; using a synthetic signal\n", s.ToString().c_str());
+    std::vector<Signal> by_rate[2];  // 12 kHz, other rates
+    for (const auto& e : manifest) {
+      bdx::ReadOptions ro;
+      ro.sample_rate_hz = e.sample_rate_hz;
+      bdx::Recording rec;
+      const bdx::Status s = bdx::ReadMatFile(dir + "/" + e.file, ro, &rec);
+      if (!s.ok()) {
+        std::printf("chain cwru: skipped %s (%s)\n", e.file.c_str(), s.ToString().c_str());
+        continue;
+      }
+      Signal sig{rec.samples_g, e.sample_rate_hz, rec.shaft_speed_rpm > 0 ? rec.shaft_speed_rpm : e.rpm};
+      by_rate[e.sample_rate_hz == 12000 ? 0 : 1].push_back(std::move(sig));
+    }
+    char what[256];
+    std::snprintf(what, sizeof(what), "cwru 12 kHz 1-s windows (%zu files of %s)",
+                  by_rate[0].size(), dir.c_str());
+    if (!by_rate[0].empty()) Print(what, Time(by_rate[0], repeat));
+    std::snprintf(what, sizeof(what), "cwru 48 kHz 1-s windows (%zu files, resampled)",
+                  by_rate[1].size());
+    if (!by_rate[1].empty()) Print(what, Time(by_rate[1], repeat));
+  }
+  if (!file.empty()) {
+    bdx::ReadOptions ro;
+    ro.sample_rate_hz = fs;
+    bdx::Recording rec;
+    const bdx::Status s = bdx::ReadSignalFile(file, ro, &rec);
+    if (s.ok()) {
+      std::vector<Signal> one{{rec.samples_g, rec.sample_rate_hz > 0 ? rec.sample_rate_hz : fs,
+                               rec.shaft_speed_rpm > 0 ? rec.shaft_speed_rpm : 1797}};
+      Print(file.c_str(), Time(one, repeat));
+    } else {
+      std::fprintf(stderr, "note: %s\n", s.ToString().c_str());
+    }
   }
 #else
+  std::printf("chain cwru: skipped (built without engine/io)\n");
   if (!file.empty())
     std::fprintf(stderr, "note: built without engine/io; ignoring %s\n", file.c_str());
 #endif
-  if (x.empty()) {
-    fs = 12000;
-    x = Synthetic(fs, 10, rpm);
-  }
-  const Timing t12 = Time(x, fs, rpm, repeat);
-  std::printf(
-      "chain %g Hz 1-s windows (%s): median %.2f ms (CPU %.2f ms), p90 %.2f ms over %zu "
-      "windows\n",
-      fs, what.c_str(), t12.median_ms, t12.median_cpu_ms, t12.p90_ms, t12.windows);
-  const auto x48 = Synthetic(48000, 5, 1797);
-  const Timing t48 = Time(x48, 48000, 1797, std::max(1, repeat / 2));
-  std::printf(
-      "chain 48 kHz 1-s windows (synthetic, resampled to 12 kHz): median %.2f ms "
-      "(CPU %.2f ms), p90 %.2f ms over %zu windows\n",
-      t48.median_ms, t48.median_cpu_ms, t48.p90_ms, t48.windows);
+  std::vector<Signal> s48(1);
+  s48[0].samples = Synthetic(48000, 5, 1797);
+  s48[0].fs = 48000;
+  Print("48 kHz 1-s windows (synthetic, resampled to 12 kHz)", Time(s48, std::max(1, repeat)));
+  std::printf("peak multiply-adds of one core: float %.1f G/s, double %.1f G/s\n",
+              PeakMacsPerSecond<float>() * 1e-9, PeakMacsPerSecond<double>() * 1e-9);
   return 0;
 }
