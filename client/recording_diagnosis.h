@@ -35,8 +35,13 @@ struct WindowRequestTemplate {
   bearingdx::v1::MatchMode match_mode = bearingdx::v1::MATCH_MODE_UNSPECIFIED;
 };
 
-// Sends every span as one request of a DiagnoseStream (sequence = window index) and calls
-// `on_response` for each answer, in order. The returned status is the stream's.
+// Sends every span as one request (sequence = window index) over a few DiagnoseStreams with
+// up to two windows in flight on each (the server answers a stream's windows one at a time),
+// and calls `on_response` for each answer, in window order, on the calling thread. A stream
+// the server refuses at admission (RESOURCE_EXHAUSTED before any answer) leaves its windows
+// to the others. Returns OK when every window was answered (an answer may carry a window
+// error), else the status of the stream that failed the first unanswered window; with no
+// spans, the status of one empty stream.
 grpc::Status DiagnoseWindows(
     bearingdx::v1::Diagnosis::Stub* stub, const ClientOptions& options, const Recording& rec,
     const std::vector<WindowSpan>& spans, const WindowRequestTemplate& tmpl,
