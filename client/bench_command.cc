@@ -58,6 +58,7 @@ bool IsMalformed(int64_t i, double fraction) {
 // What the callers saw, merged at the end.
 struct BenchCounts {
   std::vector<double> good_latencies_ms;       // good windows answered OK
+  std::vector<double> good_processing_ms;      // the server's processing_ms of those
   std::map<std::string, int64_t> good_errors;  // good windows that failed, by code
   int64_t malformed_sent = 0;
   int64_t malformed_invalid_argument = 0;
@@ -66,6 +67,8 @@ struct BenchCounts {
   void Merge(const BenchCounts& o) {
     good_latencies_ms.insert(good_latencies_ms.end(), o.good_latencies_ms.begin(),
                              o.good_latencies_ms.end());
+    good_processing_ms.insert(good_processing_ms.end(), o.good_processing_ms.begin(),
+                              o.good_processing_ms.end());
     for (const auto& [k, v] : o.good_errors) good_errors[k] += v;
     malformed_sent += o.malformed_sent;
     malformed_invalid_argument += o.malformed_invalid_argument;
@@ -136,9 +139,11 @@ int RunBench(const ClientOptions& options, const Args& args, std::ostream& out, 
   static const CommandSpec kSpec = {
       "bench",
       "[--concurrency N] [--duration-s S] [--file F] [--malformed-fraction F] "
-      "[--idle-streams N] [--json]",
+      "[--idle-streams N] [--server-cores N] [--json]",
       "Keeps N Diagnose calls in flight for S seconds and reports windows/s, latency\n"
-      "percentiles (p50/p90/p99, ms, client side, good windows) and errors by code. The window\n"
+      "percentiles (p50/p90/p99, ms, client side, good windows), p99/p50 and errors by code;\n"
+      "and the ideal rate, --server-cores ÷ the median of the server's processing_ms (its\n"
+      "in-process cost per window), with the achieved/ideal ratio. The window\n"
       "is the first --window-s of --file (rate and speed as for diagnose), else a synthetic 1 s,\n"
       "12 kHz window with outer-race-like bursts at 1797 rpm.\n"
       "--malformed-fraction F sends that fraction of the requests (evenly spread, no\n"
@@ -157,10 +162,14 @@ int RunBench(const ClientOptions& options, const Args& args, std::ostream& out, 
        {"malformed-fraction", "F",
         "fraction of requests with a malformed window, 0..1 (default 0)"},
        {"idle-streams", "N", "DiagnoseStreams held open and idle during the run (default 0)"},
+       {"server-cores", "N", "cores diagd computes on, for the ideal rate (default: this "
+                             "machine's)"},
        {"json", "", "JSON output"}}};
   ParsedArgs a;
   if (int code; !ParseCommandArgsOrExit(args, kSpec, out, err, &a, &code)) return code;
   int concurrency = 4, idle_streams = 0;
+  const int local_cores = std::max(1u, std::thread::hardware_concurrency());
+  int server_cores = local_cores;
   double duration_s = 10, window_s = 1, malformed_fraction = 0;
   RecordingOptions ropt;
   Status s = a.GetInt("concurrency", 4, 1, 4096, &concurrency);
@@ -170,6 +179,7 @@ int RunBench(const ClientOptions& options, const Args& args, std::ostream& out, 
   if (s.ok()) s = a.GetDouble("fs", 0, 1e-9, 1e9, &ropt.sample_rate_hz);
   if (s.ok()) s = a.GetDouble("malformed-fraction", 0, 0, 1, &malformed_fraction);
   if (s.ok()) s = a.GetInt("idle-streams", 0, 0, 100000, &idle_streams);
+  if (s.ok()) s = a.GetInt("server-cores", local_cores, 1, 65536, &server_cores);
   if (!s.ok()) {
     err << "diagctl: " << s.message() << "\n";
     return kExitUsage;
@@ -233,6 +243,7 @@ int RunBench(const ClientOptions& options, const Args& args, std::ostream& out, 
           ++mine.malformed_other[code];
         } else if (st.ok()) {
           mine.good_latencies_ms.push_back(ms);
+          mine.good_processing_ms.push_back(response.processing_ms());
         } else {
           ++mine.good_errors[code];
         }
@@ -253,6 +264,13 @@ int RunBench(const ClientOptions& options, const Args& args, std::ostream& out, 
   const double rate = good_ok / elapsed_s;
   const double p50 = Percentile(latencies_ms, 0.50), p90 = Percentile(latencies_ms, 0.90),
                p99 = Percentile(latencies_ms, 0.99);
+  // The ideal: every server core busy with nothing but the chain, at its in-process cost.
+  std::vector<double>& processing_ms = total.good_processing_ms;
+  std::sort(processing_ms.begin(), processing_ms.end());
+  const double processing_p50 = Percentile(processing_ms, 0.50);
+  const double ideal = processing_p50 > 0 ? server_cores * 1000.0 / processing_p50 : 0;
+  const double ratio = ideal > 0 ? rate / ideal : 0;
+  const double tail = p50 > 0 ? p99 / p50 : 0;
   if (a.Has("json")) {
     out << JsonObject()
                .Add("concurrency", concurrency)
@@ -265,6 +283,11 @@ int RunBench(const ClientOptions& options, const Args& args, std::ostream& out, 
                .Add("p50_ms", p50)
                .Add("p90_ms", p90)
                .Add("p99_ms", p99)
+               .Add("p99_over_p50", tail)
+               .Add("server_processing_ms_p50", processing_p50)
+               .Add("server_cores", server_cores)
+               .Add("ideal_windows_per_s", ideal)
+               .Add("ratio_to_ideal", ratio)
                .Add("errors", good_errors)
                .AddRaw("errors_by_code", CodesJson(total.good_errors))
                .Add("malformed_fraction", malformed_fraction)
@@ -284,6 +307,11 @@ int RunBench(const ClientOptions& options, const Args& args, std::ostream& out, 
                   "p90 %.1f ms, p99 %.1f ms, %lld errors on good windows\n",
                   concurrency, elapsed_s, static_cast<long long>(good_ok), rate, p50, p90, p99,
                   static_cast<long long>(good_errors));
+    out << line;
+    std::snprintf(line, sizeof line,
+                  "ideal %.1f windows/s (%d server cores / %.2f ms median server processing "
+                  "time): achieved %.2f of ideal; p99/p50 %.2f\n",
+                  ideal, server_cores, processing_p50, ratio, tail);
     out << line;
     for (auto& [k, v] : total.good_errors) out << "  " << k << ": " << v << "\n";
     if (total.malformed_sent > 0) {
