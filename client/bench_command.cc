@@ -142,8 +142,10 @@ int RunBench(const ClientOptions& options, const Args& args, std::ostream& out, 
       "[--idle-streams N] [--server-cores N] [--json]",
       "Keeps N Diagnose calls in flight for S seconds and reports windows/s, latency\n"
       "percentiles (p50/p90/p99, ms, client side, good windows), p99/p50 and errors by code;\n"
-      "and the ideal rate, --server-cores ÷ the median of the server's processing_ms (its\n"
-      "in-process cost per window), with the achieved/ideal ratio. The window\n"
+      "and the ideal rate, --server-cores ÷ the server's cost per window, with the\n"
+      "achieved/ideal ratio. That cost is the median processing_ms of --calibrate-windows\n"
+      "windows sent one at a time before the load (under load processing_ms also holds the\n"
+      "wait for a worker; its median is reported too). The window\n"
       "is the first --window-s of --file (rate and speed as for diagnose), else a synthetic 1 s,\n"
       "12 kHz window with outer-race-like bursts at 1797 rpm.\n"
       "--malformed-fraction F sends that fraction of the requests (evenly spread, no\n"
@@ -164,12 +166,15 @@ int RunBench(const ClientOptions& options, const Args& args, std::ostream& out, 
        {"idle-streams", "N", "DiagnoseStreams held open and idle during the run (default 0)"},
        {"server-cores", "N", "cores diagd computes on, for the ideal rate (default: this "
                              "machine's)"},
+       {"calibrate-windows", "N", "windows sent one at a time first, for the cost per window "
+                                  "(default 20; 0: none, no ideal)"},
        {"json", "", "JSON output"}}};
   ParsedArgs a;
   if (int code; !ParseCommandArgsOrExit(args, kSpec, out, err, &a, &code)) return code;
   int concurrency = 4, idle_streams = 0;
   const int local_cores = std::max(1u, std::thread::hardware_concurrency());
   int server_cores = local_cores;
+  int calibrate_windows = 20;
   double duration_s = 10, window_s = 1, malformed_fraction = 0;
   RecordingOptions ropt;
   Status s = a.GetInt("concurrency", 4, 1, 4096, &concurrency);
@@ -180,6 +185,7 @@ int RunBench(const ClientOptions& options, const Args& args, std::ostream& out, 
   if (s.ok()) s = a.GetDouble("malformed-fraction", 0, 0, 1, &malformed_fraction);
   if (s.ok()) s = a.GetInt("idle-streams", 0, 0, 100000, &idle_streams);
   if (s.ok()) s = a.GetInt("server-cores", local_cores, 1, 65536, &server_cores);
+  if (s.ok()) s = a.GetInt("calibrate-windows", 20, 0, 100000, &calibrate_windows);
   if (!s.ok()) {
     err << "diagctl: " << s.message() << "\n";
     return kExitUsage;
@@ -213,6 +219,18 @@ int RunBench(const ClientOptions& options, const Args& args, std::ostream& out, 
   auto stub = pb::Diagnosis::NewStub(channel);
   IdleStreams idle;
   const int idle_opened = idle.Open(stub.get(), options, idle_streams, request);
+
+  // The server's cost per window with nothing else in flight: no wait for a worker in it.
+  std::vector<double> calibration_ms;
+  for (int i = 0; i < calibrate_windows; ++i) {
+    grpc::ClientContext context;
+    PrepareContext(&context, options);
+    pb::DiagnoseResponse response;
+    if (stub->Diagnose(&context, request, &response).ok())
+      calibration_ms.push_back(response.processing_ms());
+  }
+  std::sort(calibration_ms.begin(), calibration_ms.end());
+  const double cost_ms = Percentile(calibration_ms, 0.50);
 
   using Clock = std::chrono::steady_clock;
   const Clock::time_point start = Clock::now();
@@ -268,7 +286,7 @@ int RunBench(const ClientOptions& options, const Args& args, std::ostream& out, 
   std::vector<double>& processing_ms = total.good_processing_ms;
   std::sort(processing_ms.begin(), processing_ms.end());
   const double processing_p50 = Percentile(processing_ms, 0.50);
-  const double ideal = processing_p50 > 0 ? server_cores * 1000.0 / processing_p50 : 0;
+  const double ideal = cost_ms > 0 ? server_cores * 1000.0 / cost_ms : 0;
   const double ratio = ideal > 0 ? rate / ideal : 0;
   const double tail = p50 > 0 ? p99 / p50 : 0;
   if (a.Has("json")) {
@@ -284,7 +302,9 @@ int RunBench(const ClientOptions& options, const Args& args, std::ostream& out, 
                .Add("p90_ms", p90)
                .Add("p99_ms", p99)
                .Add("p99_over_p50", tail)
-               .Add("server_processing_ms_p50", processing_p50)
+               .Add("server_cost_ms", cost_ms)
+               .Add("calibration_windows", static_cast<int64_t>(calibration_ms.size()))
+               .Add("server_processing_ms_p50_under_load", processing_p50)
                .Add("server_cores", server_cores)
                .Add("ideal_windows_per_s", ideal)
                .Add("ratio_to_ideal", ratio)
@@ -309,9 +329,12 @@ int RunBench(const ClientOptions& options, const Args& args, std::ostream& out, 
                   static_cast<long long>(good_errors));
     out << line;
     std::snprintf(line, sizeof line,
-                  "ideal %.1f windows/s (%d server cores / %.2f ms median server processing "
-                  "time): achieved %.2f of ideal; p99/p50 %.2f\n",
-                  ideal, server_cores, processing_p50, ratio, tail);
+                  "ideal %.1f windows/s (%d server cores / %.2f ms per window, the median "
+                  "processing_ms of %zu windows sent alone): achieved %.2f of ideal; p99/p50 "
+                  "%.2f; processing_ms under load: median %.1f ms (includes the wait for a "
+                  "worker)\n",
+                  ideal, server_cores, cost_ms, calibration_ms.size(), ratio, tail,
+                  processing_p50);
     out << line;
     for (auto& [k, v] : total.good_errors) out << "  " << k << ": " << v << "\n";
     if (total.malformed_sent > 0) {
