@@ -126,8 +126,8 @@ BENCH_MULTIVERSION double PeakMacsPerSecond() {
   typedef T V __attribute__((vector_size(64)));
   constexpr int kLanes = 64 / sizeof(T);
   V a0 = {}, a1 = a0 + T(1e-3), a2 = a0 + T(2e-3), a3 = a0 + T(3e-3), a4 = a0 + T(4e-3),
-    a5 = a0 + T(5e-3), a6 = a0 + T(6e-3), a7 = a0 + T(7e-3), a8 = a0 + T(8e-3),
-    a9 = a0 + T(9e-3), a10 = a0 + T(1e-2), a11 = a0 + T(1.1e-2);
+    a5 = a0 + T(5e-3), a6 = a0 + T(6e-3), a7 = a0 + T(7e-3), a8 = a0 + T(8e-3), a9 = a0 + T(9e-3),
+    a10 = a0 + T(1e-2), a11 = a0 + T(1.1e-2);
   const V b = a0 + T(0.999999), c = a0 + T(1e-7);
   const long n = 20'000'000;
   const auto t0 = std::chrono::steady_clock::now();
@@ -179,7 +179,8 @@ int main(int argc, char** argv) {
         std::printf("chain cwru: skipped %s (%s)\n", e.file.c_str(), s.ToString().c_str());
         continue;
       }
-      Signal sig{rec.samples_g, e.sample_rate_hz, rec.shaft_speed_rpm > 0 ? rec.shaft_speed_rpm : e.rpm};
+      Signal sig{rec.samples_g, e.sample_rate_hz,
+                 rec.shaft_speed_rpm > 0 ? rec.shaft_speed_rpm : e.rpm};
       by_rate[e.sample_rate_hz == 12000 ? 0 : 1].push_back(std::move(sig));
     }
     char what[256];

@@ -164,10 +164,12 @@ int RunBench(const ClientOptions& options, const Args& args, std::ostream& out, 
        {"malformed-fraction", "F",
         "fraction of requests with a malformed window, 0..1 (default 0)"},
        {"idle-streams", "N", "DiagnoseStreams held open and idle during the run (default 0)"},
-       {"server-cores", "N", "cores diagd computes on, for the ideal rate (default: this "
-                             "machine's)"},
-       {"calibrate-windows", "N", "windows sent one at a time first, for the cost per window "
-                                  "(default 20; 0: none, no ideal)"},
+       {"server-cores", "N",
+        "cores diagd computes on, for the ideal rate (default: this "
+        "machine's)"},
+       {"calibrate-windows", "N",
+        "windows sent one at a time first, for the cost per window "
+        "(default 20; 0: none, no ideal)"},
        {"json", "", "JSON output"}}};
   ParsedArgs a;
   if (int code; !ParseCommandArgsOrExit(args, kSpec, out, err, &a, &code)) return code;
@@ -333,8 +335,7 @@ int RunBench(const ClientOptions& options, const Args& args, std::ostream& out, 
                   "processing_ms of %zu windows sent alone): achieved %.2f of ideal; p99/p50 "
                   "%.2f; processing_ms under load: median %.1f ms (includes the wait for a "
                   "worker)\n",
-                  ideal, server_cores, cost_ms, calibration_ms.size(), ratio, tail,
-                  processing_p50);
+                  ideal, server_cores, cost_ms, calibration_ms.size(), ratio, tail, processing_p50);
     out << line;
     for (auto& [k, v] : total.good_errors) out << "  " << k << ": " << v << "\n";
     if (total.malformed_sent > 0) {

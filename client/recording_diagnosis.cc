@@ -94,7 +94,11 @@ class WindowPipeline {
 
   WindowPipeline(pb::Diagnosis::Stub* stub, const ClientOptions& options, const Recording& rec,
                  const std::vector<WindowSpan>& spans, const WindowRequestTemplate& tmpl)
-      : stub_(stub), options_(options), rec_(rec), spans_(spans), tmpl_(tmpl),
+      : stub_(stub),
+        options_(options),
+        rec_(rec),
+        spans_(spans),
+        tmpl_(tmpl),
         answers_(spans.size()) {
     for (size_t i = 0; i < spans.size(); ++i) todo_.push_back(i);
   }

@@ -111,7 +111,7 @@ void WhitenInto(const double* x, size_t len, int p, const double* a, double mean
 BDX_MULTIVERSION
 void LatticeStage(double* f, double* b, size_t lo, size_t n, double k) {
   size_t i = n;
-  for (; i >= lo + 8; ) {
+  for (; i >= lo + 8;) {
     i -= 8;
     const V8 fo = Load(f + i), bo = Load(b + i - 1);
     const V8 fn = fo - k * bo, bn = bo - k * fo;
@@ -213,7 +213,6 @@ void ArModel::Fit(const double* x, size_t n, const ArOptions& options) {
   order_ = best_p;
   criterion_value_ = best;
 }
-
 
 size_t ArModel::Residual(const double* x, size_t n, double* e) const {
   n = std::min(n, max_samples_);

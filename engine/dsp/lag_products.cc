@@ -1,10 +1,10 @@
 #include "engine/dsp/lag_products.h"
 
-#include "engine/dsp/lag_products_avx512.h"
-
 #include <algorithm>
 #include <cstddef>
 #include <cstring>
+
+#include "engine/dsp/lag_products_avx512.h"
 
 namespace bdx {
 namespace {
@@ -77,8 +77,7 @@ void FirFilter(const double* x, size_t m, const double* c, int L, double* y) {
   for (; t + 32 <= m; t += 32) {
     const double* xt = x + t;
     const double c0 = c[0];
-    V8 a0 = c0 * Load(xt), a1 = c0 * Load(xt + 8), a2 = c0 * Load(xt + 16),
-       a3 = c0 * Load(xt + 24);
+    V8 a0 = c0 * Load(xt), a1 = c0 * Load(xt + 8), a2 = c0 * Load(xt + 16), a3 = c0 * Load(xt + 24);
     for (int k = 1; k < L; ++k) {
       const double ck = c[k];
       const double* src = xt - k;

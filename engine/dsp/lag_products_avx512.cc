@@ -20,8 +20,7 @@ namespace bdx::internal {
 
 bool HaveAvx512LagProducts() {
   static const bool have = __builtin_cpu_supports("avx512f") &&
-                           __builtin_cpu_supports("avx512dq") &&
-                           __builtin_cpu_supports("avx512vl");
+                           __builtin_cpu_supports("avx512dq") && __builtin_cpu_supports("avx512vl");
   return have;
 }
 
@@ -72,8 +71,10 @@ void WeightedLagProductsFloatAvx512(const float* x, const float* w, size_t m, in
         float* uq = u + q * 2 * kBlock;
         for (size_t t = 0; t < bl8; t += 8) {
           const __m256 wt = _mm256_loadu_ps(wb + t);
-          const __m256 lo = live0 ? _mm256_mul_ps(wt, _mm256_loadu_ps(src0 + t)) : _mm256_setzero_ps();
-          const __m256 hi = live1 ? _mm256_mul_ps(wt, _mm256_loadu_ps(src1 + t)) : _mm256_setzero_ps();
+          const __m256 lo =
+              live0 ? _mm256_mul_ps(wt, _mm256_loadu_ps(src0 + t)) : _mm256_setzero_ps();
+          const __m256 hi =
+              live1 ? _mm256_mul_ps(wt, _mm256_loadu_ps(src1 + t)) : _mm256_setzero_ps();
           _mm512_store_ps(uq + 2 * t, _mm512_insertf32x8(_mm512_castps256_ps512(lo), hi, 1));
         }
       }
@@ -82,9 +83,9 @@ void WeightedLagProductsFloatAvx512(const float* x, const float* w, size_t m, in
         const float* xs[4];
         for (int k = 0; k < 4; ++k) xs[k] = xb - (j + std::min(k, lags - 1));
         // 16 accumulators as named values (an array of them made GCC 12 spill in the loop).
-        __m512 a00 = _mm512_setzero_ps(), a01 = a00, a02 = a00, a03 = a00, a10 = a00,
-               a11 = a00, a12 = a00, a13 = a00, a20 = a00, a21 = a00, a22 = a00, a23 = a00,
-               a30 = a00, a31 = a00, a32 = a00, a33 = a00;
+        __m512 a00 = _mm512_setzero_ps(), a01 = a00, a02 = a00, a03 = a00, a10 = a00, a11 = a00,
+               a12 = a00, a13 = a00, a20 = a00, a21 = a00, a22 = a00, a23 = a00, a30 = a00,
+               a31 = a00, a32 = a00, a33 = a00;
         const float* u0 = u;
         const float* u1 = u + 2 * kBlock;
         const float* u2 = u + 4 * kBlock;
@@ -133,7 +134,8 @@ void WeightedLagProductsFloatAvx512(const float* x, const float* w, size_t m, in
             }
             if (q + 4 < rows) {
               double* o = out + (i + q + 4) * ld + j;
-              _mm256_storeu_pd(o, _mm256_add_pd(_mm256_loadu_pd(o), _mm512_extractf64x4_pd(sums, 1)));
+              _mm256_storeu_pd(o,
+                               _mm256_add_pd(_mm256_loadu_pd(o), _mm512_extractf64x4_pd(sums, 1)));
             }
             continue;
           }
@@ -145,8 +147,8 @@ void WeightedLagProductsFloatAvx512(const float* x, const float* w, size_t m, in
             for (int k = 0; k < lags; ++k) {
               double sum = sum_of[4 * h + k];
               for (size_t t = bl8; t < bl; ++t)
-                sum += static_cast<double>(wb[t] * xb[static_cast<ptrdiff_t>(t) - i - r]) *
-                       xs[k][t];
+                sum +=
+                    static_cast<double>(wb[t] * xb[static_cast<ptrdiff_t>(t) - i - r]) * xs[k][t];
               out[(i + r) * ld + j + k] += sum;
             }
           }
@@ -162,8 +164,8 @@ void WeightedLagProductsFloatAvx512(const float* x, const float* w, size_t m, in
 #else
 
 bool HaveAvx512LagProducts() { return false; }
-void WeightedLagProductsFloatAvx512(const float*, const float*, size_t, int, float*, double*,
-                                    int) {}
+void WeightedLagProductsFloatAvx512(const float*, const float*, size_t, int, float*, double*, int) {
+}
 
 #endif
 
