@@ -156,14 +156,11 @@ double EvaDeconvolver::RunLength(LengthWorkspace& ws, const double* xw, size_t m
     // The kurtosis rises fast for a few iterations, then creeps: stop creeping.
     if (it >= 2 && gain < options.kurtosis_tolerance) break;
     // Cumulant matrix with the current output as reference z.
+    // E[z²] (a sequential sum: the iteration is sensitive to its last bits), z² in float for
+    // the kernel below, and E[z x_i].
     double m2 = 0.0;
-    for (size_t t = 0; t < m; ++t) {
-      const double w = y_[t] * y_[t];
-      wf_[t] = static_cast<float>(w);
-      m2 += w;
-    }
+    LagCorrelationAndSquares(y_.data(), xw, m, L, ws.b.data(), wf_.data(), &m2);
     m2 *= inv_m;
-    LagCorrelation(y_.data(), xw, m, L, ws.b.data());
     ws.b *= inv_m;
     // E[z² x_i x_j], the O(N·L²) part, in float (relative error ~1e-7, see lag_products.h).
     WeightedLagProductsFloat(xwf_, wf_.data(), m, L, uf_.data(), ws.d.data(), L);

@@ -138,6 +138,25 @@ TEST(FastPaths, LagCorrelationIsTheSumOfBlockDots) {
   }
 }
 
+TEST(FastPaths, LagCorrelationAndSquaresIsTheCorrelationAndThePlainLoop) {
+  for (const auto& [L, m] : kSizes) {
+    const Signals s = MakeSignals(L, m, 13 * L + static_cast<unsigned>(m));
+    std::vector<double> out(L), ref(L);
+    std::vector<float> wf(m);
+    double sum = -1;
+    LagCorrelationAndSquares(s.y.data(), s.x, m, L, out.data(), wf.data(), &sum);
+    LagCorrelation(s.y.data(), s.x, m, L, ref.data());
+    for (int i = 0; i < L; ++i) EXPECT_EQ(out[i], ref[i]) << "L=" << L << " m=" << m << " " << i;
+    volatile double plain = 0.0;  // volatile: one rounded add per sample, as in the plain loop
+    for (size_t t = 0; t < m; ++t) {
+      volatile double w = s.y[t] * s.y[t];
+      plain = plain + w;
+      ASSERT_EQ(wf[t], static_cast<float>(w)) << t;
+    }
+    EXPECT_EQ(sum, plain) << "L=" << L << " m=" << m;
+  }
+}
+
 TEST(FastPaths, KurtosisMatchesALongDoubleTwoPass) {
   for (size_t n : {size_t{2}, size_t{15}, size_t{17}, size_t{1000}, size_t{120000}}) {
     const Signals s = MakeSignals(1, n, static_cast<unsigned>(n));
