@@ -2,9 +2,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <limits>
 
-#include "engine/dsp/lag_products.h"
 #include "engine/dsp/stats.h"
 
 namespace bdx {
@@ -58,6 +58,76 @@ int LevinsonDurbin(const double* r, int max_order, double* a_table, double* sigm
   return Levinson(r, max_order, max_order + 1, a_table, sigma2);
 }
 
+namespace {
+
+#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__)
+#define BDX_MULTIVERSION \
+  __attribute__((target_clones("arch=x86-64-v4", "arch=x86-64-v3", "default")))
+#else
+#define BDX_MULTIVERSION
+#endif
+
+typedef double V8 __attribute__((vector_size(64)));
+
+inline V8 Load(const double* p) {
+  V8 v;
+  std::memcpy(&v, p, sizeof(v));
+  return v;
+}
+
+// e[i] = (x[i+p] − μ) − Σ_{k=1}^{p} a_k (x[i+p−k] − μ), i < len, each term subtracted in turn
+// (a[1…p]). 32 outputs at a time stay in registers over the taps; every e[i] goes through the
+// same operations in the same order as the plain loop, so the blocking does not change it.
+BDX_MULTIVERSION
+void WhitenInto(const double* x, size_t len, int p, const double* a, double mean, double* e) {
+  size_t i = 0;
+  for (; i + 32 <= len; i += 32) {
+    const double* xi = x + i + p;
+    V8 e0 = Load(xi) - mean, e1 = Load(xi + 8) - mean, e2 = Load(xi + 16) - mean,
+       e3 = Load(xi + 24) - mean;
+    for (int k = 1; k <= p; ++k) {
+      const double ak = a[k];
+      const double* src = xi - k;
+      e0 -= ak * (Load(src) - mean);
+      e1 -= ak * (Load(src + 8) - mean);
+      e2 -= ak * (Load(src + 16) - mean);
+      e3 -= ak * (Load(src + 24) - mean);
+    }
+    std::memcpy(e + i, &e0, sizeof(e0));
+    std::memcpy(e + i + 8, &e1, sizeof(e1));
+    std::memcpy(e + i + 16, &e2, sizeof(e2));
+    std::memcpy(e + i + 24, &e3, sizeof(e3));
+  }
+  for (size_t j = i; j < len; ++j) e[j] = x[j + p] - mean;
+  for (int k = 1; k <= p; ++k) {
+    const double ak = a[k];
+    const double* src = x + p - k;
+    for (size_t j = i; j < len; ++j) e[j] -= ak * (src[j] - mean);
+  }
+}
+
+// One lattice stage in place over samples lo … n−1 (see ArModel::LatticeKurtosis), from the
+// top down so that b[i − 1] is read before it is overwritten.
+BDX_MULTIVERSION
+void LatticeStage(double* f, double* b, size_t lo, size_t n, double k) {
+  size_t i = n;
+  for (; i >= lo + 8;) {
+    i -= 8;
+    const V8 fo = Load(f + i), bo = Load(b + i - 1);
+    const V8 fn = fo - k * bo, bn = bo - k * fo;
+    std::memcpy(f + i, &fn, sizeof(fn));
+    std::memcpy(b + i, &bn, sizeof(bn));
+  }
+  while (i > lo) {
+    --i;
+    const double fo = f[i], bo = b[i - 1];
+    f[i] = fo - k * bo;
+    b[i] = bo - k * fo;
+  }
+}
+
+}  // namespace
+
 ArModel::ArModel(size_t max_samples, int max_order)
     : max_samples_(max_samples), max_order_(max_order) {
   const size_t nfft = NextPowerOfTwo(max_samples + max_order + 1);
@@ -67,18 +137,24 @@ ArModel::ArModel(size_t max_samples, int max_order)
   autocorr_.assign(nfft, 0.0);
   a_table_.assign(static_cast<size_t>(max_order + 1) * (max_order + 1), 0.0);
   sigma2_.assign(max_order + 1, 0.0);
-  scratch_.assign(max_samples, 0.0);
-  coeff_scratch_.assign(max_order + 1, 0.0);
+  forward_.assign(max_samples, 0.0);
+  backward_.assign(max_samples, 0.0);
+  kurtosis_.assign(max_order + 1, 0.0);
 }
 
-size_t ArModel::ResidualOfOrder(const double* xc, size_t n, int p, double* e) const {
-  // e(n) = x(n) − Σ a_k x(n−k) = Σ_{k=0}^{p} c_k x(n−k) with c_0 = 1, c_k = −a_k.
-  double* c = coeff_scratch_.data();
-  const double* a = &a_table_[p * (max_order_ + 1)];
-  c[0] = 1.0;
-  for (int k = 1; k <= p; ++k) c[k] = -a[k];
-  FirFilter(xc + p, n - p, c, p + 1, e);
-  return n - p;
+void ArModel::LatticeKurtosis(size_t n, int hi) {
+  // Order 0: f_0 = b_0 = x. Order p (reflection coefficient k_p = a_p,p), for n ≥ p:
+  //   f_p(n) = f_{p−1}(n) − k_p b_{p−1}(n−1),  b_p(n) = b_{p−1}(n−1) − k_p f_{p−1}(n),
+  // and f_p(n), n = p … N−1, is e(n) of the order-p predictor. In place, high n first (so
+  // b(n−1) is still of order p−1 when read), 8 samples at a time.
+  double* f = forward_.data();
+  double* b = backward_.data();
+  std::copy(centred_.begin(), centred_.begin() + n, f);
+  std::copy(centred_.begin(), centred_.begin() + n, b);
+  for (int p = 1; p <= hi; ++p) {
+    LatticeStage(f, b, static_cast<size_t>(p), n, a_table_[p * (max_order_ + 1) + p]);
+    kurtosis_[p] = Kurtosis(f + p, n - p);
+  }
 }
 
 void ArModel::Fit(const double* x, size_t n, const ArOptions& options) {
@@ -119,9 +195,9 @@ void ArModel::Fit(const double* x, size_t n, const ArOptions& options) {
   }
   double best = -1.0;
   int best_p = lo;
+  LatticeKurtosis(n, hi);
   auto evaluate = [&](int p) {
-    const size_t len = ResidualOfOrder(centred_.data(), n, p, scratch_.data());
-    const double k = Kurtosis(scratch_.data(), len);
+    const double k = kurtosis_[p];
     if (k > best) {
       best = k;
       best_p = p;
@@ -143,13 +219,7 @@ size_t ArModel::Residual(const double* x, size_t n, double* e) const {
   if (n <= static_cast<size_t>(order_)) return 0;
   // The fitted mean is subtracted on the fly, so any window may be filtered by this model.
   const size_t len = n - order_;
-  const double* a = coefficients() - 1;  // a[1…p]
-  for (size_t i = 0; i < len; ++i) e[i] = x[i + order_] - mean_;
-  for (int k = 1; k <= order_; ++k) {
-    const double ak = a[k];
-    const double* src = x + order_ - k;
-    for (size_t i = 0; i < len; ++i) e[i] -= ak * (src[i] - mean_);
-  }
+  WhitenInto(x, len, order_, coefficients() - 1, mean_, e);
   return len;
 }
 

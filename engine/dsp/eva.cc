@@ -64,7 +64,7 @@ EvaDeconvolver::EvaDeconvolver(size_t max_samples, int max_length)
   y_.assign(max_samples, 0.0);
   xf_.assign(max_samples, 0.0f);
   wf_.assign(max_samples, 0.0f);
-  uf_.assign(2048, 0.0f);
+  uf_.assign(2064, 0.0f);  // lag_products.h
   r_full_.assign(static_cast<size_t>(max_length) * max_length, 0.0);
   best_filter_.assign(max_length, 0.0);
   init_.assign(max_length, 0.0);
@@ -143,8 +143,10 @@ double EvaDeconvolver::RunLength(LengthWorkspace& ws, const double* xw, size_t m
 
   for (int i = 0; i < L; ++i) ws.f(i) = init[i];
   double best_kurtosis = -1.0;
+  bool y_is_current = false;  // y_ = Apply(f) and its kurtosis has been compared
   for (int it = 0; it < options.max_iterations; ++it) {
     Apply(xw, m, ws.f.data(), L, y_.data());
+    y_is_current = true;
     const double k = Kurtosis(y_.data(), m);
     const double gain = (k - best_kurtosis) / k;
     if (k > best_kurtosis) {
@@ -154,14 +156,11 @@ double EvaDeconvolver::RunLength(LengthWorkspace& ws, const double* xw, size_t m
     // The kurtosis rises fast for a few iterations, then creeps: stop creeping.
     if (it >= 2 && gain < options.kurtosis_tolerance) break;
     // Cumulant matrix with the current output as reference z.
+    // E[z²] (a sequential sum: the iteration is sensitive to its last bits), z² in float for
+    // the kernel below, and E[z x_i].
     double m2 = 0.0;
-    for (size_t t = 0; t < m; ++t) {
-      const double w = y_[t] * y_[t];
-      wf_[t] = static_cast<float>(w);
-      m2 += w;
-    }
+    LagCorrelationAndSquares(y_.data(), xw, m, L, ws.b.data(), wf_.data(), &m2);
     m2 *= inv_m;
-    LagCorrelation(y_.data(), xw, m, L, ws.b.data());
     ws.b *= inv_m;
     // E[z² x_i x_j], the O(N·L²) part, in float (relative error ~1e-7, see lag_products.h).
     WeightedLagProductsFloat(xwf_, wf_.data(), m, L, uf_.data(), ws.d.data(), L);
@@ -206,14 +205,19 @@ double EvaDeconvolver::RunLength(LengthWorkspace& ws, const double* xw, size_t m
     if (ws.b(argmax) < 0) ws.b = -ws.b;
     const double change = 1.0 - std::fabs(ws.b.dot(ws.f) / ws.f.norm());
     ws.f = ws.b;
+    y_is_current = false;
     ++*iterations;
     if (change < options.tolerance) break;
   }
-  Apply(xw, m, ws.f.data(), L, y_.data());
-  const double k = Kurtosis(y_.data(), m);
-  if (k > best_kurtosis) {
-    best_kurtosis = k;
-    std::copy(ws.f.data(), ws.f.data() + L, best);
+  // The last update's filter, unless the loop stopped before changing f (then it was just
+  // applied and compared).
+  if (!y_is_current) {
+    Apply(xw, m, ws.f.data(), L, y_.data());
+    const double k = Kurtosis(y_.data(), m);
+    if (k > best_kurtosis) {
+      best_kurtosis = k;
+      std::copy(ws.f.data(), ws.f.data() + L, best);
+    }
   }
   return best_kurtosis;
 }

@@ -13,7 +13,10 @@ void WeightedLagProducts(const double* x, const double* w, size_t m, int L, doub
                          int ld);
 
 // The same from float data (products and in-block sums in float, block sums in double):
-// relative error ~1e-6 of the largest entry, at twice the speed. u: scratch of ≥ 1024 floats.
+// relative error ~1e-6 of the largest entry, at twice the speed. u: scratch of ≥ 2064 floats.
+// Each of the 8 lanes of an entry sums the float products of every 8th sample of a 256-sample
+// block; the lane sums are added in double. With AVX-512 the same lanes run two entries per
+// 16-float vector (lag_products_avx512.h): same result, up to the order of those double sums.
 void WeightedLagProductsFloat(const float* x, const float* w, size_t m, int L, float* u,
                               double* out, int ld);
 
@@ -23,6 +26,12 @@ void FirFilter(const double* x, size_t m, const double* c, int L, double* y);
 
 // Cross-correlation out[i] = Σ_{t=0}^{m−1} y[t] · x[t−i], i = 0 … L−1, in L1-sized blocks.
 void LagCorrelation(const double* y, const double* x, size_t m, int L, double* out);
+
+// LagCorrelation, and besides w_float[t] = y[t]² (in float) and *sum_squares = Σ y[t]², the
+// squares rounded to double and added one after the other from t = 0 (the plain loop's
+// result, bit for bit), the additions interleaved with the correlation's dot products.
+void LagCorrelationAndSquares(const double* y, const double* x, size_t m, int L, double* out,
+                              float* w_float, double* sum_squares);
 
 // Σ_{t=0}^{m−1} a[t] · b[t].
 double Dot(const double* a, const double* b, size_t m);
