@@ -26,10 +26,8 @@
 
 #include "engine/core/bearing.h"
 #include "engine/dsp/features.h"
-#ifdef BDX_CHAIN_BENCH_HAVE_IO
 #include "engine/io/manifest.h"
 #include "engine/io/signal_file.h"
-#endif
 
 namespace {
 
@@ -161,7 +159,6 @@ int main(int argc, char** argv) {
   synthetic[0].samples = Synthetic(12000, 10, 1797);
   Print("synthetic 12 kHz outer-race signal", Time(synthetic, repeat * 3));
 
-#ifdef BDX_CHAIN_BENCH_HAVE_IO
   const char* env = std::getenv("BEARINGDX_CWRU_DIR");
   const std::string dir = env && *env ? env : BDX_CWRU_DIR;
   std::vector<bdx::ManifestEntry> manifest;
@@ -204,11 +201,6 @@ int main(int argc, char** argv) {
       std::fprintf(stderr, "note: %s\n", s.ToString().c_str());
     }
   }
-#else
-  std::printf("chain cwru: skipped (built without engine/io)\n");
-  if (!file.empty())
-    std::fprintf(stderr, "note: built without engine/io; ignoring %s\n", file.c_str());
-#endif
   std::vector<Signal> s48(1);
   s48[0].samples = Synthetic(48000, 5, 1797);
   s48[0].fs = 48000;

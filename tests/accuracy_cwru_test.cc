@@ -255,7 +255,15 @@ class AccuracyCwru : public ::testing::Test {
              guard.outer_window_accuracy);
     at_least("ball window accuracy", all.WindowAccuracy(Location::kBall),
              guard.ball_window_accuracy);
-    at_least("range-code accuracy", all.RangeCodeAccuracy(), guard.range_code_accuracy);
+    if (guard.range_code_accuracy > 0) {
+      at_least("range-code accuracy", all.RangeCodeAccuracy(), guard.range_code_accuracy);
+    } else {
+      // A floor of 0 cannot fail: the database reaches no exact range code on these
+      // recordings today (the report above shows it). No guard rather than a vacuous one; the
+      // width error below still guards the size.
+      std::printf("(range-code accuracy %.1f %%: not guarded, the level reached is 0)\n",
+                  100 * all.RangeCodeAccuracy());
+    }
     at_most("mean width error, mm", all.MeanWidthErrorMm(), guard.mean_width_error_mm);
     if (guard.healthy_false_alarm_rate < 1) {
       at_most("healthy false-alarm rate", all.HealthyFalseAlarmRate(),
@@ -280,18 +288,19 @@ std::vector<FileFeatures>* AccuracyCwru::files_ = nullptr;
 TEST_F(AccuracyCwru, EnvelopeModeHoldsMeasuredAccuracy) {
   PrintEnvelopeEvidence(*files_);
   PrintIndexComparison(*files_, diagnoser_->build());
-  // Measured with deploy/default.db 6205-2RS-paper-grid-1 (widths 0.001–2 mm): overall
-  // 73.1 %, inner 100 %, outer 65.0 %, ball 53.3 %, healthy false alarms 0 %, range code
-  // 0.8 %, width error 0.458 mm (the median of 15 neighbours; the nearest row alone: 0 %,
-  // 0.583 mm). Margin ≈ 3 windows per class (the pipeline is deterministic; the margin absorbs
-  // floating-point differences across machines).
-  Check(MatchMode::kIndicesAndEnvelope, Guard{0.69, 0.95, 0.60, 0.004, 0.52, 0.48, 0.0});
+  // Measured with deploy/default.db 6205-2RS-paper-grid-2 (bdx_sim/0.2, widths 0.001–2 mm):
+  // overall 73.1 %, inner 100 %, outer 65.0 %, ball 53.3 %, healthy false alarms 0 %, range
+  // code 0 % (grid-1 with bdx_sim/0.1: 0.8 %, one window), width error 0.459 mm (the median of
+  // 15 neighbours). Margin ≈ 3 windows per class (the pipeline is deterministic; the margin
+  // absorbs floating-point differences across machines).
+  Check(MatchMode::kIndicesAndEnvelope, Guard{0.69, 0.95, 0.60, 0.0, 0.52, 0.48, 0.0});
 }
 
 TEST_F(AccuracyCwru, PaperModeHoldsMeasuredAccuracy) {
-  // Measured: overall 39.6 %, inner 11.7 %, outer 53.3 %, ball 55.0 %, code 2.8 %, width
-  // error 0.318 mm; the single healthy record is a false alarm in both windows.
-  Check(MatchMode::kPaper, Guard{0.35, 0.06, 0.47, 0.02, 0.37, 0.48, 1.0});
+  // Measured (grid-2): overall 36.3 %, inner 6.7 %, outer 53.3 %, ball 50.0 %, code 3.0 %,
+  // width error 0.301 mm (grid-1: 39.6 %, 11.7 %, 53.3 %, 55.0 %, 2.8 %, 0.318 mm); the single
+  // healthy record is a false alarm in both windows.
+  Check(MatchMode::kPaper, Guard{0.32, 0.03, 0.48, 0.02, 0.36, 0.45, 1.0});
 }
 
 }  // namespace

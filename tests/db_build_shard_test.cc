@@ -162,6 +162,21 @@ TEST(BuildShard, RejectsAShardIndexOutsideTheCount) {
   EXPECT_FALSE(fs::exists(dir.File("x.db")));
 }
 
+TEST(Bdxtool, HelpListsTheOfflineCommandsAndUnknownOnesAreUsageErrors) {
+  EXPECT_EQ(Bdxtool("--help"), 0);
+  EXPECT_EQ(Bdxtool(""), 2);
+  EXPECT_EQ(Bdxtool("serve"), 2);
+  for (const char* command : {"simulate", "calibrate", "build-shard", "merge-shards"}) {
+    EXPECT_EQ(Bdxtool(std::string(command) + " --help"), 0) << command;
+  }
+  // Unknown bearing: a usage error naming it, before anything is written.
+  TempFolder dir;
+  EXPECT_EQ(Bdxtool("build-shard --out " + dir.File("x.db") +
+                    " --bearing NO-SUCH --widths 0.1:0.2:0.1 --rpm 1797"),
+            2);
+  EXPECT_FALSE(fs::exists(dir.File("x.db")));
+}
+
 TEST(MergeShards, MergedShardsEqualASingleBuildRowForRow) {
   TempFolder dir;
   ASSERT_EQ(Bdxtool("build-shard --out " + dir.File("whole.db") + " --version grid " + kSmallGrid),

@@ -76,6 +76,16 @@ TEST(ServiceStartup, MissingDbIsCreatedFromTheDefaultDatabaseAndServesWithMetric
   EXPECT_EQ(WEXITSTATUS(status), 0);
 }
 
+TEST(ServiceStartup, OfflineBuildCommandsPointToBdxtool) {
+  TempDir dir;
+  for (const char* command : {"build-shard", "merge-shards"}) {
+    CommandResult r = RunCommand(BDX_DIAGD_PATH, {command, "--out", dir.File("x.db")}, dir.path());
+    EXPECT_EQ(r.exit_code, 2) << command;
+    EXPECT_NE(r.err.find(std::string("bdxtool ") + command), std::string::npos) << r.err;
+    EXPECT_FALSE(std::filesystem::exists(dir.File("x.db")));
+  }
+}
+
 TEST(ServiceStartup, EnvironmentVariablesConfigureDiagdAndBadFlagsExitTwo) {
   TempDir dir;
   EXPECT_EQ(RunCommand(BDX_DIAGD_PATH, {"--no-such-flag"}, dir.path()).exit_code, 2);

@@ -30,18 +30,3 @@ bdx_add_test(dsp_test
 if(NOT BEARINGDX_SANITIZE)
   bdx_add_test(dsp_alloc_test SOURCES features_alloc_test.cc LIBS bdx_dsp LABELS unit)
 endif()
-
-if(BEARINGDX_BUILD_BENCH)
-  add_executable(chain_bench ${CMAKE_CURRENT_SOURCE_DIR}/../../bench/chain_bench.cc)
-  target_link_libraries(chain_bench PRIVATE bdx_dsp)
-  # The bench reads a CWRU recording when engine/io exists; that target is defined after this
-  # folder, so the check runs at the end of the top-level configure.
-  function(bdx_dsp_bench_link_io)
-    if(TARGET bdx_io)
-      target_link_libraries(chain_bench PRIVATE bdx_io)
-      target_compile_definitions(chain_bench PRIVATE BDX_CHAIN_BENCH_HAVE_IO=1
-                                 BDX_CWRU_DIR="${BEARINGDX_CWRU_DIR}")
-    endif()
-  endfunction()
-  cmake_language(DEFER DIRECTORY ${CMAKE_SOURCE_DIR} CALL bdx_dsp_bench_link_io)
-endif()

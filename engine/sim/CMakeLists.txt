@@ -20,8 +20,4 @@ bdx_add_test(sim_background_test SOURCES background_test.cc LIBS bdx_sim LABELS 
 bdx_add_test(sim_transfer_path_test SOURCES transfer_path_test.cc LIBS bdx_sim LABELS physics)
 bdx_add_test(sim_calibration_test SOURCES calibration_test.cc LIBS bdx_sim LABELS physics)
 
-if(BEARINGDX_BUILD_BENCH)
-  add_executable(sim_bench ${CMAKE_CURRENT_SOURCE_DIR}/../../bench/sim_bench.cc)
-  target_link_libraries(sim_bench PRIVATE bdx_sim benchmark::benchmark)
-endif()
 bdx_add_test(sim_calibration_json_test SOURCES calibration_json_test.cc LIBS bdx_sim LABELS unit)
