@@ -44,7 +44,7 @@ namespace pb = bearingdx::v1;
 const CommandSpec& Spec() {
   static const CommandSpec kSpec = {
       "diagnose",
-      "FILE... [--rpm R] [--fs HZ] [--channel DE] [--window-s S] [--json]",
+      "FILE... [--rpm R] [--fs HZ] [--channel DE | --variable NAME] [--window-s S] [--json]",
       "Reads each recording (CWRU .mat, CSV, WAV), cuts it into non-overlapping windows and\n"
       "asks diagd where the bearing is damaged and how badly. The sample rate comes from the\n"
       "file, else --fs, else a MANIFEST.tsv beside the file that lists it (CWRU .mat files\n"
@@ -58,6 +58,9 @@ const CommandSpec& Spec() {
       {{"rpm", "R", "shaft speed, rpm (overrides the file's)"},
        {"fs", "HZ", "sample rate when the file does not give one"},
        {"channel", "CH", "CWRU channel: DE (drive end, default), FE or BA"},
+       {"variable", "NAME", ".mat: the variable holding the signal (default: CWRU's naming)"},
+       {"fs-variable", "NAME", ".mat: the scalar variable holding the sample rate, Hz"},
+       {"rpm-variable", "NAME", ".mat: the scalar variable holding the shaft speed, rpm"},
        {"window-s", "S", "window length, s (default 1)"},
        {"bearing", "B", "bearing designation (default 6205-2RS)"},
        {"db-version", "V", "database build to match against (default: the active one)"},
@@ -83,6 +86,9 @@ int RunDiagnose(const ClientOptions& options, const Args& args, std::ostream& ou
     return kExitUsage;
   }
   ropt.channel = a.Get("channel", "DE");
+  ropt.variable = a.Get("variable");
+  ropt.fs_variable = a.Get("fs-variable");
+  ropt.rpm_variable = a.Get("rpm-variable");
   if (a.positionals().empty()) {
     err << "diagctl diagnose: no FILE given (see diagctl diagnose --help)\n";
     return kExitUsage;

@@ -38,6 +38,9 @@ Status LoadRecording(const std::string& path, const RecordingOptions& options, R
   ReadOptions read;
   read.channel = options.channel;
   read.sample_rate_hz = options.sample_rate_hz;
+  read.variable = options.variable;
+  read.fs_variable = options.fs_variable;
+  read.rpm_variable = options.rpm_variable;
   BDX_RETURN_IF_ERROR(ReadSignalFile(path, read, out));
   ManifestEntry listed;
   const bool in_manifest = FindInSiblingManifest(path, &listed);

@@ -19,6 +19,8 @@ struct RecordingOptions {
   std::string channel = "DE";  // CWRU channel suffix
   double sample_rate_hz = 0;   // --fs: used when the file does not say; 0 = none
   double shaft_speed_rpm = 0;  // --rpm: overrides the file's; 0 = take the file's
+  // .mat: --variable, --fs-variable, --rpm-variable (engine/io/signal_file.h, ReadOptions).
+  std::string variable, fs_variable, rpm_variable;
 };
 
 // Reads `path`. The rate comes from the file, else options.sample_rate_hz, else the row of a

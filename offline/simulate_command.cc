@@ -185,7 +185,7 @@ int RunSimulateCommand(const std::vector<std::string>& args, std::ostream& out, 
   }
   const double seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  if (s = WriteSignalFile(path, accel, req.sample_rate_hz); !s.ok()) {
+  if (s = WriteSignalFile(path, accel, req.sample_rate_hz, req.shaft_speed_rpm); !s.ok()) {
     err << "diagctl simulate: cannot write " << path << ": " << s.ToString() << "\n";
     return kExitFailure;
   }

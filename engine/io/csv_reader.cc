@@ -1,4 +1,5 @@
-// CSV reader: one numeric column, or a header naming several; an optional time_s column.
+// CSV reader: one numeric column, or a header naming several; an optional time column
+// (time_s, time or t, in seconds).
 #include <charconv>
 #include <cmath>
 #include <fstream>
@@ -71,6 +72,7 @@ Status ReadCsvFile(const std::string& path, const ReadOptions& options, Recordin
   int time_column = -1;
   std::vector<double> values;
   std::vector<double> times;
+  double shaft_speed_rpm = 0;  // from a "# shaft_speed_rpm: R" comment, else unknown
   std::string line;
   size_t line_number = 0;
   const std::string where = "'" + path + "' line ";
@@ -80,6 +82,8 @@ Status ReadCsvFile(const std::string& path, const ReadOptions& options, Recordin
     std::string_view text = line;
     if (line_number == 1 && text.substr(0, 3) == "\xEF\xBB\xBF") text.remove_prefix(3);  // BOM
     if (const size_t hash = text.find('#'); hash != std::string_view::npos) {
+      double rpm = 0;  // "# shaft_speed_rpm: R", as WriteSignalFile writes it
+      if (FindShaftSpeedTag(text.substr(hash), &rpm)) shaft_speed_rpm = rpm;
       text = text.substr(0, hash);
     }
     text = Trim(text);
@@ -104,7 +108,7 @@ Status ReadCsvFile(const std::string& path, const ReadOptions& options, Recordin
       const std::string want = AsciiLower(options.channel);
       for (size_t i = 0; i < header.size(); ++i) {
         const std::string name = AsciiLower(header[i]);
-        if (name == "time_s") time_column = static_cast<int>(i);
+        if (name == "time_s" || name == "time" || name == "t") time_column = static_cast<int>(i);
         if (name == want && value_column < 0) value_column = static_cast<int>(i);
       }
       if (value_column < 0) {
@@ -125,7 +129,7 @@ Status ReadCsvFile(const std::string& path, const ReadOptions& options, Recordin
             if (i != time_column) value_column = i;
           }
           if (value_column < 0) {
-            return Status::Corruption("'" + path + "' has only a time_s column, no signal");
+            return Status::Corruption("'" + path + "' has only a time column, no signal");
           }
         } else {
           std::string present;
@@ -197,6 +201,7 @@ Status ReadCsvFile(const std::string& path, const ReadOptions& options, Recordin
     rec.sample_rate_hz = rate;
   }
   rec.samples_g = std::move(values);
+  rec.shaft_speed_rpm = shaft_speed_rpm;
   rec.variable = header.empty() ? "column " + std::to_string(value_column + 1)
                                 : header[static_cast<size_t>(value_column)];
   *out = std::move(rec);

@@ -45,6 +45,17 @@ TEST(CsvReader, TimeColumnGivesTheRateAndAccelerationColumnIsChosen) {
   EXPECT_EQ(rec.variable, "acceleration_g");
 }
 
+TEST(CsvReader, TimeColumnMayBeNamedTimeOrT) {
+  for (const char* name : {"time", "t", "Time"}) {
+    Recording rec;
+    const std::string text = std::string(name) + ",acc\n0,1\n0.00002048,2\n0.00004096,3\n";
+    const Status s = ReadText(text, {}, &rec);
+    ASSERT_TRUE(s.ok()) << name << ": " << s.ToString();
+    EXPECT_NEAR(rec.sample_rate_hz, 48828.125, 1e-6) << name;
+    EXPECT_EQ(rec.samples_g, (std::vector<double>{1, 2, 3})) << name;
+  }
+}
+
 TEST(CsvReader, TimeColumnRateWinsOverOptionsRate) {
   ReadOptions options;
   options.sample_rate_hz = 48000;
@@ -108,7 +119,7 @@ TEST(CsvReader, MalformedFilesNameTheLineAndProblem) {
       {"time_s,acceleration_g\n0,1\n0.1,1\n0.3,1\n0.4,1\n", Code::kCorruption,
        "not uniformly spaced"},
       {"time_s,acceleration_g\n0.2,1\n0.1,1\n0,1\n", Code::kCorruption, "does not increase"},
-      {"time_s\n0\n1\n", Code::kCorruption, "only a time_s column"},
+      {"time_s\n0\n1\n", Code::kCorruption, "only a time column"},
   };
   for (const Malformed& c : cases) {
     SCOPED_TRACE(c.text);

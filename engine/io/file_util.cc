@@ -6,7 +6,9 @@
 #include <atomic>
 #include <cctype>
 #include <cerrno>
+#include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <cstring>
 #include <filesystem>
 #include <system_error>
@@ -64,6 +66,26 @@ Status CommitTempFile(const std::string& temp_path, const std::string& final_pat
 std::string AsciiLower(std::string s) {
   for (char& c : s) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
   return s;
+}
+
+bool FindShaftSpeedTag(std::string_view text, double* rpm) {
+  constexpr std::string_view kKey = "shaft_speed_rpm";
+  const size_t at = text.find(kKey);
+  if (at == std::string_view::npos) return false;
+  std::string rest(text.substr(at + kKey.size()));
+  size_t i = 0;
+  while (i < rest.size() && (rest[i] == ' ' || rest[i] == ':' || rest[i] == '=')) ++i;
+  char* end = nullptr;
+  const double v = std::strtod(rest.c_str() + i, &end);
+  if (end == rest.c_str() + i || !std::isfinite(v) || v <= 0) return false;
+  *rpm = v;
+  return true;
+}
+
+std::string ShaftSpeedTag(double rpm) {
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "shaft_speed_rpm: %.17g", rpm);
+  return buf;
 }
 
 }  // namespace bdx

@@ -4,6 +4,7 @@
 
 #include <cstdint>
 #include <string>
+#include <string_view>
 
 #include "engine/core/status.h"
 
@@ -23,6 +24,13 @@ Status CommitTempFile(const std::string& temp_path, const std::string& final_pat
 
 // Lower-cased copy (ASCII).
 std::string AsciiLower(std::string s);
+
+// The shaft-speed tag our writers put into CSV comments and WAV comments, so that a simulated
+// record diagnoses with no --rpm: "shaft_speed_rpm: 1797" (or "=1797"), anywhere in `text`.
+// True and *rpm (finite, > 0) when present.
+bool FindShaftSpeedTag(std::string_view text, double* rpm);
+// The tag for `rpm` (> 0), as the writers write it.
+std::string ShaftSpeedTag(double rpm);
 
 }  // namespace bdx
 

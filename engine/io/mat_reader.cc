@@ -222,6 +222,44 @@ struct VarInfo {
   std::string number;  // the <nnn> of CWRU names, "" otherwise
 };
 
+// "a, b, c" of the variables present, for messages.
+std::string NameList(const std::vector<std::string>& names) {
+  std::string out;
+  for (const std::string& n : names) out += (out.empty() ? "" : ", ") + n;
+  return out;
+}
+
+// A variable the user named must exist and not be a struct path.
+Status CheckNamed(const std::string& path, const std::string& flag, const std::string& name,
+                  const std::vector<std::string>& names) {
+  if (name.find('.') != std::string::npos) {
+    return Status::InvalidArgument(
+        "--" + flag + " " + name + ": struct fields are not read; save the field as a variable " +
+        "of its own (e.g. in MATLAB: gs = " + name + "; save(file, 'gs', '-append'))");
+  }
+  for (const std::string& n : names) {
+    if (n == name) return Status::Ok();
+  }
+  return Status::NotFound("'" + path + "' has no variable " + name + " (--" + flag +
+                          "); variables present: " + NameList(names));
+}
+
+// The one value of a scalar variable `name`, which must be finite and > 0 (a rate) or >= 0.
+Status ReadScalar(const std::string& path, mat_t* mat, const std::string& name, bool positive,
+                  double* value);
+
+Status ReadScalar(const std::string& path, mat_t* mat, const std::string& name, bool positive,
+                  double* value) {
+  std::vector<double> v;
+  BDX_RETURN_IF_ERROR(ReadVector(path, mat, name, 1, &v));
+  if (v.size() != 1 || !std::isfinite(v[0]) || v[0] < 0 || (positive && v[0] == 0)) {
+    return Status::InvalidArgument("'" + path + "': variable " + name + " must hold one " +
+                                   (positive ? "positive" : "non-negative") + " number");
+  }
+  *value = v[0];
+  return Status::Ok();
+}
+
 }  // namespace
 
 Status ReadMatFile(const std::string& path, const ReadOptions& options, Recording* out) {
@@ -242,18 +280,22 @@ Status ReadMatFile(const std::string& path, const ReadOptions& options, Recordin
                               MatioDetail());
   }
 
-  // One pass over the variable headers (no data): find the channel and the rpm variables.
+  // One pass over the variable headers (no data): the channel, the rpm and every numeric vector.
   std::string channel = options.channel;
   for (char& c : channel) c = static_cast<char>(std::toupper(static_cast<unsigned char>(c)));
   const std::string suffix = "_" + channel + "_time";
   std::vector<std::string> all_names;
   std::vector<VarInfo> candidates;
   std::vector<VarInfo> rpm_vars;
+  std::vector<std::string> vectors;  // numeric, real, more than one element
   for (;;) {
     VarPtr info(Mat_VarReadNextInfo(mat.get()));
     if (!info) break;
     const std::string name = info->name ? info->name : "";
     all_names.push_back(name);
+    if (CheckNumericVector(path, *info, options.max_samples).ok() && ElementCount(*info) > 1) {
+      vectors.push_back(name);
+    }
     std::string number;
     if (ParseCwruName(name, suffix, &number)) {
       candidates.push_back({name, number});
@@ -264,11 +306,17 @@ Status ReadMatFile(const std::string& path, const ReadOptions& options, Recordin
   if (all_names.empty()) {
     return Status::Corruption("'" + path + "': no readable variables" + MatioDetail());
   }
+  if (!options.variable.empty()) {
+    BDX_RETURN_IF_ERROR(CheckNamed(path, "variable", options.variable, all_names));
+    candidates = {{options.variable, ""}};
+  } else if (candidates.empty() && vectors.size() == 1) {
+    candidates = {{vectors.front(), ""}};  // not CWRU's naming, but only one signal
+  }
   if (candidates.empty()) {
-    std::string present;
-    for (const std::string& n : all_names) present += (present.empty() ? "" : ", ") + n;
     return Status::NotFound("'" + path + "' has no variable X<nnn>" + suffix + " (channel " +
-                            options.channel + "); variables present: " + present);
+                            options.channel + ") and " + std::to_string(vectors.size()) +
+                            " numeric vectors; select the signal with --variable NAME " +
+                            "(variables present: " + NameList(all_names) + ")");
   }
   // Files with several recordings of the channel: the one whose number matches the rpm.
   const VarInfo* chosen = &candidates.front();
@@ -296,7 +344,16 @@ Status ReadMatFile(const std::string& path, const ReadOptions& options, Recordin
     }
     rec.shaft_speed_rpm = rpm_values[0];
   }
-  rec.sample_rate_hz = options.sample_rate_hz;  // .mat files carry no rate
+  if (!options.rpm_variable.empty()) {
+    BDX_RETURN_IF_ERROR(CheckNamed(path, "rpm-variable", options.rpm_variable, all_names));
+    BDX_RETURN_IF_ERROR(
+        ReadScalar(path, mat.get(), options.rpm_variable, false, &rec.shaft_speed_rpm));
+  }
+  rec.sample_rate_hz = options.sample_rate_hz;  // CWRU files carry no rate
+  if (!options.fs_variable.empty()) {
+    BDX_RETURN_IF_ERROR(CheckNamed(path, "fs-variable", options.fs_variable, all_names));
+    BDX_RETURN_IF_ERROR(ReadScalar(path, mat.get(), options.fs_variable, true, &rec.sample_rate_hz));
+  }
   *out = std::move(rec);
   return Status::Ok();
 }

@@ -158,6 +158,72 @@ TEST(MatReader, ReadsV73HdfFiles) {
   EXPECT_EQ(rec.shaft_speed_rpm, 1772);
 }
 
+// A recorder that is not CWRU's: signal, rate and speed in variables of its own names.
+std::string OtherLayoutFile(const testing::TempDir& dir, bool two_signals) {
+  const std::string path = dir.File("other.mat");
+  mat_t* mat = Create(path);
+  AddDoubles(mat, "gs", Ramp(6, 0.5));
+  if (two_signals) AddDoubles(mat, "gs_fan", Ramp(6, 0.25));
+  AddDoubles(mat, "sr", {48828});
+  AddDoubles(mat, "load", {1});
+  AddDoubles(mat, "rate", {1500});
+  Mat_Close(mat);
+  return path;
+}
+
+TEST(MatReader, NamedVariablesGiveSignalRateAndSpeed) {
+  testing::TempDir dir;
+  const std::string path = OtherLayoutFile(dir, true);
+  ReadOptions options;
+  options.variable = "gs";
+  options.fs_variable = "sr";
+  options.rpm_variable = "rate";
+  Recording rec;
+  const Status s = ReadMatFile(path, options, &rec);
+  ASSERT_TRUE(s.ok()) << s.ToString();
+  EXPECT_EQ(rec.variable, "gs");
+  EXPECT_EQ(rec.samples_g, Ramp(6, 0.5));
+  EXPECT_EQ(rec.sample_rate_hz, 48828);
+  EXPECT_EQ(rec.shaft_speed_rpm, 1500);
+}
+
+TEST(MatReader, TheOnlyNumericVectorIsTheSignalWithoutCwruNames) {
+  testing::TempDir dir;
+  Recording rec;
+  const Status s = ReadMatFile(OtherLayoutFile(dir, false), {}, &rec);
+  ASSERT_TRUE(s.ok()) << s.ToString();
+  EXPECT_EQ(rec.variable, "gs");  // sr, load and rate are scalars
+}
+
+TEST(MatReader, SeveralSignalsWithoutASelectionSayHowToChoose) {
+  testing::TempDir dir;
+  Recording rec;
+  const Status s = ReadMatFile(OtherLayoutFile(dir, true), {}, &rec);
+  EXPECT_EQ(s.code(), Code::kNotFound);
+  EXPECT_NE(s.message().find("--variable NAME"), std::string::npos) << s.message();
+  EXPECT_NE(s.message().find("gs, gs_fan, sr, load, rate"), std::string::npos) << s.message();
+}
+
+TEST(MatReader, BadVariableSelectionsNameTheFlag) {
+  testing::TempDir dir;
+  const std::string path = OtherLayoutFile(dir, true);
+  Recording rec;
+  ReadOptions o;
+  o.variable = "nope";
+  Status s = ReadMatFile(path, o, &rec);
+  EXPECT_EQ(s.code(), Code::kNotFound);
+  EXPECT_NE(s.message().find("--variable"), std::string::npos) << s.message();
+  o.variable = "bearing.gs";  // struct fields: refused with what to do instead
+  s = ReadMatFile(path, o, &rec);
+  EXPECT_EQ(s.code(), Code::kInvalidArgument);
+  EXPECT_NE(s.message().find("struct fields"), std::string::npos) << s.message();
+  o.variable = "gs";
+  o.fs_variable = "gs";  // a vector, not a scalar
+  s = ReadMatFile(path, o, &rec);
+  EXPECT_NE(s.code(), Code::kOk);
+  EXPECT_NE(s.message().find("gs"), std::string::npos) << s.message();
+}
+
 TEST(MatReader, MissingChannelIsNotFoundAndListsVariables) {
   testing::TempDir dir;
   const std::string path = dir.File("a.mat");

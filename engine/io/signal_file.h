@@ -28,6 +28,13 @@ struct ReadOptions {
   std::string channel = "DE";
   // Used when the file carries no rate (CWRU .mat, CSV without a time column); 0 = unknown.
   double sample_rate_hz = 0;
+  // .mat only: the variable holding the signal, by its exact name (empty: the CWRU naming,
+  // else the file's only numeric vector); the scalar variables holding the sample rate, Hz,
+  // and the shaft speed, rpm (empty: none, or CWRU's X<nnn>RPM). Struct fields ("bearing.gs")
+  // are refused with a message saying to save the field as a variable of its own.
+  std::string variable;
+  std::string fs_variable;
+  std::string rpm_variable;
   // Refuse files with more samples than this (protects memory against garbage headers).
   size_t max_samples = 50'000'000;
 
@@ -40,17 +47,20 @@ struct ReadOptions {
 // bad files.
 Status ReadSignalFile(const std::string& path, const ReadOptions& options, Recording* out);
 
-// MATLAB v5 (CWRU; v7.3 is handed to matio unchecked): the variable X<nnn>_<channel>_time, matched
-// by suffix (file 174 holds X173_*). With several such variables, the one whose <nnn> matches an
-// X<nnn>RPM variable, else the first; `variable` names it. Rpm from X<nnn>RPM when present. The
-// rate is options.sample_rate_hz (0 when not given): .mat files carry none.
+// MATLAB v5 (CWRU; v7.3 is handed to matio unchecked). The signal: options.variable when given;
+// else the variable X<nnn>_<channel>_time, matched by suffix (file 174 holds X173_*; with several,
+// the one whose <nnn> matches an X<nnn>RPM variable, else the first); else the file's only
+// numeric vector. Otherwise NotFound listing the variables and how to select one. Rpm from
+// options.rpm_variable, else X<nnn>RPM when present. The rate from options.fs_variable, else
+// options.sample_rate_hz (0 when not given): CWRU files carry none.
 Status ReadMatFile(const std::string& path, const ReadOptions& options, Recording* out);
 
 // CSV (also tab- or semicolon-separated): one numeric column, or a header naming the columns.
 // Column choice: the one named `channel` (case-insensitive), else a 0-based index when
 // `channel` is a number; for the default channel "DE" only, falling back to
 // `acceleration_g`, then the last column other than `time_s`. A `time_s` column (uniform
-// spacing checked) gives the rate, overriding options.sample_rate_hz; without one the rate is
+// spacing checked; also named `time` or `t`, in seconds) gives the rate, overriding
+// options.sample_rate_hz; without one the rate is
 // options.sample_rate_hz. '#' starts a comment. Every field must be a finite number.
 Status ReadCsvFile(const std::string& path, const ReadOptions& options, Recording* out);
 

@@ -20,9 +20,14 @@ void AppendDouble(double v, std::string* out) {
   out->append(buf, ec == std::errc() ? end : buf);
 }
 
-Status WriteCsv(const std::string& temp, const std::vector<double>& x, double rate_hz) {
+Status WriteCsv(const std::string& temp, const std::vector<double>& x, double rate_hz,
+                double shaft_speed_rpm) {
   std::FILE* f = std::fopen(temp.c_str(), "wb");
   if (f == nullptr) return Status::IoError("'" + temp + "': cannot create");
+  // The interface contract fixes the CSV layout (a header, then time_s,acceleration_g rows,
+  // nothing else), so a CSV carries no speed; the reader still takes a "# shaft_speed_rpm: R"
+  // comment from files written elsewhere.
+  (void)shaft_speed_rpm;
   std::string chunk = "time_s,acceleration_g\n";
   bool ok = true;
   for (size_t i = 0; i < x.size() && ok; ++i) {
@@ -43,7 +48,8 @@ Status WriteCsv(const std::string& temp, const std::vector<double>& x, double ra
   return Status::Ok();
 }
 
-Status WriteWav(const std::string& temp, const std::vector<double>& x, double rate_hz) {
+Status WriteWav(const std::string& temp, const std::vector<double>& x, double rate_hz,
+                double shaft_speed_rpm) {
   SF_INFO info{};
   info.samplerate = static_cast<int>(rate_hz);
   info.channels = 1;
@@ -54,6 +60,7 @@ Status WriteWav(const std::string& temp, const std::vector<double>& x, double ra
   }
   // No PEAK chunk: it carries a timestamp, and the same samples must give the same bytes.
   sf_command(f, SFC_SET_ADD_PEAK_CHUNK, nullptr, SF_FALSE);
+  if (shaft_speed_rpm > 0) sf_set_string(f, SF_STR_COMMENT, ShaftSpeedTag(shaft_speed_rpm).c_str());
   const sf_count_t n = static_cast<sf_count_t>(x.size());
   const bool ok = sf_writef_double(f, x.data(), n) == n;
   const std::string why = ok ? "" : sf_strerror(f);
@@ -68,7 +75,7 @@ Status WriteWav(const std::string& temp, const std::vector<double>& x, double ra
 }  // namespace
 
 Status WriteSignalFile(const std::string& path, const std::vector<double>& accel_g,
-                       double sample_rate_hz) {
+                       double sample_rate_hz, double shaft_speed_rpm) {
   if (!std::isfinite(sample_rate_hz) || sample_rate_hz <= 0) {
     return Status::InvalidArgument("sample_rate_hz = " + std::to_string(sample_rate_hz) +
                                    " must be finite and > 0");
@@ -82,7 +89,7 @@ Status WriteSignalFile(const std::string& path, const std::vector<double>& accel
   const std::string ext = AsciiLower(std::filesystem::path(path).extension().string());
   const std::string temp = TempPathFor(path);
   if (ext == ".csv") {
-    BDX_RETURN_IF_ERROR(WriteCsv(temp, accel_g, sample_rate_hz));
+    BDX_RETURN_IF_ERROR(WriteCsv(temp, accel_g, sample_rate_hz, shaft_speed_rpm));
   } else if (ext == ".wav") {
     if (sample_rate_hz != std::round(sample_rate_hz) ||
         sample_rate_hz > std::numeric_limits<int>::max()) {
@@ -93,7 +100,7 @@ Status WriteSignalFile(const std::string& path, const std::vector<double>& accel
       return Status::InvalidArgument("accel_g has " + std::to_string(accel_g.size()) +
                                      " samples, more than a WAV file (4 GiB) can hold");
     }
-    BDX_RETURN_IF_ERROR(WriteWav(temp, accel_g, sample_rate_hz));
+    BDX_RETURN_IF_ERROR(WriteWav(temp, accel_g, sample_rate_hz, shaft_speed_rpm));
   } else {
     return Status::InvalidArgument("'" + path + "': unknown extension '" + ext +
                                    "' (expected .csv or .wav)");

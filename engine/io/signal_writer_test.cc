@@ -75,6 +75,31 @@ TEST(SignalWriter, WavRoundTripsAsFloat32WithRate) {
   EXPECT_LE(bytes, 100 + 4 * x.size());
 }
 
+TEST(SignalWriter, WavCarriesTheShaftSpeedAndReadsItBack) {
+  testing::TempDir dir;
+  const std::vector<double> x = {0.5, -0.25, 0.125, 1.0};
+  const std::string path = dir.File("a.wav");
+  ASSERT_TRUE(WriteSignalFile(path, x, 12000, 1772.5).ok());
+  Recording rec;
+  ASSERT_TRUE(ReadSignalFile(path, {}, &rec).ok());
+  EXPECT_EQ(rec.shaft_speed_rpm, 1772.5);
+  EXPECT_EQ(rec.sample_rate_hz, 12000);
+  EXPECT_EQ(rec.samples_g, x);
+  // Without a speed the file carries none.
+  ASSERT_TRUE(WriteSignalFile(path, x, 12000).ok());
+  ASSERT_TRUE(ReadSignalFile(path, {}, &rec).ok());
+  EXPECT_EQ(rec.shaft_speed_rpm, 0);
+}
+
+TEST(CsvReader, ShaftSpeedCommentGivesTheSpeed) {
+  testing::TempDir dir;
+  const std::string path = dir.Write("a.csv", "# shaft_speed_rpm: 1500\ntime,acc\n0,1\n0.5,2\n");
+  Recording rec;
+  ASSERT_TRUE(ReadSignalFile(path, {}, &rec).ok());
+  EXPECT_EQ(rec.shaft_speed_rpm, 1500);
+  EXPECT_EQ(rec.sample_rate_hz, 2);
+}
+
 TEST(SignalWriter, RefusesBadInputAndLeavesNoFiles) {
   testing::TempDir dir;
   const std::vector<double> x = {1, 2, 3};

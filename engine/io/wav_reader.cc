@@ -137,6 +137,11 @@ Status ReadWavFile(const std::string& path, const ReadOptions& options, Recordin
   }
   rec.sample_rate_hz = info.samplerate;
   rec.variable = "channel " + std::to_string(channel);
+  // WriteSignalFile puts the shaft speed into the file's comment.
+  if (const char* comment = sf_get_string(file.get(), SF_STR_COMMENT); comment != nullptr) {
+    double rpm = 0;
+    if (FindShaftSpeedTag(comment, &rpm)) rec.shaft_speed_rpm = rpm;
+  }
   *out = std::move(rec);
   return Status::Ok();
 }
