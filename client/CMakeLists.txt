@@ -2,7 +2,7 @@
 # tests. `diagctl simulate` and `diagctl calibrate` run bdxtool's commands (offline/).
 add_library(bdx_client
   rpc_client.cc windowing.cc evaluation.cc synthetic_window.cc
-  recording_diagnosis.cc health_command.cc diagnose_command.cc db_command.cc
+  recording_diagnosis.cc answer_text.cc health_command.cc diagnose_command.cc db_command.cc
   evaluate_command.cc bench_command.cc jobs_command.cc fidelity.cc fidelity_command.cc)
 target_link_libraries(bdx_client PUBLIC bdx_cli bdx_proto bdx_proto_convert bdx_core bdx_io
                                         bdx_store bdx_dsp gRPC::grpc++)
@@ -11,5 +11,5 @@ add_executable(diagctl diagctl_main.cc)
 target_link_libraries(diagctl PRIVATE bdx_client bdx_offline)
 
 bdx_add_test(client_test
-  SOURCES windowing_test.cc evaluation_test.cc fidelity_test.cc
+  SOURCES windowing_test.cc evaluation_test.cc fidelity_test.cc answer_text_test.cc
   LIBS bdx_client LABELS unit)

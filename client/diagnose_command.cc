@@ -7,6 +7,7 @@
 
 #include "cli/command_line.h"
 #include "cli/json_writer.h"
+#include "client/answer_text.h"
 #include "client/commands.h"
 #include "client/recording_diagnosis.h"
 #include "client/windowing.h"
@@ -184,9 +185,20 @@ int RunDiagnose(const ClientOptions& options, const Args& args, std::ostream& ou
                        .Add("db_version", r.database_version())
                        .Add("rpm", rec.shaft_speed_rpm)
                        .Add("fs_hz", rec.sample_rate_hz)
-                       .Add("bpfo", r.envelope().bpfo())
-                       .Add("bpfi", r.envelope().bpfi())
-                       .Add("bsf2", r.envelope().bsf2())
+                       .Add("matched_rpm", r.matched_shaft_speed_rpm())
+                       .Add("low_confidence", LowConfidence(r))
+                       .Add("reason", ReasonText(r))
+                       .Add("bpfo_hz", r.envelope().bpfo_hz())
+                       .Add("bpfi_hz", r.envelope().bpfi_hz())
+                       .Add("bsf_hz", r.envelope().bsf_hz())
+                       .Add("ftf_hz", r.envelope().ftf_hz())
+                       .Add("shaft_hz", r.envelope().shaft_hz())
+                       .Add("bpfo_ratio", r.envelope().bpfo())
+                       .Add("bpfi_ratio", r.envelope().bpfi())
+                       .Add("bpfi_sideband_ratio", r.envelope().bpfi_sidebands())
+                       .Add("bsf2_ratio", r.envelope().bsf2())
+                       .Add("ftf_ratio", r.envelope().ftf())
+                       .Add("shaft_ratio", r.envelope().shaft())
                        .Add("processing_ms", r.processing_ms())
                        .str()
                 << "\n";
@@ -218,6 +230,10 @@ int RunDiagnose(const ClientOptions& options, const Args& args, std::ostream& ou
                             r.evidence_disagrees() ? " (indices and envelope disagree)" : "");
             }
             out << line;
+            out << "    " << (LowConfidence(r) ? "LOW CONFIDENCE (another location is nearly as "
+                                                 "close; confirm before acting). "
+                                               : "")
+                << ReasonText(r) << "\n    evidence: " << EvidenceText(r) << "\n";
           }
         });
     std::string majority = "";
@@ -269,6 +285,10 @@ int RunDiagnose(const ClientOptions& options, const Args& args, std::ostream& ou
         out << buf;
       }
       if (failed) out << " (" << failed << " failed)";
+      if (votes.size() > 1) {
+        out << "; votes:";
+        for (const auto& [loc, n] : votes) out << " " << loc << " " << n;
+      }
       out << "\n";
     }
   }

@@ -1,0 +1,70 @@
+#include "client/answer_text.h"
+
+#include <algorithm>
+#include <cstdio>
+
+namespace bdx {
+
+namespace pb = bearingdx::v1;
+
+std::string EvidenceText(const pb::DiagnoseResponse& r) {
+  const pb::EnvelopeEvidence& e = r.envelope();
+  char buf[400];
+  std::snprintf(buf, sizeof buf,
+                "BPFO %.1f Hz %.1fx, BPFI %.1f Hz %.1fx (sidebands %.1fx), 2xBSF %.1f Hz %.1fx, "
+                "FTF %.1f Hz %.1fx, shaft %.1f Hz %.1fx; residual kurtosis %.2f; matched %.0f rpm",
+                e.bpfo_hz(), e.bpfo(), e.bpfi_hz(), e.bpfi(), e.bpfi_sidebands(), 2 * e.bsf_hz(),
+                e.bsf2(), e.ftf_hz(), e.ftf(), e.shaft_hz(), e.shaft(), r.kurtosis_residual(),
+                r.matched_shaft_speed_rpm());
+  return buf;
+}
+
+namespace {
+
+// The strongest of the three defect lines, by name and ratio.
+void StrongestLine(const pb::EnvelopeEvidence& e, const char** name, double* ratio) {
+  *name = "BPFO";
+  *ratio = e.bpfo();
+  if (e.bpfi() > *ratio) *name = "BPFI", *ratio = e.bpfi();
+  if (e.bsf2() > *ratio) *name = "2xBSF", *ratio = e.bsf2();
+}
+
+}  // namespace
+
+std::string ReasonText(const pb::DiagnoseResponse& r) {
+  const char* line = nullptr;
+  double ratio = 0;
+  StrongestLine(r.envelope(), &line, &ratio);
+  char buf[300];
+  switch (r.decision_basis()) {
+    case pb::DECISION_BASIS_NO_DEFECT_EVIDENCE:
+      std::snprintf(buf, sizeof buf,
+                    "no defect evidence: the residual is not impulsive (kurtosis %.2f) and no "
+                    "fault line stands out (strongest %s %.1fx)",
+                    r.kurtosis_residual(), line, ratio);
+      break;
+    case pb::DECISION_BASIS_ENVELOPE_LINE:
+      std::snprintf(buf, sizeof buf,
+                    "the %s line (%.1fx its background) decides the location; the nearest "
+                    "simulated signature pointed elsewhere",
+                    line, ratio);
+      break;
+    case pb::DECISION_BASIS_IMPULSES_WITHOUT_RACE_LINE:
+      std::snprintf(buf, sizeof buf,
+                    "impulsive (residual kurtosis %.2f) with no race line: taken as a ball defect",
+                    r.kurtosis_residual());
+      break;
+    default:
+      std::snprintf(buf, sizeof buf,
+                    "nearest simulated signature (distance %.2f); strongest line %s %.1fx",
+                    r.distance(), line, ratio);
+      break;
+  }
+  return buf;
+}
+
+bool LowConfidence(const pb::DiagnoseResponse& r) {
+  return r.location() != pb::LOCATION_NONE && r.confidence() < kLowConfidence;
+}
+
+}  // namespace bdx

@@ -1,0 +1,30 @@
+// How diagctl tells a person what one window's answer rests on: the fault frequencies (Hz) with
+// each line's strength over its background, the residual kurtosis, the matched speed, and a
+// one-line reason for the decision; and the flag for an answer not to act on alone.
+#ifndef BEARINGDX_CLIENT_ANSWER_TEXT_H_
+#define BEARINGDX_CLIENT_ANSWER_TEXT_H_
+
+#include <string>
+
+#include "bearingdx/v1/diagnosis.pb.h"
+
+namespace bdx {
+
+// Below this confidence an answer is flagged "low confidence": another location is nearly as
+// close (confidence = 1 − d_best / d_other_location, engine/match/matcher.h step 5).
+inline constexpr double kLowConfidence = 0.3;
+
+// "BPFO 107.4 Hz 9.7x, BPFI 162.2 Hz 48.0x (sidebands 21.3x), 2xBSF 141.2 Hz 4.8x, FTF 11.9 Hz
+// 1.2x; residual kurtosis 6.35; matched 1797 rpm" — each ratio is the line's peak over the
+// median of its local background (about 1–3 means no line).
+std::string EvidenceText(const bearingdx::v1::DiagnoseResponse& r);
+
+// Why the location was answered, in one sentence, from decision_basis and the evidence.
+std::string ReasonText(const bearingdx::v1::DiagnoseResponse& r);
+
+// True for a fault answer with confidence below kLowConfidence.
+bool LowConfidence(const bearingdx::v1::DiagnoseResponse& r);
+
+}  // namespace bdx
+
+#endif  // BEARINGDX_CLIENT_ANSWER_TEXT_H_

@@ -1,0 +1,56 @@
+#include "client/answer_text.h"
+
+#include <gtest/gtest.h>
+
+namespace bdx {
+namespace {
+
+namespace pb = bearingdx::v1;
+
+pb::DiagnoseResponse InnerRaceAnswer() {
+  pb::DiagnoseResponse r;
+  r.set_location(pb::LOCATION_INNER_RACE);
+  r.set_confidence(0.4);
+  r.set_kurtosis_residual(6.35);
+  r.set_matched_shaft_speed_rpm(1797);
+  r.set_decision_basis(pb::DECISION_BASIS_ENVELOPE_LINE);
+  pb::EnvelopeEvidence* e = r.mutable_envelope();
+  e->set_bpfo_hz(107.36);
+  e->set_bpfo(9.7);
+  e->set_bpfi_hz(162.19);
+  e->set_bpfi(48.0);
+  e->set_bsf_hz(70.58);
+  e->set_bsf2(4.8);
+  return r;
+}
+
+TEST(AnswerText, EvidenceGivesEachFrequencyInHzWithItsLineStrength) {
+  const std::string t = EvidenceText(InnerRaceAnswer());
+  EXPECT_NE(t.find("BPFI 162.2 Hz 48.0x"), std::string::npos) << t;
+  EXPECT_NE(t.find("2xBSF 141.2 Hz 4.8x"), std::string::npos) << t;
+  EXPECT_NE(t.find("residual kurtosis 6.35"), std::string::npos) << t;
+  EXPECT_NE(t.find("matched 1797 rpm"), std::string::npos) << t;
+}
+
+TEST(AnswerText, ReasonNamesWhatDecided) {
+  pb::DiagnoseResponse r = InnerRaceAnswer();
+  EXPECT_NE(ReasonText(r).find("BPFI line (48.0x"), std::string::npos) << ReasonText(r);
+  r.set_decision_basis(pb::DECISION_BASIS_NO_DEFECT_EVIDENCE);
+  r.set_kurtosis_residual(3.19);
+  EXPECT_NE(ReasonText(r).find("not impulsive (kurtosis 3.19)"), std::string::npos)
+      << ReasonText(r);
+  r.set_decision_basis(pb::DECISION_BASIS_IMPULSES_WITHOUT_RACE_LINE);
+  EXPECT_NE(ReasonText(r).find("ball defect"), std::string::npos) << ReasonText(r);
+}
+
+TEST(AnswerText, LowConfidenceFlagsOnlyWeakFaultAnswers) {
+  pb::DiagnoseResponse r = InnerRaceAnswer();
+  EXPECT_FALSE(LowConfidence(r));
+  r.set_confidence(0.02);
+  EXPECT_TRUE(LowConfidence(r));
+  r.set_location(pb::LOCATION_NONE);
+  EXPECT_FALSE(LowConfidence(r));  // "none" makes no claim to act on
+}
+
+}  // namespace
+}  // namespace bdx
