@@ -230,9 +230,10 @@ int RunDiagnose(const ClientOptions& options, const Args& args, std::ostream& ou
                             r.evidence_disagrees() ? " (indices and envelope disagree)" : "");
             }
             out << line;
-            out << "    " << (LowConfidence(r) ? "LOW CONFIDENCE (another location is nearly as "
-                                                 "close; confirm before acting). "
-                                               : "")
+            out << "    "
+                << (LowConfidence(r) ? "LOW CONFIDENCE (another location is nearly as "
+                                       "close; confirm before acting). "
+                                     : "")
                 << ReasonText(r) << "\n    evidence: " << EvidenceText(r) << "\n";
           }
         });

@@ -352,7 +352,8 @@ Status ReadMatFile(const std::string& path, const ReadOptions& options, Recordin
   rec.sample_rate_hz = options.sample_rate_hz;  // CWRU files carry no rate
   if (!options.fs_variable.empty()) {
     BDX_RETURN_IF_ERROR(CheckNamed(path, "fs-variable", options.fs_variable, all_names));
-    BDX_RETURN_IF_ERROR(ReadScalar(path, mat.get(), options.fs_variable, true, &rec.sample_rate_hz));
+    BDX_RETURN_IF_ERROR(
+        ReadScalar(path, mat.get(), options.fs_variable, true, &rec.sample_rate_hz));
   }
   *out = std::move(rec);
   return Status::Ok();

@@ -20,14 +20,12 @@ void AppendDouble(double v, std::string* out) {
   out->append(buf, ec == std::errc() ? end : buf);
 }
 
-Status WriteCsv(const std::string& temp, const std::vector<double>& x, double rate_hz,
-                double shaft_speed_rpm) {
+Status WriteCsv(const std::string& temp, const std::vector<double>& x, double rate_hz) {
   std::FILE* f = std::fopen(temp.c_str(), "wb");
   if (f == nullptr) return Status::IoError("'" + temp + "': cannot create");
   // The interface contract fixes the CSV layout (a header, then time_s,acceleration_g rows,
   // nothing else), so a CSV carries no speed; the reader still takes a "# shaft_speed_rpm: R"
   // comment from files written elsewhere.
-  (void)shaft_speed_rpm;
   std::string chunk = "time_s,acceleration_g\n";
   bool ok = true;
   for (size_t i = 0; i < x.size() && ok; ++i) {
@@ -89,7 +87,7 @@ Status WriteSignalFile(const std::string& path, const std::vector<double>& accel
   const std::string ext = AsciiLower(std::filesystem::path(path).extension().string());
   const std::string temp = TempPathFor(path);
   if (ext == ".csv") {
-    BDX_RETURN_IF_ERROR(WriteCsv(temp, accel_g, sample_rate_hz, shaft_speed_rpm));
+    BDX_RETURN_IF_ERROR(WriteCsv(temp, accel_g, sample_rate_hz));
   } else if (ext == ".wav") {
     if (sample_rate_hz != std::round(sample_rate_hz) ||
         sample_rate_hz > std::numeric_limits<int>::max()) {

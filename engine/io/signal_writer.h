@@ -17,8 +17,8 @@ namespace bdx {
 // Writes to a temporary sibling and renames it into place, so a crash never leaves a
 // half-written file at `path`. With shaft_speed_rpm > 0 a WAV carries the speed in its comment
 // string ("shaft_speed_rpm: R") and the reader takes it from there, so that diagnosing the file
-// needs no --rpm; a CSV keeps the contract's layout and carries none. InvalidArgument for an empty or
-// non-finite signal, a rate that is not finite and > 0, or an unknown extension; IoError when
+// needs no --rpm; a CSV keeps the contract's layout and carries none. InvalidArgument for an empty
+// or non-finite signal, a rate that is not finite and > 0, or an unknown extension; IoError when
 // the file system refuses.
 Status WriteSignalFile(const std::string& path, const std::vector<double>& accel_g,
                        double sample_rate_hz, double shaft_speed_rpm = 0);

@@ -50,7 +50,8 @@ TEST(Diagnoser, SpeedOutsideTheBuildAndItsMarginIsRefusedNamingTheRange) {
   DiagnoseQuery q;
   Diagnosis out;
   // Inside the margin on both sides: answered.
-  for (double rpm : {1730 * (1 - kSpeedMarginFraction) + 1, 1797 * (1 + kSpeedMarginFraction) - 1}) {
+  for (double rpm :
+       {1730 * (1 - kSpeedMarginFraction) + 1, 1797 * (1 + kSpeedMarginFraction) - 1}) {
     q.shaft_speed_rpm = rpm;
     EXPECT_TRUE(d.Decide(RowFeatures(1797), q, &out).ok()) << rpm;
   }

@@ -18,7 +18,7 @@ namespace bdx {
 
 // Appends one row to a condition.
 inline void AddRow(ConditionRows* c, Location loc, double width_mm, const RangeTable& table,
-            const FeatureVector& f) {
+                   const FeatureVector& f) {
   c->features.insert(c->features.end(), f.begin(), f.end());
   c->location.push_back(loc);
   c->width_mm.push_back(width_mm);
@@ -57,7 +57,7 @@ inline ConditionRows MakeCondition(int64_t id, double rpm, double load_n, const 
 }
 
 inline std::shared_ptr<const Build> MakeBuild(std::vector<ConditionRows> conds,
-                                       RangeTable table = RangeTable::PaperDefault()) {
+                                              RangeTable table = RangeTable::PaperDefault()) {
   BuildInfo info;
   info.version = "synthetic";
   info.state = BuildState::kComplete;
