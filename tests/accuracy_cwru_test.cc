@@ -16,7 +16,6 @@
 // BEARINGDX_ACCURACY_DB=PATH evaluates another database file instead (experiments); the guard
 // is then reported but not asserted.
 #include <gtest/gtest.h>
-#include <unistd.h>
 
 #include <algorithm>
 #include <array>
@@ -34,7 +33,6 @@
 #include "engine/io/manifest.h"
 #include "engine/match/diagnoser.h"
 #include "engine/store/build.h"
-#include "engine/store/database.h"
 #include "tests/cwru_data.h"
 #include "tests/cwru_features.h"
 
@@ -199,25 +197,14 @@ class AccuracyCwru : public ::testing::Test {
     const fs::path source =
         custom_db_ ? fs::path(env) : fs::path(BDX_SOURCE_DIR) / "deploy" / "default.db";
     ASSERT_TRUE(fs::exists(source)) << source << " is missing";
-    // A private copy: opening must not touch the shipped file.
-    copy_ = fs::path(::testing::TempDir()) / ("bdx_accuracy_" + std::to_string(::getpid()) + ".db");
-    fs::copy_file(source, copy_, fs::copy_options::overwrite_existing);
-    DatabaseOptions o;
-    o.create_if_missing = false;
-    const Status s = Database::Open(copy_.string(), o, &db_);
-    ASSERT_TRUE(s.ok()) << s.ToString();
     std::shared_ptr<const Build> build;
-    const Status bs = Build::LoadActive(db_.get(), "6205-2RS", &build);
+    const Status bs = testing::LoadBuildFromCopy(source.string(), &build);
     ASSERT_TRUE(bs.ok()) << bs.ToString();
     std::printf("database %s: build %s, %zu rows, %zu conditions\n", source.c_str(),
                 build->version().c_str(), build->row_count(), build->conditions().size());
     diagnoser_ = std::make_unique<Diagnoser>(std::make_shared<const Matcher>(build));
   }
-  void TearDown() override {
-    diagnoser_.reset();
-    db_.reset();
-    if (!copy_.empty()) fs::remove(copy_);
-  }
+  void TearDown() override { diagnoser_.reset(); }
 
   void Check(MatchMode mode, const Guard& guard) {
     const Evaluation all = Evaluate(*diagnoser_, *files_, mode, -1);
@@ -278,8 +265,6 @@ class AccuracyCwru : public ::testing::Test {
 
   static std::vector<FileFeatures>* files_;
   bool custom_db_ = false;
-  fs::path copy_;
-  std::unique_ptr<Database> db_;
   std::unique_ptr<Diagnoser> diagnoser_;
 };
 

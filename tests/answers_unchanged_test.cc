@@ -9,7 +9,6 @@
 //   BEARINGDX_WRITE_ANSWERS=1 ctest --test-dir build -R AnswersUnchanged
 // rewrites the file (review the diff; the first line names the build it was recorded with).
 #include <gtest/gtest.h>
-#include <unistd.h>
 
 #include <cmath>
 #include <cstdio>
@@ -28,7 +27,6 @@
 #include "engine/match/diagnoser.h"
 #include "engine/match/matcher.h"
 #include "engine/store/build.h"
-#include "engine/store/database.h"
 #include "tests/cwru_data.h"
 #include "tests/cwru_features.h"  // kCwruWindowS
 
@@ -117,17 +115,10 @@ TEST(AnswersUnchanged, ShippedDatabaseGivesTheRecordedAnswerOnEveryWindow) {
   std::vector<ManifestEntry> manifest;
   ASSERT_TRUE(ReadManifest(testing::CwruFile("MANIFEST.tsv"), &manifest).ok());
 
-  // A private copy: opening must not touch the shipped file.
-  const fs::path copy =
-      fs::path(::testing::TempDir()) / ("bdx_answers_" + std::to_string(::getpid()) + ".db");
-  fs::copy_file(fs::path(BDX_SOURCE_DIR) / "deploy" / "default.db", copy,
-                fs::copy_options::overwrite_existing);
-  DatabaseOptions o;
-  o.create_if_missing = false;
-  std::unique_ptr<Database> db;
-  ASSERT_TRUE(Database::Open(copy.string(), o, &db).ok());
   std::shared_ptr<const Build> build;
-  ASSERT_TRUE(Build::LoadActive(db.get(), "6205-2RS", &build).ok());
+  const Status loaded = testing::LoadBuildFromCopy(
+      (fs::path(BDX_SOURCE_DIR) / "deploy" / "default.db").string(), &build);
+  ASSERT_TRUE(loaded.ok()) << loaded.ToString();
   const Diagnoser diagnoser(std::make_shared<const Matcher>(build));
   FeatureExtractor workspace;
 
@@ -174,8 +165,6 @@ TEST(AnswersUnchanged, ShippedDatabaseGivesTheRecordedAnswerOnEveryWindow) {
       }
     }
   }
-  db.reset();
-  fs::remove(copy);
   ASSERT_FALSE(got.empty());
 
   if (const char* w = std::getenv("BEARINGDX_WRITE_ANSWERS"); w && std::string(w) == "1") {

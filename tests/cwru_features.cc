@@ -1,12 +1,16 @@
 #include "tests/cwru_features.h"
 
 #include <gtest/gtest.h>
+#include <unistd.h>
 
+#include <atomic>
+#include <filesystem>
 #include <utility>
 
 #include "client/windowing.h"
 #include "engine/core/bearing.h"
 #include "engine/io/signal_file.h"
+#include "engine/store/database.h"
 #include "tests/cwru_data.h"
 
 namespace bdx::testing {
@@ -41,6 +45,27 @@ std::vector<FileFeatures> ExtractAll(const std::vector<ManifestEntry>& manifest)
     out.push_back(std::move(ff));
   }
   return out;
+}
+
+Status LoadBuildFromCopy(const std::string& source, std::shared_ptr<const Build>* build) {
+  namespace fs = std::filesystem;
+  static std::atomic<int> counter{0};
+  const fs::path copy =
+      fs::path(::testing::TempDir()) /
+      ("bdx_shipped_" + std::to_string(::getpid()) + "_" + std::to_string(counter++) + ".db");
+  std::error_code ec;
+  fs::copy_file(source, copy, fs::copy_options::overwrite_existing, ec);
+  if (ec) return Status::IoError("copying " + source + ": " + ec.message());
+  Status s;
+  {
+    DatabaseOptions o;
+    o.create_if_missing = false;
+    std::unique_ptr<Database> db;
+    s = Database::Open(copy.string(), o, &db);
+    if (s.ok()) s = Build::LoadActive(db.get(), "6205-2RS", build);
+  }  // closed before the copy (and its -wal, -shm) goes
+  for (const char* suffix : {"", "-wal", "-shm"}) fs::remove(copy.string() + suffix, ec);
+  return s;
 }
 
 }  // namespace bdx::testing

@@ -4,10 +4,13 @@
 #define BEARINGDX_TESTS_CWRU_FEATURES_H_
 
 #include <cstdint>
+#include <memory>
+#include <string>
 #include <vector>
 
 #include "engine/dsp/features.h"
 #include "engine/io/manifest.h"
+#include "engine/store/build.h"
 
 namespace bdx::testing {
 
@@ -29,6 +32,10 @@ struct FileFeatures {
 // Reads every file of `manifest` (from CwruDir()) and extracts the features of each window
 // for the 6205-2RS. A file or window that fails is reported with ADD_FAILURE and counted.
 std::vector<FileFeatures> ExtractAll(const std::vector<ManifestEntry>& manifest);
+
+// The active 6205-2RS build of the database file `source`, loaded from a private copy that is
+// removed again (opening migrates and switches to WAL, which must never touch the shipped file).
+Status LoadBuildFromCopy(const std::string& source, std::shared_ptr<const Build>* build);
 
 }  // namespace bdx::testing
 

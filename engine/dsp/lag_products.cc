@@ -100,6 +100,33 @@ void FirFilter(const double* x, size_t m, const double* c, int L, double* y) {
   }
 }
 
+namespace {
+
+// out[i … i+3] += one block's dot products of y with x delayed by i … i+3: the four lags share
+// the loads of y, and each keeps two 8-lane accumulators and Dot's final reduction. Always
+// inlined, so that each multiversioned caller compiles it for its own instruction set.
+__attribute__((always_inline)) inline void AddFourLags(const double* yb, const double* xb,
+                                                       size_t bl, int i, double* out) {
+  V8 acc[4][2] = {};
+  size_t t = 0;
+  for (; t + 16 <= bl; t += 16) {
+    const V8 y0 = Load(yb + t), y1 = Load(yb + t + 8);
+    for (int k = 0; k < 4; ++k) {
+      acc[k][0] += y0 * Load(xb + t - i - k);
+      acc[k][1] += y1 * Load(xb + t + 8 - i - k);
+    }
+  }
+  for (int k = 0; k < 4; ++k) {
+    size_t tk = t;
+    for (; tk + 8 <= bl; tk += 8) acc[k][0] += Load(yb + tk) * Load(xb + tk - i - k);
+    double s = Sum(acc[k][0] + acc[k][1]);
+    for (; tk < bl; ++tk) s += yb[tk] * xb[static_cast<ptrdiff_t>(tk) - i - k];
+    out[i + k] += s;
+  }
+}
+
+}  // namespace
+
 BDX_MULTIVERSION
 void LagCorrelation(const double* y, const double* x, size_t m, int L, double* out) {
   // Four lags per pass over a block share the loads of y; each lag keeps the two 8-lane
@@ -111,24 +138,7 @@ void LagCorrelation(const double* y, const double* x, size_t m, int L, double* o
     const double* yb = y + t0;
     const double* xb = x + t0;
     int i = 0;
-    for (; i + 4 <= L; i += 4) {
-      V8 acc[4][2] = {};
-      size_t t = 0;
-      for (; t + 16 <= bl; t += 16) {
-        const V8 y0 = Load(yb + t), y1 = Load(yb + t + 8);
-        for (int k = 0; k < 4; ++k) {
-          acc[k][0] += y0 * Load(xb + t - i - k);
-          acc[k][1] += y1 * Load(xb + t + 8 - i - k);
-        }
-      }
-      for (int k = 0; k < 4; ++k) {
-        size_t tk = t;
-        for (; tk + 8 <= bl; tk += 8) acc[k][0] += Load(yb + tk) * Load(xb + tk - i - k);
-        double s = Sum(acc[k][0] + acc[k][1]);
-        for (; tk < bl; ++tk) s += yb[tk] * xb[static_cast<ptrdiff_t>(tk) - i - k];
-        out[i + k] += s;
-      }
-    }
+    for (; i + 4 <= L; i += 4) AddFourLags(yb, xb, bl, i, out);
     for (; i < L; ++i) out[i] += Dot(yb, xb - i, bl);
   }
 }
@@ -163,22 +173,7 @@ void LagCorrelationAndSquares(const double* y, const double* x, size_t m, int L,
     const double* xb = x + t0;
     int i = 0;
     for (int g = 0; i + 4 <= L; i += 4, ++g) {
-      V8 acc[4][2] = {};
-      size_t t = 0;
-      for (; t + 16 <= bl; t += 16) {
-        const V8 y0 = Load(yb + t), y1 = Load(yb + t + 8);
-        for (int k = 0; k < 4; ++k) {
-          acc[k][0] += y0 * Load(xb + t - i - k);
-          acc[k][1] += y1 * Load(xb + t + 8 - i - k);
-        }
-      }
-      for (int k = 0; k < 4; ++k) {
-        size_t tk = t;
-        for (; tk + 8 <= bl; tk += 8) acc[k][0] += Load(yb + tk) * Load(xb + tk - i - k);
-        double s = Sum(acc[k][0] + acc[k][1]);
-        for (; tk < bl; ++tk) s += yb[tk] * xb[static_cast<ptrdiff_t>(tk) - i - k];
-        out[i + k] += s;
-      }
+      AddFourLags(yb, xb, bl, i, out);
       for (const size_t end = t0 + bl * (g + 1) / groups; next < end; ++next)
         s2 = AddSquare(y[next], w_float + next, s2);
     }

@@ -59,7 +59,12 @@ Status Diagnoser::Diagnose(const double* samples_g, size_t n, const DiagnoseQuer
 Status Diagnoser::Decide(const Features& features, const DiagnoseQuery& query,
                          Diagnosis* out) const {
   BDX_RETURN_IF_ERROR(CheckSpeedCovered(query.shaft_speed_rpm));
-  if (&out->features != &features) out->features = features;
+  out->features = features;
+  return DecideCovered(query, out);
+}
+
+Status Diagnoser::DecideCovered(const DiagnoseQuery& query, Diagnosis* out) const {
+  const Features& features = out->features;
   MatchQuery q;
   q.shaft_speed_rpm = query.shaft_speed_rpm;
   q.mode = query.mode;

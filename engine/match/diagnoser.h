@@ -71,6 +71,8 @@ class Diagnoser {
 
   // OK, or FailedPrecondition for a speed outside the build's range and its margin.
   Status CheckSpeedCovered(double shaft_speed_rpm) const;
+  // The decision on out->features, for a speed CheckSpeedCovered has passed.
+  Status DecideCovered(const DiagnoseQuery& query, Diagnosis* out) const;
 
   std::shared_ptr<const Matcher> matcher_;
   double min_rpm_ = 0, max_rpm_ = 0;  // over the build's conditions with rows

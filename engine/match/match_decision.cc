@@ -74,7 +74,8 @@ void Matcher::ArbitrateByEnvelope(const EnvelopeEvidence& envelope, MatchSearch*
   }
 }
 
-void Matcher::PreferBallWithoutRaceLine(const MatchSearch& s, MatchResult* r) const {
+void Matcher::PreferBallWithoutRaceLine(MatchSearch* search, MatchResult* r) const {
+  const MatchSearch& s = *search;
   // A race defect struck by every ball gives a regular train at BPFO or BPFI; a ball defect
   // meets the races only while it faces them, with a wandering spin axis and a cage-rate
   // passage through the load zone, so its train is irregular and 2×BSF is often smeared.
@@ -85,13 +86,11 @@ void Matcher::PreferBallWithoutRaceLine(const MatchSearch& s, MatchResult* r) co
     r->basis = DecisionBasis::kImpulsesWithoutRaceLine;
     r->condition_index = s.best_loc_condition[ball];
     r->row_index = s.best_loc_row[ball];
+    search->best_sq = s.best_loc_sq[ball];
   }
 }
 
 Status Matcher::AnswerWithSize(MatchSearch* s, MatchResult* r) const {
-  if (r->basis == DecisionBasis::kImpulsesWithoutRaceLine) {
-    s->best_sq = s->best_loc_sq[LocationSlot(Location::kBall)];
-  }
   const ConditionRows& win = build_->conditions()[r->condition_index];
   r->location = win.location[r->row_index];
   r->width_mm = r->width_low_mm = r->width_high_mm = win.width_mm[r->row_index];

@@ -138,7 +138,7 @@ Status Matcher::Match(const Indices& indices, const EnvelopeEvidence& envelope,
     return Status::Ok();
   }
   if (query.mode == MatchMode::kIndicesAndEnvelope) ArbitrateByEnvelope(envelope, &search, &r);
-  PreferBallWithoutRaceLine(search, &r);
+  PreferBallWithoutRaceLine(&search, &r);
   BDX_RETURN_IF_ERROR(AnswerWithSize(&search, &r));
   SetConfidence(envelope, query, &r);
   *out = std::move(r);

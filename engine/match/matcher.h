@@ -206,10 +206,9 @@ class Matcher {
   Status AnswerNoDefect(const MatchQuery& query, const internal::MatchSearch& search,
                         MatchResult* r) const;  // step 0
   void ArbitrateByEnvelope(const EnvelopeEvidence& envelope, internal::MatchSearch* search,
-                           MatchResult* r) const;  // step 4
-  void PreferBallWithoutRaceLine(const internal::MatchSearch& search,
-                                 MatchResult* r) const;                        // step 4b
-  Status AnswerWithSize(internal::MatchSearch* search, MatchResult* r) const;  // step 4c
+                           MatchResult* r) const;                                       // step 4
+  void PreferBallWithoutRaceLine(internal::MatchSearch* search, MatchResult* r) const;  // step 4b
+  Status AnswerWithSize(internal::MatchSearch* search, MatchResult* r) const;           // step 4c
   void SetConfidence(const EnvelopeEvidence& envelope, const MatchQuery& query,
                      MatchResult* r) const;  // step 5
 

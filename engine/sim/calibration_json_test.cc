@@ -22,8 +22,7 @@ TEST(CalibrationJson, PitContactEllipseIsABooleanModelOption) {
 TEST(CalibrationJson, UnknownSimulatorKeyIsRefusedNamingIt) {
   SimulatorOptions o;
   bool found = false;
-  const Status s =
-      SimulatorOptionsFromCalibration(R"({"simulator":{"ring_color":2}})", &o, &found);
+  const Status s = SimulatorOptionsFromCalibration(R"({"simulator":{"ring_color":2}})", &o, &found);
   EXPECT_EQ(s.code(), Status::Code::kInvalidArgument);
   EXPECT_NE(s.message().find("ring_color"), std::string::npos) << s.ToString();
 }
