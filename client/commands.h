@@ -5,9 +5,13 @@
 
 #include <ostream>
 #include <string>
+#include <string_view>
 #include <vector>
 
+#include "bearingdx/v1/bearing.pb.h"
 #include "client/rpc_client.h"
+#include "engine/core/bearing.h"
+#include "engine/core/status.h"
 
 namespace bdx {
 
@@ -25,6 +29,15 @@ int RunDbRegenerate(const ClientOptions& options, const Args& args, std::ostream
 // Local (no server): reads the database file directly.
 int RunFidelity(const Args& args, std::ostream& out, std::ostream& err);
 int RunJobs(const ClientOptions& options, const Args& args, std::ostream& out, std::ostream& err);
+int RunBearing(const ClientOptions& options, const Args& args, std::ostream& out,
+               std::ostream& err);
+
+// A bearing's geometry for a local command: the built-in catalog, else the server's bearings
+// table (GetBearing). NotFound saying where it looked.
+Status FetchBearing(const ClientOptions& options, std::string_view designation,
+                    BearingGeometry* out);
+// "9 balls of 7.940 mm on a 39.040 mm pitch, contact angle 0.0 deg".
+std::string BearingGeometryLine(const bearingdx::v1::Bearing& b);
 
 }  // namespace bdx
 

@@ -114,8 +114,14 @@ int main(int argc, char** argv) {
   if (command == "fidelity") return bdx::RunFidelity(args, std::cout, std::cerr);
   if (command == "bench") return bdx::RunBench(options, args, std::cout, std::cerr);
   if (command == "jobs") return bdx::RunJobs(options, args, std::cout, std::cerr);
+  if (command == "bearing") return bdx::RunBearing(options, args, std::cout, std::cerr);
   if (command == "calibrate") return bdx::RunCalibrateCommand(args, std::cout, std::cerr);
-  if (command == "simulate") return bdx::RunSimulateCommand(args, std::cout, std::cerr);
+  if (command == "simulate") {
+    return bdx::RunSimulateCommand(args, std::cout, std::cerr,
+                                   [&options](std::string_view name, bdx::BearingGeometry* g) {
+                                     return bdx::FetchBearing(options, name, g);
+                                   });
+  }
   std::cerr << "diagctl: unknown command '" << command << "'\n" << kUsage;
   return bdx::kExitUsage;
 }

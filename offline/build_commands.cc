@@ -121,6 +121,10 @@ int BuildShard(const std::vector<std::string>& args, const char* env_index, std:
   if (Status s = GeneratorOptionsForSpec(spec, gen, &gen); !s.ok()) {
     return usage_error(s.message());
   }
+  if (Status s = ApplyDefaultBackground(&spec, geometry, gen.simulate, nullptr); !s.ok()) {
+    err << "bdxtool build-shard: " << s.ToString() << "\n";
+    return 1;
+  }
   std::atomic<bool> interrupt{false};
   InterruptOnSignals(&interrupt);
   gen.interrupt = &interrupt;

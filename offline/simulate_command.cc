@@ -115,7 +115,8 @@ std::string LowerExtension(const std::string& path) {
 
 }  // namespace
 
-int RunSimulateCommand(const std::vector<std::string>& args, std::ostream& out, std::ostream& err) {
+int RunSimulateCommand(const std::vector<std::string>& args, std::ostream& out, std::ostream& err,
+                       const BearingResolver& resolve) {
   auto usage = [&err](const std::string& msg) {
     err << "diagctl simulate: " << msg << "\n(see diagctl simulate --help)\n";
     return kExitUsage;
@@ -128,7 +129,7 @@ int RunSimulateCommand(const std::vector<std::string>& args, std::ostream& out, 
     if (!flags.Has(required)) return usage(std::string("--") + required + " is required");
   }
   SimulationRequest req;
-  if (Status s = FindBearing(flags.Get("bearing"), &req.bearing); !s.ok())
+  if (Status s = resolve(flags.Get("bearing"), &req.bearing); !s.ok())
     return usage(s.message());
   double seed = 1;
   Status s = flags.GetDouble("rpm", 0, 1, 60000, &req.shaft_speed_rpm);

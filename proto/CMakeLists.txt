@@ -53,7 +53,8 @@ set(BDX_PYTHON_STUBS_DIR "${CMAKE_BINARY_DIR}/python" CACHE INTERNAL "Python stu
 bdx_generate_proto(bdx_proto_srcs
   ROOT "${CMAKE_CURRENT_SOURCE_DIR}" OUT "${BDX_PROTO_OUT}"
   PYTHON_OUT "${BDX_PYTHON_STUBS_DIR}" PY_TARGET bdx_proto_python
-  PROTOS bearingdx/v1/diagnosis.proto bearingdx/v1/database_admin.proto)
+  PROTOS bearingdx/v1/bearing.proto bearingdx/v1/diagnosis.proto
+         bearingdx/v1/database_admin.proto)
 # The health protocol's C++ client stubs (the server side is gRPC's own). No Python here: a
 # generated grpc/ folder would shadow the grpcio package; tests/service.cmake makes its own.
 bdx_generate_proto(bdx_health_srcs
@@ -66,5 +67,5 @@ target_compile_options(bdx_proto PRIVATE -w)
 target_include_directories(bdx_proto PUBLIC "${BDX_PROTO_OUT}")
 target_link_libraries(bdx_proto PUBLIC protobuf::libprotobuf gRPC::grpc++)
 # Conversions between engine value types and their messages, shared by diagd and diagctl.
-add_library(bdx_proto_convert location_convert.cc)
+add_library(bdx_proto_convert location_convert.cc bearing_convert.cc)
 target_link_libraries(bdx_proto_convert PUBLIC bdx_proto bdx_core)

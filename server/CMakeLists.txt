@@ -1,7 +1,8 @@
 # diagd: the gRPC server. bdx_server holds everything but main() so tests can embed it.
 add_library(bdx_server options.cc validation.cc database_registry.cc extractor_pool.cc
                        auth.cc grpc_status.cc log_safe.cc diagnose_stream.cc
-                       metrics.cc diagnose_response.cc diagnosis_service.cc database_admin_service.cc server.cc
+                       metrics.cc diagnose_response.cc diagnosis_service.cc diagnosis_bearings.cc
+                       database_admin_service.cc server.cc
                        regeneration_request.cc job_manager.cc)
 target_compile_definitions(bdx_server PRIVATE BDX_VERSION="${PROJECT_VERSION}")
 target_link_libraries(bdx_server

@@ -2,7 +2,8 @@
 
 #include <chrono>
 
-#include "server/diagnosis_service.h"  // FillBuildStatus, DiagnosisService::LogRpc
+#include "proto/bearing_convert.h"
+#include "server/diagnosis_service.h"  // FillBuildStatus, FillBearing, DiagnosisService::LogRpc
 #include "server/grpc_status.h"
 
 namespace bdx {
@@ -125,6 +126,20 @@ grpc::Status DatabaseAdminService::DeleteDatabase(grpc::ServerContext* context,
     response->set_bytes_reclaimed(bytes);
   }
   return Finish(context, "DeleteDatabase", status, "");
+}
+
+grpc::Status DatabaseAdminService::AddBearing(grpc::ServerContext* context,
+                                              const pb::AddBearingRequest* request,
+                                              pb::Bearing* response) {
+  if (grpc::Status auth = Authorize(context); !auth.ok())
+    return Finish(context, "AddBearing", auth, "");
+  BearingRecord record;
+  Status s =
+      BearingFromProto(request->bearing(), &record.geometry, &record.ring_dimensions_estimated);
+  if (s.ok()) s = db_->AddBearing(record);
+  if (s.ok()) s = db_->GetBearing(record.geometry.designation, &record);  // as stored
+  if (s.ok()) FillBearing(record, "", response);
+  return Finish(context, "AddBearing", ToGrpcStatus(s), "");
 }
 
 grpc::Status DatabaseAdminService::CancelJob(grpc::ServerContext* context,

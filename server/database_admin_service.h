@@ -18,11 +18,16 @@ namespace bdx {
 // Regeneration jobs (server/job_manager.h). Every call checks access first (server/auth.h).
 class DatabaseAdminService final : public bearingdx::v1::DatabaseAdmin::Service {
  public:
-  // `admin_token` is required when `access` is kToken. `jobs` and `metrics` are not owned;
-  // `jobs` is null on a read-only replica, whose every call is FAILED_PRECONDITION.
-  DatabaseAdminService(JobManager* jobs, ServerMetrics* metrics, AdminAccess access,
+  // `admin_token` is required when `access` is kToken. `jobs`, `db` and `metrics` are not
+  // owned; `jobs` and `db` are null on a read-only replica, whose every call is
+  // FAILED_PRECONDITION.
+  DatabaseAdminService(JobManager* jobs, Database* db, ServerMetrics* metrics, AdminAccess access,
                        std::string admin_token)
-      : jobs_(jobs), metrics_(metrics), access_(access), admin_tokens_{std::move(admin_token)} {}
+      : jobs_(jobs),
+        db_(db),
+        metrics_(metrics),
+        access_(access),
+        admin_tokens_{std::move(admin_token)} {}
   grpc::Status StartRegeneration(grpc::ServerContext* context,
                                  const bearingdx::v1::StartRegenerationRequest* request,
                                  bearingdx::v1::Job* response) override;
@@ -42,6 +47,9 @@ class DatabaseAdminService final : public bearingdx::v1::DatabaseAdmin::Service 
   grpc::Status DeleteDatabase(grpc::ServerContext* context,
                               const bearingdx::v1::DeleteDatabaseRequest* request,
                               bearingdx::v1::DeleteDatabaseResponse* response) override;
+  grpc::Status AddBearing(grpc::ServerContext* context,
+                          const bearingdx::v1::AddBearingRequest* request,
+                          bearingdx::v1::Bearing* response) override;
 
  private:
   // The access check every call starts with (OK, or the refusal to return).
@@ -50,6 +58,7 @@ class DatabaseAdminService final : public bearingdx::v1::DatabaseAdmin::Service 
   grpc::Status Finish(grpc::ServerContext* context, const char* method, const grpc::Status& status,
                       const std::string& job_id);
   JobManager* jobs_;
+  Database* db_;
   ServerMetrics* metrics_;
   AdminAccess access_;
   std::vector<std::string> admin_tokens_;  // one entry: the admin token

@@ -119,13 +119,36 @@ Status DatabaseRegistry::ReloadActive() {
   return first_error;
 }
 
+Status DatabaseRegistry::ResolveBearing(const std::string& designation,
+                                        std::string* canonical) const {
+  const std::string wanted = designation.empty() ? kDefaultBearing : designation;
+  {
+    std::lock_guard<std::mutex> lock(mu_);
+    auto it = active_.find(Lower(wanted));
+    if (it != active_.end()) {
+      *canonical = it->second->build().bearing().designation;
+      return Status::Ok();
+    }
+  }
+  BearingRecord stored;
+  Status s = db_->GetBearing(wanted, &stored);
+  if (s.code() == Status::Code::kNotFound) {
+    return Status::NotFound("window.bearing '" + wanted + "' is unknown: " + s.message());
+  }
+  BDX_RETURN_IF_ERROR(s);
+  *canonical = stored.geometry.designation;
+  return Status::Ok();
+}
+
 Status DatabaseRegistry::Active(const std::string& designation,
                                 std::shared_ptr<const Matcher>* out) const {
   std::lock_guard<std::mutex> lock(mu_);
   auto it = active_.find(Lower(designation));
   if (it == active_.end()) {
-    return Status::FailedPrecondition("no active database build is loaded for bearing " +
-                                      designation);
+    return Status::FailedPrecondition(
+        "bearing " + designation +
+        " has no active database build; build one with: diagctl db regenerate --bearing " +
+        designation + " --widths START:STOP:STEP --rpm R --wait");
   }
   *out = it->second;
   return Status::Ok();

@@ -35,6 +35,10 @@ class DatabaseRegistry {
   // when the file has no active build.
   Status ReloadActive();
 
+  // A window's bearing designation ("" means 6205-2RS) in its stored spelling: from the loaded
+  // active builds without touching SQLite, else from the file's bearings table. NotFound
+  // naming window.bearing and the known designations when the table lacks it.
+  Status ResolveBearing(const std::string& designation, std::string* canonical) const;
   // The active build for a bearing designation (already resolved, e.g. "6205-2RS").
   // FailedPrecondition when that bearing has no loaded active build.
   Status Active(const std::string& designation, std::shared_ptr<const Matcher>* out) const;

@@ -12,6 +12,7 @@
 #include "engine/match/diagnoser.h"
 #include "engine/match/matcher.h"
 #include "engine/store/build.h"
+#include "proto/bearing_convert.h"
 #include "server/diagnose_response.h"
 #include "server/log_safe.h"
 
@@ -29,16 +30,6 @@ std::string Lower(std::string s) {
 bool DeadlinePassed(const grpc::ServerContextBase* context) {
   return context->deadline() <= std::chrono::system_clock::now();
 }
-
-// RAII in-flight gauge.
-class InFlight {
- public:
-  explicit InFlight(ServerMetrics* m) : m_(m) { m_->InFlightAdd(1); }
-  ~InFlight() { m_->InFlightAdd(-1); }
-
- private:
-  ServerMetrics* m_;
-};
 
 }  // namespace
 
@@ -95,9 +86,9 @@ grpc::Status DiagnosisService::DiagnoseOne(grpc::ServerContextBase* context,
   view.num_samples = static_cast<size_t>(w.samples_size());
   view.sample_rate_hz = w.sample_rate_hz();
   view.shaft_speed_rpm = w.shaft_speed_rpm();
-  view.bearing = w.bearing();
-  BearingGeometry bearing;
-  if (Status s = ValidateWindow(view, options_.limits, &bearing); !s.ok()) return ToGrpcStatus(s);
+  if (Status s = ValidateWindow(view, options_.limits); !s.ok()) return ToGrpcStatus(s);
+  std::string bearing;  // the stored spelling of window.bearing
+  if (Status s = registry_->ResolveBearing(w.bearing(), &bearing); !s.ok()) return ToGrpcStatus(s);
   if (request.match_mode() != pb::MATCH_MODE_UNSPECIFIED &&
       request.match_mode() != pb::MATCH_MODE_INDICES &&
       request.match_mode() != pb::MATCH_MODE_INDICES_AND_ENVELOPE) {
@@ -111,13 +102,13 @@ grpc::Status DiagnosisService::DiagnoseOne(grpc::ServerContextBase* context,
     if (Status s = registry_->ByVersion(request.database_version(), &matcher); !s.ok()) {
       return ToGrpcStatus(s);
     }
-    if (Lower(matcher->build().bearing().designation) != Lower(bearing.designation)) {
+    if (Lower(matcher->build().bearing().designation) != Lower(bearing)) {
       return grpc::Status(grpc::StatusCode::INVALID_ARGUMENT,
                           "database_version '" + request.database_version() + "' is for bearing " +
                               matcher->build().bearing().designation + ", but window.bearing is " +
-                              bearing.designation);
+                              bearing);
     }
-  } else if (Status s = registry_->Active(bearing.designation, &matcher); !s.ok()) {
+  } else if (Status s = registry_->Active(bearing, &matcher); !s.ok()) {
     return ToGrpcStatus(s);
   }
   response->set_database_version(matcher->build().version());
@@ -197,6 +188,8 @@ void FillBuildStatus(const BuildInfo& info, pb::DatabaseStatus* out) {
   out->set_spec_json(info.spec_json);
   out->set_calibration_json(info.calibration_json);
   out->set_rows_checksum(info.rows_checksum);
+  BearingToProto(info.bearing, out->mutable_bearing_geometry());
+  BearingToProto(info.bearing, out->mutable_bearing_geometry());
   google::protobuf::Timestamp ts;
   if (google::protobuf::util::TimeUtil::FromString(info.created_utc, &ts)) {
     *out->mutable_created() = ts;

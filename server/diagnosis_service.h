@@ -60,6 +60,13 @@ class DiagnosisService final : public bearingdx::v1::Diagnosis::WithCallbackMeth
   grpc::Status GetDatabaseStatus(grpc::ServerContext* context,
                                  const bearingdx::v1::GetDatabaseStatusRequest* request,
                                  bearingdx::v1::DatabaseStatus* response) override;
+  // The bearings table (server/diagnosis_bearings.cc).
+  grpc::Status ListBearings(grpc::ServerContext* context,
+                            const bearingdx::v1::ListBearingsRequest* request,
+                            bearingdx::v1::ListBearingsResponse* response) override;
+  grpc::Status GetBearing(grpc::ServerContext* context,
+                          const bearingdx::v1::GetBearingRequest* request,
+                          bearingdx::v1::Bearing* response) override;
 
   // Diagnoses one window (shared by Diagnose and DiagnoseStream); the caller has checked the
   // token. The response's database_version is the build used (empty when none was reached).
@@ -81,6 +88,8 @@ class DiagnosisService final : public bearingdx::v1::Diagnosis::WithCallbackMeth
 
  private:
   Status FillStatus(const BuildInfo& info, bearingdx::v1::DatabaseStatus* out);
+  // The version of the loaded active build of a bearing; empty when none is loaded.
+  std::string LoadedVersion(const std::string& designation) const;
 
   DatabaseRegistry* registry_;
   ExtractorPool* pool_;
@@ -91,6 +100,9 @@ class DiagnosisService final : public bearingdx::v1::Diagnosis::WithCallbackMeth
 
 // The fields of a DatabaseStatus that the stored build gives (no per-condition rows).
 void FillBuildStatus(const BuildInfo& info, bearingdx::v1::DatabaseStatus* out);
+// A stored bearing as the RPCs return it, with its active build's version ("" when none).
+void FillBearing(const BearingRecord& record, const std::string& active_version,
+                 bearingdx::v1::Bearing* out);
 
 }  // namespace bdx
 

@@ -5,6 +5,7 @@
 
 #include <cstdlib>
 
+#include "engine/build/calibrated_spec.h"
 #include "engine/sim/simulate.h"
 #include "server/log_safe.h"
 #include "server/regeneration_request.h"
@@ -192,6 +193,24 @@ Status JobManager::Start(const pb::StartRegenerationRequest& request, pb::Job* j
   FillRegenerationDefaults(&r);
   BuildSpec spec;
   BDX_RETURN_IF_ERROR(SpecFromRequest(r, &spec));
+  BearingRecord bearing;  // NotFound for a designation the bearings table does not hold
+  BDX_RETURN_IF_ERROR(db_->GetBearing(spec.bearing, &bearing));
+  spec.bearing = bearing.geometry.designation;  // the stored spelling
+  r.set_bearing(spec.bearing);
+  {
+    GeneratorOptions sim;
+    BDX_RETURN_IF_ERROR(GeneratorOptionsForSpec(spec, backends_, &sim));
+    double healthy_rms_g = 0;
+    BDX_RETURN_IF_ERROR(
+        ApplyDefaultBackground(&spec, bearing.geometry, sim.simulate, &healthy_rms_g));
+    if (healthy_rms_g > 0) {  // stored with the request, so a resumed job builds the same rows
+      r.set_noise_g_rms(spec.noise_g_rms);
+      spdlog::info("regeneration of {} without a calibration: white background {:.4g} g RMS "
+                   "({}x the simulated healthy {:.4g} g)",
+                   LogSafe(spec.bearing), spec.noise_g_rms, kUncalibratedBackgroundRatio,
+                   healthy_rms_g);
+    }
+  }
   std::lock_guard<std::mutex> lock(mu_);
   if (shut_down_) return Status::FailedPrecondition("diagd is shutting down");
   if (!spec.version.empty()) {

@@ -113,6 +113,18 @@ class ServerMetrics {
   std::vector<std::pair<prometheus::Family<prometheus::Gauge>*, prometheus::Gauge*>> job_gauges_;
 };
 
+// Counts one call in the in-flight gauge for its lifetime.
+class InFlight {
+ public:
+  explicit InFlight(ServerMetrics* m) : m_(m) { m_->InFlightAdd(1); }
+  ~InFlight() { m_->InFlightAdd(-1); }
+  InFlight(const InFlight&) = delete;
+  InFlight& operator=(const InFlight&) = delete;
+
+ private:
+  ServerMetrics* m_;
+};
+
 }  // namespace bdx
 
 #endif  // BEARINGDX_SERVER_METRICS_H_

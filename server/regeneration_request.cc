@@ -44,9 +44,8 @@ void FillRegenerationDefaults(pb::StartRegenerationRequest* r) {
 
 Status SpecFromRequest(const pb::StartRegenerationRequest& r, BuildSpec* spec) {
   BuildSpec s;
-  BearingGeometry geometry;
-  BDX_RETURN_IF_ERROR(FindBearing(r.bearing(), &geometry));
-  s.bearing = geometry.designation;
+  // Resolved against the database's bearings by the job manager (NotFound there).
+  s.bearing = r.bearing().empty() ? kDefaultBearing : r.bearing();
   s.locations.clear();
   for (int loc : r.locations()) {
     Location l;

@@ -54,10 +54,6 @@ TEST(RegenerationRequest, ErrorsNameTheField) {
   r.add_locations(pb::LOCATION_NONE);
   s = SpecFromRequest(r, &spec);
   EXPECT_NE(s.message().find("locations"), std::string::npos) << s.message();
-  r = Minimal();
-  FillRegenerationDefaults(&r);
-  r.set_bearing("nope");
-  EXPECT_EQ(SpecFromRequest(r, &spec).code(), Status::Code::kNotFound);
 }
 
 TEST(RegenerationRequest, CalibrationSimulatorParametersAreAppliedAndChecked) {

@@ -31,7 +31,7 @@ bool WindowLimits::IsValid(std::string* error) const {
   return true;
 }
 
-Status ValidateWindow(const WindowView& w, const WindowLimits& limits, BearingGeometry* bearing) {
+Status ValidateWindow(const WindowView& w, const WindowLimits& limits) {
   // Rate first: the duration checks need it.
   if (!std::isfinite(w.sample_rate_hz) || w.sample_rate_hz <= 0) {
     return Status::InvalidArgument("window.sample_rate_hz must be a positive number of Hz, got " +
@@ -76,10 +76,6 @@ Status ValidateWindow(const WindowView& w, const WindowLimits& limits, BearingGe
                                      (std::isnan(w.samples[i]) ? "NaN" : "infinite") +
                                      "; every sample must be finite");
     }
-  }
-  Status s = FindBearing(w.bearing, bearing);
-  if (!s.ok()) {
-    return Status::NotFound("window.bearing '" + w.bearing + "' is unknown: " + s.message());
   }
   return Status::Ok();
 }

@@ -6,7 +6,6 @@
 #include <cstddef>
 #include <string>
 
-#include "engine/core/bearing.h"
 #include "engine/core/limits.h"
 #include "engine/core/status.h"
 
@@ -29,13 +28,12 @@ struct WindowView {
   size_t num_samples = 0;
   double sample_rate_hz = 0;
   double shaft_speed_rpm = 0;
-  std::string bearing;  // empty: 6205-2RS
 };
 
-// OK and the bearing's geometry in `bearing`, or InvalidArgument (samples empty, too short,
-// too long, NaN/Inf at an index; rate or speed out of range) or NotFound (unknown bearing).
-// Field names are those of the proto, prefixed "window.".
-Status ValidateWindow(const WindowView& w, const WindowLimits& limits, BearingGeometry* bearing);
+// OK, or InvalidArgument (samples empty, too short, too long, NaN/Inf at an index; rate or
+// speed out of range). Field names are those of the proto, prefixed "window.". The bearing is
+// resolved against the database's table (DatabaseRegistry::ResolveBearing).
+Status ValidateWindow(const WindowView& w, const WindowLimits& limits);
 
 }  // namespace bdx
 

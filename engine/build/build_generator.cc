@@ -157,7 +157,9 @@ Status StartBuild(Database* db, const BuildSpec& spec, const GeneratorOptions& o
   std::string error;
   if (!spec.IsValid(&error)) return Status::InvalidArgument("build spec: " + error);
   NewBuild nb;
-  BDX_RETURN_IF_ERROR(FindBearing(spec.bearing, &nb.bearing));
+  BearingRecord bearing;  // the file's bearings table: built in or added by a user
+  BDX_RETURN_IF_ERROR(db->GetBearing(spec.bearing, &bearing));
+  nb.bearing = bearing.geometry;
   nb.simulator_version = options.simulator_version;
   std::ostringstream params;
   params << "{\"duration_s\":" << Num(spec.duration_s)

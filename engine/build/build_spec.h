@@ -10,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "engine/core/bearing.h"
 #include "engine/core/location.h"
 #include "engine/core/range_table.h"
 #include "engine/core/status.h"
@@ -30,7 +31,7 @@ struct WidthGrid {
 
 // What to build.
 struct BuildSpec {
-  std::string bearing = "6205-2RS";  // catalog designation (FindBearing)
+  std::string bearing = kDefaultBearing;  // designation in the database's bearings table
   // Defect locations simulated at every width (kInnerRace, kOuterRace, kBall).
   std::vector<Location> locations = {Location::kInnerRace, Location::kOuterRace, Location::kBall};
   WidthGrid widths;             // defect widths, mm

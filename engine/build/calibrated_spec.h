@@ -18,6 +18,17 @@ namespace bdx {
 // at another rate).
 Status ApplyCalibrationBackground(BuildSpec* spec);
 
+// A spec with no background at all (no noise level given, none from a calibration) would
+// build noiseless rows: deterministic healthy signatures whose envelope lines stand 10-30x
+// over their floor, so that no real window ever looks healthy or matches. It gets instead a
+// white background of kUncalibratedBackgroundRatio × the AC RMS of the bearing's simulated
+// healthy record (first speed, the spec's rate, 1 s) — a stand-in until the user calibrates
+// on a healthy recording of the machine (diagctl calibrate), which replaces it.
+// *healthy_rms_g (may be null) gets that RMS; a spec with a background is left as it is.
+inline constexpr double kUncalibratedBackgroundRatio = 10.0;
+Status ApplyDefaultBackground(BuildSpec* spec, const BearingGeometry& bearing,
+                              const SimulateFn& simulate, double* healthy_rms_g);
+
 // `base` with its simulate back end running the simulator with the parameters of
 // spec.calibration_json when it carries any (else `base` unchanged).
 Status GeneratorOptionsForSpec(const BuildSpec& spec, const GeneratorOptions& base,

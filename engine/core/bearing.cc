@@ -53,6 +53,13 @@ double BearingGeometry::Gamma() const {
   return ball_diameter_mm / pitch_diameter_mm * std::cos(contact_angle_rad);
 }
 
+void EstimateRingDimensions(BearingGeometry* g) {
+  const double section_mm = kEstimatedRadialSectionPerBall * g->ball_diameter_mm;
+  g->bore_mm = g->pitch_diameter_mm - section_mm;
+  g->outside_diameter_mm = g->pitch_diameter_mm + section_mm;
+  g->width_mm = kEstimatedWidthPerBall * g->ball_diameter_mm;
+}
+
 FaultFrequencies ComputeFaultFrequencies(const BearingGeometry& g, double shaft_speed_rpm) {
   const double fr = shaft_speed_rpm / 60.0;
   const double gam = g.Gamma();
@@ -66,7 +73,7 @@ FaultFrequencies ComputeFaultFrequencies(const BearingGeometry& g, double shaft_
 }
 
 Status FindBearing(std::string_view designation, BearingGeometry* out) {
-  const std::string want = designation.empty() ? std::string("6205-2RS") : Upper(designation);
+  const std::string want = designation.empty() ? std::string(kDefaultBearing) : Upper(designation);
   for (const BearingGeometry& g : Catalog()) {
     if (Upper(g.designation) == want) {
       *out = g;

@@ -11,6 +11,9 @@
 
 namespace bdx {
 
+// The bearing an empty designation means (the CWRU drive-end bearing).
+inline constexpr char kDefaultBearing[] = "6205-2RS";
+
 // Geometry of a deep-groove (or angular-contact) ball bearing.
 struct BearingGeometry {
   std::string designation;            // e.g. "6205-2RS"
@@ -34,6 +37,15 @@ struct BearingGeometry {
            width_mm == o.width_mm;
   }
 };
+
+// Ring dimensions for a user who knows only the ball set (Z, d, D, α): fills bore_mm,
+// outside_diameter_mm and width_mm from d and D by the proportions of the 62xx deep-groove
+// series — radial section (OD − bore)/2 = 1.70·d centred on the pitch circle, width 1.83·d
+// (SKF 6203 and 6205 are within 4 % of both). The simulator uses them for the outer ring's
+// FE section and mass (engine/sim), so a guessed value shifts its modes: say so to the user.
+void EstimateRingDimensions(BearingGeometry* g);
+inline constexpr double kEstimatedRadialSectionPerBall = 1.70;  // (OD − bore)/2 ÷ d
+inline constexpr double kEstimatedWidthPerBall = 1.83;          // width ÷ d
 
 // Characteristic frequencies, Hz, for a fixed outer ring and a rotating shaft.
 struct FaultFrequencies {

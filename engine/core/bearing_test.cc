@@ -50,5 +50,32 @@ TEST(Bearing, RejectsBallsThatDoNotFit) {
   EXPECT_NE(err.find("num_balls"), std::string::npos);
 }
 
+TEST(Bearing, EstimatedRingDimensionsAreWithinFourPercentOfTheCatalog) {
+  for (const std::string& name : CatalogDesignations()) {
+    BearingGeometry real;
+    ASSERT_TRUE(FindBearing(name, &real).ok());
+    BearingGeometry est = real;
+    EstimateRingDimensions(&est);
+    EXPECT_NEAR(est.bore_mm / real.bore_mm, 1.0, 0.04) << name;
+    EXPECT_NEAR(est.outside_diameter_mm / real.outside_diameter_mm, 1.0, 0.04) << name;
+    EXPECT_NEAR(est.width_mm / real.width_mm, 1.0, 0.04) << name;
+    std::string err;
+    EXPECT_TRUE(est.IsValid(&err)) << name << ": " << err;
+  }
+}
+
+TEST(Bearing, EstimatedRingsOfAnEightBallBearingAreValid) {
+  BearingGeometry g;  // 8 × 5.969 mm balls on a 31.623 mm pitch (not in the catalog)
+  g.designation = "eight-ball";
+  g.num_balls = 8;
+  g.ball_diameter_mm = 5.969;
+  g.pitch_diameter_mm = 31.623;
+  EstimateRingDimensions(&g);
+  std::string err;
+  EXPECT_TRUE(g.IsValid(&err)) << err;
+  EXPECT_NEAR(g.outside_diameter_mm - g.bore_mm, 2 * 1.70 * 5.969, 1e-9);
+  EXPECT_NEAR(0.5 * (g.outside_diameter_mm + g.bore_mm), 31.623, 1e-9);
+}
+
 }  // namespace
 }  // namespace bdx

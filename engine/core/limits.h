@@ -16,6 +16,8 @@ inline constexpr double kMaxShaftSpeedRpm = 30000;
 // Samples of one simulated record (duration × rate), e.g. 10 s at 200 kHz: bounds a
 // database row's memory (output and feature buffers, ≈ 50 bytes a sample) and its time.
 inline constexpr double kMaxSimulatedSamples = 2.0e6;
+// Additive background of a simulated record, g RMS (SimulationRequest::noise_g_rms).
+inline constexpr double kMaxNoiseGRms = 1000;
 
 }  // namespace bdx::limits
 

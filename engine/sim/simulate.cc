@@ -60,8 +60,8 @@ bool SimulationRequest::IsValid(std::string* error) const {
                 "duration_s * sample_rate_hz must be <= " + Num(limits::kMaxSimulatedSamples) +
                     " samples per record (got " + Num(duration_s * sample_rate_hz) +
                     "): shorten the record or lower the rate");
-  if (!(noise_g_rms >= 0 && noise_g_rms <= 1e3))
-    return Fail(error, "noise_g_rms must be in [0, 1000]");
+  if (!(noise_g_rms >= 0 && noise_g_rms <= limits::kMaxNoiseGRms))
+    return Fail(error, "noise_g_rms must be in [0, " + Num(limits::kMaxNoiseGRms) + "]");
   if (noise_ar.size() > 512) return Fail(error, "noise_ar must hold at most 512 coefficients");
   double gain = 0;
   if (Status s = ArProcessGain(noise_ar, &gain); !s.ok())

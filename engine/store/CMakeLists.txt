@@ -17,6 +17,7 @@ add_custom_command(
 
 add_library(bdx_store
   database.cc
+  database_bearings.cc
   database_builds.cc
   database_rows.cc
   database_jobs.cc
@@ -29,4 +30,4 @@ add_library(bdx_store
   "${bdx_migrations_cc}")
 target_link_libraries(bdx_store PUBLIC bdx_core SQLite::SQLite3 spdlog::spdlog)
 
-bdx_add_test(store_test SOURCES database_test.cc LIBS bdx_store LABELS unit)
+bdx_add_test(store_test SOURCES database_test.cc database_bearings_test.cc LIBS bdx_store LABELS unit)

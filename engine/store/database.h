@@ -47,6 +47,15 @@ struct DatabaseOptions {
   bool IsValid(std::string* error) const;
 };
 
+// A bearing of the catalog table (schema 5): the built-in entries and those users added.
+struct BearingRecord {
+  BearingGeometry geometry;  // designation and every dimension
+  bool builtin = false;      // seeded by the schema (engine/core/bearing.cc), not user-added
+  // Bore, outside diameter and width were not given: EstimateRingDimensions filled them.
+  bool ring_dimensions_estimated = false;
+  std::string added_utc;  // when a user added it (ISO 8601); empty for built-in entries
+};
+
 // Life of a build. Only a complete build may be active.
 enum class BuildState { kBuilding, kComplete, kFailed, kCancelled };
 // "building", "complete", "failed", "cancelled" (the spelling stored in the database).
@@ -151,6 +160,17 @@ class Database {
   int schema_version() const { return schema_version_; }
   const std::string& path() const { return path_; }
 
+  // ---- Bearings (database_bearings.cc) ---------------------------------------------------
+  // Adds a user bearing. InvalidArgument naming the field for an invalid geometry or an empty
+  // designation; AlreadyExists when the designation is taken (case-insensitive): a stored
+  // geometry never changes, because builds refer to it.
+  Status AddBearing(const BearingRecord& bearing);
+  // Looks a designation up, case-insensitively ("" means "6205-2RS"). NotFound listing the
+  // known designations.
+  Status GetBearing(std::string_view designation, BearingRecord* out);
+  // Every bearing, built-in entries first, then by designation.
+  Status ListBearings(std::vector<BearingRecord>* out);
+
   // ---- Builds ----------------------------------------------------------------------------
   // Creates a build in state building (inactive) with its range table; the bearing row is
   // reused when one with the same designation and geometry exists. InvalidArgument for an
@@ -216,6 +236,12 @@ class Database {
  private:
   Database(sqlite3* db, std::string path, int version);
   Status GetBuildLocked(int64_t build_id, BuildInfo* out);
+  // `bearing_id` (may be null) gets the row id.
+  Status GetBearingLocked(std::string_view designation, BearingRecord* out, int64_t* bearing_id);
+  Status InsertBearingLocked(const BearingRecord& bearing, int64_t* bearing_id);
+  // The row of a build's bearing: the stored one when the designation exists with the same
+  // geometry (InvalidArgument when it differs), else a new user row.
+  Status BearingIdForBuildLocked(const BearingGeometry& geometry, int64_t* bearing_id);
   Status ReadRangeTableLocked(int64_t build_id, RangeTable* out);
   Status ListConditionsLocked(int64_t build_id, std::vector<ConditionInfo>* out);
   Status ReadRowsLocked(int64_t condition_id, std::vector<RowRecord>* out);

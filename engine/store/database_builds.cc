@@ -90,47 +90,7 @@ Status Database::CreateBuild(const NewBuild& build, int64_t* build_id) {
     }
   }
   int64_t bearing_id = 0;
-  {
-    Stmt find(db_,
-              "SELECT id, num_balls, ball_diameter_mm, pitch_diameter_mm, contact_angle_rad, "
-              "bore_mm, outside_diameter_mm, width_mm FROM bearings WHERE designation = ?");
-    find.Bind(1, build.bearing.designation);
-    bool row = false;
-    BDX_RETURN_IF_ERROR(find.Step(&row, "looking up bearing"));
-    if (row) {
-      BearingGeometry stored = build.bearing;
-      stored.num_balls = static_cast<int>(find.Int(1));
-      stored.ball_diameter_mm = find.Real(2);
-      stored.pitch_diameter_mm = find.Real(3);
-      stored.contact_angle_rad = find.Real(4);
-      stored.bore_mm = find.Real(5);
-      stored.outside_diameter_mm = find.Real(6);
-      stored.width_mm = find.Real(7);
-      if (!stored.SameGeometry(build.bearing)) {
-        return Status::InvalidArgument("bearing '" + build.bearing.designation +
-                                       "' is already stored with a different geometry; give a "
-                                       "custom geometry its own designation");
-      }
-      bearing_id = find.Int(0);
-    }
-  }
-  if (bearing_id == 0) {
-    Stmt ins(db_,
-             "INSERT INTO bearings (designation, num_balls, ball_diameter_mm, pitch_diameter_mm, "
-             "contact_angle_rad, bore_mm, outside_diameter_mm, width_mm) "
-             "VALUES (?, ?, ?, ?, ?, ?, ?, ?)");
-    const BearingGeometry& g = build.bearing;
-    ins.Bind(1, g.designation);
-    ins.Bind(2, g.num_balls);
-    ins.Bind(3, g.ball_diameter_mm);
-    ins.Bind(4, g.pitch_diameter_mm);
-    ins.Bind(5, g.contact_angle_rad);
-    ins.Bind(6, g.bore_mm);
-    ins.Bind(7, g.outside_diameter_mm);
-    ins.Bind(8, g.width_mm);
-    BDX_RETURN_IF_ERROR(ins.Run("storing bearing " + g.designation));
-    bearing_id = sqlite3_last_insert_rowid(db_);
-  }
+  BDX_RETURN_IF_ERROR(BearingIdForBuildLocked(build.bearing, &bearing_id));
   const std::string now = UtcNowIso8601();
   {
     Stmt ins(db_,

@@ -161,7 +161,10 @@ TEST(DatabaseMigrations, AppliesOnlyTheMissingOnes) {
                     "ALTER TABLE builds DROP COLUMN description; "
                     "ALTER TABLE builds DROP COLUMN shard_index; "
                     "ALTER TABLE builds DROP COLUMN shard_count; "
-                    "DROP TABLE jobs; DELETE FROM schema_migrations WHERE version > 1; "
+                    "DROP TABLE jobs; ALTER TABLE bearings DROP COLUMN origin; "
+                    "ALTER TABLE bearings DROP COLUMN ring_dimensions_estimated; "
+                    "ALTER TABLE bearings DROP COLUMN added_utc; DELETE FROM bearings; "
+                    "DELETE FROM schema_migrations WHERE version > 1; "
                     "PRAGMA user_version = 1;"),
             SQLITE_OK);
   auto db = OpenOrDie(path);
@@ -169,6 +172,9 @@ TEST(DatabaseMigrations, AppliesOnlyTheMissingOnes) {
   EXPECT_EQ(db->schema_version(), Database::LatestSchemaVersion());
   int64_t job = 0;
   EXPECT_TRUE(db->CreateJob("{}", &job).ok());
+  BearingRecord seeded;  // schema 5 seeds the catalog
+  ASSERT_TRUE(db->GetBearing("6203-2RS", &seeded).ok());
+  EXPECT_TRUE(seeded.builtin);
 }
 
 TEST(DatabaseMigrations, NewerVersionIsRefusedAndFileUntouched) {

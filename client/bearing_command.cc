@@ -1,0 +1,240 @@
+// diagctl bearing add|list|show: the server's bearings table (DESIGN §3), and the lookup that
+// lets local commands (simulate) use a bearing added on the server.
+#include <cstdio>
+#include <sstream>
+#include <string>
+
+#include "bearingdx/v1/database_admin.grpc.pb.h"
+#include "bearingdx/v1/diagnosis.grpc.pb.h"
+#include "cli/command_line.h"
+#include "cli/json_writer.h"
+#include "client/commands.h"
+#include "proto/bearing_convert.h"
+
+namespace bdx {
+namespace {
+
+namespace pb = bearingdx::v1;
+
+std::string BearingJson(const pb::Bearing& b) {
+  return JsonObject()
+      .Add("designation", b.designation())
+      .Add("num_balls", b.num_balls())
+      .Add("ball_diameter_mm", b.ball_diameter_mm())
+      .Add("pitch_diameter_mm", b.pitch_diameter_mm())
+      .Add("contact_angle_deg", b.contact_angle_deg())
+      .Add("bore_mm", b.bore_mm())
+      .Add("outside_diameter_mm", b.outside_diameter_mm())
+      .Add("width_mm", b.width_mm())
+      .Add("ring_dimensions_estimated", b.ring_dimensions_estimated())
+      .Add("builtin", b.builtin())
+      .Add("added_utc", b.added_utc())
+      .Add("active_database_version", b.active_database_version())
+      .str();
+}
+
+void PrintBearing(const pb::Bearing& b, std::ostream& out) {
+  BearingGeometry g;
+  bool estimated = false;
+  const bool valid = BearingFromProto(b, &g, &estimated).ok();
+  char line[256];
+  out << "designation: " << b.designation() << (b.builtin() ? " (built in)" : "") << "\n"
+      << "geometry:    " << BearingGeometryLine(b) << "\n";
+  std::snprintf(line, sizeof line, "rings:       bore %.3f mm, outside %.3f mm, width %.3f mm%s\n",
+                b.bore_mm(), b.outside_diameter_mm(), b.width_mm(),
+                b.ring_dimensions_estimated()
+                    ? " (estimated from the ball set: (OD - bore)/2 = 1.70 d, width 1.83 d)"
+                    : "");
+  out << line;
+  if (valid) {
+    const FaultFrequencies f = ComputeFaultFrequencies(g, 60.0);  // f_r = 1 Hz: the orders
+    std::snprintf(line, sizeof line,
+                  "orders:      BPFO %.4f, BPFI %.4f, BSF %.4f (2xBSF %.4f), FTF %.4f x shaft\n",
+                  f.bpfo_hz, f.bpfi_hz, f.bsf_hz, 2 * f.bsf_hz, f.ftf_hz);
+    out << line;
+  }
+  if (!b.added_utc().empty()) out << "added:       " << b.added_utc() << "\n";
+  out << "active build: "
+      << (b.active_database_version().empty()
+              ? "none (diagctl db regenerate --bearing " + b.designation() + " ...)"
+              : b.active_database_version())
+      << "\n";
+}
+
+int RunBearingAdd(const ClientOptions& options, const Args& args, std::ostream& out,
+                  std::ostream& err) {
+  const CommandSpec spec = {
+      "bearing add",
+      "NAME --balls N --ball-diameter-mm D --pitch-diameter-mm P [--contact-angle-deg A]\n"
+      "    [--bore-mm B --outside-diameter-mm O --width-mm W] [--json]",
+      "Adds a bearing geometry to the server's bearings table under a new NAME (admin call).\n"
+      "Ring dimensions not given are estimated from the ball set by the proportions of the\n"
+      "62xx series ((OD - bore)/2 = 1.70 d about the pitch circle, width 1.83 d) and reported.\n"
+      "A stored geometry never changes; give another geometry another NAME.",
+      {{"balls", "N", "number of rolling elements"},
+       {"ball-diameter-mm", "D", "ball diameter, mm"},
+       {"pitch-diameter-mm", "P", "pitch (ball-centre circle) diameter, mm"},
+       {"contact-angle-deg", "A", "contact angle, degrees (default 0)"},
+       {"bore-mm", "B", "inner-ring bore, mm (default: estimated)"},
+       {"outside-diameter-mm", "O", "outer-ring outside diameter, mm (default: estimated)"},
+       {"width-mm", "W", "ring width, mm (default: estimated)"},
+       {"json", "", "JSON output"}}};
+  ParsedArgs a;
+  if (int code; !ParseCommandArgsOrExit(args, spec, out, err, &a, &code)) return code;
+  auto usage = [&err](const std::string& msg) {
+    err << "diagctl bearing add: " << msg << "\n(see diagctl bearing add --help)\n";
+    return kExitUsage;
+  };
+  if (a.positionals().size() != 1) return usage("give exactly one NAME");
+  for (const char* required : {"balls", "ball-diameter-mm", "pitch-diameter-mm"}) {
+    if (!a.Has(required)) return usage(std::string("--") + required + " is required");
+  }
+  pb::AddBearingRequest request;
+  pb::Bearing* b = request.mutable_bearing();
+  b->set_designation(a.positionals()[0]);
+  int balls = 0;
+  double d = 0, p = 0, angle = 0, bore = 0, od = 0, width = 0;
+  Status s = a.GetInt("balls", 0, 3, 64, &balls);
+  if (s.ok()) s = a.GetDouble("ball-diameter-mm", 0, 1e-3, 1e4, &d);
+  if (s.ok()) s = a.GetDouble("pitch-diameter-mm", 0, 1e-3, 1e5, &p);
+  if (s.ok()) s = a.GetDouble("contact-angle-deg", 0, 0, 89.9, &angle);
+  if (s.ok()) s = a.GetDouble("bore-mm", 0, 0, 1e5, &bore);
+  if (s.ok()) s = a.GetDouble("outside-diameter-mm", 0, 0, 1e5, &od);
+  if (s.ok()) s = a.GetDouble("width-mm", 0, 0, 1e5, &width);
+  if (!s.ok()) return usage(s.message());
+  b->set_num_balls(balls);
+  b->set_ball_diameter_mm(d);
+  b->set_pitch_diameter_mm(p);
+  b->set_contact_angle_deg(angle);
+  b->set_bore_mm(bore);
+  b->set_outside_diameter_mm(od);
+  b->set_width_mm(width);
+  // The same checks as the server's, so a typo is a usage error before any connection.
+  BearingGeometry g;
+  bool estimated = false;
+  if (Status v = BearingFromProto(*b, &g, &estimated); !v.ok()) return usage(v.message());
+  auto channel = Connect(options, err);
+  if (!channel) return kExitUnreachable;
+  grpc::ClientContext context;
+  PrepareContext(&context, options);
+  pb::Bearing added;
+  grpc::Status st = pb::DatabaseAdmin::NewStub(channel)->AddBearing(&context, request, &added);
+  if (!st.ok()) {
+    err << "diagctl bearing add: " << FormatStatus(st) << "\n";
+    return ExitCodeForStatus(st);
+  }
+  if (a.Has("json")) {
+    out << BearingJson(added) << "\n";
+  } else {
+    out << "bearing " << added.designation() << " added\n";
+    PrintBearing(added, out);
+  }
+  return kExitOk;
+}
+
+int RunBearingListOrShow(const std::string& sub, const ClientOptions& options, const Args& args,
+                         std::ostream& out, std::ostream& err) {
+  const bool show = sub == "show";
+  const CommandSpec spec = {
+      "bearing " + sub, show ? "NAME [--json]" : "[--json]",
+      show ? "Shows a bearing's geometry, its fault-frequency orders and its active build."
+           : "Lists the server's bearings: built-in entries first, then those users added.",
+      {{"json", "", show ? "JSON output" : "JSON lines output"}}};
+  ParsedArgs a;
+  if (int code; !ParseCommandArgsOrExit(args, spec, out, err, &a, &code)) return code;
+  if (a.positionals().size() != (show ? 1u : 0u)) {
+    err << "diagctl bearing " << sub << ": " << (show ? "give exactly one NAME" : "takes no NAME")
+        << "\n(see diagctl bearing " << sub << " --help)\n";
+    return kExitUsage;
+  }
+  auto channel = Connect(options, err);
+  if (!channel) return kExitUnreachable;
+  auto stub = pb::Diagnosis::NewStub(channel);
+  grpc::ClientContext context;
+  PrepareContext(&context, options);
+  pb::ListBearingsResponse list;
+  grpc::Status st;
+  if (show) {
+    pb::GetBearingRequest request;
+    request.set_designation(a.positionals()[0]);
+    st = stub->GetBearing(&context, request, list.add_bearings());
+  } else {
+    st = stub->ListBearings(&context, pb::ListBearingsRequest(), &list);
+  }
+  if (!st.ok()) {
+    err << "diagctl bearing " << sub << ": " << FormatStatus(st) << "\n";
+    return ExitCodeForStatus(st);
+  }
+  for (const pb::Bearing& b : list.bearings()) {
+    if (a.Has("json")) {
+      out << BearingJson(b) << "\n";
+    } else if (show) {
+      PrintBearing(b, out);
+    } else {
+      char line[256];
+      std::snprintf(line, sizeof line, "%-16s %-9s %s  build: %s\n", b.designation().c_str(),
+                    b.builtin() ? "built-in" : "added", BearingGeometryLine(b).c_str(),
+                    b.active_database_version().empty() ? "none"
+                                                        : b.active_database_version().c_str());
+      out << line;
+    }
+  }
+  return kExitOk;
+}
+
+}  // namespace
+
+std::string BearingGeometryLine(const pb::Bearing& b) {
+  char line[160];
+  std::snprintf(line, sizeof line, "%d balls of %.3f mm on a %.3f mm pitch, contact angle %.1f deg",
+                b.num_balls(), b.ball_diameter_mm(), b.pitch_diameter_mm(), b.contact_angle_deg());
+  return line;
+}
+
+Status FetchBearing(const ClientOptions& options, std::string_view designation,
+                    BearingGeometry* out) {
+  Status local = FindBearing(designation, out);
+  if (local.ok()) return local;
+  std::ostringstream quiet;
+  auto channel = Connect(options, quiet);
+  if (!channel) {
+    return Status::NotFound(local.message() + "; and the server " + options.server +
+                            " that might know it cannot be reached");
+  }
+  grpc::ClientContext context;
+  PrepareContext(&context, options);
+  pb::GetBearingRequest request;
+  request.set_designation(std::string(designation));
+  pb::Bearing b;
+  grpc::Status st = pb::Diagnosis::NewStub(channel)->GetBearing(&context, request, &b);
+  if (!st.ok()) {
+    return Status::NotFound("bearing '" + std::string(designation) + "' is neither built in nor on " +
+                            options.server + ": " + st.error_message());
+  }
+  bool estimated = false;
+  return BearingFromProto(b, out, &estimated);
+}
+
+int RunBearing(const ClientOptions& options, const Args& args, std::ostream& out,
+               std::ostream& err) {
+  static const CommandSpec kGroup = {
+      "bearing",
+      "add|list|show [...]",
+      "bearing add NAME --balls N --ball-diameter-mm D --pitch-diameter-mm P [...]\n"
+      "                                 add a geometry (admin; bearing add --help)\n"
+      "bearing list [--json]            every bearing the server knows, with its build\n"
+      "bearing show NAME [--json]       one bearing: geometry, fault orders, active build",
+      {}};
+  if (args.empty() || args[0] == "--help" || args[0] == "-h") {
+    (args.empty() ? err : out) << CommandUsage(kGroup);
+    return args.empty() ? kExitUsage : kExitOk;
+  }
+  const std::string& sub = args[0];
+  const Args rest(args.begin() + 1, args.end());
+  if (sub == "add") return RunBearingAdd(options, rest, out, err);
+  if (sub == "list" || sub == "show") return RunBearingListOrShow(sub, options, rest, out, err);
+  err << "diagctl bearing: unknown subcommand '" << sub << "'\n" << CommandUsage(kGroup);
+  return kExitUsage;
+}
+
+}  // namespace bdx
