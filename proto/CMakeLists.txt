@@ -66,5 +66,5 @@ target_compile_options(bdx_proto PRIVATE -w)
 target_include_directories(bdx_proto PUBLIC "${BDX_PROTO_OUT}")
 target_link_libraries(bdx_proto PUBLIC protobuf::libprotobuf gRPC::grpc++)
 # Conversions between engine value types and their messages, shared by diagd and diagctl.
-add_library(bdx_proto_convert location_convert.cc)
+add_library(bdx_proto_convert location_convert.cc evidence_convert.cc)
 target_link_libraries(bdx_proto_convert PUBLIC bdx_proto bdx_core)

@@ -1,5 +1,7 @@
 #include "server/diagnose_response.h"
 
+#include "engine/dsp/evidence.h"
+#include "proto/evidence_convert.h"
 #include "proto/location_convert.h"
 
 namespace bdx {
@@ -66,6 +68,14 @@ void FillDiagnoseResponse(const Diagnosis& diagnosis, pb::DiagnoseResponse* resp
   response->set_kurtosis_residual(features.kurtosis_ar);
   response->set_evidence_disagrees(match.envelope_overridden);
   response->set_decision_basis(BasisToProto(match.basis));
+}
+
+Status FillEvidence(const FeatureExtractor& chain, const Diagnosis& diagnosis,
+                    pb::DiagnoseResponse* response) {
+  Evidence evidence;
+  BDX_RETURN_IF_ERROR(CollectEvidence(chain, diagnosis.features, EvidenceOptions(), &evidence));
+  EvidenceToProto(evidence, response->mutable_evidence());
+  return Status::Ok();
 }
 
 }  // namespace bdx

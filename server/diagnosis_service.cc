@@ -156,6 +156,12 @@ grpc::Status DiagnosisService::DiagnoseOne(grpc::ServerContextBase* context,
       !s.ok()) {
     return ToGrpcStatus(s);
   }
+  // The evidence is read from the worker's buffers, so before the worker goes back.
+  if (request.include_evidence()) {
+    if (Status s = FillEvidence(*lease.get(), diagnosis, response); !s.ok()) {
+      return ToGrpcStatus(s);
+    }
+  }
   lease = ExtractorPool::Lease();
   FillDiagnoseResponse(diagnosis, response);
   response->set_processing_ms(MsSince(start));

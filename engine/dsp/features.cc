@@ -122,7 +122,7 @@ struct FeatureExtractor::Impl {
   ArOptions ar_options;
   EvaOptions eva_options;
   std::vector<double> resampled, residual, enhanced;
-  size_t enhanced_size = 0;
+  size_t resampled_size = 0, residual_size = 0, enhanced_size = 0;
 };
 
 template <typename T>
@@ -164,6 +164,7 @@ Status FeatureExtractor::Impl::Extract(const T* samples, size_t n, double fs, do
 
   Features f;
   f.frequencies = ComputeFaultFrequencies(bearing, rpm);
+  enhanced_size = 0;  // the buffers below are overwritten: no trace until they all agree
   resampler.Resample(samples, n, fs, fa, resampled.data(), &resample_ws);
   f.kurtosis_input = Kurtosis(resampled.data(), na);
 
@@ -175,6 +176,8 @@ Status FeatureExtractor::Impl::Extract(const T* samples, size_t n, double fs, do
   EvaResult eva_result;
   const size_t ny = eva.Run(residual.data(), ne, eva_options, enhanced.data(), &eva_result);
   if (ny == 0) return Status::Internal("EVA produced no output for a validated window");
+  resampled_size = na;
+  residual_size = ne;
   enhanced_size = ny;
   f.eva_filter_length = eva_result.length;
   f.kurtosis_enhanced = eva_result.kurtosis;
@@ -221,5 +224,27 @@ const double* FeatureExtractor::enhanced() const {
 }
 
 size_t FeatureExtractor::enhanced_size() const { return impl_ ? impl_->enhanced_size : 0; }
+
+FeatureExtractor::Trace FeatureExtractor::trace() const {
+  Trace t;
+  if (!impl_ || impl_->enhanced_size == 0) return t;
+  const Impl& m = *impl_;
+  t.sample_rate_hz = m.options.analysis_rate_hz;
+  t.input = m.resampled.data();
+  t.input_size = m.resampled_size;
+  t.residual = m.residual.data();
+  t.residual_size = m.residual_size;
+  t.enhanced = m.enhanced.data();
+  t.enhanced_size = m.enhanced_size;
+  t.envelope_spectrum = m.envelope.spectrum();
+  t.envelope_spectrum_size = m.envelope.spectrum_size();
+  t.envelope_resolution_hz = m.envelope.resolution_hz();
+  t.band_low_hz = m.envelope.band_low_hz();
+  t.band_high_hz = m.envelope.band_high_hz();
+  t.spectrum = m.index.amplitude_spectrum();
+  t.spectrum_lines = static_cast<size_t>(m.index.lines());
+  t.spectrum_resolution_hz = m.options.analysis_rate_hz / m.options.spectrum_segment;
+  return t;
+}
 
 }  // namespace bdx

@@ -83,6 +83,36 @@ class FeatureExtractor {
   const double* enhanced() const;
   size_t enhanced_size() const;
 
+  // Views of the intermediate signals of the last successful Extract, valid until the next
+  // Extract; nothing is copied (engine/dsp/evidence.h copies a bounded excerpt on request).
+  // All null/0 before the first successful Extract or with invalid options.
+  struct Trace {
+    double sample_rate_hz = 0;  // the analysis rate, Hz
+    // The resampled window, g.
+    const double* input = nullptr;
+    size_t input_size = 0;
+    // AR residual, g, and EVA output. Both end where the input ends: residual[i] belongs to
+    // input[i + input_size - residual_size], enhanced[i] to input[i + input_size -
+    // enhanced_size] (the equaliser's own delay, under eva_max_length samples, remains).
+    const double* residual = nullptr;
+    size_t residual_size = 0;
+    const double* enhanced = nullptr;
+    size_t enhanced_size = 0;
+    // Squared-envelope amplitude spectrum, bin k at k * envelope_resolution_hz, and the band
+    // demodulated, Hz (engine/dsp/envelope.h).
+    const double* envelope_spectrum = nullptr;
+    size_t envelope_spectrum_size = 0;
+    double envelope_resolution_hz = 0;
+    double band_low_hz = 0;
+    double band_high_hz = 0;
+    // Welch amplitude spectrum of the enhanced signal, line k = 1 ... spectrum_lines at
+    // k * spectrum_resolution_hz in spectrum[k - 1] (engine/dsp/indices.h).
+    const double* spectrum = nullptr;
+    size_t spectrum_lines = 0;
+    double spectrum_resolution_hz = 0;
+  };
+  Trace trace() const;
+
  private:
   struct Impl;
   std::unique_ptr<Impl> impl_;  // null when the options were invalid
