@@ -1,11 +1,17 @@
 # diagctl: the command-line client of diagd. bdx_client holds everything but main() for the
 # tests. `diagctl simulate` and `diagctl calibrate` run bdxtool's commands (offline/).
+# Figures of a diagnosis's evidence, drawn with PLplot (pngcairo for PNG, svg for SVG).
+pkg_check_modules(PLPLOT REQUIRED IMPORTED_TARGET plplot)
+add_library(bdx_plot plot.cc plot_stream.cc)
+target_link_libraries(bdx_plot PUBLIC bdx_core PRIVATE PkgConfig::PLPLOT)
+
 add_library(bdx_client
   rpc_client.cc windowing.cc evaluation.cc synthetic_window.cc
   recording_diagnosis.cc answer_text.cc health_command.cc diagnose_command.cc db_command.cc
-  evaluate_command.cc bench_command.cc jobs_command.cc fidelity.cc fidelity_command.cc)
+  evaluate_command.cc bench_command.cc jobs_command.cc fidelity.cc fidelity_command.cc
+  evidence_plots.cc)
 target_link_libraries(bdx_client PUBLIC bdx_cli bdx_proto bdx_proto_convert bdx_core bdx_io
-                                        bdx_store bdx_dsp gRPC::grpc++)
+                                        bdx_store bdx_dsp bdx_plot gRPC::grpc++)
 
 add_executable(diagctl diagctl_main.cc)
 target_link_libraries(diagctl PRIVATE bdx_client bdx_offline)
@@ -13,3 +19,4 @@ target_link_libraries(diagctl PRIVATE bdx_client bdx_offline)
 bdx_add_test(client_test
   SOURCES windowing_test.cc evaluation_test.cc fidelity_test.cc answer_text_test.cc
   LIBS bdx_client LABELS unit)
+bdx_add_test(plot_test SOURCES plot_test.cc LIBS bdx_plot bdx_dsp LABELS unit)

@@ -1,6 +1,7 @@
 // diagctl diagnose FILE... : every non-overlapping window of each recording through diagd.
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
 #include <map>
 #include <string>
 #include <vector>
@@ -9,6 +10,7 @@
 #include "cli/json_writer.h"
 #include "client/answer_text.h"
 #include "client/commands.h"
+#include "client/evidence_plots.h"
 #include "client/recording_diagnosis.h"
 #include "client/windowing.h"
 
@@ -42,10 +44,15 @@ std::string CodesText(const bearingdx::v1::DiagnoseResponse& r) {
 
 namespace pb = bearingdx::v1;
 
+std::string BaseName(const std::string& path) {
+  return std::filesystem::path(path).filename().string();
+}
+
 const CommandSpec& Spec() {
   static const CommandSpec kSpec = {
       "diagnose",
-      "FILE... [--rpm R] [--fs HZ] [--channel DE | --variable NAME] [--window-s S] [--json]",
+      "FILE... [--rpm R] [--fs HZ] [--channel DE | --variable NAME] [--window-s S] [--json]\n"
+      "    [--plot DIR [--plot-windows]]",
       "Reads each recording (CWRU .mat, CSV, WAV), cuts it into non-overlapping windows and\n"
       "asks diagd where the bearing is damaged and how badly. The sample rate comes from the\n"
       "file, else --fs, else a MANIFEST.tsv beside the file that lists it (CWRU .mat files\n"
@@ -55,6 +62,11 @@ const CommandSpec& Spec() {
       "none|inner|outer|ball, range_code, width_mm, range_min_mm, range_max_mm, distance,\n"
       "confidence, db_version, ...; a failed window has error and code instead), then one\n"
       "summary object per file WITHOUT a \"window\" key (majority location and votes).\n"
+      "--plot DIR asks the server for each answer's evidence and draws, per file, the most\n"
+      "confident window of the majority location as DIR/STEM-envelope.{png,svg} (envelope\n"
+      "spectrum with BPFO, BPFI +/- shaft, 2xBSF, FTF and shaft lines), STEM-waveforms (raw,\n"
+      "AR residual, EVA output) and STEM-spectrum (the band the envelope used); with\n"
+      "--plot-windows also STEM-wN-* for every window N.\n"
       "Exit: 0 every window answered, 1 a file or window failed, 2 usage, 3 unreachable.",
       {{"rpm", "R", "shaft speed, rpm (overrides the file's)"},
        {"fs", "HZ", "sample rate when the file does not give one"},
@@ -67,7 +79,9 @@ const CommandSpec& Spec() {
        {"db-version", "V", "database build to match against (default: the active one)"},
        {"mode", "M", "match on 'indices' (the paper) or 'indices+envelope' (default)"},
        {"asset", "ID", "asset id sent with each window"},
-       {"json", "", "JSON lines output"}}};
+       {"json", "", "JSON lines output"},
+       {"plot", "DIR", "write PNG and SVG figures of the evidence to DIR"},
+       {"plot-windows", "", "with --plot: figures of every window, not only one per file"}}};
   return kSpec;
 }
 
@@ -108,6 +122,14 @@ int RunDiagnose(const ClientOptions& options, const Args& args, std::ostream& ou
     return kExitUsage;
   }
   const bool json = a.Has("json");
+  PlotOptions plot;
+  plot.dir = a.Get("plot");
+  const bool plot_windows = a.Has("plot-windows");
+  if (plot_windows && plot.dir.empty()) {
+    err << "diagctl: --plot-windows needs --plot DIR\n";
+    return kExitUsage;
+  }
+  tmpl.include_evidence = !plot.dir.empty();
 
   auto channel = Connect(options, err);
   if (!channel) return kExitUnreachable;
@@ -137,6 +159,17 @@ int RunDiagnose(const ClientOptions& options, const Args& args, std::ostream& ou
     std::map<std::string, std::vector<int>> codes;
     int failed = 0;
     std::string db_version;
+    RepresentativeWindow shown;
+    std::vector<std::string> plot_files;
+    // Figures of one answer; a failure (an unwritable DIR) fails the command, not the window.
+    auto draw = [&](const pb::DiagnoseResponse& r, const std::string& name,
+                    const std::string& title) {
+      plot.name = name;
+      if (Status ps = PlotResponse(r, title, plot, &plot_files); !ps.ok()) {
+        err << "diagctl: --plot: " << ps.message() << "\n";
+        exit_code = kExitFailure;
+      }
+    };
     grpc::Status st = DiagnoseWindows(
         stub.get(), options, rec, spans, tmpl, [&](size_t i, const pb::DiagnoseResponse& r) {
           const double start_s = spans[i].start / rec.sample_rate_hz;
@@ -162,6 +195,12 @@ int RunDiagnose(const ClientOptions& options, const Args& args, std::ostream& ou
           widths_mm[loc].push_back(r.width_mm());
           codes[loc].push_back(r.range_code());
           db_version = r.database_version();
+          if (tmpl.include_evidence) shown.Add(i, r);
+          if (plot_windows) {
+            char title[64];
+            std::snprintf(title, sizeof title, " window %zu [%.2f s]: ", i, start_s);
+            draw(r, PlotStem(file) + "-w" + std::to_string(i), BaseName(file) + title + AnswerSummary(r));
+          }
           if (json) {
             out << JsonObject()
                        .Add("file", file)
@@ -254,6 +293,11 @@ int RunDiagnose(const ClientOptions& options, const Args& args, std::ostream& ou
       exit_code = std::max(exit_code, ExitCodeForStatus(st));
     }
     if (failed > 0) exit_code = std::max(exit_code, static_cast<int>(kExitFailure));
+    size_t shown_window = 0;
+    if (const pb::DiagnoseResponse* r = shown.For(majority, &shown_window)) {
+      draw(*r, PlotStem(file),
+           BaseName(file) + " window " + std::to_string(shown_window) + ": " + AnswerSummary(*r));
+    }
     std::string vote_json = "{";
     for (const auto& [loc, n] : votes) {
       if (vote_json.size() > 1) vote_json += ",";
@@ -275,6 +319,7 @@ int RunDiagnose(const ClientOptions& options, const Args& args, std::ostream& ou
           .Add("rpm", rec.shaft_speed_rpm)
           .Add("fs_hz", rec.sample_rate_hz);
       if (!st.ok()) summary.Add("error", FormatStatus(st));
+      if (!plot_files.empty()) summary.Add("plot_dir", plot.dir).Add("plot_stem", PlotStem(file));
       out << summary.str() << "\n";
     } else {
       out << file << ": " << (majority.empty() ? "no answer" : majority) << " in " << best << " of "
@@ -291,6 +336,10 @@ int RunDiagnose(const ClientOptions& options, const Args& args, std::ostream& ou
         for (const auto& [loc, n] : votes) out << " " << loc << " " << n;
       }
       out << "\n";
+      if (!plot_files.empty()) {
+        out << "    plots: " << plot_files.size() << " files in " << plot.dir << " ("
+            << PlotStem(file) << "-envelope.png, ...; window " << shown_window << " shown)\n";
+      }
     }
   }
   return exit_code;

@@ -81,6 +81,7 @@ void FillWindow(const Recording& rec, const WindowSpan& span, const WindowReques
   w->set_asset_id(tmpl.asset_id);
   request->set_database_version(tmpl.database_version);
   request->set_match_mode(tmpl.match_mode);
+  request->set_include_evidence(tmpl.include_evidence);
 }
 
 namespace {

@@ -35,6 +35,7 @@ struct WindowRequestTemplate {
   std::string asset_id;
   std::string database_version;
   bearingdx::v1::MatchMode match_mode = bearingdx::v1::MATCH_MODE_UNSPECIFIED;
+  bool include_evidence = false;  // ask for DiagnoseResponse.evidence (--plot)
 };
 
 // Sends every span as one request (sequence = window index) over a few DiagnoseStreams with
