@@ -7,6 +7,8 @@
 #include "cli/json_writer.h"
 #include "client/commands.h"
 #include "client/evaluation.h"
+#include "client/evidence_plots.h"
+#include "client/report.h"
 #include "client/recording_diagnosis.h"
 #include "engine/core/range_table.h"
 #include "engine/io/manifest.h"
@@ -22,27 +24,57 @@ Location FromProto(pb::Location l) {
   return LocationFromProto(l, &out) ? out : Location::kNone;
 }
 
+// Figures of the file's most confident window of its majority location, under
+// report_dir/plots; their paths relative to report_dir go to f->plots.
+Status PlotMajorityWindow(const RepresentativeWindow& shown, const int counts[kLocationCount],
+                          const std::string& report_dir, ReportFile* f) {
+  int majority = 0;
+  for (int k = 1; k < kLocationCount; ++k) {
+    if (counts[k] > counts[majority]) majority = k;
+  }
+  const std::string name(LocationToString(static_cast<Location>(majority + 1)));
+  const pb::DiagnoseResponse* r = shown.For(name, &f->plotted_window);
+  if (r == nullptr) return Status::Ok();
+  PlotOptions plot;
+  plot.dir = (std::filesystem::path(report_dir) / "plots").string();
+  plot.name = PlotStem(f->file);
+  plot.svg = false;
+  std::vector<std::string> written;
+  BDX_RETURN_IF_ERROR(PlotResponse(
+      *r, f->file + " window " + std::to_string(f->plotted_window) + ": " + AnswerSummary(*r),
+      plot, &written));
+  for (const std::string& path : written) {
+    f->plots.push_back("plots/" + std::filesystem::path(path).filename().string());
+  }
+  return Status::Ok();
+}
+
 }  // namespace
 
 int RunEvaluate(const ClientOptions& options, const Args& args, std::ostream& out,
                 std::ostream& err) {
   static const CommandSpec kSpec = {
       "evaluate",
-      "MANIFEST.tsv [--data-dir DIR] [--window-s S] [--json]",
+      "MANIFEST.tsv [--data-dir DIR] [--window-s S] [--json] [--report DIR]",
       "Diagnoses every window of every recording in a manifest (the format of the CWRU\n"
       "MANIFEST.tsv: file, location, diameter_mm, rpm, sample_rate_hz, ...) and reports\n"
       "per-class location accuracy (windows, and files by majority vote), range-code accuracy\n"
       "and mean |width error| among correctly located fault windows, the healthy false-alarm\n"
       "rate and the confusion matrix. The truth range code comes from the manifest width\n"
       "through the paper's intervals (0.1778 mm -> 2, 0.3556 -> 3, 0.5334 -> 5).\n"
-      "Rate: the file's, else the manifest's; speed: the file's, else the manifest's.",
+      "Rate: the file's, else the manifest's; speed: the file's, else the manifest's.\n"
+      "--report DIR also writes DIR/index.html (per-class accuracy, confusion matrix, true vs\n"
+      "estimated width scatter, per-file table) with each file's figures (envelope spectrum,\n"
+      "waveforms, spectrum of its most confident majority window) under DIR/plots; no\n"
+      "network or scripts needed to view it.",
       {{"data-dir", "DIR", "folder of the recordings (default: the manifest's folder)"},
        {"window-s", "S", "window length, s (default 1)"},
        {"channel", "CH", "CWRU channel (default DE)"},
        {"db-version", "V", "database build to match against (default: the active one)"},
        {"mode", "M",
         "'indices' (the paper), 'indices+envelope' (default) or 'both' (side by side)"},
-       {"json", "", "print the report as one JSON object"}}};
+       {"json", "", "print the report as one JSON object"},
+       {"report", "DIR", "write an HTML report with figures to DIR/index.html"}}};
   ParsedArgs a;
   if (int code; !ParseCommandArgsOrExit(args, kSpec, out, err, &a, &code)) return code;
   if (a.positionals().size() != 1) {
@@ -75,6 +107,16 @@ int RunEvaluate(const ClientOptions& options, const Args& args, std::ostream& ou
   const std::string data_dir =
       a.Get("data-dir", std::filesystem::path(manifest_path).parent_path().string());
   const bool json = a.Has("json");
+  ReportOptions report;
+  report.dir = a.Get("report");
+  report.title = "bearingdx evaluation of " + manifest_path;
+  report.subtitle = "mode " + modes[0].first + ", windows of " + a.Get("window-s", "1") + " s";
+  if (!report.dir.empty() && modes.size() > 1) {
+    err << "diagctl: --report takes one --mode, not 'both'\n";
+    return kExitUsage;
+  }
+  tmpl.include_evidence = !report.dir.empty();
+  std::vector<ReportFile> report_files;
 
   auto channel = Connect(options, err);
   if (!channel) return kExitUnreachable;
@@ -108,9 +150,11 @@ int RunEvaluate(const ClientOptions& options, const Args& args, std::ostream& ou
     for (size_t m = 0; m < modes.size(); ++m) {
       tmpl.match_mode = modes[m].second;
       std::vector<WindowOutcome> outcomes;
+      RepresentativeWindow shown;
       grpc::Status st = DiagnoseWindows(
-          stub.get(), options, rec, spans, tmpl, [&](size_t, const pb::DiagnoseResponse& r) {
+          stub.get(), options, rec, spans, tmpl, [&](size_t i, const pb::DiagnoseResponse& r) {
             if (r.error_code() != 0) return;  // counted below with the unanswered ones
+            if (tmpl.include_evidence) shown.Add(i, r);
             outcomes.push_back({FromProto(r.location()), r.range_code(), r.width_mm(),
                                 r.width_low_mm(), r.width_high_mm(), r.size_determined()});
           });
@@ -126,6 +170,17 @@ int RunEvaluate(const ClientOptions& options, const Args& args, std::ostream& ou
       int counts[kLocationCount] = {0, 0, 0, 0};
       for (const WindowOutcome& o : outcomes) ++counts[LocationIndex(o.location)];
       const MedianSize size = LocatedMedianSize(e.location, outcomes);
+      if (tmpl.include_evidence) {
+        ReportFile f{e.file, e.location, e.width_mm, truth_code, static_cast<int64_t>(spans.size()),
+                     failed};
+        for (int k = 0; k < kLocationCount; ++k) f.votes[k] = counts[k];
+        f.size = size;
+        if (Status ps = PlotMajorityWindow(shown, counts, report.dir, &f); !ps.ok()) {
+          err << "diagctl evaluate: --report: " << ps.message() << "\n";
+          return kExitFailure;
+        }
+        report_files.push_back(std::move(f));
+      }
       if (json) {
         JsonObject f;
         f.Add("file", e.file)
@@ -158,6 +213,13 @@ int RunEvaluate(const ClientOptions& options, const Args& args, std::ostream& ou
         file_lines[m] << "\n";
       }
     }
+  }
+  if (!report.dir.empty()) {
+    if (Status rs = WriteReport(evals[0], report_files, report); !rs.ok()) {
+      err << "diagctl evaluate: --report: " << rs.message() << "\n";
+      return kExitFailure;
+    }
+    err << "diagctl evaluate: report written to " << report.dir << "/index.html\n";
   }
   for (size_t m = 0; m < modes.size(); ++m) {
     files_json[m] += "]";

@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <system_error>
+#include <tuple>
 
 #include "client/plot_stream.h"
 
@@ -211,6 +212,34 @@ Status WritePlots(const Evidence& evidence, const PlotAnswer& answer, const Plot
       if (f == "spectrum") DrawSpectrum(evidence, answer, &stream);
       if (written) written->push_back(path);
     }
+  }
+  return Status::Ok();
+}
+
+Status WriteWidthScatter(const std::vector<WidthPoint>& points, const std::string& title,
+                         const std::string& path, int width_px, int height_px) {
+  if (points.empty()) return Status::InvalidArgument("width scatter: no points");
+  double top = 0;
+  for (const WidthPoint& p : points) top = std::max({top, p.true_mm, p.estimated_mm});
+  top = 1.1 * std::max(top, 0.1);
+  PlotStream stream;
+  BDX_RETURN_IF_ERROR(stream.Open("pngcairo", path, width_px, height_px));
+  stream.Panel(0.12, 0.95, kBottom, kTop, 0, top, 0, top, false, "true width (mm)",
+               "estimated width (mm)", title, "file median of correctly located windows");
+  stream.Line({0, top}, {0, top}, kPlotShaft);
+  stream.Text(0.98 * top, 0.93 * top, 1.0, "estimate = truth", kPlotShaft);
+  int row = 0;
+  for (auto [loc, color, label] : {std::tuple{Location::kInnerRace, kPlotBpfi, "inner"},
+                                   std::tuple{Location::kOuterRace, kPlotBpfo, "outer"},
+                                   std::tuple{Location::kBall, kPlotBsf, "ball"}}) {
+    std::vector<double> x, y;
+    for (const WidthPoint& p : points) {
+      if (p.location != loc) continue;
+      x.push_back(p.true_mm);
+      y.push_back(p.estimated_mm);
+    }
+    stream.Points(x, y, color);
+    stream.Text(0.03 * top, top * (0.93 - 0.06 * row++), 0.0, label, color);
   }
   return Status::Ok();
 }

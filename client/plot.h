@@ -55,6 +55,19 @@ struct PlotAnswer {
 Status WritePlots(const Evidence& evidence, const PlotAnswer& answer, const PlotOptions& options,
                   std::vector<std::string>* written);
 
+// One recording of an evaluation: its true width and the width answered, mm.
+struct WidthPoint {
+  double true_mm = 0;
+  double estimated_mm = 0;
+  Location location = Location::kNone;  // the true (and answered) location: the marker colour
+};
+
+// Writes a PNG scatter of estimated against true width, mm, with the line of perfect answers,
+// to `path` (width_px × height_px as in PlotOptions). InvalidArgument for no points; IoError
+// naming the path when it cannot be written.
+Status WriteWidthScatter(const std::vector<WidthPoint>& points, const std::string& title,
+                         const std::string& path, int width_px = 720, int height_px = 540);
+
 }  // namespace bdx
 
 #endif  // BEARINGDX_CLIENT_PLOT_H_

@@ -5,6 +5,7 @@
 #include <cerrno>
 #include <cstdio>
 #include <cstring>
+#include <algorithm>
 
 namespace bdx {
 namespace {
@@ -84,6 +85,14 @@ void PlotStream::Line(const std::vector<double>& x, const std::vector<double>& y
   plcol0(color);
   pllsty(1);
   plline(static_cast<PLINT>(std::min(x.size(), y.size())), x.data(), y.data());
+}
+
+void PlotStream::Points(const std::vector<double>& x, const std::vector<double>& y,
+                        PlotColor color) {
+  if (x.empty()) return;
+  plcol0(color);
+  plssym(0, 1.4);
+  plpoin(static_cast<PLINT>(std::min(x.size(), y.size())), x.data(), y.data(), 17);
 }
 
 void PlotStream::VerticalMark(double x, double y0, double y1, PlotColor color, bool dashed) {

@@ -42,6 +42,8 @@ class PlotStream {
              double y1, bool log_y, const std::string& x_label, const std::string& y_label,
              const std::string& title, const std::string& subtitle);
   void Line(const std::vector<double>& x, const std::vector<double>& y, PlotColor color);
+  // Filled circles at (x[i], y[i]).
+  void Points(const std::vector<double>& x, const std::vector<double>& y, PlotColor color);
   // A vertical line from y0 to y1 (world), dashed when asked.
   void VerticalMark(double x, double y0, double y1, PlotColor color, bool dashed);
   // Text at world (x, y), justified 0 (left) ... 1 (right).
