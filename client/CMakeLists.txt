@@ -13,7 +13,7 @@ add_library(bdx_client
 target_link_libraries(bdx_client PUBLIC bdx_cli bdx_proto bdx_proto_convert bdx_core bdx_io
                                         bdx_store bdx_dsp bdx_plot gRPC::grpc++)
 
-add_executable(diagctl diagctl_main.cc)
+add_executable(diagctl diagctl_main.cc simulate_plot.cc)
 target_link_libraries(diagctl PRIVATE bdx_client bdx_offline)
 
 bdx_add_test(client_test

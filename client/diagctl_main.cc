@@ -11,11 +11,11 @@
 
 #include "cli/command_line.h"
 #include "client/commands.h"
+#include "client/simulate_plot.h"
 
 // simulate and calibrate are bdxtool's (offline/); diagctl runs the same code under the
-// names the interface contract gives them.
+// names the interface contract gives them (simulate with diagctl's --plot on top).
 #include "offline/calibrate_command.h"
-#include "offline/simulate_command.h"
 
 namespace {
 
@@ -26,12 +26,15 @@ const char kUsage[] =
     "commands:\n"
     "  health                      is diagd serving?\n"
     "  diagnose FILE...            diagnose recordings (.mat/.csv/.wav), window by window\n"
+    "                              (--plot DIR: figures of the evidence, PNG and SVG)\n"
     "  db info|list                the server's database builds\n"
     "  db regenerate ...           start a database regeneration job (--wait: follow it)\n"
     "  evaluate MANIFEST.tsv       accuracy over a labelled set of recordings\n"
+    "                              (--report DIR: DIR/index.html with figures)\n"
     "  fidelity MANIFEST.tsv       real vs simulated features per recording (local)\n"
     "  bench                       load generator: windows/s and latency percentiles\n"
-    "  simulate ...                run the bearing simulator locally (= bdxtool simulate)\n"
+    "  simulate ...                run the bearing simulator locally (= bdxtool simulate;\n"
+    "                              --plot DIR: figures of the simulated record)\n"
     "  calibrate FILE              fit the simulator to a healthy recording (= bdxtool calibrate)\n"
     "  jobs list|get|watch|cancel  regeneration jobs: list, describe, follow, cancel\n"
     "\n"
@@ -115,7 +118,7 @@ int main(int argc, char** argv) {
   if (command == "bench") return bdx::RunBench(options, args, std::cout, std::cerr);
   if (command == "jobs") return bdx::RunJobs(options, args, std::cout, std::cerr);
   if (command == "calibrate") return bdx::RunCalibrateCommand(args, std::cout, std::cerr);
-  if (command == "simulate") return bdx::RunSimulateCommand(args, std::cout, std::cerr);
+  if (command == "simulate") return bdx::RunSimulateAndPlot(args, std::cout, std::cerr);
   std::cerr << "diagctl: unknown command '" << command << "'\n" << kUsage;
   return bdx::kExitUsage;
 }

@@ -84,7 +84,7 @@ void DrawEnvelope(const Evidence& e, const PlotAnswer& answer, const PlotOptions
     const double x = e.envelope_frequency_hz[peak], y = e.envelope_amplitude[peak];
     p->VerticalMark(x, y, std::min(y_max, y + 0.06 * y_max), kPlotDetected, false);
     p->Text(x, std::min(0.75 * y_max, y + 0.08 * y_max), 0.0,
-            std::string(" detected: ") + fam.label + " line at " + Hz(x), kPlotDetected);
+            " " + answer.line_caption + ": " + fam.label + " line at " + Hz(x), kPlotDetected);
   }
 }
 

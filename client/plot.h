@@ -47,6 +47,9 @@ struct PlotAnswer {
   // The answered location: its family (outer: BPFO, inner: BPFI, ball: 2×BSF) is labelled
   // "detected" at its highest bin near the first harmonic. kNone labels nothing.
   Location location = Location::kNone;
+  // The word the label of that line starts with: "detected" for a server's answer,
+  // "simulated defect" for a simulated record.
+  std::string line_caption = "detected";
 };
 
 // Writes the three figures in each format asked for and appends their paths to *written
