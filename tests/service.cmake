@@ -96,3 +96,8 @@ add_test(NAME service_python_client
 set_tests_properties(service_python_client PROPERTIES
   FIXTURES_REQUIRED bdx_service_python_db LABELS integration TIMEOUT 300)
 
+
+# DiagnoseRequest.include_evidence and diagctl diagnose --plot, against a real diagd.
+bdx_add_process_test(evidence_integration_test
+  SOURCES evidence_integration_test.cc
+  LABELS integration)
