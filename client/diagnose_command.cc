@@ -199,7 +199,8 @@ int RunDiagnose(const ClientOptions& options, const Args& args, std::ostream& ou
           if (plot_windows) {
             char title[64];
             std::snprintf(title, sizeof title, " window %zu [%.2f s]: ", i, start_s);
-            draw(r, PlotStem(file) + "-w" + std::to_string(i), BaseName(file) + title + AnswerSummary(r));
+            draw(r, PlotStem(file) + "-w" + std::to_string(i),
+                 BaseName(file) + title + AnswerSummary(r));
           }
           if (json) {
             out << JsonObject()

@@ -8,8 +8,8 @@
 #include "client/commands.h"
 #include "client/evaluation.h"
 #include "client/evidence_plots.h"
-#include "client/report.h"
 #include "client/recording_diagnosis.h"
+#include "client/report.h"
 #include "engine/core/range_table.h"
 #include "engine/io/manifest.h"
 #include "proto/location_convert.h"
@@ -41,8 +41,8 @@ Status PlotMajorityWindow(const RepresentativeWindow& shown, const int counts[kL
   plot.svg = false;
   std::vector<std::string> written;
   BDX_RETURN_IF_ERROR(PlotResponse(
-      *r, f->file + " window " + std::to_string(f->plotted_window) + ": " + AnswerSummary(*r),
-      plot, &written));
+      *r, f->file + " window " + std::to_string(f->plotted_window) + ": " + AnswerSummary(*r), plot,
+      &written));
   for (const std::string& path : written) {
     f->plots.push_back("plots/" + std::filesystem::path(path).filename().string());
   }

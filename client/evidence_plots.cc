@@ -30,7 +30,8 @@ std::string AnswerSummary(const pb::DiagnoseResponse& r) {
 std::string PlotStem(const std::string& path) {
   std::string stem = std::filesystem::path(path).stem().string();
   for (char& c : stem) {
-    const bool plain = std::isalnum(static_cast<unsigned char>(c)) || c == '.' || c == '-' || c == '_';
+    const bool plain =
+        std::isalnum(static_cast<unsigned char>(c)) || c == '.' || c == '-' || c == '_';
     if (!plain) c = '_';
   }
   return stem.empty() ? "recording" : stem;
@@ -58,7 +59,7 @@ void RepresentativeWindow::Add(size_t window, const pb::DiagnoseResponse& r) {
 }
 
 const pb::DiagnoseResponse* RepresentativeWindow::For(const std::string& location,
-                                                       size_t* window) const {
+                                                      size_t* window) const {
   auto it = best_.find(location);
   if (it == best_.end()) return nullptr;
   if (window) *window = it->second.window;

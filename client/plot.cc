@@ -39,7 +39,8 @@ int PeakNear(const Evidence& e, double f_hz) {
   int best = -1;
   for (size_t i = 0; i < e.envelope_frequency_hz.size(); ++i) {
     if (std::fabs(e.envelope_frequency_hz[i] - f_hz) > 0.02 * f_hz + 1e-9) continue;
-    if (best < 0 || e.envelope_amplitude[i] > e.envelope_amplitude[best]) best = static_cast<int>(i);
+    if (best < 0 || e.envelope_amplitude[i] > e.envelope_amplitude[best])
+      best = static_cast<int>(i);
   }
   return best;
 }
@@ -50,8 +51,7 @@ void DrawEnvelope(const Evidence& e, const PlotAnswer& answer, const PlotOptions
   const double x_max = e.envelope_max_hz;
   const double y_max = 1.25 * std::max(MaxOf(e.envelope_amplitude), 1e-30);
   p->Panel(kLeft, kRight, kBottom, kTop, 0, x_max, 0, y_max, false, "frequency (Hz)",
-           "squared envelope (g²)",
-           answer.title,
+           "squared envelope (g²)", answer.title,
            "squared-envelope spectrum of the EVA output, band " + Hz(e.band_low_hz) + " - " +
                Hz(e.band_high_hz));
   const Family families[] = {
@@ -97,9 +97,8 @@ void DrawWaveforms(const Evidence& e, const PlotAnswer& answer, PlotStream* p) {
   struct Trace {
     const std::vector<double>* y;
     const char* label;
-  } traces[] = {{&e.raw_g, "raw (g)"},
-                {&e.residual_g, "AR residual (g)"},
-                {&e.enhanced, "EVA output (g)"}};
+  } traces[] = {
+      {&e.raw_g, "raw (g)"}, {&e.residual_g, "AR residual (g)"}, {&e.enhanced, "EVA output (g)"}};
   const double revolutions = e.frequencies.shaft_hz * (t1 - t0);
   char caption[96];
   std::snprintf(caption, sizeof caption, "waveforms over %.1f shaft revolutions", revolutions);
@@ -127,13 +126,12 @@ void DrawSpectrum(const Evidence& e, const PlotAnswer& answer, PlotStream* p) {
   for (double& v : log_a) v = std::max(v, lo);
   const double x_max = e.spectrum_frequency_hz.back();
   p->Panel(kLeft, kRight, kBottom, kTop, 0, x_max, lo, hi + 0.3, true, "frequency (Hz)",
-           "amplitude (g)",
-           answer.title,
-           "spectrum of the EVA output; shaded: the band the envelope used, " +
-               Hz(e.band_low_hz) + " - " + Hz(e.band_high_hz));
+           "amplitude (g)", answer.title,
+           "spectrum of the EVA output; shaded: the band the envelope used, " + Hz(e.band_low_hz) +
+               " - " + Hz(e.band_high_hz));
   p->FillRect(e.band_low_hz, std::min(e.band_high_hz, x_max), lo, hi + 0.3, kPlotBand);
-  p->Text(0.5 * (e.band_low_hz + std::min(e.band_high_hz, x_max)), hi + 0.1, 0.5,
-          "envelope band", kPlotInk);
+  p->Text(0.5 * (e.band_low_hz + std::min(e.band_high_hz, x_max)), hi + 0.1, 0.5, "envelope band",
+          kPlotInk);
   p->Line(e.spectrum_frequency_hz, log_a, kPlotInk);
   // The box again, over the shading.
   p->Panel(kLeft, kRight, kBottom, kTop, 0, x_max, lo, hi + 0.3, true, "", "", "", "");
@@ -201,9 +199,9 @@ Status WritePlots(const Evidence& evidence, const PlotAnswer& answer, const Plot
   for (const Format& format : formats) {
     if (!format.wanted) continue;
     for (const char* figure : {"envelope", "waveforms", "spectrum"}) {
-      const std::string path = (std::filesystem::path(options.dir) /
-                                (options.name + "-" + figure + format.extension))
-                                   .string();
+      const std::string path =
+          (std::filesystem::path(options.dir) / (options.name + "-" + figure + format.extension))
+              .string();
       PlotStream stream;
       BDX_RETURN_IF_ERROR(stream.Open(format.device, path, options.width_px, options.height_px));
       const std::string f = figure;

@@ -2,10 +2,10 @@
 
 #include <plplot.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <cstdio>
 #include <cstring>
-#include <algorithm>
 
 namespace bdx {
 namespace {
@@ -76,12 +76,12 @@ void PlotStream::Panel(double vx0, double vx1, double vy0, double vy1, double x0
   pllsty(1);
   plbox(x_label.empty() ? "bcst" : "bcnst", 0, 0, log_y ? "bcnstlv" : "bcnstv", 0, 0);
   pllab(PlotEscape(x_label).c_str(), PlotEscape(y_label).c_str(), "");
-  if (!title.empty()) plmtex("t", subtitle.empty() ? 1.2 : 2.6, 0.5, 0.5, PlotEscape(title).c_str());
+  if (!title.empty())
+    plmtex("t", subtitle.empty() ? 1.2 : 2.6, 0.5, 0.5, PlotEscape(title).c_str());
   if (!subtitle.empty()) plmtex("t", 1.0, 0.5, 0.5, PlotEscape(subtitle).c_str());
 }
 
-void PlotStream::Line(const std::vector<double>& x, const std::vector<double>& y,
-                      PlotColor color) {
+void PlotStream::Line(const std::vector<double>& x, const std::vector<double>& y, PlotColor color) {
   plcol0(color);
   pllsty(1);
   plline(static_cast<PLINT>(std::min(x.size(), y.size())), x.data(), y.data());

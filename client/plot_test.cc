@@ -70,7 +70,7 @@ class PlotTest : public ::testing::Test {
     answer_.title = "synthetic #1: outer, code 3, confidence 0.82";
     answer_.location = Location::kOuterRace;
   }
-  void TearDown() override { if (!std::getenv("KEEP")) fs::remove_all(dir_); }
+  void TearDown() override { fs::remove_all(dir_); }
 
   Evidence evidence_;
   std::string dir_;
@@ -104,7 +104,7 @@ TEST_F(PlotTest, EnvelopeSvgCarriesAxisLabelsMarkersAndTheDetectedLine) {
   EXPECT_THAT(text, HasSubstr("BPFI"));
   EXPECT_THAT(text, HasSubstr("2×BSF"));
   EXPECT_THAT(text, HasSubstr("FTF"));
-  EXPECT_THAT(text, HasSubstr("detected: BPFO line at 10"));  // the 107 Hz train
+  EXPECT_THAT(text, HasSubstr("detected: BPFO line at 10"));    // the 107 Hz train
   EXPECT_THAT(text, HasSubstr("synthetic #1: outer, code 3"));  // '#' printed as is
   const std::string waves = SvgText(ReadAll(options_.dir + "/window-0-waveforms.svg"));
   EXPECT_THAT(waves, HasSubstr("time (s)"));

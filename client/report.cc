@@ -83,8 +83,8 @@ void FileTable(const std::vector<ReportFile>& files, std::ostream& html) {
          << Fixed(f.truth_width_mm, "%.4f") << "</td><td>" << f.truth_code << "</td><td>"
          << f.windows << "</td>";
     for (Location l : kLocations) {
-      html << "<td" << (l == f.truth ? " class=\"hit\"" : "") << ">"
-           << f.votes[LocationIndex(l)] << "</td>";
+      html << "<td" << (l == f.truth ? " class=\"hit\"" : "") << ">" << f.votes[LocationIndex(l)]
+           << "</td>";
     }
     html << "<td>" << f.failed_windows << "</td><td>"
          << (f.size.windows ? Fixed(f.size.width_mm, "%.4f") : "-") << "</td><td>"
@@ -115,12 +115,23 @@ std::string HtmlEscape(const std::string& text) {
   out.reserve(text.size());
   for (char c : text) {
     switch (c) {
-      case '&': out += "&amp;"; break;
-      case '<': out += "&lt;"; break;
-      case '>': out += "&gt;"; break;
-      case '"': out += "&quot;"; break;
-      case '\'': out += "&#39;"; break;
-      default: out += c;
+      case '&':
+        out += "&amp;";
+        break;
+      case '<':
+        out += "&lt;";
+        break;
+      case '>':
+        out += "&gt;";
+        break;
+      case '"':
+        out += "&quot;";
+        break;
+      case '\'':
+        out += "&#39;";
+        break;
+      default:
+        out += c;
     }
   }
   return out;
@@ -140,7 +151,8 @@ Status WriteReport(const Evaluation& evaluation, const std::vector<ReportFile>& 
   if (!options.IsValid(&error)) return Status::InvalidArgument("report options: " + error);
   std::error_code ec;
   std::filesystem::create_directories(options.dir, ec);
-  if (ec) return Status::IoError("cannot create report folder " + options.dir + ": " + ec.message());
+  if (ec)
+    return Status::IoError("cannot create report folder " + options.dir + ": " + ec.message());
   std::vector<WidthPoint> points;
   for (const ReportFile& f : files) {
     if (f.truth != Location::kNone && f.size.windows > 0) {
@@ -154,7 +166,8 @@ Status WriteReport(const Evaluation& evaluation, const std::vector<ReportFile>& 
   }
   std::ostringstream html;
   html << "<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">\n<title>"
-       << HtmlEscape(options.title) << "</title>\n<style>" << kStyle << "</style>\n</head>\n<body>\n"
+       << HtmlEscape(options.title) << "</title>\n<style>" << kStyle
+       << "</style>\n</head>\n<body>\n"
        << "<h1>" << HtmlEscape(options.title) << "</h1>\n";
   if (!options.subtitle.empty()) html << "<p>" << HtmlEscape(options.subtitle) << "</p>\n";
   AccuracyTable(evaluation, html);
@@ -163,7 +176,8 @@ Status WriteReport(const Evaluation& evaluation, const std::vector<ReportFile>& 
   if (points.empty()) {
     html << "<p>No fault file has a size answer.</p>\n";
   } else {
-    html << "<img id=\"width-scatter\" src=\"" << scatter << "\" alt=\"true vs estimated width\">\n";
+    html << "<img id=\"width-scatter\" src=\"" << scatter
+         << "\" alt=\"true vs estimated width\">\n";
   }
   FileTable(files, html);
   FileFigures(files, html);

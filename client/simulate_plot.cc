@@ -32,8 +32,8 @@ Status PlotRecording(const std::string& path, const std::string& bearing, double
   BDX_RETURN_IF_ERROR(ReadSignalFile(path, ReadOptions(), &rec));
   BearingGeometry geometry;
   BDX_RETURN_IF_ERROR(FindBearing(bearing, &geometry));
-  const size_t n = std::min(rec.samples_g.size(),
-                            static_cast<size_t>(window_s * rec.sample_rate_hz));
+  const size_t n =
+      std::min(rec.samples_g.size(), static_cast<size_t>(window_s * rec.sample_rate_hz));
   FeatureExtractor chain;
   Features features;
   BDX_RETURN_IF_ERROR(chain.Extract(rec.samples_g.data(), n, rec.sample_rate_hz, shaft_speed_rpm,
@@ -50,8 +50,7 @@ Status PlotRecording(const std::string& path, const std::string& bearing, double
   return WritePlots(evidence, answer, options, nullptr);
 }
 
-int RunSimulateAndPlot(const std::vector<std::string>& args, std::ostream& out,
-                       std::ostream& err) {
+int RunSimulateAndPlot(const std::vector<std::string>& args, std::ostream& out, std::ostream& err) {
   std::vector<std::string> sim_args;
   std::string plot_dir;
   for (size_t i = 0; i < args.size(); ++i) {
@@ -75,15 +74,16 @@ int RunSimulateAndPlot(const std::vector<std::string>& args, std::ostream& out,
   const std::string location = defect.empty() ? "none" : defect.substr(0, defect.find(':'));
   const std::string bearing = FlagValue(sim_args, "bearing");
   const std::string title = "simulated " + PlotStem(file) + ": " +
-                            (defect.empty() ? std::string("healthy") : "defect " + defect) +
-                            ", " + FlagValue(sim_args, "rpm") + " rpm";
+                            (defect.empty() ? std::string("healthy") : "defect " + defect) + ", " +
+                            FlagValue(sim_args, "rpm") + " rpm";
   if (Status s = PlotRecording(file, bearing, std::atof(FlagValue(sim_args, "rpm").c_str()), 1.0,
                                title, location, plot_dir);
       !s.ok()) {
     err << "diagctl simulate: --plot: " << s.message() << "\n";
     return kExitFailure;
   }
-  out << "plots: " << plot_dir << "/" << PlotStem(file) << "-{envelope,waveforms,spectrum}.{png,svg}\n";
+  out << "plots: " << plot_dir << "/" << PlotStem(file)
+      << "-{envelope,waveforms,spectrum}.{png,svg}\n";
   return kExitOk;
 }
 

@@ -16,11 +16,12 @@ build_pkgs=(
   python3 python3-grpcio python3-protobuf python3-numpy python3-yaml openssl docker-compose nginx-light
   prometheus
   clang-14 libclang-rt-14-dev
+  libplplot-dev plplot-driver-cairo chromium
 )
 runtime_pkgs=(
   ca-certificates libgrpc++1.51 libprotobuf32 libfftw3-double3 libfftw3-single3
   libspdlog1.10 libsqlite3-0 libmatio11 libsndfile1 libsoxr0 libnlopt-cxx0
-  libprometheus-cpp-core1.0 libprometheus-cpp-pull1.0
+  libprometheus-cpp-core1.0 libprometheus-cpp-pull1.0 libplplot17 plplot-driver-cairo
 )
 
 pkgs=("${build_pkgs[@]}")

@@ -86,8 +86,8 @@ TEST_F(ServiceEvidenceTest, EvidenceIsBoundedAndItsEnvelopePeakIsTheFaultLine) {
 TEST_F(ServiceEvidenceTest, DiagctlPlotWritesTheFiguresOfEachFileAndWindow) {
   const std::string csv = WriteCsv("outer_plot.csv", Location::kOuterRace, 0.3, 1.0, 3);
   const std::string plots = dir_->File("plots");
-  const CommandResult r = Diagctl({"diagnose", csv, "--fs", "12000", "--rpm", "1797",
-                                   "--window-s", "0.5", "--plot", plots, "--plot-windows"});
+  const CommandResult r = Diagctl({"diagnose", csv, "--fs", "12000", "--rpm", "1797", "--window-s",
+                                   "0.5", "--plot", plots, "--plot-windows"});
   ASSERT_EQ(r.exit_code, 0) << r.err << r.out;
   EXPECT_NE(r.out.find("plots: 18 files in " + plots), std::string::npos) << r.out;
   for (const std::string stem : {"outer_plot", "outer_plot-w0", "outer_plot-w1"}) {

@@ -56,8 +56,8 @@ bool ReadPng(const std::string& path, PngImage* out, std::string* error) {
   const size_t stride = static_cast<size_t>(out->width) * channels;
   std::vector<uint8_t> raw((stride + 1) * out->height);
   uLongf raw_size = raw.size();
-  if (uncompress(raw.data(), &raw_size, reinterpret_cast<const Bytef*>(idat.data()),
-                 idat.size()) != Z_OK ||
+  if (uncompress(raw.data(), &raw_size, reinterpret_cast<const Bytef*>(idat.data()), idat.size()) !=
+          Z_OK ||
       raw_size != raw.size()) {
     *error = path + ": image data does not inflate to its size";
     return false;
@@ -87,6 +87,37 @@ bool ReadPng(const std::string& path, PngImage* out, std::string* error) {
     }
   }
   return true;
+}
+
+bool WritePng(const std::string& path, const PngImage& image) {
+  auto be32 = [](uint32_t v) {
+    return std::string{static_cast<char>(v >> 24), static_cast<char>(v >> 16),
+                       static_cast<char>(v >> 8), static_cast<char>(v)};
+  };
+  auto chunk = [&](const std::string& type, const std::string& data) {
+    const std::string body = type + data;
+    const uLong crc = crc32(0, reinterpret_cast<const Bytef*>(body.data()), body.size());
+    return be32(static_cast<uint32_t>(data.size())) + body + be32(static_cast<uint32_t>(crc));
+  };
+  std::string raw;
+  const size_t stride = static_cast<size_t>(image.width) * 3;
+  for (int y = 0; y < image.height; ++y) {
+    raw += '\0';  // filter: none
+    raw.append(reinterpret_cast<const char*>(&image.rgb[y * stride]), stride);
+  }
+  std::string packed(compressBound(raw.size()), '\0');
+  uLongf packed_size = packed.size();
+  if (compress(reinterpret_cast<Bytef*>(packed.data()), &packed_size,
+               reinterpret_cast<const Bytef*>(raw.data()), raw.size()) != Z_OK) {
+    return false;
+  }
+  packed.resize(packed_size);
+  const std::string header =
+      be32(image.width) + be32(image.height) + std::string("\x08\x02\0\0\0", 5);
+  std::ofstream out(path, std::ios::binary);
+  out << std::string("\x89PNG\r\n\x1a\n", 8) << chunk("IHDR", header) << chunk("IDAT", packed)
+      << chunk("IEND", "");
+  return static_cast<bool>(out);
 }
 
 double NonBackgroundFraction(const PngImage& image, int tolerance) {

@@ -18,6 +18,9 @@ struct PngImage {
 // False, with *error saying why, for a file that is not such a PNG.
 bool ReadPng(const std::string& path, PngImage* out, std::string* error);
 
+// Writes `image` as an 8-bit RGB PNG (for tests of the checks themselves).
+bool WritePng(const std::string& path, const PngImage& image);
+
 // Fraction of pixels that differ from the most common colour by more than `tolerance` in
 // some channel: 0 for a blank page.
 double NonBackgroundFraction(const PngImage& image, int tolerance = 24);

@@ -101,3 +101,10 @@ set_tests_properties(service_python_client PROPERTIES
 bdx_add_process_test(evidence_integration_test
   SOURCES evidence_integration_test.cc
   LABELS integration)
+
+# diagctl evaluate --report and a figure rendered by headless Chromium (required when CI=true).
+find_package(ZLIB REQUIRED)
+bdx_add_process_test(report_render_test
+  SOURCES report_render_test.cc png_pixels.cc
+  LIBS ZLIB::ZLIB
+  LABELS integration)

@@ -13,8 +13,7 @@ double HighestFaultHz(const FaultFrequencies& f) {
 
 // Bins 1 ... last of the envelope spectrum into at most max_points (frequency, amplitude)
 // pairs: every bin, or the largest bin of each run of ceil(bins / max_points).
-void CopyEnvelope(const FeatureExtractor::Trace& t, size_t last, size_t max_points,
-                  Evidence* out) {
+void CopyEnvelope(const FeatureExtractor::Trace& t, size_t last, size_t max_points, Evidence* out) {
   const size_t bins = last;  // bins 1 ... last
   const size_t run = (bins + max_points - 1) / max_points;
   for (size_t k = 1; k <= last; k += run) {
@@ -65,9 +64,9 @@ Status CollectEvidence(const FeatureExtractor& chain, const Features& features,
       static_cast<double>(t.envelope_spectrum_size - 1) * t.envelope_resolution_hz;
   out->envelope_max_hz = std::min(
       nyquist_hz, options.envelope_max_fault_multiple * HighestFaultHz(features.frequencies));
-  const size_t last = std::min(
-      t.envelope_spectrum_size - 1,
-      static_cast<size_t>(std::floor(out->envelope_max_hz / t.envelope_resolution_hz)));
+  const size_t last =
+      std::min(t.envelope_spectrum_size - 1,
+               static_cast<size_t>(std::floor(out->envelope_max_hz / t.envelope_resolution_hz)));
   if (last >= 1) CopyEnvelope(t, last, options.max_envelope_points, out);
   out->band_low_hz = t.band_low_hz;
   out->band_high_hz = t.band_high_hz;
@@ -80,8 +79,8 @@ Status CollectEvidence(const FeatureExtractor& chain, const Features& features,
   // Waveforms from the first input sample the EVA output covers (the shortest of the three).
   const double revolution_samples =
       features.frequencies.shaft_hz > 0 ? t.sample_rate_hz / features.frequencies.shaft_hz : 0;
-  const size_t wanted = static_cast<size_t>(std::ceil(options.waveform_revolutions *
-                                                      revolution_samples));
+  const size_t wanted =
+      static_cast<size_t>(std::ceil(options.waveform_revolutions * revolution_samples));
   const size_t n = std::min({wanted, options.max_waveform_samples, t.enhanced_size});
   const size_t input_start = t.input_size - t.enhanced_size;
   const size_t residual_start = t.residual_size - t.enhanced_size;

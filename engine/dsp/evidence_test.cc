@@ -20,7 +20,8 @@ class EvidenceTest : public ::testing::Test {
     ASSERT_TRUE(FindBearing("6205-2RS", &bearing_).ok());
     testing::FaultSignalSpec spec;  // an outer-race train at 107 Hz, 1797 rpm
     signal_ = testing::FaultSignal(spec);
-    ASSERT_TRUE(fx_.Extract(signal_.data(), signal_.size(), 12000, 1797, bearing_, &features_).ok());
+    ASSERT_TRUE(
+        fx_.Extract(signal_.data(), signal_.size(), 12000, 1797, bearing_, &features_).ok());
   }
   BearingGeometry bearing_;
   std::vector<double> signal_;
@@ -52,9 +53,9 @@ TEST_F(EvidenceTest, FewerPointsKeepTheLineHeight) {
   o.max_envelope_points = 64;
   ASSERT_TRUE(CollectEvidence(fx_, features_, o, &reduced).ok());
   EXPECT_LE(reduced.envelope_amplitude.size(), 64u);
-  EXPECT_DOUBLE_EQ(*std::max_element(reduced.envelope_amplitude.begin(),
-                                     reduced.envelope_amplitude.end()),
-                   *std::max_element(full.envelope_amplitude.begin(), full.envelope_amplitude.end()));
+  EXPECT_DOUBLE_EQ(
+      *std::max_element(reduced.envelope_amplitude.begin(), reduced.envelope_amplitude.end()),
+      *std::max_element(full.envelope_amplitude.begin(), full.envelope_amplitude.end()));
 }
 
 TEST_F(EvidenceTest, WaveformsSpanTheRevolutionsAskedForAndAlign) {
