@@ -171,8 +171,13 @@ int RunEvaluate(const ClientOptions& options, const Args& args, std::ostream& ou
       for (const WindowOutcome& o : outcomes) ++counts[LocationIndex(o.location)];
       const MedianSize size = LocatedMedianSize(e.location, outcomes);
       if (tmpl.include_evidence) {
-        ReportFile f{e.file, e.location, e.width_mm, truth_code, static_cast<int64_t>(spans.size()),
-                     failed};
+        ReportFile f;
+        f.file = e.file;
+        f.truth = e.location;
+        f.truth_width_mm = e.width_mm;
+        f.truth_code = truth_code;
+        f.windows = static_cast<int64_t>(spans.size());
+        f.failed_windows = failed;
         for (int k = 0; k < kLocationCount; ++k) f.votes[k] = counts[k];
         f.size = size;
         if (Status ps = PlotMajorityWindow(shown, counts, report.dir, &f); !ps.ok()) {

@@ -94,8 +94,8 @@ TEST_F(ServiceEvidenceTest, DiagctlPlotWritesTheFiguresOfEachFileAndWindow) {
     for (const char* figure : {"-envelope", "-waveforms", "-spectrum"}) {
       for (const char* ext : {".png", ".svg"}) {
         const fs::path path = fs::path(plots) / (stem + figure + ext);
-        EXPECT_TRUE(fs::exists(path)) << path;
-        if (fs::exists(path)) EXPECT_GT(fs::file_size(path), 5000u) << path;
+        ASSERT_TRUE(fs::exists(path)) << path;
+        EXPECT_GT(fs::file_size(path), 5000u) << path;
       }
     }
   }
