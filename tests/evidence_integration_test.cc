@@ -8,7 +8,7 @@
 #include <filesystem>
 
 #include "bearingdx/v1/diagnosis.grpc.pb.h"
-#include "tests/evidence_fixture.h"
+#include "tests/test_build_server.h"
 
 namespace bdx::testing {
 namespace {
@@ -16,7 +16,7 @@ namespace {
 namespace pb = bearingdx::v1;
 namespace fs = std::filesystem;
 
-class ServiceEvidenceTest : public EvidenceServiceTest {
+class ServiceEvidenceTest : public TestBuildServerTest {
  protected:
   pb::DiagnoseResponse Diagnose(pb::DiagnoseRequest request, bool include_evidence) {
     request.set_include_evidence(include_evidence);

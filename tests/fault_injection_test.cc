@@ -27,6 +27,7 @@
 #include "grpc/health/v1/health.grpc.pb.h"
 #include "tests/service_process.h"
 #include "tests/service_test_db.h"
+#include "tests/test_build_server.h"
 
 namespace bdx::testing {
 namespace {
@@ -141,26 +142,8 @@ INSTANTIATE_TEST_SUITE_P(
 
 // ---- client-side faults against a running server ----------------------------------------------
 
-class ClientFaultTest : public ::testing::Test {
+class ClientFaultTest : public TestBuildServerTest {
  protected:
-  static void SetUpTestSuite() {
-    dir_ = new TempDir();
-    const std::string db = dir_->File("test.db");
-    Status s = MakeTestDatabase(db);
-    ASSERT_TRUE(s.ok()) << s.ToString();
-    diagd_ = new DiagdProcess();
-    std::string error;
-    ASSERT_TRUE(diagd_->Start(BDX_DIAGD_PATH, {"--db", db, "--threads", "2"}, dir_->path(), &error))
-        << error;
-  }
-  static void TearDownTestSuite() {
-    delete diagd_;
-    delete dir_;
-    diagd_ = nullptr;
-    dir_ = nullptr;
-  }
-  void SetUp() override { ASSERT_NE(diagd_, nullptr); }
-
   // The server is alive, reports SERVING through the health service, and diagnoses a window.
   static void ExpectServerHealthy() {
     ASSERT_EQ(kill(diagd_->pid(), 0), 0) << "diagd is gone:\n" << diagd_->Log();
@@ -190,13 +173,7 @@ class ClientFaultTest : public ::testing::Test {
   static pb::DiagnoseRequest Window(double duration_s) {
     return SyntheticWindowRequest(Location::kOuterRace, 0.3, duration_s);
   }
-
-  static TempDir* dir_;
-  static DiagdProcess* diagd_;
 };
-
-TempDir* ClientFaultTest::dir_ = nullptr;
-DiagdProcess* ClientFaultTest::diagd_ = nullptr;
 
 // diagctl streams a long recording (one DiagnoseStream, 0.1 s windows) and is SIGKILLed once
 // responses are flowing: its connection vanishes without a goodbye, mid-stream.

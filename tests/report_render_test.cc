@@ -11,8 +11,8 @@
 #include <regex>
 #include <set>
 
-#include "tests/evidence_fixture.h"
 #include "tests/png_pixels.h"
+#include "tests/test_build_server.h"
 
 namespace bdx::testing {
 namespace {
@@ -32,11 +32,11 @@ std::string FindChromium() {
   return "";
 }
 
-class ReportRenderTest : public EvidenceServiceTest {
+class ReportRenderTest : public TestBuildServerTest {
  protected:
   // A manifest of four simulated recordings (one per class), evaluated with --report.
   static void SetUpTestSuite() {
-    EvidenceServiceTest::SetUpTestSuite();
+    TestBuildServerTest::SetUpTestSuite();
     if (HasFatalFailure()) return;
     std::ofstream manifest(dir_->File("MANIFEST.tsv"));
     manifest << "file\tcwru_number\tlocation\touter_position\tdiameter_mm\tdepth_mm\tload_hp\trpm"
@@ -64,7 +64,7 @@ class ReportRenderTest : public EvidenceServiceTest {
   static void TearDownTestSuite() {
     delete report_;
     delete evaluate_;
-    EvidenceServiceTest::TearDownTestSuite();
+    TestBuildServerTest::TearDownTestSuite();
   }
 
   // Screenshots `url` into `png` (width × height); false with the reason when Chromium fails.

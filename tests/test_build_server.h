@@ -1,7 +1,7 @@
-// One diagd on loopback against the test build (tests/service_test_db.h) for the evidence,
-// plot and report tests, and the synthetic windows they send.
-#ifndef BEARINGDX_TESTS_EVIDENCE_FIXTURE_H_
-#define BEARINGDX_TESTS_EVIDENCE_FIXTURE_H_
+// A test suite's own diagd on loopback, serving the test build (tests/service_test_db.h), with
+// the synthetic recordings and diagctl calls the tests against it need.
+#ifndef BEARINGDX_TESTS_TEST_BUILD_SERVER_H_
+#define BEARINGDX_TESTS_TEST_BUILD_SERVER_H_
 
 #include <gtest/gtest.h>
 
@@ -13,7 +13,7 @@
 
 namespace bdx::testing {
 
-class EvidenceServiceTest : public ::testing::Test {
+class TestBuildServerTest : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
     dir_ = new TempDir();
@@ -56,4 +56,4 @@ class EvidenceServiceTest : public ::testing::Test {
 
 }  // namespace bdx::testing
 
-#endif  // BEARINGDX_TESTS_EVIDENCE_FIXTURE_H_
+#endif  // BEARINGDX_TESTS_TEST_BUILD_SERVER_H_
