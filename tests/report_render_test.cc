@@ -3,6 +3,7 @@
 // (confusion matrix, one image per figure, each image's file present). Chromium is required
 // in CI (CI=true); elsewhere, without it, the rendering test is skipped, saying so.
 #include <gtest/gtest.h>
+#include <sys/wait.h>
 
 #include <cstdlib>
 #include <filesystem>
@@ -10,6 +11,7 @@
 #include <iterator>
 #include <regex>
 #include <set>
+#include <vector>
 
 #include "tests/png_pixels.h"
 #include "tests/test_build_server.h"
@@ -67,17 +69,37 @@ class ReportRenderTest : public TestBuildServerTest {
     TestBuildServerTest::TearDownTestSuite();
   }
 
-  // Screenshots `url` into `png` (width × height); false with the reason when Chromium fails.
-  static bool Screenshot(const std::string& chromium, const std::string& url,
-                         const std::string& png, int width, int height, std::string* why) {
-    const CommandResult r =
-        RunCommand("/usr/bin/timeout",
-                   {"60", chromium, "--headless", "--no-sandbox", "--disable-gpu",
-                    "--hide-scrollbars", "--screenshot=" + png,
-                    "--window-size=" + std::to_string(width) + "," + std::to_string(height), url},
-                   dir_->path(), {"HOME=" + dir_->path()});
-    *why = r.err;
-    return r.exit_code == 0 && fs::exists(png);
+  struct Shot {
+    std::string url, png;
+    int width, height;
+  };
+  // Takes every screenshot at once, one Chromium (with a profile of its own) each: false with
+  // the first failure's stderr.
+  static bool Screenshots(const std::string& chromium, const std::vector<Shot>& shots,
+                          std::string* why) {
+    std::vector<pid_t> pids;
+    for (size_t i = 0; i < shots.size(); ++i) {
+      const Shot& s = shots[i];
+      const std::string profile = dir_->File("chromium-" + std::to_string(i));
+      pids.push_back(SpawnProcess(
+          "/usr/bin/env",
+          {"HOME=" + profile, "/usr/bin/timeout", "60", chromium, "--headless", "--no-sandbox",
+           "--disable-gpu", "--hide-scrollbars", "--user-data-dir=" + profile,
+           "--screenshot=" + s.png,
+           "--window-size=" + std::to_string(s.width) + "," + std::to_string(s.height), s.url},
+          profile + ".out", profile + ".err"));
+    }
+    bool ok = true;
+    for (size_t i = 0; i < pids.size(); ++i) {
+      int status = -1;
+      const bool exited = pids[i] > 0 && waitpid(pids[i], &status, 0) == pids[i] &&
+                          WIFEXITED(status) && WEXITSTATUS(status) == 0;
+      if (ok && (!exited || !fs::exists(shots[i].png))) {
+        *why = shots[i].url + ": " + ReadAll(dir_->File("chromium-" + std::to_string(i) + ".err"));
+        ok = false;
+      }
+    }
+    return ok;
   }
 
   static void ExpectVisible(const std::string& png, double min_fraction) {
@@ -150,22 +172,20 @@ TEST_F(ReportRenderTest, ChromiumRendersTheReportAndAPlotVisibly) {
     GTEST_SKIP() << "chromium is not installed: the rendering check is skipped (CI runs it)";
   }
   ASSERT_EQ(evaluate_->exit_code, 0) << evaluate_->err;
-  std::string why;
-  const std::string page = dir_->File("report.png");
-  ASSERT_TRUE(Screenshot(chromium, "file://" + *report_ + "/index.html", page, 1200, 1600, &why))
-      << why;
-  ExpectVisible(page, 0.03);
-  // One plot as its SVG (PLplot's svg device: 960 × 540 pt = 1280 × 720 px), as a browser
-  // draws it.
+  // And one plot as its SVG (PLplot's svg device: 960 × 540 pt = 1280 × 720 px).
   const std::string csv = WriteCsv("render.csv", Location::kInnerRace, 0.3, 0.5, 21);
   const CommandResult plot =
       Diagctl({"diagnose", csv, "--fs", "12000", "--rpm", "1797", "--plot", dir_->File("svg")});
   ASSERT_EQ(plot.exit_code, 0) << plot.err;
-  const std::string shot = dir_->File("plot.png");
-  ASSERT_TRUE(Screenshot(chromium, "file://" + dir_->File("svg/render-envelope.svg"), shot, 1300,
-                         760, &why))
+  const std::string page = dir_->File("report.png"), figure = dir_->File("plot.png");
+  std::string why;
+  ASSERT_TRUE(Screenshots(chromium,
+                          {{"file://" + *report_ + "/index.html", page, 1200, 1600},
+                           {"file://" + dir_->File("svg/render-envelope.svg"), figure, 1300, 760}},
+                          &why))
       << why;
-  ExpectVisible(shot, 0.01);
+  ExpectVisible(page, 0.03);
+  ExpectVisible(figure, 0.01);
 }
 
 }  // namespace
