@@ -298,6 +298,10 @@ int RunDiagnose(const ClientOptions& options, const Args& args, std::ostream& ou
     if (const pb::DiagnoseResponse* r = shown.For(majority, &shown_window)) {
       draw(*r, PlotStem(file),
            BaseName(file) + " window " + std::to_string(shown_window) + ": " + AnswerSummary(*r));
+    } else if (tmpl.include_evidence && best > 0) {
+      err << "diagctl: --plot: " << file
+          << ": the server returned no evidence (a diagd older than include_evidence?)\n";
+      exit_code = kExitFailure;
     }
     std::string vote_json = "{";
     for (const auto& [loc, n] : votes) {
