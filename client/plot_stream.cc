@@ -30,6 +30,10 @@ constexpr Rgb kPalette[] = {
 
 }  // namespace
 
+// Fontconfig, under Cairo's text, keeps its font cache until the process exits, by design;
+// LeakSanitizer (tools/asan-test.sh) is told so. Only sanitizer builds call this hook.
+extern "C" const char* __lsan_default_suppressions() { return "leak:libfontconfig.so\n"; }
+
 std::string PlotEscape(const std::string& text) {
   std::string out;
   for (char c : text) {
