@@ -21,6 +21,22 @@ std::string Hz(double f_hz) {
   return buf;
 }
 
+// The power of ten that brings `max` into [1, 10) when it lies outside [0.1, 100), and the
+// axis unit that says so ("×10⁻³ g²"): PLplot would otherwise print the exponent above the
+// axis, over the title.
+int AxisExponent(double max) {
+  if (!(max > 0) || (max >= 0.1 && max < 100)) return 0;
+  return static_cast<int>(std::floor(std::log10(max)));
+}
+
+std::string ScaledUnit(int exponent, const std::string& unit) {
+  if (exponent == 0) return unit;
+  static const char* const kSuperscript[] = {"⁰", "¹", "²", "³", "⁴", "⁵", "⁶", "⁷", "⁸", "⁹"};
+  std::string power = exponent < 0 ? "⁻" : "";
+  for (char c : std::to_string(std::abs(exponent))) power += kSuperscript[c - '0'];
+  return "×10" + power + " " + unit;
+}
+
 double MaxOf(const std::vector<double>& v) {
   return v.empty() ? 0.0 : *std::max_element(v.begin(), v.end());
 }
@@ -49,9 +65,12 @@ void DrawEnvelope(const Evidence& e, const PlotAnswer& answer, const PlotOptions
                   PlotStream* p) {
   const FaultFrequencies& f = e.frequencies;
   const double x_max = e.envelope_max_hz;
-  const double y_max = 1.25 * std::max(MaxOf(e.envelope_amplitude), 1e-30);
+  const int exponent = AxisExponent(MaxOf(e.envelope_amplitude));
+  std::vector<double> amplitude(e.envelope_amplitude);
+  for (double& a : amplitude) a *= std::pow(10.0, -exponent);
+  const double y_max = 1.25 * std::max(MaxOf(amplitude), 1e-30);
   p->Panel(kLeft, kRight, kBottom, kTop, 0, x_max, 0, y_max, false, "frequency (Hz)",
-           "squared envelope (g²)", answer.title,
+           "squared envelope (" + ScaledUnit(exponent, "g²") + ")", answer.title,
            "squared-envelope spectrum of the EVA output, band " + Hz(e.band_low_hz) + " - " +
                Hz(e.band_high_hz));
   const Family families[] = {
@@ -76,12 +95,12 @@ void DrawEnvelope(const Evidence& e, const PlotAnswer& answer, const PlotOptions
         fam.location == Location::kNone && fam.harmonics > 1 ? "shaft 1×…" : fam.label;
     p->Text(fam.base_hz, y_max * (0.97 - 0.045 * row++), 0.0, " " + label, fam.color);
   }
-  p->Line(e.envelope_frequency_hz, e.envelope_amplitude, kPlotInk);
+  p->Line(e.envelope_frequency_hz, amplitude, kPlotInk);
   for (const Family& fam : families) {
     if (fam.location != answer.location || answer.location == Location::kNone) continue;
     const int peak = PeakNear(e, fam.base_hz);
     if (peak < 0) continue;
-    const double x = e.envelope_frequency_hz[peak], y = e.envelope_amplitude[peak];
+    const double x = e.envelope_frequency_hz[peak], y = amplitude[peak];
     p->VerticalMark(x, y, std::min(y_max, y + 0.06 * y_max), kPlotDetected, false);
     p->Text(x, std::min(0.75 * y_max, y + 0.08 * y_max), 0.0,
             " " + answer.line_caption + ": " + fam.label + " line at " + Hz(x), kPlotDetected);

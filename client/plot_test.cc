@@ -99,7 +99,7 @@ TEST_F(PlotTest, EnvelopeSvgCarriesAxisLabelsMarkersAndTheDetectedLine) {
   ASSERT_TRUE(WritePlots(evidence_, answer_, options_, nullptr).ok());
   const std::string text = SvgText(ReadAll(options_.dir + "/window-0-envelope.svg"));
   EXPECT_THAT(text, HasSubstr("frequency (Hz)"));
-  EXPECT_THAT(text, HasSubstr("squared envelope (g²)"));
+  EXPECT_THAT(text, HasSubstr("squared envelope (×10⁻² g²)"));  // PLplot's exponent, moved
   EXPECT_THAT(text, HasSubstr("BPFO"));
   EXPECT_THAT(text, HasSubstr("BPFI"));
   EXPECT_THAT(text, HasSubstr("2×BSF"));
