@@ -96,3 +96,15 @@ add_test(NAME service_python_client
 set_tests_properties(service_python_client PROPERTIES
   FIXTURES_REQUIRED bdx_service_python_db LABELS integration TIMEOUT 300)
 
+
+# DiagnoseRequest.include_evidence and diagctl diagnose --plot, against a real diagd.
+bdx_add_process_test(evidence_integration_test
+  SOURCES evidence_integration_test.cc
+  LABELS integration)
+
+# diagctl evaluate --report and a figure rendered by headless Chromium (required when CI=true).
+find_package(ZLIB REQUIRED)
+bdx_add_process_test(report_render_test
+  SOURCES report_render_test.cc png_pixels.cc
+  LIBS ZLIB::ZLIB
+  LABELS integration)
