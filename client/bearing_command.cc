@@ -136,7 +136,8 @@ int RunBearingListOrShow(const std::string& sub, const ClientOptions& options, c
                          std::ostream& out, std::ostream& err) {
   const bool show = sub == "show";
   const CommandSpec spec = {
-      "bearing " + sub, show ? "NAME [--json]" : "[--json]",
+      "bearing " + sub,
+      show ? "NAME [--json]" : "[--json]",
       show ? "Shows a bearing's geometry, its fault-frequency orders and its active build."
            : "Lists the server's bearings: built-in entries first, then those users added.",
       {{"json", "", show ? "JSON output" : "JSON lines output"}}};
@@ -172,10 +173,10 @@ int RunBearingListOrShow(const std::string& sub, const ClientOptions& options, c
       PrintBearing(b, out);
     } else {
       char line[256];
-      std::snprintf(line, sizeof line, "%-16s %-9s %s  build: %s\n", b.designation().c_str(),
-                    b.builtin() ? "built-in" : "added", BearingGeometryLine(b).c_str(),
-                    b.active_database_version().empty() ? "none"
-                                                        : b.active_database_version().c_str());
+      std::snprintf(
+          line, sizeof line, "%-16s %-9s %s  build: %s\n", b.designation().c_str(),
+          b.builtin() ? "built-in" : "added", BearingGeometryLine(b).c_str(),
+          b.active_database_version().empty() ? "none" : b.active_database_version().c_str());
       out << line;
     }
   }
@@ -208,8 +209,9 @@ Status FetchBearing(const ClientOptions& options, std::string_view designation,
   pb::Bearing b;
   grpc::Status st = pb::Diagnosis::NewStub(channel)->GetBearing(&context, request, &b);
   if (!st.ok()) {
-    return Status::NotFound("bearing '" + std::string(designation) + "' is neither built in nor on " +
-                            options.server + ": " + st.error_message());
+    return Status::NotFound("bearing '" + std::string(designation) +
+                            "' is neither built in nor on " + options.server + ": " +
+                            st.error_message());
   }
   bool estimated = false;
   return BearingFromProto(b, out, &estimated);

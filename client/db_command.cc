@@ -117,6 +117,10 @@ std::string StatusJson(const pb::DatabaseStatus& d) {
       .Add("state", StateName(d.state()))
       .Add("active", d.active())
       .Add("bearing", d.bearing())
+      .Add("num_balls", d.bearing_geometry().num_balls())
+      .Add("ball_diameter_mm", d.bearing_geometry().ball_diameter_mm())
+      .Add("pitch_diameter_mm", d.bearing_geometry().pitch_diameter_mm())
+      .Add("contact_angle_deg", d.bearing_geometry().contact_angle_deg())
       .Add("rows", static_cast<int64_t>(d.rows()))
       .AddRaw("conditions", conditions)
       .Add("created", Created(d))
@@ -132,7 +136,9 @@ std::string StatusJson(const pb::DatabaseStatus& d) {
 void PrintStatus(const pb::DatabaseStatus& d, std::ostream& out) {
   out << "version:   " << d.version() << (d.active() ? " (active)" : "") << "\n"
       << "state:     " << StateName(d.state()) << "\n"
-      << "bearing:   " << d.bearing() << "\n"
+      << "bearing:   " << d.bearing()
+      << (d.has_bearing_geometry() ? " (" + BearingGeometryLine(d.bearing_geometry()) + ")" : "")
+      << "\n"
       << "rows:      " << d.rows() << "\n"
       << "created:   " << Created(d) << "\n"
       << "simulator: " << d.simulator_version() << "\n"

@@ -118,13 +118,12 @@ int main(int argc, char** argv) {
   if (command == "bench") return bdx::RunBench(options, args, std::cout, std::cerr);
   if (command == "jobs") return bdx::RunJobs(options, args, std::cout, std::cerr);
   if (command == "bearing") return bdx::RunBearing(options, args, std::cout, std::cerr);
-  if (command == "calibrate") return bdx::RunCalibrateCommand(args, std::cout, std::cerr);
-  if (command == "simulate") {
-    return bdx::RunSimulateAndPlot(args, std::cout, std::cerr,
-                                   [&options](std::string_view name, bdx::BearingGeometry* g) {
-                                     return bdx::FetchBearing(options, name, g);
-                                   });
-  }
+  // Local commands: a bearing not built in comes from the server's bearings table.
+  const bdx::BearingResolver resolve = [&options](std::string_view name, bdx::BearingGeometry* g) {
+    return bdx::FetchBearing(options, name, g);
+  };
+  if (command == "calibrate") return bdx::RunCalibrateCommand(args, std::cout, std::cerr, resolve);
+  if (command == "simulate") return bdx::RunSimulateAndPlot(args, std::cout, std::cerr, resolve);
   std::cerr << "diagctl: unknown command '" << command << "'\n" << kUsage;
   return bdx::kExitUsage;
 }

@@ -24,9 +24,8 @@ int RunSimulateAndPlot(const std::vector<std::string>& args, std::ostream& out, 
 // The figures of the first `window_s` seconds of `path` (a simulated CSV/WAV) at
 // `shaft_speed_rpm` for `bearing`, titled `title`; `location` is the defect simulated.
 Status PlotRecording(const std::string& path, const BearingGeometry& bearing,
-                     double shaft_speed_rpm,
-                     double window_s, const std::string& title, const std::string& location,
-                     const std::string& dir);
+                     double shaft_speed_rpm, double window_s, const std::string& title,
+                     const std::string& location, const std::string& dir);
 
 }  // namespace bdx
 

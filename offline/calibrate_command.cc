@@ -71,8 +71,8 @@ Status Decimate(const std::vector<double>& in, int factor, std::vector<double>* 
 
 }  // namespace
 
-int RunCalibrateCommand(const std::vector<std::string>& args, std::ostream& out,
-                        std::ostream& err) {
+int RunCalibrateCommand(const std::vector<std::string>& args, std::ostream& out, std::ostream& err,
+                        const BearingResolver& resolve) {
   ParsedArgs a;
   if (int code; !ParseCommandArgsOrExit(args, kSpec, out, err, &a, &code)) return code;
   if (a.positionals().size() != 1) {
@@ -138,7 +138,7 @@ int RunCalibrateCommand(const std::vector<std::string>& args, std::ostream& out,
   for (double& v : measured) v -= mean;
 
   SimulationRequest request;
-  if (Status s = FindBearing(a.Get("bearing", "6205-2RS"), &request.bearing); !s.ok()) {
+  if (Status s = resolve(a.Get("bearing", kDefaultBearing), &request.bearing); !s.ok()) {
     err << "diagctl calibrate: --bearing: " << s.message() << "\n";
     return kExitUsage;
   }

@@ -10,10 +10,14 @@
 #include <string>
 #include <vector>
 
+#include "engine/core/bearing.h"
+
 namespace bdx {
 
-// args: the words after "calibrate". Exit code 0 ok, 2 usage error, 1 failure.
-int RunCalibrateCommand(const std::vector<std::string>& args, std::ostream& out, std::ostream& err);
+// args: the words after "calibrate". Exit code 0 ok, 2 usage error, 1 failure. `resolve`
+// finds --bearing's geometry (the built-in catalog by default).
+int RunCalibrateCommand(const std::vector<std::string>& args, std::ostream& out, std::ostream& err,
+                        const BearingResolver& resolve = FindBearing);
 
 }  // namespace bdx
 

@@ -129,8 +129,7 @@ int RunSimulateCommand(const std::vector<std::string>& args, std::ostream& out, 
     if (!flags.Has(required)) return usage(std::string("--") + required + " is required");
   }
   SimulationRequest req;
-  if (Status s = resolve(flags.Get("bearing"), &req.bearing); !s.ok())
-    return usage(s.message());
+  if (Status s = resolve(flags.Get("bearing"), &req.bearing); !s.ok()) return usage(s.message());
   double seed = 1;
   Status s = flags.GetDouble("rpm", 0, 1, 60000, &req.shaft_speed_rpm);
   if (s.ok()) s = flags.GetDouble("load-n", 0, 0, 1e6, &req.radial_load_n);

@@ -3,7 +3,6 @@
 #ifndef BEARINGDX_OFFLINE_SIMULATE_COMMAND_H_
 #define BEARINGDX_OFFLINE_SIMULATE_COMMAND_H_
 
-#include <functional>
 #include <ostream>
 #include <string>
 #include <string_view>
@@ -13,9 +12,6 @@
 #include "engine/core/status.h"
 
 namespace bdx {
-
-// Finds the geometry of --bearing NAME (NotFound saying where it looked).
-using BearingResolver = std::function<Status(std::string_view designation, BearingGeometry* out)>;
 
 // args: the words after "simulate". Exit code 0 ok, 2 usage error, 1 failure. `resolve`: the
 // built-in catalog (bdxtool), or the catalog then the server's bearings table (diagctl).

@@ -15,8 +15,7 @@ using Clock = std::chrono::steady_clock;
 
 }  // namespace
 
-void FillBearing(const BearingRecord& record, const std::string& active_version,
-                 pb::Bearing* out) {
+void FillBearing(const BearingRecord& record, const std::string& active_version, pb::Bearing* out) {
   BearingToProto(record.geometry, out);
   out->set_builtin(record.builtin);
   out->set_ring_dimensions_estimated(record.ring_dimensions_estimated);
@@ -52,8 +51,7 @@ grpc::Status DiagnosisService::GetBearing(grpc::ServerContext* context,
   InFlight in_flight(metrics_);
   const Clock::time_point start = Clock::now();
   BearingRecord b;
-  grpc::Status status =
-      ToGrpcStatus(registry_->database()->GetBearing(request->designation(), &b));
+  grpc::Status status = ToGrpcStatus(registry_->database()->GetBearing(request->designation(), &b));
   if (status.ok()) FillBearing(b, LoadedVersion(b.geometry.designation), response);
   metrics_->Record("GetBearing", GrpcCodeName(status.error_code()), MsSince(start) / 1000.0);
   LogRpc("GetBearing", context, status, MsSince(start), response->active_database_version());

@@ -195,7 +195,6 @@ void FillBuildStatus(const BuildInfo& info, pb::DatabaseStatus* out) {
   out->set_calibration_json(info.calibration_json);
   out->set_rows_checksum(info.rows_checksum);
   BearingToProto(info.bearing, out->mutable_bearing_geometry());
-  BearingToProto(info.bearing, out->mutable_bearing_geometry());
   google::protobuf::Timestamp ts;
   if (google::protobuf::util::TimeUtil::FromString(info.created_utc, &ts)) {
     *out->mutable_created() = ts;

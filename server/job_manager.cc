@@ -205,10 +205,10 @@ Status JobManager::Start(const pb::StartRegenerationRequest& request, pb::Job* j
         ApplyDefaultBackground(&spec, bearing.geometry, sim.simulate, &healthy_rms_g));
     if (healthy_rms_g > 0) {  // stored with the request, so a resumed job builds the same rows
       r.set_noise_g_rms(spec.noise_g_rms);
-      spdlog::info("regeneration of {} without a calibration: white background {:.4g} g RMS "
-                   "({}x the simulated healthy {:.4g} g)",
-                   LogSafe(spec.bearing), spec.noise_g_rms, kUncalibratedBackgroundRatio,
-                   healthy_rms_g);
+      spdlog::info(
+          "regeneration of {} without a calibration: white background {:.4g} g RMS "
+          "({}x the simulated healthy {:.4g} g)",
+          LogSafe(spec.bearing), spec.noise_g_rms, kUncalibratedBackgroundRatio, healthy_rms_g);
     }
   }
   std::lock_guard<std::mutex> lock(mu_);

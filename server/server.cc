@@ -149,9 +149,9 @@ Status DiagServer::Start(const ServerOptions& options) {
                                              spdlog::error("reload after a job: {}", r.ToString());
                                          });
   }
-  admin_ = std::make_unique<DatabaseAdminService>(
-      jobs_.get(), jobs_ ? registry_->database() : nullptr, metrics_.get(), admin_access,
-      admin_token);
+  admin_ =
+      std::make_unique<DatabaseAdminService>(jobs_.get(), jobs_ ? registry_->database() : nullptr,
+                                             metrics_.get(), admin_access, admin_token);
   metrics_->SetSampler([this, max_queue = options.max_queue,
                         max_streams = options.max_streams](ServerMetrics::Runtime* rt) {
     SampleRuntime(max_queue, max_streams, rt);

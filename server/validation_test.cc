@@ -24,8 +24,7 @@ TEST(ValidateWindow, EachBadFieldGetsItsCodeAndAMessageNamingIt) {
   const Case cases[] = {
       {"ok", 12000, 12000, 1797, 0, Status::Code::kOk, ""},
       {"nan", 12000, 12000, 1797, nan, Status::Code::kInvalidArgument, "samples[5] is NaN"},
-      {"inf", 12000, 12000, 1797, inf, Status::Code::kInvalidArgument,
-       "samples[5] is infinite"},
+      {"inf", 12000, 12000, 1797, inf, Status::Code::kInvalidArgument, "samples[5] is infinite"},
       {"empty", 0, 12000, 1797, 0, Status::Code::kInvalidArgument, "samples is empty"},
       {"short", 1199, 12000, 1797, 0, Status::Code::kInvalidArgument, "too short"},
       {"long", 120001, 12000, 1797, 0, Status::Code::kInvalidArgument, "too long"},

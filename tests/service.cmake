@@ -108,3 +108,10 @@ bdx_add_process_test(report_render_test
   SOURCES report_render_test.cc png_pixels.cc
   LIBS ZLIB::ZLIB
   LABELS integration)
+
+# Issue 14's walk-through: a bearing added over gRPC, built, and located from CSV and from a
+# MATLAB struct, while the 6205-2RS build keeps answering.
+bdx_add_process_test(any_bearing_integration_test
+  SOURCES any_bearing_integration_test.cc
+  LIBS bdx_io PkgConfig::MATIO
+  LABELS integration)

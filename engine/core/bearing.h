@@ -3,6 +3,7 @@
 #ifndef BEARINGDX_ENGINE_CORE_BEARING_H_
 #define BEARINGDX_ENGINE_CORE_BEARING_H_
 
+#include <functional>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -63,6 +64,10 @@ FaultFrequencies ComputeFaultFrequencies(const BearingGeometry& g, double shaft_
 Status FindBearing(std::string_view designation, BearingGeometry* out);
 // Every designation the catalog knows, in catalog order.
 std::vector<std::string> CatalogDesignations();
+
+// Finds a designation's geometry somewhere (FindBearing: the compiled catalog; diagctl: the
+// catalog, then the server's bearings table). NotFound saying where it looked.
+using BearingResolver = std::function<Status(std::string_view designation, BearingGeometry* out)>;
 
 }  // namespace bdx
 

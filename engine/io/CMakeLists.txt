@@ -13,7 +13,7 @@ find_package(ZLIB REQUIRED)
 target_link_libraries(bdx_io PUBLIC bdx_core PRIVATE PkgConfig::MATIO PkgConfig::SNDFILE ZLIB::ZLIB)
 
 bdx_add_test(io_test
-  SOURCES mat_reader_test.cc csv_reader_test.cc wav_reader_test.cc signal_writer_test.cc
+  SOURCES mat_reader_test.cc mat_struct_test.cc csv_reader_test.cc wav_reader_test.cc signal_writer_test.cc
           manifest_test.cc
   LIBS bdx_io PkgConfig::MATIO PkgConfig::SNDFILE
   LABELS unit)

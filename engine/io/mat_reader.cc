@@ -148,21 +148,40 @@ Status CheckNumericVector(const std::string& path, const matvar_t& info, size_t 
   return Status::Ok();
 }
 
-// Reads variable `name` as doubles. Its header is checked first (CheckNumericVector): matio
-// allocates what the header declares when it reads the data, e.g. gigabytes for a sparse
-// array whose dimensions its few bytes do not back.
+// The field `dotted` ("bearing.gs", "a.b.c") of a 1x1 struct `top`, or `top` itself for a
+// plain name; null when a part is missing or a struct on the way is not 1x1.
+const matvar_t* FieldOf(const matvar_t* top, const std::string& dotted) {
+  const matvar_t* v = top;
+  size_t start = dotted.find('.');
+  while (v != nullptr && start != std::string::npos) {
+    const size_t end = dotted.find('.', start + 1);
+    const std::string part =
+        dotted.substr(start + 1, end == std::string::npos ? end : end - start - 1);
+    if (v->class_type != MAT_C_STRUCT || ElementCount(*v) != 1) return nullptr;
+    v = Mat_VarGetStructFieldByName(const_cast<matvar_t*>(v), part.c_str(), 0);
+    start = end;
+  }
+  return v;
+}
+
+// Reads variable `name` (a struct field as "bearing.gs") as doubles. Its header is checked
+// first (CheckNumericVector): matio allocates what the header declares when it reads the
+// data, e.g. gigabytes for a sparse array whose dimensions its few bytes do not back.
 Status ReadVector(const std::string& path, mat_t* mat, const std::string& name, size_t max_samples,
                   std::vector<double>* values) {
   t_matio_last_message.clear();
+  const std::string top = name.substr(0, name.find('.'));
   {
-    VarPtr info(Mat_VarReadInfo(mat, name.c_str()));
-    if (!info) {
+    VarPtr info(Mat_VarReadInfo(mat, top.c_str()));
+    const matvar_t* field = info ? FieldOf(info.get(), name) : nullptr;
+    if (!field) {
       return Status::Corruption("'" + path + "': cannot read the header of variable " + name +
                                 MatioDetail());
     }
-    BDX_RETURN_IF_ERROR(CheckNumericVector(path, *info, max_samples));
+    BDX_RETURN_IF_ERROR(CheckNumericVector(path, *field, max_samples));
   }
-  VarPtr var(Mat_VarRead(mat, name.c_str()));
+  VarPtr whole(Mat_VarRead(mat, top.c_str()));
+  const matvar_t* var = whole ? FieldOf(whole.get(), name) : nullptr;
   if (!var) {
     return Status::Corruption("'" + path + "': cannot read the data of variable " + name +
                               MatioDetail());
@@ -229,14 +248,9 @@ std::string NameList(const std::vector<std::string>& names) {
   return out;
 }
 
-// A variable the user named must exist and not be a struct path.
+// A variable the user named must exist (a field of a 1x1 struct as "bearing.gs").
 Status CheckNamed(const std::string& path, const std::string& flag, const std::string& name,
                   const std::vector<std::string>& names) {
-  if (name.find('.') != std::string::npos) {
-    return Status::InvalidArgument(
-        "--" + flag + " " + name + ": struct fields are not read; save the field as a variable " +
-        "of its own (e.g. in MATLAB: gs = " + name + "; save(file, 'gs', '-append'))");
-  }
   for (const std::string& n : names) {
     if (n == name) return Status::Ok();
   }
@@ -292,9 +306,25 @@ Status ReadMatFile(const std::string& path, const ReadOptions& options, Recordin
     VarPtr info(Mat_VarReadNextInfo(mat.get()));
     if (!info) break;
     const std::string name = info->name ? info->name : "";
-    all_names.push_back(name);
-    if (CheckNumericVector(path, *info, options.max_samples).ok() && ElementCount(*info) > 1) {
-      vectors.push_back(name);
+    // A 1x1 struct's fields (nested ones too) are variables named "struct.field".
+    std::vector<std::pair<std::string, const matvar_t*>> entries = {{name, info.get()}};
+    for (size_t e = 0; e < entries.size(); ++e) {
+      const auto [entry_name, v] = entries[e];
+      if (v->class_type == MAT_C_STRUCT && ElementCount(*v) == 1) {
+        const unsigned fields = Mat_VarGetNumberOfFields(const_cast<matvar_t*>(v));
+        char* const* field_names = Mat_VarGetStructFieldnames(v);
+        for (unsigned k = 0; k < fields && field_names != nullptr && entries.size() < 256; ++k) {
+          const matvar_t* f = Mat_VarGetStructFieldByIndex(const_cast<matvar_t*>(v), k, 0);
+          if (f != nullptr && field_names[k] != nullptr) {
+            entries.push_back({entry_name + "." + field_names[k], f});
+          }
+        }
+        continue;
+      }
+      all_names.push_back(entry_name);
+      if (CheckNumericVector(path, *v, options.max_samples).ok() && ElementCount(*v) > 1) {
+        vectors.push_back(entry_name);
+      }
     }
     std::string number;
     if (ParseCwruName(name, suffix, &number)) {

@@ -13,29 +13,13 @@
 #include <vector>
 
 #include "engine/io/io_test_util.h"
+#include "engine/io/mat_test_util.h"
 #include "engine/io/signal_file.h"
 
 namespace bdx {
 namespace {
 
 using Code = Status::Code;
-
-// Adds one variable to an open MAT file; `rows x cols` elements of type T from `data`.
-template <typename T>
-void AddVar(mat_t* mat, const std::string& name, matio_classes cls, matio_types type,
-            std::vector<T> data, size_t rows, size_t cols,
-            matio_compression compression = MAT_COMPRESSION_NONE) {
-  size_t dims[2] = {rows, cols};
-  matvar_t* v = Mat_VarCreate(name.c_str(), cls, type, 2, dims, data.data(), 0);
-  ASSERT_NE(v, nullptr);
-  ASSERT_EQ(Mat_VarWrite(mat, v, compression), 0);
-  Mat_VarFree(v);
-}
-
-void AddDoubles(mat_t* mat, const std::string& name, const std::vector<double>& x,
-                matio_compression compression = MAT_COMPRESSION_NONE) {
-  AddVar(mat, name, MAT_C_DOUBLE, MAT_T_DOUBLE, x, x.size(), 1, compression);
-}
 
 bool ReadFileBytes(const std::string& path, std::string* out) {
   std::ifstream in(path, std::ios::binary);
@@ -49,14 +33,6 @@ bool WriteFileBytes(const std::string& path, const std::string& bytes) {
   std::ofstream out(path, std::ios::binary | std::ios::trunc);
   out.write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
   return static_cast<bool>(out);
-}
-
-mat_t* Create(const std::string& path) { return Mat_CreateVer(path.c_str(), nullptr, MAT_FT_MAT5); }
-
-std::vector<double> Ramp(size_t n, double scale) {
-  std::vector<double> x(n);
-  for (size_t i = 0; i < n; ++i) x[i] = scale * (static_cast<double>(i) - 3.5);
-  return x;
 }
 
 TEST(MatReader, MatchesChannelBySuffixNotByFileNumber) {
@@ -213,10 +189,10 @@ TEST(MatReader, BadVariableSelectionsNameTheFlag) {
   Status s = ReadMatFile(path, o, &rec);
   EXPECT_EQ(s.code(), Code::kNotFound);
   EXPECT_NE(s.message().find("--variable"), std::string::npos) << s.message();
-  o.variable = "bearing.gs";  // struct fields: refused with what to do instead
+  o.variable = "bearing.gs";  // a struct field the file does not have
   s = ReadMatFile(path, o, &rec);
-  EXPECT_EQ(s.code(), Code::kInvalidArgument);
-  EXPECT_NE(s.message().find("struct fields"), std::string::npos) << s.message();
+  EXPECT_EQ(s.code(), Code::kNotFound);
+  EXPECT_NE(s.message().find("bearing.gs"), std::string::npos) << s.message();
   o.variable = "gs";
   o.fs_variable = "gs";  // a vector, not a scalar
   s = ReadMatFile(path, o, &rec);

@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <cstring>
 #include <fstream>
+#include <span>
 #include <vector>
 
 namespace bdx {
@@ -31,6 +32,12 @@ uint32_t ReadU32(const unsigned char* p, bool little_endian) {
 constexpr size_t kPrefixBytes = 4096;  // enough for the flags, dims and name sub-elements
 // Longest array name accepted, bytes (MATLAB's own limit is 63 characters).
 constexpr uint64_t kMaxNameBytes = 1024;
+
+// Struct nesting accepted (bearing.gs is depth 1), and the struct class (mxSTRUCT_CLASS).
+constexpr int kMaxStructDepth = 8;
+constexpr uint32_t kMxStructClass = 2;
+
+using Bytes = std::span<const unsigned char>;
 
 // MATLAB array classes (mxCLASS) that hold numbers.
 bool IsNumericMxClass(uint32_t mx_class) { return mx_class >= 6 && mx_class <= 15; }
@@ -66,7 +73,7 @@ struct SubTag {
 
 // Reads the sub-element tag at `pos` of a matrix payload of which `prefix` holds the first
 // bytes. Handles the 8-byte "small data element" form.
-bool ReadSubTag(const std::vector<unsigned char>& prefix, uint64_t pos, bool le, SubTag* t) {
+bool ReadSubTag(Bytes prefix, uint64_t pos, bool le, SubTag* t) {
   if (pos + 8 > prefix.size()) return false;
   const uint32_t w0 = ReadU32(&prefix[pos], le);
   if (w0 >> 16) {
@@ -84,9 +91,10 @@ bool ReadSubTag(const std::vector<unsigned char>& prefix, uint64_t pos, bool le,
 }
 
 // Checks one miMATRIX payload (`payload_bytes` long; `prefix` = its first bytes). Only numeric
-// arrays are checked in depth: they are the ones whose data we read.
-Status CheckMatrixPayload(const std::vector<unsigned char>& prefix, uint64_t payload_bytes, bool le,
-                          const std::string& where) {
+// arrays are checked in depth: they are the ones whose data we read. *mx_class gets the array
+// class: a struct's fields need the whole payload (CheckStructFields).
+Status CheckMatrixPayload(Bytes prefix, uint64_t payload_bytes, bool le, const std::string& where,
+                          uint32_t* mx_class_out) {
   auto bad = [&](const std::string& why) { return Status::Corruption(where + ": " + why); };
   SubTag flags, dims, name, real;
   if (!ReadSubTag(prefix, 0, le, &flags) || flags.type != 6 || flags.bytes != 8 ||
@@ -94,6 +102,7 @@ Status CheckMatrixPayload(const std::vector<unsigned char>& prefix, uint64_t pay
     return bad("array flags sub-element is missing or malformed");
   }
   const uint32_t mx_class = ReadU32(&prefix[flags.data], le) & 0xFF;
+  *mx_class_out = mx_class;
   if (!ReadSubTag(prefix, flags.next, le, &dims) || dims.type != 5 || dims.bytes < 8 ||
       dims.bytes % 4 != 0 || dims.data + dims.bytes > prefix.size()) {
     return bad("dimensions sub-element is missing or malformed");
@@ -121,7 +130,7 @@ Status CheckMatrixPayload(const std::vector<unsigned char>& prefix, uint64_t pay
     // matio allocates for the declared dimensions when it reads the header, so even arrays we
     // never read must not claim more elements than their bytes can hold (each takes at least
     // one byte; sparse arrays, class 5, store only their non-zeros and are exempt).
-    if (mx_class != 5 && count > payload_bytes) {
+    if (mx_class != 5 && count > payload_bytes) {  // (a struct's fields take 8 bytes or more)
       return bad("dimensions give " + std::to_string(count) + " elements but the variable holds " +
                  std::to_string(payload_bytes) + " bytes");
     }
@@ -144,10 +153,69 @@ Status CheckMatrixPayload(const std::vector<unsigned char>& prefix, uint64_t pay
   return Status::Ok();
 }
 
-// Inflates a miCOMPRESSED element completely (streaming; keeps only the first bytes) and checks
-// the miMATRIX inside it. `max_inflated` bounds the work on a hostile file.
+// Checks every field of a struct array whose whole miMATRIX payload is `p`: the field-name
+// sub-elements, then one miMATRIX per element and field, each inside the payload and checked
+// as a top-level variable is (recursively for nested structs, up to kMaxStructDepth).
+Status CheckStructFields(Bytes p, bool le, const std::string& where, int depth) {
+  auto bad = [&](const std::string& why) { return Status::Corruption(where + ": " + why); };
+  if (depth > kMaxStructDepth) {
+    return bad("structs nested deeper than " + std::to_string(kMaxStructDepth));
+  }
+  SubTag flags, dims, name, name_length, names;
+  if (!ReadSubTag(p, 0, le, &flags) || !ReadSubTag(p, flags.next, le, &dims) ||
+      !ReadSubTag(p, dims.next, le, &name) || dims.data + dims.bytes > p.size()) {
+    return bad("struct header is malformed");
+  }
+  uint64_t count = 1;
+  for (uint64_t i = 0; i < dims.bytes / 4; ++i) {
+    count *= ReadU32(&p[dims.data + 4 * i], le);  // CheckMatrixPayload bounded each
+  }
+  if (!ReadSubTag(p, name.next, le, &name_length) || name_length.type != 5 ||
+      name_length.bytes != 4 || name_length.data + 4 > p.size()) {
+    return bad("struct field-name length sub-element is missing or malformed");
+  }
+  const uint64_t length = ReadU32(&p[name_length.data], le);
+  if (!ReadSubTag(p, name_length.next, le, &names) || names.type != 1 ||
+      names.data + names.bytes > p.size() || length == 0 || length > kMaxNameBytes ||
+      names.bytes % length != 0) {
+    return bad("struct field names sub-element is missing or malformed");
+  }
+  const uint64_t fields = names.bytes / length;
+  if (fields != 0 && count > (p.size() / 8) / fields) {
+    return bad("struct of " + std::to_string(count) + " elements x " + std::to_string(fields) +
+               " fields cannot fit in its " + std::to_string(p.size()) + " bytes");
+  }
+  uint64_t pos = names.next;
+  for (uint64_t k = 0; k < count * fields; ++k) {
+    const std::string field = where + ", field " + std::to_string(k % fields + 1) + " of element " +
+                              std::to_string(k / fields + 1);
+    if (pos + 8 > p.size()) return Status::Corruption(field + " is missing");
+    const uint32_t type = ReadU32(&p[pos], le);
+    const uint64_t bytes = ReadU32(&p[pos + 4], le);
+    if (type != kMiMatrix) {
+      return Status::Corruption(field + " has data type " + std::to_string(type) +
+                                ", not miMATRIX (14)");
+    }
+    if (bytes > p.size() - pos - 8) return Status::Corruption(field + " runs past its struct");
+    if (bytes > 0) {  // 0: an empty field
+      const Bytes payload = p.subspan(pos + 8, bytes);
+      uint32_t mx_class = 0;
+      BDX_RETURN_IF_ERROR(CheckMatrixPayload(payload, bytes, le, field, &mx_class));
+      if (mx_class == kMxStructClass) {
+        BDX_RETURN_IF_ERROR(CheckStructFields(payload, le, field, depth + 1));
+      }
+    }
+    pos += 8 + ((bytes + 7) / 8) * 8;
+  }
+  return Status::Ok();
+}
+
+// Inflates a miCOMPRESSED element completely (streaming; keeps the first `keep` bytes) and
+// checks the miMATRIX inside it (a struct's fields on a second pass that keeps everything).
+// `max_inflated` bounds the work on a hostile file.
 Status CheckCompressedElement(std::ifstream& in, uint64_t offset, uint64_t bytes, bool le,
-                              uint64_t max_inflated, const std::string& where) {
+                              uint64_t max_inflated, const std::string& where,
+                              uint64_t keep = kPrefixBytes + 8) {
   z_stream z{};
   if (inflateInit(&z) != Z_OK) return Status::Internal("zlib inflateInit failed");
   std::vector<unsigned char> input(1 << 16), output(1 << 16), prefix;
@@ -175,9 +243,9 @@ Status CheckCompressedElement(std::ifstream& in, uint64_t offset, uint64_t bytes
                                 (z.msg ? z.msg : std::to_string(rc)) + ")");
     }
     const size_t produced = output.size() - z.avail_out;
-    const size_t keep =
-        std::min(produced, kPrefixBytes + 8 - std::min(prefix.size(), kPrefixBytes + 8));
-    prefix.insert(prefix.end(), output.begin(), output.begin() + keep);
+    const size_t kept = static_cast<size_t>(
+        std::min<uint64_t>(produced, keep - std::min<uint64_t>(prefix.size(), keep)));
+    prefix.insert(prefix.end(), output.begin(), output.begin() + kept);
     inflated += produced;
     if (inflated > max_inflated) {
       inflateEnd(&z);
@@ -202,7 +270,13 @@ Status CheckCompressedElement(std::ifstream& in, uint64_t offset, uint64_t bytes
                               " bytes)");
   }
   prefix.erase(prefix.begin(), prefix.begin() + 8);
-  return CheckMatrixPayload(prefix, payload, le, where);
+  uint32_t mx_class = 0;
+  BDX_RETURN_IF_ERROR(CheckMatrixPayload(prefix, payload, le, where, &mx_class));
+  if (mx_class != kMxStructClass) return Status::Ok();
+  if (prefix.size() < payload) {  // the first pass kept only the header
+    return CheckCompressedElement(in, offset, bytes, le, max_inflated, where, payload + 8);
+  }
+  return CheckStructFields(Bytes(prefix.data(), static_cast<size_t>(payload)), le, where, 1);
 }
 
 }  // namespace
@@ -277,7 +351,20 @@ Status CheckMatStructure(const std::string& path, uint64_t size, size_t max_samp
                    static_cast<std::streamsize>(prefix.size()))) {
         return Status::IoError(where + ": read failed");
       }
-      BDX_RETURN_IF_ERROR(CheckMatrixPayload(prefix, bytes, le, where));
+      uint32_t mx_class = 0;
+      BDX_RETURN_IF_ERROR(CheckMatrixPayload(prefix, bytes, le, where, &mx_class));
+      if (mx_class == kMxStructClass) {  // the fields: the whole variable (inside the file)
+        if (bytes > max_inflated) {
+          return Status::InvalidArgument(where + ": a struct of " + std::to_string(bytes) +
+                                         " bytes, beyond ReadOptions::max_samples");
+        }
+        std::vector<unsigned char> all(static_cast<size_t>(bytes));
+        in.seekg(static_cast<std::streamoff>(offset + 8));
+        if (!in.read(reinterpret_cast<char*>(all.data()), static_cast<std::streamsize>(bytes))) {
+          return Status::IoError(where + ": read failed");
+        }
+        BDX_RETURN_IF_ERROR(CheckStructFields(all, le, where, 1));
+      }
     }
     uint64_t next = offset + 8 + bytes;
     if (type == kMiMatrix && next % 8 != 0) next += 8 - next % 8;  // uncompressed: 8-aligned

@@ -51,8 +51,8 @@ Status Database::GetBearingLocked(std::string_view designation, BearingRecord* o
     known += known.empty() ? "" : ", ";
     known += all.Text(0);
   }));
-  return Status::NotFound("unknown bearing '" + d + "' (known: " +
-                          (known.empty() ? std::string("none") : known) +
+  return Status::NotFound("unknown bearing '" + d +
+                          "' (known: " + (known.empty() ? std::string("none") : known) +
                           "; add one with: diagctl bearing add NAME --balls N "
                           "--ball-diameter-mm D --pitch-diameter-mm P)");
 }
@@ -108,8 +108,7 @@ Status Database::AddBearing(const BearingRecord& bearing) {
   BearingRecord existing;
   Status s = GetBearingLocked(g.designation, &existing, nullptr);
   if (s.ok()) {
-    return Status::AlreadyExists("bearing '" + existing.geometry.designation +
-                                 "' already exists" +
+    return Status::AlreadyExists("bearing '" + existing.geometry.designation + "' already exists" +
                                  (existing.builtin ? " (built in)" : "") +
                                  "; a stored geometry never changes: choose another name");
   }
