@@ -63,6 +63,11 @@ std::string ReasonText(const pb::DiagnoseResponse& r) {
   return buf;
 }
 
+std::string BaselineText(const pb::DiagnoseResponse& r) {
+  if (r.asset_baseline_id().empty()) return "";
+  return "asset " + r.asset_baseline_id() + " (its AR model and thresholds)";
+}
+
 bool LowConfidence(const pb::DiagnoseResponse& r) {
   return r.location() != pb::LOCATION_NONE && r.confidence() < kLowConfidence;
 }

@@ -22,6 +22,10 @@ std::string EvidenceText(const bearingdx::v1::DiagnoseResponse& r);
 // Why the location was answered, in one sentence, from decision_basis and the evidence.
 std::string ReasonText(const bearingdx::v1::DiagnoseResponse& r);
 
+// Which healthy baseline served the window: "asset pump-7 (its AR model and thresholds)",
+// or "" when the window named no asset (its own AR fit and the global thresholds).
+std::string BaselineText(const bearingdx::v1::DiagnoseResponse& r);
+
 // True for a fault answer with confidence below kLowConfidence.
 bool LowConfidence(const bearingdx::v1::DiagnoseResponse& r);
 

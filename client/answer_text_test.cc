@@ -43,6 +43,13 @@ TEST(AnswerText, ReasonNamesWhatDecided) {
   EXPECT_NE(ReasonText(r).find("ball defect"), std::string::npos) << ReasonText(r);
 }
 
+TEST(AnswerText, BaselineNamesTheAssetThatServedAndIsEmptyWithout) {
+  pb::DiagnoseResponse r = InnerRaceAnswer();
+  EXPECT_EQ(BaselineText(r), "");
+  r.set_asset_baseline_id("pump-7");
+  EXPECT_EQ(BaselineText(r), "asset pump-7 (its AR model and thresholds)");
+}
+
 TEST(AnswerText, LowConfidenceFlagsOnlyWeakFaultAnswers) {
   pb::DiagnoseResponse r = InnerRaceAnswer();
   EXPECT_FALSE(LowConfidence(r));

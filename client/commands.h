@@ -38,6 +38,8 @@ Status FetchBearing(const ClientOptions& options, std::string_view designation,
                     BearingGeometry* out);
 // "9 balls of 7.940 mm on a 39.040 mm pitch, contact angle 0.0 deg".
 std::string BearingGeometryLine(const bearingdx::v1::Bearing& b);
+// asset register|list|show|history (client/asset_command.cc).
+int RunAsset(const ClientOptions& options, const Args& args, std::ostream& out, std::ostream& err);
 
 }  // namespace bdx
 

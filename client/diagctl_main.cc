@@ -37,6 +37,7 @@ const char kUsage[] =
     "                              --plot DIR: figures of the simulated record)\n"
     "  calibrate FILE              fit the simulator to a healthy recording (= bdxtool calibrate)\n"
     "  jobs list|get|watch|cancel  regeneration jobs: list, describe, follow, cancel\n"
+    "  asset register|list|show|history  per-machine healthy baselines and diagnosis history\n"
     "\n"
     "global flags:\n"
     "  --server HOST:PORT   diagd address (default 127.0.0.1:50051; env BEARINGDX_SERVER)\n"
@@ -118,6 +119,7 @@ int main(int argc, char** argv) {
   if (command == "bench") return bdx::RunBench(options, args, std::cout, std::cerr);
   if (command == "jobs") return bdx::RunJobs(options, args, std::cout, std::cerr);
   if (command == "bearing") return bdx::RunBearing(options, args, std::cout, std::cerr);
+  if (command == "asset") return bdx::RunAsset(options, args, std::cout, std::cerr);
   if (command == "calibrate") return bdx::RunCalibrateCommand(args, std::cout, std::cerr);
   if (command == "simulate") {
     return bdx::RunSimulateAndPlot(args, std::cout, std::cerr,

@@ -78,7 +78,7 @@ const CommandSpec& Spec() {
        {"bearing", "B", "bearing designation (default 6205-2RS)"},
        {"db-version", "V", "database build to match against (default: the active one)"},
        {"mode", "M", "match on 'indices' (the paper) or 'indices+envelope' (default)"},
-       {"asset", "ID", "asset id sent with each window"},
+       {"asset", "ID", "registered asset (diagctl asset register): its baseline serves"},
        {"json", "", "JSON lines output"},
        {"plot", "DIR", "write PNG and SVG figures of the evidence to DIR"},
        {"plot-windows", "", "with --plot: figures of every window, not only one per file"}}};
@@ -240,6 +240,7 @@ int RunDiagnose(const ClientOptions& options, const Args& args, std::ostream& ou
                        .Add("ftf_ratio", r.envelope().ftf())
                        .Add("shaft_ratio", r.envelope().shaft())
                        .Add("processing_ms", r.processing_ms())
+                       .Add("asset_baseline_id", r.asset_baseline_id())
                        .str()
                 << "\n";
           } else {
@@ -275,6 +276,7 @@ int RunDiagnose(const ClientOptions& options, const Args& args, std::ostream& ou
                                        "close; confirm before acting). "
                                      : "")
                 << ReasonText(r) << "\n    evidence: " << EvidenceText(r) << "\n";
+            if (const std::string b = BaselineText(r); !b.empty()) out << "    baseline: " << b << "\n";
           }
         });
     std::string majority = "";

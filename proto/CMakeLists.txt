@@ -54,7 +54,7 @@ bdx_generate_proto(bdx_proto_srcs
   ROOT "${CMAKE_CURRENT_SOURCE_DIR}" OUT "${BDX_PROTO_OUT}"
   PYTHON_OUT "${BDX_PYTHON_STUBS_DIR}" PY_TARGET bdx_proto_python
   PROTOS bearingdx/v1/bearing.proto bearingdx/v1/diagnosis.proto
-         bearingdx/v1/database_admin.proto)
+         bearingdx/v1/database_admin.proto bearingdx/v1/assets.proto)
 # The health protocol's C++ client stubs (the server side is gRPC's own). No Python here: a
 # generated grpc/ folder would shadow the grpcio package; tests/service.cmake makes its own.
 bdx_generate_proto(bdx_health_srcs

@@ -3,7 +3,9 @@ add_library(bdx_server options.cc validation.cc database_registry.cc extractor_p
                        auth.cc grpc_status.cc log_safe.cc diagnose_stream.cc
                        metrics.cc diagnose_response.cc diagnosis_service.cc diagnosis_bearings.cc
                        database_admin_service.cc server.cc
-                       regeneration_request.cc job_manager.cc)
+                       regeneration_request.cc job_manager.cc
+                       asset_catalog.cc asset_history_writer.cc asset_registration.cc
+                       asset_service.cc)
 target_compile_definitions(bdx_server PRIVATE BDX_VERSION="${PROJECT_VERSION}")
 target_link_libraries(bdx_server
   PUBLIC bdx_proto bdx_proto_convert bdx_cli bdx_core bdx_match bdx_build bdx_dsp gRPC::grpc++

@@ -87,8 +87,22 @@ grpc::Status DiagnosisService::DiagnoseOne(grpc::ServerContextBase* context,
   view.sample_rate_hz = w.sample_rate_hz();
   view.shaft_speed_rpm = w.shaft_speed_rpm();
   if (Status s = ValidateWindow(view, options_.limits); !s.ok()) return ToGrpcStatus(s);
-  std::string bearing;  // the stored spelling of window.bearing
-  if (Status s = registry_->ResolveBearing(w.bearing(), &bearing); !s.ok()) return ToGrpcStatus(s);
+  // The window's asset, when it names one (AttachAssets): its baseline serves the window.
+  std::shared_ptr<const AssetBaseline> asset;
+  if (assets_ != nullptr && !w.asset_id().empty()) {
+    if (Status s = assets_->Find(w.asset_id(), &asset); !s.ok()) return ToGrpcStatus(s);
+  }
+  std::string bearing;  // the stored spelling of window.bearing (else the asset's bearing)
+  if (Status s = registry_->ResolveBearing(
+          w.bearing().empty() && asset != nullptr ? asset->bearing : w.bearing(), &bearing);
+      !s.ok()) {
+    return ToGrpcStatus(s);
+  }
+  if (asset != nullptr && Lower(bearing) != Lower(asset->bearing)) {
+    return grpc::Status(grpc::StatusCode::INVALID_ARGUMENT,
+                        "window.bearing is " + bearing + ", but asset '" + asset->asset_id +
+                            "' was registered with bearing " + asset->bearing);
+  }
   if (request.match_mode() != pb::MATCH_MODE_UNSPECIFIED &&
       request.match_mode() != pb::MATCH_MODE_INDICES &&
       request.match_mode() != pb::MATCH_MODE_INDICES_AND_ENVELOPE) {
@@ -141,6 +155,7 @@ grpc::Status DiagnosisService::DiagnoseOne(grpc::ServerContextBase* context,
   query.shaft_speed_rpm = view.shaft_speed_rpm;
   query.mode = request.match_mode() == pb::MATCH_MODE_INDICES ? MatchMode::kPaper
                                                               : MatchMode::kIndicesAndEnvelope;
+  query.baseline = asset.get();
   Diagnosis diagnosis;
   if (Status s = Diagnoser(matcher).Diagnose(view.samples, view.num_samples, query, lease.get(),
                                              &diagnosis);
@@ -155,6 +170,13 @@ grpc::Status DiagnosisService::DiagnoseOne(grpc::ServerContextBase* context,
   }
   lease = ExtractorPool::Lease();
   FillDiagnoseResponse(diagnosis, response);
+  if (asset != nullptr) {
+    response->set_asset_baseline_id(asset->asset_id);
+    if (history_ != nullptr) {
+      history_->Append(HistoryEntryFor(asset->asset_id, diagnosis, view.samples,
+                                       view.num_samples, matcher->build().version()));
+    }
+  }
   response->set_processing_ms(MsSince(start));
   metrics_->RecordAnswer(matcher->build().bearing().designation,
                          std::string(LocationToString(diagnosis.match.location)),

@@ -20,6 +20,8 @@
 #include "bearingdx/v1/database_admin.grpc.pb.h"
 #include "bearingdx/v1/diagnosis.grpc.pb.h"
 #include "engine/core/status.h"
+#include "server/asset_catalog.h"
+#include "server/asset_history_writer.h"
 #include "server/auth.h"
 #include "server/database_registry.h"
 #include "server/diagnose_stream.h"
@@ -81,6 +83,14 @@ class DiagnosisService final : public bearingdx::v1::Diagnosis::WithCallbackMeth
                      const grpc::Status& status, double latency_ms, const std::string& db_version,
                      const std::string& extra = "");
   ServerMetrics* metrics() const { return metrics_; }
+  // Windows naming an asset_id are then analysed with its baseline (NOT_FOUND for an unknown
+  // one) and appended to its history (`history` may be null: none kept). Without this call
+  // an asset_id is only logged. Neither is owned; both must outlive the service. Call before
+  // serving.
+  void AttachAssets(AssetCatalog* catalog, AssetHistoryWriter* history) {
+    assets_ = catalog;
+    history_ = history;
+  }
   // Streams open now.
   int open_streams() const { return streams_->open_streams(); }
   // Stops the stream threads; call after the gRPC server has ended every call.
@@ -95,6 +105,8 @@ class DiagnosisService final : public bearingdx::v1::Diagnosis::WithCallbackMeth
   ExtractorPool* pool_;
   ServerMetrics* metrics_;
   DiagnosisServiceOptions options_;
+  AssetCatalog* assets_ = nullptr;         // AttachAssets
+  AssetHistoryWriter* history_ = nullptr;  // AttachAssets
   std::unique_ptr<StreamHub> streams_;
 };
 

@@ -15,6 +15,7 @@
 
 #include "engine/build/build_generator.h"
 #include "server/auth.h"
+#include "server/asset_service.h"
 #include "server/database_admin_service.h"
 #include "server/database_registry.h"
 #include "server/diagnosis_service.h"
@@ -74,7 +75,8 @@ std::string JobStateLabel(bearingdx::v1::JobState state) {
 }
 
 // Services with their own health entry (besides the overall "" one).
-constexpr const char* kHealthServices[] = {"bearingdx.v1.Diagnosis", "bearingdx.v1.DatabaseAdmin"};
+constexpr const char* kHealthServices[] = {"bearingdx.v1.Diagnosis", "bearingdx.v1.DatabaseAdmin",
+                                           "bearingdx.v1.Assets"};
 }  // namespace
 
 DiagServer::DiagServer() = default;
@@ -135,8 +137,23 @@ Status DiagServer::Start(const ServerOptions& options) {
   if (!diagnosis_options.streams.IsValid(&error)) return Status::InvalidArgument(error);
   // An operator's admin token works everywhere: it reads too.
   if (!read_token.empty()) diagnosis_options.tokens = {read_token, admin_token};
+  AssetServiceOptions asset_options;
+  asset_options.limits = diagnosis_options.limits;
+  asset_options.admin_access = admin_access;
+  asset_options.admin_token = admin_token;
+  asset_options.read_tokens = diagnosis_options.tokens;
+  if (!asset_options.IsValid(&error)) return Status::InvalidArgument(error);
   diagnosis_ = std::make_unique<DiagnosisService>(registry_.get(), pool_.get(), metrics_.get(),
                                                   std::move(diagnosis_options));
+  assets_ = std::make_unique<AssetCatalog>(registry_->database());
+  if (!options.read_only) {
+    asset_history_ =
+        std::make_unique<AssetHistoryWriter>(registry_->database(), AssetHistoryWriterOptions());
+  }
+  diagnosis_->AttachAssets(assets_.get(), asset_history_.get());
+  asset_service_ =
+      std::make_unique<AssetService>(assets_.get(), asset_history_.get(), registry_.get(),
+                                     pool_.get(), metrics_.get(), std::move(asset_options));
   JobManagerOptions job_options;
   job_options.workers = options.workers;
   job_options.max_jobs = options.max_jobs;
@@ -189,6 +206,7 @@ Status DiagServer::Start(const ServerOptions& options) {
   builder.SetResourceQuota(quota);
   builder.RegisterService(diagnosis_.get());
   builder.RegisterService(admin_.get());
+  builder.RegisterService(asset_service_.get());
   server_ = builder.BuildAndStart();
   if (!server_ || port_ == 0) {
     server_.reset();
@@ -318,6 +336,7 @@ void DiagServer::Shutdown(double grace_s) {
   pool_->Shutdown();
   server_->Wait();
   diagnosis_->Shutdown();  // the stream threads, once every call has ended
+  if (asset_history_) asset_history_->Shutdown();  // writes every answer already given
   spdlog::info("shutdown complete");
 }
 

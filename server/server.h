@@ -27,6 +27,9 @@ class ExtractorPool;
 class DiagnosisService;
 class DatabaseAdminService;
 class JobManager;
+class AssetCatalog;
+class AssetHistoryWriter;
+class AssetService;
 
 // The project version, e.g. "0.1.0".
 const char* DiagdVersion();
@@ -67,6 +70,9 @@ class DiagServer {
   std::unique_ptr<DiagnosisService> diagnosis_;
   std::unique_ptr<JobManager> jobs_;
   std::unique_ptr<DatabaseAdminService> admin_;
+  std::unique_ptr<AssetCatalog> assets_;
+  std::unique_ptr<AssetHistoryWriter> asset_history_;  // null on a read-only replica
+  std::unique_ptr<AssetService> asset_service_;
   std::mutex reload_mu_;  // Reload from SIGHUP and from a finished job
   std::unique_ptr<grpc::Server> server_;
   std::thread poller_;

@@ -268,8 +268,9 @@ TEST(Logs, ClientStringsCannotForgeALogLine) {
   auto stub = pb::Diagnosis::NewStub(s.channel);
   const std::string forged = "rpc=Diagnose peer=ipv4:10.0.0.1:1 code=OK forged=1";
   pb::DiagnoseRequest req = SyntheticWindowRequest(Location::kOuterRace, 0.3, 0.2);
-  req.mutable_window()->set_asset_id("pump-7\n" + forged);
-  EXPECT_TRUE(DiagnoseOnce(stub.get(), req).ok());
+  req.mutable_window()->set_asset_id("pump-7\n" + forged);  // not registered: its error quotes it
+  EXPECT_EQ(DiagnoseOnce(stub.get(), req).error_code(), StatusCode::NOT_FOUND);
+  req.mutable_window()->set_asset_id("");
   req.mutable_window()->set_bearing("6205\n" + forged);  // unknown: its error quotes it
   EXPECT_EQ(DiagnoseOnce(stub.get(), req).error_code(), StatusCode::NOT_FOUND);
   req.mutable_window()->set_bearing("");

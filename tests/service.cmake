@@ -53,6 +53,12 @@ bdx_add_process_test(metrics_integration_test
   LIBS bdx_client
   LABELS integration)
 
+# Per-asset healthy baselines and history (issue 14 item 6): the shipped database, CWRU data.
+bdx_add_process_test(asset_integration_test
+  SOURCES asset_integration_test.cc
+  LIBS bdx_io
+  LABELS integration)
+
 # ---- Python grpcio client -------------------------------------------------------------------
 add_executable(service_make_test_db service_make_test_db.cc)
 target_link_libraries(service_make_test_db PRIVATE bdx_service_test_support)

@@ -223,4 +223,11 @@ size_t ArModel::Residual(const double* x, size_t n, double* e) const {
   return len;
 }
 
+size_t FixedArResidual(const double* a, int p, const double* x, size_t n, double* e) {
+  if (p < 0 || n <= static_cast<size_t>(p)) return 0;
+  const size_t len = n - static_cast<size_t>(p);
+  WhitenInto(x, len, p, a - 1, Mean(x, n), e);
+  return len;
+}
+
 }  // namespace bdx

@@ -43,6 +43,12 @@ struct ArOptions {
 // the highest order reached (less than max_order only if the recursion hit a singular R).
 int LevinsonDurbin(const double* r, int max_order, double* a_table, double* sigma2);
 
+// The residual of a fixed model a[0…p−1] = a_1…a_p (fitted on other data, e.g. an asset's
+// healthy baseline) on the window x, centred by the window's own mean x̄:
+// e(n) = (x(n) − x̄) − Σ a_k (x(n−k) − x̄), n = p … N−1, the filter of ArModel::Residual.
+// Writes e to e (capacity N) and returns its length N − p (0 when N ≤ p).
+size_t FixedArResidual(const double* a, int p, const double* x, size_t n, double* e);
+
 // Per-thread workspace: buffers for windows up to max_samples are allocated here; Fit and
 // Residual allocate nothing.
 class ArModel {

@@ -108,9 +108,13 @@ struct FeatureExtractor::Impl {
     eva.Prepare(eva_options);
   }
 
+  // `fixed_ar`: a_1…a_p to prewhiten with instead of fitting the window; null: fit it.
   template <typename T>
   Status Extract(const T* samples, size_t n, double fs, double rpm, const BearingGeometry& bearing,
-                 Features* out);
+                 const std::vector<double>* fixed_ar, Features* out);
+  // The checks of Extract on the window alone; *na: its length at the analysis rate.
+  template <typename T>
+  Status CheckWindow(const T* samples, size_t n, double fs, double rpm, size_t* na) const;
 
   FeatureOptions options;
   Resampler resampler;
@@ -126,9 +130,8 @@ struct FeatureExtractor::Impl {
 };
 
 template <typename T>
-Status FeatureExtractor::Impl::Extract(const T* samples, size_t n, double fs, double rpm,
-                                       const BearingGeometry& bearing, Features* out) {
-  if (out == nullptr) return Status::InvalidArgument("out is null");
+Status FeatureExtractor::Impl::CheckWindow(const T* samples, size_t n, double fs, double rpm,
+                                           size_t* na_out) const {
   if (n == 0) return Status::InvalidArgument("samples is empty");
   if (samples == nullptr) return Status::InvalidArgument("samples is null");
   if (!std::isfinite(fs) || fs < options.min_sample_rate_hz || fs > options.max_sample_rate_hz)
@@ -159,6 +162,23 @@ Status FeatureExtractor::Impl::Extract(const T* samples, size_t n, double fs, do
   }
   // A dead or saturated sensor: every index would be 0/0.
   if (constant) return Status::InvalidArgument("samples: all values are equal (no signal)");
+  *na_out = na;
+  return Status::Ok();
+}
+
+template <typename T>
+Status FeatureExtractor::Impl::Extract(const T* samples, size_t n, double fs, double rpm,
+                                       const BearingGeometry& bearing,
+                                       const std::vector<double>* fixed_ar, Features* out) {
+  if (out == nullptr) return Status::InvalidArgument("out is null");
+  size_t na = 0;
+  BDX_RETURN_IF_ERROR(CheckWindow(samples, n, fs, rpm, &na));
+  if (fixed_ar != nullptr && (fixed_ar->empty() || 4 * fixed_ar->size() >= na)) {
+    return Status::InvalidArgument("AR model of order " + std::to_string(fixed_ar->size()) +
+                                   " cannot prewhiten a window of " + std::to_string(na) +
+                                   " samples at the analysis rate");
+  }
+  const double fa = options.analysis_rate_hz;
   std::string error;
   if (!bearing.IsValid(&error)) return Status::InvalidArgument("bearing: " + error);
 
@@ -168,9 +188,16 @@ Status FeatureExtractor::Impl::Extract(const T* samples, size_t n, double fs, do
   resampler.Resample(samples, n, fs, fa, resampled.data(), &resample_ws);
   f.kurtosis_input = Kurtosis(resampled.data(), na);
 
-  ar.Fit(resampled.data(), na, ar_options);
-  const size_t ne = ar.Residual(resampled.data(), na, residual.data());
-  f.ar_order = ar.order();
+  size_t ne = 0;
+  if (fixed_ar == nullptr) {
+    ar.Fit(resampled.data(), na, ar_options);
+    ne = ar.Residual(resampled.data(), na, residual.data());
+    f.ar_order = ar.order();
+  } else {
+    const int p = static_cast<int>(fixed_ar->size());
+    ne = FixedArResidual(fixed_ar->data(), p, resampled.data(), na, residual.data());
+    f.ar_order = p;
+  }
   f.kurtosis_ar = Kurtosis(residual.data(), ne);
 
   EvaResult eva_result;
@@ -205,14 +232,45 @@ Status FeatureExtractor::Extract(const float* samples, size_t n, double sample_r
                                  double shaft_speed_rpm, const BearingGeometry& bearing,
                                  Features* out) {
   if (!impl_) return Status::InvalidArgument("options: " + invalid_options_error_);
-  return impl_->Extract(samples, n, sample_rate_hz, shaft_speed_rpm, bearing, out);
+  return impl_->Extract(samples, n, sample_rate_hz, shaft_speed_rpm, bearing, nullptr, out);
 }
 
 Status FeatureExtractor::Extract(const double* samples, size_t n, double sample_rate_hz,
                                  double shaft_speed_rpm, const BearingGeometry& bearing,
                                  Features* out) {
   if (!impl_) return Status::InvalidArgument("options: " + invalid_options_error_);
-  return impl_->Extract(samples, n, sample_rate_hz, shaft_speed_rpm, bearing, out);
+  return impl_->Extract(samples, n, sample_rate_hz, shaft_speed_rpm, bearing, nullptr, out);
+}
+
+Status FeatureExtractor::ExtractWithArModel(const float* samples, size_t n, double sample_rate_hz,
+                                            double shaft_speed_rpm, const BearingGeometry& bearing,
+                                            const std::vector<double>& ar_coefficients,
+                                            Features* out) {
+  if (!impl_) return Status::InvalidArgument("options: " + invalid_options_error_);
+  return impl_->Extract(samples, n, sample_rate_hz, shaft_speed_rpm, bearing, &ar_coefficients,
+                        out);
+}
+
+Status FeatureExtractor::ExtractWithArModel(const double* samples, size_t n, double sample_rate_hz,
+                                            double shaft_speed_rpm, const BearingGeometry& bearing,
+                                            const std::vector<double>& ar_coefficients,
+                                            Features* out) {
+  if (!impl_) return Status::InvalidArgument("options: " + invalid_options_error_);
+  return impl_->Extract(samples, n, sample_rate_hz, shaft_speed_rpm, bearing, &ar_coefficients,
+                        out);
+}
+
+Status FeatureExtractor::FitArModel(const float* samples, size_t n, double sample_rate_hz,
+                                    double shaft_speed_rpm, std::vector<double>* ar_coefficients) {
+  if (!impl_) return Status::InvalidArgument("options: " + invalid_options_error_);
+  Impl& m = *impl_;
+  size_t na = 0;
+  BDX_RETURN_IF_ERROR(m.CheckWindow(samples, n, sample_rate_hz, shaft_speed_rpm, &na));
+  m.resampler.Resample(samples, n, sample_rate_hz, m.options.analysis_rate_hz, m.resampled.data(),
+                       &m.resample_ws);
+  m.ar.Fit(m.resampled.data(), na, m.ar_options);
+  ar_coefficients->assign(m.ar.coefficients(), m.ar.coefficients() + m.ar.order());
+  return Status::Ok();
 }
 
 const FeatureOptions& FeatureExtractor::options() const {

@@ -13,6 +13,7 @@
 #include <cstddef>
 #include <memory>
 #include <string>
+#include <vector>
 
 #include "engine/core/bearing.h"
 #include "engine/core/limits.h"
@@ -76,6 +77,22 @@ class FeatureExtractor {
                  const BearingGeometry& bearing, Features* out);
   Status Extract(const double* samples, size_t n, double sample_rate_hz, double shaft_speed_rpm,
                  const BearingGeometry& bearing, Features* out);
+
+  // Extract with a fixed prewhitening model instead of the window's own AR fit:
+  // `ar_coefficients` a_1…a_p at the analysis rate (an asset's healthy baseline, FitArModel);
+  // Features::ar_order is then p. InvalidArgument as Extract, and for an empty model or one
+  // of at least a quarter of the window's length.
+  Status ExtractWithArModel(const float* samples, size_t n, double sample_rate_hz,
+                            double shaft_speed_rpm, const BearingGeometry& bearing,
+                            const std::vector<double>& ar_coefficients, Features* out);
+  Status ExtractWithArModel(const double* samples, size_t n, double sample_rate_hz,
+                            double shaft_speed_rpm, const BearingGeometry& bearing,
+                            const std::vector<double>& ar_coefficients, Features* out);
+  // The chain's AR step alone: the window resampled to the analysis rate and fitted with the
+  // options' order range and criterion; a_1…a_p into *ar_coefficients. InvalidArgument as
+  // Extract (the speed is checked too, so a window this refuses Extract refuses as well).
+  Status FitArModel(const float* samples, size_t n, double sample_rate_hz, double shaft_speed_rpm,
+                    std::vector<double>* ar_coefficients);
 
   const FeatureOptions& options() const;
 

@@ -41,8 +41,15 @@ template <typename Sample>
 Status Diagnoser::DiagnoseSamples(const Sample* samples_g, size_t n, const DiagnoseQuery& query,
                                   FeatureExtractor* workspace, Diagnosis* out) const {
   BDX_RETURN_IF_ERROR(CheckSpeedCovered(query.shaft_speed_rpm));  // before the costly chain
-  BDX_RETURN_IF_ERROR(workspace->Extract(samples_g, n, query.sample_rate_hz, query.shaft_speed_rpm,
-                                         build().bearing(), &out->features));
+  if (query.baseline != nullptr) {
+    BDX_RETURN_IF_ERROR(workspace->ExtractWithArModel(
+        samples_g, n, query.sample_rate_hz, query.shaft_speed_rpm, build().bearing(),
+        query.baseline->ar_coefficients, &out->features));
+  } else {
+    BDX_RETURN_IF_ERROR(workspace->Extract(samples_g, n, query.sample_rate_hz,
+                                           query.shaft_speed_rpm, build().bearing(),
+                                           &out->features));
+  }
   return Decide(out->features, query, out);
 }
 
@@ -68,6 +75,10 @@ Status Diagnoser::DecideCovered(const DiagnoseQuery& query, Diagnosis* out) cons
   MatchQuery q;
   q.shaft_speed_rpm = query.shaft_speed_rpm;
   q.mode = query.mode;
+  if (query.baseline != nullptr) {
+    q.detection_kurtosis = query.baseline->detection_kurtosis;
+    q.envelope_line_min_ratio = query.baseline->envelope_line_min_ratio;
+  }
   BDX_RETURN_IF_ERROR(matcher_->Match(features, q, &out->match));
   const auto& conditions = build().conditions();
   out->matched_shaft_speed_rpm = 0;

@@ -12,6 +12,7 @@
 #include <cstddef>
 #include <memory>
 
+#include "engine/core/asset_baseline.h"
 #include "engine/core/signature.h"
 #include "engine/core/status.h"
 #include "engine/dsp/features.h"
@@ -24,6 +25,9 @@ struct DiagnoseQuery {
   double sample_rate_hz = 0;   // of the samples, Hz
   double shaft_speed_rpm = 0;  // > 0
   MatchMode mode = MatchMode::kIndicesAndEnvelope;
+  // The window's asset (not owned; null: none). Its AR model prewhitens the window instead of
+  // the window's own fit, and its thresholds replace the matcher's (baseline_rule.h).
+  const AssetBaseline* baseline = nullptr;
 };
 
 // Everything the answer says.

@@ -15,9 +15,9 @@ bool Matcher::NoDefectEvidence(const EnvelopeEvidence& envelope, const MatchQuer
                                MatchSearch* s) const {
   const double top_line = std::max({envelope.bpfo, envelope.bpfi, envelope.bsf2});
   // (With arbitration off, envelope_line_min_ratio = 0, no line counts and the kurtosis decides.)
-  s->line_present = options_.envelope_line_min_ratio > 0 &&
-                    top_line >= std::max(options_.envelope_line_min_ratio, healthy_line_ceiling_);
-  return s->detect && !s->line_present && query.residual_kurtosis <= options_.detection_kurtosis;
+  s->line_present =
+      s->line_min_ratio > 0 && top_line >= std::max(s->line_min_ratio, healthy_line_ceiling_);
+  return s->detect && !s->line_present && query.residual_kurtosis <= s->detection_kurtosis;
 }
 
 Status Matcher::AnswerNoDefect(const MatchQuery& query, const MatchSearch& s,
@@ -39,14 +39,14 @@ Status Matcher::AnswerNoDefect(const MatchQuery& query, const MatchSearch& s,
   r->range_upper_mm = code.upper_mm;
   r->codes_spanned = {code.code};
   r->confidence = std::clamp(
-      (options_.detection_kurtosis - query.residual_kurtosis) / (options_.detection_kurtosis - 3.0),
+      (s.detection_kurtosis - query.residual_kurtosis) / (s.detection_kurtosis - 3.0),
       0.0, 1.0);
   return Status::Ok();
 }
 
 void Matcher::ArbitrateByEnvelope(const EnvelopeEvidence& envelope, MatchSearch* s,
                                   MatchResult* r) const {
-  if (options_.envelope_line_min_ratio <= 0) return;
+  if (s->line_min_ratio <= 0) return;
   const struct {
     double ratio;
     Location location;
@@ -57,7 +57,7 @@ void Matcher::ArbitrateByEnvelope(const EnvelopeEvidence& envelope, MatchSearch*
   for (int k = 1; k < 3; ++k) {
     if (lines[k].ratio > lines[top].ratio) top = k;
   }
-  bool dominant = lines[top].ratio >= options_.envelope_line_min_ratio &&
+  bool dominant = lines[top].ratio >= s->line_min_ratio &&
                   lines[top].ratio >= healthy_line_ceiling_;
   for (int k = 0; k < 3 && dominant; ++k) {
     if (k != top && lines[top].ratio < options_.envelope_line_dominance * lines[k].ratio)
@@ -113,7 +113,7 @@ Status Matcher::AnswerWithSize(MatchSearch* s, MatchResult* r) const {
 }
 
 void Matcher::SetConfidence(const EnvelopeEvidence& envelope, const MatchQuery& query,
-                            MatchResult* r) const {
+                            const MatchSearch& search, MatchResult* r) const {
   // The margin to the best row of another location.
   double other = INFINITY;
   for (int l = 0; l < 4; ++l) {
@@ -131,7 +131,7 @@ void Matcher::SetConfidence(const EnvelopeEvidence& envelope, const MatchQuery& 
     // stands above the detection threshold, scaled down like an overruled signature.
     r->confidence =
         options_.envelope_override_confidence_factor *
-        std::clamp(1.0 - options_.detection_kurtosis / query.residual_kurtosis, 0.0, 1.0);
+        std::clamp(1.0 - search.detection_kurtosis / query.residual_kurtosis, 0.0, 1.0);
   }
   if (r->envelope_overridden) {
     // The indices preferred another location: the margin above is negative (clamped to 0);

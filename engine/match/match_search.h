@@ -74,6 +74,9 @@ struct MatchSearch {
   // Detection on (step 0): "none" is the detector's answer alone, the search is among defect
   // rows.
   bool detect = false;
+  // The thresholds in force: the query's (an asset's), else the options' (steps 0, 4, 5).
+  double detection_kurtosis = 0;
+  double line_min_ratio = 0;
   bool line_present = false;       // a BPFO, BPFI or 2×BSF line above the line threshold
   std::vector<size_t> conditions;  // searched, into build->conditions()
   double best_sq = INFINITY;       // squared distance of the answer's row (× n)

@@ -127,7 +127,12 @@ Status Matcher::Match(const Indices& indices, const EnvelopeEvidence& envelope,
   search.used = query.mode == MatchMode::kPaper ? kIndexFeatureCount : kRowFeatureCount;
   BDX_RETURN_IF_ERROR(CheckQuery(search, query));
   search.conditions = SelectConditions(query);
-  search.detect = query.mode == MatchMode::kIndicesAndEnvelope && options_.detection_kurtosis > 0 &&
+  search.detection_kurtosis = std::isnan(query.detection_kurtosis) ? options_.detection_kurtosis
+                                                                    : query.detection_kurtosis;
+  search.line_min_ratio = std::isnan(query.envelope_line_min_ratio)
+                              ? options_.envelope_line_min_ratio
+                              : query.envelope_line_min_ratio;
+  search.detect = query.mode == MatchMode::kIndicesAndEnvelope && search.detection_kurtosis > 0 &&
                   std::isfinite(query.residual_kurtosis);
   MatchResult r;
   ScanRows(&search, &r);
@@ -140,7 +145,7 @@ Status Matcher::Match(const Indices& indices, const EnvelopeEvidence& envelope,
   if (query.mode == MatchMode::kIndicesAndEnvelope) ArbitrateByEnvelope(envelope, &search, &r);
   PreferBallWithoutRaceLine(&search, &r);
   BDX_RETURN_IF_ERROR(AnswerWithSize(&search, &r));
-  SetConfidence(envelope, query, &r);
+  SetConfidence(envelope, query, search, &r);
   *out = std::move(r);
   return Status::Ok();
 }
@@ -155,6 +160,14 @@ Status Matcher::CheckQuery(const internal::MatchSearch& search, const MatchQuery
   }
   if (!std::isfinite(query.shaft_speed_rpm) || query.shaft_speed_rpm <= 0) {
     return Status::InvalidArgument("shaft_speed_rpm must be finite and > 0");
+  }
+  const double k = query.detection_kurtosis;
+  if (!std::isnan(k) && (!std::isfinite(k) || (k != 0 && k <= 3))) {
+    return Status::InvalidArgument("detection_kurtosis must be > 3 (Gaussian) or 0 (detection off)");
+  }
+  const double line = query.envelope_line_min_ratio;
+  if (!std::isnan(line) && (!std::isfinite(line) || line < 0)) {
+    return Status::InvalidArgument("envelope_line_min_ratio must be finite and >= 0");
   }
   if (!std::isnan(query.radial_load_n) &&
       (!std::isfinite(query.radial_load_n) || query.radial_load_n < 0)) {

@@ -129,6 +129,11 @@ struct MatchQuery {
   // Kurtosis of the window's AR residual (Features::kurtosis_ar, 3 for Gaussian); NaN:
   // unknown, detection (file comment, step 0) off.
   double residual_kurtosis = std::numeric_limits<double>::quiet_NaN();
+  // Thresholds of this query's asset (engine/match/baseline_rule.h) in place of
+  // MatcherOptions::detection_kurtosis and envelope_line_min_ratio (same meaning and
+  // bounds); NaN: the options' own.
+  double detection_kurtosis = std::numeric_limits<double>::quiet_NaN();
+  double envelope_line_min_ratio = std::numeric_limits<double>::quiet_NaN();
 };
 
 // What decided a result's location.
@@ -210,7 +215,7 @@ class Matcher {
   void PreferBallWithoutRaceLine(internal::MatchSearch* search, MatchResult* r) const;  // step 4b
   Status AnswerWithSize(internal::MatchSearch* search, MatchResult* r) const;           // step 4c
   void SetConfidence(const EnvelopeEvidence& envelope, const MatchQuery& query,
-                     MatchResult* r) const;  // step 5
+                     const internal::MatchSearch& search, MatchResult* r) const;  // step 5
 
   std::shared_ptr<const Build> build_;
   MatcherOptions options_;

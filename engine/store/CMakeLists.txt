@@ -21,6 +21,7 @@ add_library(bdx_store
   database_builds.cc
   database_rows.cc
   database_jobs.cc
+  database_assets.cc
   database_lifecycle.cc
   rows_checksum.cc
   migrations.cc
@@ -30,4 +31,5 @@ add_library(bdx_store
   "${bdx_migrations_cc}")
 target_link_libraries(bdx_store PUBLIC bdx_core SQLite::SQLite3 spdlog::spdlog)
 
-bdx_add_test(store_test SOURCES database_test.cc database_bearings_test.cc LIBS bdx_store LABELS unit)
+bdx_add_test(store_test SOURCES database_test.cc database_bearings_test.cc database_assets_test.cc
+             LIBS bdx_store LABELS unit)

@@ -20,6 +20,7 @@
 #include <string_view>
 #include <vector>
 
+#include "engine/core/asset_baseline.h"
 #include "engine/core/bearing.h"
 #include "engine/core/location.h"
 #include "engine/core/range_table.h"
@@ -141,6 +142,19 @@ struct JobRecord {
   std::string updated_utc;
 };
 
+// One past diagnosis of an asset (its severity trend, Database::AppendAssetHistory).
+struct AssetHistoryEntry {
+  int64_t id = 0;         // set by the store: ascending in the order of appending
+  std::string asset_id;   // a registered asset
+  std::string time_utc;   // when the answer was given, ISO 8601 with ms ("...T05:30:00.125Z")
+  Location location = Location::kNone;
+  int range_code = 0;
+  double width_mm = 0;
+  double confidence = 0;
+  double rms_g = 0;  // RMS of the window's samples, g
+  std::string database_version;  // the build that answered
+};
+
 class Database {
  public:
   // Opens (creating when allowed) and migrates the file at `path`.
@@ -223,6 +237,26 @@ class Database {
   Status ListBuilds(std::vector<BuildInfo>* out);
   Status ReadRangeTable(int64_t build_id, RangeTable* out);
 
+  // ---- Assets (database_assets.cc) -------------------------------------------------------
+  // How many history entries per asset AppendAssetHistory keeps by default (the newest).
+  static constexpr int kAssetHistoryKeep = 1000;
+  // Stores a baseline (its features and thresholds), created_utc set to now, in one
+  // transaction. AlreadyExists naming the id when it is registered; InvalidArgument for an
+  // empty id or AR model, or a non-finite value (naming the field).
+  Status RegisterAsset(const AssetBaseline& baseline);
+  // NotFound naming the id when absent.
+  Status GetAsset(const std::string& asset_id, AssetBaseline* out);
+  // Every asset, by id.
+  Status ListAssets(std::vector<AssetBaseline>* out);
+  // Appends the entries in one transaction and, in it, deletes all but the newest
+  // `keep_per_asset` (≥ 1) entries of every asset they touch.
+  Status AppendAssetHistory(const std::vector<AssetHistoryEntry>& entries,
+                            int keep_per_asset = kAssetHistoryKeep);
+  // The newest `limit` entries of an asset (all when limit ≤ 0), oldest first. NotFound
+  // naming the id when the asset is not registered.
+  Status ReadAssetHistory(const std::string& asset_id, int limit,
+                          std::vector<AssetHistoryEntry>* out);
+
   // ---- Jobs ------------------------------------------------------------------------------
   Status CreateJob(const std::string& spec_json, int64_t* job_id);
   // Updates state, progress and error (updated_utc is set to now).
@@ -250,6 +284,7 @@ class Database {
   Status CompleteLocked(int64_t build_id, bool activate);
   // Seals the complete builds of a file from before schema 4 (no checksum yet).
   Status SealUnsealedBuilds();
+  Status GetAssetLocked(const std::string& asset_id, AssetBaseline* out);
 
   sqlite3* db_;
   std::string path_;

@@ -161,6 +161,7 @@ TEST(DatabaseMigrations, AppliesOnlyTheMissingOnes) {
                     "ALTER TABLE builds DROP COLUMN description; "
                     "ALTER TABLE builds DROP COLUMN shard_index; "
                     "ALTER TABLE builds DROP COLUMN shard_count; "
+                    "DROP TABLE asset_history; DROP TABLE asset_features; DROP TABLE assets; "
                     "DROP TABLE jobs; ALTER TABLE bearings DROP COLUMN origin; "
                     "ALTER TABLE bearings DROP COLUMN ring_dimensions_estimated; "
                     "ALTER TABLE bearings DROP COLUMN added_utc; DELETE FROM bearings; "
