@@ -22,7 +22,9 @@
 namespace bdx::testing {
 namespace {
 
-// 0.25-s windows: the CWRU normal record is only 2.5 s long.
+// The baseline's windows and the other healthy windows: 0.25 s, since the CWRU normal record
+// is only 2.5 s long. The faulty recording is diagnosed in diagctl's default 1-s windows (the
+// asset's thresholds, from shorter windows' wider spread, are then if anything cautious).
 constexpr char kWindowS[] = "0.25";
 
 struct AssetRecordings {
@@ -134,7 +136,7 @@ TEST_F(AssetTest, BaselineAnswersItsHealthyWindowsNoneLocatesAFaultAndKeepsBoth)
     EXPECT_NE(w.find("\"asset_baseline_id\":\"pump-7\""), std::string::npos) << w;
   }
 
-  c = Diagctl({"diagnose", rec.faulty, "--asset", "pump-7", "--window-s", kWindowS, "--json"});
+  c = Diagctl({"diagnose", rec.faulty, "--asset", "pump-7", "--json"});
   ASSERT_EQ(c.exit_code, 0) << c.err;
   const std::vector<std::string> faulty = LinesWith(c.out, "\"window\":");
   const auto located = std::count_if(faulty.begin(), faulty.end(), [&](const std::string& w) {
