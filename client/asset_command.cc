@@ -49,17 +49,20 @@ const CommandSpec kRegisterSpec = {
      {"json", "", "print the stored baseline as one JSON object"}}};
 
 const CommandSpec kShowSpec = {
-    "asset show", "ID [--json]",
+    "asset show",
+    "ID [--json]",
     "The asset's baseline: bearing, recording, AR model order, thresholds and the median,\n"
     "MAD and p99 of every healthy feature.",
     {{"json", "", "one JSON object"}}};
 
-const CommandSpec kListSpec = {
-    "asset list", "[--json]", "Every registered asset, one line (or JSON object) each.",
-    {{"json", "", "JSON lines output"}}};
+const CommandSpec kListSpec = {"asset list",
+                               "[--json]",
+                               "Every registered asset, one line (or JSON object) each.",
+                               {{"json", "", "JSON lines output"}}};
 
 const CommandSpec kHistorySpec = {
-    "asset history", "ID [--limit N] [--json]",
+    "asset history",
+    "ID [--limit N] [--json]",
     "The asset's past diagnoses, oldest first (diagd keeps the newest 1000): UTC time,\n"
     "location, range code, width, confidence and the window's RMS, a severity trend.\n"
     "--json prints one JSON object per diagnosis (time, location, range_code, width_mm,\n"
@@ -80,8 +83,9 @@ std::string AssetJson(const pb::Asset& a) {
   for (double v : a.ar_coefficients()) ar += (ar.size() > 1 ? "," : "") + JsonNumber(v);
   for (const pb::FeatureSpread& f : a.features()) {
     if (features.size() > 1) features += ",";
-    features += JsonQuote(f.feature()) + ":" +
-                JsonObject().Add("median", f.median()).Add("mad", f.mad()).Add("p99", f.p99()).str();
+    features +=
+        JsonQuote(f.feature()) + ":" +
+        JsonObject().Add("median", f.median()).Add("mad", f.mad()).Add("p99", f.p99()).str();
   }
   return JsonObject()
       .Add("id", a.id())
@@ -131,7 +135,8 @@ int FillBaseline(const ParsedArgs& a, pb::RegisterAssetRequest* request, std::os
   Status s = a.GetDouble("rpm", 0, 1e-9, 1e6, &ropt.shaft_speed_rpm);
   if (s.ok()) s = a.GetDouble("fs", 0, 1e-9, 1e9, &ropt.sample_rate_hz);
   if (s.ok()) s = a.GetDouble("window-s", 1, 1e-3, 600, &window_s);
-  if (s.ok() && a.Get("baseline").empty()) s = Status::InvalidArgument("--baseline FILE is required");
+  if (s.ok() && a.Get("baseline").empty())
+    s = Status::InvalidArgument("--baseline FILE is required");
   if (!s.ok()) {
     err << "diagctl asset register: " << s.message() << " (see diagctl asset register --help)\n";
     return kExitUsage;
@@ -147,8 +152,7 @@ int FillBaseline(const ParsedArgs& a, pb::RegisterAssetRequest* request, std::os
   for (const WindowSpan& span : CutWindows(rec.samples_g.size(), rec.sample_rate_hz, window_s)) {
     if (sent + span.length > kMaxBaselineSamples) {
       err << "diagctl: baseline: only the first " << request->baseline_size()
-          << " windows are sent (a request holds at most " << kMaxBaselineSamples
-          << " samples)\n";
+          << " windows are sent (a request holds at most " << kMaxBaselineSamples << " samples)\n";
       break;
     }
     pb::DiagnoseRequest one;
@@ -178,8 +182,8 @@ int Register(pb::Assets::Stub* stub, const ClientOptions& options, const Args& a
   return PrintAsset(asset, a.Has("json"), out);
 }
 
-int Show(pb::Assets::Stub* stub, const ClientOptions& options, const Args& args,
-         std::ostream& out, std::ostream& err) {
+int Show(pb::Assets::Stub* stub, const ClientOptions& options, const Args& args, std::ostream& out,
+         std::ostream& err) {
   ParsedArgs a;
   if (int code; !ParseCommandArgsOrExit(args, kShowSpec, out, err, &a, &code)) return code;
   if (a.positionals().size() != 1) {
@@ -195,8 +199,8 @@ int Show(pb::Assets::Stub* stub, const ClientOptions& options, const Args& args,
   return PrintAsset(asset, a.Has("json"), out);
 }
 
-int List(pb::Assets::Stub* stub, const ClientOptions& options, const Args& args,
-         std::ostream& out, std::ostream& err) {
+int List(pb::Assets::Stub* stub, const ClientOptions& options, const Args& args, std::ostream& out,
+         std::ostream& err) {
   ParsedArgs a;
   if (int code; !ParseCommandArgsOrExit(args, kListSpec, out, err, &a, &code)) return code;
   grpc::ClientContext context;
@@ -226,8 +230,7 @@ int History(pb::Assets::Stub* stub, const ClientOptions& options, const Args& ar
   if (int code; !ParseCommandArgsOrExit(args, kHistorySpec, out, err, &a, &code)) return code;
   int limit = 0;
   if (Status s = a.GetInt("limit", 0, 1, 1000000, &limit); !s.ok() || a.positionals().size() != 1) {
-    err << "diagctl asset history: "
-        << (s.ok() ? "give exactly one ID" : s.message()) << "\n";
+    err << "diagctl asset history: " << (s.ok() ? "give exactly one ID" : s.message()) << "\n";
     return kExitUsage;
   }
   pb::GetAssetHistoryRequest request;
@@ -272,19 +275,18 @@ int History(pb::Assets::Stub* stub, const ClientOptions& options, const Args& ar
 
 }  // namespace
 
-int RunAsset(const ClientOptions& options, const Args& args, std::ostream& out,
-             std::ostream& err) {
+int RunAsset(const ClientOptions& options, const Args& args, std::ostream& out, std::ostream& err) {
   if (args.empty() || args[0] == "--help" || args[0] == "-h") {
     (args.empty() ? err : out) << kAssetUsage;
     return args.empty() ? kExitUsage : kExitOk;
   }
   const std::string sub = args[0];
   const Args rest(args.begin() + 1, args.end());
-  using Handler = int (*)(pb::Assets::Stub*, const ClientOptions&, const Args&, std::ostream&,
-                          std::ostream&);
-  Handler handler = sub == "register" ? Register
-                    : sub == "show"   ? Show
-                    : sub == "list"   ? List
+  using Handler =
+      int (*)(pb::Assets::Stub*, const ClientOptions&, const Args&, std::ostream&, std::ostream&);
+  Handler handler = sub == "register"  ? Register
+                    : sub == "show"    ? Show
+                    : sub == "list"    ? List
                     : sub == "history" ? History
                                        : nullptr;
   if (handler == nullptr) {

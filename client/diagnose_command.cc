@@ -276,7 +276,8 @@ int RunDiagnose(const ClientOptions& options, const Args& args, std::ostream& ou
                                        "close; confirm before acting). "
                                      : "")
                 << ReasonText(r) << "\n    evidence: " << EvidenceText(r) << "\n";
-            if (const std::string b = BaselineText(r); !b.empty()) out << "    baseline: " << b << "\n";
+            if (const std::string b = BaselineText(r); !b.empty())
+              out << "    baseline: " << b << "\n";
           }
         });
     std::string majority = "";

@@ -72,8 +72,8 @@ Status ComputeBaseline(const pb::RegisterAssetRequest& request,
 
   // Step 2: the windows joined back into the recording, as long as the extractor accepts.
   const FeatureOptions& fo = workspace->options();
-  const size_t longest = static_cast<size_t>(
-      static_cast<double>(fo.max_samples) / fo.analysis_rate_hz * fs * (1 - 1e-6));
+  const size_t longest = static_cast<size_t>(static_cast<double>(fo.max_samples) /
+                                             fo.analysis_rate_hz * fs * (1 - 1e-6));
   std::vector<float> joined;
   for (const pb::Window& w : request.baseline()) {
     const size_t take = std::min(static_cast<size_t>(w.samples_size()), longest - joined.size());

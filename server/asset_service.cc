@@ -150,8 +150,8 @@ grpc::Status AssetService::RegisterAsset(grpc::ServerContext* context,
   return Finish(context, "RegisterAsset", start, status, request->id());
 }
 
-grpc::Status AssetService::GetAsset(grpc::ServerContext* context, const pb::GetAssetRequest* request,
-                                    pb::Asset* response) {
+grpc::Status AssetService::GetAsset(grpc::ServerContext* context,
+                                    const pb::GetAssetRequest* request, pb::Asset* response) {
   const Clock::time_point start = Clock::now();
   grpc::Status status = CheckBearerToken(context, options_.read_tokens, "Assets");
   std::shared_ptr<const AssetBaseline> baseline;

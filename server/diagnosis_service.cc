@@ -173,8 +173,8 @@ grpc::Status DiagnosisService::DiagnoseOne(grpc::ServerContextBase* context,
   if (asset != nullptr) {
     response->set_asset_baseline_id(asset->asset_id);
     if (history_ != nullptr) {
-      history_->Append(HistoryEntryFor(asset->asset_id, diagnosis, view.samples,
-                                       view.num_samples, matcher->build().version()));
+      history_->Append(HistoryEntryFor(asset->asset_id, diagnosis, view.samples, view.num_samples,
+                                       matcher->build().version()));
     }
   }
   response->set_processing_ms(MsSince(start));

@@ -14,8 +14,8 @@
 #include <sstream>
 
 #include "engine/build/build_generator.h"
-#include "server/auth.h"
 #include "server/asset_service.h"
+#include "server/auth.h"
 #include "server/database_admin_service.h"
 #include "server/database_registry.h"
 #include "server/diagnosis_service.h"
@@ -335,7 +335,7 @@ void DiagServer::Shutdown(double grace_s) {
   server_->Shutdown(deadline);  // waits for in-flight RPCs until the deadline, then cancels
   pool_->Shutdown();
   server_->Wait();
-  diagnosis_->Shutdown();  // the stream threads, once every call has ended
+  diagnosis_->Shutdown();                          // the stream threads, once every call has ended
   if (asset_history_) asset_history_->Shutdown();  // writes every answer already given
   spdlog::info("shutdown complete");
 }

@@ -48,8 +48,7 @@ void Prepare(const TempDir& dir, AssetRecordings* r) {
     r->baseline = dir.File("baseline.wav");
     r->healthy = dir.File("healthy.wav");
     ASSERT_NO_FATAL_FAILURE(WriteSlice(normal, 1796, 0, split, r->baseline));
-    ASSERT_NO_FATAL_FAILURE(
-        WriteSlice(normal, 1796, split, normal.samples_g.size(), r->healthy));
+    ASSERT_NO_FATAL_FAILURE(WriteSlice(normal, 1796, split, normal.samples_g.size(), r->healthy));
     r->faulty = CwruFile("12k_Drive_End_IR021_0_209.mat");  // rate and speed: MANIFEST.tsv
     r->faulty_location = "inner";
     return;
@@ -92,11 +91,11 @@ class AssetTest : public ::testing::Test {
     std::filesystem::permissions(dir_.File("admin.token"), std::filesystem::perms::owner_read,
                                  std::filesystem::perm_options::replace);
     std::string error;
-    ASSERT_TRUE(diagd_.Start(BDX_DIAGD_PATH,
-                             {"--db", dir_.File("bdx.db"), "--default-db",
-                              std::string(BDX_DEPLOY_DIR) + "/default.db", "--admin-token-file",
-                              dir_.File("admin.token"), "--threads", "2"},
-                             dir_.path(), &error))
+    ASSERT_TRUE(diagd_.Start(
+        BDX_DIAGD_PATH,
+        {"--db", dir_.File("bdx.db"), "--default-db", std::string(BDX_DEPLOY_DIR) + "/default.db",
+         "--admin-token-file", dir_.File("admin.token"), "--threads", "2"},
+        dir_.path(), &error))
         << error;
   }
   // diagctl against this diagd; `admin` adds the admin token.
@@ -108,9 +107,9 @@ class AssetTest : public ::testing::Test {
   }
   CommandResult Register(const std::string& id, const std::string& file,
                          std::vector<std::string> extra = {}) {
-    std::vector<std::string> args = {"asset",      "register", id,       "--bearing",
-                                     "6205-2RS",   "--baseline", file,   "--window-s",
-                                     kWindowS};
+    std::vector<std::string> args = {"asset",     "register",   id,
+                                     "--bearing", "6205-2RS",   "--baseline",
+                                     file,        "--window-s", kWindowS};
     args.insert(args.end(), extra.begin(), extra.end());
     return Diagctl(args, /*admin=*/true);
   }
@@ -154,8 +153,7 @@ TEST_F(AssetTest, BaselineAnswersItsHealthyWindowsNoneLocatesAFaultAndKeepsBoth)
   for (size_t i = 0; i < healthy.size(); ++i) {  // oldest first: the healthy windows
     EXPECT_NE(history[i].find("\"location\":\"none\""), std::string::npos) << history[i];
   }
-  EXPECT_NE(history.back().find("\"location\":\"" + rec.faulty_location + "\""),
-            std::string::npos)
+  EXPECT_NE(history.back().find("\"location\":\"" + rec.faulty_location + "\""), std::string::npos)
       << history.back();
   EXPECT_NE(history.back().find("\"time\":\"20"), std::string::npos) << history.back();
 

@@ -30,13 +30,13 @@ inline constexpr int kBaselineFeatureCount = kRowFeatureCount + 1;
 const std::array<const char*, kBaselineFeatureCount>& BaselineFeatureNames();
 
 struct AssetBaseline {
-  std::string asset_id;         // the user's name for the machine, e.g. "pump-7"
-  std::string bearing;          // resolved designation, e.g. "6205-2RS"
+  std::string asset_id;          // the user's name for the machine, e.g. "pump-7"
+  std::string bearing;           // resolved designation, e.g. "6205-2RS"
   std::string database_version;  // build whose chain and speed range accepted the baseline
-  double sample_rate_hz = 0;    // of the baseline recording, Hz
-  double shaft_speed_rpm = 0;   // of the baseline recording, rpm
-  double window_s = 0;          // length of each baseline window, s
-  int windows = 0;              // healthy windows the distributions are over
+  double sample_rate_hz = 0;     // of the baseline recording, Hz
+  double shaft_speed_rpm = 0;    // of the baseline recording, rpm
+  double window_s = 0;           // length of each baseline window, s
+  int windows = 0;               // healthy windows the distributions are over
   // The prewhitening model fitted on the baseline, a_1 … a_p at the analysis rate
   // (engine/dsp/ar.h sign convention). It replaces each window's own AR fit.
   std::vector<double> ar_coefficients;

@@ -31,9 +31,7 @@ TEST(BaselineThreshold, LiftsItAboveANoisyMachinesHealthyP99) {
   EXPECT_DOUBLE_EQ(LiftedThreshold(6.0, 8.0, 1.25), 10.0);
 }
 
-TEST(BaselineThreshold, LeavesATestThatIsOffOff) {
-  EXPECT_EQ(LiftedThreshold(0, 9.0, 1.25), 0);
-}
+TEST(BaselineThreshold, LeavesATestThatIsOffOff) { EXPECT_EQ(LiftedThreshold(0, 9.0, 1.25), 0); }
 
 Features HealthyWindow(double kurtosis, double bpfo) {
   Features f;
@@ -55,14 +53,14 @@ TEST(DeriveBaseline, SetsDistributionsAndThresholdsFromTheHealthyWindows) {
   EXPECT_DOUBLE_EQ(kurt.median, 3.7);
   EXPECT_NEAR(b.detection_kurtosis, 3 + 1.5 * (3.7 + 0.98 * 0.1 - 3), 1e-12);
   EXPECT_NEAR(b.envelope_line_min_ratio, (3 + 0.98 * 4) * 1.25, 1e-12);  // BPFO dominates
-  EXPECT_DOUBLE_EQ(b.features[0].median, 4.0);                          // impulse factor
+  EXPECT_DOUBLE_EQ(b.features[0].median, 4.0);                           // impulse factor
   EXPECT_STREQ(BaselineFeatureNames()[kRowFeatureCount], "kurtosis_residual");
 }
 
 TEST(DeriveBaseline, RefusesTooFewWindowsSayingHowMany) {
   AssetBaseline b;
-  const Status s = DeriveBaseline({HealthyWindow(3.2, 2), HealthyWindow(3.2, 2)},
-                                  MatcherOptions(), BaselineRuleOptions(), &b);
+  const Status s = DeriveBaseline({HealthyWindow(3.2, 2), HealthyWindow(3.2, 2)}, MatcherOptions(),
+                                  BaselineRuleOptions(), &b);
   EXPECT_EQ(s.code(), Status::Code::kInvalidArgument);
   EXPECT_NE(s.message().find("2 window(s) given, at least 3"), std::string::npos) << s.message();
 }

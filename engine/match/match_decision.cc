@@ -39,8 +39,7 @@ Status Matcher::AnswerNoDefect(const MatchQuery& query, const MatchSearch& s,
   r->range_upper_mm = code.upper_mm;
   r->codes_spanned = {code.code};
   r->confidence = std::clamp(
-      (s.detection_kurtosis - query.residual_kurtosis) / (s.detection_kurtosis - 3.0),
-      0.0, 1.0);
+      (s.detection_kurtosis - query.residual_kurtosis) / (s.detection_kurtosis - 3.0), 0.0, 1.0);
   return Status::Ok();
 }
 
@@ -57,8 +56,8 @@ void Matcher::ArbitrateByEnvelope(const EnvelopeEvidence& envelope, MatchSearch*
   for (int k = 1; k < 3; ++k) {
     if (lines[k].ratio > lines[top].ratio) top = k;
   }
-  bool dominant = lines[top].ratio >= s->line_min_ratio &&
-                  lines[top].ratio >= healthy_line_ceiling_;
+  bool dominant =
+      lines[top].ratio >= s->line_min_ratio && lines[top].ratio >= healthy_line_ceiling_;
   for (int k = 0; k < 3 && dominant; ++k) {
     if (k != top && lines[top].ratio < options_.envelope_line_dominance * lines[k].ratio)
       dominant = false;
@@ -129,9 +128,8 @@ void Matcher::SetConfidence(const EnvelopeEvidence& envelope, const MatchQuery& 
   if (r->basis == DecisionBasis::kImpulsesWithoutRaceLine) {
     // Only the absence of a race line points at the ball: report how far the impulsiveness
     // stands above the detection threshold, scaled down like an overruled signature.
-    r->confidence =
-        options_.envelope_override_confidence_factor *
-        std::clamp(1.0 - search.detection_kurtosis / query.residual_kurtosis, 0.0, 1.0);
+    r->confidence = options_.envelope_override_confidence_factor *
+                    std::clamp(1.0 - search.detection_kurtosis / query.residual_kurtosis, 0.0, 1.0);
   }
   if (r->envelope_overridden) {
     // The indices preferred another location: the margin above is negative (clamped to 0);

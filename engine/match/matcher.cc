@@ -127,8 +127,8 @@ Status Matcher::Match(const Indices& indices, const EnvelopeEvidence& envelope,
   search.used = query.mode == MatchMode::kPaper ? kIndexFeatureCount : kRowFeatureCount;
   BDX_RETURN_IF_ERROR(CheckQuery(search, query));
   search.conditions = SelectConditions(query);
-  search.detection_kurtosis = std::isnan(query.detection_kurtosis) ? options_.detection_kurtosis
-                                                                    : query.detection_kurtosis;
+  search.detection_kurtosis =
+      std::isnan(query.detection_kurtosis) ? options_.detection_kurtosis : query.detection_kurtosis;
   search.line_min_ratio = std::isnan(query.envelope_line_min_ratio)
                               ? options_.envelope_line_min_ratio
                               : query.envelope_line_min_ratio;
@@ -163,7 +163,8 @@ Status Matcher::CheckQuery(const internal::MatchSearch& search, const MatchQuery
   }
   const double k = query.detection_kurtosis;
   if (!std::isnan(k) && (!std::isfinite(k) || (k != 0 && k <= 3))) {
-    return Status::InvalidArgument("detection_kurtosis must be > 3 (Gaussian) or 0 (detection off)");
+    return Status::InvalidArgument(
+        "detection_kurtosis must be > 3 (Gaussian) or 0 (detection off)");
   }
   const double line = query.envelope_line_min_ratio;
   if (!std::isnan(line) && (!std::isfinite(line) || line < 0)) {

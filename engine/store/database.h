@@ -144,14 +144,14 @@ struct JobRecord {
 
 // One past diagnosis of an asset (its severity trend, Database::AppendAssetHistory).
 struct AssetHistoryEntry {
-  int64_t id = 0;         // set by the store: ascending in the order of appending
-  std::string asset_id;   // a registered asset
-  std::string time_utc;   // when the answer was given, ISO 8601 with ms ("...T05:30:00.125Z")
+  int64_t id = 0;        // set by the store: ascending in the order of appending
+  std::string asset_id;  // a registered asset
+  std::string time_utc;  // when the answer was given, ISO 8601 with ms ("...T05:30:00.125Z")
   Location location = Location::kNone;
   int range_code = 0;
   double width_mm = 0;
   double confidence = 0;
-  double rms_g = 0;  // RMS of the window's samples, g
+  double rms_g = 0;              // RMS of the window's samples, g
   std::string database_version;  // the build that answered
 };
 

@@ -71,7 +71,8 @@ Status CheckBaseline(const AssetBaseline& b) {
                  {"detection_kurtosis", b.detection_kurtosis},
                  {"envelope_line_min_ratio", b.envelope_line_min_ratio}};
   for (const auto& s : scalars) {
-    if (!std::isfinite(s.value)) return Status::InvalidArgument(std::string(s.name) + " is not finite");
+    if (!std::isfinite(s.value))
+      return Status::InvalidArgument(std::string(s.name) + " is not finite");
   }
   for (int k = 0; k < kBaselineFeatureCount; ++k) {
     const FeatureSpread& f = b.features[k];
@@ -96,9 +97,8 @@ void ReadHistoryRow(const Stmt& st, AssetHistoryEntry* e) {
 }
 
 Status NotRegistered(const std::string& asset_id) {
-  return Status::NotFound("asset '" + asset_id +
-                          "' is not registered (diagctl asset register " + asset_id +
-                          " --bearing B --baseline FILE)");
+  return Status::NotFound("asset '" + asset_id + "' is not registered (diagctl asset register " +
+                          asset_id + " --bearing B --baseline FILE)");
 }
 
 }  // namespace
