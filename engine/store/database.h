@@ -1,6 +1,7 @@
 // The damage-index database: one SQLite file holding bearings, builds (complete damage-index
-// databases), their operating conditions and rows, the per-build range-code tables and the
-// regeneration jobs (DESIGN §1.3).
+// databases), their operating conditions and rows, the per-build range-code tables, the
+// regeneration jobs (DESIGN §1.3), and the assets' healthy baselines with their diagnosis
+// history (database_assets.cc).
 //
 // Open applies the numbered migrations embedded in the binary (migrations/NNNN_*.sql), each
 // in its own transaction, and records the schema version in PRAGMA user_version (plus a
