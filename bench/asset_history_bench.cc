@@ -9,7 +9,6 @@
 //   inline      Database::AppendAssetHistory of one entry (insert + prune, one transaction):
 //               what each Diagnose would wait for without the queue;
 //   drain       entries per second the writer commits (its batches).
-#include <unistd.h>
 
 #include <algorithm>
 #include <chrono>
@@ -17,11 +16,11 @@
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
-#include <filesystem>
 #include <memory>
 #include <string>
 #include <vector>
 
+#include "engine/store/asset_test_util.h"
 #include "engine/store/database.h"
 #include "server/asset_history_writer.h"
 
@@ -39,21 +38,6 @@ void Print(const char* name, std::vector<double> us) {
               us[us.size() * 9 / 10], us.size());
 }
 
-bdx::AssetBaseline Baseline() {
-  bdx::AssetBaseline b;
-  b.asset_id = "bench";
-  b.bearing = "6205-2RS";
-  b.database_version = "bench";
-  b.sample_rate_hz = 12000;
-  b.shaft_speed_rpm = 1797;
-  b.window_s = 1;
-  b.windows = 10;
-  b.ar_coefficients = {0.5};
-  b.detection_kurtosis = 3.5;
-  b.envelope_line_min_ratio = 6;
-  return b;
-}
-
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -61,11 +45,11 @@ int main(int argc, char** argv) {
   for (int i = 1; i + 1 < argc; ++i) {
     if (std::strcmp(argv[i], "--calls") == 0) calls = std::max(10, std::atoi(argv[i + 1]));
   }
-  const std::string path = "/tmp/bdx_asset_history_bench_" + std::to_string(::getpid()) + ".db";
+  const bdx::testing::ScratchDatabasePath scratch("/tmp", "bdx_asset_history_bench");
   std::unique_ptr<bdx::Database> db;
-  if (!bdx::Database::Open(path, bdx::DatabaseOptions(), &db).ok() ||
-      !db->RegisterAsset(Baseline()).ok()) {
-    std::fprintf(stderr, "cannot create %s\n", path.c_str());
+  if (!bdx::Database::Open(scratch.path(), bdx::DatabaseOptions(), &db).ok() ||
+      !db->RegisterAsset(bdx::testing::TestBaseline("bench")).ok()) {
+    std::fprintf(stderr, "cannot create %s\n", scratch.path().c_str());
     return 1;
   }
   std::vector<float> window(12000);
@@ -100,6 +84,5 @@ int main(int argc, char** argv) {
   Print("inline", inline_us);
   std::printf("drain    %8.0f entries/s\n", calls / drain_s);
   db.reset();
-  for (const char* suffix : {"", "-wal", "-shm"}) std::filesystem::remove(path + suffix);
   return 0;
 }

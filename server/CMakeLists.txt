@@ -25,3 +25,5 @@ bdx_add_test(server_extractor_pool_test SOURCES extractor_pool_test.cc LIBS bdx_
 bdx_add_test(server_regeneration_request_test SOURCES regeneration_request_test.cc
              LIBS bdx_server LABELS unit)
 bdx_add_test(server_auth_limits_test SOURCES auth_limits_test.cc LIBS bdx_server LABELS unit)
+bdx_add_test(server_asset_history_writer_test SOURCES asset_history_writer_test.cc
+             LIBS bdx_server SQLite::SQLite3 LABELS unit)

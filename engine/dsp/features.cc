@@ -242,22 +242,29 @@ Status FeatureExtractor::Extract(const double* samples, size_t n, double sample_
   return impl_->Extract(samples, n, sample_rate_hz, shaft_speed_rpm, bearing, nullptr, out);
 }
 
+template <typename T>
+Status FeatureExtractor::ExtractWithModel(const T* samples, size_t n, double sample_rate_hz,
+                                          double shaft_speed_rpm, const BearingGeometry& bearing,
+                                          const std::vector<double>* ar_coefficients,
+                                          Features* out) {
+  if (!impl_) return Status::InvalidArgument("options: " + invalid_options_error_);
+  return impl_->Extract(samples, n, sample_rate_hz, shaft_speed_rpm, bearing, ar_coefficients, out);
+}
+
 Status FeatureExtractor::ExtractWithArModel(const float* samples, size_t n, double sample_rate_hz,
                                             double shaft_speed_rpm, const BearingGeometry& bearing,
                                             const std::vector<double>& ar_coefficients,
                                             Features* out) {
-  if (!impl_) return Status::InvalidArgument("options: " + invalid_options_error_);
-  return impl_->Extract(samples, n, sample_rate_hz, shaft_speed_rpm, bearing, &ar_coefficients,
-                        out);
+  return ExtractWithModel(samples, n, sample_rate_hz, shaft_speed_rpm, bearing, &ar_coefficients,
+                          out);
 }
 
 Status FeatureExtractor::ExtractWithArModel(const double* samples, size_t n, double sample_rate_hz,
                                             double shaft_speed_rpm, const BearingGeometry& bearing,
                                             const std::vector<double>& ar_coefficients,
                                             Features* out) {
-  if (!impl_) return Status::InvalidArgument("options: " + invalid_options_error_);
-  return impl_->Extract(samples, n, sample_rate_hz, shaft_speed_rpm, bearing, &ar_coefficients,
-                        out);
+  return ExtractWithModel(samples, n, sample_rate_hz, shaft_speed_rpm, bearing, &ar_coefficients,
+                          out);
 }
 
 Status FeatureExtractor::FitArModel(const float* samples, size_t n, double sample_rate_hz,

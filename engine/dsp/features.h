@@ -131,6 +131,12 @@ class FeatureExtractor {
   Trace trace() const;
 
  private:
+  // Extract with `ar_coefficients` (null: the window's own fit), for either sample type.
+  template <typename T>
+  Status ExtractWithModel(const T* samples, size_t n, double sample_rate_hz, double shaft_speed_rpm,
+                          const BearingGeometry& bearing,
+                          const std::vector<double>* ar_coefficients, Features* out);
+
   struct Impl;
   std::unique_ptr<Impl> impl_;  // null when the options were invalid
   FeatureOptions options_;      // only when impl_ is null

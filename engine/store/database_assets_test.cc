@@ -1,51 +1,26 @@
 // The assets tables: baselines round-trip exactly, ids are unique, history is bounded.
 #include <gtest/gtest.h>
-#include <unistd.h>
 
 #include <cmath>
-#include <filesystem>
 #include <memory>
 #include <string>
 #include <vector>
 
+#include "engine/store/asset_test_util.h"
 #include "engine/store/database.h"
 
 namespace bdx {
 namespace {
 
-// A database file of its own per test (removed before and after).
+// A database file of its own per test.
 class AssetStoreTest : public ::testing::Test {
  protected:
   void SetUp() override {
-    path_ = ::testing::TempDir() + "/bdx_assets_" +
-            ::testing::UnitTest::GetInstance()->current_test_info()->name() + "_" +
-            std::to_string(::getpid()) + ".db";
-    Remove();
-    ASSERT_TRUE(Database::Open(path_, DatabaseOptions(), &db_).ok());
+    ASSERT_TRUE(Database::Open(scratch_.path(), DatabaseOptions(), &db_).ok());
   }
-  void TearDown() override {
-    db_.reset();
-    Remove();
-  }
-  void Remove() {
-    for (const char* suffix : {"", "-wal", "-shm"}) std::filesystem::remove(path_ + suffix);
-  }
+  void TearDown() override { db_.reset(); }
 
-  static AssetBaseline Baseline(const std::string& id) {
-    AssetBaseline b;
-    b.asset_id = id;
-    b.bearing = "6205-2RS";
-    b.database_version = "v1";
-    b.sample_rate_hz = 48000;
-    b.shaft_speed_rpm = 1797;
-    b.window_s = 1;
-    b.windows = 10;
-    b.ar_coefficients = {0.1, -1.0 / 3.0, 2.5e-7};
-    for (int k = 0; k < kBaselineFeatureCount; ++k) b.features[k] = {k + 0.5, 0.1 * k, k + 1.0};
-    b.detection_kurtosis = 3.5;
-    b.envelope_line_min_ratio = 6;
-    return b;
-  }
+  static AssetBaseline Baseline(const std::string& id) { return testing::TestBaseline(id); }
   static AssetHistoryEntry Entry(const std::string& id, int k) {
     AssetHistoryEntry e;
     e.asset_id = id;
@@ -58,7 +33,9 @@ class AssetStoreTest : public ::testing::Test {
     return e;
   }
 
-  std::string path_;
+  testing::ScratchDatabasePath scratch_{
+      ::testing::TempDir(),
+      std::string("bdx_assets_") + ::testing::UnitTest::GetInstance()->current_test_info()->name()};
   std::unique_ptr<Database> db_;
 };
 
