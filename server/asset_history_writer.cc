@@ -69,9 +69,14 @@ AssetHistoryWriter::AssetHistoryWriter(Database* db, const AssetHistoryWriterOpt
 AssetHistoryWriter::~AssetHistoryWriter() { Shutdown(); }
 
 void AssetHistoryWriter::Drop(const std::string& asset_id, size_t count, const std::string& why) {
-  const int64_t total = dropped_.fetch_add(static_cast<int64_t>(count)) + count;
-  spdlog::warn("asset history: {} answer(s) of asset \"{}\" not recorded ({}); {} since start",
-               count, LogSafe(asset_id), why, total);
+  const int64_t before = dropped_.fetch_add(static_cast<int64_t>(count));
+  const int64_t total = before + static_cast<int64_t>(count);
+  // The first drop, then one line per kLogEvery more (a replica drops every answer).
+  constexpr int64_t kLogEvery = 1000;
+  if (before == 0 || before / kLogEvery != total / kLogEvery) {
+    spdlog::warn("asset history: {} answer(s) of asset \"{}\" not recorded ({}); {} since start",
+                 count, LogSafe(asset_id), why, total);
+  }
 }
 
 bool AssetHistoryWriter::Append(AssetHistoryEntry entry) {

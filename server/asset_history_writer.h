@@ -5,8 +5,9 @@
 //
 // Bounded: when max_queue entries wait (SQLite stalled far behind the answers), Append drops
 // the entry rather than block or grow; every dropped entry (and every entry of a batch whose
-// write failed) is counted in dropped() and logged as a warning naming the asset, so a gap in
-// a history is never silent. Shutdown writes everything queued before it returns.
+// write failed, as every write of a read-only replica does) is counted in dropped() and
+// logged as a warning naming the asset (the first, then one line per 1000), so a gap in a
+// history is never silent. Shutdown writes everything queued before it returns.
 #ifndef BEARINGDX_SERVER_ASSET_HISTORY_WRITER_H_
 #define BEARINGDX_SERVER_ASSET_HISTORY_WRITER_H_
 

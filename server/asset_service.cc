@@ -108,7 +108,7 @@ grpc::Status AssetService::AuthorizeRegister(const grpc::ServerContext* context)
                           "RegisterAsset is disabled: diagd was started with --read-token-file "
                           "but without --admin-token-file");
   }
-  if (history_ == nullptr) {
+  if (options_.read_only) {
     return grpc::Status(grpc::StatusCode::FAILED_PRECONDITION,
                         "this diagd is a read-only replica (--read-only): register assets "
                         "through the writer");
@@ -183,13 +183,13 @@ grpc::Status AssetService::GetAssetHistory(grpc::ServerContext* context,
   }
   std::vector<AssetHistoryEntry> entries;
   if (status.ok()) {
-    if (history_ != nullptr) history_->Flush();
+    history_->Flush();
     status = ToGrpcStatus(
         catalog_->database()->ReadAssetHistory(request->id(), request->limit(), &entries));
   }
   if (status.ok()) {
     response->set_id(request->id());
-    response->set_dropped_since_start(history_ != nullptr ? history_->dropped() : 0);
+    response->set_dropped_since_start(history_->dropped());
     for (const AssetHistoryEntry& e : entries) {
       pb::AssetDiagnosis* d = response->add_diagnoses();
       SetTime(e.time_utc, d->mutable_time());

@@ -4,7 +4,7 @@
 // Access: RegisterAsset writes, so it is guarded like DatabaseAdmin (server/auth.h: open
 // without tokens, the admin token otherwise, refused when only a read token is configured);
 // the reads admit what Diagnosis admits. On a read-only replica RegisterAsset is
-// FAILED_PRECONDITION and no history is written there.
+// FAILED_PRECONDITION (and its history writes fail, counted as dropped).
 #ifndef BEARINGDX_SERVER_ASSET_SERVICE_H_
 #define BEARINGDX_SERVER_ASSET_SERVICE_H_
 
@@ -37,13 +37,14 @@ struct AssetServiceOptions {
   std::string admin_token;
   // Tokens that admit the reads (Diagnosis's); none: open.
   std::vector<std::string> read_tokens;
+  // A replica serving a file it never writes: RegisterAsset is refused.
+  bool read_only = false;
   bool IsValid(std::string* error) const;
 };
 
 class AssetService final : public bearingdx::v1::Assets::Service {
  public:
-  // None of the pointers is owned; all must outlive the service. `history` is null on a
-  // read-only replica (then RegisterAsset is refused).
+  // None of the pointers is owned; all must outlive the service.
   AssetService(AssetCatalog* catalog, AssetHistoryWriter* history, DatabaseRegistry* registry,
                ExtractorPool* pool, ServerMetrics* metrics, AssetServiceOptions options);
 

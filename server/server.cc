@@ -142,14 +142,15 @@ Status DiagServer::Start(const ServerOptions& options) {
   asset_options.admin_access = admin_access;
   asset_options.admin_token = admin_token;
   asset_options.read_tokens = diagnosis_options.tokens;
+  asset_options.read_only = options.read_only;
   if (!asset_options.IsValid(&error)) return Status::InvalidArgument(error);
   diagnosis_ = std::make_unique<DiagnosisService>(registry_.get(), pool_.get(), metrics_.get(),
                                                   std::move(diagnosis_options));
   assets_ = std::make_unique<AssetCatalog>(registry_->database());
-  if (!options.read_only) {
-    asset_history_ =
-        std::make_unique<AssetHistoryWriter>(registry_->database(), AssetHistoryWriterOptions());
-  }
+  // On a read-only replica every write fails: its asset answers are counted and logged as
+  // dropped, never lost silently.
+  asset_history_ =
+      std::make_unique<AssetHistoryWriter>(registry_->database(), AssetHistoryWriterOptions());
   diagnosis_->AttachAssets(assets_.get(), asset_history_.get());
   asset_service_ =
       std::make_unique<AssetService>(assets_.get(), asset_history_.get(), registry_.get(),

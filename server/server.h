@@ -71,7 +71,7 @@ class DiagServer {
   std::unique_ptr<JobManager> jobs_;
   std::unique_ptr<DatabaseAdminService> admin_;
   std::unique_ptr<AssetCatalog> assets_;
-  std::unique_ptr<AssetHistoryWriter> asset_history_;  // null on a read-only replica
+  std::unique_ptr<AssetHistoryWriter> asset_history_;
   std::unique_ptr<AssetService> asset_service_;
   std::mutex reload_mu_;  // Reload from SIGHUP and from a finished job
   std::unique_ptr<grpc::Server> server_;
