@@ -95,6 +95,7 @@ std::string AssetJson(const pb::Asset& a) {
       .Add("rpm", a.shaft_speed_rpm())
       .Add("window_s", a.window_s())
       .Add("windows", a.window_count())
+      .Add("flagged_windows", a.flagged_windows())
       .Add("ar_order", a.ar_coefficients_size())
       .AddRaw("ar_coefficients", ar + "]")
       .Add("detection_kurtosis", a.detection_kurtosis())
@@ -118,7 +119,13 @@ int PrintAsset(const pb::Asset& a, bool json, std::ostream& out) {
                 a.id().c_str(), a.bearing().c_str(), a.database_version().c_str(), a.window_count(),
                 a.window_s(), a.sample_rate_hz(), a.shaft_speed_rpm(), a.ar_coefficients_size(),
                 a.detection_kurtosis(), a.envelope_line_min_ratio());
-  out << line << "registered:  " << Time(a.created()) << "\n"
+  out << line;
+  if (a.flagged_windows() > 0) {
+    out << "WARNING:     " << a.flagged_windows() << " of " << a.window_count()
+        << " baseline windows look faulty under the global thresholds: was the machine "
+           "healthy when recorded? (its thresholds are lifted over them)\n";
+  }
+  out << "registered:  " << Time(a.created()) << "\n"
       << "healthy features (median, MAD, p99):\n";
   for (const pb::FeatureSpread& f : a.features()) {
     std::snprintf(line, sizeof line, "  %-18s %10.4g %10.4g %10.4g\n", f.feature().c_str(),

@@ -9,6 +9,8 @@ CREATE TABLE assets (
   shaft_speed_rpm         REAL NOT NULL CHECK (shaft_speed_rpm > 0),
   window_s                REAL NOT NULL CHECK (window_s > 0),
   windows                 INTEGER NOT NULL CHECK (windows > 0),
+  -- baseline windows the global thresholds answer with a defect
+  flagged_windows         INTEGER NOT NULL DEFAULT 0 CHECK (flagged_windows >= 0),
   -- a_1 ... a_p at the analysis rate, space-separated, each exact (%.17g)
   ar_coefficients         TEXT NOT NULL,
   detection_kurtosis      REAL NOT NULL,

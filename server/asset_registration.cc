@@ -98,6 +98,10 @@ Status ComputeBaseline(const pb::RegisterAssetRequest& request,
       return s.WithContext(Prefix(i));
     }
     healthy.push_back(d.features);
+    // The same window under the global thresholds: would it be answered healthy?
+    Diagnosis global;
+    BDX_RETURN_IF_ERROR(diagnoser.Decide(d.features, DiagnoseQuery{fs, rpm}, &global));
+    out->flagged_windows += global.match.location != Location::kNone;
   }
   return DeriveBaseline(healthy, MatcherOptions(), rule, out);
 }

@@ -6,7 +6,8 @@
 //   3. every window is analysed with that model (Diagnoser, query.baseline), which refuses a
 //      speed the active build of the bearing does not serve (FAILED_PRECONDITION naming its
 //      range, as Diagnose answers), and the distributions and thresholds follow
-//      engine/match/baseline_rule.h (INVALID_ARGUMENT for too few windows).
+//      engine/match/baseline_rule.h (INVALID_ARGUMENT for too few windows); the windows the
+//      global thresholds would answer with a defect are counted (flagged_windows).
 #ifndef BEARINGDX_SERVER_ASSET_REGISTRATION_H_
 #define BEARINGDX_SERVER_ASSET_REGISTRATION_H_
 

@@ -60,6 +60,7 @@ void AssetToProto(const AssetBaseline& b, pb::Asset* out) {
   out->set_shaft_speed_rpm(b.shaft_speed_rpm);
   out->set_window_s(b.window_s);
   out->set_window_count(b.windows);
+  out->set_flagged_windows(b.flagged_windows);
   for (double a : b.ar_coefficients) out->add_ar_coefficients(a);
   out->set_detection_kurtosis(b.detection_kurtosis);
   out->set_envelope_line_min_ratio(b.envelope_line_min_ratio);

@@ -125,6 +125,9 @@ TEST_F(AssetTest, BaselineAnswersItsHealthyWindowsNoneLocatesAFaultAndKeepsBoth)
   ASSERT_EQ(c.exit_code, 0) << c.err << diagd_.Log();
   EXPECT_NE(c.out.find("\"id\":\"pump-7\""), std::string::npos) << c.out;
   EXPECT_NE(c.out.find("\"kurtosis_residual\":{\"median\":"), std::string::npos) << c.out;
+  if (CwruAvailable()) {  // the real healthy record passes the global thresholds throughout
+    EXPECT_NE(c.out.find("\"flagged_windows\":0,"), std::string::npos) << c.out;
+  }
 
   c = Diagctl({"diagnose", rec.healthy, "--asset", "pump-7", "--window-s", kWindowS, "--json"});
   ASSERT_EQ(c.exit_code, 0) << c.err;
@@ -174,6 +177,16 @@ TEST_F(AssetTest, AnUnknownAssetIsNotFoundNamingIt) {
   c = Diagctl({"asset", "history", "fan-3"});
   EXPECT_EQ(c.exit_code, 1);
   EXPECT_NE(c.err.find("NOT_FOUND"), std::string::npos) << c.err;
+}
+
+TEST_F(AssetTest, AFaultyBaselineIsStoredWithAWarning) {
+  AssetRecordings rec;
+  ASSERT_NO_FATAL_FAILURE(Prepare(dir_, &rec));
+  const CommandResult c = Register("bad", rec.faulty);
+  ASSERT_EQ(c.exit_code, 0) << c.err;
+  EXPECT_NE(c.out.find("baseline windows look faulty under the global thresholds"),
+            std::string::npos)
+      << c.out;
 }
 
 TEST_F(AssetTest, RegistrationRefusesWhatCannotBeABaseline) {

@@ -37,6 +37,9 @@ struct AssetBaseline {
   double shaft_speed_rpm = 0;    // of the baseline recording, rpm
   double window_s = 0;           // length of each baseline window, s
   int windows = 0;               // healthy windows the distributions are over
+  // Of those, the windows the global thresholds answer with a defect: more than none says the
+  // machine may not have been healthy when recorded (its thresholds are lifted over them).
+  int flagged_windows = 0;
   // The prewhitening model fitted on the baseline, a_1 … a_p at the analysis rate
   // (engine/dsp/ar.h sign convention). It replaces each window's own AR fit.
   std::vector<double> ar_coefficients;

@@ -22,6 +22,7 @@ inline AssetBaseline TestBaseline(const std::string& id) {
   b.shaft_speed_rpm = 1797;
   b.window_s = 1;
   b.windows = 10;
+  b.flagged_windows = 2;
   b.ar_coefficients = {0.1, -1.0 / 3.0, 2.5e-7};
   for (int k = 0; k < kBaselineFeatureCount; ++k) b.features[k] = {k + 0.5, 0.1 * k, k + 1.0};
   b.detection_kurtosis = 3.5;

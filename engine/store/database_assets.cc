@@ -18,7 +18,8 @@ namespace {
 
 constexpr const char* kAssetColumns =
     "id, bearing, database_version, sample_rate_hz, shaft_speed_rpm, window_s, windows, "
-    "ar_coefficients, detection_kurtosis, envelope_line_min_ratio, created_utc FROM assets ";
+    "ar_coefficients, detection_kurtosis, envelope_line_min_ratio, created_utc, flagged_windows "
+    "FROM assets ";
 
 // a_1 … a_p, space-separated, each with 17 significant digits (an exact round trip).
 std::string CoefficientsText(const std::vector<double>& a) {
@@ -54,6 +55,7 @@ void ReadAssetRow(const Stmt& st, AssetBaseline* out) {
   out->detection_kurtosis = st.Real(8);
   out->envelope_line_min_ratio = st.Real(9);
   out->created_utc = st.Text(10);
+  out->flagged_windows = static_cast<int>(st.Int(11));
 }
 
 Status CheckBaseline(const AssetBaseline& b) {
@@ -121,7 +123,7 @@ Status Database::RegisterAsset(const AssetBaseline& b) {
   Stmt st(db_,
           "INSERT INTO assets (id, bearing, database_version, sample_rate_hz, shaft_speed_rpm, "
           "window_s, windows, ar_coefficients, detection_kurtosis, envelope_line_min_ratio, "
-          "created_utc) VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?)");
+          "created_utc, flagged_windows) VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?)");
   st.Bind(1, b.asset_id);
   st.Bind(2, b.bearing);
   st.Bind(3, b.database_version);
@@ -133,6 +135,7 @@ Status Database::RegisterAsset(const AssetBaseline& b) {
   st.Bind(9, b.detection_kurtosis);
   st.Bind(10, b.envelope_line_min_ratio);
   st.Bind(11, UtcNowIso8601());
+  st.Bind(12, b.flagged_windows);
   BDX_RETURN_IF_ERROR(st.Run("registering the asset"));
   Stmt feature(db_,
                "INSERT INTO asset_features (asset_id, feature, median, mad, p99) "

@@ -47,6 +47,7 @@ TEST_F(AssetStoreTest, ABaselineReadsBackExactly) {
   EXPECT_EQ(b.features[kBaselineFeatureCount - 1].p99, kBaselineFeatureCount);
   EXPECT_EQ(b.bearing, "6205-2RS");
   EXPECT_EQ(b.windows, 10);
+  EXPECT_EQ(b.flagged_windows, 2);
   EXPECT_FALSE(b.created_utc.empty());
   std::vector<AssetBaseline> all;
   ASSERT_TRUE(db_->ListAssets(&all).ok());
