@@ -1,7 +1,8 @@
 // bearingdx.v1.Diagnosis on gRPC's synchronous API (DiagnoseStream on the callback API,
 // server/diagnose_stream.h); DatabaseAdmin is server/database_admin_service.h.
 //
-// Per window: check the deadline → validate every field (server/validation.h) → pick the
+// Per window: check the deadline → the asset's baseline when the window names one
+// (server/asset_catalog.h) → validate every field (server/validation.h) → pick the
 // build (the named database_version, else the active build of the window's bearing) → take a
 // worker's FeatureExtractor from the bounded pool (RESOURCE_EXHAUSTED when the queue is full,
 // DEADLINE_EXCEEDED when the deadline passes while waiting) → extract features → match.
