@@ -30,8 +30,8 @@ Status ValidateAssetId(const std::string& id) {
   return Status::Ok();
 }
 
-Status ValidateBaselineWindows(const pb::RegisterAssetRequest& request, const WindowLimits& limits,
-                               BearingGeometry* bearing) {
+Status ValidateBaselineWindows(const pb::RegisterAssetRequest& request,
+                               const WindowLimits& limits) {
   BDX_RETURN_IF_ERROR(ValidateAssetId(request.id()));
   if (request.baseline_size() == 0) return Status::InvalidArgument("baseline has no windows");
   const pb::Window& first = request.baseline(0);
@@ -42,8 +42,7 @@ Status ValidateBaselineWindows(const pb::RegisterAssetRequest& request, const Wi
     view.num_samples = static_cast<size_t>(w.samples_size());
     view.sample_rate_hz = w.sample_rate_hz();
     view.shaft_speed_rpm = w.shaft_speed_rpm();
-    view.bearing = request.bearing();
-    if (Status s = ValidateWindow(view, limits, bearing); !s.ok()) {
+    if (Status s = ValidateWindow(view, limits); !s.ok()) {
       return s.WithContext(Prefix(i));
     }
     if (w.sample_rate_hz() != first.sample_rate_hz() ||

@@ -30,10 +30,11 @@ inline constexpr size_t kMaxAssetIdLength = 128;
 // InvalidArgument saying so.
 Status ValidateAssetId(const std::string& id);
 
-// Checks the request's windows (step 1) and resolves its bearing into *bearing. Errors name
-// the window: "baseline[3]: window.samples[17] is NaN ...".
+// Checks the id and the request's windows (step 1; the bearing is the caller's to resolve,
+// DatabaseRegistry::ResolveBearing). Errors name the window: "baseline[3]: window.samples[17]
+// is NaN ...".
 Status ValidateBaselineWindows(const bearingdx::v1::RegisterAssetRequest& request,
-                               const WindowLimits& limits, BearingGeometry* bearing);
+                               const WindowLimits& limits);
 
 // Steps 2–3 with `matcher` (the active build of the request's bearing) and `workspace` (a
 // worker's extractor), after ValidateBaselineWindows. Fills every field of *out but

@@ -120,8 +120,7 @@ grpc::Status AssetService::AuthorizeRegister(const grpc::ServerContext* context)
 grpc::Status AssetService::Register(const grpc::ServerContext* context,
                                     const pb::RegisterAssetRequest& request,
                                     std::shared_ptr<const AssetBaseline>* out) {
-  BearingGeometry bearing;
-  if (Status s = ValidateBaselineWindows(request, options_.limits, &bearing); !s.ok()) {
+  if (Status s = ValidateBaselineWindows(request, options_.limits); !s.ok()) {
     return ToGrpcStatus(s);
   }
   std::shared_ptr<const AssetBaseline> existing;
@@ -130,11 +129,14 @@ grpc::Status AssetService::Register(const grpc::ServerContext* context,
                         "asset '" + request.id() + "' is registered already");
   }
   std::shared_ptr<const Matcher> matcher;
-  if (Status s = registry_->Active(bearing.designation, &matcher); !s.ok()) return ToGrpcStatus(s);
+  std::string bearing;  // its stored spelling
+  Status s = registry_->ResolveBearing(request.bearing(), &bearing);
+  if (s.ok()) s = registry_->Active(bearing, &matcher);
+  if (!s.ok()) return ToGrpcStatus(s);
   ExtractorPool::Lease lease;
   if (grpc::Status taken = TakeWorker(pool_, context, &lease); !taken.ok()) return taken;
   AssetBaseline baseline;
-  Status s = ComputeBaseline(request, std::move(matcher), options_.rule, lease.get(), &baseline);
+  s = ComputeBaseline(request, std::move(matcher), options_.rule, lease.get(), &baseline);
   lease = ExtractorPool::Lease();
   if (s.ok()) s = catalog_->Register(baseline, out);
   return ToGrpcStatus(s);
