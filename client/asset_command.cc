@@ -80,7 +80,10 @@ int Fail(const grpc::Status& s, std::ostream& err) {
 
 std::string AssetJson(const pb::Asset& a) {
   std::string ar = "[", features = "{";
-  for (double v : a.ar_coefficients()) ar += (ar.size() > 1 ? "," : "") + JsonNumber(v);
+  for (double v : a.ar_coefficients()) {
+    if (ar.size() > 1) ar += ",";
+    ar += JsonNumber(v);
+  }
   for (const pb::FeatureSpread& f : a.features()) {
     if (features.size() > 1) features += ",";
     features +=
