@@ -1,7 +1,8 @@
 // bearingdx.v1.Diagnosis on gRPC's synchronous API (DiagnoseStream on the callback API,
 // server/diagnose_stream.h); DatabaseAdmin is server/database_admin_service.h.
 //
-// Per window: check the deadline → validate every field (server/validation.h) → pick the
+// Per window: check the deadline → the asset's baseline when the window names one
+// (server/asset_catalog.h) → validate every field (server/validation.h) → pick the
 // build (the named database_version, else the active build of the window's bearing) → take a
 // worker's FeatureExtractor from the bounded pool (RESOURCE_EXHAUSTED when the queue is full,
 // DEADLINE_EXCEEDED when the deadline passes while waiting) → extract features → match.
@@ -20,6 +21,8 @@
 #include "bearingdx/v1/database_admin.grpc.pb.h"
 #include "bearingdx/v1/diagnosis.grpc.pb.h"
 #include "engine/core/status.h"
+#include "server/asset_catalog.h"
+#include "server/asset_history_writer.h"
 #include "server/auth.h"
 #include "server/database_registry.h"
 #include "server/diagnose_stream.h"
@@ -81,6 +84,14 @@ class DiagnosisService final : public bearingdx::v1::Diagnosis::WithCallbackMeth
                      const grpc::Status& status, double latency_ms, const std::string& db_version,
                      const std::string& extra = "");
   ServerMetrics* metrics() const { return metrics_; }
+  // Windows naming an asset_id are then analysed with its baseline (NOT_FOUND for an unknown
+  // one) and appended to its history (`history` may be null: none kept). Without this call
+  // an asset_id is only logged. Neither is owned; both must outlive the service. Call before
+  // serving.
+  void AttachAssets(AssetCatalog* catalog, AssetHistoryWriter* history) {
+    assets_ = catalog;
+    history_ = history;
+  }
   // Streams open now.
   int open_streams() const { return streams_->open_streams(); }
   // Stops the stream threads; call after the gRPC server has ended every call.
@@ -95,6 +106,8 @@ class DiagnosisService final : public bearingdx::v1::Diagnosis::WithCallbackMeth
   ExtractorPool* pool_;
   ServerMetrics* metrics_;
   DiagnosisServiceOptions options_;
+  AssetCatalog* assets_ = nullptr;         // AttachAssets
+  AssetHistoryWriter* history_ = nullptr;  // AttachAssets
   std::unique_ptr<StreamHub> streams_;
 };
 
