@@ -1,7 +1,8 @@
 // The whole enhancement chain (resample if needed, AR, EVA, indices, envelope) on 1-s windows,
 // one thread: median and 90th-percentile time per window, ms (wall clock and thread CPU).
 //
-//   chain_bench [FILE.mat] [--fs HZ] [--repeat N]      (--fs: FILE's rate, default 12000)
+//   chain_bench [FILE.mat] [--fs HZ] [--repeat N] [--stages] [--dump OUT]
+//   (--fs: FILE's rate, default 12000; --dump: every cwru window's features, full precision)
 //
 // Lines printed:
 //   synthetic   a 12 kHz outer-race signal (always);
@@ -11,12 +12,15 @@
 //               absent; the 48 kHz files of the manifest on a line of their own;
 //   file        FILE's windows, when FILE is given;
 //   48 kHz      synthetic windows through the resampler;
+//   stages      with --stages: the cwru 12 kHz windows stage by stage (CPU ms per stage),
+//               EVA's chosen lengths and mean iterations;
 //   peak        this core's measured multiply-add throughput (float and double vectors of
 //               the widest kind it runs), the yardstick for the arithmetic limit (README).
 #include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <cstdint>
 #include <cstdlib>
 #include <cstring>
 #include <ctime>
@@ -25,7 +29,14 @@
 #include <vector>
 
 #include "engine/core/bearing.h"
+#include "engine/dsp/ar.h"
+#include "engine/dsp/envelope.h"
+#include "engine/dsp/eva.h"
 #include "engine/dsp/features.h"
+#include "engine/dsp/indices.h"
+#include "engine/dsp/resampler.h"
+#include "engine/dsp/stats.h"
+#include "engine/core/signature.h"
 #include "engine/io/manifest.h"
 #include "engine/io/signal_file.h"
 
@@ -140,15 +151,141 @@ BENCH_MULTIVERSION double PeakMacsPerSecond() {
   return static_cast<double>(n) * 12 * kLanes / s;
 }
 
+
+// --dump FILE: every window's features (and an FNV hash of the enhanced signal's bits) at full
+// precision, one line per window, so that two builds can be compared bit for bit (diff).
+void Dump(const std::vector<Signal>& signals, const char* tag, FILE* out) {
+  bdx::BearingGeometry g;
+  (void)bdx::FindBearing("6205-2RS", &g);
+  bdx::FeatureExtractor fx;
+  bdx::Features f;
+  int file = 0;
+  for (const Signal& s : signals) {
+    const size_t w = static_cast<size_t>(s.fs);
+    int window = 0;
+    for (size_t start = 0; start + w <= s.samples.size(); start += w, ++window) {
+      if (!fx.Extract(s.samples.data() + start, w, s.fs, s.rpm, g, &f).ok()) std::exit(1);
+      uint64_t h = 1469598103934665603ull;
+      const double* e = fx.enhanced();
+      for (size_t i = 0; i < fx.enhanced_size(); ++i) {
+        uint64_t b;
+        std::memcpy(&b, e + i, sizeof b);
+        h = (h ^ b) * 1099511628211ull;
+      }
+      std::fprintf(out, "%s %d %d ar=%d L=%d k=%.17g %.17g %.17g", tag, file, window, f.ar_order,
+                   f.eva_filter_length, f.kurtosis_input, f.kurtosis_ar, f.kurtosis_enhanced);
+      for (double v : bdx::ToFeatureVector(f.indices, f.envelope)) std::fprintf(out, " %.17g", v);
+      std::fprintf(out, " y=%016llx\n", static_cast<unsigned long long>(h));
+    }
+    ++file;
+  }
+}
+
+// --stages: the chain of FeatureExtractor::Extract run stage by stage with the default options
+// (the same calls in the same order), each stage timed on this thread's CPU clock; medians and
+// means per window, plus EVA's chosen length and iteration count.
+void StageProfile(const std::vector<Signal>& signals, int repeat, const char* what) {
+  const bdx::FeatureOptions o;
+  bdx::BearingGeometry g;
+  (void)bdx::FindBearing("6205-2RS", &g);
+  bdx::Resampler resampler;
+  bdx::ResampleWorkspace rws;
+  bdx::ArModel ar(o.max_samples, o.ar_max_order);
+  bdx::EvaDeconvolver eva(o.max_samples, o.eva_max_length);
+  bdx::IndexCalculator index(o.spectrum_segment);
+  bdx::EnvelopeOptions eo;
+  eo.select_band = o.envelope_band_select;
+  eo.slip_tolerance = o.envelope_slip_tolerance;
+  bdx::EnvelopeAnalyzer envelope(o.max_samples, eo);
+  bdx::ArOptions ao;
+  ao.min_order = o.ar_min_order;
+  ao.max_order = o.ar_max_order;
+  ao.coarse_step = o.ar_coarse_step;
+  bdx::EvaOptions vo;
+  vo.min_length = o.eva_min_length;
+  vo.max_length = o.eva_max_length;
+  vo.max_iterations = o.eva_max_iterations;
+  vo.tolerance = o.eva_tolerance;
+  vo.min_kurtosis_gain = o.eva_min_kurtosis_gain;
+  vo.kurtosis_tolerance = o.eva_kurtosis_tolerance;
+  eva.Prepare(vo);
+  std::vector<double> rs(o.max_samples), res(o.max_samples), enh(o.max_samples);
+  const char* names[] = {"resample+kurtosis", "AR fit (FFT autocorr, Levinson, lattice scan)",
+                         "AR residual+kurtosis", "EVA", "indices (time + Welch)",
+                         "envelope (kurtogram, Hilbert, lines)", "total"};
+  constexpr int kStages = 7;
+  std::vector<double> ms[kStages];
+  std::vector<int> lengths, iterations;
+  for (int r = 0; r < repeat; ++r)
+    for (const Signal& s : signals) {
+      const size_t w = static_cast<size_t>(s.fs);
+      for (size_t start = 0; start + w <= s.samples.size(); start += w) {
+        const double* x = s.samples.data() + start;
+        double t[kStages + 1];
+        t[0] = ThreadCpuMs();
+        const size_t na = bdx::Resampler::OutputLength(w, s.fs, o.analysis_rate_hz);
+        resampler.Resample(x, w, s.fs, o.analysis_rate_hz, rs.data(), &rws);
+        volatile double k0 = bdx::Kurtosis(rs.data(), na);
+        (void)k0;
+        t[1] = ThreadCpuMs();
+        ar.Fit(rs.data(), na, ao);
+        t[2] = ThreadCpuMs();
+        const size_t ne = ar.Residual(rs.data(), na, res.data());
+        volatile double k1 = bdx::Kurtosis(res.data(), ne);
+        (void)k1;
+        t[3] = ThreadCpuMs();
+        bdx::EvaResult er;
+        const size_t ny = eva.Run(res.data(), ne, vo, enh.data(), &er);
+        t[4] = ThreadCpuMs();
+        volatile double i0 = index.Compute(enh.data(), ny).impulse_factor;
+        (void)i0;
+        t[5] = ThreadCpuMs();
+        bdx::EnvelopeEvidence ev;
+        envelope.Compute(enh.data(), ny, o.analysis_rate_hz,
+                         bdx::ComputeFaultFrequencies(g, s.rpm), &ev);
+        t[6] = ThreadCpuMs();
+        for (int k = 0; k < 6; ++k) ms[k].push_back(t[k + 1] - t[k]);
+        ms[6].push_back(t[6] - t[0]);
+        lengths.push_back(er.length);
+        iterations.push_back(er.iterations);
+      }
+    }
+  std::printf("stages of %s, %zu windows (thread CPU ms per window):\n", what, ms[0].size());
+  for (int k = 0; k < kStages; ++k) {
+    std::vector<double> v = ms[k];
+    double sum = 0;
+    for (double d : v) sum += d;
+    std::sort(v.begin(), v.end());
+    std::printf("  %-46s median %6.3f  mean %6.3f  p90 %6.3f\n", names[k], v[v.size() / 2],
+                sum / v.size(), v[std::min(v.size() - 1, v.size() * 9 / 10)]);
+  }
+  int by_length[513] = {};
+  double iter_sum = 0;
+  for (size_t i = 0; i < lengths.size(); ++i) {
+    ++by_length[std::min(512, lengths[i])];
+    iter_sum += iterations[i];
+  }
+  std::printf("  EVA length chosen:");
+  for (int L = 0; L <= 512; ++L)
+    if (by_length[L]) std::printf(" L=%d x%d", L, by_length[L]);
+  std::printf("; mean iterations %.1f\n", iter_sum / iterations.size());
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
   std::string file;
   int repeat = 3;
   double fs = 12000;
+  bool stages = false;
+  std::string dump;
   for (int i = 1; i < argc; ++i) {
     if (!std::strcmp(argv[i], "--repeat") && i + 1 < argc) {
       repeat = std::atoi(argv[++i]);
+    } else if (!std::strcmp(argv[i], "--dump") && i + 1 < argc) {
+      dump = argv[++i];
+    } else if (!std::strcmp(argv[i], "--stages")) {
+      stages = true;
     } else if (!std::strcmp(argv[i], "--fs") && i + 1 < argc) {
       fs = std::atof(argv[++i]);
     } else {
@@ -184,6 +321,18 @@ int main(int argc, char** argv) {
     std::snprintf(what, sizeof(what), "cwru 12 kHz 1-s windows (%zu files of %s)",
                   by_rate[0].size(), dir.c_str());
     if (!by_rate[0].empty()) Print(what, Time(by_rate[0], repeat));
+    if (stages && !by_rate[0].empty()) StageProfile(by_rate[0], repeat, "cwru 12 kHz");
+    if (!dump.empty()) {
+      FILE* out = std::fopen(dump.c_str(), "w");
+      if (out == nullptr) {
+        std::fprintf(stderr, "cannot write %s\n", dump.c_str());
+        return 1;
+      }
+      Dump(by_rate[0], "12k", out);
+      Dump(by_rate[1], "48k", out);
+      std::fclose(out);
+      std::printf("features of every cwru window written to %s\n", dump.c_str());
+    }
     std::snprintf(what, sizeof(what), "cwru 48 kHz 1-s windows (%zu files, resampled)",
                   by_rate[1].size());
     if (!by_rate[1].empty()) Print(what, Time(by_rate[1], repeat));
