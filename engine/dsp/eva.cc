@@ -149,7 +149,8 @@ double EvaDeconvolver::RunLength(LengthWorkspace& ws, const double* xw, size_t m
     y_is_current = true;
     const double k = Kurtosis(y_.data(), m);
     const double gain = (k - best_kurtosis) / k;
-    if (k > best_kurtosis) {
+    y_is_best_ = k > best_kurtosis;
+    if (y_is_best_) {
       best_kurtosis = k;
       std::copy(ws.f.data(), ws.f.data() + L, best);
     }
@@ -214,7 +215,8 @@ double EvaDeconvolver::RunLength(LengthWorkspace& ws, const double* xw, size_t m
   if (!y_is_current) {
     Apply(xw, m, ws.f.data(), L, y_.data());
     const double k = Kurtosis(y_.data(), m);
-    if (k > best_kurtosis) {
+    y_is_best_ = k > best_kurtosis;
+    if (y_is_best_) {
       best_kurtosis = k;
       std::copy(ws.f.data(), ws.f.data() + L, best);
     }
@@ -259,6 +261,8 @@ size_t EvaDeconvolver::Run(const double* x, size_t n, const EvaOptions& options,
   double best_kurtosis = -1.0;
   int best_length = 0;
   int prev_length = 0;
+  // Whether y_ holds the output of the chosen filter (see the end).
+  bool y_is_chosen = false;
   for (int c = 0; c < count; ++c) {
     const int L = lengths[c];
     LengthWorkspace* ws = nullptr;
@@ -275,6 +279,7 @@ size_t EvaDeconvolver::Run(const double* x, size_t n, const EvaOptions& options,
     const double k =
         RunLength(*ws, xw, m, options, init_.data(), candidate_.data(), &result->iterations);
     const bool better = best_length == 0 || k > best_kurtosis * (1.0 + options.min_kurtosis_gain);
+    y_is_chosen = better && y_is_best_;
     if (!better) break;
     best_kurtosis = k;
     best_length = L;
@@ -282,7 +287,13 @@ size_t EvaDeconvolver::Run(const double* x, size_t n, const EvaOptions& options,
     std::fill(best_filter_.begin() + L, best_filter_.end(), 0.0);
     prev_length = L;
   }
-  Apply(xw, m, best_filter_.data(), best_length, y);
+  // The chosen filter's output: when the last filter applied (at the last length run) was the
+  // chosen one, y_ already holds FirFilter's output for exactly these taps and samples.
+  if (y_is_chosen) {
+    std::copy(y_.begin(), y_.begin() + m, y);
+  } else {
+    Apply(xw, m, best_filter_.data(), best_length, y);
+  }
   result->length = best_length;
   result->kurtosis = best_kurtosis;
   result->output_offset = n0;

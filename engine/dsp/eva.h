@@ -88,6 +88,7 @@ class EvaDeconvolver {
   int max_length_;
   std::vector<double> x_;       // mean-removed input
   std::vector<double> y_;       // current output
+  bool y_is_best_ = false;      // RunLength: y_ is the output of the filter it left in `best`
   std::vector<float> xf_;       // x_ in float, for the lag-product kernel
   const float* xwf_ = nullptr;  // xf_ at the first output sample
   std::vector<float> wf_;       // y², float
