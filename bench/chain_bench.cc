@@ -19,8 +19,8 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
-#include <cstdio>
 #include <cstdint>
+#include <cstdio>
 #include <cstdlib>
 #include <cstring>
 #include <ctime>
@@ -29,6 +29,7 @@
 #include <vector>
 
 #include "engine/core/bearing.h"
+#include "engine/core/signature.h"
 #include "engine/dsp/ar.h"
 #include "engine/dsp/envelope.h"
 #include "engine/dsp/eva.h"
@@ -36,7 +37,6 @@
 #include "engine/dsp/indices.h"
 #include "engine/dsp/resampler.h"
 #include "engine/dsp/stats.h"
-#include "engine/core/signature.h"
 #include "engine/io/manifest.h"
 #include "engine/io/signal_file.h"
 
@@ -151,7 +151,6 @@ BENCH_MULTIVERSION double PeakMacsPerSecond() {
   return static_cast<double>(n) * 12 * kLanes / s;
 }
 
-
 // --dump FILE: every window's features (and an FNV hash of the enhanced signal's bits) at full
 // precision, one line per window, so that two builds can be compared bit for bit (diff).
 void Dump(const std::vector<Signal>& signals, const char* tag, FILE* out) {
@@ -210,9 +209,13 @@ void StageProfile(const std::vector<Signal>& signals, int repeat, const char* wh
   vo.kurtosis_tolerance = o.eva_kurtosis_tolerance;
   eva.Prepare(vo);
   std::vector<double> rs(o.max_samples), res(o.max_samples), enh(o.max_samples);
-  const char* names[] = {"resample+kurtosis", "AR fit (FFT autocorr, Levinson, lattice scan)",
-                         "AR residual+kurtosis", "EVA", "indices (time + Welch)",
-                         "envelope (kurtogram, Hilbert, lines)", "total"};
+  const char* names[] = {"resample+kurtosis",
+                         "AR fit (FFT autocorr, Levinson, lattice scan)",
+                         "AR residual+kurtosis",
+                         "EVA",
+                         "indices (time + Welch)",
+                         "envelope (kurtogram, Hilbert, lines)",
+                         "total"};
   constexpr int kStages = 7;
   std::vector<double> ms[kStages];
   std::vector<int> lengths, iterations;
@@ -241,8 +244,8 @@ void StageProfile(const std::vector<Signal>& signals, int repeat, const char* wh
         (void)i0;
         t[5] = ThreadCpuMs();
         bdx::EnvelopeEvidence ev;
-        envelope.Compute(enh.data(), ny, o.analysis_rate_hz,
-                         bdx::ComputeFaultFrequencies(g, s.rpm), &ev);
+        envelope.Compute(enh.data(), ny, o.analysis_rate_hz, bdx::ComputeFaultFrequencies(g, s.rpm),
+                         &ev);
         t[6] = ThreadCpuMs();
         for (int k = 0; k < 6; ++k) ms[k].push_back(t[k + 1] - t[k]);
         ms[6].push_back(t[6] - t[0]);
