@@ -16,7 +16,13 @@ std::string EvidenceText(const pb::DiagnoseResponse& r) {
                 e.bpfo_hz(), e.bpfo(), e.bpfi_hz(), e.bpfi(), e.bpfi_sidebands(), 2 * e.bsf_hz(),
                 e.bsf2(), e.ftf_hz(), e.ftf(), e.shaft_hz(), e.shaft(), r.kurtosis_residual(),
                 r.matched_shaft_speed_rpm());
-  return buf;
+  std::string text = buf;
+  if (r.estimated_shaft_speed_rpm() > 0) {  // no tachometer: say what the search found
+    std::snprintf(buf, sizeof buf, "; speed estimated %.1f rpm (confidence %.2f)",
+                  r.estimated_shaft_speed_rpm(), r.speed_estimate_confidence());
+    text += buf;
+  }
+  return text;
 }
 
 namespace {

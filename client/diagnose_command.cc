@@ -69,6 +69,10 @@ const CommandSpec& Spec() {
       "--plot-windows also STEM-wN-* for every window N.\n"
       "Exit: 0 every window answered, 1 a file or window failed, 2 usage, 3 unreachable.",
       {{"rpm", "R", "shaft speed, rpm (overrides the file's)"},
+       {"nominal-rpm", "R",
+        "no tachometer: the machine's nominal speed, rpm; the server estimates the speed "
+        "within +/-10 % from the shaft and fault-line families (used when neither --rpm nor "
+        "the file gives one)"},
        {"fs", "HZ", "sample rate when the file does not give one"},
        {"channel", "CH", "CWRU channel: DE (drive end, default), FE or BA"},
        {"variable", "NAME", ".mat: the variable holding the signal (default: CWRU's naming)"},
@@ -94,6 +98,7 @@ int RunDiagnose(const ClientOptions& options, const Args& args, std::ostream& ou
   RecordingOptions ropt;
   double window_s = 1;
   Status s = a.GetDouble("rpm", 0, 1e-9, 1e6, &ropt.shaft_speed_rpm);
+  if (s.ok()) s = a.GetDouble("nominal-rpm", 0, 1e-9, 1e6, &ropt.nominal_shaft_speed_rpm);
   if (s.ok()) s = a.GetDouble("fs", 0, 1e-9, 1e9, &ropt.sample_rate_hz);
   if (s.ok()) s = a.GetDouble("window-s", 1, 1e-3, 600, &window_s);
   if (!s.ok()) {
@@ -112,6 +117,7 @@ int RunDiagnose(const ClientOptions& options, const Args& args, std::ostream& ou
   tmpl.bearing = a.Get("bearing");
   tmpl.database_version = a.Get("db-version");
   tmpl.asset_id = a.Get("asset");
+  tmpl.nominal_shaft_speed_rpm = ropt.nominal_shaft_speed_rpm;
   const std::string mode = a.Get("mode", "indices+envelope");
   if (mode == "indices") {
     tmpl.match_mode = pb::MATCH_MODE_INDICES;
@@ -226,6 +232,8 @@ int RunDiagnose(const ClientOptions& options, const Args& args, std::ostream& ou
                        .Add("rpm", rec.shaft_speed_rpm)
                        .Add("fs_hz", rec.sample_rate_hz)
                        .Add("matched_rpm", r.matched_shaft_speed_rpm())
+                       .Add("estimated_shaft_speed_rpm", r.estimated_shaft_speed_rpm())
+                       .Add("speed_estimate_confidence", r.speed_estimate_confidence())
                        .Add("low_confidence", LowConfidence(r))
                        .Add("reason", ReasonText(r))
                        .Add("bpfo_hz", r.envelope().bpfo_hz())

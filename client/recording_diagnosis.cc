@@ -61,8 +61,10 @@ Status LoadRecording(const std::string& path, const RecordingOptions& options, R
   }
   if (options.shaft_speed_rpm > 0) {
     out->shaft_speed_rpm = options.shaft_speed_rpm;
-  } else if (!(out->shaft_speed_rpm > 0)) {
-    return Status::InvalidArgument(path + ": the file does not give the shaft speed; pass --rpm R");
+  } else if (!(out->shaft_speed_rpm > 0) && !(options.nominal_shaft_speed_rpm > 0)) {
+    return Status::InvalidArgument(path +
+                                   ": the file does not give the shaft speed; pass --rpm R (or "
+                                   "--nominal-rpm R to have it estimated from the signal)");
   }
   return Status::Ok();
 }
@@ -79,6 +81,7 @@ void FillWindow(const Recording& rec, const WindowSpan& span, const WindowReques
   w->set_shaft_speed_rpm(rec.shaft_speed_rpm);
   w->set_bearing(tmpl.bearing);
   w->set_asset_id(tmpl.asset_id);
+  w->set_nominal_shaft_speed_rpm(tmpl.nominal_shaft_speed_rpm);
   request->set_database_version(tmpl.database_version);
   request->set_match_mode(tmpl.match_mode);
   request->set_include_evidence(tmpl.include_evidence);

@@ -19,6 +19,9 @@ struct RecordingOptions {
   std::string channel = "DE";  // CWRU channel suffix
   double sample_rate_hz = 0;   // --fs: used when the file does not say; 0 = none
   double shaft_speed_rpm = 0;  // --rpm: overrides the file's; 0 = take the file's
+  // --nominal-rpm: when no speed is known, windows go with speed 0 and this nominal, and the
+  // server estimates the speed (DiagnoseResponse.estimated_shaft_speed_rpm); 0 = none.
+  double nominal_shaft_speed_rpm = 0;
   // .mat: --variable, --fs-variable, --rpm-variable (engine/io/signal_file.h, ReadOptions).
   std::string variable, fs_variable, rpm_variable;
 };
@@ -26,7 +29,8 @@ struct RecordingOptions {
 // Reads `path`. The rate comes from the file, else options.sample_rate_hz, else the row of a
 // MANIFEST.tsv beside the file that lists it (the CWRU layout: .mat files carry no rate),
 // else an InvalidArgument saying to pass --fs. The speed: options.shaft_speed_rpm, else the
-// file, else that manifest row, else an InvalidArgument saying to pass --rpm.
+// file, else that manifest row, else 0 when a nominal speed is given (the server estimates
+// it), else an InvalidArgument saying to pass --rpm (or --nominal-rpm).
 Status LoadRecording(const std::string& path, const RecordingOptions& options, Recording* out);
 
 // The request fields common to every window of a recording.
@@ -35,7 +39,8 @@ struct WindowRequestTemplate {
   std::string asset_id;
   std::string database_version;
   bearingdx::v1::MatchMode match_mode = bearingdx::v1::MATCH_MODE_UNSPECIFIED;
-  bool include_evidence = false;  // ask for DiagnoseResponse.evidence (--plot)
+  bool include_evidence = false;       // ask for DiagnoseResponse.evidence (--plot)
+  double nominal_shaft_speed_rpm = 0;  // sent with windows of unknown speed (0)
 };
 
 // Sends every span as one request (sequence = window index) over a few DiagnoseStreams with

@@ -1,6 +1,7 @@
 // libFuzzer: the diagnosis chain that a Diagnose request runs, on arbitrary windows.
 // Input layout: [0..7] sample rate (double), [8..15] shaft speed (double), [16] bearing choice
-// (index into the catalog, or an unknown name), the rest float32 samples. Validation
+// (index into the built-in catalog; any other value skips the input, as the server answers an
+// unknown bearing NOT_FOUND before the chain), the rest float32 samples. Validation
 // (server/validation.h) must refuse whatever FeatureExtractor cannot take; whatever it accepts
 // must extract without crashing and give finite indices (the matcher refuses non-finite ones).
 #include <cmath>
@@ -19,16 +20,16 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   std::memcpy(&w.sample_rate_hz, data, 8);
   std::memcpy(&w.shaft_speed_rpm, data + 8, 8);
   static const std::vector<std::string> catalog = bdx::CatalogDesignations();
-  const size_t choice = data[16];
-  w.bearing = choice < catalog.size() ? catalog[choice] : (choice == 255 ? "" : "no-such-bearing");
+  const size_t choice = data[16] == 255 ? 0 : data[16];  // 255: the default bearing
+  bdx::BearingGeometry bearing;
+  if (choice >= catalog.size() || !bdx::FindBearing(catalog[choice], &bearing).ok()) return 0;
   std::vector<float> samples((size - 17) / sizeof(float));
   if (!samples.empty()) std::memcpy(samples.data(), data + 17, samples.size() * sizeof(float));
   w.samples = samples.data();
   w.num_samples = samples.size();
 
   bdx::WindowLimits limits;
-  bdx::BearingGeometry bearing;
-  if (!bdx::ValidateWindow(w, limits, &bearing).ok()) return 0;
+  if (!bdx::ValidateWindow(w, limits).ok()) return 0;
 
   static bdx::FeatureExtractor* extractor = new bdx::FeatureExtractor();  // one, reused
   bdx::Features features;

@@ -9,6 +9,7 @@
 #include <sstream>
 #include <utility>
 
+#include "engine/dsp/speed_estimate.h"
 #include "engine/match/diagnoser.h"
 #include "engine/match/matcher.h"
 #include "engine/store/build.h"
@@ -86,12 +87,25 @@ grpc::Status DiagnosisService::DiagnoseOne(grpc::ServerContextBase* context,
   view.num_samples = static_cast<size_t>(w.samples_size());
   view.sample_rate_hz = w.sample_rate_hz();
   view.shaft_speed_rpm = w.shaft_speed_rpm();
-  if (Status s = ValidateWindow(view, options_.limits); !s.ok()) return ToGrpcStatus(s);
   // The window's asset, when it names one (AttachAssets): its baseline serves the window.
   std::shared_ptr<const AssetBaseline> asset;
   if (assets_ != nullptr && !w.asset_id().empty()) {
     if (Status s = assets_->Find(w.asset_id(), &asset); !s.ok()) return ToGrpcStatus(s);
   }
+  // No tachometer (speed 0): the nominal speed is checked like a speed, and searched later.
+  const bool estimate_speed = w.shaft_speed_rpm() == 0;
+  if (estimate_speed) {
+    view.shaft_speed_rpm = w.nominal_shaft_speed_rpm() > 0 ? w.nominal_shaft_speed_rpm()
+                           : asset != nullptr              ? asset->shaft_speed_rpm
+                                                           : 0;
+    if (!(view.shaft_speed_rpm > 0)) {
+      return grpc::Status(grpc::StatusCode::INVALID_ARGUMENT,
+                          "window.shaft_speed_rpm is 0 (unknown) and there is no nominal speed "
+                          "to search around: set window.nominal_shaft_speed_rpm (diagctl "
+                          "--nominal-rpm R) or name a registered asset");
+    }
+  }
+  if (Status s = ValidateWindow(view, options_.limits); !s.ok()) return ToGrpcStatus(s);
   std::string bearing;  // the stored spelling of window.bearing (else the asset's bearing)
   if (Status s = registry_->ResolveBearing(
           w.bearing().empty() && asset != nullptr ? asset->bearing : w.bearing(), &bearing);
@@ -149,7 +163,20 @@ grpc::Status DiagnosisService::DiagnoseOne(grpc::ServerContextBase* context,
                         "deadline expired before the window was analysed");
   }
 
-  // 4. Features and the nearest signature (engine/match/diagnoser.h).
+  // 4. The speed, when not given (engine/dsp/speed_estimate.h); then the features and the
+  // nearest signature (engine/match/diagnoser.h).
+  if (estimate_speed) {
+    SpeedEstimate speed;
+    if (Status s = EstimateShaftSpeed(view.samples, view.num_samples, view.sample_rate_hz,
+                                      view.shaft_speed_rpm, matcher->build().bearing(),
+                                      SpeedEstimateOptions(), &speed);
+        !s.ok()) {
+      return ToGrpcStatus(s);
+    }
+    view.shaft_speed_rpm = speed.shaft_speed_rpm;
+    response->set_estimated_shaft_speed_rpm(speed.shaft_speed_rpm);
+    response->set_speed_estimate_confidence(speed.confidence);
+  }
   DiagnoseQuery query;
   query.sample_rate_hz = view.sample_rate_hz;
   query.shaft_speed_rpm = view.shaft_speed_rpm;

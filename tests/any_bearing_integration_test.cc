@@ -10,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "bearingdx/v1/diagnosis.grpc.pb.h"
 #include "engine/io/mat_test_util.h"
 #include "engine/io/signal_file.h"
 #include "tests/test_build_server.h"
@@ -115,6 +116,31 @@ TEST_F(AnyBearingTest, AddedBearingIsBuiltAndLocatedWhileThe6205KeepsAnswering) 
   const CommandResult h = Diagctl({"diagnose", healthy, "--bearing", kBearing, "--rpm", "1500"});
   ASSERT_EQ(h.exit_code, 0) << h.err;
   EXPECT_NE(h.out.find("none in 3 of 3 windows"), std::string::npos) << h.out;
+
+  // No tachometer: the speed is searched around a nominal 3 % off and the defect still found.
+  const CommandResult untimed = Diagctl({"diagnose", dir_->File("inner-0.6.csv"), "--bearing",
+                                         kBearing, "--nominal-rpm", "1455", "--json"});
+  ASSERT_EQ(untimed.exit_code, 0) << untimed.err;
+  std::smatch speed;
+  ASSERT_TRUE(std::regex_search(untimed.out, speed,
+                                std::regex(R"re("estimated_shaft_speed_rpm":([0-9.]+))re")))
+      << untimed.out;
+  EXPECT_NEAR(std::stod(speed[1]), 1500, 15) << untimed.out;
+  const CommandResult text = Diagctl(
+      {"diagnose", dir_->File("inner-0.6.csv"), "--bearing", kBearing, "--nominal-rpm", "1455"});
+  EXPECT_NE(text.out.find("inner in 3 of 3 windows"), std::string::npos) << text.out;
+  EXPECT_NE(text.out.find("speed estimated"), std::string::npos) << text.out;
+  // Without a speed or a nominal, the server says what is missing.
+  auto stub = bearingdx::v1::Diagnosis::NewStub(diagd_->Connect());
+  bearingdx::v1::DiagnoseRequest request = SyntheticWindowRequest(Location::kNone, 0, 1.0);
+  request.mutable_window()->set_shaft_speed_rpm(0);
+  bearingdx::v1::DiagnoseResponse response;
+  grpc::ClientContext context;
+  context.set_deadline(DeadlineIn(30));
+  const grpc::Status st = stub->Diagnose(&context, request, &response);
+  EXPECT_EQ(st.error_code(), grpc::StatusCode::INVALID_ARGUMENT);
+  EXPECT_NE(st.error_message().find("nominal_shaft_speed_rpm"), std::string::npos)
+      << st.error_message();
 
   const CommandResult after = Diagctl(diagnose_6205);
   ASSERT_EQ(after.exit_code, 0) << after.err;
