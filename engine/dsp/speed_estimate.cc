@@ -9,12 +9,9 @@
 namespace bdx {
 namespace {
 
-// Amplitude of the zero-padded spectrum of `x` (mean removed, Hann window): bins 0..N/2.
-std::vector<double> AmplitudeSpectrum(const std::vector<double>& x, size_t fft_n) {
+// Amplitude of the zero-padded spectrum of `x` less `mean` (Hann window): bins 0..N/2.
+std::vector<double> AmplitudeSpectrum(const std::vector<double>& x, double mean, size_t fft_n) {
   const size_t n = x.size();
-  double mean = 0;
-  for (double v : x) mean += v;
-  mean /= static_cast<double>(n);
   AlignedVector<double> in(fft_n, 0.0);
   for (size_t i = 0; i < n; ++i) {
     const double w =
@@ -99,13 +96,19 @@ Status EstimateShaftSpeed(const float* samples, size_t n, double fs_hz, double n
   }
   const size_t fft_n = NextPowerOfTwo(n) * static_cast<size_t>(options.zero_pad);
   const double bin_hz = fs_hz / static_cast<double>(fft_n);
+  // The signal and its square (the squared envelope's low-frequency content), mean removed.
   std::vector<double> x(samples, samples + n), squared(n);
   double mean = 0;
   for (double v : x) mean += v;
   mean /= static_cast<double>(n);
-  for (size_t i = 0; i < n; ++i) squared[i] = (x[i] - mean) * (x[i] - mean);
-  const std::vector<double> spectrum = AmplitudeSpectrum(x, fft_n);
-  const std::vector<double> envelope = AmplitudeSpectrum(squared, fft_n);
+  double squared_mean = 0;
+  for (size_t i = 0; i < n; ++i) {
+    squared[i] = (x[i] - mean) * (x[i] - mean);
+    squared_mean += squared[i];
+  }
+  squared_mean /= static_cast<double>(n);
+  const std::vector<double> spectrum = AmplitudeSpectrum(x, mean, fft_n);
+  const std::vector<double> envelope = AmplitudeSpectrum(squared, squared_mean, fft_n);
 
   std::vector<double> fr_hz;
   const int half = static_cast<int>(std::ceil(options.search_fraction / options.step_fraction));

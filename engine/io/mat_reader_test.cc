@@ -371,7 +371,6 @@ TEST_P(DamagedMatTest, DamagedCopiesNeverCrashNorReturnGarbage) {
   // file without the rpm variable; every other cut is an error.
   size_t first_end = 128 + 8 + (uint8_t(bytes[132]) | (uint8_t(bytes[133]) << 8));
   if (GetParam() == MAT_COMPRESSION_NONE) first_end = (first_end + 7) / 8 * 8;
-  int failures = 0;
   for (size_t cut = 0; cut < bytes.size(); ++cut) {
     Recording rec;
     const Status s = ReadMatFile(dir.Write("cut.mat", bytes.substr(0, cut)), {}, &rec);
@@ -384,18 +383,7 @@ TEST_P(DamagedMatTest, DamagedCopiesNeverCrashNorReturnGarbage) {
       EXPECT_NE(s.code(), Code::kInternal) << s.ToString();
     }
   }
-  for (size_t i = 128; i < bytes.size(); ++i) {
-    for (unsigned char value : {0x00, 0xFF, 0x7F}) {
-      std::string damaged = bytes;
-      damaged[i] = static_cast<char>(value);
-      Recording rec;
-      const Status s = ReadMatFile(dir.Write("flip.mat", damaged), {}, &rec);
-      if (!s.ok())
-        ++failures;
-      else
-        EXPECT_EQ(rec.samples_g.size(), 16u) << "byte " << i;
-    }
-  }
+  const int failures = ReadEveryByteOverwrite(dir, bytes, {}, 16);
   EXPECT_GT(failures, 0);  // the structure checks do reject some
 }
 

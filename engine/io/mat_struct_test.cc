@@ -70,27 +70,13 @@ TEST_P(MatStructTest, DamagedStructsNeverCrashNorReturnGarbage) {
   const std::string bytes = testing::ReadBytes(StructFile(dir, GetParam()));
   ReadOptions o;
   o.variable = "bearing.gs";
-  int failures = 0;
   for (size_t cut = 0; cut < bytes.size(); ++cut) {
     Recording rec;
     const Status s = ReadMatFile(dir.Write("cut.mat", bytes.substr(0, cut)), o, &rec);
     EXPECT_FALSE(s.ok()) << "cut at " << cut;
     EXPECT_NE(s.code(), Code::kInternal) << s.ToString();
   }
-  for (size_t i = 128; i < bytes.size(); ++i) {
-    for (unsigned char value : {0x00, 0xFF, 0x7F}) {
-      std::string damaged = bytes;
-      damaged[i] = static_cast<char>(value);
-      Recording rec;
-      const Status s = ReadMatFile(dir.Write("flip.mat", damaged), o, &rec);
-      if (!s.ok()) {
-        ++failures;
-        EXPECT_NE(s.code(), Code::kInternal) << "byte " << i << ": " << s.ToString();
-      } else {
-        EXPECT_EQ(rec.samples_g.size(), 16u) << "byte " << i;
-      }
-    }
-  }
+  const int failures = ReadEveryByteOverwrite(dir, bytes, o, 16);
   EXPECT_GT(failures, 0);
 }
 

@@ -9,6 +9,8 @@
 #include <utility>
 #include <vector>
 
+#include "engine/io/signal_file.h"
+
 namespace bdx {
 
 // Adds one variable to an open MAT file; `rows x cols` elements of type T from `data`.
@@ -57,6 +59,31 @@ inline void AddStruct(mat_t* mat, const std::string& name,
   }
   ASSERT_EQ(Mat_VarWrite(mat, st, compression), 0);
   Mat_VarFree(st);
+}
+
+// Overwrites each byte of `bytes` from the 128-byte header on with 0x00, 0xFF and 0x7F and
+// reads every copy with `options`: each must be refused with an error that is not Internal,
+// or read as `samples` values. Returns how many copies were refused. `dir`: a test folder
+// with Write(name, bytes) → path (engine/io/io_test_util.h).
+template <typename Dir>
+int ReadEveryByteOverwrite(const Dir& dir, const std::string& bytes, const ReadOptions& options,
+                           size_t samples) {
+  int failures = 0;
+  for (size_t i = 128; i < bytes.size(); ++i) {
+    for (unsigned char value : {0x00, 0xFF, 0x7F}) {
+      std::string damaged = bytes;
+      damaged[i] = static_cast<char>(value);
+      Recording rec;
+      const Status s = ReadMatFile(dir.Write("flip.mat", damaged), options, &rec);
+      if (!s.ok()) {
+        ++failures;
+        EXPECT_NE(s.code(), Status::Code::kInternal) << "byte " << i << ": " << s.ToString();
+      } else {
+        EXPECT_EQ(rec.samples_g.size(), samples) << "byte " << i;
+      }
+    }
+  }
+  return failures;
 }
 
 }  // namespace bdx
