@@ -28,6 +28,9 @@ int RunDbRegenerate(const ClientOptions& options, const Args& args, std::ostream
                     std::ostream& err);
 // Local (no server): reads the database file directly.
 int RunFidelity(const Args& args, std::ostream& out, std::ostream& err);
+// Local: the reference-fault calibration (client/calibrate_faults_command.cc).
+int RunCalibrateFaults(const Args& args, std::ostream& out, std::ostream& err,
+                       const BearingResolver& resolve);
 int RunJobs(const ClientOptions& options, const Args& args, std::ostream& out, std::ostream& err);
 int RunBearing(const ClientOptions& options, const Args& args, std::ostream& out,
                std::ostream& err);

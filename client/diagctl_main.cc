@@ -36,6 +36,8 @@ const char kUsage[] =
     "  simulate ...                run the bearing simulator locally (= bdxtool simulate;\n"
     "                              --plot DIR: figures of the simulated record)\n"
     "  calibrate FILE              fit the simulator to a healthy recording (= bdxtool calibrate)\n"
+    "  calibrate-faults MANIFEST   fit load zone, impact damping and slip to labelled fault\n"
+    "                              recordings (local; reported as fitted on faults)\n"
     "  jobs list|get|watch|cancel  regeneration jobs: list, describe, follow, cancel\n"
     "  asset register|list|show|history  per-machine healthy baselines and diagnosis history\n"
     "\n"
@@ -125,6 +127,9 @@ int main(int argc, char** argv) {
     return bdx::FetchBearing(options, name, g);
   };
   if (command == "calibrate") return bdx::RunCalibrateCommand(args, std::cout, std::cerr, resolve);
+  if (command == "calibrate-faults") {
+    return bdx::RunCalibrateFaults(args, std::cout, std::cerr, resolve);
+  }
   if (command == "simulate") return bdx::RunSimulateAndPlot(args, std::cout, std::cerr, resolve);
   std::cerr << "diagctl: unknown command '" << command << "'\n" << kUsage;
   return bdx::kExitUsage;

@@ -53,16 +53,6 @@ FidelityVector FidelityFeatures(const double* row) {
   return v;
 }
 
-double FiniteMedian(std::vector<double> values) {
-  values.erase(
-      std::remove_if(values.begin(), values.end(), [](double x) { return !std::isfinite(x); }),
-      values.end());
-  if (values.empty()) return std::nan("");
-  std::sort(values.begin(), values.end());
-  const size_t n = values.size();
-  return n % 2 == 1 ? values[n / 2] : 0.5 * (values[n / 2 - 1] + values[n / 2]);
-}
-
 FidelityVector FeatureMedians(const std::vector<FidelityVector>& vectors) {
   FidelityVector out;
   for (int f = 0; f < kFidelityFeatureCount; ++f) {

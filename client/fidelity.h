@@ -10,6 +10,7 @@
 
 #include "engine/core/location.h"
 #include "engine/core/status.h"
+#include "engine/dsp/stats.h"  // FiniteMedian
 #include "engine/store/build.h"
 
 namespace bdx {
@@ -27,10 +28,6 @@ inline constexpr double kFidelityIndexTargetRatio = 1.5;
 
 // The ten compared features of a full feature vector (indices then envelope).
 FidelityVector FidelityFeatures(const double* row);
-
-// Median of the finite values (the mean of the two middle ones for an even count); NaN when
-// there is none.
-double FiniteMedian(std::vector<double> values);
 
 // Per-feature FiniteMedian over `vectors` (all NaN when empty).
 FidelityVector FeatureMedians(const std::vector<FidelityVector>& vectors);

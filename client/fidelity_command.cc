@@ -6,7 +6,7 @@
 #include "cli/command_line.h"
 #include "client/commands.h"
 #include "client/fidelity.h"
-#include "client/windowing.h"
+#include "client/recording_features.h"
 #include "engine/core/bearing.h"
 #include "engine/dsp/features.h"
 #include "engine/io/manifest.h"
@@ -15,32 +15,6 @@
 #include "engine/store/database.h"
 
 namespace bdx {
-namespace {
-
-// Per-feature median over the recording's windows; counts the windows the chain rejected.
-Status RealFeatures(const Recording& rec, double rpm, double window_s,
-                    const BearingGeometry& bearing, FeatureExtractor* fx, FidelityRecord* out) {
-  std::vector<FidelityVector> windows;
-  Status last = Status::Ok();
-  for (const WindowSpan& w : CutWindows(rec.samples_g.size(), rec.sample_rate_hz, window_s)) {
-    Features f;
-    last =
-        fx->Extract(rec.samples_g.data() + w.start, w.length, rec.sample_rate_hz, rpm, bearing, &f);
-    if (!last.ok()) {
-      ++out->failed_windows;
-      continue;
-    }
-    windows.push_back(FidelityFeatures(ToFeatureVector(f.indices, f.envelope).data()));
-  }
-  out->windows = static_cast<int>(windows.size());
-  if (windows.empty()) {
-    return last.ok() ? Status::InvalidArgument("no whole window in the recording") : last;
-  }
-  out->real = FeatureMedians(windows);
-  return Status::Ok();
-}
-
-}  // namespace
 
 int RunFidelity(const Args& args, std::ostream& out, std::ostream& err) {
   static const CommandSpec kSpec = {
@@ -133,33 +107,23 @@ int RunFidelity(const Args& args, std::ostream& out, std::ostream& err) {
     r.file = e.file;
     r.location = e.location;
     r.width_mm = e.width_mm;
-    ReadOptions read;
-    read.channel = a.Get("channel", "DE");
-    read.sample_rate_hz = e.sample_rate_hz;
-    Recording rec;
-    if (Status s = ReadSignalFile((std::filesystem::path(data_dir) / e.file).string(), read, &rec);
+    RecordingFeatures rf;
+    if (Status s = ManifestRecordingFeatures(e, data_dir, a.Get("channel", "DE"), window_s, bearing,
+                                             &fx, &rf);
         !s.ok()) {
       err << "diagctl fidelity: " << s.message() << "\n";
       exit_code = kExitFailure;
       continue;
     }
-    if (!(rec.sample_rate_hz > 0)) rec.sample_rate_hz = e.sample_rate_hz;
-    r.rpm = rec.shaft_speed_rpm > 0 ? rec.shaft_speed_rpm : e.rpm;
-    if (!(r.rpm > 0)) {
-      err << "diagctl fidelity: " << e.file << ": no shaft speed in the file or the manifest\n";
-      exit_code = kExitFailure;
-      continue;
-    }
+    r.rpm = rf.rpm;
+    r.windows = rf.windows;
+    r.failed_windows = rf.failed_windows;
+    r.real = FidelityFeatures(rf.median.data());
     if (Status s = FindSimulatedReference(build->conditions(), e.location, e.width_mm, r.rpm,
                                           neighbours, &r.sim);
         !s.ok()) {
       err << "diagctl fidelity: " << e.file << ": build " << build->version() << ": " << s.message()
           << "\n";
-      exit_code = kExitFailure;
-      continue;
-    }
-    if (Status s = RealFeatures(rec, r.rpm, window_s, bearing, &fx, &r); !s.ok()) {
-      err << "diagctl fidelity: " << e.file << ": " << s.message() << "\n";
       exit_code = kExitFailure;
       continue;
     }

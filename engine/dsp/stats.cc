@@ -1,5 +1,6 @@
 #include "engine/dsp/stats.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 
@@ -87,6 +88,16 @@ double RemoveMean(double* x, size_t n) {
   const double mu = Mean(x, n);
   for (size_t i = 0; i < n; ++i) x[i] -= mu;
   return mu;
+}
+
+double FiniteMedian(std::vector<double> values) {
+  values.erase(
+      std::remove_if(values.begin(), values.end(), [](double x) { return !std::isfinite(x); }),
+      values.end());
+  if (values.empty()) return std::nan("");
+  std::sort(values.begin(), values.end());
+  const size_t n = values.size();
+  return n % 2 == 1 ? values[n / 2] : 0.5 * (values[n / 2 - 1] + values[n / 2]);
 }
 
 }  // namespace bdx

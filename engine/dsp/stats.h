@@ -3,6 +3,7 @@
 #define BEARINGDX_ENGINE_DSP_STATS_H_
 
 #include <cstddef>
+#include <vector>
 
 namespace bdx {
 
@@ -14,6 +15,9 @@ double StandardDeviation(const double* x, size_t n);
 double Kurtosis(const double* x, size_t n);
 // Subtracts the mean in place; returns it.
 double RemoveMean(double* x, size_t n);
+// Median of the finite values (the mean of the two middle ones for an even count); NaN when
+// there is none.
+double FiniteMedian(std::vector<double> values);
 
 }  // namespace bdx
 

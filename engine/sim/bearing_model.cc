@@ -55,7 +55,8 @@ Status BearingModel::Create(std::shared_ptr<const BearingStructure> structure,
   m.m_s_ = st.shaft_mass_kg();
   m.m_b_ = st.ball_mass_kg();
   m.ring_mass_ = st.ring_mass_kg();
-  m.shaft_load_n_ = m.m_s_ * options.gravity_m_s2 + request.radial_load_n;
+  m.shaft_load_n_ =
+      m.m_s_ * options.gravity_m_s2 + options.machine_radial_load_n + request.radial_load_n;
 
   // Kinematics (formulas.md): cage ω_c = ω/2 (1 − γ); ball spin relative to the cage 2π BSF.
   const FaultFrequencies ff = ComputeFaultFrequencies(g, request.shaft_speed_rpm);

@@ -4,6 +4,7 @@
 #include <google/protobuf/util/json_util.h>
 
 #include <cmath>
+#include <utility>
 
 #include "engine/sim/background.h"
 
@@ -51,7 +52,10 @@ Status SimulatorOptionsFromCalibration(const std::string& json, SimulatorOptions
                      : key == "cage_slip_jitter"        ? &o.cage_slip_jitter
                      : key == "cage_slip_correlation_s" ? &o.cage_slip_correlation_s
                      : key == "diametral_clearance_um"  ? &o.diametral_clearance_um
-                                                        : nullptr;
+                     // Fitted on reference faults (engine/build/fault_calibration.h).
+                     : key == "machine_radial_load_n" ? &o.machine_radial_load_n
+                     : key == "contact_damping_n_s_m" ? &o.contact_damping_n_s_m
+                                                      : nullptr;
     if (target == nullptr) {
       return Status::InvalidArgument("calibration_json: simulator." + key +
                                      " is not a calibrated parameter");
@@ -144,6 +148,32 @@ Status CalibrationBackgroundForRate(const std::string& json, double sample_rate_
                                    std::to_string(sample_rate_hz) + " Hz");
   }
   *ar = std::move(a);
+  return Status::Ok();
+}
+
+Status ExtendCalibration(const std::string& base,
+                         const std::vector<std::pair<std::string, double>>& simulator,
+                         const std::string& fields, std::string* out) {
+  google::protobuf::Struct root;
+  BDX_RETURN_IF_ERROR(ParseObject(base, &root));
+  google::protobuf::Struct extra;
+  if (!google::protobuf::util::JsonStringToMessage(fields.empty() ? "{}" : fields, &extra).ok()) {
+    return Status::InvalidArgument("calibration fields are not a JSON object");
+  }
+  for (const auto& [key, value] : extra.fields()) (*root.mutable_fields())[key] = value;
+  google::protobuf::Value& sim = (*root.mutable_fields())["simulator"];
+  if (!sim.has_struct_value()) sim.mutable_struct_value();
+  for (const auto& [key, value] : simulator) {
+    (*sim.mutable_struct_value()->mutable_fields())[key].set_number_value(value);
+  }
+  std::string json;
+  if (!google::protobuf::util::MessageToJsonString(root, &json).ok()) {
+    return Status::Internal("the extended calibration could not be written as JSON");
+  }
+  SimulatorOptions check;
+  bool found = false;
+  BDX_RETURN_IF_ERROR(SimulatorOptionsFromCalibration(json, &check, &found));
+  *out = std::move(json);
   return Status::Ok();
 }
 

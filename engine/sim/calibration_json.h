@@ -5,6 +5,7 @@
 #define BEARINGDX_ENGINE_SIM_CALIBRATION_JSON_H_
 
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "engine/core/status.h"
@@ -15,7 +16,8 @@ namespace bdx {
 // The simulator parameters of the "simulator" object (rayleigh_alpha_1_s, rayleigh_beta_s,
 // support_radial_stiffness_n_m, support_tangential_stiffness_n_m, sensor_mount_hz,
 // sensor_mount_damping_ratio; and the model options cage_slip_jitter, cage_slip_correlation_s,
-// diametral_clearance_um, and the boolean pit_contact_ellipse),
+// diametral_clearance_um, and the boolean pit_contact_ellipse; machine_radial_load_n and
+// contact_damping_n_s_m, which the reference-fault calibration fits),
 // applied over *out.
 // *found is false when there is none (e.g. "{}"). InvalidArgument for text that is not a JSON
 // object, an unknown key or a value that is not a positive number.
@@ -38,6 +40,14 @@ Status CalibrationBackgroundAr(const std::string& json, std::vector<double>* ar,
 // its own rate only).
 Status CalibrationBackgroundForRate(const std::string& json, double sample_rate_hz,
                                     std::vector<double>* ar);
+
+// `base` (a calibration JSON object) with `simulator` values set in its "simulator" object
+// (added or replaced) and the fields of `fields` (a JSON object) set at the top level: how a
+// later fit extends the calibration it started from. InvalidArgument when either is not a
+// JSON object; the result is checked as SimulatorOptionsFromCalibration reads it.
+Status ExtendCalibration(const std::string& base,
+                         const std::vector<std::pair<std::string, double>>& simulator,
+                         const std::string& fields, std::string* out);
 
 }  // namespace bdx
 

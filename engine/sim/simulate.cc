@@ -103,6 +103,8 @@ bool SimulatorOptions::IsValid(std::string* error) const {
   if (!positive(mode_cutoff_hz, "mode_cutoff_hz")) return false;
   if (!(mode_cutoff_nyquist_factor >= 1))
     return Fail(error, "mode_cutoff_nyquist_factor must be >= 1 (keep the output band)");
+  if (!(machine_radial_load_n >= 0 && machine_radial_load_n <= 1e6))
+    return Fail(error, "machine_radial_load_n must be in [0, 1e6] N");
   if (!nonneg(shaft_damping_n_s_m, "shaft_damping_n_s_m")) return false;
   if (!nonneg(contact_damping_n_s_m, "contact_damping_n_s_m")) return false;
   if (!positive(cage_stiffness_n_m, "cage_stiffness_n_m")) return false;

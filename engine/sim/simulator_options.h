@@ -43,6 +43,11 @@ struct SimulatorOptions {
   double ball_mass_kg = 0;
   // Rotor unbalance m·e, kg·m: ISO 1940 grade G2.5 for 2.5 kg at 1797 rpm (e·ω = 2.5 mm/s).
   double unbalance_kg_m = 3.3e-5;
+  // Static radial load on the bearing from the machine itself (coupling misalignment, belt,
+  // the rotor's own bow), N, downward, added to every request's radial_load_n. 0 = the rotor
+  // weight alone. Not visible in a healthy spectrum; the reference-fault calibration
+  // (engine/build/fault_calibration.h) fits it, and says so.
+  double machine_radial_load_n = 0;
   // Gravity, m/s², acting downward (toward the load centre at 6:00). 0 switches it off.
   double gravity_m_s2 = 9.80665;
 

@@ -1,0 +1,306 @@
+// diagctl calibrate-faults MANIFEST.tsv --base CAL: the reference-fault calibration
+// (engine/build/fault_calibration.h), local (no server). Fits the machine-wide load zone,
+// contact damping and cage slip to the manifest's labelled fault recordings, on top of a healthy
+// calibration, and writes the extended calibration JSON for db regenerate --calibration.
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <set>
+#include <sstream>
+
+#include "cli/command_line.h"
+#include "cli/json_writer.h"
+#include "client/commands.h"
+#include "client/recording_features.h"
+#include "engine/build/fault_calibration.h"
+#include "engine/io/file_util.h"
+#include "engine/io/manifest.h"
+
+namespace bdx {
+namespace {
+
+const CommandSpec kSpec = {
+    "calibrate-faults",
+    "MANIFEST.tsv --base CAL.json [--leave-out FAULT]... [--only FAULT]... [--out FILE]\n"
+    "       [--seeds N] [--global-evaluations N] [--local-evaluations N] [--json]",
+    "Reference-fault calibration, reported as FITTED ON FAULTS. A healthy calibration (--base,\n"
+    "from diagctl calibrate) fixes the transfer path and the background; a healthy record\n"
+    "cannot show how hard a pit strikes. This fits the machine-wide static radial load,\n"
+    "operating clearance, contact (lubricant) damping and cage slip so that rows simulated at\n"
+    "each labelled fault recording's location, width, depth and speed have its features (the\n"
+    "median over its windows of impulse and margin factor, mean frequency, spectral kurtosis,\n"
+    "RMS ratio and its own race line): NLopt DIRECT-L then BOBYQA. One parameter set for all\n"
+    "recordings, never one per file. A FAULT is one damaged bearing, LOCATION:WIDTH_MM (outer\n"
+    "ones may add @CLOCK, e.g. outer:0.1778@6:00): every recording of it, at any load. Use\n"
+    "--leave-out to validate on a fault the fit has not seen. Normal recordings are skipped.\n"
+    "Writes the base calibration extended with the fit (kind bdx_calibration/3).",
+    {{"base", "FILE", "the healthy calibration JSON to start from (required)"},
+     {"bearing", "B", "bearing designation [6205-2RS]"},
+     {"leave-out", "FAULT", "exclude this fault's recordings (repeatable)"},
+     {"only", "FAULT", "fit on this fault's recordings only (repeatable)"},
+     {"data-dir", "DIR", "folder of the recordings (default: the manifest's folder)"},
+     {"channel", "CH", "CWRU channel [DE]"},
+     {"window-s", "S", "window length of the recordings' medians, s [1]"},
+     {"seeds", "N", "simulated rows per recording and evaluation [2]"},
+     {"global-evaluations", "N", "evaluations of the global stage [60]"},
+     {"local-evaluations", "N", "most evaluations of the local stage [80]"},
+     {"threads", "N", "simulations in parallel [2]"},
+     {"max-load-n", "N", "upper end of the static radial load searched, N [2000]"},
+     {"out", "FILE", "write the extended calibration JSON (atomically)"},
+     {"json", "", "print the summary as one JSON object"},
+     {"quiet", "", "no progress lines on stderr"}}};
+
+// "outer:0.1778@6:00" for an entry; the clock part only for outer faults that name one.
+std::string FaultKey(const ManifestEntry& e) {
+  char w[32];
+  std::snprintf(w, sizeof(w), "%g", e.width_mm);
+  std::string key = std::string(LocationToString(e.location)) + ":" + w;
+  if (e.location == Location::kOuterRace && !e.outer_position.empty()) {
+    key += "@" + e.outer_position;
+  }
+  return key;
+}
+
+// The same key from a flag value, normalised (the width through %g) so that 0.17780 matches.
+Status ParseFaultKey(const std::string& text, std::string* out) {
+  const size_t colon = text.find(':');
+  if (colon == std::string::npos) {
+    return Status::InvalidArgument("fault '" + text + "' must be LOCATION:WIDTH_MM[@CLOCK]");
+  }
+  Location loc = Location::kNone;
+  if (!LocationFromString(text.substr(0, colon), &loc) || loc == Location::kNone) {
+    return Status::InvalidArgument("fault '" + text + "': location must be inner, outer or ball");
+  }
+  const size_t at = text.find('@', colon);
+  const std::string width = text.substr(colon + 1, at == std::string::npos ? at : at - colon - 1);
+  char* end = nullptr;
+  const double w = std::strtod(width.c_str(), &end);
+  if (width.empty() || *end != '\0' || !(w > 0)) {
+    return Status::InvalidArgument("fault '" + text + "': width must be a number of mm above 0");
+  }
+  ManifestEntry e;
+  e.location = loc;
+  e.width_mm = w;
+  if (at != std::string::npos) e.outer_position = text.substr(at + 1);
+  *out = FaultKey(e);
+  return Status::Ok();
+}
+
+// An outer fault's clock position ("3:00") as the pit's angle from the load centre at 6:00,
+// degrees; 0 when there is none.
+Status ClockAngleDeg(const std::string& clock, double* deg) {
+  *deg = 0;
+  if (clock.empty()) return Status::Ok();
+  int h = 0, m = 0;
+  char tail = 0;
+  if (std::sscanf(clock.c_str(), "%d:%d%c", &h, &m, &tail) != 2 || h < 1 || h > 12 || m < 0 ||
+      m > 59) {
+    return Status::InvalidArgument("outer_position '" + clock + "' is not a clock time H:MM");
+  }
+  *deg = std::fmod((h - 6 + 12) % 12 * 30.0 + m * 0.5, 360.0);
+  return Status::Ok();
+}
+
+std::string SummaryJson(const FaultCalibrationSummary& s, const std::string& calibration) {
+  auto params = [](const FaultFitParameters& p) {
+    return JsonObject()
+        .Add("machine_radial_load_n", p.machine_radial_load_n)
+        .Add("diametral_clearance_um", p.diametral_clearance_um)
+        .Add("contact_damping_n_s_m", p.contact_damping_n_s_m)
+        .Add("cage_slip_jitter", p.cage_slip_jitter)
+        .str();
+  };
+  std::string recs = "[";
+  // Built with += only: GCC 12 warns (-Wrestrict, a false positive) on const char* + string.
+  for (size_t i = 0; i < s.recordings.size(); ++i) {
+    const ReferenceFaultFit& r = s.recordings[i];
+    std::string start = "[", fitted = "[", features = "[";
+    for (size_t k = 0; k < r.features.size(); ++k) {
+      if (k) features += ',', start += ',', fitted += ',';
+      features += std::to_string(r.features[k]);
+      start += JsonNumber(r.log_start[k]);
+      fitted += JsonNumber(r.log_fitted[k]);
+    }
+    features += ']', start += ']', fitted += ']';
+    if (i) recs += ',';
+    recs += JsonObject()
+                .Add("name", r.name)
+                .AddRaw("features", features)
+                .AddRaw("log_ratio_start", start)
+                .AddRaw("log_ratio_fitted", fitted)
+                .str();
+  }
+  recs += ']';
+  return JsonObject()
+      .Add("objective_start", s.objective_start)
+      .Add("objective", s.objective)
+      .Add("evaluations", s.evaluations)
+      .Add("global_evaluations", s.global_evaluations)
+      .Add("local_evaluations", s.local_evaluations)
+      .Add("local_converged", s.local_converged)
+      .AddRaw("start", params(s.start))
+      .AddRaw("fitted", params(s.fitted))
+      .AddRaw("recordings", recs)
+      .AddRaw("calibration", calibration)
+      .str();
+}
+
+}  // namespace
+
+int RunCalibrateFaults(const Args& args, std::ostream& out, std::ostream& err,
+                       const BearingResolver& resolve) {
+  ParsedArgs a;
+  if (int code; !ParseCommandArgsOrExit(args, kSpec, out, err, &a, &code)) return code;
+  const char* const kName = "diagctl calibrate-faults: ";
+  if (a.positionals().size() != 1) {
+    err << kName << "give exactly one MANIFEST.tsv (see --help)\n";
+    return kExitUsage;
+  }
+  if (!a.Has("base")) {
+    err << kName << "--base CAL.json is required: the healthy calibration to start from "
+        << "(diagctl calibrate HEALTHY_FILE --out CAL.json)\n";
+    return kExitUsage;
+  }
+  FaultCalibrationOptions fo;
+  double window_s = 1;
+  for (Status s :
+       {a.GetDouble("window-s", 1, 1e-3, 600, &window_s),
+        a.GetInt("seeds", fo.seeds, 1, 64, &fo.seeds),
+        a.GetInt("global-evaluations", fo.global_evaluations, 0, 100000, &fo.global_evaluations),
+        a.GetInt("local-evaluations", fo.local_max_evaluations, 0, 100000,
+                 &fo.local_max_evaluations),
+        a.GetInt("threads", fo.threads, 1, 256, &fo.threads),
+        a.GetDouble("max-load-n", fo.max_machine_radial_load_n, 0, 1e5,
+                    &fo.max_machine_radial_load_n)}) {
+    if (!s.ok()) {
+      err << kName << s.message() << "\n";
+      return kExitUsage;
+    }
+  }
+  std::set<std::string> leave_out, only;
+  for (const auto& [flag, set] : {std::pair{"leave-out", &leave_out}, std::pair{"only", &only}}) {
+    for (const std::string& v : a.GetAll(flag)) {
+      std::string key;
+      if (Status s = ParseFaultKey(v, &key); !s.ok()) {
+        err << kName << "--" << flag << ": " << s.message() << "\n";
+        return kExitUsage;
+      }
+      set->insert(key);
+    }
+  }
+  BearingGeometry bearing;
+  if (Status s = resolve(a.Get("bearing", kDefaultBearing), &bearing); !s.ok()) {
+    err << kName << "--bearing: " << s.message() << "\n";
+    return kExitUsage;
+  }
+  std::string base;
+  {
+    std::ifstream in(a.Get("base"));
+    std::stringstream ss;
+    ss << in.rdbuf();
+    if (!in) {
+      err << kName << "--base " << a.Get("base") << ": cannot read\n";
+      return kExitFailure;
+    }
+    base = ss.str();
+  }
+  const std::string manifest_path = a.positionals()[0];
+  std::vector<ManifestEntry> entries;
+  if (Status s = ReadManifest(manifest_path, &entries); !s.ok()) {
+    err << kName << s.message() << "\n";
+    return kExitFailure;
+  }
+  const std::string data_dir =
+      a.Get("data-dir", std::filesystem::path(manifest_path).parent_path().string());
+
+  // The reference recordings: the manifest's faults, less those left out.
+  std::vector<ReferenceFault> refs;
+  std::set<std::string> faults_used, keys_seen;
+  FeatureExtractor fx;
+  for (const ManifestEntry& e : entries) {
+    if (e.location == Location::kNone) continue;
+    const std::string key = FaultKey(e);
+    keys_seen.insert(key);
+    if (leave_out.count(key) || (!only.empty() && !only.count(key))) continue;
+    ReferenceFault r;
+    r.name = e.file;
+    r.location = e.location;
+    r.width_mm = e.width_mm;
+    r.depth_mm = e.depth_mm;
+    if (Status s = ClockAngleDeg(e.outer_position, &r.angle_deg); !s.ok()) {
+      err << kName << e.file << ": " << s.message() << "\n";
+      return kExitFailure;
+    }
+    RecordingFeatures rf;
+    if (Status s = ManifestRecordingFeatures(e, data_dir, a.Get("channel", "DE"), window_s, bearing,
+                                             &fx, &rf);
+        !s.ok()) {
+      err << kName << s.message() << "\n";
+      return kExitFailure;
+    }
+    r.shaft_speed_rpm = rf.rpm;
+    r.real = rf.median;
+    refs.push_back(std::move(r));
+    faults_used.insert(key);
+  }
+  for (const std::set<std::string>* named : {&leave_out, &only}) {
+    for (const std::string& k : *named) {
+      if (!keys_seen.count(k)) {
+        err << kName << "no recording of fault " << k << " in " << manifest_path << "\n";
+        return kExitUsage;
+      }
+    }
+  }
+  if (refs.empty()) {
+    err << kName << "no fault recording left to fit on\n";
+    return kExitUsage;
+  }
+  if (!a.Has("quiet")) {
+    err << "fitting on " << refs.size() << " recordings of " << faults_used.size() << " faults:";
+    for (const std::string& k : faults_used) err << " " << k;
+    err << "\n";
+    fo.progress = [&err](int n, double j, double best) {
+      char line[96];
+      std::snprintf(line, sizeof(line), "evaluation %d: objective %.4f (best %.4f)\n", n, j, best);
+      err << line << std::flush;
+    };
+  }
+  FaultCalibrationSummary summary;
+  if (Status s = CalibrateOnReferenceFaults(bearing, base, refs, fo, &summary); !s.ok()) {
+    err << kName << s.message() << "\n";
+    return kExitFailure;
+  }
+  std::string calibration;
+  if (Status s = FaultCalibrationJson(base, summary, refs, &calibration); !s.ok()) {
+    err << kName << s.message() << "\n";
+    return kExitFailure;
+  }
+  if (a.Has("out")) {
+    const std::string path = a.Get("out");
+    const std::string temp = TempPathFor(path);
+    {
+      std::ofstream o(temp);
+      o << calibration << "\n";
+      if (!o.flush()) {
+        std::filesystem::remove(temp);
+        err << kName << "--out " << path << ": cannot write\n";
+        return kExitFailure;
+      }
+    }
+    if (Status s = CommitTempFile(temp, path); !s.ok()) {
+      err << kName << "--out " << path << ": " << s.message() << "\n";
+      return kExitFailure;
+    }
+  }
+  if (a.Has("json")) {
+    out << SummaryJson(summary, calibration) << "\n";
+  } else {
+    out << summary.FullReport();
+    if (a.Has("out")) out << "wrote " << a.Get("out") << "\n";
+  }
+  return kExitOk;
+}
+
+}  // namespace bdx

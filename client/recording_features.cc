@@ -1,0 +1,54 @@
+#include "client/recording_features.h"
+
+#include <filesystem>
+#include <vector>
+
+#include "client/windowing.h"
+#include "engine/dsp/stats.h"
+#include "engine/io/signal_file.h"
+
+namespace bdx {
+
+Status ManifestRecordingFeatures(const ManifestEntry& entry, const std::string& data_dir,
+                                 const std::string& channel, double window_s,
+                                 const BearingGeometry& bearing, FeatureExtractor* fx,
+                                 RecordingFeatures* out) {
+  *out = RecordingFeatures{};
+  ReadOptions read;
+  read.channel = channel;
+  read.sample_rate_hz = entry.sample_rate_hz;
+  Recording rec;
+  BDX_RETURN_IF_ERROR(
+      ReadSignalFile((std::filesystem::path(data_dir) / entry.file).string(), read, &rec));
+  if (!(rec.sample_rate_hz > 0)) rec.sample_rate_hz = entry.sample_rate_hz;
+  out->rpm = rec.shaft_speed_rpm > 0 ? rec.shaft_speed_rpm : entry.rpm;
+  if (!(out->rpm > 0)) {
+    return Status::InvalidArgument(entry.file + ": no shaft speed in the file or the manifest");
+  }
+  std::vector<FeatureVector> windows;
+  Status last = Status::Ok();
+  for (const WindowSpan& w : CutWindows(rec.samples_g.size(), rec.sample_rate_hz, window_s)) {
+    Features f;
+    last = fx->Extract(rec.samples_g.data() + w.start, w.length, rec.sample_rate_hz, out->rpm,
+                       bearing, &f);
+    if (!last.ok()) {
+      ++out->failed_windows;
+      continue;
+    }
+    windows.push_back(ToFeatureVector(f.indices, f.envelope));
+  }
+  out->windows = static_cast<int>(windows.size());
+  if (windows.empty()) {
+    return (last.ok() ? Status::InvalidArgument("no whole window in the recording") : last)
+        .WithContext(entry.file);
+  }
+  for (int k = 0; k < kRowFeatureCount; ++k) {
+    std::vector<double> column;
+    column.reserve(windows.size());
+    for (const FeatureVector& w : windows) column.push_back(w[k]);
+    out->median[k] = FiniteMedian(std::move(column));
+  }
+  return Status::Ok();
+}
+
+}  // namespace bdx

@@ -1,0 +1,35 @@
+// A labelled recording of a manifest reduced to the per-feature median over its windows, with
+// the diagnosis feature chain: what `diagctl fidelity` compares with the database and what
+// `diagctl calibrate-faults` fits the model to.
+#ifndef BEARINGDX_CLIENT_RECORDING_FEATURES_H_
+#define BEARINGDX_CLIENT_RECORDING_FEATURES_H_
+
+#include <string>
+
+#include "engine/core/bearing.h"
+#include "engine/core/signature.h"
+#include "engine/core/status.h"
+#include "engine/dsp/features.h"
+#include "engine/io/manifest.h"
+
+namespace bdx {
+
+struct RecordingFeatures {
+  double rpm = 0;          // shaft speed used: the file's, else the manifest's, rev/min
+  int windows = 0;         // windows whose features went into `median`
+  int failed_windows = 0;  // windows the feature chain rejected
+  FeatureVector median{};  // per-feature median over the windows (row layout)
+};
+
+// Reads `entry`'s file from `data_dir` (channel `channel`, the manifest's rate when the file
+// carries none), cuts it into windows of window_s and takes the per-feature median.
+// The file's error (NotFound, InvalidArgument, ...) with its name; InvalidArgument when there
+// is no shaft speed or no whole window.
+Status ManifestRecordingFeatures(const ManifestEntry& entry, const std::string& data_dir,
+                                 const std::string& channel, double window_s,
+                                 const BearingGeometry& bearing, FeatureExtractor* fx,
+                                 RecordingFeatures* out);
+
+}  // namespace bdx
+
+#endif  // BEARINGDX_CLIENT_RECORDING_FEATURES_H_

@@ -1,0 +1,420 @@
+#include "engine/build/fault_calibration.h"
+
+#include <algorithm>
+#include <atomic>
+#include <cmath>
+#include <cstdio>
+#include <memory>
+#include <nlopt.hpp>
+#include <sstream>
+#include <thread>
+
+#include "engine/dsp/features.h"
+#include "engine/dsp/stats.h"
+#include "engine/sim/calibration_json.h"
+#include "engine/sim/simulate.h"
+
+namespace bdx {
+namespace {
+
+constexpr int kParams = 4;
+// The load is searched on ln(kLoadOffsetN + load) so that 0 N lies inside the box.
+constexpr double kLoadOffsetN = 10;
+
+// The box in physical units, mapped to [0, 1]^4 for the optimisers.
+struct Box {
+  double lo[kParams];
+  double hi[kParams];
+};
+
+Box MakeBox(const FaultCalibrationOptions& o) {
+  return {{std::log(kLoadOffsetN), o.min_clearance_um, std::log(o.min_contact_damping_n_s_m), 0},
+          {std::log(kLoadOffsetN + o.max_machine_radial_load_n), o.max_clearance_um,
+           std::log(o.max_contact_damping_n_s_m), o.max_cage_slip_jitter}};
+}
+
+FaultFitParameters FromUnit(const Box& b, const double* u) {
+  double v[kParams];
+  for (int i = 0; i < kParams; ++i) {
+    const double t = std::clamp(u[i], 0.0, 1.0);
+    v[i] = b.lo[i] + t * (b.hi[i] - b.lo[i]);
+  }
+  FaultFitParameters p;
+  p.machine_radial_load_n = std::max(0.0, std::exp(v[0]) - kLoadOffsetN);
+  p.diametral_clearance_um = v[1];
+  p.contact_damping_n_s_m = std::exp(v[2]);
+  p.cage_slip_jitter = v[3];
+  return p;
+}
+
+std::vector<double> ToUnit(const Box& b, const FaultFitParameters& p) {
+  const double v[kParams] = {std::log(kLoadOffsetN + p.machine_radial_load_n),
+                             p.diametral_clearance_um, std::log(p.contact_damping_n_s_m),
+                             p.cage_slip_jitter};
+  std::vector<double> u(kParams);
+  for (int i = 0; i < kParams; ++i) {
+    u[i] = b.hi[i] > b.lo[i] ? std::clamp((v[i] - b.lo[i]) / (b.hi[i] - b.lo[i]), 0.0, 1.0) : 0;
+  }
+  return u;
+}
+
+SimulatorOptions WithParameters(SimulatorOptions o, const FaultFitParameters& p) {
+  o.machine_radial_load_n = p.machine_radial_load_n;
+  o.diametral_clearance_um = p.diametral_clearance_um;
+  o.contact_damping_n_s_m = p.contact_damping_n_s_m;
+  o.cage_slip_jitter = p.cage_slip_jitter;
+  return o;
+}
+
+std::vector<int> ComparedFeatures(Location location) {
+  std::vector<int> f(kFaultFitIndexFeatures.begin(), kFaultFitIndexFeatures.end());
+  f.push_back(RaceLineFeature(location));
+  return f;
+}
+
+// Everything one evaluation needs that does not change between evaluations.
+struct Problem {
+  BearingGeometry bearing;
+  SimulatorOptions base;
+  double noise_g_rms = 0;
+  std::vector<double> noise_ar;
+  const std::vector<ReferenceFault>* references = nullptr;
+  FaultCalibrationOptions options;
+};
+
+// Simulates every reference (options.seeds rows each, on options.threads threads) with `p`
+// and fills sim[r] with the per-feature medians.
+Status SimulateReferences(const Problem& pr, const FaultFitParameters& p,
+                          std::vector<FeatureVector>* sim) {
+  const SimulatorOptions so = WithParameters(pr.base, p);
+  std::shared_ptr<const BearingStructure> structure;
+  BDX_RETURN_IF_ERROR(CreateBearingStructure(pr.bearing, so, &structure));
+  const auto& refs = *pr.references;
+  const int seeds = pr.options.seeds;
+  const size_t tasks = refs.size() * static_cast<size_t>(seeds);
+  std::vector<FeatureVector> rows(tasks);
+  std::vector<Status> status(tasks, Status::Ok());
+  std::atomic<size_t> next{0};
+  auto work = [&] {
+    FeatureExtractor fx;
+    std::vector<double> accel;
+    for (size_t t = next++; t < tasks; t = next++) {
+      const ReferenceFault& r = refs[t / static_cast<size_t>(seeds)];
+      SimulationRequest req;
+      req.bearing = pr.bearing;
+      req.shaft_speed_rpm = r.shaft_speed_rpm;
+      DefectSpec d;
+      d.location = r.location;
+      d.width_mm = r.width_mm;
+      d.depth_mm = r.depth_mm;
+      d.angle_deg = r.angle_deg;
+      req.defects.push_back(d);
+      req.duration_s = pr.options.duration_s;
+      req.sample_rate_hz = pr.options.sample_rate_hz;
+      req.noise_g_rms = pr.noise_g_rms;
+      req.noise_ar = pr.noise_ar;
+      req.seed = 1 + t % static_cast<size_t>(seeds);
+      Status s = SimulateAcceleration(structure, req, &accel);
+      Features f;
+      if (s.ok()) {
+        s = fx.Extract(accel.data(), accel.size(), req.sample_rate_hz, req.shaft_speed_rpm,
+                       pr.bearing, &f);
+      }
+      if (!s.ok()) {
+        status[t] = s.WithContext("simulating " + r.name);
+        continue;
+      }
+      rows[t] = ToFeatureVector(f.indices, f.envelope);
+    }
+  };
+  const int n_threads = std::max(1, std::min<int>(pr.options.threads, static_cast<int>(tasks)));
+  std::vector<std::thread> pool;
+  for (int i = 1; i < n_threads; ++i) pool.emplace_back(work);
+  work();
+  for (auto& th : pool) th.join();
+  for (const Status& s : status) BDX_RETURN_IF_ERROR(s);
+  sim->assign(refs.size(), FeatureVector{});
+  for (size_t r = 0; r < refs.size(); ++r) {
+    for (int k = 0; k < kRowFeatureCount; ++k) {
+      std::vector<double> v;
+      for (int s = 0; s < seeds; ++s) v.push_back(rows[r * seeds + s][k]);
+      (*sim)[r][k] = FiniteMedian(std::move(v));
+    }
+  }
+  return Status::Ok();
+}
+
+// ln(real/sim) per compared feature, the missing-feature penalty where either is not > 0.
+std::vector<double> LogRatios(const ReferenceFault& r, const FeatureVector& sim, double missing) {
+  std::vector<double> out;
+  for (int k : ComparedFeatures(r.location)) {
+    const double a = r.real[k], b = sim[k];
+    out.push_back(a > 0 && b > 0 && std::isfinite(a) && std::isfinite(b) ? std::log(a / b)
+                                                                         : missing);
+  }
+  return out;
+}
+
+double Objective(const Problem& pr, const std::vector<FeatureVector>& sim) {
+  double total = 0;
+  const auto& refs = *pr.references;
+  for (size_t r = 0; r < refs.size(); ++r) {
+    // Soft L1, 2(√(1 + l²) − 1): quadratic near 0, linear far out, so that a recording the
+    // model cannot describe (one with no signature at all) does not dominate the fit.
+    for (double l : LogRatios(refs[r], sim[r], pr.options.missing_feature_log_ratio)) {
+      total += 2 * (std::sqrt(1 + l * l) - 1);
+    }
+  }
+  return total / static_cast<double>(refs.size());
+}
+
+std::string ParametersText(const FaultFitParameters& p) {
+  char buf[200];
+  std::snprintf(buf, sizeof(buf),
+                "machine radial load %.1f N, clearance %.2f um, contact damping %.1f N*s/m, "
+                "cage slip %.2f %%",
+                p.machine_radial_load_n, p.diametral_clearance_um, p.contact_damping_n_s_m,
+                100 * p.cage_slip_jitter);
+  return buf;
+}
+
+const char* FeatureName(int k) {
+  static const char* kNames[kRowFeatureCount] = {"impulse",   "margin",    "mean_freq", "spec_skew",
+                                                 "spec_kurt", "rms_ratio", "BPFO",      "BPFI",
+                                                 "BPFI_sb",   "2xBSF",     "FTF",       "shaft"};
+  return k >= 0 && k < kRowFeatureCount ? kNames[k] : "?";
+}
+
+}  // namespace
+
+int RaceLineFeature(Location location) {
+  switch (location) {
+    case Location::kOuterRace:
+      return kIndexFeatureCount + 0;  // bpfo
+    case Location::kInnerRace:
+      return kIndexFeatureCount + 1;  // bpfi
+    default:
+      return kIndexFeatureCount + 3;  // bsf2
+  }
+}
+
+bool FaultCalibrationOptions::IsValid(std::string* error) const {
+  auto fail = [error](const std::string& m) {
+    *error = m;
+    return false;
+  };
+  if (!(max_machine_radial_load_n >= 0 && max_machine_radial_load_n <= 1e5))
+    return fail("max_machine_radial_load_n must be in [0, 1e5] N");
+  if (!(min_clearance_um >= 0 && min_clearance_um <= max_clearance_um && max_clearance_um <= 500))
+    return fail("clearance box must satisfy 0 <= min_clearance_um <= max_clearance_um <= 500");
+  if (!(min_contact_damping_n_s_m > 0 && min_contact_damping_n_s_m <= max_contact_damping_n_s_m &&
+        max_contact_damping_n_s_m <= 1e6))
+    return fail("contact damping box must satisfy 0 < min <= max <= 1e6 N*s/m");
+  if (!(max_cage_slip_jitter >= 0 && max_cage_slip_jitter <= 0.2))
+    return fail("max_cage_slip_jitter must be in [0, 0.2]");
+  if (seeds < 1 || seeds > 64) return fail("seeds must be in [1, 64]");
+  if (!(duration_s > 0 && duration_s <= 60)) return fail("duration_s must be in (0, 60] s");
+  if (!(sample_rate_hz >= 1000 && sample_rate_hz <= 1e6))
+    return fail("sample_rate_hz must be in [1000, 1e6]");
+  if (global_evaluations < 0 || global_evaluations > 100000)
+    return fail("global_evaluations must be in [0, 100000]");
+  if (local_max_evaluations < 0 || local_max_evaluations > 100000)
+    return fail("local_max_evaluations must be in [0, 100000]");
+  if (!(local_xtol > 0 && local_xtol < 1)) return fail("local_xtol must be in (0, 1)");
+  if (!(missing_feature_log_ratio > 0 && std::isfinite(missing_feature_log_ratio)))
+    return fail("missing_feature_log_ratio must be > 0");
+  if (threads < 1 || threads > 256) return fail("threads must be in [1, 256]");
+  return true;
+}
+
+std::string FaultCalibrationSummary::BriefReport() const {
+  char buf[400];
+  std::snprintf(buf, sizeof(buf),
+                "reference-fault fit on %zu recordings: objective %.3f -> %.3f in %d evaluations "
+                "(%d global, %d local, %s); %s",
+                recordings.size(), objective_start, objective, evaluations, global_evaluations,
+                local_evaluations, local_converged ? "converged" : "local stage at its cap",
+                ParametersText(fitted).c_str());
+  return buf;
+}
+
+std::string FaultCalibrationSummary::FullReport() const {
+  std::ostringstream o;
+  o << BriefReport() << "\n";
+  o << "start:  " << ParametersText(start) << "\n";
+  o << "fitted: " << ParametersText(fitted) << "\n";
+  o << "ln(real/sim) per recording and feature, start -> fitted:\n";
+  for (const ReferenceFaultFit& r : recordings) {
+    o << "  " << r.name << ":";
+    for (size_t i = 0; i < r.features.size(); ++i) {
+      char buf[96];
+      std::snprintf(buf, sizeof(buf), " %s %+.2f->%+.2f", FeatureName(r.features[i]),
+                    r.log_start[i], r.log_fitted[i]);
+      o << buf;
+    }
+    o << "\n";
+  }
+  return o.str();
+}
+
+Status CalibrateOnReferenceFaults(const BearingGeometry& bearing,
+                                  const std::string& base_calibration_json,
+                                  const std::vector<ReferenceFault>& references,
+                                  const FaultCalibrationOptions& options,
+                                  FaultCalibrationSummary* out) {
+  std::string error;
+  if (!options.IsValid(&error)) return Status::InvalidArgument("fault calibration: " + error);
+  if (references.empty()) {
+    return Status::InvalidArgument("fault calibration needs at least one reference recording");
+  }
+  for (const ReferenceFault& r : references) {
+    if (r.location != Location::kInnerRace && r.location != Location::kOuterRace &&
+        r.location != Location::kBall) {
+      return Status::InvalidArgument("reference " + r.name +
+                                     " has no fault location (inner, outer or ball)");
+    }
+    if (!(r.width_mm > 0) || !(r.depth_mm > 0) || !(r.shaft_speed_rpm > 0)) {
+      return Status::InvalidArgument("reference " + r.name +
+                                     " needs a width, a depth and a shaft speed above 0");
+    }
+  }
+  Problem pr;
+  pr.bearing = bearing;
+  pr.references = &references;
+  pr.options = options;
+  bool found = false;
+  BDX_RETURN_IF_ERROR(SimulatorOptionsFromCalibration(base_calibration_json, &pr.base, &found));
+  BDX_RETURN_IF_ERROR(CalibrationNoiseGRms(base_calibration_json, &pr.noise_g_rms, &found));
+  if (pr.noise_g_rms > 0) {
+    BDX_RETURN_IF_ERROR(
+        CalibrationBackgroundForRate(base_calibration_json, options.sample_rate_hz, &pr.noise_ar));
+  }
+  const Box box = MakeBox(options);
+  *out = FaultCalibrationSummary{};
+  out->start.machine_radial_load_n =
+      std::min(pr.base.machine_radial_load_n, options.max_machine_radial_load_n);
+  out->start.diametral_clearance_um = std::clamp(
+      pr.base.diametral_clearance_um, options.min_clearance_um, options.max_clearance_um);
+  out->start.contact_damping_n_s_m =
+      std::clamp(pr.base.contact_damping_n_s_m, options.min_contact_damping_n_s_m,
+                 options.max_contact_damping_n_s_m);
+  out->start.cage_slip_jitter = std::min(pr.base.cage_slip_jitter, options.max_cage_slip_jitter);
+
+  Status failure = Status::Ok();
+  int evaluations = 0;
+  double best = HUGE_VAL;
+  auto cost_at = [&](const FaultFitParameters& p) {
+    if (!failure.ok()) return HUGE_VAL;
+    std::vector<FeatureVector> sim;
+    if (Status s = SimulateReferences(pr, p, &sim); !s.ok()) {
+      failure = s;
+      return HUGE_VAL;
+    }
+    const double j = Objective(pr, sim);
+    ++evaluations;
+    best = std::min(best, j);
+    if (options.progress) options.progress(evaluations, j, best);
+    return j;
+  };
+  auto cost = [&](const double* u) { return cost_at(FromUnit(box, u)); };
+  using Cost = decltype(cost);
+  auto trampoline = [](const std::vector<double>& x, std::vector<double>& /*grad*/, void* data) {
+    return (*static_cast<Cost*>(data))(x.data());
+  };
+  // The start is evaluated as given (not through the box's mapping, which rounds).
+  std::vector<double> x = ToUnit(box, out->start);
+  out->objective_start = cost_at(out->start);
+  BDX_RETURN_IF_ERROR(failure);
+  double fx = out->objective_start;
+  bool moved = false;  // x holds a better point than the start
+  const std::vector<double> lower(kParams, 0.0), upper(kParams, 1.0);
+  try {
+    if (options.global_evaluations > 0) {
+      nlopt::opt global(nlopt::GN_DIRECT_L, kParams);
+      global.set_lower_bounds(lower);
+      global.set_upper_bounds(upper);
+      global.set_maxeval(options.global_evaluations);
+      global.set_min_objective(static_cast<nlopt::vfunc>(trampoline), &cost);
+      std::vector<double> g = x;
+      double jg = 0;
+      const int before = evaluations;
+      global.optimize(g, jg);
+      out->global_evaluations = evaluations - before;
+      if (jg < fx) fx = jg, x = g, moved = true;
+    }
+    if (options.local_max_evaluations > 0) {
+      nlopt::opt local(nlopt::LN_BOBYQA, kParams);
+      local.set_lower_bounds(lower);
+      local.set_upper_bounds(upper);
+      local.set_maxeval(options.local_max_evaluations);
+      local.set_xtol_abs(options.local_xtol);
+      local.set_initial_step(0.1);
+      local.set_min_objective(static_cast<nlopt::vfunc>(trampoline), &cost);
+      std::vector<double> l = x;
+      double jl = 0;
+      const int before = evaluations;
+      const nlopt::result res = local.optimize(l, jl);
+      out->local_evaluations = evaluations - before;
+      out->local_converged =
+          res > 0 && res != nlopt::MAXEVAL_REACHED && res != nlopt::MAXTIME_REACHED;
+      if (jl < fx) fx = jl, x = l, moved = true;
+    }
+  } catch (const std::exception& e) {
+    if (failure.ok()) return Status::Internal(std::string("NLopt: ") + e.what());
+  }
+  BDX_RETURN_IF_ERROR(failure);
+  out->fitted = moved ? FromUnit(box, x.data()) : out->start;
+  out->objective = fx;
+  out->evaluations = evaluations;
+
+  // The per-recording report at both ends (two more evaluations' worth of simulation).
+  std::vector<FeatureVector> sim_start, sim_fitted;
+  BDX_RETURN_IF_ERROR(SimulateReferences(pr, out->start, &sim_start));
+  BDX_RETURN_IF_ERROR(SimulateReferences(pr, out->fitted, &sim_fitted));
+  for (size_t r = 0; r < references.size(); ++r) {
+    ReferenceFaultFit f;
+    f.name = references[r].name;
+    f.features = ComparedFeatures(references[r].location);
+    f.log_start = LogRatios(references[r], sim_start[r], options.missing_feature_log_ratio);
+    f.log_fitted = LogRatios(references[r], sim_fitted[r], options.missing_feature_log_ratio);
+    f.sim_start = sim_start[r];
+    f.sim_fitted = sim_fitted[r];
+    out->recordings.push_back(std::move(f));
+  }
+  return Status::Ok();
+}
+
+Status FaultCalibrationJson(const std::string& base_calibration_json,
+                            const FaultCalibrationSummary& summary,
+                            const std::vector<ReferenceFault>& references, std::string* out) {
+  std::ostringstream f;
+  f.precision(9);
+  f << "{\"kind\":\"bdx_calibration/3\",\"fitted_on\":\"healthy recording + reference faults\","
+    << "\"reference_faults\":{\"objective_start\":" << summary.objective_start
+    << ",\"objective\":" << summary.objective << ",\"evaluations\":" << summary.evaluations
+    << ",\"local_converged\":" << (summary.local_converged ? "true" : "false")
+    << ",\"recordings\":[";
+  for (size_t i = 0; i < references.size(); ++i) {
+    const ReferenceFault& r = references[i];
+    std::string name;
+    for (char c : r.name) {
+      if (c == '"' || c == '\\') name += '\\';
+      if (static_cast<unsigned char>(c) >= 0x20) name += c;
+    }
+    f << (i ? "," : "") << "{\"name\":\"" << name << "\",\"location\":\""
+      << LocationToString(r.location) << "\",\"width_mm\":" << r.width_mm
+      << ",\"depth_mm\":" << r.depth_mm << ",\"shaft_speed_rpm\":" << r.shaft_speed_rpm << "}";
+  }
+  f << "]}}";
+  const FaultFitParameters& p = summary.fitted;
+  std::vector<std::pair<std::string, double>> sim = {
+      {"diametral_clearance_um", p.diametral_clearance_um},
+      {"contact_damping_n_s_m", p.contact_damping_n_s_m}};
+  // The calibration JSON holds positive values only; 0 is the model's default for these two.
+  if (p.machine_radial_load_n > 0)
+    sim.emplace_back("machine_radial_load_n", p.machine_radial_load_n);
+  if (p.cage_slip_jitter > 0) sim.emplace_back("cage_slip_jitter", p.cage_slip_jitter);
+  return ExtendCalibration(base_calibration_json, sim, f.str(), out);
+}
+
+}  // namespace bdx

@@ -1,0 +1,133 @@
+// Reference-fault calibration (issue 12 item 5), reported as FITTED ON FAULTS: a healthy record
+// constrains the transfer path and the background (engine/sim/calibration.h) but not how hard
+// a pit strikes on this machine — how many balls carry the load as a pit passes, how the
+// lubricant film softens each impact, how regularly the cage turns. When a user has labelled
+// fault recordings of the machine, this fits those machine-wide parameters to them:
+//
+//   machine_radial_load_n   static radial load beyond the rotor weight, N (the load zone)
+//   diametral_clearance_um  operating clearance, µm (the load zone)
+//   contact_damping_n_s_m   lubricant-film damping in each Hertz contact, N·s/m (impact)
+//   cage_slip_jitter        RMS relative cage-speed jitter (how periodic the impacts are)
+//
+// One set for every recording: never a per-file constant. The objective is the mean over the
+// recordings of Σ_k ρ(ln real_k − ln sim_k), ρ(l) = 2(√(1 + l²) − 1) (soft L1: a recording
+// without any signature does not dominate), over the compared features (impulse and margin
+// factor, mean frequency, spectral kurtosis, RMS ratio, and the recording's own race line in
+// the envelope), sim the per-feature median over `seeds` rows simulated at the recording's
+// location, width, depth and speed with the base calibration's transfer path and background:
+// the rows a database built with the result would hold. NLopt DIRECT-L over the box, then
+// BOBYQA from its best point.
+#ifndef BEARINGDX_ENGINE_BUILD_FAULT_CALIBRATION_H_
+#define BEARINGDX_ENGINE_BUILD_FAULT_CALIBRATION_H_
+
+#include <array>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "engine/core/bearing.h"
+#include "engine/core/location.h"
+#include "engine/core/signature.h"
+#include "engine/core/status.h"
+
+namespace bdx {
+
+// A labelled fault recording of the machine, reduced to the per-feature median over its
+// windows (the row layout of signature.h).
+struct ReferenceFault {
+  std::string name;                          // the recording, for reports
+  Location location = Location::kInnerRace;  // kInnerRace, kOuterRace or kBall
+  double width_mm = 0;                       // l, along the rolling direction, mm
+  double depth_mm = 0;                       // h, mm
+  double shaft_speed_rpm = 0;                // rev/min
+  double angle_deg = 0;  // outer: the pit's position from the load centre (DefectSpec)
+  FeatureVector real{};  // per-feature median over its windows
+};
+
+// The fitted machine-wide parameters.
+struct FaultFitParameters {
+  double machine_radial_load_n = 0;    // N
+  double diametral_clearance_um = 10;  // µm
+  double contact_damping_n_s_m = 20;   // N·s/m
+  double cage_slip_jitter = 0;         // relative RMS
+};
+
+// The compared features (indices into FeatureVector) are kFaultFitIndexFeatures plus the
+// race line of the recording's location.
+inline constexpr std::array<int, 5> kFaultFitIndexFeatures = {0, 1, 2, 4, 5};
+// The envelope feature (FeatureVector index) of a location's own line: BPFO, BPFI or 2×BSF.
+int RaceLineFeature(Location location);
+
+struct FaultCalibrationOptions {
+  // Search box (the start is the base calibration's value, or the default model's).
+  double max_machine_radial_load_n = 2000;  // N; searched on ln(10 N + load)
+  double min_clearance_um = 0.5;            // µm
+  double max_clearance_um = 25;             // µm
+  double min_contact_damping_n_s_m = 5;     // N·s/m; searched on its log
+  double max_contact_damping_n_s_m = 2000;  // N·s/m
+  double max_cage_slip_jitter = 0.03;       // real bearings slip 1–2 %
+  // Simulated rows per recording (seeds 1..seeds) and their length, s, at sample_rate_hz,
+  // the database's rate.
+  int seeds = 2;
+  double duration_s = 1;
+  double sample_rate_hz = 12000;
+  // Evaluations of the global stage (DIRECT-L); the local stage (BOBYQA) then runs until its
+  // step is below local_xtol in every normalised parameter (the box mapped to [0, 1]) or
+  // local_max_evaluations.
+  int global_evaluations = 60;
+  int local_max_evaluations = 80;
+  double local_xtol = 2e-3;
+  // A feature that is not positive and finite on either side counts as this |ln ratio|.
+  double missing_feature_log_ratio = 3;
+  int threads = 2;  // simulations in parallel
+  // Called after each evaluation: its number (1-based) and objective, and the best so far.
+  std::function<void(int evaluation, double objective, double best)> progress;
+  bool IsValid(std::string* error) const;
+};
+
+// One recording's fit: ln(real/sim) per compared feature, before and after.
+struct ReferenceFaultFit {
+  std::string name;
+  std::vector<int> features;       // FeatureVector indices compared
+  std::vector<double> log_start;   // ln(real/sim) per feature at the start
+  std::vector<double> log_fitted;  // the same at the fitted parameters
+  FeatureVector sim_start{};       // simulated medians, start
+  FeatureVector sim_fitted{};      // simulated medians, fitted
+};
+
+struct FaultCalibrationSummary {
+  FaultFitParameters start;
+  FaultFitParameters fitted;
+  double objective_start = 0;  // mean over recordings of Σ ρ(ln real/sim)
+  double objective = 0;
+  int evaluations = 0;
+  int global_evaluations = 0;
+  int local_evaluations = 0;
+  bool local_converged = false;  // stopped on its tolerance, not the cap
+  std::vector<ReferenceFaultFit> recordings;
+  std::string BriefReport() const;  // one line
+  std::string FullReport() const;   // parameters and per-recording, per-feature ln ratios
+};
+
+// Fits the parameters above for `bearing` to `references`, starting from the transfer path,
+// background and model options of `base_calibration_json` (a healthy calibration, whose
+// noise_g_rms and AR colouring give each row its background; "" = the default model and
+// noiseless rows). Every
+// simulation is deterministic (seeds 1..options.seeds), so the objective is too.
+// InvalidArgument for invalid options, no references, or a reference without a fault.
+Status CalibrateOnReferenceFaults(const BearingGeometry& bearing,
+                                  const std::string& base_calibration_json,
+                                  const std::vector<ReferenceFault>& references,
+                                  const FaultCalibrationOptions& options,
+                                  FaultCalibrationSummary* out);
+
+// `base_calibration_json` extended with the fit: its "simulator" object gets the four
+// parameters, "kind" becomes bdx_calibration/3, "fitted_on" says "healthy recording +
+// reference faults" and "reference_faults" names the recordings and the objective.
+Status FaultCalibrationJson(const std::string& base_calibration_json,
+                            const FaultCalibrationSummary& summary,
+                            const std::vector<ReferenceFault>& references, std::string* out);
+
+}  // namespace bdx
+
+#endif  // BEARINGDX_ENGINE_BUILD_FAULT_CALIBRATION_H_

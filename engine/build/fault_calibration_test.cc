@@ -1,0 +1,169 @@
+#include "engine/build/fault_calibration.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <memory>
+
+#include "engine/dsp/features.h"
+#include "engine/sim/calibration_json.h"
+#include "engine/sim/simulate.h"
+
+namespace bdx {
+namespace {
+
+constexpr double kRateHz = 12000;
+constexpr double kDurationS = 0.5;
+
+BearingGeometry Bearing6205() {
+  BearingGeometry g;
+  EXPECT_TRUE(FindBearing("6205-2RS", &g).ok());
+  return g;
+}
+
+// The features of a row simulated with `options` (seed 1), as the fit simulates them.
+FeatureVector SimulatedFeatures(const SimulatorOptions& options, Location location,
+                                double width_mm, double rpm) {
+  SimulationRequest req;
+  req.bearing = Bearing6205();
+  req.shaft_speed_rpm = rpm;
+  DefectSpec d;
+  d.location = location;
+  d.width_mm = width_mm;
+  d.depth_mm = 0.2794;
+  req.defects.push_back(d);
+  req.duration_s = kDurationS;
+  req.sample_rate_hz = kRateHz;
+  req.noise_g_rms = 0.02;
+  req.seed = 1;
+  std::vector<double> accel;
+  EXPECT_TRUE(SimulateAcceleration(req, options, &accel).ok());
+  FeatureExtractor fx;
+  Features f;
+  EXPECT_TRUE(fx.Extract(accel.data(), accel.size(), kRateHz, rpm, req.bearing, &f).ok());
+  return ToFeatureVector(f.indices, f.envelope);
+}
+
+FaultCalibrationOptions QuickOptions() {
+  FaultCalibrationOptions o;
+  o.seeds = 1;
+  o.duration_s = kDurationS;
+  o.sample_rate_hz = kRateHz;
+  o.global_evaluations = 16;
+  o.local_max_evaluations = 24;
+  // Clearance and slip held at the start (a box of one point) so the test fits two parameters.
+  o.min_clearance_um = o.max_clearance_um = 10;
+  o.max_cage_slip_jitter = 0;
+  return o;
+}
+
+TEST(FaultCalibration, RecoversTheLoadAndDampingThatMadeTheReferences) {
+  SimulatorOptions truth;
+  truth.machine_radial_load_n = 400;
+  truth.contact_damping_n_s_m = 120;
+  std::vector<ReferenceFault> refs(2);
+  refs[0].name = "inner";
+  refs[0].location = Location::kInnerRace;
+  refs[0].width_mm = 0.3;
+  refs[1].name = "outer";
+  refs[1].location = Location::kOuterRace;
+  refs[1].width_mm = 0.5;
+  for (ReferenceFault& r : refs) {
+    r.depth_mm = 0.2794;
+    r.shaft_speed_rpm = 1750;
+    r.real = SimulatedFeatures(truth, r.location, r.width_mm, r.shaft_speed_rpm);
+  }
+  const std::string base = "{\"noise_g_rms\":0.02}";
+  FaultCalibrationSummary s;
+  ASSERT_TRUE(CalibrateOnReferenceFaults(Bearing6205(), base, refs, QuickOptions(), &s).ok());
+  EXPECT_GT(s.objective_start, 0.05);  // the default model is measurably off
+  EXPECT_LT(s.objective, 0.25 * s.objective_start);
+  // The features move with the load zone and the impact damping; the fit lands near both.
+  EXPECT_GT(s.fitted.machine_radial_load_n, 400 / 2.5);
+  EXPECT_LT(s.fitted.machine_radial_load_n, 400 * 2.5);
+  EXPECT_GT(s.fitted.contact_damping_n_s_m, 120 / 3.0);
+  EXPECT_LT(s.fitted.contact_damping_n_s_m, 120 * 3.0);
+  EXPECT_DOUBLE_EQ(s.fitted.diametral_clearance_um, 10);
+  ASSERT_EQ(s.recordings.size(), 2u);
+  EXPECT_EQ(s.recordings[1].features.back(), RaceLineFeature(Location::kOuterRace));
+  EXPECT_EQ(s.evaluations, 1 + s.global_evaluations + s.local_evaluations);
+}
+
+TEST(FaultCalibration, ReferencesMadeByTheStartModelAreFittedAtZero) {
+  std::vector<ReferenceFault> refs(1);
+  refs[0].name = "ball";
+  refs[0].location = Location::kBall;
+  refs[0].width_mm = 0.4;
+  refs[0].depth_mm = 0.2794;
+  refs[0].shaft_speed_rpm = 1797;
+  refs[0].real = SimulatedFeatures(SimulatorOptions{}, Location::kBall, 0.4, 1797);
+  FaultCalibrationOptions o = QuickOptions();
+  o.global_evaluations = 0;
+  o.local_max_evaluations = 0;
+  FaultCalibrationSummary s;
+  ASSERT_TRUE(CalibrateOnReferenceFaults(Bearing6205(), "{\"noise_g_rms\":0.02}", refs, o, &s)
+                  .ok());
+  EXPECT_DOUBLE_EQ(s.objective_start, 0);  // same model, same seed: bit-identical features
+  for (double l : s.recordings[0].log_start) EXPECT_DOUBLE_EQ(l, 0);
+}
+
+TEST(FaultCalibration, RejectsReferencesWithoutAFaultAndInvalidOptions) {
+  std::vector<ReferenceFault> refs(1);
+  refs[0].name = "healthy";
+  refs[0].location = Location::kNone;
+  refs[0].width_mm = 0.2;
+  refs[0].depth_mm = 0.2;
+  refs[0].shaft_speed_rpm = 1797;
+  FaultCalibrationSummary s;
+  Status st = CalibrateOnReferenceFaults(Bearing6205(), "", refs, QuickOptions(), &s);
+  EXPECT_EQ(st.code(), Status::Code::kInvalidArgument);
+  EXPECT_NE(st.message().find("healthy"), std::string::npos);
+  EXPECT_EQ(CalibrateOnReferenceFaults(Bearing6205(), "", {}, QuickOptions(), &s).code(),
+            Status::Code::kInvalidArgument);
+  FaultCalibrationOptions o;
+  std::string error;
+  o.seeds = 0;
+  EXPECT_FALSE(o.IsValid(&error));
+  EXPECT_NE(error.find("seeds"), std::string::npos);
+  o = FaultCalibrationOptions{};
+  o.min_clearance_um = 30;
+  EXPECT_FALSE(o.IsValid(&error));
+  EXPECT_NE(error.find("clearance"), std::string::npos);
+}
+
+TEST(FaultCalibration, TheWrittenCalibrationCarriesTheFitAndKeepsTheBase) {
+  FaultCalibrationSummary s;
+  s.fitted.machine_radial_load_n = 321;
+  s.fitted.diametral_clearance_um = 4.5;
+  s.fitted.contact_damping_n_s_m = 77;
+  s.fitted.cage_slip_jitter = 0.012;
+  ReferenceFault r;
+  r.name = "a \"quoted\" name.mat";
+  r.location = Location::kInnerRace;
+  r.width_mm = 0.18;
+  r.depth_mm = 0.28;
+  r.shaft_speed_rpm = 1797;
+  const std::string base =
+      "{\"kind\":\"bdx_calibration/1\",\"noise_g_rms\":0.07,"
+      "\"simulator\":{\"rayleigh_alpha_1_s\":68}}";
+  std::string json;
+  ASSERT_TRUE(FaultCalibrationJson(base, s, {r}, &json).ok());
+  SimulatorOptions o;
+  bool found = false;
+  ASSERT_TRUE(SimulatorOptionsFromCalibration(json, &o, &found).ok());
+  ASSERT_TRUE(found);
+  EXPECT_DOUBLE_EQ(o.rayleigh_alpha_1_s, 68);  // the healthy fit is kept
+  EXPECT_DOUBLE_EQ(o.machine_radial_load_n, 321);
+  EXPECT_DOUBLE_EQ(o.diametral_clearance_um, 4.5);
+  EXPECT_DOUBLE_EQ(o.contact_damping_n_s_m, 77);
+  EXPECT_DOUBLE_EQ(o.cage_slip_jitter, 0.012);
+  double noise = 0;
+  ASSERT_TRUE(CalibrationNoiseGRms(json, &noise, &found).ok());
+  EXPECT_DOUBLE_EQ(noise, 0.07);
+  EXPECT_NE(json.find("bdx_calibration/3"), std::string::npos);
+  EXPECT_NE(json.find("reference faults"), std::string::npos);
+  EXPECT_EQ(ExtendCalibration("not json", {}, "{}", &json).code(), Status::Code::kInvalidArgument);
+}
+
+}  // namespace
+}  // namespace bdx
