@@ -16,6 +16,8 @@ const std::vector<FlagSpec>& BuildSpecFlags() {
       {"rpm", "R1,R2,...", "shaft speeds, rpm: one operating condition each (required)"},
       {"locations", "L1,L2", "defect locations: inner,outer,ball [all three]"},
       {"depth-mm", "H", "defect depth, mm [0.2794]"},
+      {"outer-angles-deg", "A1,A2",
+       "outer pit positions, degrees from the load centre (0 = 6:00, 90 = 3:00, 180 = 12:00) [0]"},
       {"duration", "S", "simulated record per row, s [1]"},
       {"fs", "HZ", "simulated sample rate, Hz [12000]"},
       {"load-n", "N", "extra radial load, N [0]"},
@@ -97,6 +99,15 @@ Status BuildSpecFromArgs(const ParsedArgs& a, BuildSpec* spec) {
     }
   }
   BDX_RETURN_IF_ERROR(a.GetDouble("depth-mm", s.depth_mm, 1e-6, 10, &s.depth_mm));
+  if (a.Has("outer-angles-deg")) {
+    items.clear();
+    BDX_RETURN_IF_ERROR(SplitList(a.Get("outer-angles-deg"), "outer-angles-deg", &items));
+    for (const std::string& text : items) {
+      double v = 0;
+      BDX_RETURN_IF_ERROR(ParseNumber(text, "outer-angles-deg", &v));
+      s.outer_angles_deg.push_back(v);
+    }
+  }
   BDX_RETURN_IF_ERROR(a.GetDouble("duration", s.duration_s, 1e-3, 60, &s.duration_s));
   BDX_RETURN_IF_ERROR(a.GetDouble("fs", s.sample_rate_hz, 1000, 1e6, &s.sample_rate_hz));
   BDX_RETURN_IF_ERROR(a.GetDouble("load-n", s.radial_load_n, 0, 1e7, &s.radial_load_n));

@@ -1,6 +1,7 @@
 #include "client/answer_text.h"
 
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 
 namespace bdx {
@@ -72,6 +73,34 @@ std::string ReasonText(const pb::DiagnoseResponse& r) {
 std::string BaselineText(const pb::DiagnoseResponse& r) {
   if (r.asset_baseline_id().empty()) return "";
   return "asset " + r.asset_baseline_id() + " (its AR model and thresholds)";
+}
+
+std::string ClockPosition(double angle_deg) {
+  // 30 degrees an hour; 6:00 at 0, decreasing hours as the angle grows (3:00 at 90).
+  double minutes = std::fmod(6 * 60 - angle_deg * 2, 12 * 60);
+  if (minutes < 0) minutes += 12 * 60;
+  int m = static_cast<int>(std::lround(minutes)) % (12 * 60);
+  int h = m / 60;
+  m %= 60;
+  if (h == 0) h = 12;
+  char buf[16];
+  std::snprintf(buf, sizeof buf, "%d:%02d", h, m);
+  return buf;
+}
+
+std::string OuterPositionText(const pb::DiagnoseResponse& r) {
+  if (r.location() != pb::LOCATION_OUTER_RACE) return "";
+  const auto& spanned = r.outer_positions_spanned_deg();
+  if (spanned.size() > 1) {
+    std::string t = "outer pit position not determined: ";
+    for (int i = 0; i < spanned.size(); ++i) {
+      if (i) t += ", ";
+      t += ClockPosition(spanned[i]);
+    }
+    return t + " (the size is uncertain with it)";
+  }
+  if (r.outer_position_deg() == 0) return "";  // the load centre: a single-position build
+  return "outer pit at " + ClockPosition(r.outer_position_deg());
 }
 
 bool LowConfidence(const pb::DiagnoseResponse& r) {

@@ -26,6 +26,16 @@ std::string ReasonText(const bearingdx::v1::DiagnoseResponse& r);
 // or "" when the window named no asset (its own AR fit and the global thresholds).
 std::string BaselineText(const bearingdx::v1::DiagnoseResponse& r);
 
+// An angle from the load centre (6:00) as a clock position: 0 -> "6:00", 90 -> "3:00",
+// 180 -> "12:00", 270 -> "9:00" (to the nearest minute; clockwise seen from the sensor side, as
+// CWRU's labels: 3:00 is a quarter turn from 6:00).
+std::string ClockPosition(double angle_deg);
+
+// Outer answers of a build with several outer positions: "outer pit at 3:00" or "outer pit
+// position not determined: 6:00, 3:00 (...)"; "" for other answers and for 6:00 determined
+// (the load centre, all that a single-position build can answer).
+std::string OuterPositionText(const bearingdx::v1::DiagnoseResponse& r);
+
 // True for a fault answer with confidence below kLowConfidence.
 bool LowConfidence(const bearingdx::v1::DiagnoseResponse& r);
 

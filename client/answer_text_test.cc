@@ -59,5 +59,29 @@ TEST(AnswerText, LowConfidenceFlagsOnlyWeakFaultAnswers) {
   EXPECT_FALSE(LowConfidence(r));  // "none" makes no claim to act on
 }
 
+TEST(AnswerText, ClockPositionCountsFromTheLoadCentreAtSix) {
+  EXPECT_EQ(ClockPosition(0), "6:00");
+  EXPECT_EQ(ClockPosition(90), "3:00");
+  EXPECT_EQ(ClockPosition(180), "12:00");
+  EXPECT_EQ(ClockPosition(270), "9:00");
+  EXPECT_EQ(ClockPosition(-90), "9:00");
+  EXPECT_EQ(ClockPosition(15), "5:30");
+}
+
+TEST(AnswerText, OuterPositionIsShownOnlyForOuterAnswersAwayFromSixOrUndetermined) {
+  bearingdx::v1::DiagnoseResponse r;
+  r.set_location(bearingdx::v1::LOCATION_OUTER_RACE);
+  r.add_outer_positions_spanned_deg(0);
+  EXPECT_EQ(OuterPositionText(r), "");
+  r.set_outer_position_deg(90);
+  r.clear_outer_positions_spanned_deg();
+  r.add_outer_positions_spanned_deg(90);
+  EXPECT_EQ(OuterPositionText(r), "outer pit at 3:00");
+  r.add_outer_positions_spanned_deg(180);
+  EXPECT_NE(OuterPositionText(r).find("not determined: 3:00, 12:00"), std::string::npos);
+  r.set_location(bearingdx::v1::LOCATION_INNER_RACE);
+  EXPECT_EQ(OuterPositionText(r), "");
+}
+
 }  // namespace
 }  // namespace bdx

@@ -221,6 +221,7 @@ int RunDiagnose(const ClientOptions& options, const Args& args, std::ostream& ou
                        .Add("width_high_mm", r.width_high_mm())
                        .Add("size_determined", r.size_determined())
                        .AddRaw("range_codes_spanned", CodesJson(r))
+                       .Add("outer_position_deg", r.outer_position_deg())
                        .Add("range_min_mm", r.range_min_mm())
                        .Add("range_max_mm", r.range_max_mm())
                        .Add("distance", r.distance())
@@ -286,6 +287,7 @@ int RunDiagnose(const ClientOptions& options, const Args& args, std::ostream& ou
                 << ReasonText(r) << "\n    evidence: " << EvidenceText(r) << "\n";
             if (const std::string b = BaselineText(r); !b.empty())
               out << "    baseline: " << b << "\n";
+            if (const std::string p = OuterPositionText(r); !p.empty()) out << "    " << p << "\n";
           }
         });
     std::string majority = "";

@@ -142,6 +142,7 @@ pb::StartRegenerationRequest RegenerationRequestForSpec(const BuildSpec& spec) {
   for (double rpm : spec.shaft_speeds_rpm) r.add_shaft_speed_rpm(rpm);
   if (spec.radial_load_n != 0) r.add_radial_load_n(spec.radial_load_n);
   r.set_depth_mm(spec.depth_mm);
+  for (double a : spec.outer_angles_deg) r.add_outer_angles_deg(a);
   r.set_duration_s(spec.duration_s);
   r.set_sample_rate_hz(spec.sample_rate_hz);
   r.set_noise_g_rms(spec.noise_g_rms);

@@ -36,6 +36,10 @@ void FillDiagnoseResponse(const Diagnosis& diagnosis, pb::DiagnoseResponse* resp
   response->set_width_high_mm(match.width_high_mm);
   response->set_size_determined(match.size_determined());
   for (int code : match.codes_spanned) response->add_range_codes_spanned(code);
+  if (match.location == Location::kOuterRace) {
+    response->set_outer_position_deg(match.outer_angle_deg);
+    for (double a : match.outer_angles_spanned) response->add_outer_positions_spanned_deg(a);
+  }
   response->set_range_min_mm(match.range_lower_mm);
   response->set_range_max_mm(match.range_upper_mm);
   response->set_distance(match.distance);

@@ -62,6 +62,7 @@ Status SpecFromRequest(const pb::StartRegenerationRequest& r, BuildSpec* spec) {
   s.radial_load_n = r.radial_load_n_size() == 1 ? r.radial_load_n(0) : 0;
   s.duration_s = r.duration_s();
   s.depth_mm = r.depth_mm();
+  s.outer_angles_deg.assign(r.outer_angles_deg().begin(), r.outer_angles_deg().end());
   s.sample_rate_hz = r.sample_rate_hz();
   s.noise_g_rms = r.noise_g_rms();
   s.seed = r.seed();

@@ -26,6 +26,13 @@ bdx_add_test(sizing_simulated_test
   LABELS accuracy)
 target_compile_definitions(sizing_simulated_test PRIVATE BDX_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 
+# The outer pit's position as a database axis: two small real builds, a 3:00 pit sized from the
+# rows of its own position (tests/outer_position_test.cc).
+bdx_add_test(outer_position_test
+  SOURCES ${CMAKE_CURRENT_LIST_DIR}/outer_position_test.cc
+  LIBS bdx_build bdx_match bdx_sim bdx_dsp bdx_store
+  LABELS accuracy)
+
 # `diagctl fidelity` on the real CWRU recordings against the shipped database (label
 # realdata): the report's structure and consistency, and its per-class summary printed.
 bdx_add_test(fidelity_realdata_test

@@ -197,6 +197,58 @@ TEST(BuildGenerator, WritesEveryRowAndActivates) {
   }
 }
 
+TEST(BuildSpec, OuterAnglesMultiplyTheOuterGridOnlyAndAreValidated) {
+  BuildSpec s = SmallSpec();
+  const std::string single = s.ToJson();
+  EXPECT_EQ(single.find("outer_angles_deg"), std::string::npos);  // older specs read back equal
+  s.outer_angles_deg = {0, 90, 180};
+  std::string error;
+  ASSERT_TRUE(s.IsValid(&error)) << error;
+  EXPECT_EQ(s.RowCount(), 2 * (2 + 3 + 3 * 3));  // healthy + inner + outer at 3 positions
+  EXPECT_NE(s.ToJson().find("\"outer_angles_deg\":[0,90,180]"), std::string::npos);
+  s.outer_angles_deg = {0, 360};
+  EXPECT_FALSE(s.IsValid(&error));
+  EXPECT_NE(error.find("outer_angles_deg: 360"), std::string::npos) << error;
+  s.outer_angles_deg = {90, 90};
+  EXPECT_FALSE(s.IsValid(&error));
+  EXPECT_NE(error.find("twice"), std::string::npos) << error;
+}
+
+TEST(BuildGenerator, SimulatesAndStoresEachOuterRowAtItsPosition) {
+  ScopedDir dir;
+  auto db = Open(dir.File("angles.db"));
+  GeneratorOptions o = FakeOptions();
+  std::mutex mu;
+  std::multiset<std::pair<int, double>> requested;  // (location, angle) of defect requests
+  const SimulateFn fake = o.simulate;
+  o.simulate = [&](const SimulationRequest& r, std::vector<double>* out) {
+    if (!r.defects.empty()) {
+      std::lock_guard<std::mutex> lock(mu);
+      requested.emplace(static_cast<int>(r.defects[0].location), r.defects[0].angle_deg);
+    }
+    return fake(r, out);
+  };
+  BuildSpec spec = SmallSpec();
+  spec.shaft_speeds_rpm = {1797};
+  spec.outer_angles_deg = {0, 90};
+  spec.defect_angle_deg = 45;  // the inner rows' phase, not an outer position
+  GenerateResult res;
+  ASSERT_TRUE(GenerateBuild(db.get(), spec, o, &res).ok());
+  EXPECT_EQ(res.rows_total, 2 + 3 + 2 * 3);
+  EXPECT_EQ(requested.count({static_cast<int>(Location::kOuterRace), 0.0}), 3u);
+  EXPECT_EQ(requested.count({static_cast<int>(Location::kOuterRace), 90.0}), 3u);
+  EXPECT_EQ(requested.count({static_cast<int>(Location::kInnerRace), 45.0}), 3u);
+  std::shared_ptr<const Build> build;
+  ASSERT_TRUE(Build::LoadActive(db.get(), "", &build).ok());  // its checksum verifies
+  const ConditionRows& c = build->conditions().at(0);
+  int outer_at_90 = 0;
+  for (size_t i = 0; i < c.size(); ++i) {
+    if (c.location[i] != Location::kOuterRace) EXPECT_EQ(c.angle_deg[i], 0) << i;
+    outer_at_90 += c.location[i] == Location::kOuterRace && c.angle_deg[i] == 90;
+  }
+  EXPECT_EQ(outer_at_90, 3);
+}
+
 TEST(BuildGenerator, CancelStopsAndLeavesThePreviousBuildActive) {
   ScopedDir dir;
   auto db = Open(dir.File("cancel.db"));

@@ -1,6 +1,7 @@
 #include "engine/build/build_plan.h"
 
 #include <algorithm>
+#include <cmath>
 #include <set>
 
 namespace bdx {
@@ -34,15 +35,23 @@ std::vector<RowRecord> GridOf(const BuildSpec& spec, size_t condition) {
   }
   const std::vector<double> widths = spec.widths.Values();
   for (Location loc : spec.locations) {
-    for (double w : widths) {
-      RowRecord r;
-      r.grid_index = g++;
-      r.location = loc;
-      r.width_mm = w;
-      r.depth_mm = spec.depth_mm;
-      RangeCode rc;
-      if (spec.range_table.CodeForWidth(w, &rc).ok()) r.range_code = rc.code;
-      out.push_back(r);
+    // Outer pits at each position; inner and ball pits turn with their ring or ball, so their
+    // start phase is not an axis.
+    const std::vector<double> angles =
+        loc == Location::kOuterRace ? spec.OuterAngles() : std::vector<double>{0.0};
+    for (double angle : angles) {
+      for (double w : widths) {
+        RowRecord r;
+        r.grid_index = g++;
+        r.location = loc;
+        r.width_mm = w;
+        r.depth_mm = spec.depth_mm;
+        // The stored position: [0, 360) (a single defect_angle_deg may be given as -90).
+        if (loc == Location::kOuterRace) r.angle_deg = std::fmod(std::fmod(angle, 360) + 360, 360);
+        RangeCode rc;
+        if (spec.range_table.CodeForWidth(w, &rc).ok()) r.range_code = rc.code;
+        out.push_back(r);
+      }
     }
   }
   for (RowRecord& r : out) r.seed = RowSeed(spec.seed, condition, r.grid_index);
@@ -87,7 +96,8 @@ SimulationRequest RowRequest(const BuildInfo& info, const BuildSpec& spec, const
     d.location = task.row.location;
     d.width_mm = task.row.width_mm;
     d.depth_mm = task.row.depth_mm;
-    d.angle_deg = spec.defect_angle_deg;
+    d.angle_deg =
+        task.row.location == Location::kOuterRace ? task.row.angle_deg : spec.defect_angle_deg;
     req.defects.push_back(d);
   }
   req.duration_s = spec.duration_s;

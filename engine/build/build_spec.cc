@@ -145,6 +145,22 @@ bool BuildSpec::IsValid(std::string* error) const {
     *error = "defect_angle_deg must be finite";
     return false;
   }
+  if (outer_angles_deg.size() > 36) {
+    *error =
+        "outer_angles_deg: at most 36 positions, got " + std::to_string(outer_angles_deg.size());
+    return false;
+  }
+  std::set<double> seen_angle;
+  for (double a : outer_angles_deg) {
+    if (!(a >= 0 && a < 360)) {
+      *error = "outer_angles_deg: " + Num(a) + " is not in [0, 360) degrees";
+      return false;
+    }
+    if (!seen_angle.insert(a).second) {
+      *error = "outer_angles_deg: " + Num(a) + " is listed twice";
+      return false;
+    }
+  }
   if (shaft_speeds_rpm.empty()) {
     *error = "shaft_speeds_rpm is empty";
     return false;
@@ -208,9 +224,17 @@ bool BuildSpec::IsValid(std::string* error) const {
   return true;
 }
 
+std::vector<double> BuildSpec::OuterAngles() const {
+  return outer_angles_deg.empty() ? std::vector<double>{defect_angle_deg} : outer_angles_deg;
+}
+
 int64_t BuildSpec::RowCount(int shard_index, int shard_count) const {
   const int64_t widths_n = locations.empty() ? 0 : static_cast<int64_t>(widths.Values().size());
-  const int64_t per_condition = healthy_rows + static_cast<int64_t>(locations.size()) * widths_n;
+  int64_t location_grids = 0;  // width grids per condition: one per location, outer per angle
+  for (Location l : locations) {
+    location_grids += l == Location::kOuterRace ? static_cast<int64_t>(OuterAngles().size()) : 1;
+  }
+  const int64_t per_condition = healthy_rows + location_grids * widths_n;
   // Grid indices 0..per_condition-1 with index % count == shard.
   const int64_t in_shard = shard_count <= 1
                                ? per_condition
@@ -238,8 +262,15 @@ std::string BuildSpec::ToJson() const {
   }
   o << "],\"widths_mm\":{\"start\":" << Num(widths.start_mm) << ",\"stop\":" << Num(widths.stop_mm)
     << ",\"step\":" << Num(widths.step_mm) << "}"
-    << ",\"depth_mm\":" << Num(depth_mm) << ",\"defect_angle_deg\":" << Num(defect_angle_deg)
-    << ",\"shaft_speeds_rpm\":[";
+    << ",\"depth_mm\":" << Num(depth_mm) << ",\"defect_angle_deg\":" << Num(defect_angle_deg);
+  if (!outer_angles_deg.empty()) {  // absent when one position, so older specs read back unchanged
+    o << ",\"outer_angles_deg\":[";
+    for (size_t i = 0; i < outer_angles_deg.size(); ++i) {
+      o << (i ? "," : "") << Num(outer_angles_deg[i]);
+    }
+    o << "]";
+  }
+  o << ",\"shaft_speeds_rpm\":[";
   for (size_t i = 0; i < shaft_speeds_rpm.size(); ++i) {
     o << (i ? "," : "") << Num(shaft_speeds_rpm[i]);
   }

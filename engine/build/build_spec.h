@@ -37,6 +37,13 @@ struct BuildSpec {
   WidthGrid widths;             // defect widths, mm
   double depth_mm = 0.2794;     // defect depth, mm (CWRU EDM: 0.011 inch)
   double defect_angle_deg = 0;  // outer: position from the load centre; inner/ball: phase
+  // Positions of the outer pits simulated, degrees from the load centre in [0, 360) (0 = 6:00
+  // under gravity, 90 = 3:00, 180 = 12:00): an outer pit away from the load centre strikes
+  // softer and looks smaller, so a machine whose pit may sit anywhere needs them all. Every
+  // outer width is simulated at each. Empty: one position, defect_angle_deg.
+  std::vector<double> outer_angles_deg;
+  // The outer positions the grid uses: outer_angles_deg, or {defect_angle_deg} when empty.
+  std::vector<double> OuterAngles() const;
   std::vector<double> shaft_speeds_rpm = {1797, 1772, 1750, 1730};  // one condition each
   double radial_load_n = 0;       // extra radial load for every condition, N
   double duration_s = 1.0;        // simulated record length per row, s
@@ -56,7 +63,8 @@ struct BuildSpec {
   // Canonical JSON of every field that changes the rows (not `version`): stored with the
   // build, compared on resume.
   std::string ToJson() const;
-  // Number of rows the spec produces: conditions × (healthy + locations × widths); with
+  // Number of rows the spec produces: conditions × (healthy + locations × widths, outer
+  // counted once per outer angle); with
   // shard_count > 1, the rows of shard `shard_index` only.
   int64_t RowCount(int shard_index = 0, int shard_count = 1) const;
 };

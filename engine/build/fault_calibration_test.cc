@@ -22,8 +22,8 @@ BearingGeometry Bearing6205() {
 }
 
 // The features of a row simulated with `options` (seed 1), as the fit simulates them.
-FeatureVector SimulatedFeatures(const SimulatorOptions& options, Location location,
-                                double width_mm, double rpm) {
+FeatureVector SimulatedFeatures(const SimulatorOptions& options, Location location, double width_mm,
+                                double rpm) {
   SimulationRequest req;
   req.bearing = Bearing6205();
   req.shaft_speed_rpm = rpm;
@@ -101,8 +101,8 @@ TEST(FaultCalibration, ReferencesMadeByTheStartModelAreFittedAtZero) {
   o.global_evaluations = 0;
   o.local_max_evaluations = 0;
   FaultCalibrationSummary s;
-  ASSERT_TRUE(CalibrateOnReferenceFaults(Bearing6205(), "{\"noise_g_rms\":0.02}", refs, o, &s)
-                  .ok());
+  ASSERT_TRUE(
+      CalibrateOnReferenceFaults(Bearing6205(), "{\"noise_g_rms\":0.02}", refs, o, &s).ok());
   EXPECT_DOUBLE_EQ(s.objective_start, 0);  // same model, same seed: bit-identical features
   for (double l : s.recordings[0].log_start) EXPECT_DOUBLE_EQ(l, 0);
 }

@@ -94,6 +94,8 @@ Status Matcher::AnswerWithSize(MatchSearch* s, MatchResult* r) const {
   r->location = win.location[r->row_index];
   r->width_mm = r->width_low_mm = r->width_high_mm = win.width_mm[r->row_index];
   r->depth_mm = win.depth_mm[r->row_index];
+  r->outer_angle_deg = win.angle_deg[r->row_index];
+  r->outer_angles_spanned.assign(1, r->outer_angle_deg);
   r->distance = std::sqrt(s->best_sq * s->inv_n);
   if (r->location != Location::kNone && options_.size_neighbours > 1) {
     s->neighbours[LocationSlot(r->location)].SizeInto(r);

@@ -22,18 +22,19 @@ namespace internal {
 class NearestRows {
  public:
   explicit NearestRows(int k) : k_(static_cast<size_t>(k)) {}
-  void Offer(double d2, double width_mm, double depth_mm) {
+  void Offer(double d2, double width_mm, double depth_mm, double angle_deg) {
     if (n_ < k_) {
-      heap_[n_++] = {d2, width_mm, depth_mm};
+      heap_[n_++] = {d2, width_mm, depth_mm, angle_deg};
       std::push_heap(heap_.begin(), End());
     } else if (d2 < heap_[0].d2) {
       std::pop_heap(heap_.begin(), End());
-      heap_[n_ - 1] = {d2, width_mm, depth_mm};
+      heap_[n_ - 1] = {d2, width_mm, depth_mm, angle_deg};
       std::push_heap(heap_.begin(), End());
     }
   }
-  // Step 4c: width and depth of the lower-median row by width (a row's own pair), and the
-  // smallest and largest width; r unchanged when nothing was offered.
+  // Step 4c: width, depth and (outer) position of the lower-median row by width (a row's own),
+  // the smallest and largest width, and the distinct positions; r unchanged when nothing was
+  // offered.
   void SizeInto(MatchResult* r) {
     if (n_ == 0) return;
     std::sort(heap_.begin(), End(),
@@ -43,12 +44,19 @@ class NearestRows {
     r->depth_mm = mid.depth_mm;
     r->width_low_mm = heap_[0].width_mm;
     r->width_high_mm = heap_[n_ - 1].width_mm;
+    r->outer_angle_deg = mid.angle_deg;
+    r->outer_angles_spanned.clear();
+    for (size_t i = 0; i < n_; ++i) r->outer_angles_spanned.push_back(heap_[i].angle_deg);
+    std::sort(r->outer_angles_spanned.begin(), r->outer_angles_spanned.end());
+    r->outer_angles_spanned.erase(
+        std::unique(r->outer_angles_spanned.begin(), r->outer_angles_spanned.end()),
+        r->outer_angles_spanned.end());
   }
 
  private:
   struct Near {
     double d2;
-    double width_mm, depth_mm;
+    double width_mm, depth_mm, angle_deg;
     bool operator<(const Near& o) const { return d2 < o.d2; }
   };
   std::array<Near, MatcherOptions::kMaxSizeNeighbours>::iterator End() {

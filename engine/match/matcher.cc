@@ -249,7 +249,7 @@ void Matcher::ScanRows(internal::MatchSearch* s, MatchResult* r) const {
       for (int k = 0; k < s->used; ++k) d2 += (q[k] - f[k]) * (q[k] - f[k]);
       const int li = internal::LocationSlot(cr.location[i]);
       if (size_from_neighbours && cr.location[i] != Location::kNone)
-        s->neighbours[li].Offer(d2, cr.width_mm[i], cr.depth_mm[i]);
+        s->neighbours[li].Offer(d2, cr.width_mm[i], cr.depth_mm[i], cr.angle_deg[i]);
       if (d2 < s->best_loc_sq[li]) {
         s->best_loc_sq[li] = d2;
         s->best_loc_condition[li] = c;

@@ -160,6 +160,14 @@ struct MatchResult {
   // answer's range_code is only the median's.
   std::vector<int> codes_spanned;
   bool size_determined() const { return codes_spanned.size() == 1; }
+  // Outer answers of a build with outer pits at several positions (BuildSpec::outer_angles_deg):
+  // the position of the median-width size neighbour, degrees from the load centre (0 = 6:00
+  // under gravity, 90 = 3:00, 180 = 12:00), and the distinct positions among the size
+  // neighbours, ascending. More than one: the signatures do not tell the position apart, and
+  // since a pit away from the load centre looks smaller, the size is uncertain with it.
+  // Other answers: 0 and the neighbours' (all 0).
+  double outer_angle_deg = 0;
+  std::vector<double> outer_angles_spanned;
   double distance = 0;    // RMS z-score distance to the nearest row (dimensionless)
   double confidence = 0;  // in [0, 1], see the file comment
   // True when the envelope line overruled the nearest row's location (file comment, step 4):

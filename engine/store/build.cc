@@ -19,11 +19,13 @@ Status Build::FromParts(BuildInfo info, RangeTable range_table,
   std::string error;
   if (!range_table.IsValid(&error)) return Status::InvalidArgument(error);
   for (size_t c = 0; c < conditions.size(); ++c) {
-    const ConditionRows& cr = conditions[c];
+    ConditionRows& cr = conditions[c];
     const size_t n = cr.size();
+    if (cr.angle_deg.empty()) cr.angle_deg.assign(n, 0.0);
     const std::string who = "conditions[" + std::to_string(c) + "]";
     if (cr.features.size() != n * kRowFeatureCount || cr.width_mm.size() != n ||
-        cr.depth_mm.size() != n || cr.range_code.size() != n || cr.grid_index.size() != n) {
+        cr.depth_mm.size() != n || cr.angle_deg.size() != n || cr.range_code.size() != n ||
+        cr.grid_index.size() != n) {
       return Status::InvalidArgument(who + ": row arrays disagree in size");
     }
     if (!std::isfinite(cr.condition.shaft_speed_rpm) || cr.condition.shaft_speed_rpm <= 0) {
@@ -86,6 +88,7 @@ Status LoadInfo(Database* db, const BuildInfo& info, std::shared_ptr<const Build
       cr.location.push_back(r.location);
       cr.width_mm.push_back(r.width_mm);
       cr.depth_mm.push_back(r.depth_mm);
+      cr.angle_deg.push_back(r.angle_deg);
       cr.range_code.push_back(r.range_code);
       cr.grid_index.push_back(r.grid_index);
     }

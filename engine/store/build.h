@@ -28,6 +28,9 @@ struct ConditionRows {
   std::vector<Location> location;
   std::vector<double> width_mm;
   std::vector<double> depth_mm;
+  // Outer rows' pit position from the load centre, degrees (RowRecord::angle_deg); may be left
+  // empty by FromParts' callers (all 0).
+  std::vector<double> angle_deg;
   std::vector<int> range_code;
   std::vector<int64_t> grid_index;
   size_t size() const { return location.size(); }

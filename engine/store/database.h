@@ -121,6 +121,9 @@ struct RowRecord {
   double depth_mm = 0;  // 0 for healthy rows
   int range_code = 0;   // from the build's range table (0 for healthy)
   uint64_t seed = 0;    // simulator noise seed used
+  // Outer rows: the pit's position from the load centre, degrees (0 = 6:00 under gravity,
+  // 90 = 3:00, 180 = 12:00); 0 for other rows.
+  double angle_deg = 0;
   Indices indices;
   EnvelopeEvidence envelope;
 };

@@ -83,6 +83,10 @@ Status Database::InsertRows(int64_t condition_id, const std::vector<RowRecord>& 
       return Status::InvalidArgument("rows[" + std::to_string(i) +
                                      "]: width_mm and depth_mm must be finite and >= 0");
     }
+    if (!(r.angle_deg >= 0 && r.angle_deg < 360)) {
+      return Status::InvalidArgument("rows[" + std::to_string(i) +
+                                     "]: angle_deg must be in [0, 360)");
+    }
   }
   std::lock_guard<std::mutex> lock(mu_);
   Transaction tx(db_);
@@ -109,8 +113,8 @@ Status Database::InsertRows(int64_t condition_id, const std::vector<RowRecord>& 
            "INSERT INTO rows (condition_id, grid_index, location, width_mm, depth_mm, "
            "range_code, seed, impulse_factor, margin_factor, mean_frequency, "
            "spectral_skewness, spectral_kurtosis, rms_ratio, env_bpfo, env_bpfi, "
-           "env_bpfi_sidebands, env_bsf2, env_ftf, env_shaft) "
-           "VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?)");
+           "env_bpfi_sidebands, env_bsf2, env_ftf, env_shaft, defect_angle_deg) "
+           "VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?)");
   BDX_RETURN_IF_ERROR(ins.status());
   for (size_t i = 0; i < rows.size(); ++i) {
     const RowRecord& r = rows[i];
@@ -132,6 +136,7 @@ Status Database::InsertRows(int64_t condition_id, const std::vector<RowRecord>& 
     const auto env = r.envelope.AsArray();
     for (int k = 0; k < Indices::kCount; ++k) ins.Bind(8 + k, idx[k]);
     for (int k = 0; k < EnvelopeEvidence::kCount; ++k) ins.Bind(14 + k, env[k]);
+    ins.Bind(20, r.angle_deg);
     BDX_RETURN_IF_ERROR(ins.Run("inserting rows[" + std::to_string(i) + "] (grid_index " +
                                 std::to_string(r.grid_index) + ")"));
   }
@@ -154,8 +159,8 @@ Status Database::ReadRowsLocked(int64_t condition_id, std::vector<RowRecord>* ou
   Stmt st(db_,
           "SELECT grid_index, location, width_mm, depth_mm, range_code, seed, impulse_factor, "
           "margin_factor, mean_frequency, spectral_skewness, spectral_kurtosis, rms_ratio, "
-          "env_bpfo, env_bpfi, env_bpfi_sidebands, env_bsf2, env_ftf, env_shaft "
-          "FROM rows WHERE condition_id = ? ORDER BY grid_index");
+          "env_bpfo, env_bpfi, env_bpfi_sidebands, env_bsf2, env_ftf, env_shaft, "
+          "defect_angle_deg FROM rows WHERE condition_id = ? ORDER BY grid_index");
   st.Bind(1, condition_id);
   return st.ForEachRow("reading rows", [&] {
     RowRecord r;
@@ -181,6 +186,7 @@ Status Database::ReadRowsLocked(int64_t condition_id, std::vector<RowRecord>* ou
     e.bsf2 = st.Real(15);
     e.ftf = st.Real(16);
     e.shaft = st.Real(17);
+    r.angle_deg = st.Real(18);
     out->push_back(r);
     return Status::Ok();
   });

@@ -157,6 +157,7 @@ TEST(DatabaseMigrations, AppliesOnlyTheMissingOnes) {
   // Roll the file back to schema 1 by hand, as if written by an older binary.
   ASSERT_EQ(RawExec(path,
                     "DROP TRIGGER shard_builds_are_never_active; "
+                    "ALTER TABLE rows DROP COLUMN defect_angle_deg; "
                     "ALTER TABLE builds DROP COLUMN rows_checksum; "
                     "ALTER TABLE builds DROP COLUMN description; "
                     "ALTER TABLE builds DROP COLUMN shard_index; "

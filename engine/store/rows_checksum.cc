@@ -47,6 +47,8 @@ void RowsChecksum::AddRow(const RowRecord& r) {
                    r.envelope.ftf, r.envelope.shaft}) {
     AddDouble(v);
   }
+  // Only when set, so that every build sealed before schema 7 (all at 0) verifies unchanged.
+  if (r.angle_deg != 0) AddDouble(r.angle_deg);
 }
 
 std::string RowsChecksum::Hex() const {
