@@ -88,21 +88,6 @@ Status ParseFaultKey(const std::string& text, std::string* out) {
   return Status::Ok();
 }
 
-// An outer fault's clock position ("3:00") as the pit's angle from the load centre at 6:00,
-// degrees; 0 when there is none.
-Status ClockAngleDeg(const std::string& clock, double* deg) {
-  *deg = 0;
-  if (clock.empty()) return Status::Ok();
-  int h = 0, m = 0;
-  char tail = 0;
-  if (std::sscanf(clock.c_str(), "%d:%d%c", &h, &m, &tail) != 2 || h < 1 || h > 12 || m < 0 ||
-      m > 59) {
-    return Status::InvalidArgument("outer_position '" + clock + "' is not a clock time H:MM");
-  }
-  *deg = std::fmod((h - 6 + 12) % 12 * 30.0 + m * 0.5, 360.0);
-  return Status::Ok();
-}
-
 std::string SummaryJson(const FaultCalibrationSummary& s, const std::string& calibration) {
   auto params = [](const FaultFitParameters& p) {
     return JsonObject()
@@ -229,7 +214,7 @@ int RunCalibrateFaults(const Args& args, std::ostream& out, std::ostream& err,
     r.location = e.location;
     r.width_mm = e.width_mm;
     r.depth_mm = e.depth_mm;
-    if (Status s = ClockAngleDeg(e.outer_position, &r.angle_deg); !s.ok()) {
+    if (Status s = OuterPositionAngleDeg(e.outer_position, &r.angle_deg); !s.ok()) {
       err << kName << e.file << ": " << s.message() << "\n";
       return kExitFailure;
     }

@@ -1,4 +1,5 @@
 // diagctl evaluate MANIFEST.tsv: every recording of a labelled manifest through diagd.
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <sstream>
@@ -135,6 +136,12 @@ int RunEvaluate(const ClientOptions& options, const Args& args, std::ostream& ou
       RangeCode rc;
       if (Status s = ranges.CodeForWidth(e.width_mm, &rc); s.ok()) truth_code = rc.code;
     }
+    // An outer fault's position, when the manifest gives one (NaN: not scored).
+    double truth_angle_deg = std::nan("");
+    if (e.location == Location::kOuterRace && !e.outer_position.empty() &&
+        !OuterPositionAngleDeg(e.outer_position, &truth_angle_deg).ok()) {
+      truth_angle_deg = std::nan("");
+    }
     ReadOptions read;
     read.channel = a.Get("channel", "DE");
     read.sample_rate_hz = e.sample_rate_hz;
@@ -156,7 +163,8 @@ int RunEvaluate(const ClientOptions& options, const Args& args, std::ostream& ou
             if (r.error_code() != 0) return;  // counted below with the unanswered ones
             if (tmpl.include_evidence) shown.Add(i, r);
             outcomes.push_back({FromProto(r.location()), r.range_code(), r.width_mm(),
-                                r.width_low_mm(), r.width_high_mm(), r.size_determined()});
+                                r.width_low_mm(), r.width_high_mm(), r.size_determined(),
+                                r.outer_position_deg()});
           });
       if (!st.ok()) {
         err << "diagctl evaluate: " << e.file << ": " << FormatStatus(st) << "\n";
@@ -166,7 +174,8 @@ int RunEvaluate(const ClientOptions& options, const Args& args, std::ostream& ou
       // Windows answered with an error or not at all (stream cut short) count as failed.
       const int64_t failed =
           static_cast<int64_t>(spans.size()) - static_cast<int64_t>(outcomes.size());
-      evals[m].AddFile(e.file, e.location, e.width_mm, truth_code, outcomes, failed);
+      evals[m].AddFile(e.file, e.location, e.width_mm, truth_code, outcomes, failed,
+                       truth_angle_deg);
       int counts[kLocationCount] = {0, 0, 0, 0};
       for (const WindowOutcome& o : outcomes) ++counts[LocationIndex(o.location)];
       const MedianSize size = LocatedMedianSize(e.location, outcomes);

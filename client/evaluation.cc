@@ -53,7 +53,7 @@ MedianSize LocatedMedianSize(Location truth, const std::vector<WindowOutcome>& w
 
 void Evaluation::AddFile(const std::string& file, Location truth, double truth_width_mm,
                          int truth_code, const std::vector<WindowOutcome>& windows,
-                         int64_t failed_windows) {
+                         int64_t failed_windows, double truth_outer_angle_deg) {
   ClassStats& s = stats_[LocationIndex(truth)];
   s.failed_windows += failed_windows;
   std::vector<int> votes;
@@ -71,6 +71,12 @@ void Evaluation::AddFile(const std::string& file, Location truth, double truth_w
       if (w.size_determined) {
         ++s.determined_windows;
         if (w.range_code == truth_code) ++s.determined_code_correct;
+      }
+      if (truth == Location::kOuterRace && std::isfinite(truth_outer_angle_deg)) {
+        ++s.position_windows;
+        // Within a minute of arc, as the stored grid positions are exact.
+        const double d = std::fmod(std::abs(w.outer_position_deg - truth_outer_angle_deg), 360);
+        if (std::min(d, 360 - d) < 1.0 / 60) ++s.position_correct;
       }
     }
   }
@@ -122,6 +128,11 @@ double Evaluation::FileRangeCodeAccuracy() const {
 double Evaluation::FileMedianWidthErrorMm() const {
   return FaultClassRatio(stats_, &ClassStats::size_files_width_abs_error_sum_mm,
                          &ClassStats::size_files);
+}
+
+double Evaluation::OuterPositionAccuracy() const {
+  const ClassStats& s = stats_[LocationIndex(Location::kOuterRace)];
+  return Ratio(s.position_correct, s.position_windows);
 }
 
 double Evaluation::HealthyFalseAlarmRate() const {
@@ -186,6 +197,10 @@ std::string Evaluation::ToText() const {
     os << buf;
   } else {
     os << "-";
+  }
+  if (stats_[LocationIndex(Location::kOuterRace)].position_windows > 0) {
+    os << "\nouter pit position right (located outer windows of known position): "
+       << Pct(OuterPositionAccuracy());
   }
   os << "\nhealthy false-alarm rate: " << Pct(HealthyFalseAlarmRate()) << "\n"
      << "\nconfusion (rows truth, columns predicted; windows):\n        ";
@@ -252,6 +267,7 @@ std::string Evaluation::ToJson() const {
       .Add("determined_range_code_accuracy", DeterminedRangeCodeAccuracy())
       .Add("file_range_code_accuracy", FileRangeCodeAccuracy())
       .Add("file_median_width_error_mm", FileMedianWidthErrorMm())
+      .Add("outer_position_accuracy", OuterPositionAccuracy())
       .Add("healthy_false_alarm_rate", HealthyFalseAlarmRate())
       .Add("failed_windows", FailedWindows())
       .AddRaw("confusion", confusion);

@@ -6,6 +6,7 @@
 #define BEARINGDX_CLIENT_EVALUATION_H_
 
 #include <array>
+#include <cmath>
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -22,7 +23,8 @@ struct WindowOutcome {
   double width_mm = 0;
   double width_low_mm = 0;  // the answer's width interval, mm (DiagnoseResponse)
   double width_high_mm = 0;
-  bool size_determined = true;  // the interval lies within one range code
+  bool size_determined = true;    // the interval lies within one range code
+  double outer_position_deg = 0;  // outer answers: the pit position answered, degrees
 };
 
 // Index of a location in the per-class arrays: none, inner, outer, ball.
@@ -46,6 +48,10 @@ struct ClassStats {
   int64_t size_files = 0;
   int64_t size_files_code_correct = 0;
   double size_files_width_abs_error_sum_mm = 0;
+  // Outer class, files whose manifest gives the pit's position: located windows and those
+  // whose answered position (outer_position_deg) is that position.
+  int64_t position_windows = 0;
+  int64_t position_correct = 0;
   int64_t failed_windows = 0;  // the server answered with an error
 };
 
@@ -56,8 +62,11 @@ MedianSize LocatedMedianSize(Location truth, const std::vector<WindowOutcome>& w
 class Evaluation {
  public:
   // `truth_code` comes from the truth width through the range table (0 for healthy).
+  // `truth_outer_angle_deg`: an outer fault's position (manifest outer_position through
+  // OuterPositionAngleDeg), NaN when unknown.
   void AddFile(const std::string& file, Location truth, double truth_width_mm, int truth_code,
-               const std::vector<WindowOutcome>& windows, int64_t failed_windows);
+               const std::vector<WindowOutcome>& windows, int64_t failed_windows,
+               double truth_outer_angle_deg = std::nan(""));
 
   const std::array<ClassStats, kLocationCount>& stats() const { return stats_; }
   // confusion()[truth][predicted], window counts.
@@ -79,6 +88,8 @@ class Evaluation {
   double SizeDeterminedRate() const;
   double DeterminedRangeCodeAccuracy() const;
   double FileMedianWidthErrorMm() const;
+  // Located outer windows of files with a known position whose answered position is right.
+  double OuterPositionAccuracy() const;
   double HealthyFalseAlarmRate() const;
   double OverallWindowAccuracy() const;
   int64_t FailedWindows() const;

@@ -96,5 +96,24 @@ TEST(LocatedMedianSize, UsesOnlyWindowsLocatedAsTheTruthAndNoneForHealthy) {
   EXPECT_EQ(LocatedMedianSize(Location::kNone, {{Location::kNone, 0, 0}}).windows, 0u);
 }
 
+TEST(Evaluation, OuterPositionIsScoredOnlyForLocatedOuterWindowsOfKnownPosition) {
+  Evaluation e;
+  // Two located outer windows at 3:00, one answered 3:00, one 6:00; one window answered inner.
+  e.AddFile("or3", Location::kOuterRace, 0.5334, 4,
+            {{Location::kOuterRace, 4, 0.5, 0.4, 0.6, true, 90},
+             {Location::kOuterRace, 4, 0.5, 0.4, 0.6, true, 0},
+             {Location::kInnerRace, 4, 0.5, 0.4, 0.6, true, 0}},
+            0, 90);
+  // Position unknown: not scored.
+  e.AddFile("or", Location::kOuterRace, 0.1778, 2, {{Location::kOuterRace, 2, 0.2, 0.1, 0.3}}, 0);
+  EXPECT_EQ(e.stats()[LocationIndex(Location::kOuterRace)].position_windows, 2);
+  EXPECT_DOUBLE_EQ(e.OuterPositionAccuracy(), 0.5);
+  EXPECT_NE(e.ToText().find("outer pit position right"), std::string::npos);
+  EXPECT_NE(e.ToJson().find("\"outer_position_accuracy\":0.5"), std::string::npos);
+  Evaluation none;
+  EXPECT_TRUE(std::isnan(none.OuterPositionAccuracy()));
+  EXPECT_EQ(none.ToText().find("outer pit position right"), std::string::npos);
+}
+
 }  // namespace
 }  // namespace bdx

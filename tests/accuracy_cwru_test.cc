@@ -91,9 +91,14 @@ Evaluation Evaluate(const Diagnoser& diagnoser, const std::vector<FileFeatures>&
         continue;
       }
       outcomes.push_back({r.location, r.range_code, r.width_mm, r.width_low_mm, r.width_high_mm,
-                          r.size_determined()});
+                          r.size_determined(), r.outer_angle_deg});
     }
-    ev.AddFile(f.entry.file, f.entry.location, f.entry.width_mm, truth_code, outcomes, failed);
+    double angle_deg = std::nan("");
+    if (f.entry.location == Location::kOuterRace && !f.entry.outer_position.empty()) {
+      EXPECT_TRUE(OuterPositionAngleDeg(f.entry.outer_position, &angle_deg).ok());
+    }
+    ev.AddFile(f.entry.file, f.entry.location, f.entry.width_mm, truth_code, outcomes, failed,
+               angle_deg);
   }
   return ev;
 }

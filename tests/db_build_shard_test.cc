@@ -279,11 +279,12 @@ TEST(DefaultDatabase, ASampleOfTheShippedRowsSimulatesAgainToTheSameFeatures) {
   fs::copy_file(root / "deploy" / "default.db", copy);
   const Rows shipped = ReadActive(copy);
   ASSERT_FALSE(shipped.rows.empty());
-  // Grid points per condition G (healthy rows, then each location's widths): every
-  // ceil(G/4)-th point from the 7th samples the healthy rows and each location once.
+  // Grid points per condition G (healthy rows, then inner, outer at each of its positions,
+  // ball): every ceil(G/6)-th point from the 7th samples the healthy rows and each location
+  // (with three outer positions, each of them) at least once.
   const size_t per_condition =
       shipped.rows.size() / static_cast<size_t>(shipped.build.condition_count);
-  const size_t count = (per_condition + 3) / 4;
+  const size_t count = (per_condition + 5) / 6;
   const std::string sample = dir.File("sample.db");
   ASSERT_EQ(Bdxtool("build-shard --out " + sample + " --shard-count " + std::to_string(count) +
                         " --shard-index 7 --threads 2 --quiet" + args,

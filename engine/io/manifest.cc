@@ -2,6 +2,7 @@
 
 #include <charconv>
 #include <cmath>
+#include <cstdio>
 #include <fstream>
 #include <sstream>
 
@@ -130,6 +131,20 @@ Status ReadManifest(const std::string& path, std::vector<ManifestEntry>* out) {
   buffer << in.rdbuf();
   if (in.bad()) return Status::IoError("'" + path + "': read failed");
   return ParseManifest(buffer.str(), "'" + path + "'", out);
+}
+
+Status OuterPositionAngleDeg(const std::string& clock, double* angle_deg) {
+  *angle_deg = 0;
+  if (clock.empty()) return Status::Ok();
+  int h = 0, m = 0;
+  char tail = 0;
+  if (std::sscanf(clock.c_str(), "%d:%d%c", &h, &m, &tail) != 2 || h < 1 || h > 12 || m < 0 ||
+      m > 59) {
+    return Status::InvalidArgument("outer_position '" + clock + "' is not a clock time H:MM");
+  }
+  // 30 degrees an hour, growing as the hour falls from 6 (3:00 is a quarter turn).
+  *angle_deg = std::fmod(((6 - h) * 60 - m) * 0.5 + 720, 360);
+  return Status::Ok();
 }
 
 }  // namespace bdx

@@ -28,6 +28,11 @@ struct ManifestEntry {
   std::string sha256;                   // 64 lower-case hex digits of the file's SHA-256
 };
 
+// An outer fault's clock position ("3:00"; outer_position) as the pit's angle from the load
+// centre at 6:00, degrees in [0, 360): 6:00 -> 0, 3:00 -> 90, 12:00 -> 180, 9:00 -> 270.
+// Empty -> 0 (the load centre). InvalidArgument for text that is not H:MM (1..12, 0..59).
+Status OuterPositionAngleDeg(const std::string& clock, double* angle_deg);
+
 // Parses the TSV text. The header row names the columns (found by name, any order; extra
 // columns ignored). Blank lines and lines starting with '#' are skipped. `source` names the
 // text in error messages, which give its line number and the column.

@@ -107,5 +107,17 @@ TEST(Manifest, ReadManifestReportsMissingFile) {
   EXPECT_EQ(rows.size(), 1u);
 }
 
+TEST(Manifest, OuterPositionIsAnAngleFromTheLoadCentreAtSix) {
+  double a = -1;
+  for (const auto& [clock, deg] : std::vector<std::pair<std::string, double>>{
+           {"6:00", 0}, {"3:00", 90}, {"12:00", 180}, {"9:00", 270}, {"5:30", 15}, {"", 0}}) {
+    ASSERT_TRUE(OuterPositionAngleDeg(clock, &a).ok()) << clock;
+    EXPECT_DOUBLE_EQ(a, deg) << clock;
+  }
+  for (const char* bad : {"3", "13:00", "3:60", "3:00pm", "x"}) {
+    EXPECT_EQ(OuterPositionAngleDeg(bad, &a).code(), Status::Code::kInvalidArgument) << bad;
+  }
+}
+
 }  // namespace
 }  // namespace bdx
