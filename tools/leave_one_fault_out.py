@@ -80,6 +80,27 @@ def evaluate(args, db, manifest, data_dir):
                 os.remove(f)
 
 
+FIDELITY_INDICES = ("impulse_factor", "margin_factor", "mean_frequency", "spectral_skewness",
+                    "spectral_kurtosis", "rms_ratio")
+
+
+def fidelity(args, db, manifest, data_dir):
+    """|ln(real/sim)| per index and recording of `manifest` against `db` (diagctl fidelity)."""
+    out = run([args.diagctl, "fidelity", manifest, "--db", db, "--data-dir", data_dir,
+               "--neighbours", "5", "--json"], stdout=subprocess.PIPE, text=True).stdout
+    recs = [json.loads(line) for line in out.splitlines() if line.strip()]
+    return [{k: r.get(k + "_abs_log_ratio") for k in FIDELITY_INDICES}
+            for r in recs if r.get("type") == "recording"]
+
+
+def median(values):
+    v = sorted(x for x in values if x is not None)
+    if not v:
+        return float("nan")
+    m = len(v) // 2
+    return v[m] if len(v) % 2 else 0.5 * (v[m - 1] + v[m])
+
+
 def figures(report, location):
     """Window figures of one class from an evaluate --json report, per mode."""
     out = {}
@@ -160,7 +181,9 @@ def main():
                 "fitted": summary["fitted"], "objective_start": summary["objective_start"],
                 "objective": summary["objective"],
                 "healthy_only": figures(evaluate(args, base_db, fold_manifest, data_dir), loc),
-                "fault_fitted": figures(evaluate(args, fold_db, fold_manifest, data_dir), loc)}
+                "fault_fitted": figures(evaluate(args, fold_db, fold_manifest, data_dir), loc),
+                "fidelity_healthy_only": fidelity(args, base_db, fold_manifest, data_dir),
+                "fidelity_fault_fitted": fidelity(args, fold_db, fold_manifest, data_dir)}
         folds.append(fold)
         for which in ("healthy_only", "fault_fitted"):
             for mode, fig in fold[which].items():
@@ -190,6 +213,14 @@ def main():
             print("  %-13s %-17s location %5.1f %%  code %5.1f %%  interval %5.1f %%" % (
                 which, mode, 100 * cor / max(win, 1), 100 * cc / max(cw, 1),
                 100 * ih / max(cw, 1)))
+    # The model gap on recordings the fit never saw: median over every left-out recording.
+    print("\nmedian |ln(real/sim)| per index over the left-out recordings (target <= ln 1.5 = 0.41):")
+    print("  %-13s %s" % ("", " ".join("%9s" % k[:9] for k in FIDELITY_INDICES)))
+    for which in ("fidelity_healthy_only", "fidelity_fault_fitted"):
+        recs = [r for fold in folds for r in fold[which]]
+        pooled[which] = {k: median([r[k] for r in recs]) for k in FIDELITY_INDICES}
+        print("  %-13s %s" % (which[9:], " ".join("%9.2f" % pooled[which][k]
+                                                  for k in FIDELITY_INDICES)))
     if args.json_out:
         with open(args.json_out, "w") as f:
             json.dump({"folds": folds, "pooled": pooled}, f, indent=1)
