@@ -162,9 +162,11 @@ int RunEvaluate(const ClientOptions& options, const Args& args, std::ostream& ou
           stub.get(), options, rec, spans, tmpl, [&](size_t i, const pb::DiagnoseResponse& r) {
             if (r.error_code() != 0) return;  // counted below with the unanswered ones
             if (tmpl.include_evidence) shown.Add(i, r);
-            outcomes.push_back({FromProto(r.location()), r.range_code(), r.width_mm(),
-                                r.width_low_mm(), r.width_high_mm(), r.size_determined(),
-                                r.outer_position_deg()});
+            outcomes.push_back(
+                {FromProto(r.location()), r.range_code(), r.width_mm(), r.width_low_mm(),
+                 r.width_high_mm(), r.size_determined(), r.outer_position_deg(),
+                 CarriesClearLine(r.envelope().bpfo(), r.envelope().bpfi(), r.envelope().bsf2()),
+                 r.evidence_disagrees()});
           });
       if (!st.ok()) {
         err << "diagctl evaluate: " << e.file << ": " << FormatStatus(st) << "\n";

@@ -1,5 +1,6 @@
 #include "client/evaluation.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <limits>
@@ -39,6 +40,15 @@ double FaultClassRatio(const std::array<ClassStats, kLocationCount>& stats, Num 
 
 }  // namespace
 
+bool CarriesClearLine(double bpfo, double bpfi, double bsf2) {
+  const double top = std::max({bpfo, bpfi, bsf2});
+  if (!(top >= 6.0)) return false;
+  for (double v : {bpfo, bpfi, bsf2}) {
+    if (v != top && !(top >= 1.5 * v)) return false;
+  }
+  return true;
+}
+
 MedianSize LocatedMedianSize(Location truth, const std::vector<WindowOutcome>& windows) {
   if (truth == Location::kNone) return MedianSize();
   std::vector<double> widths_mm;
@@ -60,6 +70,10 @@ void Evaluation::AddFile(const std::string& file, Location truth, double truth_w
   for (const WindowOutcome& w : windows) {
     ++s.windows;
     ++confusion_[LocationIndex(truth)][LocationIndex(w.location)];
+    if (w.clear_line) {
+      ++s.clear_line_windows;
+      if (!w.evidence_disagrees) ++s.clear_line_agree;
+    }
     votes.push_back(LocationIndex(w.location));
     if (w.location != truth) continue;
     ++s.windows_correct;
@@ -135,6 +149,12 @@ double Evaluation::OuterPositionAccuracy() const {
   return Ratio(s.position_correct, s.position_windows);
 }
 
+double Evaluation::ClearLineAgreement() const {
+  int64_t n = 0, agree = 0;
+  for (const ClassStats& s : stats_) n += s.clear_line_windows, agree += s.clear_line_agree;
+  return Ratio(agree, n);
+}
+
 double Evaluation::HealthyFalseAlarmRate() const {
   const ClassStats& s = stats_[LocationIndex(Location::kNone)];
   return Ratio(s.windows - s.windows_correct, s.windows);
@@ -202,6 +222,10 @@ std::string Evaluation::ToText() const {
     os << "\nouter pit position right (located outer windows of known position): "
        << Pct(OuterPositionAccuracy());
   }
+  int64_t line_windows = 0;
+  for (const ClassStats& s : stats_) line_windows += s.clear_line_windows;
+  os << "\nindices and envelope agree (windows with a clear race line): "
+     << Pct(ClearLineAgreement()) << " of " << line_windows;
   os << "\nhealthy false-alarm rate: " << Pct(HealthyFalseAlarmRate()) << "\n"
      << "\nconfusion (rows truth, columns predicted; windows):\n        ";
   for (Location p : kAll) {
@@ -268,6 +292,7 @@ std::string Evaluation::ToJson() const {
       .Add("file_range_code_accuracy", FileRangeCodeAccuracy())
       .Add("file_median_width_error_mm", FileMedianWidthErrorMm())
       .Add("outer_position_accuracy", OuterPositionAccuracy())
+      .Add("clear_line_agreement", ClearLineAgreement())
       .Add("healthy_false_alarm_rate", HealthyFalseAlarmRate())
       .Add("failed_windows", FailedWindows())
       .AddRaw("confusion", confusion);

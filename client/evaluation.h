@@ -23,9 +23,16 @@ struct WindowOutcome {
   double width_mm = 0;
   double width_low_mm = 0;  // the answer's width interval, mm (DiagnoseResponse)
   double width_high_mm = 0;
-  bool size_determined = true;    // the interval lies within one range code
-  double outer_position_deg = 0;  // outer answers: the pit position answered, degrees
+  bool size_determined = true;      // the interval lies within one range code
+  double outer_position_deg = 0;    // outer answers: the pit position answered, degrees
+  bool clear_line = false;          // CarriesClearLine of the window's envelope ratios
+  bool evidence_disagrees = false;  // the indices preferred another location than the line
 };
+
+// A window carries a clear race line when the strongest of its BPFO, BPFI and 2×BSF envelope
+// ratios is at least 6 and 1.5× each of the other two: the matcher's default arbitration rule
+// (MatcherOptions::envelope_line_min_ratio, envelope_line_dominance).
+bool CarriesClearLine(double bpfo, double bpfi, double bsf2);
 
 // Index of a location in the per-class arrays: none, inner, outer, ball.
 inline int LocationIndex(Location l) { return static_cast<int>(l) - 1; }
@@ -52,6 +59,9 @@ struct ClassStats {
   // whose answered position (outer_position_deg) is that position.
   int64_t position_windows = 0;
   int64_t position_correct = 0;
+  // Windows carrying a clear line (any answer), and those whose indices agreed with it.
+  int64_t clear_line_windows = 0;
+  int64_t clear_line_agree = 0;
   int64_t failed_windows = 0;  // the server answered with an error
 };
 
@@ -90,6 +100,9 @@ class Evaluation {
   double FileMedianWidthErrorMm() const;
   // Located outer windows of files with a known position whose answered position is right.
   double OuterPositionAccuracy() const;
+  // Over every class: windows with a clear line whose indices and envelope agreed (issue 12's
+  // target: >= 90 %).
+  double ClearLineAgreement() const;
   double HealthyFalseAlarmRate() const;
   double OverallWindowAccuracy() const;
   int64_t FailedWindows() const;

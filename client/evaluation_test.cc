@@ -115,5 +115,21 @@ TEST(Evaluation, OuterPositionIsScoredOnlyForLocatedOuterWindowsOfKnownPosition)
   EXPECT_EQ(none.ToText().find("outer pit position right"), std::string::npos);
 }
 
+TEST(Evaluation, ClearLineAgreementCountsWindowsWithADominantLineOfAnyClass) {
+  EXPECT_TRUE(CarriesClearLine(2, 48, 3));
+  EXPECT_FALSE(CarriesClearLine(5.9, 2, 2));  // below 6
+  EXPECT_FALSE(CarriesClearLine(9, 8, 2));    // not 1.5x the next
+  Evaluation e;
+  WindowOutcome agree{Location::kInnerRace, 2, 0.2, 0.1, 0.3};
+  agree.clear_line = true;
+  WindowOutcome disagree = agree;
+  disagree.evidence_disagrees = true;
+  WindowOutcome no_line{Location::kNone};
+  e.AddFile("ir", Location::kInnerRace, 0.1778, 2, {agree, agree, disagree}, 0);
+  e.AddFile("n", Location::kNone, 0, 0, {no_line}, 0);
+  EXPECT_NEAR(e.ClearLineAgreement(), 2.0 / 3, 1e-12);
+  EXPECT_NE(e.ToText().find("indices and envelope agree"), std::string::npos);
+}
+
 }  // namespace
 }  // namespace bdx

@@ -91,7 +91,10 @@ Evaluation Evaluate(const Diagnoser& diagnoser, const std::vector<FileFeatures>&
         continue;
       }
       outcomes.push_back({r.location, r.range_code, r.width_mm, r.width_low_mm, r.width_high_mm,
-                          r.size_determined(), r.outer_angle_deg});
+                          r.size_determined(), r.outer_angle_deg,
+                          CarriesClearLine(w.features.envelope.bpfo, w.features.envelope.bpfi,
+                                           w.features.envelope.bsf2),
+                          r.envelope_overridden});
     }
     double angle_deg = std::nan("");
     if (f.entry.location == Location::kOuterRace && !f.entry.outer_position.empty()) {
@@ -178,6 +181,9 @@ struct Guard {
   double mean_width_error_mm;       // at most
   double ball_window_accuracy;      // at least
   double healthy_false_alarm_rate;  // at most
+  // At least; indices and envelope agree on windows with a clear line. Only the envelope mode
+  // arbitrates (paper mode never disagrees), so NaN there: not guarded.
+  double clear_line_agreement = std::nan("");
 };
 
 class AccuracyCwru : public ::testing::Test {
@@ -257,6 +263,10 @@ class AccuracyCwru : public ::testing::Test {
                   100 * all.RangeCodeAccuracy());
     }
     at_most("mean width error, mm", all.MeanWidthErrorMm(), guard.mean_width_error_mm);
+    if (!std::isnan(guard.clear_line_agreement)) {
+      at_least("indices/envelope agreement on clear lines", all.ClearLineAgreement(),
+               guard.clear_line_agreement);
+    }
     if (guard.healthy_false_alarm_rate < 1) {
       at_most("healthy false-alarm rate", all.HealthyFalseAlarmRate(),
               guard.healthy_false_alarm_rate);
@@ -283,7 +293,9 @@ TEST_F(AccuracyCwru, EnvelopeModeHoldsMeasuredAccuracy) {
   // code 0 % (grid-1 with bdx_sim/0.1: 0.8 %, one window), width error 0.459 mm (the median of
   // 15 neighbours). Margin ≈ 3 windows per class (the pipeline is deterministic; the margin
   // absorbs floating-point differences across machines).
-  Check(MatchMode::kIndicesAndEnvelope, Guard{0.69, 0.95, 0.60, 0.0, 0.52, 0.48, 0.0});
+  // Indices and envelope agree on 72.6 % of the windows with a clear line (issue 12's target:
+  // 90 %); the floor is that level less ~3 of its 113 windows.
+  Check(MatchMode::kIndicesAndEnvelope, Guard{0.69, 0.95, 0.60, 0.0, 0.52, 0.48, 0.0, 0.70});
 }
 
 TEST_F(AccuracyCwru, PaperModeHoldsMeasuredAccuracy) {
