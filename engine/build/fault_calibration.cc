@@ -5,7 +5,6 @@
 #include <cmath>
 #include <cstdio>
 #include <memory>
-#include <nlopt.hpp>
 #include <sstream>
 #include <thread>
 
@@ -13,6 +12,7 @@
 #include "engine/dsp/stats.h"
 #include "engine/sim/calibration_json.h"
 #include "engine/sim/simulate.h"
+#include "engine/sim/two_stage_minimise.h"
 
 namespace bdx {
 namespace {
@@ -317,54 +317,24 @@ Status CalibrateOnReferenceFaults(const BearingGeometry& bearing,
     return j;
   };
   auto cost = [&](const double* u) { return cost_at(FromUnit(box, u)); };
-  using Cost = decltype(cost);
-  auto trampoline = [](const std::vector<double>& x, std::vector<double>& /*grad*/, void* data) {
-    return (*static_cast<Cost*>(data))(x.data());
-  };
   // The start is evaluated as given (not through the box's mapping, which rounds).
-  std::vector<double> x = ToUnit(box, out->start);
   out->objective_start = cost_at(out->start);
   BDX_RETURN_IF_ERROR(failure);
-  double fx = out->objective_start;
-  bool moved = false;  // x holds a better point than the start
-  const std::vector<double> lower(kParams, 0.0), upper(kParams, 1.0);
-  try {
-    if (options.global_evaluations > 0) {
-      nlopt::opt global(nlopt::GN_DIRECT_L, kParams);
-      global.set_lower_bounds(lower);
-      global.set_upper_bounds(upper);
-      global.set_maxeval(options.global_evaluations);
-      global.set_min_objective(static_cast<nlopt::vfunc>(trampoline), &cost);
-      std::vector<double> g = x;
-      double jg = 0;
-      const int before = evaluations;
-      global.optimize(g, jg);
-      out->global_evaluations = evaluations - before;
-      if (jg < fx) fx = jg, x = g, moved = true;
-    }
-    if (options.local_max_evaluations > 0) {
-      nlopt::opt local(nlopt::LN_BOBYQA, kParams);
-      local.set_lower_bounds(lower);
-      local.set_upper_bounds(upper);
-      local.set_maxeval(options.local_max_evaluations);
-      local.set_xtol_abs(options.local_xtol);
-      local.set_initial_step(0.1);
-      local.set_min_objective(static_cast<nlopt::vfunc>(trampoline), &cost);
-      std::vector<double> l = x;
-      double jl = 0;
-      const int before = evaluations;
-      const nlopt::result res = local.optimize(l, jl);
-      out->local_evaluations = evaluations - before;
-      out->local_converged =
-          res > 0 && res != nlopt::MAXEVAL_REACHED && res != nlopt::MAXTIME_REACHED;
-      if (jl < fx) fx = jl, x = l, moved = true;
-    }
-  } catch (const std::exception& e) {
-    if (failure.ok()) return Status::Internal(std::string("NLopt: ") + e.what());
-  }
+  TwoStageOptions two;
+  two.global_evaluations = options.global_evaluations;
+  two.local_max_evaluations = options.local_max_evaluations;
+  two.local_xtol_abs = options.local_xtol;
+  TwoStageResult fit;
+  const Status minimised =
+      TwoStageMinimise(cost, std::vector<double>(kParams, 0.0), std::vector<double>(kParams, 1.0),
+                       ToUnit(box, out->start), out->objective_start, &evaluations, two, &fit);
   BDX_RETURN_IF_ERROR(failure);
-  out->fitted = moved ? FromUnit(box, x.data()) : out->start;
-  out->objective = fx;
+  BDX_RETURN_IF_ERROR(minimised);
+  out->global_evaluations = fit.global_evaluations;
+  out->local_evaluations = fit.local_evaluations;
+  out->local_converged = fit.local_converged;
+  out->fitted = fit.moved ? FromUnit(box, fit.x.data()) : out->start;
+  out->objective = fit.f;
   out->evaluations = evaluations;
 
   // The per-recording report at both ends (two more evaluations' worth of simulation).

@@ -1,7 +1,8 @@
 # The rigid-flexible coupling bearing simulator (DESIGN §1.1, paper §2–4).
 add_library(bdx_sim hertz.cc ring_fe.cc load_distribution.cc decimator.cc bearing_structure.cc
                     bearing_model.cc simulation_state.cc defect_geometry.cc
-                    simulate.cc calibration.cc background.cc transfer_path.cc calibration_json.cc)
+                    simulate.cc calibration.cc background.cc transfer_path.cc calibration_json.cc
+                    two_stage_minimise.cc)
 target_link_libraries(bdx_sim PUBLIC bdx_core bdx_dsp Eigen3::Eigen
                       PRIVATE NLopt::nlopt protobuf::libprotobuf)
 

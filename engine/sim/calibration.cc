@@ -3,17 +3,16 @@
 #include <algorithm>
 #include <cmath>
 #include <complex>
-#include <nlopt.hpp>
 #include <string>
 
 #include "engine/dsp/fft.h"
 #include "engine/dsp/stats.h"
 #include "engine/sim/bearing_model.h"
+#include "engine/sim/two_stage_minimise.h"
 
 namespace bdx {
 namespace {
 
-constexpr int kParams = 5;  // log α_R, log β_R, log support scale, log mount Hz, log mount ζ
 
 // Frequencies of BandSpectrum's lines.
 std::vector<double> LineFrequencies(double fs, const CalibrationOptions& o) {
@@ -248,50 +247,22 @@ Status FitTransferPath(const SimulationRequest& request, const std::vector<doubl
                                std::log(co.mount_min_zeta)};
   std::vector<double> upper = {a0 + ld, b0 + ld, lf, std::log(co.mount_max_hz),
                                std::log(co.mount_max_zeta)};
-  // NLopt takes a C callback: it reaches the lambda through this.
-  using Cost = decltype(cost);
-  auto trampoline = [](const std::vector<double>& p, std::vector<double>& /*grad*/, void* data) {
-    return (*static_cast<Cost*>(data))(p.data());
-  };
   std::vector<double> x = {a0, b0, 0, std::log(0.5 * (co.mount_min_hz + co.mount_max_hz)),
                            std::log(0.05)};
-  double best = cost(x.data());
-  try {
-    if (co.global_evaluations > 0) {
-      nlopt::opt global(nlopt::GN_DIRECT_L, kParams);
-      global.set_lower_bounds(lower);
-      global.set_upper_bounds(upper);
-      global.set_maxeval(co.global_evaluations);
-      global.set_min_objective(static_cast<nlopt::vfunc>(trampoline), &cost);
-      std::vector<double> g = x;
-      double jg = 0;
-      const int before = evaluations;
-      global.optimize(g, jg);
-      out->global_evaluations = evaluations - before;
-      if (jg < best) best = jg, x = g;
-    }
-    nlopt::opt local(nlopt::LN_BOBYQA, kParams);
-    local.set_lower_bounds(lower);
-    local.set_upper_bounds(upper);
-    local.set_maxeval(co.local_max_evaluations);
-    local.set_xtol_abs(co.local_xtol);
-    local.set_ftol_rel(co.local_ftol);
-    local.set_initial_step(0.1);
-    local.set_min_objective(static_cast<nlopt::vfunc>(trampoline), &cost);
-    const int before = evaluations;
-    double jl = 0;
-    std::vector<double> l = x;
-    const nlopt::result res = local.optimize(l, jl);
-    out->local_evaluations = evaluations - before;
-    // Any stop but the evaluation cap: its tolerances (BOBYQA reports its trust region's
-    // final radius as plain SUCCESS).
-    out->local_converged =
-        res > 0 && res != nlopt::MAXEVAL_REACHED && res != nlopt::MAXTIME_REACHED;
-    if (jl < best) best = jl, x = l;
-  } catch (const std::exception& e) {
-    if (failure.ok()) return Status::Internal(std::string("NLopt: ") + e.what());
-  }
+  const double f0 = cost(x.data());
+  TwoStageOptions two;
+  two.global_evaluations = co.global_evaluations;
+  two.local_max_evaluations = co.local_max_evaluations;
+  two.local_xtol_abs = co.local_xtol;
+  two.local_ftol_rel = co.local_ftol;
+  TwoStageResult fit;
+  const Status minimised = TwoStageMinimise(cost, lower, upper, x, f0, &evaluations, two, &fit);
   if (!failure.ok()) return failure;
+  BDX_RETURN_IF_ERROR(minimised);
+  x = fit.x;
+  out->global_evaluations = fit.global_evaluations;
+  out->local_evaluations = fit.local_evaluations;
+  out->local_converged = fit.local_converged;
   out->options = Apply(start, x.data());
   std::vector<double> fitted;
   BDX_RETURN_IF_ERROR(TransferPathSpectrum(request, out->options, co, &fitted));
