@@ -184,6 +184,8 @@ struct Guard {
   // At least; indices and envelope agree on windows with a clear line. Only the envelope mode
   // arbitrates (paper mode never disagrees), so NaN there: not guarded.
   double clear_line_agreement = std::nan("");
+  // At least: the true width inside the answer's width interval (located fault windows).
+  double width_interval_coverage = 0;
 };
 
 class AccuracyCwru : public ::testing::Test {
@@ -263,6 +265,7 @@ class AccuracyCwru : public ::testing::Test {
                   100 * all.RangeCodeAccuracy());
     }
     at_most("mean width error, mm", all.MeanWidthErrorMm(), guard.mean_width_error_mm);
+    at_least("width interval coverage", all.WidthIntervalCoverage(), guard.width_interval_coverage);
     if (!std::isnan(guard.clear_line_agreement)) {
       at_least("indices/envelope agreement on clear lines", all.ClearLineAgreement(),
                guard.clear_line_agreement);
@@ -294,15 +297,19 @@ TEST_F(AccuracyCwru, EnvelopeModeHoldsMeasuredAccuracy) {
   // 15 neighbours). Margin ≈ 3 windows per class (the pipeline is deterministic; the margin
   // absorbs floating-point differences across machines).
   // Indices and envelope agree on 72.6 % of the windows with a clear line (issue 12's target:
-  // 90 %); the floor is that level less ~3 of its 113 windows.
-  Check(MatchMode::kIndicesAndEnvelope, Guard{0.69, 0.95, 0.60, 0.0, 0.52, 0.48, 0.0, 0.70});
+  // 90 %); the floor is that level less ~3 of its 113 windows. The width interval holds the
+  // true width in 46.6 % of the 131 located fault windows (13.0 % before the interval spanned
+  // the rows within 1.25x of the best distance; target 80 %).
+  Check(MatchMode::kIndicesAndEnvelope, Guard{0.69, 0.95, 0.60, 0.0, 0.52, 0.48, 0.0, 0.70, 0.43});
 }
 
 TEST_F(AccuracyCwru, PaperModeHoldsMeasuredAccuracy) {
   // Measured (grid-2): overall 36.3 %, inner 6.7 %, outer 53.3 %, ball 50.0 %, code 3.0 %,
   // width error 0.301 mm (grid-1: 39.6 %, 11.7 %, 53.3 %, 55.0 %, 2.8 %, 0.318 mm); the single
   // healthy record is a false alarm in both windows.
-  Check(MatchMode::kPaper, Guard{0.32, 0.03, 0.48, 0.02, 0.36, 0.45, 1.0});
+  // Width interval coverage 7.6 % of the located fault windows (6.1 % with the neighbours'
+  // interval alone).
+  Check(MatchMode::kPaper, Guard{0.32, 0.03, 0.48, 0.02, 0.36, 0.45, 1.0, std::nan(""), 0.04});
 }
 
 }  // namespace

@@ -100,6 +100,7 @@ Status Matcher::AnswerWithSize(MatchSearch* s, MatchResult* r) const {
   if (r->location != Location::kNone && options_.size_neighbours > 1) {
     s->neighbours[LocationSlot(r->location)].SizeInto(r);
   }
+  if (r->location != Location::kNone) WidenSizeInterval(*s, r);
   RangeCode code;
   Status st = r->location == Location::kNone
                   ? build_->range_table().Find(0, &code)
@@ -111,6 +112,27 @@ Status Matcher::AnswerWithSize(MatchSearch* s, MatchResult* r) const {
   r->range_upper_mm = code.upper_mm;
   r->codes_spanned = internal::CodesSpanned(build_->range_table(), *r);
   return Status::Ok();
+}
+
+void Matcher::WidenSizeInterval(const MatchSearch& s, MatchResult* r) const {
+  const double factor = options_.size_interval_distance_factor;
+  const int slot = LocationSlot(r->location);
+  if (!(factor > 1) || !std::isfinite(s.best_loc_sq[slot])) return;
+  const double limit_sq = s.best_loc_sq[slot] * factor * factor;
+  const double* q = s.query.data();
+  for (size_t c : s.conditions) {
+    const ConditionRows& cr = build_->conditions()[c];
+    const double* rows = normalised_[c].data();
+    for (size_t i = 0; i < cr.size(); ++i) {
+      if (cr.location[i] != r->location) continue;
+      const double* f = rows + i * kRowFeatureCount;
+      double d2 = 0;
+      for (int k = 0; k < s.used; ++k) d2 += (q[k] - f[k]) * (q[k] - f[k]);
+      if (d2 > limit_sq) continue;
+      r->width_low_mm = std::min(r->width_low_mm, cr.width_mm[i]);
+      r->width_high_mm = std::max(r->width_high_mm, cr.width_mm[i]);
+    }
+  }
 }
 
 void Matcher::SetConfidence(const EnvelopeEvidence& envelope, const MatchQuery& query,

@@ -32,6 +32,10 @@ bool MatcherOptions::IsValid(std::string* error) const {
     *error = "detection_kurtosis must be > 3 (Gaussian) or 0 (detection off)";
     return false;
   }
+  if (!(size_interval_distance_factor >= 1 && size_interval_distance_factor <= 100)) {
+    *error = "size_interval_distance_factor must be in [1, 100]";
+    return false;
+  }
   if (size_neighbours < 1 || size_neighbours > kMaxSizeNeighbours) {
     *error = "size_neighbours must be in [1, " + std::to_string(kMaxSizeNeighbours) + "]";
     return false;

@@ -118,6 +118,14 @@ struct MatcherOptions {
   // 100 %, but a wider interval and a 0.023 mm error).
   int size_neighbours = 15;
   static constexpr int kMaxSizeNeighbours = 256;
+  // The width interval also spans every row of the answered location whose distance is within
+  // this factor of that location's best (searched conditions; >= 1, 1 = the neighbours
+  // alone). A window the model describes well (distance near 0) keeps the neighbours'
+  // interval; one that no signature fits well — a real machine the model differs from —
+  // gets an interval as wide as the widths that fit it nearly as badly, instead of the
+  // neighbours' confident agreement on a size the machine may not have (issue 12).
+  // 1.25 was set a priori (a quarter more distance), not fitted on recordings.
+  double size_interval_distance_factor = 1.25;
   bool IsValid(std::string* error) const;
 };
 
@@ -222,6 +230,8 @@ class Matcher {
                            MatchResult* r) const;                                       // step 4
   void PreferBallWithoutRaceLine(internal::MatchSearch* search, MatchResult* r) const;  // step 4b
   Status AnswerWithSize(internal::MatchSearch* search, MatchResult* r) const;           // step 4c
+  // Step 4c's interval widened by size_interval_distance_factor.
+  void WidenSizeInterval(const internal::MatchSearch& search, MatchResult* r) const;
   void SetConfidence(const EnvelopeEvidence& envelope, const MatchQuery& query,
                      const internal::MatchSearch& search, MatchResult* r) const;  // step 5
 

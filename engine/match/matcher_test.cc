@@ -437,9 +437,10 @@ std::shared_ptr<const Build> SizeBuild() {
   return MakeBuild({c});
 }
 
-MatchResult MatchSize(int neighbours, double f0) {
+MatchResult MatchSize(int neighbours, double f0, double interval_factor = 1.25) {
   MatcherOptions o;
   o.size_neighbours = neighbours;
+  o.size_interval_distance_factor = interval_factor;
   const Matcher m(SizeBuild(), o);
   FeatureVector q{};
   q.fill(1.0);
@@ -450,6 +451,30 @@ MatchResult MatchSize(int neighbours, double f0) {
   MatchResult r;
   EXPECT_TRUE(m.Match(idx, env, {1797, NAN, MatchMode::kPaper}, &r).ok());
   return r;
+}
+
+TEST(MatcherSize, IntervalSpansTheRowsNearlyAsCloseAsTheBestOnly) {
+  // Query 4.9: inner rows 0.50 (0.1 away), 0.52 (0.3), 0.54 (0.5), 0.30 (1.9), 0.20 (2.9).
+  const MatchResult tight = MatchSize(1, 4.9, 1.0);
+  EXPECT_DOUBLE_EQ(tight.width_low_mm, 0.5);
+  EXPECT_DOUBLE_EQ(tight.width_high_mm, 0.5);
+  const MatchResult six = MatchSize(1, 4.9, 6.0);  // within 0.6
+  EXPECT_DOUBLE_EQ(six.width_mm, 0.5);             // the estimate is the neighbours' still
+  EXPECT_DOUBLE_EQ(six.width_low_mm, 0.5);
+  EXPECT_DOUBLE_EQ(six.width_high_mm, 0.54);
+  const MatchResult twenty = MatchSize(1, 4.9, 20.0);  // within 2.0: the 0.3 mm row too
+  EXPECT_DOUBLE_EQ(twenty.width_low_mm, 0.3);
+  EXPECT_DOUBLE_EQ(twenty.width_high_mm, 0.54);
+  EXPECT_FALSE(twenty.size_determined());  // 0.3-0.54 mm spans codes 3-5
+  // A query on a row keeps a point interval whatever the factor.
+  const MatchResult on_row = MatchSize(1, 2.0, 20.0);
+  EXPECT_DOUBLE_EQ(on_row.width_low_mm, 0.2);
+  EXPECT_DOUBLE_EQ(on_row.width_high_mm, 0.2);
+  MatcherOptions bad;
+  bad.size_interval_distance_factor = 0.5;
+  std::string error;
+  EXPECT_FALSE(bad.IsValid(&error));
+  EXPECT_NE(error.find("size_interval_distance_factor"), std::string::npos);
 }
 
 TEST(MatcherSize, WidthIsTheMedianOfTheNearestRowsAndTheirSpreadItsInterval) {
