@@ -52,6 +52,8 @@ def build_db(args, calibration, rpms, out, version):
 
 
 def evaluate(args, db, manifest, data_dir):
+    """(evaluate --json report, fidelity per recording) of `manifest` against a served copy of
+    `db` (diagd migrates the copy to the binaries' schema; fidelity reads it beside diagd)."""
     port_file = db + ".port"
     if os.path.exists(port_file):
         os.remove(port_file)
@@ -71,7 +73,7 @@ def evaluate(args, db, manifest, data_dir):
         out = run([args.diagctl, "--server", "127.0.0.1:" + port, "evaluate", manifest,
                    "--data-dir", data_dir, "--mode", "both", "--json"],
                   stdout=subprocess.PIPE, text=True).stdout
-        return json.loads(out)
+        return json.loads(out), fidelity(args, served, manifest, data_dir)
     finally:
         diagd.send_signal(signal.SIGTERM)
         diagd.wait(timeout=60)
@@ -177,13 +179,15 @@ def main():
         fold_db = os.path.join(args.work, safe + ".db")
         build_db(args, cal, rpms, fold_db, "lofo-" + safe)
         loc = faults[key][0]["location"]
+        base_report, base_fidelity = evaluate(args, base_db, fold_manifest, data_dir)
+        fold_report, fold_fidelity = evaluate(args, fold_db, fold_manifest, data_dir)
         fold = {"fault": key, "recordings": [r["file"] for r in faults[key]],
                 "fitted": summary["fitted"], "objective_start": summary["objective_start"],
                 "objective": summary["objective"],
-                "healthy_only": figures(evaluate(args, base_db, fold_manifest, data_dir), loc),
-                "fault_fitted": figures(evaluate(args, fold_db, fold_manifest, data_dir), loc),
-                "fidelity_healthy_only": fidelity(args, base_db, fold_manifest, data_dir),
-                "fidelity_fault_fitted": fidelity(args, fold_db, fold_manifest, data_dir)}
+                "healthy_only": figures(base_report, loc),
+                "fault_fitted": figures(fold_report, loc),
+                "fidelity_healthy_only": base_fidelity,
+                "fidelity_fault_fitted": fold_fidelity}
         folds.append(fold)
         for which in ("healthy_only", "fault_fitted"):
             for mode, fig in fold[which].items():
