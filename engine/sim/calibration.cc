@@ -13,7 +13,6 @@
 namespace bdx {
 namespace {
 
-
 // Frequencies of BandSpectrum's lines.
 std::vector<double> LineFrequencies(double fs, const CalibrationOptions& o) {
   const size_t n = static_cast<size_t>(o.segment);
