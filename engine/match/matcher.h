@@ -51,8 +51,11 @@
 //     [width_low_mm, width_high_mm] the smallest and largest width among them: where the
 //     signatures of many widths look alike (the model's 12 kHz indices barely change past
 //     ≈ 0.3 mm) one nearest row is a lottery over them, while the neighbours' median is a
-//     stable estimate and their spread says how well the width is determined. The depth and
-//     the range code follow the median width (the code of its interval).
+//     stable estimate and their spread says how well the width is determined. The interval
+//     then also spans every row of that location within size_interval_distance_factor of its
+//     best distance, so that a window no signature fits well (a real machine unlike the
+//     model) is not given the neighbours' tight interval. The depth and the range code follow
+//     the median width (the code of its interval).
 //  5. Confidence. With d1 the best distance and d2 the best distance among rows of ANY OTHER
 //     location, confidence = 1 − d1 / d2, in [0, 1]: 1 when the query sits on a row and far
 //     from every other location, 0 when another location is as close. A build with a single
