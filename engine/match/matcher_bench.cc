@@ -43,8 +43,12 @@ std::shared_ptr<const Build> SyntheticBuild(int widths_per_location, int conditi
   return b;
 }
 
+// range(2): 0 = the width interval from the size neighbours alone (factor 1), 1 = the default
+// widening (a second pass over the answered location's rows).
 void BM_Match(benchmark::State& state) {
-  const Matcher m(SyntheticBuild(static_cast<int>(state.range(0)), 4));
+  MatcherOptions options;
+  if (state.range(2) == 0) options.size_interval_distance_factor = 1;
+  const Matcher m(SyntheticBuild(static_cast<int>(state.range(0)), 4), options);
   Indices idx{5, 7, 0.4, 0.2, 3, 1.1};
   EnvelopeEvidence env{2, 1.5, 1.2, 1, 1, 1.1};
   const MatchMode mode = state.range(1) ? MatchMode::kIndicesAndEnvelope : MatchMode::kPaper;
@@ -57,7 +61,7 @@ void BM_Match(benchmark::State& state) {
   state.counters["rows_searched"] = static_cast<double>(2 * (4 + 3 * state.range(0)));
 }
 // 14 widths: the shipped default database; 2000: the paper's 0.001 mm grid to 2 mm.
-BENCHMARK(BM_Match)->Args({14, 0})->Args({14, 1})->Args({2000, 0})->Args({2000, 1});
+BENCHMARK(BM_Match)->ArgsProduct({{14, 2000}, {0, 1}, {0, 1}});
 
 }  // namespace
 }  // namespace bdx
