@@ -44,6 +44,19 @@ FeatureVector SimulatedFeatures(const SimulatorOptions& options, Location locati
   return ToFeatureVector(f.indices, f.envelope);
 }
 
+// A reference recording whose "real" features are those `options` simulates (seed 1).
+ReferenceFault Reference(const std::string& name, Location location, double width_mm, double rpm,
+                         const SimulatorOptions& options) {
+  ReferenceFault r;
+  r.name = name;
+  r.location = location;
+  r.width_mm = width_mm;
+  r.depth_mm = 0.2794;
+  r.shaft_speed_rpm = rpm;
+  if (location != Location::kNone) r.real = SimulatedFeatures(options, location, width_mm, rpm);
+  return r;
+}
+
 FaultCalibrationOptions QuickOptions() {
   FaultCalibrationOptions o;
   o.seeds = 1;
@@ -61,18 +74,9 @@ TEST(FaultCalibration, RecoversTheLoadAndDampingThatMadeTheReferences) {
   SimulatorOptions truth;
   truth.machine_radial_load_n = 400;
   truth.contact_damping_n_s_m = 120;
-  std::vector<ReferenceFault> refs(2);
-  refs[0].name = "inner";
-  refs[0].location = Location::kInnerRace;
-  refs[0].width_mm = 0.3;
-  refs[1].name = "outer";
-  refs[1].location = Location::kOuterRace;
-  refs[1].width_mm = 0.5;
-  for (ReferenceFault& r : refs) {
-    r.depth_mm = 0.2794;
-    r.shaft_speed_rpm = 1750;
-    r.real = SimulatedFeatures(truth, r.location, r.width_mm, r.shaft_speed_rpm);
-  }
+  const std::vector<ReferenceFault> refs = {
+      Reference("inner", Location::kInnerRace, 0.3, 1750, truth),
+      Reference("outer", Location::kOuterRace, 0.5, 1750, truth)};
   const std::string base = "{\"noise_g_rms\":0.02}";
   FaultCalibrationSummary s;
   ASSERT_TRUE(CalibrateOnReferenceFaults(Bearing6205(), base, refs, QuickOptions(), &s).ok());
@@ -90,13 +94,8 @@ TEST(FaultCalibration, RecoversTheLoadAndDampingThatMadeTheReferences) {
 }
 
 TEST(FaultCalibration, ReferencesMadeByTheStartModelAreFittedAtZero) {
-  std::vector<ReferenceFault> refs(1);
-  refs[0].name = "ball";
-  refs[0].location = Location::kBall;
-  refs[0].width_mm = 0.4;
-  refs[0].depth_mm = 0.2794;
-  refs[0].shaft_speed_rpm = 1797;
-  refs[0].real = SimulatedFeatures(SimulatorOptions{}, Location::kBall, 0.4, 1797);
+  const std::vector<ReferenceFault> refs = {
+      Reference("ball", Location::kBall, 0.4, 1797, SimulatorOptions{})};
   FaultCalibrationOptions o = QuickOptions();
   o.global_evaluations = 0;
   o.local_max_evaluations = 0;
@@ -108,12 +107,8 @@ TEST(FaultCalibration, ReferencesMadeByTheStartModelAreFittedAtZero) {
 }
 
 TEST(FaultCalibration, RejectsReferencesWithoutAFaultAndInvalidOptions) {
-  std::vector<ReferenceFault> refs(1);
-  refs[0].name = "healthy";
-  refs[0].location = Location::kNone;
-  refs[0].width_mm = 0.2;
-  refs[0].depth_mm = 0.2;
-  refs[0].shaft_speed_rpm = 1797;
+  const std::vector<ReferenceFault> refs = {
+      Reference("healthy", Location::kNone, 0.2, 1797, SimulatorOptions{})};
   FaultCalibrationSummary s;
   Status st = CalibrateOnReferenceFaults(Bearing6205(), "", refs, QuickOptions(), &s);
   EXPECT_EQ(st.code(), Status::Code::kInvalidArgument);
