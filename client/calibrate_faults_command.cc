@@ -150,7 +150,7 @@ int RunCalibrateFaults(const Args& args, std::ostream& out, std::ostream& err,
   }
   FaultCalibrationOptions fo;
   double window_s = 1;
-  for (Status s :
+  for (const Status& s :
        {a.GetDouble("window-s", 1, 1e-3, 600, &window_s),
         a.GetInt("seeds", fo.seeds, 1, 64, &fo.seeds),
         a.GetInt("global-evaluations", fo.global_evaluations, 0, 100000, &fo.global_evaluations),

@@ -137,6 +137,7 @@ Status SimulateReferences(const Problem& pr, const FaultFitParameters& p,
   for (size_t r = 0; r < refs.size(); ++r) {
     for (int k = 0; k < kRowFeatureCount; ++k) {
       std::vector<double> v;
+      v.reserve(static_cast<size_t>(seeds));
       for (int s = 0; s < seeds; ++s) v.push_back(rows[r * seeds + s][k]);
       (*sim)[r][k] = FiniteMedian(std::move(v));
     }
