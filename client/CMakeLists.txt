@@ -19,5 +19,6 @@ target_link_libraries(diagctl PRIVATE bdx_client bdx_offline)
 
 bdx_add_test(client_test
   SOURCES windowing_test.cc evaluation_test.cc fidelity_test.cc answer_text_test.cc
+          calibrate_faults_command_test.cc
   LIBS bdx_client LABELS unit)
 bdx_add_test(plot_test SOURCES plot_test.cc LIBS bdx_plot bdx_dsp LABELS unit)

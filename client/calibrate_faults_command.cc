@@ -200,14 +200,26 @@ int RunCalibrateFaults(const Args& args, std::ostream& out, std::ostream& err,
   const std::string data_dir =
       a.Get("data-dir", std::filesystem::path(manifest_path).parent_path().string());
 
+  // Every fault named must be in the manifest (checked before any recording is read).
+  std::set<std::string> keys_seen;
+  for (const ManifestEntry& e : entries) {
+    if (e.location != Location::kNone) keys_seen.insert(FaultKey(e));
+  }
+  for (const std::set<std::string>* named : {&leave_out, &only}) {
+    for (const std::string& k : *named) {
+      if (!keys_seen.count(k)) {
+        err << kName << "no recording of fault " << k << " in " << manifest_path << "\n";
+        return kExitUsage;
+      }
+    }
+  }
   // The reference recordings: the manifest's faults, less those left out.
   std::vector<ReferenceFault> refs;
-  std::set<std::string> faults_used, keys_seen;
+  std::set<std::string> faults_used;
   FeatureExtractor fx;
   for (const ManifestEntry& e : entries) {
     if (e.location == Location::kNone) continue;
     const std::string key = FaultKey(e);
-    keys_seen.insert(key);
     if (leave_out.count(key) || (!only.empty() && !only.count(key))) continue;
     ReferenceFault r;
     r.name = e.file;
@@ -229,14 +241,6 @@ int RunCalibrateFaults(const Args& args, std::ostream& out, std::ostream& err,
     r.real = rf.median;
     refs.push_back(std::move(r));
     faults_used.insert(key);
-  }
-  for (const std::set<std::string>* named : {&leave_out, &only}) {
-    for (const std::string& k : *named) {
-      if (!keys_seen.count(k)) {
-        err << kName << "no recording of fault " << k << " in " << manifest_path << "\n";
-        return kExitUsage;
-      }
-    }
   }
   if (refs.empty()) {
     err << kName << "no fault recording left to fit on\n";
