@@ -192,21 +192,9 @@ void StageProfile(const std::vector<Signal>& signals, int repeat, const char* wh
   bdx::ArModel ar(o.max_samples, o.ar_max_order);
   bdx::EvaDeconvolver eva(o.max_samples, o.eva_max_length);
   bdx::IndexCalculator index(o.spectrum_segment);
-  bdx::EnvelopeOptions eo;
-  eo.select_band = o.envelope_band_select;
-  eo.slip_tolerance = o.envelope_slip_tolerance;
-  bdx::EnvelopeAnalyzer envelope(o.max_samples, eo);
-  bdx::ArOptions ao;
-  ao.min_order = o.ar_min_order;
-  ao.max_order = o.ar_max_order;
-  ao.coarse_step = o.ar_coarse_step;
-  bdx::EvaOptions vo;
-  vo.min_length = o.eva_min_length;
-  vo.max_length = o.eva_max_length;
-  vo.max_iterations = o.eva_max_iterations;
-  vo.tolerance = o.eva_tolerance;
-  vo.min_kurtosis_gain = o.eva_min_kurtosis_gain;
-  vo.kurtosis_tolerance = o.eva_kurtosis_tolerance;
+  bdx::EnvelopeAnalyzer envelope(o.max_samples, bdx::MakeEnvelopeOptions(o));
+  const bdx::ArOptions ao = bdx::MakeArOptions(o);
+  const bdx::EvaOptions vo = bdx::MakeEvaOptions(o);
   eva.Prepare(vo);
   std::vector<double> rs(o.max_samples), res(o.max_samples), enh(o.max_samples);
   const char* names[] = {"resample+kurtosis",

@@ -14,6 +14,8 @@ namespace {
 
 std::string Num(double v) { return SpecNumber(v); }
 
+}  // namespace
+
 // A JSON string literal (quotes, backslashes and control characters escaped).
 std::string JsonString(const std::string& v) {
   std::string o = "\"";
@@ -31,8 +33,6 @@ std::string JsonString(const std::string& v) {
   }
   return o + "\"";
 }
-
-}  // namespace
 
 std::string SpecNumber(double v) {
   char buf[32];

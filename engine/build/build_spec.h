@@ -77,6 +77,9 @@ std::string ShardedBuildVersion(const BuildSpec& spec);
 // A number as the spec's JSON writes it (%.17g: it reads back bit for bit), and as messages
 // show it (%.6g: "0.3", not "0.29999999999999999").
 std::string SpecNumber(double v);
+// A JSON string literal (quotes, backslashes and control characters escaped), as the spec's
+// JSON writes strings.
+std::string JsonString(const std::string& v);
 std::string ShortNumber(double v);
 
 }  // namespace bdx

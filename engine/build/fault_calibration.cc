@@ -4,10 +4,12 @@
 #include <atomic>
 #include <cmath>
 #include <cstdio>
+#include <functional>
 #include <memory>
 #include <sstream>
 #include <thread>
 
+#include "engine/build/build_spec.h"
 #include "engine/dsp/features.h"
 #include "engine/dsp/stats.h"
 #include "engine/sim/calibration_json.h"
@@ -80,6 +82,9 @@ struct Problem {
   std::vector<double> noise_ar;
   const std::vector<ReferenceFault>* references = nullptr;
   FaultCalibrationOptions options;
+  // One feature chain per simulation thread (options.threads), built once for every
+  // evaluation: its buffers and FFT plans are not rebuilt per row.
+  std::vector<std::unique_ptr<FeatureExtractor>> extractors;
 };
 
 // Simulates every reference (options.seeds rows each, on options.threads threads) with `p`
@@ -95,8 +100,7 @@ Status SimulateReferences(const Problem& pr, const FaultFitParameters& p,
   std::vector<FeatureVector> rows(tasks);
   std::vector<Status> status(tasks, Status::Ok());
   std::atomic<size_t> next{0};
-  auto work = [&] {
-    FeatureExtractor fx;
+  auto work = [&](FeatureExtractor& fx) {
     std::vector<double> accel;
     for (size_t t = next++; t < tasks; t = next++) {
       const ReferenceFault& r = refs[t / static_cast<size_t>(seeds)];
@@ -129,8 +133,8 @@ Status SimulateReferences(const Problem& pr, const FaultFitParameters& p,
   };
   const int n_threads = std::max(1, std::min<int>(pr.options.threads, static_cast<int>(tasks)));
   std::vector<std::thread> pool;
-  for (int i = 1; i < n_threads; ++i) pool.emplace_back(work);
-  work();
+  for (int i = 1; i < n_threads; ++i) pool.emplace_back(work, std::ref(*pr.extractors[i]));
+  work(*pr.extractors[0]);
   for (auto& th : pool) th.join();
   for (const Status& s : status) BDX_RETURN_IF_ERROR(s);
   sim->assign(refs.size(), FeatureVector{});
@@ -283,6 +287,9 @@ Status CalibrateOnReferenceFaults(const BearingGeometry& bearing,
   pr.bearing = bearing;
   pr.references = &references;
   pr.options = options;
+  for (int i = 0; i < options.threads; ++i) {
+    pr.extractors.push_back(std::make_unique<FeatureExtractor>());
+  }
   bool found = false;
   BDX_RETURN_IF_ERROR(SimulatorOptionsFromCalibration(base_calibration_json, &pr.base, &found));
   BDX_RETURN_IF_ERROR(CalibrationNoiseGRms(base_calibration_json, &pr.noise_g_rms, &found));
@@ -367,12 +374,7 @@ Status FaultCalibrationJson(const std::string& base_calibration_json,
     << ",\"recordings\":[";
   for (size_t i = 0; i < references.size(); ++i) {
     const ReferenceFault& r = references[i];
-    std::string name;
-    for (char c : r.name) {
-      if (c == '"' || c == '\\') name += '\\';
-      if (static_cast<unsigned char>(c) >= 0x20) name += c;
-    }
-    f << (i ? "," : "") << "{\"name\":\"" << name << "\",\"location\":\""
+    f << (i ? "," : "") << "{\"name\":" << JsonString(r.name) << ",\"location\":\""
       << LocationToString(r.location) << "\",\"width_mm\":" << r.width_mm
       << ",\"depth_mm\":" << r.depth_mm << ",\"shaft_speed_rpm\":" << r.shaft_speed_rpm << "}";
   }

@@ -20,6 +20,8 @@ std::string Num(double v) {
   return buf;
 }
 
+}  // namespace
+
 ArOptions MakeArOptions(const FeatureOptions& o) {
   ArOptions a;
   a.min_order = o.ar_min_order;
@@ -48,8 +50,6 @@ EnvelopeOptions MakeEnvelopeOptions(const FeatureOptions& o) {
   e.slip_tolerance = o.envelope_slip_tolerance;
   return e;
 }
-
-}  // namespace
 
 bool FeatureOptions::IsValid(std::string* error) const {
   if (!(analysis_rate_hz >= 1000.0 && analysis_rate_hz <= 200000.0)) {

@@ -64,6 +64,15 @@ struct FeatureOptions {
 // One per thread. Construct once (plans and buffers are allocated here), call Extract many
 // times; Extract allocates nothing (except to build an error message). Not thread-safe; create
 // one per worker. Invalid options make every Extract return InvalidArgument("options: …").
+struct ArOptions;        // engine/dsp/ar.h
+struct EvaOptions;       // engine/dsp/eva.h
+struct EnvelopeOptions;  // engine/dsp/envelope.h
+// The options of each stage a FeatureExtractor with `o` runs (for tools that drive the stages
+// one by one, e.g. bench/chain_bench --stages).
+ArOptions MakeArOptions(const FeatureOptions& o);
+EvaOptions MakeEvaOptions(const FeatureOptions& o);
+EnvelopeOptions MakeEnvelopeOptions(const FeatureOptions& o);
+
 class FeatureExtractor {
  public:
   explicit FeatureExtractor(const FeatureOptions& options = {});
