@@ -299,8 +299,10 @@ TEST(DefaultDatabase, ASampleOfTheShippedRowsSimulatesAgainToTheSameFeatures) {
   for (const auto& [key, row] : again.rows) {
     auto it = shipped.rows.find(key);
     ASSERT_NE(it, shipped.rows.end()) << key.first << " rpm, grid " << key.second;
-    // Same code and inputs; 1e-9 allows for another machine's FFT or vector units.
-    ExpectSameRow(row, it->second, 1e-9,
+    // Same model and inputs. EVA's iteration carries a last-bit difference (another
+    // machine's FFT or vector units, a reordered sum in the chain) into the features at up
+    // to ~1e-7 relative on these rows; any change of the model moves them by far more.
+    ExpectSameRow(row, it->second, 1e-6,
                   std::to_string(key.first) + " rpm, grid " + std::to_string(key.second));
     classes.insert(row.location);
   }

@@ -122,7 +122,9 @@ void EnvelopeAnalyzer::Compute(const double* y, size_t n, double fs, const Fault
   spectrum_size_ = nfft / 2 + 1;
   resolution_hz_ = df;
   for (size_t k = 0; k < spectrum_size_; ++k)
-    env_spectrum_[k] = std::abs(half_[k]) / static_cast<double>(n);
+    // |X| as √(re² + im²): std::abs's overflow-safe hypot costs ~0.07 ms a window here, and
+    // these magnitudes are far from overflow.
+    env_spectrum_[k] = std::sqrt(std::norm(half_[k])) / static_cast<double>(n);
   env_spectrum_[0] = 0.0;
 
   double delta = 0.0;

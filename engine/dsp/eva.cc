@@ -5,6 +5,7 @@
 
 #include "engine/dsp/lag_products.h"
 #include "engine/dsp/stats.h"
+#include "engine/dsp/tridiagonal.h"
 
 namespace bdx {
 
@@ -75,6 +76,8 @@ EvaDeconvolver::~EvaDeconvolver() = default;
 
 namespace {
 
+using RowMajorMatrix = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
+
 // L = min, 2·min, 4·min, … while below max, then max.
 int CandidateLengths(const EvaOptions& o, int* out, int cap) {
   int count = 0;
@@ -100,13 +103,13 @@ void EvaDeconvolver::Apply(const double* xw, size_t m, const double* f, int L, d
 }
 
 // Eigenvector of the symmetric tridiagonal T (ws.diag, ws.subdiag) for its extreme eigenvalue
-// lambda (the largest when top, else the smallest), into ws.b. T − σI with σ just beyond lambda
-// is definite, so the Thomas algorithm needs no pivoting; two inverse iterations converge
-// (the error shrinks by (σ − λ)/(gap to the next eigenvalue) ≈ 1e-9 per step).
-void EvaDeconvolver::TridiagonalExtremeEigenvector(LengthWorkspace& ws, double lambda, bool top) {
+// lambda (the largest when top, else the smallest; spread = the largest |eigenvalue|), into ws.b. T
+// − σI with σ just beyond lambda is definite, so the Thomas algorithm needs no pivoting; two
+// inverse iterations converge (the error shrinks by (σ − λ)/(gap to the next eigenvalue) ≈ 1e-9 per
+// step).
+void EvaDeconvolver::TridiagonalExtremeEigenvector(LengthWorkspace& ws, double lambda, bool top,
+                                                   double spread) {
   const int L = ws.length;
-  const double spread =
-      std::max(std::fabs(ws.eig.eigenvalues()(0)), std::fabs(ws.eig.eigenvalues()(L - 1)));
   const double sigma = lambda + (top ? 1.0 : -1.0) * (1e-9 * spread + 1e-300);
   double* cp = ws.c.data();  // scratch: c is rebuilt every iteration
   double* bp = cp + L;
@@ -156,13 +159,14 @@ double EvaDeconvolver::RunLength(LengthWorkspace& ws, const double* xw, size_t m
     }
     // The kurtosis rises fast for a few iterations, then creeps: stop creeping.
     if (it >= 2 && gain < options.kurtosis_tolerance) break;
-    // Cumulant matrix with the current output as reference z.
-    // E[z²] (a sequential sum: the iteration is sensitive to its last bits), z² in float for
-    // the kernel below, and E[z x_i].
-    double m2 = 0.0;
-    LagCorrelationAndSquares(y_.data(), xw, m, L, ws.b.data(), wf_.data(), &m2);
-    m2 *= inv_m;
-    ws.b *= inv_m;
+    // Cumulant matrix with the current output z = fᵀx_n as reference. Over the same samples
+    // E[z x_i] = Σ_k f_k R_ki and E[z²] = fᵀ R f exactly, so they cost O(L²), not O(N·L)
+    // (R without the ridge); z² in float for the kernel below.
+    SquaresToFloat(y_.data(), m, wf_.data());
+    const Eigen::Map<const RowMajorMatrix, 0, Eigen::OuterStride<>> r_exact(
+        r_full_.data(), L, L, Eigen::OuterStride<>(max_length_));
+    ws.b.noalias() = r_exact * ws.f;
+    const double m2 = ws.f.dot(ws.b);
     // E[z² x_i x_j], the O(N·L²) part, in float (relative error ~1e-7, see lag_products.h).
     WeightedLagProductsFloat(xwf_, wf_.data(), m, L, uf_.data(), ws.d.data(), L);
     // Eigen is column-major and d is symmetric, so the row-major fill is the same matrix.
@@ -183,11 +187,18 @@ double EvaDeconvolver::RunLength(LengthWorkspace& ws, const double* xw, size_t m
     Eigen::internal::tridiagonalization_inplace(ws.a, ws.hcoeffs);
     ws.diag = ws.a.diagonal();
     ws.subdiag = ws.a.diagonal(-1);
-    ws.eig.computeFromTridiagonal(ws.diag, ws.subdiag, Eigen::EigenvaluesOnly);
-    if (ws.eig.info() != Eigen::Success) break;
-    const auto& lambda = ws.eig.eigenvalues();  // ascending
-    const bool top = std::fabs(lambda(L - 1)) >= std::fabs(lambda(0));
-    TridiagonalExtremeEigenvector(ws, top ? lambda(L - 1) : lambda(0), top);
+    // Only the two extreme eigenvalues are needed; the full implicit QR is the fallback.
+    double lambda_lo = 0.0, lambda_hi = 0.0;
+    if (!TridiagonalExtremeEigenvalues(ws.diag.data(), ws.subdiag.data(), L, &lambda_lo,
+                                       &lambda_hi)) {
+      ws.eig.computeFromTridiagonal(ws.diag, ws.subdiag, Eigen::EigenvaluesOnly);
+      if (ws.eig.info() != Eigen::Success) break;
+      lambda_lo = ws.eig.eigenvalues()(0);  // ascending
+      lambda_hi = ws.eig.eigenvalues()(L - 1);
+    }
+    const bool top = std::fabs(lambda_hi) >= std::fabs(lambda_lo);
+    const double spread = std::max(std::fabs(lambda_lo), std::fabs(lambda_hi));
+    TridiagonalExtremeEigenvector(ws, top ? lambda_hi : lambda_lo, top, spread);
     for (int i = L - 2; i >= 0; --i) {
       // H_i = I − h_i u uᵀ, u = [1, a(i+2…L−1, i)] on rows i+1…L−1.
       const int len = L - i - 2;

@@ -23,8 +23,10 @@
 // kurtosis is highest is kept, and the search stops when doubling L no longer raises the
 // kurtosis by more than min_kurtosis_gain (relative).
 //
-// Cost per iteration: N·L²/2 multiply-adds for E[z² x_i x_j] (lag_products.h), the rest
-// O(N·L + L³). R is computed once per window, by the exact sliding update of its lag sums.
+// Cost per iteration: N·L²/2 multiply-adds for E[z² x_i x_j] (lag_products.h), N·L for the
+// output z, the rest O(L³): E[z x_i] = (R f)_i and E[z²] = fᵀ R f over the same samples, and
+// only the two extreme eigenvalues of A are found (tridiagonal.h). R is computed once per
+// window, by the exact sliding update of its lag sums.
 #ifndef BEARINGDX_ENGINE_DSP_EVA_H_
 #define BEARINGDX_ENGINE_DSP_EVA_H_
 
@@ -81,7 +83,7 @@ class EvaDeconvolver {
   // leaves the best filter in `best`.
   double RunLength(LengthWorkspace& ws, const double* xw, size_t m, const EvaOptions& options,
                    const double* init, double* best, int* iterations);
-  void TridiagonalExtremeEigenvector(LengthWorkspace& ws, double lambda, bool top);
+  void TridiagonalExtremeEigenvector(LengthWorkspace& ws, double lambda, bool top, double spread);
   void Apply(const double* xw, size_t m, const double* f, int L, double* y) const;
 
   size_t max_samples_;

@@ -126,34 +126,15 @@ TEST(FastPaths, FirFilterIsTheTapByTapSum) {
   }
 }
 
-TEST(FastPaths, LagCorrelationIsTheSumOfBlockDots) {
-  for (const auto& [L, m] : kSizes) {
-    const Signals s = MakeSignals(L, m, 5 * L + static_cast<unsigned>(m));
-    std::vector<double> out(L), ref(L, 0.0);
-    LagCorrelation(s.y.data(), s.x, m, L, out.data());
-    for (size_t t0 = 0; t0 < m; t0 += 1024)
-      for (int i = 0; i < L; ++i)
-        ref[i] += Dot(s.y.data() + t0, s.x + t0 - i, std::min<size_t>(1024, m - t0));
-    for (int i = 0; i < L; ++i) EXPECT_EQ(out[i], ref[i]) << "L=" << L << " m=" << m << " " << i;
-  }
-}
-
-TEST(FastPaths, LagCorrelationAndSquaresIsTheCorrelationAndThePlainLoop) {
+TEST(FastPaths, SquaresToFloatRoundsTheDoubleSquare) {
   for (const auto& [L, m] : kSizes) {
     const Signals s = MakeSignals(L, m, 13 * L + static_cast<unsigned>(m));
-    std::vector<double> out(L), ref(L);
     std::vector<float> wf(m);
-    double sum = -1;
-    LagCorrelationAndSquares(s.y.data(), s.x, m, L, out.data(), wf.data(), &sum);
-    LagCorrelation(s.y.data(), s.x, m, L, ref.data());
-    for (int i = 0; i < L; ++i) EXPECT_EQ(out[i], ref[i]) << "L=" << L << " m=" << m << " " << i;
-    volatile double plain = 0.0;  // volatile: one rounded add per sample, as in the plain loop
+    SquaresToFloat(s.y.data(), m, wf.data());
     for (size_t t = 0; t < m; ++t) {
-      volatile double w = s.y[t] * s.y[t];
-      plain = plain + w;
+      volatile double w = s.y[t] * s.y[t];  // volatile: the product rounded to double
       ASSERT_EQ(wf[t], static_cast<float>(w)) << t;
     }
-    EXPECT_EQ(sum, plain) << "L=" << L << " m=" << m;
   }
 }
 

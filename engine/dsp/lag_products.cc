@@ -100,87 +100,9 @@ void FirFilter(const double* x, size_t m, const double* c, int L, double* y) {
   }
 }
 
-namespace {
-
-// out[i … i+3] += one block's dot products of y with x delayed by i … i+3: the four lags share
-// the loads of y, and each keeps two 8-lane accumulators and Dot's final reduction. Always
-// inlined, so that each multiversioned caller compiles it for its own instruction set.
-__attribute__((always_inline)) inline void AddFourLags(const double* yb, const double* xb,
-                                                       size_t bl, int i, double* out) {
-  V8 acc[4][2] = {};
-  size_t t = 0;
-  for (; t + 16 <= bl; t += 16) {
-    const V8 y0 = Load(yb + t), y1 = Load(yb + t + 8);
-    for (int k = 0; k < 4; ++k) {
-      acc[k][0] += y0 * Load(xb + t - i - k);
-      acc[k][1] += y1 * Load(xb + t + 8 - i - k);
-    }
-  }
-  for (int k = 0; k < 4; ++k) {
-    size_t tk = t;
-    for (; tk + 8 <= bl; tk += 8) acc[k][0] += Load(yb + tk) * Load(xb + tk - i - k);
-    double s = Sum(acc[k][0] + acc[k][1]);
-    for (; tk < bl; ++tk) s += yb[tk] * xb[static_cast<ptrdiff_t>(tk) - i - k];
-    out[i + k] += s;
-  }
-}
-
-}  // namespace
-
 BDX_MULTIVERSION
-void LagCorrelation(const double* y, const double* x, size_t m, int L, double* out) {
-  // Four lags per pass over a block share the loads of y; each lag keeps the two 8-lane
-  // accumulators and the final reduction of Dot, so out[i] is the same sum of per-block Dots.
-  constexpr size_t kBlock = 1024;
-  for (int i = 0; i < L; ++i) out[i] = 0.0;
-  for (size_t t0 = 0; t0 < m; t0 += kBlock) {
-    const size_t bl = std::min(kBlock, m - t0);
-    const double* yb = y + t0;
-    const double* xb = x + t0;
-    int i = 0;
-    for (; i + 4 <= L; i += 4) AddFourLags(yb, xb, bl, i, out);
-    for (; i < L; ++i) out[i] += Dot(yb, xb - i, bl);
-  }
-}
-
-namespace {
-
-// One step of a sequential sum of squares: w = y², rounded to double before it is added (the
-// empty asm keeps the compiler from fusing the two), and its float copy.
-inline double AddSquare(double y, float* w_float, double s) {
-  double w = y * y;
-  __asm__("" : "+x"(w));
-  *w_float = static_cast<float>(w);
-  return s + w;
-}
-
-}  // namespace
-
-BDX_MULTIVERSION
-void LagCorrelationAndSquares(const double* y, const double* x, size_t m, int L, double* out,
-                              float* w_float, double* sum_squares) {
-  // LagCorrelation's loops (same sums in the same order), with the sequential sum of squares
-  // cut into slices between the lag groups: the additions depend on each other, the dot
-  // products do not, so the core runs both at once instead of one after the other.
-  constexpr size_t kBlock = 1024;
-  for (int i = 0; i < L; ++i) out[i] = 0.0;
-  double s2 = 0.0;
-  size_t next = 0;  // the chain has added y[0 … next−1]
-  const int groups = (L + 3) / 4;
-  for (size_t t0 = 0; t0 < m; t0 += kBlock) {
-    const size_t bl = std::min(kBlock, m - t0);
-    const double* yb = y + t0;
-    const double* xb = x + t0;
-    int i = 0;
-    for (int g = 0; i + 4 <= L; i += 4, ++g) {
-      AddFourLags(yb, xb, bl, i, out);
-      for (const size_t end = t0 + bl * (g + 1) / groups; next < end; ++next)
-        s2 = AddSquare(y[next], w_float + next, s2);
-    }
-    for (; i < L; ++i) out[i] += Dot(yb, xb - i, bl);
-    for (; next < t0 + bl; ++next) s2 = AddSquare(y[next], w_float + next, s2);
-  }
-  *sum_squares = s2;
+void SquaresToFloat(const double* y, size_t m, float* w_float) {
+  for (size_t t = 0; t < m; ++t) w_float[t] = static_cast<float>(y[t] * y[t]);
 }
 
 BDX_MULTIVERSION

@@ -24,14 +24,8 @@ void WeightedLagProductsFloat(const float* x, const float* w, size_t m, int L, f
 // computed in L1-sized blocks.
 void FirFilter(const double* x, size_t m, const double* c, int L, double* y);
 
-// Cross-correlation out[i] = Σ_{t=0}^{m−1} y[t] · x[t−i], i = 0 … L−1, in L1-sized blocks.
-void LagCorrelation(const double* y, const double* x, size_t m, int L, double* out);
-
-// LagCorrelation, and besides w_float[t] = y[t]² (in float) and *sum_squares = Σ y[t]², the
-// squares rounded to double and added one after the other from t = 0 (the plain loop's
-// result, bit for bit), the additions interleaved with the correlation's dot products.
-void LagCorrelationAndSquares(const double* y, const double* x, size_t m, int L, double* out,
-                              float* w_float, double* sum_squares);
+// w_float[t] = y[t]² (the double product rounded to float), t = 0 … m−1.
+void SquaresToFloat(const double* y, size_t m, float* w_float);
 
 // Σ_{t=0}^{m−1} a[t] · b[t].
 double Dot(const double* a, const double* b, size_t m);

@@ -37,19 +37,13 @@ TEST_P(LagProductsSizes, MatchNaiveSums) {
       EXPECT_NEAR(df[i * L + j], ref, 1e-5 * m) << i << "," << j;
     }
 
-  std::vector<double> c(L), fir(m), corr(L);
+  std::vector<double> c(L), fir(m);
   for (auto& v : c) v = g(rng);
   FirFilter(x, m, c.data(), L, fir.data());
-  LagCorrelation(y.data(), x, m, L, corr.data());
   for (size_t t = 0; t < m; ++t) {
     double ref = 0;
     for (int k = 0; k < L; ++k) ref += c[k] * x[static_cast<long>(t) - k];
     EXPECT_NEAR(fir[t], ref, 1e-12 * L * 10);
-  }
-  for (int i = 0; i < L; ++i) {
-    double ref = 0;
-    for (size_t t = 0; t < m; ++t) ref += y[t] * x[static_cast<long>(t) - i];
-    EXPECT_NEAR(corr[i], ref, 1e-9 * m);
   }
   EXPECT_NEAR(
       Dot(y.data(), w.data(), m),
