@@ -5,6 +5,7 @@
 #include <cstring>
 #include <limits>
 
+#include "engine/dsp/simd.h"
 #include "engine/dsp/stats.h"
 
 namespace bdx {
@@ -60,20 +61,9 @@ int LevinsonDurbin(const double* r, int max_order, double* a_table, double* sigm
 
 namespace {
 
-#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__)
-#define BDX_MULTIVERSION \
-  __attribute__((target_clones("arch=x86-64-v4", "arch=x86-64-v3", "default")))
-#else
-#define BDX_MULTIVERSION
-#endif
-
-typedef double V8 __attribute__((vector_size(64)));
-
-inline V8 Load(const double* p) {
-  V8 v;
-  std::memcpy(&v, p, sizeof(v));
-  return v;
-}
+using simd::Load;
+using simd::Sum;
+using simd::V8;
 
 // e[i] = (x[i+p] − μ) − Σ_{k=1}^{p} a_k (x[i+p−k] − μ), i < len, each term subtracted in turn
 // (a[1…p]). 32 outputs at a time stay in registers over the taps; every e[i] goes through the
@@ -107,9 +97,11 @@ void WhitenInto(const double* x, size_t len, int p, const double* a, double mean
 }
 
 // One lattice stage in place over samples lo … n−1 (see ArModel::LatticeKurtosis), from the
-// top down so that b[i − 1] is read before it is overwritten.
+// top down so that b[i − 1] is read before it is overwritten; raw_sums[0 … 3] ← Σ f, Σ f², Σ f³,
+// Σ f⁴ of the new forward error over the same samples (for its kurtosis, in the same pass).
 BDX_MULTIVERSION
-void LatticeStage(double* f, double* b, size_t lo, size_t n, double k) {
+void LatticeStage(double* f, double* b, size_t lo, size_t n, double k, double* raw_sums) {
+  V8 s1 = {0}, s2 = {0}, s3 = {0}, s4 = {0};
   size_t i = n;
   for (; i >= lo + 8;) {
     i -= 8;
@@ -117,13 +109,26 @@ void LatticeStage(double* f, double* b, size_t lo, size_t n, double k) {
     const V8 fn = fo - k * bo, bn = bo - k * fo;
     std::memcpy(f + i, &fn, sizeof(fn));
     std::memcpy(b + i, &bn, sizeof(bn));
+    const V8 f2 = fn * fn;
+    s1 += fn;
+    s2 += f2;
+    s3 += f2 * fn;
+    s4 += f2 * f2;
   }
+  double sums[4] = {Sum(s1), Sum(s2), Sum(s3), Sum(s4)};
   while (i > lo) {
     --i;
     const double fo = f[i], bo = b[i - 1];
-    f[i] = fo - k * bo;
+    const double fn = fo - k * bo;
+    f[i] = fn;
     b[i] = bo - k * fo;
+    const double f2 = fn * fn;
+    sums[0] += fn;
+    sums[1] += f2;
+    sums[2] += f2 * fn;
+    sums[3] += f2 * f2;
   }
+  std::copy(sums, sums + 4, raw_sums);
 }
 
 }  // namespace
@@ -152,8 +157,9 @@ void ArModel::LatticeKurtosis(size_t n, int hi) {
   std::copy(centred_.begin(), centred_.begin() + n, f);
   std::copy(centred_.begin(), centred_.begin() + n, b);
   for (int p = 1; p <= hi; ++p) {
-    LatticeStage(f, b, static_cast<size_t>(p), n, a_table_[p * (max_order_ + 1) + p]);
-    kurtosis_[p] = Kurtosis(f + p, n - p);
+    double raw_sums[4];
+    LatticeStage(f, b, static_cast<size_t>(p), n, a_table_[p * (max_order_ + 1) + p], raw_sums);
+    kurtosis_[p] = KurtosisFromRawSums(raw_sums, n - p);
   }
 }
 

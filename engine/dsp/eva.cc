@@ -98,8 +98,10 @@ void EvaDeconvolver::Prepare(const EvaOptions& options) {
   }
 }
 
-void EvaDeconvolver::Apply(const double* xw, size_t m, const double* f, int L, double* y) const {
-  FirFilter(xw, m, f, L, y);  // y(t) = Σ_i f_i x(t − i)
+double EvaDeconvolver::FilterAndKurtosis(const double* xw, size_t m, const double* f, int L) {
+  double raw_sums[4];
+  FirFilterWithSquares(xw, m, f, L, y_.data(), wf_.data(), raw_sums);  // y(t) = Σ_i f_i x(t−i)
+  return KurtosisFromRawSums(raw_sums, m);
 }
 
 // Eigenvector of the symmetric tridiagonal T (ws.diag, ws.subdiag) for its extreme eigenvalue
@@ -148,9 +150,8 @@ double EvaDeconvolver::RunLength(LengthWorkspace& ws, const double* xw, size_t m
   double best_kurtosis = -1.0;
   bool y_is_current = false;  // y_ = Apply(f) and its kurtosis has been compared
   for (int it = 0; it < options.max_iterations; ++it) {
-    Apply(xw, m, ws.f.data(), L, y_.data());
+    const double k = FilterAndKurtosis(xw, m, ws.f.data(), L);
     y_is_current = true;
-    const double k = Kurtosis(y_.data(), m);
     const double gain = (k - best_kurtosis) / k;
     y_is_best_ = k > best_kurtosis;
     if (y_is_best_) {
@@ -161,8 +162,7 @@ double EvaDeconvolver::RunLength(LengthWorkspace& ws, const double* xw, size_t m
     if (it >= 2 && gain < options.kurtosis_tolerance) break;
     // Cumulant matrix with the current output z = fᵀx_n as reference. Over the same samples
     // E[z x_i] = Σ_k f_k R_ki and E[z²] = fᵀ R f exactly, so they cost O(L²), not O(N·L)
-    // (R without the ridge); z² in float for the kernel below.
-    SquaresToFloat(y_.data(), m, wf_.data());
+    // (R without the ridge); z² in float (wf_) for the kernel below.
     const Eigen::Map<const RowMajorMatrix, 0, Eigen::OuterStride<>> r_exact(
         r_full_.data(), L, L, Eigen::OuterStride<>(max_length_));
     ws.b.noalias() = r_exact * ws.f;
@@ -224,8 +224,7 @@ double EvaDeconvolver::RunLength(LengthWorkspace& ws, const double* xw, size_t m
   // The last update's filter, unless the loop stopped before changing f (then it was just
   // applied and compared).
   if (!y_is_current) {
-    Apply(xw, m, ws.f.data(), L, y_.data());
-    const double k = Kurtosis(y_.data(), m);
+    const double k = FilterAndKurtosis(xw, m, ws.f.data(), L);
     y_is_best_ = k > best_kurtosis;
     if (y_is_best_) {
       best_kurtosis = k;
@@ -303,7 +302,7 @@ size_t EvaDeconvolver::Run(const double* x, size_t n, const EvaOptions& options,
   if (y_is_chosen) {
     std::copy(y_.begin(), y_.begin() + m, y);
   } else {
-    Apply(xw, m, best_filter_.data(), best_length, y);
+    FirFilter(xw, m, best_filter_.data(), best_length, y);
   }
   result->length = best_length;
   result->kurtosis = best_kurtosis;

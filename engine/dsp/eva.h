@@ -84,7 +84,8 @@ class EvaDeconvolver {
   double RunLength(LengthWorkspace& ws, const double* xw, size_t m, const EvaOptions& options,
                    const double* init, double* best, int* iterations);
   void TridiagonalExtremeEigenvector(LengthWorkspace& ws, double lambda, bool top, double spread);
-  void Apply(const double* xw, size_t m, const double* f, int L, double* y) const;
+  // y_ ← f * x over the M output samples, wf_ ← y_² in float; returns y_'s kurtosis.
+  double FilterAndKurtosis(const double* xw, size_t m, const double* f, int L);
 
   size_t max_samples_;
   int max_length_;

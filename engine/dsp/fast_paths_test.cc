@@ -126,16 +126,49 @@ TEST(FastPaths, FirFilterIsTheTapByTapSum) {
   }
 }
 
-TEST(FastPaths, SquaresToFloatRoundsTheDoubleSquare) {
+TEST(FastPaths, FirFilterWithSquaresIsTheFilterItsSquaresAndTheirSums) {
   for (const auto& [L, m] : kSizes) {
     const Signals s = MakeSignals(L, m, 13 * L + static_cast<unsigned>(m));
+    std::vector<double> c(L), y(m), plain(m), sums(4);
+    for (int k = 0; k < L; ++k) c[k] = std::sin(0.7 * k + 0.3);
     std::vector<float> wf(m);
-    SquaresToFloat(s.y.data(), m, wf.data());
+    FirFilterWithSquares(s.x, m, c.data(), L, y.data(), wf.data(), sums.data());
+    FirFilter(s.x, m, c.data(), L, plain.data());
+    long double ref[4] = {0, 0, 0, 0};
     for (size_t t = 0; t < m; ++t) {
-      volatile double w = s.y[t] * s.y[t];  // volatile: the product rounded to double
+      ASSERT_EQ(y[t], plain[t]) << "L=" << L << " t=" << t;
+      volatile double w = y[t] * y[t];  // volatile: the square rounded to double
       ASSERT_EQ(wf[t], static_cast<float>(w)) << t;
+      long double p = y[t];
+      for (int k = 0; k < 4; ++k, p *= y[t]) ref[k] += p;
     }
+    long double abs_ref[4] = {0, 0, 0, 0};  // Σ|y|^k bounds the rounding of the sums
+    for (size_t t = 0; t < m; ++t)
+      for (int k = 0; k < 4; ++k) abs_ref[k] += std::pow(std::fabs(y[t]), k + 1);
+    for (int k = 0; k < 4; ++k)
+      EXPECT_NEAR(sums[k], static_cast<double>(ref[k]), 1e-13 * static_cast<double>(abs_ref[k]))
+          << "L=" << L << " m=" << m << " moment " << k + 1;
   }
+}
+
+TEST(FastPaths, KurtosisFromRawSumsIsTheTwoPassKurtosis) {
+  const Signals s = MakeSignals(1, 12000, 99);
+  std::vector<double> x(s.w.begin(), s.w.end());
+  for (double offset : {0.0, 0.1}) {  // |mean| ≪ std, as for a filtered signal
+    double sums[4] = {0, 0, 0, 0};
+    for (double& v : x) v += offset;
+    for (double v : x) {
+      sums[0] += v;
+      sums[1] += v * v;
+      sums[2] += v * v * v;
+      sums[3] += v * v * v * v;
+    }
+    const double two_pass = Kurtosis(x.data(), x.size());
+    EXPECT_NEAR(KurtosisFromRawSums(sums, x.size()), two_pass, 1e-12 * two_pass) << offset;
+  }
+  const double constant[4] = {5.0, 5.0, 5.0, 5.0};
+  EXPECT_EQ(KurtosisFromRawSums(constant, 5), 0.0);
+  EXPECT_EQ(KurtosisFromRawSums(constant, 1), 0.0);
 }
 
 TEST(FastPaths, KurtosisMatchesALongDoubleTwoPass) {

@@ -5,17 +5,14 @@
 #include <cstring>
 
 #include "engine/dsp/lag_products_avx512.h"
+#include "engine/dsp/simd.h"
 
 namespace bdx {
 namespace {
 
-typedef double V8 __attribute__((vector_size(64)));
-
-inline V8 Load(const double* p) {
-  V8 v;
-  std::memcpy(&v, p, sizeof(v));
-  return v;
-}
+using simd::Load;
+using simd::Sum;
+using simd::V8;
 
 typedef double V4 __attribute__((vector_size(32)));
 
@@ -39,19 +36,7 @@ inline double SumF8(F8 v) {
   return (static_cast<double>(v[0]) + v[4] + v[1] + v[5]) +
          (static_cast<double>(v[2]) + v[6] + v[3] + v[7]);
 }
-
-inline double Sum(V8 v) {
-  return ((v[0] + v[4]) + (v[1] + v[5])) + ((v[2] + v[6]) + (v[3] + v[7]));
-}
-
 }  // namespace
-
-#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__)
-#define BDX_MULTIVERSION \
-  __attribute__((target_clones("arch=x86-64-v4", "arch=x86-64-v3", "default")))
-#else
-#define BDX_MULTIVERSION
-#endif
 
 BDX_MULTIVERSION
 double Dot(const double* a, const double* b, size_t m) {
@@ -67,12 +52,28 @@ double Dot(const double* a, const double* b, size_t m) {
   return s;
 }
 
-BDX_MULTIVERSION
-void FirFilter(const double* x, size_t m, const double* c, int L, double* y) {
+namespace {
+
+// The moments' share of one output vector: w_float ← float(y²), sums += y, y², y³, y⁴.
+__attribute__((always_inline)) inline void AddSquares(V8 y, float* w_float, V8* sums) {
+  const V8 y2 = y * y;
+  for (int l = 0; l < 8; ++l) w_float[l] = static_cast<float>(y2[l]);
+  sums[0] += y;
+  sums[1] += y2;
+  sums[2] += y2 * y;
+  sums[3] += y2 * y2;
+}
+
+// FirFilter's loops; with kSquares also AddSquares on every output while it is in registers.
+template <bool kSquares>
+__attribute__((always_inline)) inline void FirCore(const double* x, size_t m, const double* c,
+                                                   int L, double* y, float* w_float,
+                                                   double* raw_sums) {
   // 32 outputs per pass held in registers, taps innermost: one load and one multiply-add per
   // tap and vector, no store until the output is complete. Every y[t] is formed by the same
   // operations in the same order as the textbook loop (c_0·x[t], then += c_k·x[t−k] for
   // k = 1 … L−1), so the result does not depend on the blocking.
+  V8 sums[4] = {};
   size_t t = 0;
   for (; t + 32 <= m; t += 32) {
     const double* xt = x + t;
@@ -90,6 +91,12 @@ void FirFilter(const double* x, size_t m, const double* c, int L, double* y) {
     std::memcpy(y + t + 8, &a1, sizeof(a1));
     std::memcpy(y + t + 16, &a2, sizeof(a2));
     std::memcpy(y + t + 24, &a3, sizeof(a3));
+    if constexpr (kSquares) {
+      AddSquares(a0, w_float + t, sums);
+      AddSquares(a1, w_float + t + 8, sums);
+      AddSquares(a2, w_float + t + 16, sums);
+      AddSquares(a3, w_float + t + 24, sums);
+    }
   }
   // The last < 32 outputs tap by tap through memory, so that each step is one multiply-add
   // whatever the compiler contracts.
@@ -98,11 +105,30 @@ void FirFilter(const double* x, size_t m, const double* c, int L, double* y) {
     const double ck = c[k];
     for (size_t i = t; i < m; ++i) y[i] += ck * x[static_cast<ptrdiff_t>(i) - k];
   }
+  if constexpr (kSquares) {
+    for (int p = 0; p < 4; ++p) raw_sums[p] = Sum(sums[p]);
+    for (size_t i = t; i < m; ++i) {
+      const double y2 = y[i] * y[i];
+      w_float[i] = static_cast<float>(y2);
+      raw_sums[0] += y[i];
+      raw_sums[1] += y2;
+      raw_sums[2] += y2 * y[i];
+      raw_sums[3] += y2 * y2;
+    }
+  }
+}
+
+}  // namespace
+
+BDX_MULTIVERSION
+void FirFilter(const double* x, size_t m, const double* c, int L, double* y) {
+  FirCore<false>(x, m, c, L, y, nullptr, nullptr);
 }
 
 BDX_MULTIVERSION
-void SquaresToFloat(const double* y, size_t m, float* w_float) {
-  for (size_t t = 0; t < m; ++t) w_float[t] = static_cast<float>(y[t] * y[t]);
+void FirFilterWithSquares(const double* x, size_t m, const double* c, int L, double* y,
+                          float* w_float, double* raw_sums) {
+  FirCore<true>(x, m, c, L, y, w_float, raw_sums);
 }
 
 BDX_MULTIVERSION

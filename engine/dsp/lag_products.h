@@ -24,8 +24,11 @@ void WeightedLagProductsFloat(const float* x, const float* w, size_t m, int L, f
 // computed in L1-sized blocks.
 void FirFilter(const double* x, size_t m, const double* c, int L, double* y);
 
-// w_float[t] = y[t]² (the double product rounded to float), t = 0 … m−1.
-void SquaresToFloat(const double* y, size_t m, float* w_float);
+// FirFilter (the same y, bit for bit), and while each output is in registers
+// w_float[t] = y[t]² (the double square rounded to float) and the raw sums
+// raw_sums[0 … 3] = Σ y, Σ y², Σ y³, Σ y⁴ (for KurtosisFromRawSums, stats.h).
+void FirFilterWithSquares(const double* x, size_t m, const double* c, int L, double* y,
+                          float* w_float, double* raw_sums);
 
 // Σ_{t=0}^{m−1} a[t] · b[t].
 double Dot(const double* a, const double* b, size_t m);

@@ -4,6 +4,8 @@
 #include <cmath>
 #include <cstring>
 
+#include "engine/dsp/simd.h"
+
 namespace bdx {
 
 double Mean(const double* x, size_t n) {
@@ -21,28 +23,9 @@ double StandardDeviation(const double* x, size_t n) {
   return std::sqrt(ss / static_cast<double>(n));
 }
 
-#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__)
-#define BDX_MULTIVERSION \
-  __attribute__((target_clones("arch=x86-64-v4", "arch=x86-64-v3", "default")))
-#else
-#define BDX_MULTIVERSION
-#endif
-
-namespace {
-
-typedef double V8 __attribute__((vector_size(64)));
-
-inline V8 Load(const double* p) {
-  V8 v;
-  std::memcpy(&v, p, sizeof(v));
-  return v;
-}
-
-inline double Sum(V8 v) {
-  return ((v[0] + v[4]) + (v[1] + v[5])) + ((v[2] + v[6]) + (v[3] + v[7]));
-}
-
-}  // namespace
+using simd::Load;
+using simd::Sum;
+using simd::V8;
 
 // Sums in 16 interleaved lanes (two 8-lane accumulators), so the passes run at vector speed
 // instead of one dependent add per sample; the result differs from a sequential sum only in
@@ -81,6 +64,18 @@ double Kurtosis(const double* x, size_t n) {
   if (m2 <= 0.0) return 0.0;
   m2 /= static_cast<double>(n);
   m4 /= static_cast<double>(n);
+  return m4 / (m2 * m2);
+}
+
+double KurtosisFromRawSums(const double* raw_sums, size_t n) {
+  if (n < 2) return 0.0;
+  const double inv_n = 1.0 / static_cast<double>(n);
+  const double mu = raw_sums[0] * inv_n, e2 = raw_sums[1] * inv_n, e3 = raw_sums[2] * inv_n,
+               e4 = raw_sums[3] * inv_n;
+  const double mu2 = mu * mu;
+  const double m2 = e2 - mu2;
+  const double m4 = e4 - 4.0 * mu * e3 + 6.0 * mu2 * e2 - 3.0 * mu2 * mu2;
+  if (!(m2 > 0.0)) return 0.0;
   return m4 / (m2 * m2);
 }
 

@@ -13,6 +13,9 @@ double StandardDeviation(const double* x, size_t n);
 // Kurtosis E[(x − μ)⁴] / E[(x − μ)²]², 3 for a Gaussian, 1.5 for a sine; 0 when n < 2 or the
 // signal is constant.
 double Kurtosis(const double* x, size_t n);
+// The same from the raw sums Σx, Σx², Σx³, Σx⁴ of n samples (one pass, no stored signal):
+// exact algebra, accurate while |mean| ≪ standard deviation (a mean-removed or filtered signal).
+double KurtosisFromRawSums(const double* raw_sums, size_t n);
 // Subtracts the mean in place; returns it.
 double RemoveMean(double* x, size_t n);
 // Median of the finite values (the mean of the two middle ones for an even count); NaN when

@@ -1,0 +1,33 @@
+// The 8-lane double vectors of the chain's hot loops (GCC vector extensions), and the
+// multiversioning that compiles each such loop for AVX-512, AVX2 and the baseline, chosen at
+// run time. Internal to engine/dsp.
+#ifndef BEARINGDX_ENGINE_DSP_SIMD_H_
+#define BEARINGDX_ENGINE_DSP_SIMD_H_
+
+#include <cstring>
+
+#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__)
+#define BDX_MULTIVERSION \
+  __attribute__((target_clones("arch=x86-64-v4", "arch=x86-64-v3", "default")))
+#else
+#define BDX_MULTIVERSION
+#endif
+
+namespace bdx::simd {
+
+typedef double V8 __attribute__((vector_size(64)));
+
+inline V8 Load(const double* p) {
+  V8 v;
+  std::memcpy(&v, p, sizeof(v));
+  return v;
+}
+
+// Sum of the 8 lanes, in a fixed order.
+inline double Sum(V8 v) {
+  return ((v[0] + v[4]) + (v[1] + v[5])) + ((v[2] + v[6]) + (v[3] + v[7]));
+}
+
+}  // namespace bdx::simd
+
+#endif  // BEARINGDX_ENGINE_DSP_SIMD_H_
