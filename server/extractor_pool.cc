@@ -36,56 +36,58 @@ ExtractorPool::Acquire ExtractorPool::Take(std::chrono::system_clock::time_point
                                            const std::function<bool()>& cancelled, Lease* lease) {
   std::unique_lock<std::mutex> lock(mu_);
   if (shutdown_) return Acquire::kShutdown;
-  if (!free_.empty() && queue_.empty()) return TakeLocked(std::move(lock), lease);
+  if (!free_.empty() && queue_.empty()) {
+    const int index = free_.back();
+    free_.pop_back();
+    lock.unlock();
+    *lease = Lease(this, index);
+    return Acquire::kOk;
+  }
   if (static_cast<int>(queue_.size()) >= max_waiting_) return Acquire::kQueueFull;
-  const uint64_t ticket = next_ticket_++;
-  queue_.push_back(ticket);
-  auto my_turn = [&] { return shutdown_ || (!free_.empty() && queue_.front() == ticket); };
-  bool ready = false;
-  while (true) {
+  Waiter me;
+  queue_.push_back(&me);
+  auto done = [&] { return shutdown_ || me.index >= 0; };
+  while (!done()) {
     // Wake up now and then to notice a cancelled call.
     auto slice =
         std::min(deadline, std::chrono::system_clock::now() + std::chrono::milliseconds(50));
-    ready = cv_.wait_until(lock, slice, my_turn);
-    if (ready || std::chrono::system_clock::now() >= deadline) break;
+    if (me.cv.wait_until(lock, slice, done)) break;
+    if (std::chrono::system_clock::now() >= deadline) break;
     if (cancelled) {
       lock.unlock();
-      bool stop = cancelled();
+      const bool stop = cancelled();
       lock.lock();
       if (stop) break;
     }
   }
-  queue_.erase(std::find(queue_.begin(), queue_.end(), ticket));
-  if (shutdown_) return Acquire::kShutdown;
-  if (!ready) {
-    cv_.notify_all();  // the caller behind this one may now be at the front
-    return Acquire::kDeadline;
+  // An extractor handed over is taken even when the wait also timed out, so none is lost.
+  if (me.index >= 0) {
+    lock.unlock();
+    *lease = Lease(this, me.index);
+    return Acquire::kOk;
   }
-  return TakeLocked(std::move(lock), lease);
-}
-
-ExtractorPool::Acquire ExtractorPool::TakeLocked(std::unique_lock<std::mutex> lock, Lease* lease) {
-  int index = free_.back();
-  free_.pop_back();
-  lock.unlock();
-  *lease = Lease(this, index);
-  return Acquire::kOk;
+  queue_.erase(std::find(queue_.begin(), queue_.end(), &me));
+  return shutdown_ ? Acquire::kShutdown : Acquire::kDeadline;
 }
 
 void ExtractorPool::Give(int index) {
-  {
-    std::lock_guard<std::mutex> lock(mu_);
+  std::lock_guard<std::mutex> lock(mu_);
+  if (queue_.empty() || shutdown_) {
     free_.push_back(index);
+    return;
   }
-  cv_.notify_all();  // only the caller at the front of the queue may take it
+  // Straight to the caller that has waited longest, and only that one is woken (no herd of
+  // waiters re-checking whose turn it is).
+  Waiter* front = queue_.front();
+  queue_.pop_front();
+  front->index = index;
+  front->cv.notify_one();
 }
 
 void ExtractorPool::Shutdown() {
-  {
-    std::lock_guard<std::mutex> lock(mu_);
-    shutdown_ = true;
-  }
-  cv_.notify_all();
+  std::lock_guard<std::mutex> lock(mu_);
+  shutdown_ = true;
+  for (Waiter* w : queue_) w->cv.notify_one();
 }
 
 int ExtractorPool::busy() const {

@@ -7,7 +7,6 @@
 
 #include <chrono>
 #include <condition_variable>
-#include <cstdint>
 #include <deque>
 #include <functional>
 #include <memory>
@@ -60,19 +59,21 @@ class ExtractorPool {
   int waiting() const;
 
  private:
+  // A caller waiting for an extractor; Give hands one over by setting `index` (under mu_).
+  struct Waiter {
+    std::condition_variable cv;
+    int index = -1;
+  };
+
   void Give(int index);
-  // Hands the last free extractor to the caller; `lock` holds mu_.
-  Acquire TakeLocked(std::unique_lock<std::mutex> lock, Lease* lease);
 
   std::vector<std::unique_ptr<FeatureExtractor>> extractors_;
   const int max_waiting_;
   mutable std::mutex mu_;
-  std::condition_variable cv_;
-  std::vector<int> free_;  // indices of free extractors
-  // Tickets of the callers waiting for an extractor, oldest first: the pool serves in arrival
-  // order, and a new caller never overtakes one that is already waiting.
-  std::deque<uint64_t> queue_;
-  uint64_t next_ticket_ = 0;
+  std::vector<int> free_;  // indices of free extractors (none while anyone waits)
+  // The callers waiting for an extractor, oldest first: the pool serves in arrival order, and
+  // a new caller never overtakes one that is already waiting.
+  std::deque<Waiter*> queue_;
   bool shutdown_ = false;
 };
 
