@@ -298,18 +298,19 @@ TEST_F(AccuracyCwru, EnvelopeModeHoldsMeasuredAccuracy) {
   // absorbs floating-point differences across machines).
   // Indices and envelope agree on 72.6 % of the windows with a clear line (issue 12's target:
   // 90 %); the floor is that level less ~3 of its 113 windows. The width interval holds the
-  // true width in 46.6 % of the 131 located fault windows (13.0 % before the interval spanned
-  // the rows within 1.25x of the best distance; target 80 %).
-  Check(MatchMode::kIndicesAndEnvelope, Guard{0.69, 0.95, 0.60, 0.0, 0.52, 0.48, 0.0, 0.70, 0.43});
+  // true width in 73.3 % of the 131 located fault windows (13.0 % with the neighbours alone,
+  // 46.6 % spanning the rows within 1.25x of the best distance, 73.3 % within 1.75x, the
+  // factor chosen on mismatched simulated models, tests/sizing_simulated_test.cc; target 80 %).
+  Check(MatchMode::kIndicesAndEnvelope, Guard{0.69, 0.95, 0.60, 0.0, 0.52, 0.48, 0.0, 0.70, 0.71});
 }
 
 TEST_F(AccuracyCwru, PaperModeHoldsMeasuredAccuracy) {
   // Measured (grid-2): overall 36.3 %, inner 6.7 %, outer 53.3 %, ball 50.0 %, code 3.0 %,
   // width error 0.301 mm (grid-1: 39.6 %, 11.7 %, 53.3 %, 55.0 %, 2.8 %, 0.318 mm); the single
   // healthy record is a false alarm in both windows.
-  // Width interval coverage 7.6 % of the located fault windows (6.1 % with the neighbours'
-  // interval alone).
-  Check(MatchMode::kPaper, Guard{0.32, 0.03, 0.48, 0.02, 0.36, 0.45, 1.0, std::nan(""), 0.04});
+  // Width interval coverage 34.8 % of the located fault windows (6.1 % with the neighbours'
+  // interval alone, 7.6 % within 1.25x of the best distance).
+  Check(MatchMode::kPaper, Guard{0.32, 0.03, 0.48, 0.02, 0.36, 0.45, 1.0, std::nan(""), 0.31});
 }
 
 }  // namespace

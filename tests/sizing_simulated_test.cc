@@ -3,13 +3,18 @@
 // the same calibrated simulator and diagnosed in-process. This separates the estimator from
 // the model: where the model is right, does the matcher find location, width and range code?
 // (On the CWRU recordings it does not size; README, "What it can and cannot see".)
+// Then the same with simulators that differ from the database's (load, clearance, damping,
+// path, slip, background level within their a-priori ranges): a real machine is never the
+// model, and the width interval has to hold the truth there too.
 #include <google/protobuf/struct.pb.h>
 #include <google/protobuf/util/json_util.h>
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <functional>
 #include <memory>
 #include <string>
 #include <vector>
@@ -41,13 +46,29 @@ double SpecNumber(const std::string& spec_json, const std::string& key) {
 
 struct SizingFigures {
   int windows = 0;
-  int located = 0;           // location right
-  int code_right = 0;        // among located
-  int inside = 0;            // truth within [width_low_mm, width_high_mm], among located
-  double abs_error_mm = 0;   // sum over located
-  int determined = 0;        // among located: the interval within one range code
-  int determined_right = 0;  // and that code right
+  int located = 0;                  // location right
+  int code_right = 0;               // among located
+  int inside = 0;                   // truth within [width_low_mm, width_high_mm], among located
+  double abs_error_mm = 0;          // sum over located
+  int determined = 0;               // among located: the interval within one range code
+  int determined_right = 0;         // and that code right
+  std::vector<double> interval_mm;  // width_high − width_low of each located window, mm
 };
+
+// A simulator other than the database's: a change of its calibrated options and of the
+// background's RMS. The identity is the database's own model.
+struct ModelVariant {
+  const char* name = "the database's model";
+  std::function<void(SimulatorOptions*)> change = [](SimulatorOptions*) {};
+  double noise_factor = 1;
+};
+
+double Median(std::vector<double> v) {
+  if (v.empty()) return NAN;
+  std::sort(v.begin(), v.end());
+  const size_t n = v.size();
+  return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
+}
 
 class SizingSimulated : public ::testing::Test {
  protected:
@@ -70,32 +91,35 @@ class SizingSimulated : public ::testing::Test {
     build_ = nullptr;
   }
 
-  // Simulates the held-out set once and diagnoses it with each matcher.
-  static std::vector<SizingFigures> Run(const std::vector<const Matcher*>& matchers) {
+  // Simulates the held-out set once (the variant's simulator, these speeds and widths, every
+  // fault location) and diagnoses it with each matcher; adds to `out` (one per matcher).
+  static void Run(const std::vector<const Matcher*>& matchers, const std::vector<double>& speeds,
+                  const std::vector<double>& widths, const ModelVariant& variant,
+                  std::vector<SizingFigures>* out) {
     const Build& b = **build_;
     SimulatorOptions sim;
     bool found = false;
     EXPECT_TRUE(SimulatorOptionsFromCalibration(b.info().calibration_json, &sim, &found).ok());
     EXPECT_TRUE(found) << "the shipped build should be calibrated";
+    variant.change(&sim);
     const double noise_g = SpecNumber(b.info().spec_json, "noise_g_rms");
     const double depth_mm = SpecNumber(b.info().spec_json, "depth_mm");
     const double fs_hz = SpecNumber(b.info().spec_json, "sample_rate_hz");
     std::vector<double> noise_ar;  // the calibration's coloured background, as the rows got it
     EXPECT_TRUE(CalibrationBackgroundForRate(b.info().calibration_json, fs_hz, &noise_ar).ok());
     FeatureExtractor extractor;
-    std::vector<SizingFigures> out(matchers.size());
-    uint64_t seed = 0xB0A7'1000'0001;  // not a row seed of the build (those are SplitMix hashes)
-    // 1785 rpm lies between the grid's 1797 and 1772; the widths fall between grid points.
-    for (double rpm : {1797.0, 1785.0, 1750.0, 1730.0}) {
+    out->resize(matchers.size());
+    // Not a row seed of the build (those are SplitMix hashes); another for each variant.
+    uint64_t seed = 0xB0A7'1000'0001 + 0x1'0000 * out->front().windows;
+    for (double rpm : speeds) {
       for (Location loc : {Location::kInnerRace, Location::kOuterRace, Location::kBall}) {
-        for (double w : {0.0505, 0.1205, 0.1785, 0.2505, 0.3565, 0.4505, 0.5335, 0.6505, 0.9005,
-                         1.3005, 1.8005}) {
+        for (double w : widths) {
           SimulationRequest r;
           r.bearing = b.bearing();
           r.shaft_speed_rpm = rpm;
           r.duration_s = 1;
           r.sample_rate_hz = fs_hz;
-          r.noise_g_rms = noise_g;
+          r.noise_g_rms = noise_g * variant.noise_factor;
           r.noise_ar = noise_ar;
           r.seed = seed++;
           r.defects.push_back({loc, w, depth_mm, 0});
@@ -108,13 +132,14 @@ class SizingSimulated : public ::testing::Test {
           for (size_t i = 0; i < matchers.size(); ++i) {
             MatchResult m;
             EXPECT_TRUE(matchers[i]->Match(f, {rpm, NAN, MatchMode::kIndicesAndEnvelope}, &m).ok());
-            SizingFigures& s = out[i];
+            SizingFigures& s = (*out)[i];
             ++s.windows;
             if (m.location != loc) continue;
             ++s.located;
             s.code_right += m.range_code == truth.code;
             s.inside += w >= m.width_low_mm && w <= m.width_high_mm;
             s.abs_error_mm += std::abs(m.width_mm - w);
+            s.interval_mm.push_back(m.width_high_mm - m.width_low_mm);
             if (m.size_determined()) {
               ++s.determined;
               s.determined_right += m.range_code == truth.code;
@@ -123,6 +148,15 @@ class SizingSimulated : public ::testing::Test {
         }
       }
     }
+  }
+
+  // The held-out set of the database's own model: new seeds, and 1785 rpm between the grid's
+  // 1797 and 1772; the widths fall between grid points.
+  static std::vector<SizingFigures> RunHeldOut(const std::vector<const Matcher*>& matchers) {
+    std::vector<SizingFigures> out;
+    Run(matchers, {1797.0, 1785.0, 1750.0, 1730.0},
+        {0.0505, 0.1205, 0.1785, 0.2505, 0.3565, 0.4505, 0.5335, 0.6505, 0.9005, 1.3005, 1.8005},
+        ModelVariant(), &out);
     return out;
   }
 
@@ -143,7 +177,7 @@ TEST_F(SizingSimulated, HeldOutWindowsAreLocatedAndSizedWithAnIntervalThatHoldsT
     matchers.push_back(std::make_unique<Matcher>(*build_, o));
     views.push_back(matchers.back().get());
   }
-  const std::vector<SizingFigures> f = Run(views);
+  const std::vector<SizingFigures> f = RunHeldOut(views);
   for (size_t i = 0; i < f.size(); ++i) {
     const SizingFigures& s = f[i];
     ASSERT_GT(s.located, 0);
@@ -167,6 +201,75 @@ TEST_F(SizingSimulated, HeldOutWindowsAreLocatedAndSizedWithAnIntervalThatHoldsT
   // When the answer says the size is determined (one code), the code is right.
   ASSERT_GT(d.determined, 0);
   EXPECT_GE(d.determined_right, 0.95 * d.determined);
+}
+
+// The models a real machine may differ by, each within its a-priori range (none fitted on a
+// recording): the static load beyond the rotor weight (unknown from a healthy record; the
+// reference-fault fit found 1.2–1.9 kN), the operating clearance (SKF normal class 5–20 µm
+// before mounting, less once mounted), the lubricant's contact damping, cage slip (1–2 % in
+// practice), the housing support, the path damping and the background's level.
+std::vector<ModelVariant> MismatchedModels() {
+  return {
+      {"radial load 500 N", [](SimulatorOptions* o) { o->machine_radial_load_n = 500; }},
+      {"radial load 1500 N, clearance 3 um",
+       [](SimulatorOptions* o) {
+         o->machine_radial_load_n = 1500;
+         o->diametral_clearance_um = 3;
+       }},
+      {"clearance 4 um", [](SimulatorOptions* o) { o->diametral_clearance_um = 4; }},
+      {"contact damping x4, cage slip 1.5 %",
+       [](SimulatorOptions* o) {
+         o->contact_damping_n_s_m *= 4;
+         o->cage_slip_jitter = 0.015;
+       }},
+      {"housing support stiffness -30 %",
+       [](SimulatorOptions* o) {
+         o->support_radial_stiffness_n_m *= 0.7;
+         o->support_tangential_stiffness_n_m *= 0.7;
+       }},
+      {"ring damping x2",
+       [](SimulatorOptions* o) {
+         o->rayleigh_alpha_1_s *= 2;
+         o->rayleigh_beta_s *= 2;
+       }},
+      {"background x1.5", [](SimulatorOptions*) {}, 1.5},
+      {"background x2, radial load 500 N",
+       [](SimulatorOptions* o) { o->machine_radial_load_n = 500; }, 2.0},
+  };
+}
+
+TEST_F(SizingSimulated, WidthIntervalHoldsTheTruthWhenTheMachineIsNotTheModel) {
+  // The interval's distance factor (MatcherOptions::size_interval_distance_factor) against
+  // windows of mismatched models: the figures that chose the default are printed here.
+  const std::vector<double> factors = {1.0, 1.25, 1.5, 1.75, 2.0, 3.0};
+  std::vector<std::unique_ptr<Matcher>> matchers;
+  std::vector<const Matcher*> views;
+  for (double k : factors) {
+    MatcherOptions o;
+    o.size_interval_distance_factor = k;
+    matchers.push_back(std::make_unique<Matcher>(*build_, o));
+    views.push_back(matchers.back().get());
+  }
+  std::vector<SizingFigures> f;
+  for (const ModelVariant& v : MismatchedModels())
+    Run(views, {1785.0}, {0.0505, 0.1785, 0.3565, 0.5335, 0.9005, 1.3005}, v, &f);
+  const double default_factor = MatcherOptions().size_interval_distance_factor;
+  const SizingFigures* d = nullptr;
+  for (size_t i = 0; i < f.size(); ++i) {
+    const SizingFigures& s = f[i];
+    ASSERT_GT(s.located, 0);
+    std::printf(
+        "mismatched models, distance factor %.2f: %d windows, located %.1f %%, range code "
+        "%.1f %%, mean |width error| %.4f mm, truth inside [low, high] %.1f %% (median "
+        "interval %.3f mm), size determined %.1f %% (its code right %.1f %%)\n",
+        factors[i], s.windows, 100.0 * s.located / s.windows, 100.0 * s.code_right / s.located,
+        s.abs_error_mm / s.located, 100.0 * s.inside / s.located, Median(s.interval_mm),
+        100.0 * s.determined / s.located,
+        s.determined > 0 ? 100.0 * s.determined_right / s.determined : NAN);
+    if (factors[i] == default_factor) d = &s;
+  }
+  ASSERT_NE(d, nullptr) << "the default factor is not among those printed";
+  EXPECT_GE(d->inside, 0.80 * d->located);
 }
 
 }  // namespace

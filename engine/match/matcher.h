@@ -127,8 +127,11 @@ struct MatcherOptions {
   // interval; one that no signature fits well — a real machine the model differs from —
   // gets an interval as wide as the widths that fit it nearly as badly, instead of the
   // neighbours' confident agreement on a size the machine may not have (issue 12).
-  // 1.25 was set a priori (a quarter more distance), not fitted on recordings.
-  double size_interval_distance_factor = 1.25;
+  // 1.75 is the smallest of 1, 1.25, 1.5, 1.75, 2, 3 whose interval holds the truth in ≥ 80 %
+  // of windows simulated by models other than the database's (load, clearance, damping, slip,
+  // support, background level within their a-priori ranges; 84.4 % there, median interval
+  // 0.87 mm; 1.5: 78.7 %), chosen on no recording (tests/sizing_simulated_test.cc).
+  double size_interval_distance_factor = 1.75;
   bool IsValid(std::string* error) const;
 };
 
