@@ -291,26 +291,26 @@ std::vector<FileFeatures>* AccuracyCwru::files_ = nullptr;
 TEST_F(AccuracyCwru, EnvelopeModeHoldsMeasuredAccuracy) {
   PrintEnvelopeEvidence(*files_);
   PrintIndexComparison(*files_, diagnoser_->build());
-  // Measured with deploy/default.db 6205-2RS-paper-grid-2 (bdx_sim/0.2, widths 0.001–2 mm):
-  // overall 73.1 %, inner 100 %, outer 65.0 %, ball 53.3 %, healthy false alarms 0 %, range
-  // code 0 % (grid-1 with bdx_sim/0.1: 0.8 %, one window), width error 0.459 mm (the median of
-  // 15 neighbours). Margin ≈ 3 windows per class (the pipeline is deterministic; the margin
-  // absorbs floating-point differences across machines).
-  // Indices and envelope agree on 72.6 % of the windows with a clear line (issue 12's target:
-  // 90 %); the floor is that level less ~3 of its 113 windows. The width interval holds the
-  // true width in 73.3 % of the 131 located fault windows (13.0 % with the neighbours alone,
-  // 46.6 % spanning the rows within 1.25x of the best distance, 73.3 % within 1.75x, the
-  // factor chosen on mismatched simulated models, tests/sizing_simulated_test.cc; target 80 %).
-  Check(MatchMode::kIndicesAndEnvelope, Guard{0.69, 0.95, 0.60, 0.0, 0.52, 0.48, 0.0, 0.70, 0.71});
+  // Measured with deploy/default.db 6205-2RS-paper-grid-4 (bdx_sim/0.2, widths 0.001–2 mm,
+  // 1.5 % a-priori cage slip): overall 73.1 %, inner 100 %, outer 65.0 %, ball 53.3 %, healthy
+  // false alarms 0 % (as grid-2 without slip), range code 5.3 % (grid-2: 0 %), width error
+  // 0.372 mm (grid-2: 0.459; the median of 15 neighbours). Margin ≈ 3 windows per class (the
+  // pipeline is deterministic; the margin absorbs floating-point differences across machines).
+  // Indices and envelope agree on 78.8 % of the 113 windows with a clear line (grid-2: 72.6 %;
+  // issue 12's target: 90 %); the floor is that level less ~3 windows. The width interval
+  // holds the true width in 84.0 % of the 131 located fault windows (grid-2: 73.3 %; 13.0 %
+  // with the neighbours alone; the 1.75x distance factor was chosen on mismatched simulated
+  // models, tests/sizing_simulated_test.cc; target 80 %).
+  Check(MatchMode::kIndicesAndEnvelope, Guard{0.69, 0.95, 0.60, 0.03, 0.42, 0.48, 0.0, 0.76, 0.81});
 }
 
 TEST_F(AccuracyCwru, PaperModeHoldsMeasuredAccuracy) {
-  // Measured (grid-2): overall 36.3 %, inner 6.7 %, outer 53.3 %, ball 50.0 %, code 3.0 %,
-  // width error 0.301 mm (grid-1: 39.6 %, 11.7 %, 53.3 %, 55.0 %, 2.8 %, 0.318 mm); the single
-  // healthy record is a false alarm in both windows.
-  // Width interval coverage 34.8 % of the located fault windows (6.1 % with the neighbours'
-  // interval alone, 7.6 % within 1.25x of the best distance).
-  Check(MatchMode::kPaper, Guard{0.32, 0.03, 0.48, 0.02, 0.36, 0.45, 1.0, std::nan(""), 0.31});
+  // Measured (grid-4, with slip): overall 29.1 %, inner 20.0 %, outer 26.7 %, ball 41.7 %,
+  // code 0 % (not guarded), width error 0.444 mm; the single healthy record is a false alarm
+  // in both windows (grid-2 without slip: 36.3 %, 6.7 %, 53.3 %, 50.0 %, code 3.0 %,
+  // 0.301 mm: slip costs the paper mode its outer and ball windows, README). Width interval
+  // coverage 26.4 % of the located fault windows (grid-2: 34.8 %).
+  Check(MatchMode::kPaper, Guard{0.26, 0.15, 0.22, 0.0, 0.50, 0.36, 1.0, std::nan(""), 0.23});
 }
 
 }  // namespace

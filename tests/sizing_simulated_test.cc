@@ -190,9 +190,11 @@ TEST_F(SizingSimulated, HeldOutWindowsAreLocatedAndSizedWithAnIntervalThatHoldsT
         s.determined > 0 ? 100.0 * s.determined_right / s.determined : NAN);
   }
   const SizingFigures& d = f[2];  // the default matcher
-  // Measured (this test's output): located 90.9 %, code 95.8 %, 0.019 mm, inside 96.7 %; the
-  // nearest row alone: code 97.5 %, 0.020 mm, inside 0 %.
-  EXPECT_GE(d.located, 0.85 * d.windows);
+  // Measured (this test's output, grid-4 with its 1.5 % cage slip): located 81.1 %, code
+  // 92.5 %, 0.031 mm, inside 99.1 %; the nearest row alone: code 92.5 %, 0.051 mm, inside
+  // 94.4 % (grid-2 without slip: located 90.9 %, code 96.7 %, 0.019 mm: the random slip
+  // of every record makes the model's own signatures less alike).
+  EXPECT_GE(d.located, 0.78 * d.windows);
   EXPECT_GE(d.code_right, 0.90 * d.located);
   EXPECT_LE(d.abs_error_mm / d.located, 0.04);
   EXPECT_GE(d.inside, 0.85 * d.located);
@@ -217,10 +219,10 @@ std::vector<ModelVariant> MismatchedModels() {
          o->diametral_clearance_um = 3;
        }},
       {"clearance 4 um", [](SimulatorOptions* o) { o->diametral_clearance_um = 4; }},
-      {"contact damping x4, cage slip 1.5 %",
+      {"contact damping x4, cage slip doubled (1.5 % where the model has none)",
        [](SimulatorOptions* o) {
          o->contact_damping_n_s_m *= 4;
-         o->cage_slip_jitter = 0.015;
+         o->cage_slip_jitter = o->cage_slip_jitter > 0 ? 2 * o->cage_slip_jitter : 0.015;
        }},
       {"housing support stiffness -30 %",
        [](SimulatorOptions* o) {

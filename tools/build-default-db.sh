@@ -1,8 +1,9 @@
 #!/bin/sh
 # Rebuilds deploy/default.db, the damage database that ships with the project, from the spec in
 # deploy/default-db.args (the paper's grid on the CWRU speeds, calibrated on the healthy CWRU
-# baseline by deploy/calibration/normal-97-part1.json). It runs SHARDS `bdxtool build-shard`
-# processes side by side (one per core by default) and joins them with `bdxtool merge-shards`,
+# baseline, plus an a-priori cage slip, by deploy/calibration/normal-97-part1-slip.json). It
+# runs SHARDS `bdxtool build-shard` processes side by side (one per core by default) and joins
+# them with `bdxtool merge-shards`,
 # the same path as the Kubernetes Job of deploy/k8s/build/.
 #   tools/build-default-db.sh [--shards N] [--bdxtool PATH] [--out FILE]
 # A run that is interrupted resumes where it stopped when started again (work in progress is

@@ -115,10 +115,10 @@ struct MatcherOptions {
   // Size (file comment, step 4c): how many nearest rows of the answered location the width is
   // the median of, 1..kMaxSizeNeighbours; 1 = the nearest row's width (the paper). 15 was
   // chosen on held-out simulated windows against the shipped database (new seeds, four
-  // speeds, 0.05–1.8 mm; tests/sizing_simulated_test.cc prints the figures): range code
-  // 95.8 % against 97.5 % for the nearest row, mean width error 0.019 against 0.020 mm, and the
-  // truth inside [width_low_mm, width_high_mm] in 96.7 % of windows (3 rows: 55.8 %; 63 rows:
-  // 100 %, but a wider interval and a 0.023 mm error).
+  // speeds, 0.05–1.8 mm; tests/sizing_simulated_test.cc prints the figures). On the shipped
+  // grid-4 (1.5 % cage slip): mean width error 0.031 mm against 0.051 mm for the nearest row,
+  // 0.042 for 3 rows and 0.050 for 63, range code 92.5 % for 1, 15 and 63 rows (grid-2
+  // without slip, where 15 was chosen: 0.019 against 0.020 mm, code 95.8 against 97.5 %).
   int size_neighbours = 15;
   static constexpr int kMaxSizeNeighbours = 256;
   // The width interval also spans every row of the answered location whose distance is within
