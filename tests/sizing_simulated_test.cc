@@ -10,7 +10,6 @@
 #include <google/protobuf/util/json_util.h>
 #include <gtest/gtest.h>
 
-#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -20,6 +19,7 @@
 #include <vector>
 
 #include "engine/dsp/features.h"
+#include "engine/dsp/stats.h"
 #include "engine/match/matcher.h"
 #include "engine/sim/calibration_json.h"
 #include "engine/sim/simulate.h"
@@ -63,11 +63,16 @@ struct ModelVariant {
   double noise_factor = 1;
 };
 
-double Median(std::vector<double> v) {
-  if (v.empty()) return NAN;
-  std::sort(v.begin(), v.end());
-  const size_t n = v.size();
-  return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
+// One line of figures, for the tests' printed tables.
+void PrintFigures(const std::string& label, const SizingFigures& s) {
+  std::printf(
+      "%s: %d windows, located %.1f %%, range code %.1f %%, mean |width error| %.4f mm, truth "
+      "inside [low, high] %.1f %% (median interval %.3f mm), size determined %.1f %% (its code "
+      "right %.1f %%)\n",
+      label.c_str(), s.windows, 100.0 * s.located / s.windows, 100.0 * s.code_right / s.located,
+      s.abs_error_mm / s.located, 100.0 * s.inside / s.located, FiniteMedian(s.interval_mm),
+      100.0 * s.determined / s.located,
+      s.determined > 0 ? 100.0 * s.determined_right / s.determined : NAN);
 }
 
 class SizingSimulated : public ::testing::Test {
@@ -110,7 +115,7 @@ class SizingSimulated : public ::testing::Test {
     FeatureExtractor extractor;
     out->resize(matchers.size());
     // Not a row seed of the build (those are SplitMix hashes); another for each variant.
-    uint64_t seed = 0xB0A7'1000'0001 + 0x1'0000 * out->front().windows;
+    uint64_t seed = 0xB0A7'1000'0001 + 0x1'0000 * static_cast<uint64_t>(out->front().windows);
     for (double rpm : speeds) {
       for (Location loc : {Location::kInnerRace, Location::kOuterRace, Location::kBall}) {
         for (double w : widths) {
@@ -160,6 +165,17 @@ class SizingSimulated : public ::testing::Test {
     return out;
   }
 
+  // One matcher of the shipped build per option set; *views points at them, in order.
+  static std::vector<std::unique_ptr<Matcher>> MakeMatchers(
+      const std::vector<MatcherOptions>& options, std::vector<const Matcher*>* views) {
+    std::vector<std::unique_ptr<Matcher>> matchers;
+    for (const MatcherOptions& o : options) {
+      matchers.push_back(std::make_unique<Matcher>(*build_, o));
+      views->push_back(matchers.back().get());
+    }
+    return matchers;
+  }
+
   static std::shared_ptr<const Build>* build_;
 };
 
@@ -169,25 +185,15 @@ TEST_F(SizingSimulated, HeldOutWindowsAreLocatedAndSizedWithAnIntervalThatHoldsT
   // The nearest row alone, the default (MatcherOptions().size_neighbours) and two other counts
   // for comparison: the figures that chose the default are printed here.
   const std::vector<int> counts = {1, 3, MatcherOptions().size_neighbours, 63};
-  std::vector<std::unique_ptr<Matcher>> matchers;
+  std::vector<MatcherOptions> options(counts.size());
+  for (size_t i = 0; i < counts.size(); ++i) options[i].size_neighbours = counts[i];
   std::vector<const Matcher*> views;
-  for (int k : counts) {
-    MatcherOptions o;
-    o.size_neighbours = k;
-    matchers.push_back(std::make_unique<Matcher>(*build_, o));
-    views.push_back(matchers.back().get());
-  }
+  const auto matchers = MakeMatchers(options, &views);
   const std::vector<SizingFigures> f = RunHeldOut(views);
   for (size_t i = 0; i < f.size(); ++i) {
     const SizingFigures& s = f[i];
     ASSERT_GT(s.located, 0);
-    std::printf(
-        "size from %d nearest row(s): %d windows, located %.1f %%, range code %.1f %%, mean "
-        "|width error| %.4f mm, truth inside [low, high] %.1f %%, size determined %.1f %% "
-        "(its code right %.1f %%)\n",
-        counts[i], s.windows, 100.0 * s.located / s.windows, 100.0 * s.code_right / s.located,
-        s.abs_error_mm / s.located, 100.0 * s.inside / s.located, 100.0 * s.determined / s.located,
-        s.determined > 0 ? 100.0 * s.determined_right / s.determined : NAN);
+    PrintFigures("size from " + std::to_string(counts[i]) + " nearest row(s)", s);
   }
   const SizingFigures& d = f[2];  // the default matcher
   // Measured (this test's output, grid-4 with its 1.5 % cage slip): located 81.1 %, code
@@ -244,14 +250,10 @@ TEST_F(SizingSimulated, WidthIntervalHoldsTheTruthWhenTheMachineIsNotTheModel) {
   // The interval's distance factor (MatcherOptions::size_interval_distance_factor) against
   // windows of mismatched models: the figures that chose the default are printed here.
   const std::vector<double> factors = {1.0, 1.25, 1.5, 1.75, 2.0, 3.0};
-  std::vector<std::unique_ptr<Matcher>> matchers;
+  std::vector<MatcherOptions> options(factors.size());
+  for (size_t i = 0; i < factors.size(); ++i) options[i].size_interval_distance_factor = factors[i];
   std::vector<const Matcher*> views;
-  for (double k : factors) {
-    MatcherOptions o;
-    o.size_interval_distance_factor = k;
-    matchers.push_back(std::make_unique<Matcher>(*build_, o));
-    views.push_back(matchers.back().get());
-  }
+  const auto matchers = MakeMatchers(options, &views);
   std::vector<SizingFigures> f;
   for (const ModelVariant& v : MismatchedModels())
     Run(views, {1785.0}, {0.0505, 0.1785, 0.3565, 0.5335, 0.9005, 1.3005}, v, &f);
@@ -260,14 +262,9 @@ TEST_F(SizingSimulated, WidthIntervalHoldsTheTruthWhenTheMachineIsNotTheModel) {
   for (size_t i = 0; i < f.size(); ++i) {
     const SizingFigures& s = f[i];
     ASSERT_GT(s.located, 0);
-    std::printf(
-        "mismatched models, distance factor %.2f: %d windows, located %.1f %%, range code "
-        "%.1f %%, mean |width error| %.4f mm, truth inside [low, high] %.1f %% (median "
-        "interval %.3f mm), size determined %.1f %% (its code right %.1f %%)\n",
-        factors[i], s.windows, 100.0 * s.located / s.windows, 100.0 * s.code_right / s.located,
-        s.abs_error_mm / s.located, 100.0 * s.inside / s.located, Median(s.interval_mm),
-        100.0 * s.determined / s.located,
-        s.determined > 0 ? 100.0 * s.determined_right / s.determined : NAN);
+    char label[64];
+    std::snprintf(label, sizeof label, "mismatched models, distance factor %.2f", factors[i]);
+    PrintFigures(label, s);
     if (factors[i] == default_factor) d = &s;
   }
   ASSERT_NE(d, nullptr) << "the default factor is not among those printed";

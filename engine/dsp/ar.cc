@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstddef>
 #include <cstring>
 #include <limits>
 
@@ -34,8 +35,8 @@ int Levinson(const double* r, int max_order, int stride, double* a_table, double
   sigma2[0] = r[0];
   if (!(r[0] > 0.0)) return 0;
   for (int p = 1; p <= max_order; ++p) {
-    const double* prev = a_table + (p - 1) * stride;
-    double* cur = a_table + p * stride;
+    const double* prev = a_table + static_cast<ptrdiff_t>(p - 1) * stride;
+    double* cur = a_table + static_cast<ptrdiff_t>(p) * stride;
     // Reflection coefficient k_p = (r(p) − Σ_{j<p} a_j r(p−j)) / σ²_{p−1}.
     double acc = r[p];
     for (int j = 1; j < p; ++j) acc -= prev[j] * r[p - j];

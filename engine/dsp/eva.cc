@@ -240,7 +240,7 @@ size_t EvaDeconvolver::Run(const double* x, size_t n, const EvaOptions& options,
   const int lmax = std::min(options.max_length, max_length_);
   n = std::min(n, max_samples_);
   *result = EvaResult();
-  if (n < static_cast<size_t>(4 * lmax)) return 0;
+  if (n < 4 * static_cast<size_t>(lmax)) return 0;
   std::copy(x, x + n, x_.begin());
   RemoveMean(x_.data(), n);
   // All lengths are compared on the same M output samples: t = lmax−1 … n−1.

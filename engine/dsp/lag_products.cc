@@ -16,21 +16,13 @@ using simd::V8;
 
 typedef double V4 __attribute__((vector_size(32)));
 
-inline V4 Load4(const double* p) {
-  V4 v;
-  std::memcpy(&v, p, sizeof(v));
-  return v;
-}
+inline V4 Load4(const double* p) { return simd::LoadVector<V4>(p); }
 
 inline double Sum4(V4 v) { return (v[0] + v[2]) + (v[1] + v[3]); }
 
 typedef float F8 __attribute__((vector_size(32)));
 
-inline F8 LoadF8(const float* p) {
-  F8 v;
-  std::memcpy(&v, p, sizeof(v));
-  return v;
-}
+inline F8 LoadF8(const float* p) { return simd::LoadVector<F8>(p); }
 
 inline double SumF8(F8 v) {
   return (static_cast<double>(v[0]) + v[4] + v[1] + v[5]) +

@@ -17,11 +17,15 @@ namespace bdx::simd {
 
 typedef double V8 __attribute__((vector_size(64)));
 
-inline V8 Load(const double* p) {
-  V8 v;
+// An unaligned load of a vector V of elements T (memcpy: no alignment or aliasing assumed).
+template <typename V, typename T>
+inline V LoadVector(const T* p) {
+  V v;
   std::memcpy(&v, p, sizeof(v));
   return v;
 }
+
+inline V8 Load(const double* p) { return LoadVector<V8>(p); }
 
 // Sum of the 8 lanes, in a fixed order.
 inline double Sum(V8 v) {
