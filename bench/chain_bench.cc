@@ -13,7 +13,8 @@
 //   file        FILE's windows, when FILE is given;
 //   48 kHz      synthetic windows through the resampler;
 //   stages      with --stages: the cwru 12 kHz windows stage by stage (CPU ms per stage),
-//               EVA's chosen lengths and mean iterations;
+//               EVA's chosen lengths, mean iterations and multiply-adds (the time they take
+//               at this core's peak: the arithmetic limit);
 //   peak        this core's measured multiply-add throughput (float and double vectors of
 //               the widest kind it runs), the yardstick for the arithmetic limit (README).
 #include <algorithm>
@@ -207,6 +208,7 @@ void StageProfile(const std::vector<Signal>& signals, int repeat, const char* wh
   constexpr int kStages = 7;
   std::vector<double> ms[kStages];
   std::vector<int> lengths, iterations;
+  std::vector<double> kernel_macs, filter_macs;  // EVA's multiply-adds per window
   for (int r = 0; r < repeat; ++r)
     for (const Signal& s : signals) {
       const size_t w = static_cast<size_t>(s.fs);
@@ -239,6 +241,8 @@ void StageProfile(const std::vector<Signal>& signals, int repeat, const char* wh
         ms[6].push_back(t[6] - t[0]);
         lengths.push_back(er.length);
         iterations.push_back(er.iterations);
+        kernel_macs.push_back(er.kernel_multiply_adds);
+        filter_macs.push_back(er.filter_multiply_adds);
       }
     }
   std::printf("stages of %s, %zu windows (thread CPU ms per window):\n", what, ms[0].size());
@@ -260,6 +264,13 @@ void StageProfile(const std::vector<Signal>& signals, int repeat, const char* wh
   for (int L = 0; L <= 512; ++L)
     if (by_length[L]) std::printf(" L=%d x%d", L, by_length[L]);
   std::printf("; mean iterations %.1f\n", iter_sum / iterations.size());
+  // The arithmetic limit: EVA's multiply-adds at this core's measured peak.
+  const double kernel = bdx::FiniteMedian(kernel_macs), filter = bdx::FiniteMedian(filter_macs);
+  const double float_peak = PeakMacsPerSecond<float>(), double_peak = PeakMacsPerSecond<double>();
+  std::printf(
+      "  EVA multiply-adds per window (median): E[z^2 x_i x_j] %.1f M (float, %.3f ms at peak), "
+      "outputs %.1f M (double, %.3f ms at peak)\n",
+      kernel * 1e-6, 1e3 * kernel / float_peak, filter * 1e-6, 1e3 * filter / double_peak);
 }
 
 }  // namespace

@@ -102,7 +102,7 @@ void WhitenInto(const double* x, size_t len, int p, const double* a, double mean
 // Σ f⁴ of the new forward error over the same samples (for its kurtosis, in the same pass).
 BDX_MULTIVERSION
 void LatticeStage(double* f, double* b, size_t lo, size_t n, double k, double* raw_sums) {
-  V8 s1 = {0}, s2 = {0}, s3 = {0}, s4 = {0};
+  V8 vector_sums[4] = {};
   size_t i = n;
   for (; i >= lo + 8;) {
     i -= 8;
@@ -110,24 +110,17 @@ void LatticeStage(double* f, double* b, size_t lo, size_t n, double k, double* r
     const V8 fn = fo - k * bo, bn = bo - k * fo;
     std::memcpy(f + i, &fn, sizeof(fn));
     std::memcpy(b + i, &bn, sizeof(bn));
-    const V8 f2 = fn * fn;
-    s1 += fn;
-    s2 += f2;
-    s3 += f2 * fn;
-    s4 += f2 * f2;
+    simd::AddPowerSums(fn, vector_sums);
   }
-  double sums[4] = {Sum(s1), Sum(s2), Sum(s3), Sum(s4)};
+  double sums[4];
+  for (int p = 0; p < 4; ++p) sums[p] = Sum(vector_sums[p]);
   while (i > lo) {
     --i;
     const double fo = f[i], bo = b[i - 1];
     const double fn = fo - k * bo;
     f[i] = fn;
     b[i] = bo - k * fo;
-    const double f2 = fn * fn;
-    sums[0] += fn;
-    sums[1] += f2;
-    sums[2] += f2 * fn;
-    sums[3] += f2 * f2;
+    simd::AddPowerSums(fn, sums);
   }
   std::copy(sums, sums + 4, raw_sums);
 }

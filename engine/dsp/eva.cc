@@ -98,17 +98,19 @@ void EvaDeconvolver::Prepare(const EvaOptions& options) {
   }
 }
 
-double EvaDeconvolver::FilterAndKurtosis(const double* xw, size_t m, const double* f, int L) {
+double EvaDeconvolver::FilterAndKurtosis(const double* xw, size_t m, const double* f, int L,
+                                         EvaResult* result) {
+  result->filter_multiply_adds += static_cast<double>(m) * L;
   double raw_sums[4];
   FirFilterWithSquares(xw, m, f, L, y_.data(), wf_.data(), raw_sums);  // y(t) = Σ_i f_i x(t−i)
   return KurtosisFromRawSums(raw_sums, m);
 }
 
 // Eigenvector of the symmetric tridiagonal T (ws.diag, ws.subdiag) for its extreme eigenvalue
-// lambda (the largest when top, else the smallest; spread = the largest |eigenvalue|), into ws.b. T
-// − σI with σ just beyond lambda is definite, so the Thomas algorithm needs no pivoting; two
-// inverse iterations converge (the error shrinks by (σ − λ)/(gap to the next eigenvalue) ≈ 1e-9 per
-// step).
+// lambda (the largest when top, else the smallest; spread = the largest |eigenvalue|), into
+// ws.b. T − σI with σ just beyond lambda is definite, so the Thomas algorithm needs no
+// pivoting; two inverse iterations converge (the error shrinks by (σ − λ)/(gap to the next
+// eigenvalue) ≈ 1e-9 per step).
 void EvaDeconvolver::TridiagonalExtremeEigenvector(LengthWorkspace& ws, double lambda, bool top,
                                                    double spread) {
   const int L = ws.length;
@@ -135,7 +137,7 @@ void EvaDeconvolver::TridiagonalExtremeEigenvector(LengthWorkspace& ws, double l
 
 double EvaDeconvolver::RunLength(LengthWorkspace& ws, const double* xw, size_t m,
                                  const EvaOptions& options, const double* init, double* best,
-                                 int* iterations) {
+                                 EvaResult* result) {
   const int L = ws.length;
   const double inv_m = 1.0 / static_cast<double>(m);
   for (int i = 0; i < L; ++i)
@@ -148,9 +150,9 @@ double EvaDeconvolver::RunLength(LengthWorkspace& ws, const double* xw, size_t m
 
   for (int i = 0; i < L; ++i) ws.f(i) = init[i];
   double best_kurtosis = -1.0;
-  bool y_is_current = false;  // y_ = Apply(f) and its kurtosis has been compared
+  bool y_is_current = false;  // y_ = f * x and its kurtosis has been compared
   for (int it = 0; it < options.max_iterations; ++it) {
-    const double k = FilterAndKurtosis(xw, m, ws.f.data(), L);
+    const double k = FilterAndKurtosis(xw, m, ws.f.data(), L, result);
     y_is_current = true;
     const double gain = (k - best_kurtosis) / k;
     y_is_best_ = k > best_kurtosis;
@@ -169,6 +171,7 @@ double EvaDeconvolver::RunLength(LengthWorkspace& ws, const double* xw, size_t m
     const double m2 = ws.f.dot(ws.b);
     // E[z² x_i x_j], the O(N·L²) part, in float (relative error ~1e-7, see lag_products.h).
     WeightedLagProductsFloat(xwf_, wf_.data(), m, L, uf_.data(), ws.d.data(), L);
+    result->kernel_multiply_adds += static_cast<double>(m) * L * (L + 1) / 2;
     // Eigen is column-major and d is symmetric, so the row-major fill is the same matrix.
     ws.c.noalias() = ws.d * inv_m;
     ws.c.noalias() -= m2 * ws.r;
@@ -218,13 +221,13 @@ double EvaDeconvolver::RunLength(LengthWorkspace& ws, const double* xw, size_t m
     const double change = 1.0 - std::fabs(ws.b.dot(ws.f) / ws.f.norm());
     ws.f = ws.b;
     y_is_current = false;
-    ++*iterations;
+    ++result->iterations;
     if (change < options.tolerance) break;
   }
   // The last update's filter, unless the loop stopped before changing f (then it was just
   // applied and compared).
   if (!y_is_current) {
-    const double k = FilterAndKurtosis(xw, m, ws.f.data(), L);
+    const double k = FilterAndKurtosis(xw, m, ws.f.data(), L, result);
     y_is_best_ = k > best_kurtosis;
     if (y_is_best_) {
       best_kurtosis = k;
@@ -286,8 +289,7 @@ size_t EvaDeconvolver::Run(const double* x, size_t n, const EvaOptions& options,
       const int shift = (L - prev_length) / 2;
       for (int i = 0; i < prev_length; ++i) init_[shift + i] = best_filter_[i];
     }
-    const double k =
-        RunLength(*ws, xw, m, options, init_.data(), candidate_.data(), &result->iterations);
+    const double k = RunLength(*ws, xw, m, options, init_.data(), candidate_.data(), result);
     const bool better = best_length == 0 || k > best_kurtosis * (1.0 + options.min_kurtosis_gain);
     y_is_chosen = better && y_is_best_;
     if (!better) break;
@@ -303,6 +305,7 @@ size_t EvaDeconvolver::Run(const double* x, size_t n, const EvaOptions& options,
     std::copy(y_.begin(), y_.begin() + m, y);
   } else {
     FirFilter(xw, m, best_filter_.data(), best_length, y);
+    result->filter_multiply_adds += static_cast<double>(m) * best_length;
   }
   result->length = best_length;
   result->kurtosis = best_kurtosis;

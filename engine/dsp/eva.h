@@ -53,8 +53,12 @@ struct EvaOptions {
 };
 
 struct EvaResult {
-  int length = 0;            // chosen L, taps
-  int iterations = 0;        // total iterations over all lengths
+  int length = 0;      // chosen L, taps
+  int iterations = 0;  // total iterations over all lengths
+  // Multiply-adds spent, for the arithmetic limit (bench/chain_bench --stages): the E[z² x_i
+  // x_j] kernel, N·L(L+1)/2 per iteration (float), and the FIR outputs, N·L per pass (double).
+  double kernel_multiply_adds = 0;
+  double filter_multiply_adds = 0;
   double kurtosis = 0;       // of the output
   size_t output_offset = 0;  // y[m] is aligned with x[m + output_offset] (before filter delay)
 };
@@ -82,10 +86,11 @@ class EvaDeconvolver {
   // Runs EVA at one length starting from `init` (length L); returns the best kurtosis and
   // leaves the best filter in `best`.
   double RunLength(LengthWorkspace& ws, const double* xw, size_t m, const EvaOptions& options,
-                   const double* init, double* best, int* iterations);
+                   const double* init, double* best, EvaResult* result);
   void TridiagonalExtremeEigenvector(LengthWorkspace& ws, double lambda, bool top, double spread);
-  // y_ ← f * x over the M output samples, wf_ ← y_² in float; returns y_'s kurtosis.
-  double FilterAndKurtosis(const double* xw, size_t m, const double* f, int L);
+  // y_ ← f * x over the M output samples, wf_ ← y_² in float; returns y_'s kurtosis and
+  // counts the pass in result->filter_multiply_adds.
+  double FilterAndKurtosis(const double* xw, size_t m, const double* f, int L, EvaResult* result);
 
   size_t max_samples_;
   int max_length_;

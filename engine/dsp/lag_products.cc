@@ -50,10 +50,7 @@ namespace {
 __attribute__((always_inline)) inline void AddSquares(V8 y, float* w_float, V8* sums) {
   const V8 y2 = y * y;
   for (int l = 0; l < 8; ++l) w_float[l] = static_cast<float>(y2[l]);
-  sums[0] += y;
-  sums[1] += y2;
-  sums[2] += y2 * y;
-  sums[3] += y2 * y2;
+  simd::AddPowerSums(y, sums);
 }
 
 // FirFilter's loops; with kSquares also AddSquares on every output while it is in registers.
@@ -100,12 +97,8 @@ __attribute__((always_inline)) inline void FirCore(const double* x, size_t m, co
   if constexpr (kSquares) {
     for (int p = 0; p < 4; ++p) raw_sums[p] = Sum(sums[p]);
     for (size_t i = t; i < m; ++i) {
-      const double y2 = y[i] * y[i];
-      w_float[i] = static_cast<float>(y2);
-      raw_sums[0] += y[i];
-      raw_sums[1] += y2;
-      raw_sums[2] += y2 * y[i];
-      raw_sums[3] += y2 * y2;
+      w_float[i] = static_cast<float>(y[i] * y[i]);
+      simd::AddPowerSums(y[i], raw_sums);
     }
   }
 }

@@ -32,6 +32,17 @@ inline double Sum(V8 v) {
   return ((v[0] + v[4]) + (v[1] + v[5])) + ((v[2] + v[6]) + (v[3] + v[7]));
 }
 
+// sums[0 … 3] += x, x², x³, x⁴ (for a kurtosis from raw sums, stats.h), lane by lane or for
+// one value.
+template <typename T>
+inline void AddPowerSums(T x, T* sums) {
+  const T x2 = x * x;
+  sums[0] += x;
+  sums[1] += x2;
+  sums[2] += x2 * x;
+  sums[3] += x2 * x2;
+}
+
 }  // namespace bdx::simd
 
 #endif  // BEARINGDX_ENGINE_DSP_SIMD_H_
