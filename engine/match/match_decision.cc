@@ -13,10 +13,15 @@ using internal::MatchSearch;
 
 bool Matcher::NoDefectEvidence(const EnvelopeEvidence& envelope, const MatchQuery& query,
                                MatchSearch* s) const {
-  const double top_line = std::max({envelope.bpfo, envelope.bpfi, envelope.bsf2});
-  // (With arbitration off, envelope_line_min_ratio = 0, no line counts and the kurtosis decides.)
-  s->line_present =
-      s->line_min_ratio > 0 && top_line >= std::max(s->line_min_ratio, healthy_line_ceiling_);
+  // A line is present when some family reaches the threshold and that family's healthy
+  // ceiling. (With arbitration off, envelope_line_min_ratio = 0, no line counts and the
+  // kurtosis decides.)
+  const double ratios[3] = {envelope.bpfo, envelope.bpfi, envelope.bsf2};
+  s->line_present = false;
+  for (int k = 0; k < 3 && s->line_min_ratio > 0; ++k) {
+    s->line_present =
+        s->line_present || ratios[k] >= std::max(s->line_min_ratio, healthy_line_ceiling_[k]);
+  }
   return s->detect && !s->line_present && query.residual_kurtosis <= s->detection_kurtosis;
 }
 
@@ -57,7 +62,7 @@ void Matcher::ArbitrateByEnvelope(const EnvelopeEvidence& envelope, MatchSearch*
     if (lines[k].ratio > lines[top].ratio) top = k;
   }
   bool dominant =
-      lines[top].ratio >= s->line_min_ratio && lines[top].ratio >= healthy_line_ceiling_;
+      lines[top].ratio >= s->line_min_ratio && lines[top].ratio >= healthy_line_ceiling_[top];
   for (int k = 0; k < 3 && dominant; ++k) {
     if (k != top && lines[top].ratio < options_.envelope_line_dominance * lines[k].ratio)
       dominant = false;
@@ -158,13 +163,18 @@ void Matcher::SetConfidence(const EnvelopeEvidence& envelope, const MatchQuery& 
   if (r->envelope_overridden) {
     // The indices preferred another location: the margin above is negative (clamped to 0);
     // report instead how much the line stands out, scaled down for the disagreement.
-    const double top = std::max({envelope.bpfo, envelope.bpfi, envelope.bsf2});
-    double runner_up = 0;
-    for (double v : {envelope.bpfo, envelope.bpfi, envelope.bsf2}) {
-      if (v < top) runner_up = std::max(runner_up, v);
+    const double ratios[3] = {envelope.bpfo, envelope.bpfi, envelope.bsf2};
+    int top = 0;
+    for (int k = 1; k < 3; ++k) {
+      if (ratios[k] > ratios[top]) top = k;
     }
-    r->confidence = options_.envelope_override_confidence_factor *
-                    std::clamp(1.0 - std::max(runner_up, healthy_line_ceiling_) / top, 0.0, 1.0);
+    double runner_up = 0;
+    for (int k = 0; k < 3; ++k) {
+      if (k != top) runner_up = std::max(runner_up, ratios[k]);
+    }
+    r->confidence =
+        options_.envelope_override_confidence_factor *
+        std::clamp(1.0 - std::max(runner_up, healthy_line_ceiling_[top]) / ratios[top], 0.0, 1.0);
   }
 }
 

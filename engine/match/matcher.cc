@@ -90,8 +90,10 @@ Matcher::Matcher(std::shared_ptr<const Build> build, const MatcherOptions& optio
     for (size_t i = 0; i < conds[c].size(); ++i) {
       if (conds[c].location[i] != Location::kNone) continue;
       const double* f = conds[c].row(i);
-      healthy_line_ceiling_ =
-          std::max({healthy_line_ceiling_, f[kBpfoFeature], f[kBpfiFeature], f[kBsf2Feature]});
+      const int family_feature[3] = {kBpfoFeature, kBpfiFeature, kBsf2Feature};
+      for (int k = 0; k < 3; ++k) {
+        healthy_line_ceiling_[k] = std::max(healthy_line_ceiling_[k], f[family_feature[k]]);
+      }
     }
     normalised_[c] = conds[c].features;
     for (size_t i = 0; i < conds[c].size(); ++i) {

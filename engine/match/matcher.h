@@ -34,8 +34,10 @@
 //     characteristic frequency is physical evidence of a defect on that surface that no set
 //     of dimensionless indices can overrule: when the query's strongest line among BPFI,
 //     BPFO and 2×BSF stands out (its ratio is at least `envelope_line_min_ratio`, at least
-//     the largest such ratio of any healthy row of the build — the noise ceiling measured on
-//     healthy signals — and at least `envelope_line_dominance` times each of the other two)
+//     the largest ratio of the same family in any healthy row of the build — that family's
+//     noise ceiling measured on healthy signals; per family, since a simulated healthy bearing
+//     can show a BPFO line of its own, its balls' varying compliance — and at least
+//     `envelope_line_dominance` times each of the other two)
 //     and the nearest row's location is another one, the line decides: the nearest row of the
 //     line's location gives location, width and code, and the confidence is multiplied by
 //     `envelope_override_confidence_factor` (the evidence disagreed). `envelope_overridden` in
@@ -246,8 +248,11 @@ class Matcher {
   std::string invalid_options_;  // why the options given fail IsValid; empty when they pass
   FeatureVector mean_{};
   FeatureVector inv_scale_{};  // 1/σ, or 0 for a constant feature
-  // Largest BPFO, BPFI or 2×BSF ratio over the build's healthy rows (0 without any).
-  double healthy_line_ceiling_ = 0;
+  // Largest ratio of each line family (BPFO, BPFI, 2×BSF) over the build's healthy rows (0
+  // without any): the noise ceiling of that family. Per family, because a healthy
+  // bearing can carry a physical line of its own in one family (the varying compliance of the
+  // balls passing the load zone, at BPFO) that says nothing about the noise at BPFI or 2×BSF.
+  std::array<double, 3> healthy_line_ceiling_{};
   // Normalised (transformed, z-scored) features of every row, per condition, row-major.
   std::vector<std::vector<double>> normalised_;
 };

@@ -322,6 +322,35 @@ TEST(Matcher, LineBelowThresholdOrNotDominantLeavesTheNearestRow) {
   }
 }
 
+// The healthy rows' noise ceiling is per line family: a healthy row with a BPFO line of its own
+// (a simulated healthy bearing's varying compliance) raises the bar for BPFO lines only
+// (MatcherDetection.ALineCountsOnlyAboveItsOwnFamilysHealthyCeiling: BPFO 8 below it is no line).
+TEST(Matcher, HealthyLineCeilingIsPerFamily) {
+  const RangeTable t = RangeTable::PaperDefault();
+  ConditionRows c = ArbitrationCondition(t);
+  c.features[kIndexFeatureCount] = 10;  // the healthy row (row 0): BPFO 10
+  Matcher m(MakeBuild({c}), NearestRow());
+  const auto match = [&](double bpfo, double bpfi) {
+    FeatureVector q{};
+    for (int k = 0; k < kRowFeatureCount; ++k) q[k] = m.build().conditions()[0].row(2)[k];
+    q[kIndexFeatureCount] = bpfo;
+    q[kIndexFeatureCount + 1] = bpfi;
+    Indices idx;
+    EnvelopeEvidence env;
+    SplitFeatures(q.data(), &idx, &env);
+    MatchResult r;
+    EXPECT_TRUE(m.Match(idx, env, {1797, NAN, MatchMode::kIndicesAndEnvelope}, &r).ok());
+    return r;
+  };
+  // BPFI 8 (over the threshold 6 and the healthy BPFI ceiling 2) overrules the outer row...
+  MatchResult r = match(2, 8);
+  EXPECT_EQ(r.location, Location::kInnerRace);
+  EXPECT_TRUE(r.envelope_overridden);
+  // ... its confidence measured against the runner-up line, not the BPFO ceiling of 10.
+  EXPECT_NEAR(r.confidence, MatcherOptions().envelope_override_confidence_factor * (1 - 2.0 / 8),
+              1e-12);
+}
+
 // Healthy, inner, outer and ball rows; every envelope ratio 2 (no line) but each race row's own.
 ConditionRows DetectionCondition(const RangeTable& t) {
   ConditionRows c;
@@ -384,6 +413,34 @@ TEST(MatcherDetection, ALineRevealsADefectWithoutImpulsiveness) {
   const MatchResult r = MatchDetection(m, 0, 3.1, /*bpfi=*/20);
   EXPECT_EQ(r.location, Location::kInnerRace);
   EXPECT_NE(r.basis, DecisionBasis::kNoDefectEvidence);
+}
+
+// Detection (step 0) measures a line against its own family's healthy ceiling: with a healthy
+// row carrying BPFO 10, a non-impulsive window with BPFO 8 shows no defect, one with BPFI 8 does.
+TEST(MatcherDetection, ALineCountsOnlyAboveItsOwnFamilysHealthyCeiling) {
+  ConditionRows c = DetectionCondition(RangeTable::PaperDefault());
+  c.features[kIndexFeatureCount] = 10;  // the healthy row (row 0): BPFO 10
+  Matcher m(MakeBuild({c}), NearestRow());
+  const auto detect = [&](double bpfo, double bpfi) {
+    FeatureVector q{};
+    for (int k = 0; k < kIndexFeatureCount; ++k) q[k] = m.build().conditions()[0].row(0)[k];
+    for (int k = kIndexFeatureCount; k < kRowFeatureCount; ++k) q[k] = 2;
+    q[kIndexFeatureCount] = bpfo;
+    q[kIndexFeatureCount + 1] = bpfi;
+    Indices idx;
+    EnvelopeEvidence env;
+    SplitFeatures(q.data(), &idx, &env);
+    MatchQuery query;
+    query.shaft_speed_rpm = 1797;
+    query.residual_kurtosis = 3.1;
+    MatchResult r;
+    EXPECT_TRUE(m.Match(idx, env, query, &r).ok());
+    return r;
+  };
+  EXPECT_EQ(detect(8, 2).basis, DecisionBasis::kNoDefectEvidence);
+  const MatchResult r = detect(2, 8);
+  EXPECT_NE(r.basis, DecisionBasis::kNoDefectEvidence);
+  EXPECT_EQ(r.location, Location::kInnerRace);
 }
 
 TEST(MatcherDetection, OffWithoutTheResidualKurtosisOrInPaperMode) {
