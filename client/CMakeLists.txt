@@ -9,7 +9,8 @@ add_library(bdx_client
   rpc_client.cc windowing.cc evaluation.cc synthetic_window.cc
   recording_diagnosis.cc answer_text.cc health_command.cc diagnose_command.cc db_command.cc
   evaluate_command.cc bench_command.cc jobs_command.cc bearing_command.cc fidelity.cc
-  fidelity_command.cc recording_features.cc calibrate_faults_command.cc evidence_plots.cc
+  fidelity_command.cc recording_features.cc calibrate_faults_command.cc
+  calibrate_clearance_command.cc calibration_inputs.cc evidence_plots.cc
   report.cc asset_command.cc)
 target_link_libraries(bdx_client PUBLIC bdx_cli bdx_proto bdx_proto_convert bdx_core bdx_io
                                         bdx_store bdx_dsp bdx_build bdx_plot gRPC::grpc++)

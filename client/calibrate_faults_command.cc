@@ -4,18 +4,15 @@
 // calibration, and writes the extended calibration JSON for db regenerate --calibration.
 #include <cmath>
 #include <cstdio>
-#include <filesystem>
-#include <fstream>
 #include <map>
 #include <set>
-#include <sstream>
 
 #include "cli/command_line.h"
 #include "cli/json_writer.h"
+#include "client/calibration_inputs.h"
 #include "client/commands.h"
 #include "client/recording_features.h"
 #include "engine/build/fault_calibration.h"
-#include "engine/io/file_util.h"
 #include "engine/io/manifest.h"
 
 namespace bdx {
@@ -139,15 +136,8 @@ int RunCalibrateFaults(const Args& args, std::ostream& out, std::ostream& err,
   ParsedArgs a;
   if (int code; !ParseCommandArgsOrExit(args, kSpec, out, err, &a, &code)) return code;
   const char* const kName = "diagctl calibrate-faults: ";
-  if (a.positionals().size() != 1) {
-    err << kName << "give exactly one MANIFEST.tsv (see --help)\n";
-    return kExitUsage;
-  }
-  if (!a.Has("base")) {
-    err << kName << "--base CAL.json is required: the healthy calibration to start from "
-        << "(diagctl calibrate HEALTHY_FILE --out CAL.json)\n";
-    return kExitUsage;
-  }
+  CalibrationInputs in;
+  if (int code = ReadCalibrationInputs(a, kName, resolve, err, &in); code != kExitOk) return code;
   FaultCalibrationOptions fo;
   double window_s = 1;
   for (const Status& s :
@@ -175,30 +165,11 @@ int RunCalibrateFaults(const Args& args, std::ostream& out, std::ostream& err,
       set->insert(key);
     }
   }
-  BearingGeometry bearing;
-  if (Status s = resolve(a.Get("bearing", kDefaultBearing), &bearing); !s.ok()) {
-    err << kName << "--bearing: " << s.message() << "\n";
-    return kExitUsage;
-  }
-  std::string base;
-  {
-    std::ifstream in(a.Get("base"));
-    std::stringstream ss;
-    ss << in.rdbuf();
-    if (!in) {
-      err << kName << "--base " << a.Get("base") << ": cannot read\n";
-      return kExitFailure;
-    }
-    base = ss.str();
-  }
-  const std::string manifest_path = a.positionals()[0];
-  std::vector<ManifestEntry> entries;
-  if (Status s = ReadManifest(manifest_path, &entries); !s.ok()) {
-    err << kName << s.message() << "\n";
-    return kExitFailure;
-  }
-  const std::string data_dir =
-      a.Get("data-dir", std::filesystem::path(manifest_path).parent_path().string());
+  const BearingGeometry& bearing = in.bearing;
+  const std::string& base = in.base;
+  const std::string& manifest_path = in.manifest_path;
+  const std::vector<ManifestEntry>& entries = in.entries;
+  const std::string& data_dir = in.data_dir;
 
   // Every fault named must be in the manifest (checked before any recording is read).
   std::set<std::string> keys_seen;
@@ -266,30 +237,8 @@ int RunCalibrateFaults(const Args& args, std::ostream& out, std::ostream& err,
     err << kName << s.message() << "\n";
     return kExitFailure;
   }
-  if (a.Has("out")) {
-    const std::string path = a.Get("out");
-    const std::string temp = TempPathFor(path);
-    {
-      std::ofstream o(temp);
-      o << calibration << "\n";
-      if (!o.flush()) {
-        std::filesystem::remove(temp);
-        err << kName << "--out " << path << ": cannot write\n";
-        return kExitFailure;
-      }
-    }
-    if (Status s = CommitTempFile(temp, path); !s.ok()) {
-      err << kName << "--out " << path << ": " << s.message() << "\n";
-      return kExitFailure;
-    }
-  }
-  if (a.Has("json")) {
-    out << SummaryJson(summary, calibration) << "\n";
-  } else {
-    out << summary.FullReport();
-    if (a.Has("out")) out << "wrote " << a.Get("out") << "\n";
-  }
-  return kExitOk;
+  return WriteCalibrationOutputs(a, kName, calibration, SummaryJson(summary, calibration),
+                                 summary.FullReport(), out, err);
 }
 
 }  // namespace bdx

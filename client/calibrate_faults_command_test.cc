@@ -63,5 +63,39 @@ TEST(CalibrateFaultsCommand, LeavingOutEveryFaultLeavesNothingToFitOn) {
   std::filesystem::remove(manifest);
 }
 
+int RunClearance(const std::vector<std::string>& args, std::string* err_text) {
+  std::ostringstream out, err;
+  const int code = RunCalibrateClearance(args, out, err, FindBearing);
+  *err_text = err.str();
+  return code;
+}
+
+TEST(CalibrateClearanceCommand, NeedsABaseAndAHealthyRecording) {
+  std::string err;
+  EXPECT_EQ(RunClearance({}, &err), kExitUsage);
+  EXPECT_NE(err.find("MANIFEST"), std::string::npos) << err;
+  const std::string manifest = TinyManifest();
+  EXPECT_EQ(RunClearance({manifest}, &err), kExitUsage);
+  EXPECT_NE(err.find("--base"), std::string::npos) << err;
+  // The manifest holds one fault recording and no healthy one: nothing is fitted on a fault.
+  EXPECT_EQ(RunClearance({manifest, "--base", manifest}, &err), kExitUsage);
+  EXPECT_NE(err.find("no healthy (normal) recording"), std::string::npos) << err;
+  std::filesystem::remove(manifest);
+}
+
+TEST(CalibrateClearanceCommand, RejectsCandidatesThatAreNotAscendingPositiveNumbers) {
+  const std::string manifest = TinyManifest();
+  std::string err;
+  EXPECT_EQ(RunClearance({manifest, "--base", manifest, "--clearances-um", "1,x"}, &err),
+            kExitUsage);
+  EXPECT_NE(err.find("'x' is not a number"), std::string::npos) << err;
+  EXPECT_EQ(RunClearance({manifest, "--base", manifest, "--clearances-um", "4,2"}, &err),
+            kExitUsage);
+  EXPECT_NE(err.find("ascending"), std::string::npos) << err;
+  EXPECT_EQ(RunClearance({manifest, "--base", "/nonexistent/cal.json"}, &err), kExitFailure);
+  EXPECT_NE(err.find("--base"), std::string::npos) << err;
+  std::filesystem::remove(manifest);
+}
+
 }  // namespace
 }  // namespace bdx

@@ -31,6 +31,9 @@ int RunFidelity(const Args& args, std::ostream& out, std::ostream& err);
 // Local: the reference-fault calibration (client/calibrate_faults_command.cc).
 int RunCalibrateFaults(const Args& args, std::ostream& out, std::ostream& err,
                        const BearingResolver& resolve);
+// Local: the operating clearance fitted on healthy recordings (calibrate_clearance_command.cc).
+int RunCalibrateClearance(const Args& args, std::ostream& out, std::ostream& err,
+                          const BearingResolver& resolve);
 int RunJobs(const ClientOptions& options, const Args& args, std::ostream& out, std::ostream& err);
 int RunBearing(const ClientOptions& options, const Args& args, std::ostream& out,
                std::ostream& err);

@@ -38,6 +38,7 @@ const char kUsage[] =
     "  calibrate FILE              fit the simulator to a healthy recording (= bdxtool calibrate)\n"
     "  calibrate-faults MANIFEST   fit load zone, impact damping and slip to labelled fault\n"
     "                              recordings (local; reported as fitted on faults)\n"
+    "  calibrate-clearance MANIFEST  fit the operating clearance to healthy recordings (local)\n"
     "  jobs list|get|watch|cancel  regeneration jobs: list, describe, follow, cancel\n"
     "  asset register|list|show|history  per-machine healthy baselines and diagnosis history\n"
     "\n"
@@ -129,6 +130,9 @@ int main(int argc, char** argv) {
   if (command == "calibrate") return bdx::RunCalibrateCommand(args, std::cout, std::cerr, resolve);
   if (command == "calibrate-faults") {
     return bdx::RunCalibrateFaults(args, std::cout, std::cerr, resolve);
+  }
+  if (command == "calibrate-clearance") {
+    return bdx::RunCalibrateClearance(args, std::cout, std::cerr, resolve);
   }
   if (command == "simulate") return bdx::RunSimulateAndPlot(args, std::cout, std::cerr, resolve);
   std::cerr << "diagctl: unknown command '" << command << "'\n" << kUsage;

@@ -4,12 +4,11 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
-#include <fstream>
-#include <sstream>
 
 #include "cli/command_line.h"
 #include "cli/json_writer.h"
 #include "engine/core/bearing.h"
+#include "engine/io/file_util.h"
 #include "engine/io/signal_file.h"
 #include "engine/sim/calibration.h"
 #include "engine/sim/decimator.h"
@@ -243,11 +242,9 @@ int RunCalibrateCommand(const std::vector<std::string>& args, std::ostream& out,
           .AddRaw("bands", bands)
           .str();
   if (a.Has("out")) {
-    const std::string path = a.Get("out");
-    std::ofstream o(path);
-    o << calibration << "\n";
-    if (!o) {
-      err << "diagctl calibrate: --out " << path << ": cannot write\n";
+    // Through a temporary sibling: a crash never leaves half a calibration behind.
+    if (Status s = WriteFileAtomically(a.Get("out"), calibration + "\n"); !s.ok()) {
+      err << "diagctl calibrate: --out: " << s.message() << "\n";
       return kExitFailure;
     }
   }

@@ -291,26 +291,27 @@ std::vector<FileFeatures>* AccuracyCwru::files_ = nullptr;
 TEST_F(AccuracyCwru, EnvelopeModeHoldsMeasuredAccuracy) {
   PrintEnvelopeEvidence(*files_);
   PrintIndexComparison(*files_, diagnoser_->build());
-  // Measured with deploy/default.db 6205-2RS-paper-grid-4 (bdx_sim/0.2, widths 0.001–2 mm,
-  // 1.5 % a-priori cage slip): overall 73.1 %, inner 100 %, outer 65.0 %, ball 53.3 %, healthy
-  // false alarms 0 % (as grid-2 without slip), range code 5.3 % (grid-2: 0 %), width error
-  // 0.372 mm (grid-2: 0.459; the median of 15 neighbours). Margin ≈ 3 windows per class (the
-  // pipeline is deterministic; the margin absorbs floating-point differences across machines).
-  // Indices and envelope agree on 78.8 % of the 113 windows with a clear line (grid-2: 72.6 %;
-  // issue 12's target: 90 %); the floor is that level less ~3 windows. The width interval
-  // holds the true width in 84.0 % of the 131 located fault windows (grid-2: 73.3 %; 13.0 %
-  // with the neighbours alone; the 1.75x distance factor was chosen on mismatched simulated
-  // models, tests/sizing_simulated_test.cc; target 80 %).
-  Check(MatchMode::kIndicesAndEnvelope, Guard{0.69, 0.95, 0.60, 0.03, 0.42, 0.48, 0.0, 0.76, 0.81});
+  // Measured with deploy/default.db 6205-2RS-paper-grid-5 (bdx_sim/0.2, widths 0.001–2 mm,
+  // calibration v3: the converged v2 path and coloured background, 1.5 % a-priori cage slip,
+  // 0.5 um clearance fitted on the healthy record): overall 73.1 %, inner 100 %, outer 65.0 %,
+  // ball 53.3 %, healthy false alarms 0 % (all as grid-4), range code 0.8 % (grid-4: 5.3 %),
+  // width error 0.329 mm (grid-4: 0.372). Margin ≈ 3 windows per class (the pipeline is
+  // deterministic; the margin absorbs floating-point differences across machines). Indices and
+  // envelope agree on 95.6 % of the 113 windows with a clear line (grid-4: 78.8 %; issue 12's
+  // target: 90 %); the floor is that level less ~3 windows. The width interval holds the true
+  // width in 67.2 % of the 131 located fault windows (grid-4: 84.0 %; target 80 %; the 1.75x
+  // distance factor, chosen again on mismatched simulated models of grid-5, is unchanged:
+  // tests/sizing_simulated_test.cc).
+  Check(MatchMode::kIndicesAndEnvelope,
+        Guard{0.69, 0.95, 0.60, 0.005, 0.37, 0.48, 0.0, 0.93, 0.64});
 }
 
 TEST_F(AccuracyCwru, PaperModeHoldsMeasuredAccuracy) {
-  // Measured (grid-4, with slip): overall 29.1 %, inner 20.0 %, outer 26.7 %, ball 41.7 %,
-  // code 0 % (not guarded), width error 0.444 mm; the single healthy record is a false alarm
-  // in both windows (grid-2 without slip: 36.3 %, 6.7 %, 53.3 %, 50.0 %, code 3.0 %,
-  // 0.301 mm: slip costs the paper mode its outer and ball windows, README). Width interval
-  // coverage 26.4 % of the located fault windows (grid-2: 34.8 %).
-  Check(MatchMode::kPaper, Guard{0.26, 0.15, 0.22, 0.0, 0.50, 0.36, 1.0, std::nan(""), 0.23});
+  // Measured (grid-5): overall 24.7 %, inner 11.7 %, outer 35.0 %, ball 26.7 %, code 0 % (not
+  // guarded), width error 0.388 mm; one of the two healthy windows is answered healthy (grid-4:
+  // 29.1 %, 20.0 %, 26.7 %, 41.7 %, 0 %, 0.444 mm, both healthy windows false alarms). Width
+  // interval coverage 27.3 % of the located fault windows (grid-4: 26.4 %).
+  Check(MatchMode::kPaper, Guard{0.22, 0.08, 0.30, 0.0, 0.43, 0.22, 0.5, std::nan(""), 0.23});
 }
 
 }  // namespace

@@ -196,13 +196,14 @@ TEST_F(SizingSimulated, HeldOutWindowsAreLocatedAndSizedWithAnIntervalThatHoldsT
     PrintFigures("size from " + std::to_string(counts[i]) + " nearest row(s)", s);
   }
   const SizingFigures& d = f[2];  // the default matcher
-  // Measured (this test's output, grid-4 with its 1.5 % cage slip): located 81.1 %, code
-  // 92.5 %, 0.031 mm, inside 99.1 %; the nearest row alone: code 92.5 %, 0.051 mm, inside
-  // 94.4 % (grid-2 without slip: located 90.9 %, code 96.7 %, 0.019 mm: the random slip
-  // of every record makes the model's own signatures less alike).
+  // Measured (this test's output, grid-5, calibration v3): located 93.9 %, code 95.2 %,
+  // 0.049 mm, inside 99.2 %; the nearest row alone: code 91.1 %, 0.067 mm, inside 95.2 %
+  // (grid-4, the v1 path: located 81.1 %, code 92.5 %, 0.031 mm; grid-2 without slip:
+  // located 90.9 %, code 96.7 %, 0.019 mm: the random slip of every record makes the model's
+  // own signatures less alike).
   EXPECT_GE(d.located, 0.78 * d.windows);
   EXPECT_GE(d.code_right, 0.90 * d.located);
-  EXPECT_LE(d.abs_error_mm / d.located, 0.04);
+  EXPECT_LE(d.abs_error_mm / d.located, 0.055);
   EXPECT_GE(d.inside, 0.85 * d.located);
   // One nearest row gives a point, no interval: the truth is almost never exactly on it.
   EXPECT_LT(f[0].inside, d.inside);

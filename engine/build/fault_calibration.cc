@@ -1,19 +1,13 @@
 #include "engine/build/fault_calibration.h"
 
 #include <algorithm>
-#include <atomic>
 #include <cmath>
 #include <cstdio>
-#include <functional>
 #include <memory>
 #include <sstream>
-#include <thread>
 
 #include "engine/build/build_spec.h"
-#include "engine/dsp/features.h"
-#include "engine/dsp/stats.h"
 #include "engine/sim/calibration_json.h"
-#include "engine/sim/simulate.h"
 #include "engine/sim/two_stage_minimise.h"
 
 namespace bdx {
@@ -76,86 +70,23 @@ std::vector<int> ComparedFeatures(Location location) {
 
 // Everything one evaluation needs that does not change between evaluations.
 struct Problem {
-  BearingGeometry bearing;
-  SimulatorOptions base;
-  double noise_g_rms = 0;
-  std::vector<double> noise_ar;
   const std::vector<ReferenceFault>* references = nullptr;
   FaultCalibrationOptions options;
-  // One feature chain per simulation thread (options.threads), built once for every
-  // evaluation: its buffers and FFT plans are not rebuilt per row.
-  std::vector<std::unique_ptr<FeatureExtractor>> extractors;
+  std::unique_ptr<ReferenceRowSimulator> rows;
 };
 
 // Simulates every reference (options.seeds rows each, on options.threads threads) with `p`
 // and fills sim[r] with the per-feature medians.
 Status SimulateReferences(const Problem& pr, const FaultFitParameters& p,
                           std::vector<FeatureVector>* sim) {
-  const SimulatorOptions so = WithParameters(pr.base, p);
-  std::shared_ptr<const BearingStructure> structure;
-  BDX_RETURN_IF_ERROR(CreateBearingStructure(pr.bearing, so, &structure));
-  const auto& refs = *pr.references;
-  const int seeds = pr.options.seeds;
-  const size_t tasks = refs.size() * static_cast<size_t>(seeds);
-  std::vector<FeatureVector> rows(tasks);
-  std::vector<Status> status(tasks, Status::Ok());
-  std::atomic<size_t> next{0};
-  auto work = [&](FeatureExtractor& fx) {
-    std::vector<double> accel;
-    for (size_t t = next++; t < tasks; t = next++) {
-      const ReferenceFault& r = refs[t / static_cast<size_t>(seeds)];
-      SimulationRequest req;
-      req.bearing = pr.bearing;
-      req.shaft_speed_rpm = r.shaft_speed_rpm;
-      DefectSpec d;
-      d.location = r.location;
-      d.width_mm = r.width_mm;
-      d.depth_mm = r.depth_mm;
-      d.angle_deg = r.angle_deg;
-      req.defects.push_back(d);
-      req.duration_s = pr.options.duration_s;
-      req.sample_rate_hz = pr.options.sample_rate_hz;
-      req.noise_g_rms = pr.noise_g_rms;
-      req.noise_ar = pr.noise_ar;
-      req.seed = 1 + t % static_cast<size_t>(seeds);
-      Status s = SimulateAcceleration(structure, req, &accel);
-      Features f;
-      if (s.ok()) {
-        s = fx.Extract(accel.data(), accel.size(), req.sample_rate_hz, req.shaft_speed_rpm,
-                       pr.bearing, &f);
-      }
-      if (!s.ok()) {
-        status[t] = s.WithContext("simulating " + r.name);
-        continue;
-      }
-      rows[t] = ToFeatureVector(f.indices, f.envelope);
-    }
-  };
-  const int n_threads = std::max(1, std::min<int>(pr.options.threads, static_cast<int>(tasks)));
-  std::vector<std::thread> pool;
-  for (int i = 1; i < n_threads; ++i) pool.emplace_back(work, std::ref(*pr.extractors[i]));
-  work(*pr.extractors[0]);
-  for (auto& th : pool) th.join();
-  for (const Status& s : status) BDX_RETURN_IF_ERROR(s);
-  sim->assign(refs.size(), FeatureVector{});
-  for (size_t r = 0; r < refs.size(); ++r) {
-    for (int k = 0; k < kRowFeatureCount; ++k) {
-      std::vector<double> v;
-      v.reserve(static_cast<size_t>(seeds));
-      for (int s = 0; s < seeds; ++s) v.push_back(rows[r * seeds + s][k]);
-      (*sim)[r][k] = FiniteMedian(std::move(v));
-    }
-  }
-  return Status::Ok();
+  return pr.rows->Medians(WithParameters(pr.rows->base_options(), p), *pr.references, sim);
 }
 
 // ln(real/sim) per compared feature, the missing-feature penalty where either is not > 0.
 std::vector<double> LogRatios(const ReferenceFault& r, const FeatureVector& sim, double missing) {
   std::vector<double> out;
   for (int k : ComparedFeatures(r.location)) {
-    const double a = r.real[k], b = sim[k];
-    out.push_back(a > 0 && b > 0 && std::isfinite(a) && std::isfinite(b) ? std::log(a / b)
-                                                                         : missing);
+    out.push_back(LogRatioOrMissing(r.real[k], sim[k], missing));
   }
   return out;
 }
@@ -164,10 +95,10 @@ double Objective(const Problem& pr, const std::vector<FeatureVector>& sim) {
   double total = 0;
   const auto& refs = *pr.references;
   for (size_t r = 0; r < refs.size(); ++r) {
-    // Soft L1, 2(√(1 + l²) − 1): quadratic near 0, linear far out, so that a recording the
-    // model cannot describe (one with no signature at all) does not dominate the fit.
+    // Soft L1: a recording the model cannot describe (one with no signature at all) does not
+    // dominate the fit.
     for (double l : LogRatios(refs[r], sim[r], pr.options.missing_feature_log_ratio)) {
-      total += 2 * (std::sqrt(1 + l * l) - 1);
+      total += SoftL1(l);
     }
   }
   return total / static_cast<double>(refs.size());
@@ -181,13 +112,6 @@ std::string ParametersText(const FaultFitParameters& p) {
                 p.machine_radial_load_n, p.diametral_clearance_um, p.contact_damping_n_s_m,
                 100 * p.cage_slip_jitter);
   return buf;
-}
-
-const char* FeatureName(int k) {
-  static const char* kNames[kRowFeatureCount] = {"impulse",   "margin",    "mean_freq", "spec_skew",
-                                                 "spec_kurt", "rms_ratio", "BPFO",      "BPFI",
-                                                 "BPFI_sb",   "2xBSF",     "FTF",       "shaft"};
-  return k >= 0 && k < kRowFeatureCount ? kNames[k] : "?";
 }
 
 }  // namespace
@@ -253,7 +177,7 @@ std::string FaultCalibrationSummary::FullReport() const {
     o << "  " << r.name << ":";
     for (size_t i = 0; i < r.features.size(); ++i) {
       char buf[96];
-      std::snprintf(buf, sizeof(buf), " %s %+.2f->%+.2f", FeatureName(r.features[i]),
+      std::snprintf(buf, sizeof(buf), " %s %+.2f->%+.2f", RowFeatureShortName(r.features[i]),
                     r.log_start[i], r.log_fitted[i]);
       o << buf;
     }
@@ -284,29 +208,22 @@ Status CalibrateOnReferenceFaults(const BearingGeometry& bearing,
     }
   }
   Problem pr;
-  pr.bearing = bearing;
   pr.references = &references;
   pr.options = options;
-  for (int i = 0; i < options.threads; ++i) {
-    pr.extractors.push_back(std::make_unique<FeatureExtractor>());
-  }
-  bool found = false;
-  BDX_RETURN_IF_ERROR(SimulatorOptionsFromCalibration(base_calibration_json, &pr.base, &found));
-  BDX_RETURN_IF_ERROR(CalibrationNoiseGRms(base_calibration_json, &pr.noise_g_rms, &found));
-  if (pr.noise_g_rms > 0) {
-    BDX_RETURN_IF_ERROR(
-        CalibrationBackgroundForRate(base_calibration_json, options.sample_rate_hz, &pr.noise_ar));
-  }
+  BDX_RETURN_IF_ERROR(ReferenceRowSimulator::Create(bearing, base_calibration_json, options.seeds,
+                                                    options.duration_s, options.sample_rate_hz,
+                                                    options.threads, &pr.rows));
+  const SimulatorOptions& base = pr.rows->base_options();
   const Box box = MakeBox(options);
   *out = FaultCalibrationSummary{};
   out->start.machine_radial_load_n =
-      std::min(pr.base.machine_radial_load_n, options.max_machine_radial_load_n);
-  out->start.diametral_clearance_um = std::clamp(
-      pr.base.diametral_clearance_um, options.min_clearance_um, options.max_clearance_um);
+      std::min(base.machine_radial_load_n, options.max_machine_radial_load_n);
+  out->start.diametral_clearance_um =
+      std::clamp(base.diametral_clearance_um, options.min_clearance_um, options.max_clearance_um);
   out->start.contact_damping_n_s_m =
-      std::clamp(pr.base.contact_damping_n_s_m, options.min_contact_damping_n_s_m,
+      std::clamp(base.contact_damping_n_s_m, options.min_contact_damping_n_s_m,
                  options.max_contact_damping_n_s_m);
-  out->start.cage_slip_jitter = std::min(pr.base.cage_slip_jitter, options.max_cage_slip_jitter);
+  out->start.cage_slip_jitter = std::min(base.cage_slip_jitter, options.max_cage_slip_jitter);
 
   Status failure = Status::Ok();
   int evaluations = 0;

@@ -25,24 +25,13 @@
 #include <string>
 #include <vector>
 
+#include "engine/build/reference_rows.h"
 #include "engine/core/bearing.h"
 #include "engine/core/location.h"
 #include "engine/core/signature.h"
 #include "engine/core/status.h"
 
 namespace bdx {
-
-// A labelled fault recording of the machine, reduced to the per-feature median over its
-// windows (the row layout of signature.h).
-struct ReferenceFault {
-  std::string name;                          // the recording, for reports
-  Location location = Location::kInnerRace;  // kInnerRace, kOuterRace or kBall
-  double width_mm = 0;                       // l, along the rolling direction, mm
-  double depth_mm = 0;                       // h, mm
-  double shaft_speed_rpm = 0;                // rev/min
-  double angle_deg = 0;  // outer: the pit's position from the load centre (DefectSpec)
-  FeatureVector real{};  // per-feature median over its windows
-};
 
 // The fitted machine-wide parameters.
 struct FaultFitParameters {

@@ -14,7 +14,7 @@ target_link_libraries(bdx_io PUBLIC bdx_core PRIVATE PkgConfig::MATIO PkgConfig:
 
 bdx_add_test(io_test
   SOURCES mat_reader_test.cc mat_struct_test.cc csv_reader_test.cc wav_reader_test.cc signal_writer_test.cc
-          manifest_test.cc
+          manifest_test.cc file_util_test.cc
   LIBS bdx_io PkgConfig::MATIO PkgConfig::SNDFILE
   LABELS unit)
 bdx_add_test(io_realdata_test

@@ -11,6 +11,8 @@
 #include <cstdlib>
 #include <cstring>
 #include <filesystem>
+#include <fstream>
+#include <sstream>
 #include <system_error>
 
 namespace bdx {
@@ -60,6 +62,30 @@ Status CommitTempFile(const std::string& temp_path, const std::string& final_pat
     std::remove(temp_path.c_str());
     return Status::IoError("cannot rename '" + temp_path + "' to '" + final_path + "': " + err);
   }
+  return Status::Ok();
+}
+
+Status WriteFileAtomically(const std::string& path, const std::string& contents) {
+  const std::string temp = TempPathFor(path);
+  {
+    std::ofstream o(temp, std::ios::binary);
+    o << contents;
+    if (!o.flush()) {
+      std::remove(temp.c_str());
+      return Status::IoError("'" + path + "': cannot write");
+    }
+  }
+  return CommitTempFile(temp, path);
+}
+
+Status ReadWholeFile(const std::string& path, std::string* out) {
+  uint64_t size = 0;
+  BDX_RETURN_IF_ERROR(CheckRegularFile(path, &size));
+  std::ifstream in(path, std::ios::binary);
+  std::ostringstream text;
+  text << in.rdbuf();
+  if (!in) return Status::IoError("'" + path + "': cannot read");
+  *out = text.str();
   return Status::Ok();
 }
 

@@ -22,6 +22,13 @@ std::string TempPathFor(const std::string& path);
 // file or the complete new one. Removes `temp_path` on failure.
 Status CommitTempFile(const std::string& temp_path, const std::string& final_path);
 
+// Writes `contents` to a TempPathFor(path) sibling and commits it over `path` (CommitTempFile):
+// a crash leaves the old file or the whole new one. IoError naming the file otherwise.
+Status WriteFileAtomically(const std::string& path, const std::string& contents);
+
+// The whole of the file at `path`. NotFound or IoError naming it.
+Status ReadWholeFile(const std::string& path, std::string* out);
+
 // Lower-cased copy (ASCII).
 std::string AsciiLower(std::string s);
 

@@ -118,8 +118,8 @@ struct MatcherOptions {
   // the median of, 1..kMaxSizeNeighbours; 1 = the nearest row's width (the paper). 15 was
   // chosen on held-out simulated windows against the shipped database (new seeds, four
   // speeds, 0.05–1.8 mm; tests/sizing_simulated_test.cc prints the figures). On the shipped
-  // grid-4 (1.5 % cage slip): mean width error 0.031 mm against 0.051 mm for the nearest row,
-  // 0.042 for 3 rows and 0.050 for 63, range code 92.5 % for 1, 15 and 63 rows (grid-2
+  // grid-5 (calibration v3): mean width error 0.049 mm against 0.067 mm for the nearest row,
+  // 0.058 for 3 rows and 0.050 for 63, range code 95.2 % against 91.1, 89.5 and 96.0 % (grid-2
   // without slip, where 15 was chosen: 0.019 against 0.020 mm, code 95.8 against 97.5 %).
   int size_neighbours = 15;
   static constexpr int kMaxSizeNeighbours = 256;
@@ -131,8 +131,9 @@ struct MatcherOptions {
   // neighbours' confident agreement on a size the machine may not have (issue 12).
   // 1.75 is the smallest of 1, 1.25, 1.5, 1.75, 2, 3 whose interval holds the truth in ≥ 80 %
   // of windows simulated by models other than the database's (load, clearance, damping, slip,
-  // support, background level within their a-priori ranges; 84.4 % there, median interval
-  // 0.87 mm; 1.5: 78.7 %), chosen on no recording (tests/sizing_simulated_test.cc).
+  // support, background level within their a-priori ranges; chosen on grid-2 (84.4 %; 1.5:
+  // 78.7 %) and again on grid-5, 85.6 % (1.5: 74.2 %), on no recording
+  // (tests/sizing_simulated_test.cc).
   double size_interval_distance_factor = 1.75;
   bool IsValid(std::string* error) const;
 };

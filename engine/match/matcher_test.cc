@@ -304,19 +304,25 @@ TEST(Matcher, DominantEnvelopeLineOverrulesIndicesAndLowersConfidence) {
   EXPECT_FALSE(paper.envelope_overridden);
 }
 
+// Matches row `from`'s features of condition 0 with its BPFO and BPFI ratios replaced.
+MatchResult MatchWithLines(const Matcher& m, size_t from, double bpfo, double bpfi) {
+  FeatureVector q{};
+  for (int k = 0; k < kRowFeatureCount; ++k) q[k] = m.build().conditions()[0].row(from)[k];
+  q[kIndexFeatureCount] = bpfo;
+  q[kIndexFeatureCount + 1] = bpfi;
+  Indices idx;
+  EnvelopeEvidence env;
+  SplitFeatures(q.data(), &idx, &env);
+  MatchResult r;
+  EXPECT_TRUE(m.Match(idx, env, {1797, NAN, MatchMode::kIndicesAndEnvelope}, &r).ok());
+  return r;
+}
+
 TEST(Matcher, LineBelowThresholdOrNotDominantLeavesTheNearestRow) {
   const RangeTable t = RangeTable::PaperDefault();
   Matcher m(MakeBuild({ArbitrationCondition(t)}), NearestRow());
   for (const auto& [bpfo, bpfi] : {std::pair{2.0, 5.0}, std::pair{9.0, 12.0}}) {
-    FeatureVector q{};
-    for (int k = 0; k < kRowFeatureCount; ++k) q[k] = m.build().conditions()[0].row(2)[k];
-    q[kIndexFeatureCount] = bpfo;
-    q[kIndexFeatureCount + 1] = bpfi;
-    Indices idx;
-    EnvelopeEvidence env;
-    SplitFeatures(q.data(), &idx, &env);
-    MatchResult r;
-    ASSERT_TRUE(m.Match(idx, env, {1797, NAN, MatchMode::kIndicesAndEnvelope}, &r).ok());
+    const MatchResult r = MatchWithLines(m, 2, bpfo, bpfi);
     EXPECT_EQ(r.location, Location::kOuterRace) << "BPFO " << bpfo << " BPFI " << bpfi;
     EXPECT_FALSE(r.envelope_overridden);
   }
@@ -330,20 +336,8 @@ TEST(Matcher, HealthyLineCeilingIsPerFamily) {
   ConditionRows c = ArbitrationCondition(t);
   c.features[kIndexFeatureCount] = 10;  // the healthy row (row 0): BPFO 10
   Matcher m(MakeBuild({c}), NearestRow());
-  const auto match = [&](double bpfo, double bpfi) {
-    FeatureVector q{};
-    for (int k = 0; k < kRowFeatureCount; ++k) q[k] = m.build().conditions()[0].row(2)[k];
-    q[kIndexFeatureCount] = bpfo;
-    q[kIndexFeatureCount + 1] = bpfi;
-    Indices idx;
-    EnvelopeEvidence env;
-    SplitFeatures(q.data(), &idx, &env);
-    MatchResult r;
-    EXPECT_TRUE(m.Match(idx, env, {1797, NAN, MatchMode::kIndicesAndEnvelope}, &r).ok());
-    return r;
-  };
   // BPFI 8 (over the threshold 6 and the healthy BPFI ceiling 2) overrules the outer row...
-  MatchResult r = match(2, 8);
+  const MatchResult r = MatchWithLines(m, 2, 2, 8);
   EXPECT_EQ(r.location, Location::kInnerRace);
   EXPECT_TRUE(r.envelope_overridden);
   // ... its confidence measured against the runner-up line, not the BPFO ceiling of 10.
@@ -371,10 +365,12 @@ ConditionRows DetectionCondition(const RangeTable& t) {
 }
 
 // The query: row `from`'s indices with every envelope ratio 2, then the given overrides.
-MatchResult MatchDetection(const Matcher& m, size_t from, double kurtosis, double bpfi = 2) {
+MatchResult MatchDetection(const Matcher& m, size_t from, double kurtosis, double bpfi = 2,
+                           double bpfo = 2) {
   FeatureVector q{};
   for (int k = 0; k < kIndexFeatureCount; ++k) q[k] = m.build().conditions()[0].row(from)[k];
   for (int k = kIndexFeatureCount; k < kRowFeatureCount; ++k) q[k] = 2;
+  q[kIndexFeatureCount] = bpfo;
   q[kIndexFeatureCount + 1] = bpfi;
   Indices idx;
   EnvelopeEvidence env;
@@ -421,24 +417,9 @@ TEST(MatcherDetection, ALineCountsOnlyAboveItsOwnFamilysHealthyCeiling) {
   ConditionRows c = DetectionCondition(RangeTable::PaperDefault());
   c.features[kIndexFeatureCount] = 10;  // the healthy row (row 0): BPFO 10
   Matcher m(MakeBuild({c}), NearestRow());
-  const auto detect = [&](double bpfo, double bpfi) {
-    FeatureVector q{};
-    for (int k = 0; k < kIndexFeatureCount; ++k) q[k] = m.build().conditions()[0].row(0)[k];
-    for (int k = kIndexFeatureCount; k < kRowFeatureCount; ++k) q[k] = 2;
-    q[kIndexFeatureCount] = bpfo;
-    q[kIndexFeatureCount + 1] = bpfi;
-    Indices idx;
-    EnvelopeEvidence env;
-    SplitFeatures(q.data(), &idx, &env);
-    MatchQuery query;
-    query.shaft_speed_rpm = 1797;
-    query.residual_kurtosis = 3.1;
-    MatchResult r;
-    EXPECT_TRUE(m.Match(idx, env, query, &r).ok());
-    return r;
-  };
-  EXPECT_EQ(detect(8, 2).basis, DecisionBasis::kNoDefectEvidence);
-  const MatchResult r = detect(2, 8);
+  EXPECT_EQ(MatchDetection(m, 0, 3.1, /*bpfi=*/2, /*bpfo=*/8).basis,
+            DecisionBasis::kNoDefectEvidence);
+  const MatchResult r = MatchDetection(m, 0, 3.1, /*bpfi=*/8);
   EXPECT_NE(r.basis, DecisionBasis::kNoDefectEvidence);
   EXPECT_EQ(r.location, Location::kInnerRace);
 }

@@ -1,0 +1,151 @@
+// diagctl calibrate-clearance MANIFEST.tsv --base CAL: the operating clearance fitted on the
+// manifest's HEALTHY recordings (engine/build/clearance_fit.h), local (no server), on top of a
+// healthy calibration; writes the calibration with it for db regenerate --calibration.
+#include <cstdio>
+#include <sstream>
+
+#include "cli/command_line.h"
+#include "cli/json_writer.h"
+#include "client/calibration_inputs.h"
+#include "client/commands.h"
+#include "client/recording_features.h"
+#include "engine/build/clearance_fit.h"
+#include "engine/io/manifest.h"
+
+namespace bdx {
+namespace {
+
+const CommandSpec kSpec = {
+    "calibrate-clearance",
+    "MANIFEST.tsv --base CAL.json [--clearances-um C1,C2,...] [--seeds N] [--out FILE] [--json]",
+    "Fits the bearing's operating (diametral) clearance to the manifest's HEALTHY recordings,\n"
+    "on top of a healthy calibration (--base, from diagctl calibrate). A healthy bearing shows\n"
+    "its balls' varying compliance: with several um of clearance and a light load one ball\n"
+    "carries the load and hands it on abruptly, a BPFO train that a healthy record may not show.\n"
+    "For each candidate clearance it simulates healthy rows at each recording's speed with the\n"
+    "base calibration's path and background, and scores the soft-L1 sum of ln(real/sim) over\n"
+    "impulse and margin factor, mean frequency, spectral kurtosis, RMS ratio and the BPFO, BPFI\n"
+    "and 2xBSF lines (real: the median over the recording's windows); the lowest score wins.\n"
+    "Fault recordings are skipped: nothing here is fitted on a fault. Prints the whole grid.",
+    {{"base", "FILE", "the healthy calibration JSON to start from (required)"},
+     {"bearing", "B", "bearing designation [6205-2RS]"},
+     {"clearances-um", "C1,C2",
+      "candidate clearances, um, ascending [0.5,1,1.5,2,2.5,3,4,6,10,15,20]"},
+     {"data-dir", "DIR", "folder of the recordings (default: the manifest's folder)"},
+     {"channel", "CH", "CWRU channel [DE]"},
+     {"window-s", "S", "window length of the recordings' medians, s [1]"},
+     {"seeds", "N", "simulated healthy rows per recording and candidate [16]"},
+     {"threads", "N", "simulations in parallel [2]"},
+     {"out", "FILE", "write the calibration JSON with the fitted clearance (atomically)"},
+     {"json", "", "print the summary as one JSON object"},
+     {"quiet", "", "no progress lines on stderr"}}};
+
+Status ParseClearances(const std::string& text, std::vector<double>* out) {
+  out->clear();
+  std::stringstream ss(text);
+  std::string item;
+  while (std::getline(ss, item, ',')) {
+    char* end = nullptr;
+    const double v = std::strtod(item.c_str(), &end);
+    if (item.empty() || *end != '\0') {
+      return Status::InvalidArgument("--clearances-um: '" + item + "' is not a number of um");
+    }
+    out->push_back(v);
+  }
+  return Status::Ok();
+}
+
+std::string SummaryJson(const ClearanceFitSummary& s, const std::string& calibration) {
+  std::string candidates = "[";
+  for (size_t c = 0; c < s.clearances_um.size(); ++c) {
+    if (c) candidates += ',';
+    candidates +=
+        JsonObject().Add("clearance_um", s.clearances_um[c]).Add("score", s.score[c]).str();
+  }
+  candidates += ']';
+  std::string recordings = "[";
+  for (size_t r = 0; r < s.recordings.size(); ++r) {
+    if (r) recordings += ',';
+    recordings += JsonQuote(s.recordings[r]);
+  }
+  recordings += ']';
+  return JsonObject()
+      .Add("start_clearance_um", s.start_clearance_um)
+      .Add("clearance_um", s.clearance_um)
+      .AddRaw("recordings", recordings)
+      .AddRaw("candidates", candidates)
+      .AddRaw("calibration", calibration)
+      .str();
+}
+
+}  // namespace
+
+int RunCalibrateClearance(const Args& args, std::ostream& out, std::ostream& err,
+                          const BearingResolver& resolve) {
+  ParsedArgs a;
+  if (int code; !ParseCommandArgsOrExit(args, kSpec, out, err, &a, &code)) return code;
+  const char* const kName = "diagctl calibrate-clearance: ";
+  CalibrationInputs in;
+  if (int code = ReadCalibrationInputs(a, kName, resolve, err, &in); code != kExitOk) return code;
+  ClearanceFitOptions co;
+  double window_s = 1;
+  std::vector<Status> checks = {a.GetDouble("window-s", 1, 1e-3, 600, &window_s),
+                                a.GetInt("seeds", co.seeds, 1, 256, &co.seeds),
+                                a.GetInt("threads", co.threads, 1, 256, &co.threads)};
+  if (a.Has("clearances-um"))
+    checks.push_back(ParseClearances(a.Get("clearances-um"), &co.clearances_um));
+  std::string error;
+  if (!co.IsValid(&error)) checks.push_back(Status::InvalidArgument(error));
+  for (const Status& s : checks) {
+    if (!s.ok()) {
+      err << kName << s.message() << "\n";
+      return kExitUsage;
+    }
+  }
+  std::vector<ReferenceFault> healthy;
+  FeatureExtractor fx;
+  for (const ManifestEntry& e : in.entries) {
+    if (e.location != Location::kNone) continue;
+    RecordingFeatures rf;
+    if (Status s = ManifestRecordingFeatures(e, in.data_dir, a.Get("channel", "DE"), window_s,
+                                             in.bearing, &fx, &rf);
+        !s.ok()) {
+      err << kName << s.message() << "\n";
+      return kExitFailure;
+    }
+    ReferenceFault r;
+    r.name = e.file;
+    r.location = Location::kNone;
+    r.shaft_speed_rpm = rf.rpm;
+    r.real = rf.median;
+    healthy.push_back(std::move(r));
+  }
+  if (healthy.empty()) {
+    err << kName << "no healthy (normal) recording in " << in.manifest_path << "\n";
+    return kExitUsage;
+  }
+  if (!a.Has("quiet")) {
+    err << "fitting the clearance on " << healthy.size() << " healthy recording(s), "
+        << co.clearances_um.size() << " candidates x " << co.seeds << " rows\n";
+    co.progress = [&err](int, double clearance_um, double score) {
+      char line[96];
+      std::snprintf(line, sizeof(line), "clearance %.2f um: score %.4f\n", clearance_um, score);
+      err << line << std::flush;
+    };
+  }
+  ClearanceFitSummary summary;
+  if (Status s = FitClearanceToHealthyRecordings(in.bearing, in.base, healthy, co, &summary);
+      !s.ok()) {
+    err << kName << s.message() << "\n";
+    return kExitFailure;
+  }
+  std::string calibration;
+  if (Status s = ClearanceFitJson(in.base, summary, &calibration); !s.ok()) {
+    err << kName << s.message() << "\n";
+    return kExitFailure;
+  }
+  return WriteCalibrationOutputs(a, kName, calibration, SummaryJson(summary, calibration),
+                                 summary.FullReport(), out, err);
+}
+
+}  // namespace bdx

@@ -1,0 +1,155 @@
+#include "engine/build/clearance_fit.h"
+
+#include <cmath>
+#include <cstdio>
+#include <memory>
+#include <sstream>
+
+#include "engine/build/build_spec.h"
+#include "engine/sim/calibration_json.h"
+
+namespace bdx {
+namespace {
+
+double Score(const std::vector<ReferenceFault>& healthy, const std::vector<FeatureVector>& sim,
+             double missing) {
+  double total = 0;
+  for (size_t r = 0; r < healthy.size(); ++r) {
+    for (int k : kClearanceFitFeatures) {
+      total += SoftL1(LogRatioOrMissing(healthy[r].real[k], sim[r][k], missing));
+    }
+  }
+  return total / static_cast<double>(healthy.size());
+}
+
+}  // namespace
+
+bool ClearanceFitOptions::IsValid(std::string* error) const {
+  auto fail = [error](const std::string& m) {
+    *error = m;
+    return false;
+  };
+  if (clearances_um.empty()) return fail("clearances_um must name at least one clearance");
+  for (size_t i = 0; i < clearances_um.size(); ++i) {
+    if (!(clearances_um[i] > 0 && clearances_um[i] <= 500))
+      return fail("clearances_um must each be in (0, 500] um");
+    if (i > 0 && !(clearances_um[i] > clearances_um[i - 1]))
+      return fail("clearances_um must be ascending and distinct");
+  }
+  if (seeds < 1 || seeds > 256) return fail("seeds must be in [1, 256]");
+  if (!(duration_s > 0 && duration_s <= 60)) return fail("duration_s must be in (0, 60] s");
+  if (!(sample_rate_hz >= 1000 && sample_rate_hz <= 1e6))
+    return fail("sample_rate_hz must be in [1000, 1e6]");
+  if (!(missing_feature_log_ratio > 0 && std::isfinite(missing_feature_log_ratio)))
+    return fail("missing_feature_log_ratio must be > 0");
+  if (threads < 1 || threads > 256) return fail("threads must be in [1, 256]");
+  return true;
+}
+
+std::string ClearanceFitSummary::BriefReport() const {
+  char buf[300];
+  std::snprintf(buf, sizeof(buf),
+                "clearance fit on %zu healthy recording(s): %.2f um (score %.3f; the base's "
+                "%.2f um), over %zu candidates %.2f-%.2f um",
+                recordings.size(), clearance_um, score.empty() ? NAN : score[chosen],
+                start_clearance_um, clearances_um.size(),
+                clearances_um.empty() ? NAN : clearances_um.front(),
+                clearances_um.empty() ? NAN : clearances_um.back());
+  return buf;
+}
+
+std::string ClearanceFitSummary::FullReport() const {
+  std::ostringstream o;
+  o << BriefReport() << "\n";
+  for (size_t r = 0; r < recordings.size(); ++r) {
+    o << recordings[r] << ": ln(real/sim) per candidate\n";
+    o << "  clearance_um  score ";
+    for (int k : kClearanceFitFeatures) {
+      char h[16];
+      std::snprintf(h, sizeof(h), " %9s", RowFeatureShortName(k));
+      o << h;
+    }
+    o << "\n";
+    for (size_t c = 0; c < clearances_um.size(); ++c) {
+      char line[64];
+      std::snprintf(line, sizeof(line), "%c %11.2f %6.3f ",
+                    static_cast<int>(c) == chosen ? '*' : ' ', clearances_um[c], score[c]);
+      o << line;
+      for (int k : kClearanceFitFeatures) {
+        char v[16];
+        std::snprintf(v, sizeof(v), " %+9.2f", LogRatioOrMissing(real[r][k], sim[c][r][k], NAN));
+        o << v;
+      }
+      o << "\n";
+    }
+  }
+  return o.str();
+}
+
+Status FitClearanceToHealthyRecordings(const BearingGeometry& bearing,
+                                       const std::string& base_calibration_json,
+                                       const std::vector<ReferenceFault>& healthy,
+                                       const ClearanceFitOptions& options,
+                                       ClearanceFitSummary* out) {
+  std::string error;
+  if (!options.IsValid(&error)) return Status::InvalidArgument("clearance fit: " + error);
+  if (healthy.empty()) {
+    return Status::InvalidArgument("clearance fit needs at least one healthy recording");
+  }
+  for (const ReferenceFault& r : healthy) {
+    if (r.location != Location::kNone) {
+      return Status::InvalidArgument("recording " + r.name +
+                                     " has a fault; the clearance is fitted on healthy ones");
+    }
+    if (!(r.shaft_speed_rpm > 0)) {
+      return Status::InvalidArgument("recording " + r.name + " needs a shaft speed above 0");
+    }
+  }
+  std::unique_ptr<ReferenceRowSimulator> rows;
+  BDX_RETURN_IF_ERROR(ReferenceRowSimulator::Create(bearing, base_calibration_json, options.seeds,
+                                                    options.duration_s, options.sample_rate_hz,
+                                                    options.threads, &rows));
+  *out = ClearanceFitSummary{};
+  out->clearances_um = options.clearances_um;
+  out->start_clearance_um = rows->base_options().diametral_clearance_um;
+  for (const ReferenceFault& r : healthy) {
+    out->recordings.push_back(r.name);
+    out->real.push_back(r.real);
+  }
+  for (size_t c = 0; c < options.clearances_um.size(); ++c) {
+    SimulatorOptions so = rows->base_options();
+    so.diametral_clearance_um = options.clearances_um[c];
+    std::vector<FeatureVector> sim;
+    BDX_RETURN_IF_ERROR(rows->Medians(so, healthy, &sim));
+    out->score.push_back(Score(healthy, sim, options.missing_feature_log_ratio));
+    out->sim.push_back(std::move(sim));
+    if (out->score[c] < out->score[out->chosen]) out->chosen = static_cast<int>(c);
+    if (options.progress)
+      options.progress(static_cast<int>(c), options.clearances_um[c], out->score[c]);
+  }
+  out->clearance_um = options.clearances_um[out->chosen];
+  return Status::Ok();
+}
+
+Status ClearanceFitJson(const std::string& base_calibration_json,
+                        const ClearanceFitSummary& summary, std::string* out) {
+  std::ostringstream f;
+  f.precision(9);
+  f << "{\"clearance_fit\":{\"features\":\"impulse, margin, mean frequency, spectral kurtosis, "
+       "RMS ratio, BPFO, BPFI, 2xBSF\",\"start_clearance_um\":"
+    << summary.start_clearance_um << ",\"clearance_um\":" << summary.clearance_um
+    << ",\"recordings\":[";
+  for (size_t i = 0; i < summary.recordings.size(); ++i) {
+    f << (i ? "," : "") << JsonString(summary.recordings[i]);
+  }
+  f << "],\"candidates\":[";
+  for (size_t c = 0; c < summary.clearances_um.size(); ++c) {
+    f << (c ? "," : "") << "{\"clearance_um\":" << summary.clearances_um[c]
+      << ",\"score\":" << summary.score[c] << "}";
+  }
+  f << "]}}";
+  return ExtendCalibration(base_calibration_json,
+                           {{"diametral_clearance_um", summary.clearance_um}}, f.str(), out);
+}
+
+}  // namespace bdx

@@ -1,0 +1,87 @@
+// The operating clearance fitted on HEALTHY recordings (issue 12 item 1: the load zone from
+// radial load and clearance, where a healthy record constrains it).
+//
+// A healthy bearing vibrates at its ball-pass rate by itself: the balls entering and leaving the
+// load zone change the bearing's stiffness (varying compliance). With a clearance of several µm
+// and only the rotor's weight, one or two balls carry the load and hand it on abruptly, so the
+// simulated healthy bearing shows an impulsive BPFO train: an envelope line of 8–18 over its
+// background, where the CWRU healthy record shows none (1.8), and a mean frequency 30 % low.
+// Near zero clearance (a mounted bearing's interference fit takes up most of the unmounted
+// 5–20 µm) the load spreads over the lower half of the balls and the hand-over is smooth. So
+// the healthy record's indices and envelope lines do constrain the operating clearance.
+//
+// The fit simulates `seeds` healthy rows at each healthy recording's speed for each candidate
+// clearance, with the base calibration's transfer path and background (the rows a database
+// built with the result would hold), and scores the mean over recordings of
+// Σ_k SoftL1(ln real_k − ln sim_k) over kClearanceFitFeatures; the candidate of lowest score is
+// the answer. A grid, not a local search: the score is a step (a line appears or not), and the
+// grid's table is the evidence a reader checks.
+#ifndef BEARINGDX_ENGINE_BUILD_CLEARANCE_FIT_H_
+#define BEARINGDX_ENGINE_BUILD_CLEARANCE_FIT_H_
+
+#include <array>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "engine/build/reference_rows.h"
+#include "engine/core/bearing.h"
+#include "engine/core/signature.h"
+#include "engine/core/status.h"
+
+namespace bdx {
+
+// Compared features (FeatureVector indices): impulse and margin factor, mean frequency,
+// spectral kurtosis, RMS ratio, and the BPFO, BPFI and 2×BSF lines. Not the spectral skewness,
+// whose sign a healthy row may not share, nor the BPFI sidebands (a BPFI line's neighbours).
+inline constexpr std::array<int, 8> kClearanceFitFeatures = {0, 1, 2, 4, 5, 6, 7, 9};
+
+struct ClearanceFitOptions {
+  // Candidate diametral operating clearances, µm, each in (0, 500]; ascending, distinct.
+  std::vector<double> clearances_um = {0.5, 1, 1.5, 2, 2.5, 3, 4, 6, 10, 15, 20};
+  // Simulated healthy rows per recording and candidate (seeds 1..seeds), each duration_s long
+  // at sample_rate_hz (the database's rate).
+  int seeds = 16;
+  double duration_s = 1;
+  double sample_rate_hz = 12000;
+  // A feature that is not positive and finite on either side counts as this |ln ratio|.
+  double missing_feature_log_ratio = 3;
+  int threads = 2;  // simulations in parallel
+  // Called after each candidate: its index, clearance (µm) and score.
+  std::function<void(int candidate, double clearance_um, double score)> progress;
+  bool IsValid(std::string* error) const;
+};
+
+struct ClearanceFitSummary {
+  std::vector<double> clearances_um;  // the candidates, µm
+  std::vector<double> score;          // per candidate: mean over recordings of Σ SoftL1
+  // Per candidate and recording: the simulated medians.
+  std::vector<std::vector<FeatureVector>> sim;
+  std::vector<std::string> recordings;  // names
+  std::vector<FeatureVector> real;      // per recording, its medians
+  double start_clearance_um = 0;        // the base calibration's, µm
+  double clearance_um = 0;              // the answer, µm
+  int chosen = 0;                       // its index
+  std::string BriefReport() const;      // one line
+  std::string FullReport() const;       // the grid: score and ln(real/sim) per feature
+};
+
+// Fits the clearance for `bearing` to `healthy` (location kNone, real = the per-feature medians
+// of each recording, shaft_speed_rpm its speed) on top of `base_calibration_json` (a healthy
+// calibration; "" = the default model and noiseless rows). Deterministic.
+// InvalidArgument for invalid options, no recording, or a recording with a fault location.
+Status FitClearanceToHealthyRecordings(const BearingGeometry& bearing,
+                                       const std::string& base_calibration_json,
+                                       const std::vector<ReferenceFault>& healthy,
+                                       const ClearanceFitOptions& options,
+                                       ClearanceFitSummary* out);
+
+// `base_calibration_json` with "simulator"."diametral_clearance_um" set to the fit and a
+// "clearance_fit" object (the recordings, candidates and scores); its kind and "fitted_on"
+// (a healthy recording) are kept.
+Status ClearanceFitJson(const std::string& base_calibration_json,
+                        const ClearanceFitSummary& summary, std::string* out);
+
+}  // namespace bdx
+
+#endif  // BEARINGDX_ENGINE_BUILD_CLEARANCE_FIT_H_

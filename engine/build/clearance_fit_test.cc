@@ -1,0 +1,108 @@
+#include "engine/build/clearance_fit.h"
+
+#include <gtest/gtest.h>
+
+#include <memory>
+
+#include "engine/sim/calibration_json.h"
+
+namespace bdx {
+namespace {
+
+constexpr double kRateHz = 12000;
+constexpr double kDurationS = 0.5;
+// White background, g RMS: the default model's own healthy vibration shows through it.
+const char kBase[] = "{\"noise_g_rms\":0.004}";
+
+BearingGeometry Bearing6205() {
+  BearingGeometry g;
+  EXPECT_TRUE(FindBearing("6205-2RS", &g).ok());
+  return g;
+}
+
+ClearanceFitOptions QuickOptions() {
+  ClearanceFitOptions o;
+  o.clearances_um = {1, 5, 20};
+  o.seeds = 2;
+  o.duration_s = kDurationS;
+  o.sample_rate_hz = kRateHz;
+  return o;
+}
+
+// A healthy "recording" whose features are the median of 4 rows the base model simulates with
+// `clearance_um` (seeds 1..4: not the fit's 1..2 alone).
+ReferenceFault HealthyRecording(double clearance_um, double rpm) {
+  std::unique_ptr<ReferenceRowSimulator> rows;
+  EXPECT_TRUE(
+      ReferenceRowSimulator::Create(Bearing6205(), kBase, 4, kDurationS, kRateHz, 2, &rows).ok());
+  ReferenceFault r;
+  r.name = "healthy";
+  r.location = Location::kNone;
+  r.shaft_speed_rpm = rpm;
+  SimulatorOptions so = rows->base_options();
+  so.diametral_clearance_um = clearance_um;
+  std::vector<FeatureVector> medians;
+  EXPECT_TRUE(rows->Medians(so, {r}, &medians).ok());
+  r.real = medians[0];
+  return r;
+}
+
+TEST(ClearanceFit, RecoversTheClearanceThatMadeTheHealthyRecording) {
+  for (double truth : {1.0, 20.0}) {
+    ClearanceFitSummary s;
+    ASSERT_TRUE(FitClearanceToHealthyRecordings(Bearing6205(), kBase,
+                                                {HealthyRecording(truth, 1797)}, QuickOptions(), &s)
+                    .ok());
+    EXPECT_DOUBLE_EQ(s.clearance_um, truth) << s.FullReport();
+    ASSERT_EQ(s.score.size(), 3u);
+    for (double score : s.score) EXPECT_GE(score, s.score[s.chosen]);
+    EXPECT_DOUBLE_EQ(s.start_clearance_um, SimulatorOptions().diametral_clearance_um);
+  }
+}
+
+TEST(ClearanceFit, RejectsFaultRecordingsAndInvalidOptions) {
+  ReferenceFault fault = HealthyRecording(5, 1797);
+  fault.location = Location::kInnerRace;
+  ClearanceFitSummary s;
+  Status st = FitClearanceToHealthyRecordings(Bearing6205(), kBase, {fault}, QuickOptions(), &s);
+  EXPECT_EQ(st.code(), Status::Code::kInvalidArgument);
+  EXPECT_NE(st.message().find("healthy"), std::string::npos) << st.ToString();
+  st = FitClearanceToHealthyRecordings(Bearing6205(), kBase, {}, QuickOptions(), &s);
+  EXPECT_EQ(st.code(), Status::Code::kInvalidArgument);
+
+  ClearanceFitOptions o = QuickOptions();
+  std::string error;
+  o.clearances_um = {2, 1};
+  EXPECT_FALSE(o.IsValid(&error));
+  EXPECT_NE(error.find("ascending"), std::string::npos) << error;
+  o.clearances_um = {0, 1};
+  EXPECT_FALSE(o.IsValid(&error));
+  EXPECT_NE(error.find("clearances_um"), std::string::npos) << error;
+  o = QuickOptions();
+  o.seeds = 0;
+  EXPECT_FALSE(o.IsValid(&error));
+  EXPECT_NE(error.find("seeds"), std::string::npos) << error;
+}
+
+TEST(ClearanceFit, JsonCarriesTheFittedClearanceAndTheGrid) {
+  ClearanceFitSummary s;
+  s.clearances_um = {1, 5};
+  s.score = {0.5, 2.0};
+  s.recordings = {"normal.mat"};
+  s.start_clearance_um = 10;
+  s.clearance_um = 1;
+  std::string json;
+  ASSERT_TRUE(
+      ClearanceFitJson("{\"noise_g_rms\":0.01,\"simulator\":{\"rayleigh_alpha_1_s\":70}}", s, &json)
+          .ok());
+  SimulatorOptions so;
+  bool found = false;
+  ASSERT_TRUE(SimulatorOptionsFromCalibration(json, &so, &found).ok()) << json;
+  EXPECT_DOUBLE_EQ(so.diametral_clearance_um, 1);
+  EXPECT_DOUBLE_EQ(so.rayleigh_alpha_1_s, 70);  // the base's path is kept
+  EXPECT_NE(json.find("\"clearance_fit\""), std::string::npos) << json;
+  EXPECT_NE(json.find("normal.mat"), std::string::npos) << json;
+}
+
+}  // namespace
+}  // namespace bdx
