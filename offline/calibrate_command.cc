@@ -82,7 +82,7 @@ int RunCalibrateCommand(const std::vector<std::string>& args, std::ostream& out,
   double fs = 0, rpm = 0, seconds = 0, load = 0, record_s = 0, row_s = 0;
   int global_evaluations = 0, local_evaluations = 0, max_evaluations = 0, ar_order = 0,
       ar_segment = 0;
-  for (Status s :
+  for (const Status& s :
        {a.GetDouble("fs", 0, 1000, 1e6, &fs), a.GetDouble("rpm", 0, 1, 60000, &rpm),
         a.GetDouble("seconds", 10, 0.1, 3600, &seconds), a.GetDouble("load-n", 0, 0, 1e7, &load),
         a.GetDouble("record-s", 2, 0.05, 10, &record_s), a.GetDouble("row-s", 5, 0, 60, &row_s),
