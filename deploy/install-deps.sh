@@ -13,7 +13,7 @@ build_pkgs=(
   libspdlog-dev libsqlite3-dev sqlite3
   libgtest-dev libgmock-dev libbenchmark-dev
   zlib1g-dev libmatio-dev libsndfile1-dev libsoxr-dev libnlopt-cxx-dev prometheus-cpp-dev
-  python3 python3-grpcio python3-protobuf python3-numpy python3-yaml openssl docker-compose nginx-light
+  python3 python3-grpcio python3-protobuf python3-numpy python3-scipy python3-yaml openssl docker-compose nginx-light
   prometheus
   clang-14 libclang-rt-14-dev
   libplplot-dev plplot-driver-cairo chromium

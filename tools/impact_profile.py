@@ -22,8 +22,9 @@ recorded signals differ; these figures say HOW, so that a model change can be ai
 
 Band-pass LO-HI Hz (default 2000 to min(5500, 0.45 fs)), 4th-order Butterworth forward and
 backward, Hilbert envelope; the fault period is 1/BPFI, 1/BPFO or 1/(2 BSF). The carrier
-rate of the fold is refined within +-1 % of the nominal one (the rate that gives the most
-contrasted profile), since a speed error of 0.5 % smears 8 s of shaft phase over a revolution.
+rate of the fold is refined within +-1 % of the nominal one (the rate at which the per-period
+peaks line up best in phase), since a speed error of 0.5 % smears 8 s of shaft phase over a
+revolution.
 """
 import argparse
 import json
@@ -84,13 +85,14 @@ def fold(peaks, where, fs, carrier_hz, bins=PROFILE_BINS):
 
 
 def refined_fold(peaks, where, fs, carrier_hz):
-    best = None
-    for f in carrier_hz * np.linspace(0.99, 1.01, 81):
-        p = fold(peaks, where, fs, f)
-        score = np.nanmax(p) / np.nanmedian(p)
-        if best is None or score > best[0]:
-            best = (score, p, f)
-    return best[1], best[2]
+    """The fold at the carrier rate within +-1 % of the nominal one whose phases line the
+    peaks up best: the largest first circular harmonic |sum (p - mean p) e^(2 pi i phase)|."""
+    t = where / fs
+    dev = peaks - peaks.mean()
+    rates = carrier_hz * np.linspace(0.99, 1.01, 401)
+    coherence = [abs(np.sum(dev * np.exp(2j * np.pi * t * f))) for f in rates]
+    f = float(rates[int(np.argmax(coherence))])
+    return fold(peaks, where, fs, f), f
 
 
 def decay_ms(env, where, fs, floor):
