@@ -36,30 +36,6 @@ std::vector<FlagSpec> ConcatFlags(const std::vector<FlagSpec>& a, const std::vec
   return out;
 }
 
-namespace {
-
-Status SplitList(const std::string& text, const std::string& flag, std::vector<std::string>* out) {
-  std::stringstream ss(text);
-  std::string item;
-  while (std::getline(ss, item, ',')) {
-    if (item.empty()) return Status::InvalidArgument("--" + flag + " '" + text + "': empty item");
-    out->push_back(item);
-  }
-  if (out->empty()) return Status::InvalidArgument("--" + flag + " is empty");
-  return Status::Ok();
-}
-
-Status ParseNumber(const std::string& text, const std::string& flag, double* out) {
-  char* end = nullptr;
-  *out = std::strtod(text.c_str(), &end);
-  if (text.empty() || *end != '\0' || !std::isfinite(*out)) {
-    return Status::InvalidArgument("--" + flag + ": '" + text + "' is not a number");
-  }
-  return Status::Ok();
-}
-
-}  // namespace
-
 Status BuildSpecFromArgs(const ParsedArgs& a, BuildSpec* spec) {
   if (!a.Has("bearing")) return Status::InvalidArgument("--bearing B is required");
   if (!a.Has("widths")) return Status::InvalidArgument("--widths START:STOP:STEP is required");
@@ -72,23 +48,17 @@ Status BuildSpecFromArgs(const ParsedArgs& a, BuildSpec* spec) {
   std::string item;
   while (std::getline(ss, item, ':')) {
     double v = 0;
-    BDX_RETURN_IF_ERROR(ParseNumber(item, "widths", &v));
+    BDX_RETURN_IF_ERROR(ParseFlagNumber(item, "widths", &v));
     w.push_back(v);
   }
   if (w.size() == 1) w = {w[0], w[0], 1.0};
   if (w.size() != 3) return Status::InvalidArgument("--widths must be START:STOP:STEP (mm)");
   s.widths = {w[0], w[1], w[2]};
-  std::vector<std::string> items;
-  BDX_RETURN_IF_ERROR(SplitList(a.Get("rpm"), "rpm", &items));
   s.shaft_speeds_rpm.clear();
-  for (const std::string& text : items) {
-    double v = 0;
-    BDX_RETURN_IF_ERROR(ParseNumber(text, "rpm", &v));
-    s.shaft_speeds_rpm.push_back(v);
-  }
+  BDX_RETURN_IF_ERROR(ParseFlagNumberList(a.Get("rpm"), "rpm", &s.shaft_speeds_rpm));
   if (a.Has("locations")) {
-    items.clear();
-    BDX_RETURN_IF_ERROR(SplitList(a.Get("locations"), "locations", &items));
+    std::vector<std::string> items;
+    BDX_RETURN_IF_ERROR(SplitFlagList(a.Get("locations"), "locations", &items));
     s.locations.clear();
     for (const std::string& text : items) {
       Location l = Location::kNone;
@@ -100,13 +70,8 @@ Status BuildSpecFromArgs(const ParsedArgs& a, BuildSpec* spec) {
   }
   BDX_RETURN_IF_ERROR(a.GetDouble("depth-mm", s.depth_mm, 1e-6, 10, &s.depth_mm));
   if (a.Has("outer-angles-deg")) {
-    items.clear();
-    BDX_RETURN_IF_ERROR(SplitList(a.Get("outer-angles-deg"), "outer-angles-deg", &items));
-    for (const std::string& text : items) {
-      double v = 0;
-      BDX_RETURN_IF_ERROR(ParseNumber(text, "outer-angles-deg", &v));
-      s.outer_angles_deg.push_back(v);
-    }
+    BDX_RETURN_IF_ERROR(
+        ParseFlagNumberList(a.Get("outer-angles-deg"), "outer-angles-deg", &s.outer_angles_deg));
   }
   BDX_RETURN_IF_ERROR(a.GetDouble("duration", s.duration_s, 1e-3, 60, &s.duration_s));
   BDX_RETURN_IF_ERROR(a.GetDouble("fs", s.sample_rate_hz, 1000, 1e6, &s.sample_rate_hz));

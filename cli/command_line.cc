@@ -142,4 +142,37 @@ std::string CommandUsage(const CommandSpec& spec, const std::string& program) {
   return os.str();
 }
 
+Status SplitFlagList(const std::string& text, const std::string& flag,
+                     std::vector<std::string>* out) {
+  std::stringstream ss(text);
+  std::string item;
+  while (std::getline(ss, item, ',')) {
+    if (item.empty()) return Status::InvalidArgument("--" + flag + " '" + text + "': empty item");
+    out->push_back(item);
+  }
+  if (out->empty()) return Status::InvalidArgument("--" + flag + " is empty");
+  return Status::Ok();
+}
+
+Status ParseFlagNumber(const std::string& text, const std::string& flag, double* out) {
+  char* end = nullptr;
+  *out = std::strtod(text.c_str(), &end);
+  if (text.empty() || *end != '\0' || !std::isfinite(*out)) {
+    return Status::InvalidArgument("--" + flag + ": '" + text + "' is not a number");
+  }
+  return Status::Ok();
+}
+
+Status ParseFlagNumberList(const std::string& text, const std::string& flag,
+                           std::vector<double>* out) {
+  std::vector<std::string> items;
+  BDX_RETURN_IF_ERROR(SplitFlagList(text, flag, &items));
+  for (const std::string& item : items) {
+    double v = 0;
+    BDX_RETURN_IF_ERROR(ParseFlagNumber(item, flag, &v));
+    out->push_back(v);
+  }
+  return Status::Ok();
+}
+
 }  // namespace bdx

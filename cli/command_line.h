@@ -59,6 +59,16 @@ class ParsedArgs {
 // diagctl's and diagd's parsers.
 bool SplitFlagWord(const std::string& word, std::string* name, std::string* value);
 
+// A flag's comma-separated value "A,B,...": InvalidArgument naming --`flag` when it is empty
+// or has an empty item.
+Status SplitFlagList(const std::string& text, const std::string& flag,
+                     std::vector<std::string>* out);
+// A finite number, or InvalidArgument "--flag: 'text' is not a number".
+Status ParseFlagNumber(const std::string& text, const std::string& flag, double* out);
+// SplitFlagList then ParseFlagNumber on each item, appended to *out.
+Status ParseFlagNumberList(const std::string& text, const std::string& flag,
+                           std::vector<double>* out);
+
 // Parses `args` (the words after the command name) against `spec`. "--help"/"-h" sets help().
 Status ParseCommandArgs(const std::vector<std::string>& args, const CommandSpec& spec,
                         ParsedArgs* out);

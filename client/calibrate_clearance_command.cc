@@ -2,7 +2,6 @@
 // manifest's HEALTHY recordings (engine/build/clearance_fit.h), local (no server), on top of a
 // healthy calibration; writes the calibration with it for db regenerate --calibration.
 #include <cstdio>
-#include <sstream>
 
 #include "cli/command_line.h"
 #include "cli/json_writer.h"
@@ -40,21 +39,6 @@ const CommandSpec kSpec = {
      {"json", "", "print the summary as one JSON object"},
      {"quiet", "", "no progress lines on stderr"}}};
 
-Status ParseClearances(const std::string& text, std::vector<double>* out) {
-  out->clear();
-  std::stringstream ss(text);
-  std::string item;
-  while (std::getline(ss, item, ',')) {
-    char* end = nullptr;
-    const double v = std::strtod(item.c_str(), &end);
-    if (item.empty() || *end != '\0') {
-      return Status::InvalidArgument("--clearances-um: '" + item + "' is not a number of um");
-    }
-    out->push_back(v);
-  }
-  return Status::Ok();
-}
-
 std::string SummaryJson(const ClearanceFitSummary& s, const std::string& calibration) {
   std::string candidates = "[";
   for (size_t c = 0; c < s.clearances_um.size(); ++c) {
@@ -71,7 +55,7 @@ std::string SummaryJson(const ClearanceFitSummary& s, const std::string& calibra
   recordings += ']';
   return JsonObject()
       .Add("start_clearance_um", s.start_clearance_um)
-      .Add("clearance_um", s.clearance_um)
+      .Add("clearance_um", s.clearance_um())
       .AddRaw("recordings", recordings)
       .AddRaw("candidates", candidates)
       .AddRaw("calibration", calibration)
@@ -92,8 +76,11 @@ int RunCalibrateClearance(const Args& args, std::ostream& out, std::ostream& err
   std::vector<Status> checks = {a.GetDouble("window-s", 1, 1e-3, 600, &window_s),
                                 a.GetInt("seeds", co.seeds, 1, 256, &co.seeds),
                                 a.GetInt("threads", co.threads, 1, 256, &co.threads)};
-  if (a.Has("clearances-um"))
-    checks.push_back(ParseClearances(a.Get("clearances-um"), &co.clearances_um));
+  if (a.Has("clearances-um")) {
+    co.clearances_um.clear();
+    checks.push_back(
+        ParseFlagNumberList(a.Get("clearances-um"), "clearances-um", &co.clearances_um));
+  }
   std::string error;
   if (!co.IsValid(&error)) checks.push_back(Status::InvalidArgument(error));
   for (const Status& s : checks) {

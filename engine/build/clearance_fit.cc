@@ -51,7 +51,7 @@ std::string ClearanceFitSummary::BriefReport() const {
   std::snprintf(buf, sizeof(buf),
                 "clearance fit on %zu healthy recording(s): %.2f um (score %.3f; the base's "
                 "%.2f um), over %zu candidates %.2f-%.2f um",
-                recordings.size(), clearance_um, score.empty() ? NAN : score[chosen],
+                recordings.size(), clearance_um(), score.empty() ? NAN : score[chosen],
                 start_clearance_um, clearances_um.size(),
                 clearances_um.empty() ? NAN : clearances_um.front(),
                 clearances_um.empty() ? NAN : clearances_um.back());
@@ -127,7 +127,6 @@ Status FitClearanceToHealthyRecordings(const BearingGeometry& bearing,
     if (options.progress)
       options.progress(static_cast<int>(c), options.clearances_um[c], out->score[c]);
   }
-  out->clearance_um = options.clearances_um[out->chosen];
   return Status::Ok();
 }
 
@@ -137,7 +136,7 @@ Status ClearanceFitJson(const std::string& base_calibration_json,
   f.precision(9);
   f << "{\"clearance_fit\":{\"features\":\"impulse, margin, mean frequency, spectral kurtosis, "
        "RMS ratio, BPFO, BPFI, 2xBSF\",\"start_clearance_um\":"
-    << summary.start_clearance_um << ",\"clearance_um\":" << summary.clearance_um
+    << summary.start_clearance_um << ",\"clearance_um\":" << summary.clearance_um()
     << ",\"recordings\":[";
   for (size_t i = 0; i < summary.recordings.size(); ++i) {
     f << (i ? "," : "") << JsonString(summary.recordings[i]);
@@ -149,7 +148,7 @@ Status ClearanceFitJson(const std::string& base_calibration_json,
   }
   f << "]}}";
   return ExtendCalibration(base_calibration_json,
-                           {{"diametral_clearance_um", summary.clearance_um}}, f.str(), out);
+                           {{"diametral_clearance_um", summary.clearance_um()}}, f.str(), out);
 }
 
 }  // namespace bdx

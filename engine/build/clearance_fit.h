@@ -4,8 +4,9 @@
 // A healthy bearing vibrates at its ball-pass rate by itself: the balls entering and leaving the
 // load zone change the bearing's stiffness (varying compliance). With a clearance of several µm
 // and only the rotor's weight, one or two balls carry the load and hand it on abruptly, so the
-// simulated healthy bearing shows an impulsive BPFO train: an envelope line of 8–18 over its
-// background, where the CWRU healthy record shows none (1.8), and a mean frequency 30 % low.
+// simulated healthy bearing shows an impulsive BPFO train: with the CWRU calibration's path,
+// an envelope line of 7–9 over its background at 3–10 µm, where the healthy record shows none
+// (1.8), and a mean frequency 27–32 % low (the grid `diagctl calibrate-clearance` prints).
 // Near zero clearance (a mounted bearing's interference fit takes up most of the unmounted
 // 5–20 µm) the load spreads over the lower half of the balls and the hand-over is smooth. So
 // the healthy record's indices and envelope lines do constrain the operating clearance.
@@ -20,6 +21,7 @@
 #define BEARINGDX_ENGINE_BUILD_CLEARANCE_FIT_H_
 
 #include <array>
+#include <cmath>
 #include <functional>
 #include <string>
 #include <vector>
@@ -60,10 +62,13 @@ struct ClearanceFitSummary {
   std::vector<std::string> recordings;  // names
   std::vector<FeatureVector> real;      // per recording, its medians
   double start_clearance_um = 0;        // the base calibration's, µm
-  double clearance_um = 0;              // the answer, µm
-  int chosen = 0;                       // its index
-  std::string BriefReport() const;      // one line
-  std::string FullReport() const;       // the grid: score and ln(real/sim) per feature
+  int chosen = 0;                       // the answer's index: the lowest score
+  // The answer, µm (NaN without candidates).
+  double clearance_um() const {
+    return chosen < static_cast<int>(clearances_um.size()) ? clearances_um[chosen] : NAN;
+  }
+  std::string BriefReport() const;  // one line
+  std::string FullReport() const;   // the grid: score and ln(real/sim) per feature
 };
 
 // Fits the clearance for `bearing` to `healthy` (location kNone, real = the per-feature medians

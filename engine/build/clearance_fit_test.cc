@@ -53,7 +53,7 @@ TEST(ClearanceFit, RecoversTheClearanceThatMadeTheHealthyRecording) {
     ASSERT_TRUE(FitClearanceToHealthyRecordings(Bearing6205(), kBase,
                                                 {HealthyRecording(truth, 1797)}, QuickOptions(), &s)
                     .ok());
-    EXPECT_DOUBLE_EQ(s.clearance_um, truth) << s.FullReport();
+    EXPECT_DOUBLE_EQ(s.clearance_um(), truth) << s.FullReport();
     ASSERT_EQ(s.score.size(), 3u);
     for (double score : s.score) EXPECT_GE(score, s.score[s.chosen]);
     EXPECT_DOUBLE_EQ(s.start_clearance_um, SimulatorOptions().diametral_clearance_um);
@@ -90,7 +90,7 @@ TEST(ClearanceFit, JsonCarriesTheFittedClearanceAndTheGrid) {
   s.score = {0.5, 2.0};
   s.recordings = {"normal.mat"};
   s.start_clearance_um = 10;
-  s.clearance_um = 1;
+  s.chosen = 0;  // 1 um
   std::string json;
   ASSERT_TRUE(
       ClearanceFitJson("{\"noise_g_rms\":0.01,\"simulator\":{\"rayleigh_alpha_1_s\":70}}", s, &json)

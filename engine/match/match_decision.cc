@@ -1,6 +1,7 @@
 // Matcher::Match's decision steps (matcher.h file comment, steps 0, 4, 4b, 4c and 5), on the
 // search state the row scan left (match_search.h).
 #include <algorithm>
+#include <array>
 #include <cmath>
 
 #include "engine/match/match_search.h"
@@ -11,12 +12,31 @@ namespace bdx {
 using internal::LocationSlot;
 using internal::MatchSearch;
 
+namespace {
+
+// The race-line families, in the order of Matcher::healthy_line_ceiling_.
+constexpr Location kLineLocation[3] = {Location::kOuterRace, Location::kInnerRace, Location::kBall};
+
+// A window's BPFO, BPFI and 2×BSF ratios, in that order.
+std::array<double, 3> LineRatios(const EnvelopeEvidence& e) { return {e.bpfo, e.bpfi, e.bsf2}; }
+
+// The family of the strongest line (the first of equals).
+int TopLine(const std::array<double, 3>& ratios) {
+  int top = 0;
+  for (int k = 1; k < 3; ++k) {
+    if (ratios[k] > ratios[top]) top = k;
+  }
+  return top;
+}
+
+}  // namespace
+
 bool Matcher::NoDefectEvidence(const EnvelopeEvidence& envelope, const MatchQuery& query,
                                MatchSearch* s) const {
   // A line is present when some family reaches the threshold and that family's healthy
   // ceiling. (With arbitration off, envelope_line_min_ratio = 0, no line counts and the
   // kurtosis decides.)
-  const double ratios[3] = {envelope.bpfo, envelope.bpfi, envelope.bsf2};
+  const std::array<double, 3> ratios = LineRatios(envelope);
   s->line_present = false;
   for (int k = 0; k < 3 && s->line_min_ratio > 0; ++k) {
     s->line_present =
@@ -51,25 +71,16 @@ Status Matcher::AnswerNoDefect(const MatchQuery& query, const MatchSearch& s,
 void Matcher::ArbitrateByEnvelope(const EnvelopeEvidence& envelope, MatchSearch* s,
                                   MatchResult* r) const {
   if (s->line_min_ratio <= 0) return;
-  const struct {
-    double ratio;
-    Location location;
-  } lines[3] = {{envelope.bpfo, Location::kOuterRace},
-                {envelope.bpfi, Location::kInnerRace},
-                {envelope.bsf2, Location::kBall}};
-  int top = 0;
-  for (int k = 1; k < 3; ++k) {
-    if (lines[k].ratio > lines[top].ratio) top = k;
-  }
-  bool dominant =
-      lines[top].ratio >= s->line_min_ratio && lines[top].ratio >= healthy_line_ceiling_[top];
+  const std::array<double, 3> ratios = LineRatios(envelope);
+  const int top = TopLine(ratios);
+  bool dominant = ratios[top] >= s->line_min_ratio && ratios[top] >= healthy_line_ceiling_[top];
   for (int k = 0; k < 3 && dominant; ++k) {
-    if (k != top && lines[top].ratio < options_.envelope_line_dominance * lines[k].ratio)
-      dominant = false;
+    if (k != top && ratios[top] < options_.envelope_line_dominance * ratios[k]) dominant = false;
   }
-  const int li = LocationSlot(lines[top].location);
+  const Location line_location = kLineLocation[top];
+  const int li = LocationSlot(line_location);
   const Location nearest = build_->conditions()[r->condition_index].location[r->row_index];
-  if (dominant && nearest != lines[top].location && std::isfinite(s->best_loc_sq[li])) {
+  if (dominant && nearest != line_location && std::isfinite(s->best_loc_sq[li])) {
     r->envelope_overridden = true;
     r->basis = DecisionBasis::kEnvelopeLine;
     r->condition_index = s->best_loc_condition[li];
@@ -163,11 +174,8 @@ void Matcher::SetConfidence(const EnvelopeEvidence& envelope, const MatchQuery& 
   if (r->envelope_overridden) {
     // The indices preferred another location: the margin above is negative (clamped to 0);
     // report instead how much the line stands out, scaled down for the disagreement.
-    const double ratios[3] = {envelope.bpfo, envelope.bpfi, envelope.bsf2};
-    int top = 0;
-    for (int k = 1; k < 3; ++k) {
-      if (ratios[k] > ratios[top]) top = k;
-    }
+    const std::array<double, 3> ratios = LineRatios(envelope);
+    const int top = TopLine(ratios);
     double runner_up = 0;
     for (int k = 0; k < 3; ++k) {
       if (k != top) runner_up = std::max(runner_up, ratios[k]);

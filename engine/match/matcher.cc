@@ -59,10 +59,10 @@ const char* DecisionBasisToString(DecisionBasis b) {
 
 namespace {
 
-// Feature offsets of the three defect line families in a row (EnvelopeEvidence order).
-constexpr int kBpfoFeature = kIndexFeatureCount + 0;
-constexpr int kBpfiFeature = kIndexFeatureCount + 1;
-constexpr int kBsf2Feature = kIndexFeatureCount + 3;
+// Feature offsets of the BPFO, BPFI and 2×BSF lines in a row (EnvelopeEvidence order), in
+// the order of Matcher::healthy_line_ceiling_.
+constexpr int kLineFeature[3] = {kIndexFeatureCount + 0, kIndexFeatureCount + 1,
+                                 kIndexFeatureCount + 3};
 
 }  // namespace
 
@@ -90,9 +90,8 @@ Matcher::Matcher(std::shared_ptr<const Build> build, const MatcherOptions& optio
     for (size_t i = 0; i < conds[c].size(); ++i) {
       if (conds[c].location[i] != Location::kNone) continue;
       const double* f = conds[c].row(i);
-      const int family_feature[3] = {kBpfoFeature, kBpfiFeature, kBsf2Feature};
       for (int k = 0; k < 3; ++k) {
-        healthy_line_ceiling_[k] = std::max(healthy_line_ceiling_[k], f[family_feature[k]]);
+        healthy_line_ceiling_[k] = std::max(healthy_line_ceiling_[k], f[kLineFeature[k]]);
       }
     }
     normalised_[c] = conds[c].features;
