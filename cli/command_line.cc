@@ -147,7 +147,11 @@ Status SplitFlagList(const std::string& text, const std::string& flag,
   std::stringstream ss(text);
   std::string item;
   while (std::getline(ss, item, ',')) {
-    if (item.empty()) return Status::InvalidArgument("--" + flag + " '" + text + "': empty item");
+    if (item.empty()) {
+      std::string message = "--" + flag;
+      message += " '" + text + "': empty item";
+      return Status::InvalidArgument(message);
+    }
     out->push_back(item);
   }
   if (out->empty()) return Status::InvalidArgument("--" + flag + " is empty");
