@@ -14,7 +14,8 @@ target_compile_definitions(chain_bench PRIVATE BDX_CWRU_DIR="${BEARINGDX_CWRU_DI
 
 # The simulator: a database row, model and structure creation, records at 12 and 48 kHz.
 add_executable(sim_bench sim_bench.cc)
-target_link_libraries(sim_bench PRIVATE bdx_sim benchmark::benchmark)
+target_link_libraries(sim_bench PRIVATE bdx_sim bdx_io benchmark::benchmark)
+target_compile_definitions(sim_bench PRIVATE BDX_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
 # What recording an asset's history adds to each Diagnose: the queued append against an inline
 # SQLite transaction.

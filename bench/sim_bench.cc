@@ -6,11 +6,15 @@
 //   sim_bench --benchmark_repetitions=5 --benchmark_report_aggregates_only=true
 #include <benchmark/benchmark.h>
 
+#include <fstream>
 #include <memory>
+#include <string>
 #include <vector>
 
+#include "engine/io/file_util.h"
 #include "engine/sim/bearing_model.h"
 #include "engine/sim/bearing_structure.h"
+#include "engine/sim/calibration_json.h"
 #include "engine/sim/simulate.h"
 
 namespace bdx {
@@ -126,6 +130,57 @@ void BM_DatabaseRow(benchmark::State& state, Location loc) {
   }
 }
 BENCHMARK_CAPTURE(BM_DatabaseRow, inner_12k, Location::kInnerRace)->Unit(benchmark::kMillisecond);
+
+// The calibration JSON the shipped database is built with (the --calibration= line of
+// deploy/default-db.args, relative to the project root); "" when it cannot be read.
+std::string ShippedCalibration() {
+  const std::string root = BDX_SOURCE_DIR;
+  std::ifstream args(root + "/deploy/default-db.args");
+  const std::string flag = "--calibration=";
+  for (std::string line; std::getline(args, line);) {
+    if (line.rfind(flag, 0) != 0) continue;
+    std::string json;
+    if (!ReadWholeFile(root + "/" + line.substr(flag.size()), &json).ok()) return "";
+    return json;
+  }
+  return "";
+}
+
+// A row of the shipped database: its calibration's simulator options (transfer path,
+// clearance, cage slip) and AR background, a defect of width_um at the CWRU depth (none for
+// healthy). The shipped model keeps all nine balls in contact, so these rows cost more than
+// BM_DatabaseRow's default model; their mean over the grid is the build's CPU per row.
+void BM_ShippedDatabaseRow(benchmark::State& state, Location loc, double width_um) {
+  SimulationRequest r = Request(loc, 12000);
+  if (!r.defects.empty()) r.defects[0].width_mm = width_um * 1e-3;
+  const std::string cal = ShippedCalibration();
+  SimulatorOptions options;
+  bool found = false, noise_found = false;
+  if (cal.empty() || !SimulatorOptionsFromCalibration(cal, &options, &found).ok() ||
+      !CalibrationNoiseGRms(cal, &r.noise_g_rms, &noise_found).ok() ||
+      !CalibrationBackgroundForRate(cal, r.sample_rate_hz, &r.noise_ar).ok()) {
+    state.SkipWithError("shipped calibration (deploy/default-db.args)");
+    return;
+  }
+  std::shared_ptr<const BearingStructure> st;
+  if (!BearingStructure::Create(r.bearing, options, &st).ok()) {
+    state.SkipWithError("structure");
+    return;
+  }
+  std::vector<double> y;
+  for (auto _ : state) {
+    if (!SimulateAcceleration(st, r, &y).ok()) state.SkipWithError("run");
+    benchmark::DoNotOptimize(y.data());
+  }
+}
+BENCHMARK_CAPTURE(BM_ShippedDatabaseRow, healthy, Location::kNone, 0)
+    ->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_ShippedDatabaseRow, inner_1mm, Location::kInnerRace, 1000)
+    ->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_ShippedDatabaseRow, outer_1mm, Location::kOuterRace, 1000)
+    ->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_ShippedDatabaseRow, ball_1mm, Location::kBall, 1000)
+    ->Unit(benchmark::kMillisecond);
 
 }  // namespace
 }  // namespace bdx

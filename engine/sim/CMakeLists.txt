@@ -22,3 +22,9 @@ bdx_add_test(sim_transfer_path_test SOURCES transfer_path_test.cc LIBS bdx_sim L
 bdx_add_test(sim_calibration_test SOURCES calibration_test.cc LIBS bdx_sim LABELS physics)
 
 bdx_add_test(sim_calibration_json_test SOURCES calibration_json_test.cc LIBS bdx_sim LABELS unit)
+
+# The contact loops run across the balls in vector lanes. libm's errno for √ of a negative
+# argument (never reached: the approach is clamped at 0) and the floating-point trap flags
+# (nothing here reads them) would keep them scalar; neither changes a computed value.
+set_source_files_properties(simulation_state.cc PROPERTIES COMPILE_OPTIONS
+                            "-fno-math-errno;-fno-trapping-math;-ffp-contract=off")

@@ -68,6 +68,7 @@ Status BearingModel::Create(std::shared_ptr<const BearingStructure> structure,
   m.sensor_angle_ = st.sensor_angle_rad();
   m.ball_cos_ = st.ball_cos();
   m.ball_sin_ = st.ball_sin();
+  for (int i = 0; i < m.z_; ++i) m.ball_angle_.push_back(2 * M_PI * i / m.z_);
 
   // Defects. Passage time of the contact over the pit bounds the step.
   double dt_max = options.max_step_s;
@@ -188,6 +189,11 @@ Status BearingModel::Create(std::shared_ptr<const BearingStructure> structure,
   BDX_RETURN_IF_ERROR(DesignDecimationFilter(dd, &m.taps_));
   const int64_t half = static_cast<int64_t>(m.taps_.size() / 2);
   const int64_t spm = m.steps_per_sample_;
+  const int64_t n_taps = static_cast<int64_t>(m.taps_.size());
+  m.outputs_in_flight_ = (n_taps + spm - 1) / spm;
+  m.polyphase_taps_.assign(static_cast<size_t>(spm * m.outputs_in_flight_), 0.0);
+  for (int64_t j = 0; j < n_taps; ++j)
+    m.polyphase_taps_[static_cast<size_t>(j % spm * m.outputs_in_flight_ + j / spm)] = m.taps_[j];
   int64_t transient = static_cast<int64_t>(std::ceil(options.transient_s / m.dt_));
   transient = std::max(transient, half);
   m.transient_steps_ = (transient + spm - 1) / spm * spm;

@@ -138,6 +138,7 @@ class BearingModel {
   double omega_ = 0, omega_c_ = 0, omega_spin_ = 0;  // rad/s
   double cage_angle0_ = 0, sensor_angle_ = 0;
   std::vector<double> ball_cos_, ball_sin_;  // of 2πi/Z
+  std::vector<double> ball_angle_;           // 2πi/Z, rad
   std::vector<Defect> defects_;
   // Ring, reduced.
   int n_modes_ = 0;
@@ -154,6 +155,12 @@ class BearingModel {
   int64_t transient_steps_ = 0;
   int64_t n_out_ = 0;
   std::vector<double> taps_;
+  // The same taps by phase for RunSimulation's outputs in flight: ceil(taps / steps per
+  // sample) outputs take a sample at once, and polyphase_taps_[p · outputs_in_flight_ + m] =
+  // taps_[p + m · steps_per_sample_] (0 past the end) is the tap the output started m
+  // sample periods earlier takes at phase p.
+  int64_t outputs_in_flight_ = 0;
+  std::vector<double> polyphase_taps_;
   // Static equilibrium (rigid ring) the state starts from.
   double shaft0_x_ = 0, shaft0_y_ = 0;
   // Sensor mount resonator, bilinear (Tustin, prewarped at ω_n) at the integration rate:
@@ -192,8 +199,10 @@ class SimulationState {
   // bearing at the same instant measures the impact energy.
   double ContactEnergyJ() const;
   // Hertz approach δ of ball i's inner and outer contact, m (≤ 0: the contact is open).
-  double inner_approach_m(int ball) const { return approach_[2 * static_cast<size_t>(ball)]; }
-  double outer_approach_m(int ball) const { return approach_[2 * static_cast<size_t>(ball) + 1]; }
+  double inner_approach_m(int ball) const { return approach_[static_cast<size_t>(ball)]; }
+  double outer_approach_m(int ball) const {
+    return approach_[static_cast<size_t>(model_.z_ + ball)];
+  }
   double shaft_x_m() const { return s_[0]; }
   double shaft_y_m() const { return s_[1]; }
   // Sum of the outer-contact forces of the last step, N (a quick load check).
@@ -214,29 +223,50 @@ class SimulationState {
   };
   static constexpr int64_t kExactEvery = 256;
   void Accelerations();
+  // Copies the shapes of element's two nodes into ball's lane of node_a_ … slope_b_.
+  void GatherNodeShapes(int ball, int element);
   // Per-step angles of the shaft, the cage and the defects (the pit's current angle, the
-  // ball pit's spin phase), then the extra clearance each defect adds under ball `ball` at
-  // angle theta ∈ [0, 2π) (cos c, sin s).
+  // ball pit's spin phase).
   void UpdateAngles();
-  // approach_in/out: the contacts' approach without the defects, m.
-  void ExtraGaps(int ball, double theta, double c, double s, double approach_in,
-                 double approach_out, double* extra_in, double* extra_out) const;
+  // The extra clearance the defects add under each ball's inner and outer contact
+  // (extra_in_, extra_out_), from the balls' angles and their approaches without the
+  // defects (approach_in0_, approach_out0_).
+  void DefectGaps();
 
   const BearingModel& model_;
   int64_t step_ = 0;
   std::vector<double> q_, qv_, qa_, fq_;  // ring modes
   double s_[2], sv_[2], sa_[2];           // shaft
-  std::vector<double> b_, bv_, ba_;       // balls, interleaved x, y
-  std::vector<double> shape_;             // work: shape of one contact point, per mode
-  Turning shaft_, cage_;                  // ω t and θ₀ + ω_c CageTime(t)
-  double cage_wrapped_ = 0;               // the cage angle in [0, 2π)
+  // Balls, x of every ball then y of every ball (2 Z): structure of arrays, like the
+  // per-ball work below, so that the contact loop runs across the balls in vector lanes.
+  std::vector<double> b_, bv_, ba_;
+  Turning shaft_, cage_;     // ω t and θ₀ + ω_c CageTime(t)
+  double cage_wrapped_ = 0;  // the cage angle in [0, 2π)
   // Per defect: cos, sin and angle (unwrapped, rad) of the pit now (races), or the ball
   // pit's spin phase in [−π, π) (ball).
   std::vector<double> defect_cos_, defect_sin_, defect_angle_;
-  // Hertz approach of each ball's inner (2i) and outer (2i+1) contact, m, at the state of
+  // Hertz approach of each ball's inner (i) and outer (Z + i) contact, m, at the state of
   // the last Accelerations() (the current one after Reset() or Step()).
   std::vector<double> approach_;
-  std::vector<double> history_;  // anti-alias filter input, 2 × power of two ≥ taps
+  // Per-ball work of Accelerations(), Z entries each: the contact direction (cos, sin) and
+  // angle θ_i ∈ [0, 2π), rad; the Hermite weights of the ring element under the ball
+  // (h1, h3 in rad); the ring's radial displacement (m) and velocity (m/s) there; the contact
+  // approaches without the defects and each defect's extra clearance, m; the relative radial
+  // velocities across the inner and outer contacts, m/s; the cage pocket force, N; the
+  // contact forces, N.
+  std::vector<double> ball_c_, ball_s_, ball_theta_, h0_, h1_, h2_, h3_, ring_w_, ring_wv_;
+  std::vector<double> approach_in0_, approach_out0_, extra_in_, extra_out_;
+  std::vector<double> closing_in_, closing_out_, cage_force_, f_in_, f_out_;
+  std::vector<int> element_;  // ring element under each ball
+  // Mode-major (num_modes × stride_, ball in the fast index): the radial shape and slope
+  // of the two nodes of the element under each ball (node_element_ says which element they
+  // were gathered for), and the ring's radial shape at each contact.
+  size_t stride_ = 0;  // Z rounded up to whole vector lanes
+  std::vector<int> node_element_;
+  std::vector<double> node_a_, slope_a_, node_b_, slope_b_, shape_;
+  // The anti-alias filter's sums of the outputs in flight (BearingModel::outputs_in_flight_),
+  // g; slot m holds the output that started m output periods ago.
+  std::vector<double> filter_sums_;
   double total_outer_force_ = 0;
 };
 

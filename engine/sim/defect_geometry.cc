@@ -104,11 +104,13 @@ void SimulationState::UpdateAngles() {
   }
 }
 
-void SimulationState::ExtraGaps(int ball, double theta, double c, double s, double approach_in,
-                                double approach_out, double* extra_in, double* extra_out) const {
+void SimulationState::DefectGaps() {
   const BearingModel& m = model_;
   const DefectProfile profile = m.options_.defect_profile;
   const bool ellipse = m.options_.pit_contact_ellipse;
+  const int z = m.z_;
+  std::fill(extra_in_.begin(), extra_in_.end(), 0.0);
+  std::fill(extra_out_.begin(), extra_out_.end(), 0.0);
   // Extra clearance of defect d at x along the rolling direction under the inner or outer
   // contact, whose approach without the pit is `approach` (sizes its Hertz ellipse).
   auto gap = [&](const BearingModel::Defect& d, double x, bool outer, double approach) {
@@ -127,26 +129,27 @@ void SimulationState::ExtraGaps(int ball, double theta, double c, double s, doub
     switch (d.location) {
       case Location::kOuterRace:
       case Location::kInnerRace: {
-        // cos(θ − θ_pit) from the cached trig: the exact angle is needed only near the pit.
-        if (c * defect_cos_[k] + s * defect_sin_[k] < d.cos_reach) break;
         const bool outer = d.location == Location::kOuterRace;
-        const double x =
-            (outer ? m.outer_race_r_ : m.inner_race_r_) * WrapPi(theta - defect_angle_[k]);
-        if (outer) {
-          *extra_out += gap(d, x, true, approach_out);
-        } else {
-          *extra_in += gap(d, x, false, approach_in);
+        const double race_r = outer ? m.outer_race_r_ : m.inner_race_r_;
+        for (int i = 0; i < z; ++i) {
+          // cos(θ − θ_pit) from the cached trig: the exact angle is needed only near the pit.
+          if (ball_c_[i] * defect_cos_[k] + ball_s_[i] * defect_sin_[k] < d.cos_reach) continue;
+          const double x = race_r * WrapPi(ball_theta_[i] - defect_angle_[k]);
+          if (outer) {
+            extra_out_[i] += gap(d, x, true, approach_out0_[i]);
+          } else {
+            extra_in_[i] += gap(d, x, false, approach_in0_[i]);
+          }
         }
         break;
       }
-      case Location::kBall: {
-        if (ball != 0) break;  // the defective ball is ball 0
+      case Location::kBall: {  // the defective ball is ball 0
         const double spin = defect_angle_[k];
         const double rb = 0.5 * m.ball_d_;
         // Facing the outer race at spin 0, the inner race half a turn later: 2 × BSF.
-        *extra_out += gap(d, rb * spin, true, approach_out);
+        extra_out_[0] += gap(d, rb * spin, true, approach_out0_[0]);
         const double back = spin < 0 ? spin + M_PI : spin - M_PI;  // in [−π, π)
-        *extra_in += gap(d, rb * back, false, approach_in);
+        extra_in_[0] += gap(d, rb * back, false, approach_in0_[0]);
         break;
       }
       default:

@@ -14,6 +14,14 @@ namespace {
 
 constexpr double kStandardGravity = 9.80665;  // m/s² per g, for the output unit
 
+// Marks a loop over the balls whose iterations touch only their own ball's entries: GCC
+// cannot prove the work arrays apart (they are members) and would otherwise keep it scalar.
+#if defined(__GNUC__) && !defined(__clang__)
+#define BDX_ACROSS_BALLS _Pragma("GCC ivdep")
+#else
+#define BDX_ACROSS_BALLS
+#endif
+
 }  // namespace
 
 SimulationState::SimulationState(const BearingModel& model)
@@ -25,19 +33,29 @@ SimulationState::SimulationState(const BearingModel& model)
       b_(2 * static_cast<size_t>(model.z_)),
       bv_(2 * static_cast<size_t>(model.z_)),
       ba_(2 * static_cast<size_t>(model.z_)),
-      shape_(model.n_modes_),
       defect_cos_(model.defects_.size()),
       defect_sin_(model.defects_.size()),
       defect_angle_(model.defects_.size()),
       approach_(2 * static_cast<size_t>(model.z_)) {
-  size_t ring = 1;
-  while (ring < model.taps_.size()) ring <<= 1;
-  history_.assign(2 * ring, 0.0);
+  const size_t z = static_cast<size_t>(model.z_);
+  for (std::vector<double>* v :
+       {&ball_c_, &ball_s_, &ball_theta_, &h0_, &h1_, &h2_, &h3_, &ring_w_, &ring_wv_,
+        &approach_in0_, &approach_out0_, &extra_in_, &extra_out_, &closing_in_, &closing_out_,
+        &cage_force_, &f_in_, &f_out_})
+    v->assign(z, 0.0);
+  element_.assign(z, 0);
+  node_element_.assign(z, -1);  // nothing gathered yet
+  stride_ = (z + 7) / 8 * 8;
+  const size_t modes = static_cast<size_t>(model.n_modes_) * stride_;
+  for (std::vector<double>* v : {&node_a_, &slope_a_, &node_b_, &slope_b_, &shape_})
+    v->assign(modes, 0.0);
+  filter_sums_.assign(static_cast<size_t>(model.outputs_in_flight_), 0.0);
   Reset();
 }
 
 void SimulationState::Reset() {
   const BearingModel& m = model_;
+  const size_t z = static_cast<size_t>(m.z_);
   step_ = 0;
   std::fill(q_.begin(), q_.end(), 0.0);
   std::fill(qv_.begin(), qv_.end(), 0.0);
@@ -48,7 +66,7 @@ void SimulationState::Reset() {
   const double k_out = m.hertz_.outer.stiffness_n_m15;
   const double centrifugal = m.m_b_ * m.omega_c_ * m.omega_c_ * m.pitch_r_;
   // Ball loads of the rigid-ring equilibrium, then the ring's static deflection under them.
-  std::vector<double> load(m.z_), ring_w(m.z_, 0.0);
+  std::vector<double> load(m.z_), shape(m.n_modes_);
   for (int i = 0; i < m.z_; ++i) {
     const double th = m.cage_angle0_ + 2 * M_PI * i / m.z_;
     const double c = std::cos(th), s = std::sin(th);
@@ -68,92 +86,190 @@ void SimulationState::Reset() {
       out[k] = h0 * a[k] + h1 * a[m.n_modes_ + k] + h2 * b[k] + h3 * b[m.n_modes_ + k];
   };
   for (int i = 0; i < m.z_; ++i) {
-    shape_at(m.cage_angle0_ + 2 * M_PI * i / m.z_, shape_.data());
-    for (int k = 0; k < m.n_modes_; ++k) q_[k] += load[i] * shape_[k] / m.omega2_[k];
+    shape_at(m.cage_angle0_ + 2 * M_PI * i / m.z_, shape.data());
+    for (int k = 0; k < m.n_modes_; ++k) q_[k] += load[i] * shape[k] / m.omega2_[k];
   }
   // The ring sagged under the load: move the shaft with it, then seat each ball on the
   // deflected outer race with its Hertz approach.
-  shape_at(-M_PI / 2, shape_.data());
+  shape_at(-M_PI / 2, shape.data());
   double w_bottom = 0;
-  for (int k = 0; k < m.n_modes_; ++k) w_bottom += shape_[k] * q_[k];
+  for (int k = 0; k < m.n_modes_; ++k) w_bottom += shape[k] * q_[k];
   s_[1] -= w_bottom;
   for (int i = 0; i < m.z_; ++i) {
-    const size_t ix = 2 * static_cast<size_t>(i), iy = ix + 1;  // ball i's x, y slots
     const double th = m.cage_angle0_ + 2 * M_PI * i / m.z_;
-    shape_at(th, shape_.data());
+    shape_at(th, shape.data());
     double w = 0;
-    for (int k = 0; k < m.n_modes_; ++k) w += shape_[k] * q_[k];
-    ring_w[i] = w;
+    for (int k = 0; k < m.n_modes_; ++k) w += shape[k] * q_[k];
     const double r = w + m.gap_out_ + std::pow(load[i] / k_out, 2.0 / 3.0);
-    b_[ix] = r * std::cos(th);
-    b_[iy] = r * std::sin(th);
+    b_[i] = r * std::cos(th);
+    b_[z + i] = r * std::sin(th);
   }
   Accelerations();
 }
 
-void SimulationState::Accelerations() {
+void SimulationState::GatherNodeShapes(int ball, int element) {
+  const BearingModel& m = model_;
+  const size_t nm = static_cast<size_t>(m.n_modes_), i = static_cast<size_t>(ball);
+  const int next = element + 1 == m.n_nodes_ ? 0 : element + 1;
+  const double* a = &m.node_shape_[2 * static_cast<size_t>(element) * nm];
+  const double* b = &m.node_shape_[2 * static_cast<size_t>(next) * nm];
+  for (size_t k = 0; k < nm; ++k) {
+    node_a_[k * stride_ + i] = a[k];
+    slope_a_[k * stride_ + i] = a[nm + k];
+    node_b_[k * stride_ + i] = b[k];
+    slope_b_[k * stride_ + i] = b[nm + k];
+  }
+  node_element_[i] = element;
+}
+
+// The loops below run across the balls in vector lanes: 4 where the CPU has AVX2 (the clone
+// is chosen when the program loads), 2 otherwise. Each ball's arithmetic is its own and in
+// the same order as a loop ball by ball, and nothing is contracted into FMA
+// (-ffp-contract=off, CMakeLists.txt), so every clone gives the same bits; only the sums
+// over the balls (shaft and ring forces) stay sequential, in ball order.
+__attribute__((target_clones("avx2", "default"))) void SimulationState::Accelerations() {
   const BearingModel& m = model_;
   const SimulatorOptions& o = m.options_;
-  const int nm = m.n_modes_;
+  const int nm = m.n_modes_, z = m.z_;
   std::fill(fq_.begin(), fq_.end(), 0.0);
   UpdateAngles();
+  double* bc = ball_c_.data();
+  double* bs = ball_s_.data();
+  double* theta = ball_theta_.data();
+  double* h0 = h0_.data();
+  double* h1 = h1_.data();
+  double* h2 = h2_.data();
+  double* h3 = h3_.data();
+  int* element = element_.data();
+  // 1. Each ball's contact direction e_i = (cos θ_i, sin θ_i) by rotating the ball's place in
+  // the cage by the cage angle, and the Hermite weights of the ring element under it (eq. 10).
+  {
+    const double cage = cage_wrapped_, cage_c = cage_.c, cage_s = cage_.s;
+    const double ea = m.element_angle_;
+    const int last_element = m.n_nodes_ - 1;
+    const double* ball_cos = m.ball_cos_.data();
+    const double* ball_sin = m.ball_sin_.data();
+    const double* ball_angle = m.ball_angle_.data();
+    BDX_ACROSS_BALLS
+    for (int i = 0; i < z; ++i) {
+      bc[i] = cage_c * ball_cos[i] - cage_s * ball_sin[i];
+      bs[i] = cage_s * ball_cos[i] + cage_c * ball_sin[i];
+      double th = cage + ball_angle[i];
+      th -= th >= 2 * M_PI ? 2 * M_PI : 0.0;
+      theta[i] = th;
+      const double u = th / ea;
+      const int e = std::min(static_cast<int>(u), last_element);
+      element[i] = e;
+      const double x = u - e, x2 = x * x, x3 = x2 * x;
+      h0[i] = 1 - 3 * x2 + 2 * x3;
+      h1[i] = (x - 2 * x2 + x3) * ea;
+      h2[i] = 3 * x2 - 2 * x3;
+      h3[i] = (-x2 + x3) * ea;
+    }
+  }
+  // A ball moves to the next element every few hundred steps.
+  for (int i = 0; i < z; ++i)
+    if (element[i] != node_element_[i]) GatherNodeShapes(i, element[i]);
+  // 2. The ring's radial displacement and velocity under each ball, w = N(θ_i)·q, mode by
+  // mode.
+  double* w = ring_w_.data();
+  double* wv = ring_wv_.data();
+  std::fill(w, w + z, 0.0);
+  std::fill(wv, wv + z, 0.0);
+  for (int k = 0; k < nm; ++k) {
+    const size_t row = static_cast<size_t>(k) * stride_;
+    const double* na = &node_a_[row];
+    const double* na1 = &slope_a_[row];
+    const double* nb = &node_b_[row];
+    const double* nb1 = &slope_b_[row];
+    double* shape = &shape_[row];
+    const double qk = q_[k], qvk = qv_[k];
+    BDX_ACROSS_BALLS
+    for (int i = 0; i < z; ++i) {
+      const double sh = h0[i] * na[i] + h1[i] * na1[i] + h2[i] * nb[i] + h3[i] * nb1[i];
+      shape[i] = sh;
+      w[i] += sh * qk;
+      wv[i] += sh * qvk;
+    }
+  }
+  // 3. The contact approaches without the defects, the closing speeds across the contacts
+  // and the cage pocket force.
+  double* d_in0 = approach_in0_.data();
+  double* d_out0 = approach_out0_.data();
+  double* closing_in = closing_in_.data();
+  double* closing_out = closing_out_.data();
+  double* cage_force = cage_force_.data();
+  {
+    const double* bx = b_.data();
+    const double* by = bx + z;
+    const double* bvx = bv_.data();
+    const double* bvy = bvx + z;
+    const double sx = s_[0], sy = s_[1], svx = sv_[0], svy = sv_[1];
+    const double gap_in = m.gap_in_, gap_out = m.gap_out_;
+    const double k_cage = o.cage_stiffness_n_m, c_cage = o.cage_damping_n_s_m;
+    BDX_ACROSS_BALLS
+    for (int i = 0; i < z; ++i) {
+      const double c = bc[i], s = bs[i];
+      const double br = bx[i] * c + by[i] * s, bvr = bvx[i] * c + bvy[i] * s;
+      const double bt = -bx[i] * s + by[i] * c, bvt = -bvx[i] * s + bvy[i] * c;
+      const double sr = sx * c + sy * s, svr = svx * c + svy * s;
+      d_in0[i] = sr - br - gap_in;
+      d_out0[i] = br - w[i] - gap_out;
+      closing_in[i] = svr - bvr;
+      closing_out[i] = bvr - wv[i];
+      cage_force[i] = -k_cage * bt - c_cage * bvt;
+    }
+  }
+  // 4. The defects' extra clearance under the balls near them (zero without defects).
+  if (!m.defects_.empty()) DefectGaps();
+  const double* extra_in = extra_in_.data();
+  const double* extra_out = extra_out_.data();
+  // 5. Hertz forces while closed (eq. 7–9), with the small contact damping, and the balls'
+  // accelerations.
+  double* f_in = f_in_.data();
+  double* f_out = f_out_.data();
+  {
+    const double k_in = m.hertz_.inner.stiffness_n_m15, k_out = m.hertz_.outer.stiffness_n_m15;
+    const double cc = o.contact_damping_n_s_m;
+    const double centrifugal = m.m_b_ * m.omega_c_ * m.omega_c_ * m.pitch_r_;
+    const double inv_mb = m.inv_ball_mass_, g = o.gravity_m_s2;
+    double* approach_in = approach_.data();
+    double* approach_out = approach_in + z;
+    double* bax = ba_.data();
+    double* bay = bax + z;
+    BDX_ACROSS_BALLS
+    for (int i = 0; i < z; ++i) {
+      const double d_in = d_in0[i] - extra_in[i];
+      const double d_out = d_out0[i] - extra_out[i];
+      approach_in[i] = d_in;
+      approach_out[i] = d_out;
+      // √ of the clamped approach, so that an open contact's lane computes no NaN.
+      const double root_in = std::sqrt(std::max(d_in, 0.0));
+      const double root_out = std::sqrt(std::max(d_out, 0.0));
+      // A closed contact only pushes: max(0, Hertz + damping), 0 while open.
+      const double raw_in = k_in * d_in * root_in + cc * closing_in[i];
+      const double raw_out = k_out * d_out * root_out + cc * closing_out[i];
+      const double fi = (d_in > 0) & (raw_in > 0) ? raw_in : 0.0;
+      const double fo = (d_out > 0) & (raw_out > 0) ? raw_out : 0.0;
+      f_in[i] = fi;
+      f_out[i] = fo;
+      const double c = bc[i], s = bs[i], fr = fi - fo + centrifugal, ft = cage_force[i];
+      bax[i] = (fr * c - ft * s) * inv_mb;
+      bay[i] = (fr * s + ft * c) * inv_mb - g;
+    }
+  }
+  // 6. The sums over the balls, in ball order: the inner contacts push the shaft, the outer
+  // ones the ring (N(θ_i)ᵀ F_out,i, eq. 3).
   // Shaft: weight + radial load downward, unbalance rotating with the shaft.
   const double unb = o.unbalance_kg_m * m.omega_ * m.omega_;
   double fs_x = unb * shaft_.c, fs_y = -m.shaft_load_n_ + unb * shaft_.s;
-  const double k_in = m.hertz_.inner.stiffness_n_m15, k_out = m.hertz_.outer.stiffness_n_m15;
-  const double cc = o.contact_damping_n_s_m;
-  const double centrifugal = m.m_b_ * m.omega_c_ * m.omega_c_ * m.pitch_r_;
-  const double cage = cage_wrapped_;
-  const double cage_c = cage_.c, cage_s = cage_.s;
-  const bool any_defect = !m.defects_.empty();
-  const double inv_mb = m.inv_ball_mass_;
   total_outer_force_ = 0;
-  for (int i = 0; i < m.z_; ++i) {
-    const size_t ix = 2 * static_cast<size_t>(i), iy = ix + 1;  // ball i's x, y slots
-    const double c = cage_c * m.ball_cos_[i] - cage_s * m.ball_sin_[i];
-    const double s = cage_s * m.ball_cos_[i] + cage_c * m.ball_sin_[i];
-    double theta = cage + 2 * M_PI * i / m.z_;
-    if (theta >= 2 * M_PI) theta -= 2 * M_PI;
-    // Ring radial shape at the contact (Hermite in the element, eq. 10).
-    double u = theta / m.element_angle_;
-    int e = static_cast<int>(u);
-    if (e >= m.n_nodes_) e = m.n_nodes_ - 1;
-    const double x = u - e, x2 = x * x, x3 = x2 * x;
-    const double h0 = 1 - 3 * x2 + 2 * x3, h1 = (x - 2 * x2 + x3) * m.element_angle_;
-    const double h2 = 3 * x2 - 2 * x3, h3 = (-x2 + x3) * m.element_angle_;
-    const double* na = &m.node_shape_[static_cast<size_t>(2 * e) * nm];
-    const double* nb = &m.node_shape_[static_cast<size_t>(2 * ((e + 1) % m.n_nodes_)) * nm];
-    double w = 0, wv = 0;
-    for (int k = 0; k < nm; ++k) {
-      const double sh = h0 * na[k] + h1 * na[nm + k] + h2 * nb[k] + h3 * nb[nm + k];
-      shape_[k] = sh;
-      w += sh * q_[k];
-      wv += sh * qv_[k];
-    }
-    const double bx = b_[ix], by = b_[iy];
-    const double bvx = bv_[ix], bvy = bv_[iy];
-    const double br = bx * c + by * s, bvr = bvx * c + bvy * s;
-    const double bt = -bx * s + by * c, bvt = -bvx * s + bvy * c;
-    const double sr = s_[0] * c + s_[1] * s, svr = sv_[0] * c + sv_[1] * s;
-    double extra_in = 0, extra_out = 0;
-    const double d_in0 = sr - br - m.gap_in_, d_out0 = br - w - m.gap_out_;
-    if (any_defect) ExtraGaps(i, theta, c, s, d_in0, d_out0, &extra_in, &extra_out);
-    const double d_in = d_in0 - extra_in;
-    const double d_out = d_out0 - extra_out;
-    approach_[ix] = d_in;
-    approach_[iy] = d_out;
-    double f_in = 0, f_out = 0;
-    if (d_in > 0) f_in = std::max(0.0, k_in * d_in * std::sqrt(d_in) + cc * (svr - bvr));
-    if (d_out > 0) f_out = std::max(0.0, k_out * d_out * std::sqrt(d_out) + cc * (bvr - wv));
-    fs_x -= f_in * c;
-    fs_y -= f_in * s;
-    const double fr = f_in - f_out + centrifugal;
-    const double ft = -o.cage_stiffness_n_m * bt - o.cage_damping_n_s_m * bvt;
-    ba_[ix] = (fr * c - ft * s) * inv_mb;
-    ba_[iy] = (fr * s + ft * c) * inv_mb - o.gravity_m_s2;
-    if (f_out > 0) {
-      for (int k = 0; k < nm; ++k) fq_[k] += f_out * shape_[k];
-      total_outer_force_ += f_out;
+  for (int i = 0; i < z; ++i) {
+    fs_x -= f_in[i] * bc[i];
+    fs_y -= f_in[i] * bs[i];
+    if (f_out[i] > 0) {
+      for (int k = 0; k < nm; ++k) fq_[k] += f_out[i] * shape_[k * stride_ + i];
+      total_outer_force_ += f_out[i];
     }
   }
   // Newmark γ = ½ with the damping implicit on the diagonal: (m + ½Δt c) a = f − c ṽ.
@@ -198,8 +314,7 @@ double SimulationState::ContactEnergyJ() const {
   const BearingModel& m = model_;
   double e = 0;
   for (int i = 0; i < m.z_; ++i) {
-    const size_t ix = 2 * static_cast<size_t>(i), iy = ix + 1;  // ball i's x, y slots
-    const double d_in = approach_[ix], d_out = approach_[iy];
+    const double d_in = inner_approach_m(i), d_out = outer_approach_m(i);
     if (d_in > 0) e += 0.4 * m.hertz_.inner.stiffness_n_m15 * d_in * d_in * std::sqrt(d_in);
     if (d_out > 0) e += 0.4 * m.hertz_.outer.stiffness_n_m15 * d_out * d_out * std::sqrt(d_out);
   }
@@ -215,7 +330,7 @@ double SimulationState::MechanicalEnergyJ() const {
   const double centrifugal = m.m_b_ * m.omega_c_ * m.omega_c_ * m.pitch_r_;
   const double cage = m.cage_angle0_ + m.omega_c_ * m.CageTime(time_s());
   for (int i = 0; i < m.z_; ++i) {
-    const size_t ix = 2 * static_cast<size_t>(i), iy = ix + 1;  // ball i's x, y slots
+    const size_t ix = static_cast<size_t>(i), iy = ix + static_cast<size_t>(m.z_);  // x, y
     const double th = cage + 2 * M_PI * i / m.z_;
     const double c = std::cos(th), s = std::sin(th);
     const double bx = b_[ix], by = b_[iy];
@@ -228,24 +343,43 @@ double SimulationState::MechanicalEnergyJ() const {
 
 Status RunSimulation(const BearingModel& model, SimulationState* state,
                      std::vector<double>* accel_g) {
+  if (&state->model_ != &model)
+    return Status::InvalidArgument("simulation state was made for another model");
   const std::vector<double>& taps = model.antialias_taps();
   const int64_t len = static_cast<int64_t>(taps.size());
   const int64_t half = len / 2;
-  // Each sample is written twice (at i and i + ring) so the last `len` samples are always
-  // contiguous for the convolution.
-  std::vector<double>& history = state->history_;
-  const int64_t ring = static_cast<int64_t>(history.size() / 2);
-  if (ring < len || &state->model_ != &model)
-    return Status::InvalidArgument("simulation state was made for another model");
-  const int64_t mask = ring - 1;
   const int64_t n_out = model.num_output_samples();
   const int64_t spm = model.steps_per_sample();
   const int64_t first = model.transient_steps();  // output k sits at step first + k·spm
+  // The anti-alias filter as outputs in flight: output k is Σ_j taps[j] x[start_k + j] with
+  // start_k = start0 + k·spm. At the step `phase` steps after an output starts, the output
+  // started m·spm steps before it takes tap phase + m·spm: one contiguous row of the
+  // polyphase table for all of them, each sum still built tap by tap in order (the same
+  // value as the direct convolution), and no latency chain of len additions per output.
+  const int64_t in_flight = model.outputs_in_flight_;
+  const std::vector<double>& poly = model.polyphase_taps_;
+  std::vector<double>& acc = state->filter_sums_;  // slot m: the output started m·spm ago
+  std::fill(acc.begin(), acc.end(), 0.0);
+  const int64_t start0 = first + half - (len - 1);
+  const int64_t done_phase = (len - 1) % spm, done_slot = (len - 1) / spm;
+  int64_t phase = 0, newest = 0;  // of the step fed next, when it is at or after start0
   accel_g->assign(n_out, 0.0);
   state->Reset();
-  auto push = [&](int64_t n, double x) {
-    history[n & mask] = x;
-    history[(n & mask) + ring] = x;
+  auto feed = [&](int64_t n, double x) {
+    if (n < start0) return;
+    if (phase == spm) {  // a new output starts: every sum moves one slot on
+      phase = 0;
+      ++newest;
+      for (int64_t m = in_flight - 1; m > 0; --m) acc[m] = acc[m - 1];
+      acc[0] = 0;
+    }
+    const double* row = &poly[static_cast<size_t>(phase * in_flight)];
+    for (int64_t m = 0; m < in_flight; ++m) acc[m] += row[m] * x;
+    if (phase == done_phase) {
+      const int64_t k = newest - done_slot;
+      if (k >= 0 && k < n_out) (*accel_g)[k] = acc[done_slot];
+    }
+    ++phase;
   };
   // The sensor mount (identity when rigid), from rest: the state starts in equilibrium.
   double mx1 = 0, mx2 = 0, my1 = 0, my2 = 0;
@@ -256,11 +390,8 @@ Status RunSimulation(const BearingModel& model, SimulationState* state,
     mx2 = mx1, mx1 = x, my2 = my1, my1 = y;
     return y;
   };
-  push(0, mount(state->SensorAccelerationG()));
-  const int64_t last = first + (n_out - 1) * spm + half;
-  int64_t k = 0;
-  int64_t due = first + half;  // the step of the next output
-  while (due < 1) due += spm;  // (the loop starts at step 1)
+  feed(0, mount(state->SensorAccelerationG()));
+  const int64_t last = first + (n_out - 1) * spm + half;  // the last output's last tap
   const std::function<bool()>& cancelled = model.request().cancelled;
   for (int64_t n = 1; n <= last; ++n) {
     // A row of a long record takes seconds: a cancel must not wait for its end.
@@ -273,15 +404,7 @@ Status RunSimulation(const BearingModel& model, SimulationState* state,
     if (!std::isfinite(x))
       return Status::Internal("simulation diverged at t = " + std::to_string(state->time_s()) +
                               " s");
-    push(n, x);
-    // Output k is centred on step first + k·spm, i.e. due at n = first + k·spm + half.
-    if (n == due) {
-      due += spm;
-      const double* h = &history[(n - len + 1) & mask];
-      double y = 0;
-      for (int64_t j = 0; j < len; ++j) y += taps[j] * h[j];
-      (*accel_g)[k++] = y;
-    }
+    feed(n, x);
   }
   // The background: white, or coloured by the healthy record's AR model (background.h).
   const SimulationRequest& r = model.request();
