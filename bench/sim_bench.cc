@@ -114,12 +114,12 @@ BENCHMARK_CAPTURE(BM_CreateConditionFromSharedStructure, outer, Location::kOuter
 BENCHMARK_CAPTURE(BM_CreateConditionFromSharedStructure, outer_500n, Location::kOuterRace, 500)
     ->Unit(benchmark::kMicrosecond);
 
-// One database row as the default back end computes it: condition from the shared structure,
-// state, 1-s 12 kHz record (the per-row CPU time of a build, less the features).
-void BM_DatabaseRow(benchmark::State& state, Location loc) {
-  const SimulationRequest r = Request(loc, 12000);
+// Times one database row as the back end computes it: condition from the shared structure
+// of `options`, state, the record of `r` (the per-row CPU time of a build, less the features).
+void TimeDatabaseRow(benchmark::State& state, const SimulationRequest& r,
+                     const SimulatorOptions& options) {
   std::shared_ptr<const BearingStructure> st;
-  if (!BearingStructure::Create(r.bearing, SimulatorOptions(), &st).ok()) {
+  if (!BearingStructure::Create(r.bearing, options, &st).ok()) {
     state.SkipWithError("structure");
     return;
   }
@@ -128,6 +128,11 @@ void BM_DatabaseRow(benchmark::State& state, Location loc) {
     if (!SimulateAcceleration(st, r, &y).ok()) state.SkipWithError("run");
     benchmark::DoNotOptimize(y.data());
   }
+}
+
+// A 1-s 12 kHz row of the default model.
+void BM_DatabaseRow(benchmark::State& state, Location loc) {
+  TimeDatabaseRow(state, Request(loc, 12000), SimulatorOptions());
 }
 BENCHMARK_CAPTURE(BM_DatabaseRow, inner_12k, Location::kInnerRace)->Unit(benchmark::kMillisecond);
 
@@ -162,16 +167,7 @@ void BM_ShippedDatabaseRow(benchmark::State& state, Location loc, double width_u
     state.SkipWithError("shipped calibration (deploy/default-db.args)");
     return;
   }
-  std::shared_ptr<const BearingStructure> st;
-  if (!BearingStructure::Create(r.bearing, options, &st).ok()) {
-    state.SkipWithError("structure");
-    return;
-  }
-  std::vector<double> y;
-  for (auto _ : state) {
-    if (!SimulateAcceleration(st, r, &y).ok()) state.SkipWithError("run");
-    benchmark::DoNotOptimize(y.data());
-  }
+  TimeDatabaseRow(state, r, options);
 }
 BENCHMARK_CAPTURE(BM_ShippedDatabaseRow, healthy, Location::kNone, 0)
     ->Unit(benchmark::kMillisecond);
