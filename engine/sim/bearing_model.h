@@ -201,7 +201,7 @@ class SimulationState {
   // Hertz approach δ of ball i's inner and outer contact, m (≤ 0: the contact is open).
   double inner_approach_m(int ball) const { return approach_[static_cast<size_t>(ball)]; }
   double outer_approach_m(int ball) const {
-    return approach_[static_cast<size_t>(model_.z_ + ball)];
+    return approach_[static_cast<size_t>(model_.z_) + static_cast<size_t>(ball)];
   }
   double shaft_x_m() const { return s_[0]; }
   double shaft_y_m() const { return s_[1]; }

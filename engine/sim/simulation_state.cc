@@ -24,89 +24,6 @@ constexpr double kStandardGravity = 9.80665;  // m/s² per g, for the output uni
 
 }  // namespace
 
-SimulationState::SimulationState(const BearingModel& model)
-    : model_(model),
-      q_(model.n_modes_),
-      qv_(model.n_modes_),
-      qa_(model.n_modes_),
-      fq_(model.n_modes_),
-      b_(2 * static_cast<size_t>(model.z_)),
-      bv_(2 * static_cast<size_t>(model.z_)),
-      ba_(2 * static_cast<size_t>(model.z_)),
-      defect_cos_(model.defects_.size()),
-      defect_sin_(model.defects_.size()),
-      defect_angle_(model.defects_.size()),
-      approach_(2 * static_cast<size_t>(model.z_)) {
-  const size_t z = static_cast<size_t>(model.z_);
-  for (std::vector<double>* v :
-       {&ball_c_, &ball_s_, &ball_theta_, &h0_, &h1_, &h2_, &h3_, &ring_w_, &ring_wv_,
-        &approach_in0_, &approach_out0_, &extra_in_, &extra_out_, &closing_in_, &closing_out_,
-        &cage_force_, &f_in_, &f_out_})
-    v->assign(z, 0.0);
-  element_.assign(z, 0);
-  node_element_.assign(z, -1);  // nothing gathered yet
-  stride_ = (z + 7) / 8 * 8;
-  const size_t modes = static_cast<size_t>(model.n_modes_) * stride_;
-  for (std::vector<double>* v : {&node_a_, &slope_a_, &node_b_, &slope_b_, &shape_})
-    v->assign(modes, 0.0);
-  filter_sums_.assign(static_cast<size_t>(model.outputs_in_flight_), 0.0);
-  Reset();
-}
-
-void SimulationState::Reset() {
-  const BearingModel& m = model_;
-  const size_t z = static_cast<size_t>(m.z_);
-  step_ = 0;
-  std::fill(q_.begin(), q_.end(), 0.0);
-  std::fill(qv_.begin(), qv_.end(), 0.0);
-  std::fill(bv_.begin(), bv_.end(), 0.0);
-  s_[0] = m.shaft0_x_;
-  s_[1] = m.shaft0_y_;
-  sv_[0] = sv_[1] = 0;
-  const double k_out = m.hertz_.outer.stiffness_n_m15;
-  const double centrifugal = m.m_b_ * m.omega_c_ * m.omega_c_ * m.pitch_r_;
-  // Ball loads of the rigid-ring equilibrium, then the ring's static deflection under them.
-  std::vector<double> load(m.z_), shape(m.n_modes_);
-  for (int i = 0; i < m.z_; ++i) {
-    const double th = m.cage_angle0_ + 2 * M_PI * i / m.z_;
-    const double c = std::cos(th), s = std::sin(th);
-    const double line = s_[0] * c + s_[1] * s - m.gap_in_ - m.gap_out_;
-    load[i] = (line > 0 ? m.hertz_.series_n_m15 * std::pow(line, 1.5) : 0) + centrifugal;
-  }
-  auto shape_at = [&](double th, double* out) {
-    double u = th / m.element_angle_;
-    u -= std::floor(u / m.n_nodes_) * m.n_nodes_;
-    int e = std::min(static_cast<int>(u), m.n_nodes_ - 1);
-    const double x = u - e, x2 = x * x, x3 = x2 * x;
-    const double h0 = 1 - 3 * x2 + 2 * x3, h1 = (x - 2 * x2 + x3) * m.element_angle_;
-    const double h2 = 3 * x2 - 2 * x3, h3 = (-x2 + x3) * m.element_angle_;
-    const double* a = &m.node_shape_[static_cast<size_t>(2 * e) * m.n_modes_];
-    const double* b = &m.node_shape_[static_cast<size_t>(2 * ((e + 1) % m.n_nodes_)) * m.n_modes_];
-    for (int k = 0; k < m.n_modes_; ++k)
-      out[k] = h0 * a[k] + h1 * a[m.n_modes_ + k] + h2 * b[k] + h3 * b[m.n_modes_ + k];
-  };
-  for (int i = 0; i < m.z_; ++i) {
-    shape_at(m.cage_angle0_ + 2 * M_PI * i / m.z_, shape.data());
-    for (int k = 0; k < m.n_modes_; ++k) q_[k] += load[i] * shape[k] / m.omega2_[k];
-  }
-  // The ring sagged under the load: move the shaft with it, then seat each ball on the
-  // deflected outer race with its Hertz approach.
-  shape_at(-M_PI / 2, shape.data());
-  double w_bottom = 0;
-  for (int k = 0; k < m.n_modes_; ++k) w_bottom += shape[k] * q_[k];
-  s_[1] -= w_bottom;
-  for (int i = 0; i < m.z_; ++i) {
-    const double th = m.cage_angle0_ + 2 * M_PI * i / m.z_;
-    shape_at(th, shape.data());
-    double w = 0;
-    for (int k = 0; k < m.n_modes_; ++k) w += shape[k] * q_[k];
-    const double r = w + m.gap_out_ + std::pow(load[i] / k_out, 2.0 / 3.0);
-    b_[i] = r * std::cos(th);
-    b_[z + i] = r * std::sin(th);
-  }
-  Accelerations();
-}
-
 void SimulationState::GatherNodeShapes(int ball, int element) {
   const BearingModel& m = model_;
   const size_t nm = static_cast<size_t>(m.n_modes_), i = static_cast<size_t>(ball);
@@ -278,6 +195,89 @@ __attribute__((target_clones("avx2", "default"))) void SimulationState::Accelera
   const double cs = o.shaft_damping_n_s_m;
   sa_[0] = (fs_x - cs * sv_[0]) * m.inv_shaft_mass_;
   sa_[1] = (fs_y - cs * sv_[1]) * m.inv_shaft_mass_;
+}
+
+SimulationState::SimulationState(const BearingModel& model)
+    : model_(model),
+      q_(model.n_modes_),
+      qv_(model.n_modes_),
+      qa_(model.n_modes_),
+      fq_(model.n_modes_),
+      b_(2 * static_cast<size_t>(model.z_)),
+      bv_(2 * static_cast<size_t>(model.z_)),
+      ba_(2 * static_cast<size_t>(model.z_)),
+      defect_cos_(model.defects_.size()),
+      defect_sin_(model.defects_.size()),
+      defect_angle_(model.defects_.size()),
+      approach_(2 * static_cast<size_t>(model.z_)) {
+  const size_t z = static_cast<size_t>(model.z_);
+  for (std::vector<double>* v :
+       {&ball_c_, &ball_s_, &ball_theta_, &h0_, &h1_, &h2_, &h3_, &ring_w_, &ring_wv_,
+        &approach_in0_, &approach_out0_, &extra_in_, &extra_out_, &closing_in_, &closing_out_,
+        &cage_force_, &f_in_, &f_out_})
+    v->assign(z, 0.0);
+  element_.assign(z, 0);
+  node_element_.assign(z, -1);  // nothing gathered yet
+  stride_ = (z + 7) / 8 * 8;
+  const size_t modes = static_cast<size_t>(model.n_modes_) * stride_;
+  for (std::vector<double>* v : {&node_a_, &slope_a_, &node_b_, &slope_b_, &shape_})
+    v->assign(modes, 0.0);
+  filter_sums_.assign(static_cast<size_t>(model.outputs_in_flight_), 0.0);
+  Reset();
+}
+
+void SimulationState::Reset() {
+  const BearingModel& m = model_;
+  const size_t z = static_cast<size_t>(m.z_);
+  step_ = 0;
+  std::fill(q_.begin(), q_.end(), 0.0);
+  std::fill(qv_.begin(), qv_.end(), 0.0);
+  std::fill(bv_.begin(), bv_.end(), 0.0);
+  s_[0] = m.shaft0_x_;
+  s_[1] = m.shaft0_y_;
+  sv_[0] = sv_[1] = 0;
+  const double k_out = m.hertz_.outer.stiffness_n_m15;
+  const double centrifugal = m.m_b_ * m.omega_c_ * m.omega_c_ * m.pitch_r_;
+  // Ball loads of the rigid-ring equilibrium, then the ring's static deflection under them.
+  std::vector<double> load(m.z_), shape(m.n_modes_);
+  for (int i = 0; i < m.z_; ++i) {
+    const double th = m.cage_angle0_ + 2 * M_PI * i / m.z_;
+    const double c = std::cos(th), s = std::sin(th);
+    const double line = s_[0] * c + s_[1] * s - m.gap_in_ - m.gap_out_;
+    load[i] = (line > 0 ? m.hertz_.series_n_m15 * std::pow(line, 1.5) : 0) + centrifugal;
+  }
+  auto shape_at = [&](double th, double* out) {
+    double u = th / m.element_angle_;
+    u -= std::floor(u / m.n_nodes_) * m.n_nodes_;
+    int e = std::min(static_cast<int>(u), m.n_nodes_ - 1);
+    const double x = u - e, x2 = x * x, x3 = x2 * x;
+    const double h0 = 1 - 3 * x2 + 2 * x3, h1 = (x - 2 * x2 + x3) * m.element_angle_;
+    const double h2 = 3 * x2 - 2 * x3, h3 = (-x2 + x3) * m.element_angle_;
+    const double* a = &m.node_shape_[static_cast<size_t>(2 * e) * m.n_modes_];
+    const double* b = &m.node_shape_[static_cast<size_t>(2 * ((e + 1) % m.n_nodes_)) * m.n_modes_];
+    for (int k = 0; k < m.n_modes_; ++k)
+      out[k] = h0 * a[k] + h1 * a[m.n_modes_ + k] + h2 * b[k] + h3 * b[m.n_modes_ + k];
+  };
+  for (int i = 0; i < m.z_; ++i) {
+    shape_at(m.cage_angle0_ + 2 * M_PI * i / m.z_, shape.data());
+    for (int k = 0; k < m.n_modes_; ++k) q_[k] += load[i] * shape[k] / m.omega2_[k];
+  }
+  // The ring sagged under the load: move the shaft with it, then seat each ball on the
+  // deflected outer race with its Hertz approach.
+  shape_at(-M_PI / 2, shape.data());
+  double w_bottom = 0;
+  for (int k = 0; k < m.n_modes_; ++k) w_bottom += shape[k] * q_[k];
+  s_[1] -= w_bottom;
+  for (int i = 0; i < m.z_; ++i) {
+    const double th = m.cage_angle0_ + 2 * M_PI * i / m.z_;
+    shape_at(th, shape.data());
+    double w = 0;
+    for (int k = 0; k < m.n_modes_; ++k) w += shape[k] * q_[k];
+    const double r = w + m.gap_out_ + std::pow(load[i] / k_out, 2.0 / 3.0);
+    b_[i] = r * std::cos(th);
+    b_[z + i] = r * std::sin(th);
+  }
+  Accelerations();
 }
 
 void SimulationState::Step() {
