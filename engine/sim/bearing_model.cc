@@ -189,11 +189,7 @@ Status BearingModel::Create(std::shared_ptr<const BearingStructure> structure,
   BDX_RETURN_IF_ERROR(DesignDecimationFilter(dd, &m.taps_));
   const int64_t half = static_cast<int64_t>(m.taps_.size() / 2);
   const int64_t spm = m.steps_per_sample_;
-  const int64_t n_taps = static_cast<int64_t>(m.taps_.size());
-  m.outputs_in_flight_ = (n_taps + spm - 1) / spm;
-  m.polyphase_taps_.assign(static_cast<size_t>(spm * m.outputs_in_flight_), 0.0);
-  for (int64_t j = 0; j < n_taps; ++j)
-    m.polyphase_taps_[static_cast<size_t>(j % spm * m.outputs_in_flight_ + j / spm)] = m.taps_[j];
+  m.decimator_ = PolyphaseDecimator(m.taps_, m.steps_per_sample_);
   int64_t transient = static_cast<int64_t>(std::ceil(options.transient_s / m.dt_));
   transient = std::max(transient, half);
   m.transient_steps_ = (transient + spm - 1) / spm * spm;

@@ -45,6 +45,7 @@
 
 #include "engine/core/status.h"
 #include "engine/sim/bearing_structure.h"
+#include "engine/sim/decimator.h"
 #include "engine/sim/hertz.h"
 #include "engine/sim/ring_fe.h"
 #include "engine/sim/simulate.h"
@@ -155,12 +156,7 @@ class BearingModel {
   int64_t transient_steps_ = 0;
   int64_t n_out_ = 0;
   std::vector<double> taps_;
-  // The same taps by phase for RunSimulation's outputs in flight: ceil(taps / steps per
-  // sample) outputs take a sample at once, and polyphase_taps_[p · outputs_in_flight_ + m] =
-  // taps_[p + m · steps_per_sample_] (0 past the end) is the tap the output started m
-  // sample periods earlier takes at phase p.
-  int64_t outputs_in_flight_ = 0;
-  std::vector<double> polyphase_taps_;
+  PolyphaseDecimator decimator_;  // the same taps, laid out for RunSimulation's stream
   // Static equilibrium (rigid ring) the state starts from.
   double shaft0_x_ = 0, shaft0_y_ = 0;
   // Sensor mount resonator, bilinear (Tustin, prewarped at ω_n) at the integration rate:
@@ -264,9 +260,7 @@ class SimulationState {
   size_t stride_ = 0;  // Z rounded up to whole vector lanes
   std::vector<int> node_element_;
   std::vector<double> node_a_, slope_a_, node_b_, slope_b_, shape_;
-  // The anti-alias filter's sums of the outputs in flight (BearingModel::outputs_in_flight_),
-  // g; slot m holds the output that started m output periods ago.
-  std::vector<double> filter_sums_;
+  DecimatorStream decimator_;  // the anti-alias filter's outputs in flight
   double total_outer_force_ = 0;
 };
 

@@ -1,5 +1,6 @@
 #include "engine/sim/decimator.h"
 
+#include <algorithm>
 #include <cmath>
 #include <string>
 
@@ -52,6 +53,27 @@ Status DesignDecimationFilter(const DecimatorDesign& d, std::vector<double>* tap
   }
   for (double& t : *taps) t /= sum;
   return Status::Ok();
+}
+
+PolyphaseDecimator::PolyphaseDecimator(const std::vector<double>& fir, int f)
+    : factor(f),
+      taps(static_cast<int64_t>(fir.size())),
+      in_flight((static_cast<int64_t>(fir.size()) + f - 1) / f),
+      table(static_cast<size_t>(f * in_flight), 0.0) {
+  for (int64_t j = 0; j < taps; ++j)
+    table[static_cast<size_t>(j % factor * in_flight + j / factor)] = fir[static_cast<size_t>(j)];
+}
+
+DecimatorStream::DecimatorStream(const PolyphaseDecimator* d)
+    : d_(d),
+      done_phase_((d->taps - 1) % d->factor),
+      done_slot_((d->taps - 1) / d->factor),
+      sums_(static_cast<size_t>(d->in_flight), 0.0) {}
+
+void DecimatorStream::Reset() {
+  phase_ = 0;
+  started_ = 0;
+  std::fill(sums_.begin(), sums_.end(), 0.0);
 }
 
 }  // namespace bdx

@@ -4,6 +4,8 @@
 
 #include <cmath>
 #include <complex>
+#include <cstdint>
+#include <vector>
 
 namespace bdx {
 namespace {
@@ -45,6 +47,47 @@ TEST(DecimationFilter, RejectsInvertedBandEdges) {
   const Status s = DesignDecimationFilter(d, &taps);
   EXPECT_EQ(s.code(), Status::Code::kInvalidArgument);
   EXPECT_NE(s.message().find("pass_fraction"), std::string::npos);
+}
+
+// Streams x through a PolyphaseDecimator and checks every output against the direct sum
+// Σ_j taps[j] x[k·factor + j], built in the same order: equal to the bit.
+void ExpectStreamEqualsDirectConvolution(const std::vector<double>& taps, int factor) {
+  std::vector<double> x(40 * taps.size() + 7 * static_cast<size_t>(factor));
+  uint64_t state = 12345;
+  for (double& v : x) {  // a reproducible pseudo-random signal in [-1, 1)
+    state = state * 6364136223846793005ull + 1442695040888963407ull;
+    v = static_cast<double>(state >> 11) / 4503599627370496.0 - 1.0;
+  }
+  const PolyphaseDecimator d(taps, factor);
+  DecimatorStream stream(&d);
+  for (int pass = 0; pass < 2; ++pass) {  // a Reset stream starts again from scratch
+    stream.Reset();
+    size_t k = 0;
+    for (size_t n = 0; n < x.size(); ++n) {
+      double y = 0;
+      if (!stream.Feed(x[n], &y)) continue;
+      ASSERT_EQ(n, k * factor + taps.size() - 1) << "output " << k << " came at the wrong input";
+      double direct = 0;
+      for (size_t j = 0; j < taps.size(); ++j) direct += taps[j] * x[k * factor + j];
+      ASSERT_EQ(y, direct) << "output " << k << ", factor " << factor;
+      ++k;
+    }
+    EXPECT_EQ(k, (x.size() - taps.size()) / factor + 1) << "every complete output came out";
+  }
+}
+
+TEST(DecimatorStream, EqualsTheDirectConvolutionBitForBit) {
+  DecimatorDesign design;
+  design.factor = 18;  // the 12 kHz database rows
+  std::vector<double> taps;
+  ASSERT_TRUE(DesignDecimationFilter(design, &taps).ok());
+  ExpectStreamEqualsDirectConvolution(taps, 18);
+}
+
+TEST(DecimatorStream, HandlesFiltersShorterThanTheFactorAndNoDecimation) {
+  ExpectStreamEqualsDirectConvolution({0.25, 0.5, 0.25}, 7);  // one output in flight
+  ExpectStreamEqualsDirectConvolution({1.0}, 1);              // the identity, every sample
+  ExpectStreamEqualsDirectConvolution({0.1, 0.2, 0.3, 0.2, 0.1, 0.05, 0.05}, 3);
 }
 
 }  // namespace

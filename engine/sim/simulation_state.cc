@@ -209,7 +209,8 @@ SimulationState::SimulationState(const BearingModel& model)
       defect_cos_(model.defects_.size()),
       defect_sin_(model.defects_.size()),
       defect_angle_(model.defects_.size()),
-      approach_(2 * static_cast<size_t>(model.z_)) {
+      approach_(2 * static_cast<size_t>(model.z_)),
+      decimator_(&model.decimator_) {
   const size_t z = static_cast<size_t>(model.z_);
   for (std::vector<double>* v :
        {&ball_c_, &ball_s_, &ball_theta_, &h0_, &h1_, &h2_, &h3_, &ring_w_, &ring_wv_,
@@ -222,7 +223,6 @@ SimulationState::SimulationState(const BearingModel& model)
   const size_t modes = static_cast<size_t>(model.n_modes_) * stride_;
   for (std::vector<double>* v : {&node_a_, &slope_a_, &node_b_, &slope_b_, &shape_})
     v->assign(modes, 0.0);
-  filter_sums_.assign(static_cast<size_t>(model.outputs_in_flight_), 0.0);
   Reset();
 }
 
@@ -351,35 +351,16 @@ Status RunSimulation(const BearingModel& model, SimulationState* state,
   const int64_t n_out = model.num_output_samples();
   const int64_t spm = model.steps_per_sample();
   const int64_t first = model.transient_steps();  // output k sits at step first + k·spm
-  // The anti-alias filter as outputs in flight: output k is Σ_j taps[j] x[start_k + j] with
-  // start_k = start0 + k·spm. At the step `phase` steps after an output starts, the output
-  // started m·spm steps before it takes tap phase + m·spm: one contiguous row of the
-  // polyphase table for all of them, each sum still built tap by tap in order (the same
-  // value as the direct convolution), and no latency chain of len additions per output.
-  const int64_t in_flight = model.outputs_in_flight_;
-  const std::vector<double>& poly = model.polyphase_taps_;
-  std::vector<double>& acc = state->filter_sums_;  // slot m: the output started m·spm ago
-  std::fill(acc.begin(), acc.end(), 0.0);
+  // The anti-alias filter, fed from the first step output 0 needs (decimator.h).
+  DecimatorStream& stream = state->decimator_;
+  stream.Reset();
   const int64_t start0 = first + half - (len - 1);
-  const int64_t done_phase = (len - 1) % spm, done_slot = (len - 1) / spm;
-  int64_t phase = 0, newest = 0;  // of the step fed next, when it is at or after start0
+  int64_t k = 0;
   accel_g->assign(n_out, 0.0);
   state->Reset();
   auto feed = [&](int64_t n, double x) {
-    if (n < start0) return;
-    if (phase == spm) {  // a new output starts: every sum moves one slot on
-      phase = 0;
-      ++newest;
-      for (int64_t m = in_flight - 1; m > 0; --m) acc[m] = acc[m - 1];
-      acc[0] = 0;
-    }
-    const double* row = &poly[static_cast<size_t>(phase * in_flight)];
-    for (int64_t m = 0; m < in_flight; ++m) acc[m] += row[m] * x;
-    if (phase == done_phase) {
-      const int64_t k = newest - done_slot;
-      if (k >= 0 && k < n_out) (*accel_g)[k] = acc[done_slot];
-    }
-    ++phase;
+    double y = 0;
+    if (n >= start0 && stream.Feed(x, &y) && k < n_out) (*accel_g)[k++] = y;
   };
   // The sensor mount (identity when rigid), from rest: the state starts in equilibrium.
   double mx1 = 0, mx2 = 0, my1 = 0, my2 = 0;
