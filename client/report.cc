@@ -3,11 +3,11 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
-#include <fstream>
 #include <sstream>
 #include <system_error>
 
 #include "client/plot.h"
+#include "engine/io/file_util.h"
 
 namespace bdx {
 namespace {
@@ -183,11 +183,7 @@ Status WriteReport(const Evaluation& evaluation, const std::vector<ReportFile>& 
   FileFigures(files, html);
   html << "</body>\n</html>\n";
   const std::string path = (std::filesystem::path(options.dir) / "index.html").string();
-  std::ofstream out(path, std::ios::binary);
-  out << html.str();
-  out.close();
-  if (!out) return Status::IoError("cannot write " + path);
-  return Status::Ok();
+  return WriteFileAtomically(path, html.str());
 }
 
 }  // namespace bdx

@@ -35,8 +35,8 @@ struct PolyphaseDecimator {
   PolyphaseDecimator(const std::vector<double>& taps, int factor);
   int64_t factor = 1;
   int64_t taps = 1;
-  int64_t in_flight = 1;      // outputs taking a sample at once
-  std::vector<double> table;  // factor × in_flight
+  int64_t in_flight = 1;              // outputs taking a sample at once
+  std::vector<double> table = {1.0};  // factor × in_flight (default: the identity)
 };
 
 // The per-thread state of a stream through a PolyphaseDecimator (which must outlive it).

@@ -22,12 +22,26 @@ constexpr double kStandardGravity = 9.80665;  // m/s² per g, for the output uni
 #define BDX_ACROSS_BALLS
 #endif
 
+// The ring element's Hermite weights at x ∈ [0, 1) along it (eq. 10): its first and second
+// node's radial value (h0, h2) and slope, times the element angle (h1, h3, rad).
+struct HermiteWeights {
+  double h0, h1, h2, h3;
+};
+inline HermiteWeights Hermite(double x, double element_angle_rad) {
+  const double x2 = x * x, x3 = x2 * x;
+  return {1 - 3 * x2 + 2 * x3, (x - 2 * x2 + x3) * element_angle_rad, 3 * x2 - 2 * x3,
+          (-x2 + x3) * element_angle_rad};
+}
+
+// The node after `node` around a ring of `nodes`.
+inline int NextNode(int node, int nodes) { return node + 1 == nodes ? 0 : node + 1; }
+
 }  // namespace
 
 void SimulationState::GatherNodeShapes(int ball, int element) {
   const BearingModel& m = model_;
   const size_t nm = static_cast<size_t>(m.n_modes_), i = static_cast<size_t>(ball);
-  const int next = element + 1 == m.n_nodes_ ? 0 : element + 1;
+  const int next = NextNode(element, m.n_nodes_);
   const double* a = &m.node_shape_[2 * static_cast<size_t>(element) * nm];
   const double* b = &m.node_shape_[2 * static_cast<size_t>(next) * nm];
   for (size_t k = 0; k < nm; ++k) {
@@ -77,11 +91,11 @@ __attribute__((target_clones("avx2", "default"))) void SimulationState::Accelera
       const double u = th / ea;
       const int e = std::min(static_cast<int>(u), last_element);
       element[i] = e;
-      const double x = u - e, x2 = x * x, x3 = x2 * x;
-      h0[i] = 1 - 3 * x2 + 2 * x3;
-      h1[i] = (x - 2 * x2 + x3) * ea;
-      h2[i] = 3 * x2 - 2 * x3;
-      h3[i] = (-x2 + x3) * ea;
+      const HermiteWeights hw = Hermite(u - e, ea);
+      h0[i] = hw.h0;
+      h1[i] = hw.h1;
+      h2[i] = hw.h2;
+      h3[i] = hw.h3;
     }
   }
   // A ball moves to the next element every few hundred steps.
@@ -241,7 +255,7 @@ void SimulationState::Reset() {
   // Ball loads of the rigid-ring equilibrium, then the ring's static deflection under them.
   std::vector<double> load(m.z_), shape(m.n_modes_);
   for (int i = 0; i < m.z_; ++i) {
-    const double th = m.cage_angle0_ + 2 * M_PI * i / m.z_;
+    const double th = m.cage_angle0_ + m.ball_angle_[i];
     const double c = std::cos(th), s = std::sin(th);
     const double line = s_[0] * c + s_[1] * s - m.gap_in_ - m.gap_out_;
     load[i] = (line > 0 ? m.hertz_.series_n_m15 * std::pow(line, 1.5) : 0) + centrifugal;
@@ -250,16 +264,14 @@ void SimulationState::Reset() {
     double u = th / m.element_angle_;
     u -= std::floor(u / m.n_nodes_) * m.n_nodes_;
     int e = std::min(static_cast<int>(u), m.n_nodes_ - 1);
-    const double x = u - e, x2 = x * x, x3 = x2 * x;
-    const double h0 = 1 - 3 * x2 + 2 * x3, h1 = (x - 2 * x2 + x3) * m.element_angle_;
-    const double h2 = 3 * x2 - 2 * x3, h3 = (-x2 + x3) * m.element_angle_;
+    const HermiteWeights h = Hermite(u - e, m.element_angle_);
     const double* a = &m.node_shape_[static_cast<size_t>(2 * e) * m.n_modes_];
-    const double* b = &m.node_shape_[static_cast<size_t>(2 * ((e + 1) % m.n_nodes_)) * m.n_modes_];
+    const double* b = &m.node_shape_[static_cast<size_t>(2 * NextNode(e, m.n_nodes_)) * m.n_modes_];
     for (int k = 0; k < m.n_modes_; ++k)
-      out[k] = h0 * a[k] + h1 * a[m.n_modes_ + k] + h2 * b[k] + h3 * b[m.n_modes_ + k];
+      out[k] = h.h0 * a[k] + h.h1 * a[m.n_modes_ + k] + h.h2 * b[k] + h.h3 * b[m.n_modes_ + k];
   };
   for (int i = 0; i < m.z_; ++i) {
-    shape_at(m.cage_angle0_ + 2 * M_PI * i / m.z_, shape.data());
+    shape_at(m.cage_angle0_ + m.ball_angle_[i], shape.data());
     for (int k = 0; k < m.n_modes_; ++k) q_[k] += load[i] * shape[k] / m.omega2_[k];
   }
   // The ring sagged under the load: move the shaft with it, then seat each ball on the
@@ -269,7 +281,7 @@ void SimulationState::Reset() {
   for (int k = 0; k < m.n_modes_; ++k) w_bottom += shape[k] * q_[k];
   s_[1] -= w_bottom;
   for (int i = 0; i < m.z_; ++i) {
-    const double th = m.cage_angle0_ + 2 * M_PI * i / m.z_;
+    const double th = m.cage_angle0_ + m.ball_angle_[i];
     shape_at(th, shape.data());
     double w = 0;
     for (int k = 0; k < m.n_modes_; ++k) w += shape[k] * q_[k];
@@ -331,7 +343,7 @@ double SimulationState::MechanicalEnergyJ() const {
   const double cage = m.cage_angle0_ + m.omega_c_ * m.CageTime(time_s());
   for (int i = 0; i < m.z_; ++i) {
     const size_t ix = static_cast<size_t>(i), iy = ix + static_cast<size_t>(m.z_);  // x, y
-    const double th = cage + 2 * M_PI * i / m.z_;
+    const double th = cage + m.ball_angle_[i];
     const double c = std::cos(th), s = std::sin(th);
     const double bx = b_[ix], by = b_[iy];
     const double br = bx * c + by * s, bt = -bx * s + by * c;
