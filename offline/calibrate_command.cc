@@ -10,6 +10,7 @@
 #include "engine/core/bearing.h"
 #include "engine/io/file_util.h"
 #include "engine/io/signal_file.h"
+#include "engine/sim/axial_preload.h"
 #include "engine/sim/calibration.h"
 #include "engine/sim/decimator.h"
 
@@ -29,7 +30,11 @@ const CommandSpec kSpec = {
     "(paper eq. 15): a global search (DIRECT-L) then a local one (BOBYQA) to convergence. Then\n"
     "fits the recording's coloured background (an AR model) and its level. FILE must be a\n"
     "healthy recording (.mat/.csv/.wav); a rate above 12 kHz that is an integer multiple of it\n"
-    "is decimated (anti-alias FIR) first. Prints J before and after, per band, and the fit.",
+    "is decimated (anti-alias FIR) first. Prints J before and after, per band, and the fit.\n"
+    "Two model options a healthy record cannot show are set a priori and written with the fit\n"
+    "(\"a_priori\" says where each comes from): the cage's random slip, and the axial spring\n"
+    "preload of a motor bearing, which loads every ball and so lets a race defect strike all\n"
+    "round the shaft's turn.",
     {{"fs", "HZ", "sample rate of FILE when it carries none (CWRU .mat: 12000 or 48000)"},
      {"rpm", "R", "shaft speed, rpm (default: from the file, e.g. CWRU X<nnn>RPM)"},
      {"bearing", "B", "bearing designation [6205-2RS]"},
@@ -44,6 +49,8 @@ const CommandSpec kSpec = {
      {"mount-hz", "LO:HI", "search range of the sensor-mount resonance, Hz [2000:6000]"},
      {"ar-max-order", "P", "largest order of the background's AR model (AIC picks) [256]"},
      {"ar-segment", "N", "Welch segment of the background's spectrum, samples [4096]"},
+     {"cage-slip", "R", "a-priori cage slip, RMS relative (bearings slip 1-2 %) [0.015; 0: none]"},
+     {"axial-preload-n", "N", "a-priori axial preload, N [SKF motor guide: 7.5 N/mm of bore]"},
      {"out", "FILE", "write the calibration JSON (for db regenerate --calibration)"},
      {"json", "", "JSON output"}}};
 
@@ -79,7 +86,7 @@ int RunCalibrateCommand(const std::vector<std::string>& args, std::ostream& out,
     return kExitUsage;
   }
   const std::string file = a.positionals()[0];
-  double fs = 0, rpm = 0, seconds = 0, load = 0, record_s = 0, row_s = 0;
+  double fs = 0, rpm = 0, seconds = 0, load = 0, record_s = 0, row_s = 0, slip = 0, preload = -1;
   int global_evaluations = 0, local_evaluations = 0, max_evaluations = 0, ar_order = 0,
       ar_segment = 0;
   for (const Status& s :
@@ -90,7 +97,9 @@ int RunCalibrateCommand(const std::vector<std::string>& args, std::ostream& out,
         a.GetInt("local-evaluations", 1500, 1, 100000, &local_evaluations),
         a.GetInt("max-evaluations", 100000, 1, 100000, &max_evaluations),
         a.GetInt("ar-max-order", 256, 8, 512, &ar_order),
-        a.GetInt("ar-segment", 4096, 64, 65536, &ar_segment)}) {
+        a.GetInt("ar-segment", 4096, 64, 65536, &ar_segment),
+        a.GetDouble("cage-slip", kAPrioriCageSlip, 0, 0.2, &slip),
+        a.GetDouble("axial-preload-n", -1, 0, 1e5, &preload)}) {
     if (!s.ok()) {
       err << "diagctl calibrate: " << s.message() << "\n";
       return kExitUsage;
@@ -165,21 +174,43 @@ int RunCalibrateCommand(const std::vector<std::string>& args, std::ostream& out,
   co.global_evaluations = std::min(global_evaluations, max_evaluations);
   co.local_max_evaluations = std::min(local_evaluations, max_evaluations);
   CalibrationResult result;
-  const SimulatorOptions start;
+  SimulatorOptions start;
+  // The a-priori model options, in the fit's model too: the preload stiffens the contacts the
+  // path runs through.
+  if (preload < 0) preload = MotorAxialPreloadN(request.bearing);
+  start.cage_slip_jitter = slip;
+  start.axial_preload_n = preload;
+  std::string a_priori;
+  if (slip > 0) {
+    a_priori = "simulator.cage_slip_jitter " + JsonNumber(slip) +
+               (a.Has("cage-slip") ? ": given (--cage-slip)"
+                                   : ": the cage's random slip, in the 1-2 % that rolling "
+                                     "bearings show (Randall & Antoni 2011); not fitted");
+  }
+  if (preload > 0) {
+    if (!a_priori.empty()) a_priori += "; ";
+    a_priori += "simulator.axial_preload_n " + JsonNumber(preload) +
+                (a.Has("axial-preload-n")
+                     ? ": given (--axial-preload-n)"
+                     : ": SKF's axial spring preload for deep-groove ball bearings in electric "
+                       "motors, F = k d with k = 0.0075 kN/mm (the middle of 0.005-0.01) and d "
+                       "the bore, mm; not fitted");
+  }
   if (Status s = CalibrateToHealthyRecording(request, measured, start, co, &result); !s.ok()) {
     err << "diagctl calibrate: " << s.message() << "\n";
     return kExitFailure;
   }
   const SimulatorOptions& f = result.options;
-  const std::string simulator =
-      JsonObject()
-          .Add("rayleigh_alpha_1_s", f.rayleigh_alpha_1_s)
-          .Add("rayleigh_beta_s", f.rayleigh_beta_s)
-          .Add("support_radial_stiffness_n_m", f.support_radial_stiffness_n_m)
-          .Add("support_tangential_stiffness_n_m", f.support_tangential_stiffness_n_m)
-          .Add("sensor_mount_hz", f.sensor_mount_hz)
-          .Add("sensor_mount_damping_ratio", f.sensor_mount_damping_ratio)
-          .str();
+  JsonObject fitted;
+  fitted.Add("rayleigh_alpha_1_s", f.rayleigh_alpha_1_s)
+      .Add("rayleigh_beta_s", f.rayleigh_beta_s)
+      .Add("support_radial_stiffness_n_m", f.support_radial_stiffness_n_m)
+      .Add("support_tangential_stiffness_n_m", f.support_tangential_stiffness_n_m)
+      .Add("sensor_mount_hz", f.sensor_mount_hz)
+      .Add("sensor_mount_damping_ratio", f.sensor_mount_damping_ratio);
+  if (slip > 0) fitted.Add("cage_slip_jitter", slip);
+  if (preload > 0) fitted.Add("axial_preload_n", preload);
+  const std::string simulator = fitted.str();
   // Full precision: an AR filter with poles near the unit circle needs every digit.
   std::string ar = "[";
   for (size_t i = 0; i < result.background_ar.size(); ++i) {
@@ -216,6 +247,7 @@ int RunCalibrateCommand(const std::vector<std::string>& args, std::ostream& out,
       JsonObject()
           .Add("kind", "bdx_calibration/2")
           .Add("fitted_on", "healthy recording")
+          .Add("a_priori", a_priori)
           .Add("source", file)
           .Add("bearing", request.bearing.designation)
           .Add("shaft_speed_rpm", rpm)

@@ -64,6 +64,11 @@ TEST(JobsCalibrateRealData, CalibrationOnTheNormalBaselineLowersJ) {
   EXPECT_NE(text.str().find("\"rayleigh_alpha_1_s\":"), std::string::npos);
   EXPECT_NE(text.str().find("\"sensor_mount_hz\":"), std::string::npos);
   EXPECT_NE(text.str().find("\"background\":{\"model\":\"ar\""), std::string::npos);
+  // The a-priori model options, and where they come from: the 6205's 25-mm bore gives SKF's
+  // motor preload of 187.5 N.
+  EXPECT_NE(text.str().find("\"cage_slip_jitter\":0.015"), std::string::npos) << text.str();
+  EXPECT_NE(text.str().find("\"axial_preload_n\":187.5"), std::string::npos) << text.str();
+  EXPECT_NE(text.str().find("\"a_priori\":\"simulator.cage_slip_jitter"), std::string::npos);
 }
 
 TEST(JobsCalibrate, HelpAndUsageErrors) {
@@ -74,6 +79,12 @@ TEST(JobsCalibrate, HelpAndUsageErrors) {
       RunCommand(BDX_DIAGCTL_PATH, {"calibrate", dir.File("missing.mat")}, dir.path());
   EXPECT_EQ(r.exit_code, 1);
   EXPECT_NE(r.err.find("missing.mat"), std::string::npos) << r.err;
+  r = RunCommand(BDX_DIAGCTL_PATH, {"calibrate", "x.mat", "--axial-preload-n", "-1"}, dir.path());
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("--axial-preload-n"), std::string::npos) << r.err;
+  r = RunCommand(BDX_DIAGCTL_PATH, {"calibrate", "x.mat", "--cage-slip", "0.5"}, dir.path());
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("--cage-slip"), std::string::npos) << r.err;
 }
 
 }  // namespace

@@ -1,5 +1,6 @@
 # The rigid-flexible coupling bearing simulator (DESIGN §1.1, paper §2–4).
-add_library(bdx_sim hertz.cc ring_fe.cc load_distribution.cc decimator.cc bearing_structure.cc
+add_library(bdx_sim hertz.cc ring_fe.cc load_distribution.cc axial_preload.cc decimator.cc
+                    bearing_structure.cc
                     bearing_model.cc simulation_state.cc defect_geometry.cc
                     simulate.cc calibration.cc background.cc transfer_path.cc calibration_json.cc
                     two_stage_minimise.cc)
@@ -10,6 +11,7 @@ bdx_add_test(sim_hertz_test SOURCES hertz_test.cc LIBS bdx_sim LABELS physics)
 bdx_add_test(sim_ring_fe_test SOURCES ring_fe_test.cc LIBS bdx_sim LABELS physics)
 bdx_add_test(sim_load_distribution_test SOURCES load_distribution_test.cc LIBS bdx_sim
              LABELS physics)
+bdx_add_test(sim_axial_preload_test SOURCES axial_preload_test.cc LIBS bdx_sim LABELS physics)
 bdx_add_test(sim_decimator_test SOURCES decimator_test.cc LIBS bdx_sim LABELS unit)
 bdx_add_test(sim_bearing_model_test SOURCES bearing_model_test.cc
              LIBS bdx_sim PkgConfig::FFTW3 LABELS physics)

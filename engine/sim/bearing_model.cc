@@ -142,7 +142,7 @@ Status BearingModel::Create(std::shared_ptr<const BearingStructure> structure,
   StaticBearing sb;
   sb.num_balls = m.z_;
   sb.stiffness_n_m15 = m.hertz_.series_n_m15;
-  sb.diametral_clearance_m = options.diametral_clearance_um * 1e-6;
+  sb.diametral_clearance_m = st.operating_clearance_m();
   sb.ball0_angle_rad = options.cage_initial_angle_deg * M_PI / 180;
   double q_max = 0;
   if (m.shaft_load_n_ > 0) {

@@ -185,6 +185,37 @@ TEST(BearingSimulator, InnerRaceFaultEnvelopeLineIsBpfiWithShaftSidebands) {
   }
 }
 
+TEST(BearingSimulator, AxialPreloadSpreadsInnerPitImpactsOverTheWholeTurn) {
+  // Under the rotor's weight alone the lower balls carry the load and an inner pit strikes
+  // hard only as the shaft turns it through 6:00: the impacts come in one burst a turn, so
+  // the envelope's BPFI ± f_r sidebands stand nearly as high as the BPFI line. An axial
+  // preload loads every ball about equally (SKF's motor guide: 187.5 N, ≈ 110 N a ball
+  // against the weight's ≈ 12 N): the pit then strikes at every ball, the line stays and the
+  // sidebands sink.
+  SimulationRequest r = Request6205(2.0);
+  r.defects.push_back(Defect(Location::kInnerRace));
+  const FaultFrequencies ff = ComputeFaultFrequencies(r.bearing, r.shaft_speed_rpm);
+  auto sideband_over_line = [&](double preload_n, double* line_over_floor) {
+    SimulatorOptions o;
+    o.axial_preload_n = preload_n;
+    const std::vector<double> y = Simulate(r, o);
+    const std::vector<double> env = SquaredEnvelopeSpectrum(y, r.sample_rate_hz, 1000);
+    const double bin = r.sample_rate_hz / y.size();
+    const Line line = PeakNear(env, bin, ff.bpfi_hz, 0.005);
+    *line_over_floor = line.amplitude / LocalFloor(env, bin, ff.bpfi_hz, 8, 1.5);
+    const double sidebands = PeakNear(env, bin, ff.bpfi_hz - ff.shaft_hz, 0.005).amplitude +
+                             PeakNear(env, bin, ff.bpfi_hz + ff.shaft_hz, 0.005).amplitude;
+    return 0.5 * sidebands / line.amplitude;
+  };
+  double line_free = 0, line_preloaded = 0;
+  const double free = sideband_over_line(0, &line_free);
+  const double preloaded = sideband_over_line(187.5, &line_preloaded);
+  // Measured: sidebands/line 0.97 free, 0.10 preloaded; the line 136 and 2400 times its floor.
+  EXPECT_GT(line_free, 10);
+  EXPECT_GT(line_preloaded, 10);
+  EXPECT_LT(preloaded, 0.5 * free) << free << " " << preloaded;
+}
+
 TEST(BearingSimulator, BallFaultEnvelopeLineIsTwiceBallSpin) {
   SimulationRequest r = Request6205(2.0);
   r.defects.push_back(Defect(Location::kBall));

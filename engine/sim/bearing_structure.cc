@@ -3,6 +3,7 @@
 #include <cmath>
 #include <string>
 
+#include "engine/sim/axial_preload.h"
 #include "engine/sim/ring_fe.h"
 
 namespace bdx {
@@ -47,7 +48,17 @@ Status BearingStructure::Create(const BearingGeometry& bearing, const SimulatorO
     return Status::InvalidArgument(
         "simulator options: housing_outer_radius_mm must exceed the outer raceway radius (" +
         std::to_string(m.outer_race_r_ * 1e3) + " mm) by 0.1 mm");
-  m.gap_in_ = m.gap_out_ = 0.25 * options.diametral_clearance_um * 1e-6;
+  // The operating clearance, or with an axial preload its planar equivalent (an interference).
+  m.clearance_m_ = options.diametral_clearance_um * 1e-6;
+  if (options.axial_preload_n > 0) {
+    AxialPreloadContact preload;
+    const double groove_distance_m =
+        (options.inner_conformity + options.outer_conformity - 1) * m.ball_d_;
+    BDX_RETURN_IF_ERROR(SolveAxialPreload(m.z_, m.hertz_.series_n_m15, groove_distance_m,
+                                          m.clearance_m_, options.axial_preload_n, &preload));
+    m.clearance_m_ = preload.equivalent_clearance_m;
+  }
+  m.gap_in_ = m.gap_out_ = 0.25 * m.clearance_m_;
   m.m_s_ = options.shaft_mass_kg;
   m.m_b_ = options.ball_mass_kg > 0
                ? options.ball_mass_kg

@@ -42,8 +42,11 @@ class BearingStructure {
   double pitch_radius_m() const { return pitch_r_; }
   double inner_race_radius_m() const { return inner_race_r_; }
   double outer_race_radius_m() const { return outer_race_r_; }
-  double inner_gap_m() const { return gap_in_; }   // P_d/4
-  double outer_gap_m() const { return gap_out_; }  // P_d/4
+  // The planar model's diametral clearance, m: P_d, or with an axial preload its equivalent
+  // interference (negative; axial_preload.h).
+  double operating_clearance_m() const { return clearance_m_; }
+  double inner_gap_m() const { return gap_in_; }   // operating clearance / 4
+  double outer_gap_m() const { return gap_out_; }  // operating clearance / 4
   double shaft_mass_kg() const { return m_s_; }
   double ball_mass_kg() const { return m_b_; }
   double ring_mass_kg() const { return ring_mass_; }
@@ -78,6 +81,7 @@ class BearingStructure {
   HertzStiffness hertz_;
   int z_ = 0;
   double ball_d_ = 0, pitch_r_ = 0, inner_race_r_ = 0, outer_race_r_ = 0;
+  double clearance_m_ = 0;  // operating_clearance_m(), m
   double gap_in_ = 0, gap_out_ = 0;
   double m_s_ = 0, m_b_ = 0, ring_mass_ = 0;
   double cage_angle0_ = 0, sensor_angle_ = 0;

@@ -10,6 +10,7 @@
 #include <thread>
 #include <vector>
 
+#include "engine/sim/axial_preload.h"
 #include "engine/sim/bearing_model.h"
 #include "engine/sim/simulate.h"
 
@@ -144,9 +145,38 @@ TEST(BearingStructure, RejectsInvalidOptionsAndGeometry) {
   o.ring_elements = 10;
   Status s = CreateBearingStructure(g, o, &st);
   EXPECT_NE(s.message().find("ring_elements"), std::string::npos) << s.message();
+  o = SimulatorOptions();
+  o.axial_preload_n = -5;
+  s = CreateBearingStructure(g, o, &st);
+  EXPECT_NE(s.message().find("axial_preload_n"), std::string::npos) << s.message();
   g.contact_angle_rad = 0.2;
   s = CreateBearingStructure(g, SimulatorOptions(), &st);
   EXPECT_NE(s.message().find("contact_angle_rad"), std::string::npos) << s.message();
+}
+
+TEST(BearingStructure, AxialPreloadBecomesTheEquivalentInterference) {
+  // Without a preload the gaps are the clearance's quarter; with one, the interference of
+  // axial_preload.h, the same whatever the unmounted clearance (it only sets α₀).
+  BearingGeometry g;
+  ASSERT_TRUE(FindBearing("6205-2RS", &g).ok());
+  std::shared_ptr<const BearingStructure> free, preloaded;
+  SimulatorOptions o;
+  ASSERT_TRUE(CreateBearingStructure(g, o, &free).ok());
+  EXPECT_DOUBLE_EQ(free->operating_clearance_m(), o.diametral_clearance_um * 1e-6);
+  EXPECT_DOUBLE_EQ(free->inner_gap_m(), 0.25 * o.diametral_clearance_um * 1e-6);
+  o.axial_preload_n = 187.5;
+  ASSERT_TRUE(CreateBearingStructure(g, o, &preloaded).ok());
+  AxialPreloadContact c;
+  ASSERT_TRUE(SolveAxialPreload(g.num_balls, preloaded->hertz().series_n_m15,
+                                0.04 * g.ball_diameter_mm * 1e-3, o.diametral_clearance_um * 1e-6,
+                                187.5, &c)
+                  .ok());
+  // (A = (f_i + f_o − 1) D_b rounds differently from 0.04 D_b.)
+  EXPECT_NEAR(preloaded->operating_clearance_m() / c.equivalent_clearance_m, 1, 1e-12);
+  EXPECT_LT(preloaded->operating_clearance_m(), 0);
+  EXPECT_NEAR((preloaded->inner_gap_m() + preloaded->outer_gap_m()) /
+                  (0.5 * preloaded->operating_clearance_m()),
+              1, 1e-15);
 }
 
 TEST(StructureCache, BuildsEachGeometryAndOptionSetOnceAcrossThreads) {

@@ -52,6 +52,7 @@ Status SimulatorOptionsFromCalibration(const std::string& json, SimulatorOptions
                      : key == "cage_slip_jitter"        ? &o.cage_slip_jitter
                      : key == "cage_slip_correlation_s" ? &o.cage_slip_correlation_s
                      : key == "diametral_clearance_um"  ? &o.diametral_clearance_um
+                     : key == "axial_preload_n"         ? &o.axial_preload_n
                      // Fitted on reference faults (engine/build/fault_calibration.h).
                      : key == "machine_radial_load_n" ? &o.machine_radial_load_n
                      : key == "contact_damping_n_s_m" ? &o.contact_damping_n_s_m

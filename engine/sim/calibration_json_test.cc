@@ -19,6 +19,19 @@ TEST(CalibrationJson, PitContactEllipseIsABooleanModelOption) {
   EXPECT_NE(s.message().find("pit_contact_ellipse"), std::string::npos) << s.ToString();
 }
 
+TEST(CalibrationJson, AxialPreloadIsAPositiveModelOption) {
+  SimulatorOptions o;
+  bool found = false;
+  ASSERT_TRUE(
+      SimulatorOptionsFromCalibration(R"({"simulator":{"axial_preload_n":187.5}})", &o, &found)
+          .ok());
+  EXPECT_DOUBLE_EQ(o.axial_preload_n, 187.5);
+  const Status s =
+      SimulatorOptionsFromCalibration(R"({"simulator":{"axial_preload_n":-1}})", &o, &found);
+  EXPECT_EQ(s.code(), Status::Code::kInvalidArgument);
+  EXPECT_NE(s.message().find("axial_preload_n"), std::string::npos) << s.ToString();
+}
+
 TEST(CalibrationJson, UnknownSimulatorKeyIsRefusedNamingIt) {
   SimulatorOptions o;
   bool found = false;

@@ -35,8 +35,9 @@ Residual Evaluate(const StaticBearing& b, double load, double ux, double uy) {
 Status SolveStaticLoadDistribution(const StaticBearing& b, double load, StaticSolution* out) {
   if (b.num_balls < 3) return Status::InvalidArgument("num_balls must be >= 3");
   if (!(b.stiffness_n_m15 > 0)) return Status::InvalidArgument("stiffness_n_m15 must be > 0");
-  if (!(b.diametral_clearance_m >= 0))
-    return Status::InvalidArgument("diametral_clearance_m must be >= 0");
+  // A negative clearance is an interference (a preloaded bearing): every ball is loaded.
+  if (!std::isfinite(b.diametral_clearance_m))
+    return Status::InvalidArgument("diametral_clearance_m must be finite");
   if (!(load > 0)) return Status::InvalidArgument("radial_load_n must be > 0");
   // Start from the continuous-theory displacement with a rough Q_max = 5 F/Z guess: it puts
   // at least one ball in contact, so the Jacobian is not singular along the load.

@@ -14,7 +14,7 @@ namespace bdx {
 struct StaticBearing {
   int num_balls = 9;
   double stiffness_n_m15 = 9e9;      // ball line (inner + outer in series), N/m^1.5
-  double diametral_clearance_m = 0;  // P_d
+  double diametral_clearance_m = 0;  // P_d, m; negative = an interference (preload)
   // Angle of ball 0 from the load direction, rad; ball j at ψ_j = this + 2πj/Z.
   double ball0_angle_rad = 0;
 };

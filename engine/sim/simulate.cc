@@ -86,6 +86,8 @@ bool SimulatorOptions::IsValid(std::string* error) const {
     return Fail(error, "outer_conformity must be in (0.5, 1)");
   if (!(diametral_clearance_um >= 0 && diametral_clearance_um <= 500))
     return Fail(error, "diametral_clearance_um must be in [0, 500]");
+  if (!(axial_preload_n >= 0 && axial_preload_n <= 1e5))
+    return Fail(error, "axial_preload_n must be in [0, 1e5] N");
   if (!positive(shaft_mass_kg, "shaft_mass_kg")) return false;
   if (!nonneg(ball_mass_kg, "ball_mass_kg")) return false;
   if (!nonneg(unbalance_kg_m, "unbalance_kg_m")) return false;

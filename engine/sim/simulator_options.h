@@ -20,6 +20,10 @@ enum class DefectProfile {
   kInstantaneous,
 };
 
+// The cage slip `diagctl calibrate` sets a priori (SimulatorOptions::cage_slip_jitter): the
+// middle of the 1–2 % that rolling bearings show (Randall & Antoni 2011).
+inline constexpr double kAPrioriCageSlip = 0.015;
+
 struct SimulatorOptions {
   // --- Material (bearing steel, AISI 52100; brief: E = 208 GPa, ν = 0.3, ρ = 7850) ---
   double youngs_modulus_pa = 208e9;
@@ -34,6 +38,12 @@ struct SimulatorOptions {
   // Diametral internal clearance P_d (Harris), µm. SKF 6205 "normal" (CN) radial internal
   // clearance is 5–20 µm; 10 µm assumed for a mounted bearing.
   double diametral_clearance_um = 10;
+  // Axial preload, N: the wave spring of an electric motor pushing the outer ring axially, so
+  // that every ball is loaded at a contact angle (axial_preload.h; SKF's guide for motors,
+  // MotorAxialPreloadN, gives 187.5 N for the 6205). 0 = none (the model without it,
+  // unchanged output): the radial load zone is then set by the load and the clearance alone.
+  // The planar model carries it as a radial interference equal to each ball's radial load.
+  double axial_preload_n = 0;
 
   // --- Masses and loads ---
   // Shaft + inner ring share carried by the drive-end bearing, kg. Assumed: half of the
