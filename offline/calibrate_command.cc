@@ -31,10 +31,11 @@ const CommandSpec kSpec = {
     "fits the recording's coloured background (an AR model) and its level. FILE must be a\n"
     "healthy recording (.mat/.csv/.wav); a rate above 12 kHz that is an integer multiple of it\n"
     "is decimated (anti-alias FIR) first. Prints J before and after, per band, and the fit.\n"
-    "Two model options a healthy record cannot show are set a priori and written with the fit\n"
-    "(\"a_priori\" says where each comes from): the cage's random slip, and the axial spring\n"
-    "preload of a motor bearing, which loads every ball and so lets a race defect strike all\n"
-    "round the shaft's turn.",
+    "Model options a healthy record cannot show are set a priori and written with the fit\n"
+    "(\"a_priori\" says where each comes from): the cage's random slip, and optionally an\n"
+    "axial spring preload, which loads every ball and so lets a race defect strike all round\n"
+    "the shaft's turn (--axial-preload-n motor: SKF's guide for motor bearings). The pit model\n"
+    "(a hole against the contact ellipse, or a slot across the groove) is written with them.",
     {{"fs", "HZ", "sample rate of FILE when it carries none (CWRU .mat: 12000 or 48000)"},
      {"rpm", "R", "shaft speed, rpm (default: from the file, e.g. CWRU X<nnn>RPM)"},
      {"bearing", "B", "bearing designation [6205-2RS]"},
@@ -50,7 +51,9 @@ const CommandSpec kSpec = {
      {"ar-max-order", "P", "largest order of the background's AR model (AIC picks) [256]"},
      {"ar-segment", "N", "Welch segment of the background's spectrum, samples [4096]"},
      {"cage-slip", "R", "a-priori cage slip, RMS relative (bearings slip 1-2 %) [0.015; 0: none]"},
-     {"axial-preload-n", "N", "a-priori axial preload, N [SKF motor guide: 7.5 N/mm of bore]"},
+     {"axial-preload-n", "N",
+      "a-priori axial preload, N, or motor (SKF's guide: 7.5 N per mm of bore) [0: none]"},
+     {"pit-model", "M", "hole (against the contact ellipse) or slot (across the groove) [hole]"},
      {"out", "FILE", "write the calibration JSON (for db regenerate --calibration)"},
      {"json", "", "JSON output"}}};
 
@@ -86,7 +89,14 @@ int RunCalibrateCommand(const std::vector<std::string>& args, std::ostream& out,
     return kExitUsage;
   }
   const std::string file = a.positionals()[0];
-  double fs = 0, rpm = 0, seconds = 0, load = 0, record_s = 0, row_s = 0, slip = 0, preload = -1;
+  double fs = 0, rpm = 0, seconds = 0, load = 0, record_s = 0, row_s = 0, slip = 0, preload = 0;
+  const std::string pit_model = a.Get("pit-model", "hole");
+  if (pit_model != "hole" && pit_model != "slot") {
+    err << "diagctl calibrate: --pit-model must be hole or slot, got '" << pit_model << "'\n";
+    return kExitUsage;
+  }
+  // "motor" is resolved once the bearing is known.
+  const bool motor_preload = a.Get("axial-preload-n") == "motor";
   int global_evaluations = 0, local_evaluations = 0, max_evaluations = 0, ar_order = 0,
       ar_segment = 0;
   for (const Status& s :
@@ -99,7 +109,7 @@ int RunCalibrateCommand(const std::vector<std::string>& args, std::ostream& out,
         a.GetInt("ar-max-order", 256, 8, 512, &ar_order),
         a.GetInt("ar-segment", 4096, 64, 65536, &ar_segment),
         a.GetDouble("cage-slip", kAPrioriCageSlip, 0, 0.2, &slip),
-        a.GetDouble("axial-preload-n", -1, 0, 1e5, &preload)}) {
+        motor_preload ? Status::Ok() : a.GetDouble("axial-preload-n", 0, 0, 1e5, &preload)}) {
     if (!s.ok()) {
       err << "diagctl calibrate: " << s.message() << "\n";
       return kExitUsage;
@@ -177,9 +187,10 @@ int RunCalibrateCommand(const std::vector<std::string>& args, std::ostream& out,
   SimulatorOptions start;
   // The a-priori model options, in the fit's model too: the preload stiffens the contacts the
   // path runs through.
-  if (preload < 0) preload = MotorAxialPreloadN(request.bearing);
+  if (motor_preload) preload = MotorAxialPreloadN(request.bearing);
   start.cage_slip_jitter = slip;
   start.axial_preload_n = preload;
+  start.pit_contact_ellipse = pit_model == "hole";
   std::string a_priori;
   if (slip > 0) {
     a_priori = "simulator.cage_slip_jitter " + JsonNumber(slip) +
@@ -190,11 +201,11 @@ int RunCalibrateCommand(const std::vector<std::string>& args, std::ostream& out,
   if (preload > 0) {
     if (!a_priori.empty()) a_priori += "; ";
     a_priori += "simulator.axial_preload_n " + JsonNumber(preload) +
-                (a.Has("axial-preload-n")
+                (!motor_preload
                      ? ": given (--axial-preload-n)"
                      : ": SKF's axial spring preload for deep-groove ball bearings in electric "
                        "motors, F = k d with k = 0.0075 kN/mm (the middle of 0.005-0.01) and d "
-                       "the bore, mm; not fitted");
+                       "the bore, mm (--axial-preload-n motor); not fitted");
   }
   if (Status s = CalibrateToHealthyRecording(request, measured, start, co, &result); !s.ok()) {
     err << "diagctl calibrate: " << s.message() << "\n";
@@ -210,6 +221,7 @@ int RunCalibrateCommand(const std::vector<std::string>& args, std::ostream& out,
       .Add("sensor_mount_damping_ratio", f.sensor_mount_damping_ratio);
   if (slip > 0) fitted.Add("cage_slip_jitter", slip);
   if (preload > 0) fitted.Add("axial_preload_n", preload);
+  fitted.Add("pit_contact_ellipse", start.pit_contact_ellipse);
   const std::string simulator = fitted.str();
   // Full precision: an AR filter with poles near the unit circle needs every digit.
   std::string ar = "[";

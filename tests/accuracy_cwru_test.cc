@@ -291,27 +291,28 @@ std::vector<FileFeatures>* AccuracyCwru::files_ = nullptr;
 TEST_F(AccuracyCwru, EnvelopeModeHoldsMeasuredAccuracy) {
   PrintEnvelopeEvidence(*files_);
   PrintIndexComparison(*files_, diagnoser_->build());
-  // Measured with deploy/default.db 6205-2RS-paper-grid-5 (bdx_sim/0.2, widths 0.001–2 mm,
-  // calibration v3: the converged v2 path and coloured background, 1.5 % a-priori cage slip,
-  // 0.5 um clearance fitted on the healthy record): overall 73.1 %, inner 100 %, outer 65.0 %,
-  // ball 53.3 %, healthy false alarms 0 % (all as grid-4), range code 0.8 % (grid-4: 5.3 %),
-  // width error 0.329 mm (grid-4: 0.372). Margin ≈ 3 windows per class (the pipeline is
-  // deterministic; the margin absorbs floating-point differences across machines). Indices and
-  // envelope agree on 95.6 % of the 113 windows with a clear line (grid-4: 78.8 %; issue 12's
-  // target: 90 %); the floor is that level less ~3 windows. The width interval holds the true
-  // width in 67.2 % of the 131 located fault windows (grid-4: 84.0 %; target 80 %; the 1.75x
-  // distance factor, chosen again on mismatched simulated models of grid-5, is unchanged:
-  // tests/sizing_simulated_test.cc).
+  // Measured with deploy/default.db 6205-2RS-paper-grid-6 (bdx_sim/0.2, widths 0.001–2 mm,
+  // calibration v4: v3's converged path and coloured background, 1.5 % a-priori cage slip and
+  // 0.5 um clearance fitted on the healthy record, and the pit as a hole under the contact
+  // ellipse): overall 73.1 %, inner 100 %, outer 65.0 %, ball 53.3 %, healthy false alarms 0 %
+  // (all as grid-5 and grid-4), range code 2.3 % (grid-5: 0.8 %), width error 0.401 mm
+  // (grid-5: 0.329). Margin ≈ 3 windows per class (the pipeline is deterministic; the margin
+  // absorbs floating-point differences across machines). Indices and envelope agree on 96.5 %
+  // of the 113 windows with a clear line (grid-5: 95.6 %; issue 12's target: 90 %); the floor
+  // is that level less ~3 windows. The width interval holds the true width in 75.6 % of the 131
+  // located fault windows (grid-5: 67.2 %; target 80 %; the 1.75x distance factor, chosen again
+  // on mismatched simulated models of grid-6, is unchanged: tests/sizing_simulated_test.cc).
   Check(MatchMode::kIndicesAndEnvelope,
-        Guard{0.69, 0.95, 0.60, 0.005, 0.37, 0.48, 0.0, 0.93, 0.64});
+        Guard{0.69, 0.95, 0.60, 0.015, 0.43, 0.48, 0.0, 0.93, 0.72});
 }
 
 TEST_F(AccuracyCwru, PaperModeHoldsMeasuredAccuracy) {
-  // Measured (grid-5): overall 24.7 %, inner 11.7 %, outer 35.0 %, ball 26.7 %, code 0 % (not
-  // guarded), width error 0.388 mm; one of the two healthy windows is answered healthy (grid-4:
-  // 29.1 %, 20.0 %, 26.7 %, 41.7 %, 0 %, 0.444 mm, both healthy windows false alarms). Width
-  // interval coverage 27.3 % of the located fault windows (grid-4: 26.4 %).
-  Check(MatchMode::kPaper, Guard{0.22, 0.08, 0.30, 0.0, 0.43, 0.22, 0.5, std::nan(""), 0.23});
+  // Measured (grid-6): overall 29.1 %, inner 15.0 %, outer 28.3 %, ball 43.3 %, code 9.6 %,
+  // width error 0.320 mm; one of the two healthy windows is answered healthy (grid-5: 24.7 %,
+  // 11.7 %, 35.0 %, 26.7 %, 0 %, 0.388 mm, one healthy window; grid-4: 29.1 %, 20.0 %,
+  // 26.7 %, 41.7 %, 0 %, 0.444 mm, both healthy windows false alarms). Width interval coverage
+  // 30.8 % of the located fault windows (grid-5: 27.3 %).
+  Check(MatchMode::kPaper, Guard{0.26, 0.12, 0.25, 0.07, 0.36, 0.40, 0.5, std::nan(""), 0.27});
 }
 
 }  // namespace

@@ -31,7 +31,8 @@ TEST(JobsCalibrateRealData, CalibrationOnTheNormalBaselineLowersJ) {
   CommandResult r = RunCommand(
       BDX_DIAGCTL_PATH,
       {"calibrate", file, "--fs", "48000", "--global-evaluations", "100", "--local-evaluations",
-       "100", "--record-s", "0.5", "--row-s", "2", "--json", "--out", out},
+       "100", "--record-s", "0.5", "--row-s", "2", "--axial-preload-n", "motor", "--json", "--out",
+       out},
       dir.path());
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const double j0 = JsonNumberField(r.out, "j_divergence_start");
@@ -64,10 +65,11 @@ TEST(JobsCalibrateRealData, CalibrationOnTheNormalBaselineLowersJ) {
   EXPECT_NE(text.str().find("\"rayleigh_alpha_1_s\":"), std::string::npos);
   EXPECT_NE(text.str().find("\"sensor_mount_hz\":"), std::string::npos);
   EXPECT_NE(text.str().find("\"background\":{\"model\":\"ar\""), std::string::npos);
-  // The a-priori model options, and where they come from: the 6205's 25-mm bore gives SKF's
-  // motor preload of 187.5 N.
+  // The a-priori model options, and where they come from: the 1.5 % slip by default, and for
+  // the 6205's 25-mm bore SKF's motor preload of 187.5 N.
   EXPECT_NE(text.str().find("\"cage_slip_jitter\":0.015"), std::string::npos) << text.str();
   EXPECT_NE(text.str().find("\"axial_preload_n\":187.5"), std::string::npos) << text.str();
+  EXPECT_NE(text.str().find("\"pit_contact_ellipse\":true"), std::string::npos) << text.str();
   EXPECT_NE(text.str().find("\"a_priori\":\"simulator.cage_slip_jitter"), std::string::npos);
 }
 
@@ -82,6 +84,12 @@ TEST(JobsCalibrate, HelpAndUsageErrors) {
   r = RunCommand(BDX_DIAGCTL_PATH, {"calibrate", "x.mat", "--axial-preload-n", "-1"}, dir.path());
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_NE(r.err.find("--axial-preload-n"), std::string::npos) << r.err;
+  r = RunCommand(BDX_DIAGCTL_PATH, {"calibrate", "x.mat", "--axial-preload-n", "big"}, dir.path());
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("--axial-preload-n"), std::string::npos) << r.err;
+  r = RunCommand(BDX_DIAGCTL_PATH, {"calibrate", "x.mat", "--pit-model", "cone"}, dir.path());
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("--pit-model"), std::string::npos) << r.err;
   r = RunCommand(BDX_DIAGCTL_PATH, {"calibrate", "x.mat", "--cage-slip", "0.5"}, dir.path());
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_NE(r.err.find("--cage-slip"), std::string::npos) << r.err;

@@ -64,13 +64,20 @@ struct ModelVariant {
 };
 
 // One line of figures, for the tests' printed tables.
+// Wilson's lower 95 % bound of a proportion k / n (n > 0).
+double WilsonLowerBound(int k, int n) {
+  const double z = 1.96, p = static_cast<double>(k) / n, z2n = z * z / n;
+  return (p + 0.5 * z2n - z * std::sqrt(p * (1 - p) / n + 0.25 * z2n / n)) / (1 + z2n);
+}
+
 void PrintFigures(const std::string& label, const SizingFigures& s) {
   std::printf(
       "%s: %d windows, located %.1f %%, range code %.1f %%, mean |width error| %.4f mm, truth "
-      "inside [low, high] %.1f %% (median interval %.3f mm), size determined %.1f %% (its code "
-      "right %.1f %%)\n",
+      "inside [low, high] %.1f %% (lower 95 %% bound %.1f %%; median interval %.3f mm), size "
+      "determined %.1f %% (its code right %.1f %%)\n",
       label.c_str(), s.windows, 100.0 * s.located / s.windows, 100.0 * s.code_right / s.located,
-      s.abs_error_mm / s.located, 100.0 * s.inside / s.located, FiniteMedian(s.interval_mm),
+      s.abs_error_mm / s.located, 100.0 * s.inside / s.located,
+      100.0 * WilsonLowerBound(s.inside, s.located), FiniteMedian(s.interval_mm),
       100.0 * s.determined / s.located,
       s.determined > 0 ? 100.0 * s.determined_right / s.determined : NAN);
 }
@@ -196,9 +203,10 @@ TEST_F(SizingSimulated, HeldOutWindowsAreLocatedAndSizedWithAnIntervalThatHoldsT
     PrintFigures("size from " + std::to_string(counts[i]) + " nearest row(s)", s);
   }
   const SizingFigures& d = f[2];  // the default matcher
-  // Measured (this test's output, grid-5, calibration v3): located 93.9 %, code 95.2 %,
-  // 0.049 mm, inside 99.2 %; the nearest row alone: code 91.1 %, 0.067 mm, inside 95.2 %
-  // (grid-4, the v1 path: located 81.1 %, code 92.5 %, 0.031 mm; grid-2 without slip:
+  // Measured (this test's output, grid-6, calibration v4: the pit as a hole under the
+  // contact): located 93.9 %, code 94.4 %, 0.043 mm, inside 100 %; the nearest row alone: code
+  // 93.5 %, 0.052 mm, inside 97.6 % (grid-5, the slot: located 93.9 %, code 95.2 %, 0.049 mm,
+  // inside 99.2 %; grid-4, the v1 path: located 81.1 %, code 92.5 %, 0.031 mm; grid-2 without slip:
   // located 90.9 %, code 96.7 %, 0.019 mm: the random slip of every record makes the model's
   // own signatures less alike).
   EXPECT_GE(d.located, 0.78 * d.windows);
@@ -215,8 +223,9 @@ TEST_F(SizingSimulated, HeldOutWindowsAreLocatedAndSizedWithAnIntervalThatHoldsT
 // The models a real machine may differ by, each within its a-priori range (none fitted on a
 // recording): the static load beyond the rotor weight (unknown from a healthy record; the
 // reference-fault fit found 1.2–1.9 kN), the operating clearance (SKF normal class 5–20 µm
-// before mounting, less once mounted), the lubricant's contact damping, cage slip (1–2 % in
-// practice), the housing support, the path damping and the background's level.
+// before mounting, less once mounted), an axial spring preload (the low end of SKF's motor
+// guide; the model has none), the lubricant's contact damping, cage slip (1–2 % in practice), the
+// housing support, the path damping and the background's level.
 std::vector<ModelVariant> MismatchedModels() {
   return {
       {"radial load 500 N", [](SimulatorOptions* o) { o->machine_radial_load_n = 500; }},
@@ -226,6 +235,8 @@ std::vector<ModelVariant> MismatchedModels() {
          o->diametral_clearance_um = 3;
        }},
       {"clearance 4 um", [](SimulatorOptions* o) { o->diametral_clearance_um = 4; }},
+      {"axial spring preload 125 N (SKF's motor guide, k = 0.005 kN/mm)",
+       [](SimulatorOptions* o) { o->axial_preload_n = 125; }},
       {"contact damping x4, cage slip doubled (1.5 % where the model has none)",
        [](SimulatorOptions* o) {
          o->contact_damping_n_s_m *= 4;
@@ -269,7 +280,14 @@ TEST_F(SizingSimulated, WidthIntervalHoldsTheTruthWhenTheMachineIsNotTheModel) {
     if (factors[i] == default_factor) d = &s;
   }
   ASSERT_NE(d, nullptr) << "the default factor is not among those printed";
-  EXPECT_GE(d->inside, 0.80 * d->located);
+  // The rule that chose the default: the smallest factor whose coverage is at least 80 % with
+  // 95 % confidence (Wilson), so that seed noise in ~150 windows cannot pass a factor that
+  // does not reach it. The factor below the default must fail it, or the default is too wide.
+  EXPECT_GE(WilsonLowerBound(d->inside, d->located), 0.80);
+  const size_t at = static_cast<size_t>(d - f.data());
+  ASSERT_GT(at, 0u);
+  EXPECT_LT(WilsonLowerBound(f[at - 1].inside, f[at - 1].located), 0.80)
+      << "a smaller distance factor than the default now holds the truth often enough";
 }
 
 }  // namespace

@@ -1,7 +1,7 @@
 #!/bin/sh
 # Rebuilds deploy/default.db, the damage database that ships with the project, from the spec in
 # deploy/default-db.args (the paper's grid on the CWRU speeds, calibrated on the healthy CWRU
-# baseline, plus an a-priori cage slip, by deploy/calibration/normal-97-part1-slip.json). It
+# baseline, plus an a-priori cage slip and motor preload: the calibration file it names). It
 # runs SHARDS `bdxtool build-shard` processes side by side (one per core by default) and joins
 # them with `bdxtool merge-shards`,
 # the same path as the Kubernetes Job of deploy/k8s/build/.

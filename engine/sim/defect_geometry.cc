@@ -122,7 +122,7 @@ void SimulationState::DefectGaps() {
     const int side = outer ? 1 : 0;
     return EllipsePitGap(profile, x, d.half_width_m, d.half_across_m, d.depth_m, h.rx_m,
                          m.ellipse_across_per_root_m_[side] * root,
-                         m.ellipse_along_per_root_m_[side] * root);
+                         m.ellipse_along_per_root_m_[side] * root, approach);
   };
   for (size_t k = 0; k < m.defects_.size(); ++k) {
     const BearingModel::Defect& d = m.defects_[k];

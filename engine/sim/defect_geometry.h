@@ -38,22 +38,28 @@ inline double SlotPitGap(DefectProfile profile, double x, double half_length_m, 
 double EllipseOverPitFraction(double x_m, double across_semi_m, double along_semi_m,
                               double pit_length_m, double pit_width_m);
 
-// The 2-D pit against the contact ellipse (SimulatorOptions::pit_contact_ellipse): the slot's
-// drop weighted by the fraction of the contact over the pit,
-//   g = f(x; a, b, l, w) · SlotPitGap(x).
-// The contact loses its support over the fraction f of its area and the ball sinks by that
-// share of the drop the pit's rolling-direction edges allow. Limits: a pit larger than the
-// ellipse in both directions gives f = 1 once the ellipse is inside it — the slot's drop,
-// with a de-stressing ramp over ≈ 2b at entry and a re-stressing one at exit instead of the
-// slot's kink; a pit much smaller than the contact gives f → 0 and no drop (the rims carry
-// the ball).
+// The 2-D pit against the contact ellipse (SimulatorOptions::pit_contact_ellipse). The contact
+// loses its support over the fraction f(x; a, b, l, w) of its area; the rest of the ellipse,
+// taken as a contact of stiffness (1 − f) K, carries the ball: at the approach δ the contact
+// would have without the pit it gives (1 − f) K δ^1.5 = K (δ − g)^1.5, so the pit acts as the
+// extra clearance
+//   g = min(SlotPitGap(x), δ (1 − (1 − f)^(2/3))),
+// never more than the drop the pit's rolling-direction edges allow. The ball sinks toward the
+// pit as the force on the remaining area builds up, instead of falling by the pit's
+// geometric drop. Limits: a pit larger than the ellipse in both directions gives f = 1 once
+// the ellipse is inside it — no support, the slot's drop, with a de-stressing ramp over ≈ 2b
+// at entry and a re-stressing one at exit instead of the slot's kink; a pit much smaller than
+// the contact gives f → 0 and g ≈ (2/3) f δ (the rims carry the ball). approach_m = δ ≥ 0.
 inline double EllipsePitGap(DefectProfile profile, double x, double half_length_m,
                             double half_width_m, double h, double rx, double across_semi_m,
-                            double along_semi_m) {
+                            double along_semi_m, double approach_m) {
   const double slot = SlotPitGap(profile, x, half_length_m, h, rx);
   if (slot <= 0) return 0;
-  return slot * EllipseOverPitFraction(x, across_semi_m, along_semi_m, 2 * half_length_m,
-                                       2 * half_width_m);
+  const double f = EllipseOverPitFraction(x, across_semi_m, along_semi_m, 2 * half_length_m,
+                                          2 * half_width_m);
+  if (f >= 1) return slot;
+  const double remaining = std::cbrt((1 - f) * (1 - f));  // (1 − f)^(2/3)
+  return std::min(slot, approach_m * (1 - remaining));
 }
 
 }  // namespace bdx

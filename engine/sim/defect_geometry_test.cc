@@ -61,15 +61,19 @@ TEST(EllipseOverPit, PitLargerThanTheEllipseInBothDirectionsReproducesTheSlot) {
     // Once the ellipse is inside the pit (|x| ≤ l/2 − b) the drop is the slot's, exactly.
     for (double x : {0.0, 0.05e-3, -0.1e-3, half_l - b}) {
       EXPECT_EQ(EllipseOverPitFraction(x, a, b, 2 * half_l, 3e-3), 1.0);
-      EXPECT_DOUBLE_EQ(EllipsePitGap(profile, x, half_l, 1.5e-3, h, rx, a, b),
+      EXPECT_DOUBLE_EQ(EllipsePitGap(profile, x, half_l, 1.5e-3, h, rx, a, b, 5e-6),
                        SlotPitGap(profile, x, half_l, h, rx));
     }
-    // Near the edges the ellipse straddles them: de-stressing at entry, never more than the
-    // slot, and nothing once the contact centre has left the pit.
-    const double edge = EllipsePitGap(profile, half_l - 0.5 * b, half_l, 1.5e-3, h, rx, a, b);
-    EXPECT_LT(edge, SlotPitGap(profile, half_l - 0.5 * b, half_l, h, rx));
-    EXPECT_GT(edge, 0);
-    EXPECT_EQ(EllipsePitGap(profile, half_l + 0.5 * b, half_l, 1.5e-3, h, rx, a, b), 0);
+    // Near the edges the ellipse straddles them: de-stressing at entry (the part of the
+    // contact still on the race carries the ball), never more than the slot, and nothing once
+    // the contact centre has left the pit.
+    const double x_edge = half_l - 0.5 * b;
+    const double slot_edge = SlotPitGap(profile, x_edge, half_l, h, rx);
+    const double light = EllipsePitGap(profile, x_edge, half_l, 1.5e-3, h, rx, a, b, 0.02e-6);
+    EXPECT_LT(light, slot_edge);
+    EXPECT_GT(light, 0);
+    EXPECT_LE(EllipsePitGap(profile, x_edge, half_l, 1.5e-3, h, rx, a, b, 5e-6), slot_edge);
+    EXPECT_EQ(EllipsePitGap(profile, half_l + 0.5 * b, half_l, 1.5e-3, h, rx, a, b, 5e-6), 0);
   }
 }
 
@@ -85,11 +89,35 @@ TEST(EllipseOverPit, PitMuchSmallerThanTheContactDropsTowardZero) {
     EXPECT_LT(f, last);
     last = f;
   }
-  // A 1 µm wide pit under a 0.7 mm wide contact: the drop is the slot's × 2w/(π a) ≈ 0.2 %.
-  const double slot = SlotPitGap(DefectProfile::kCurvatureLimited, 0, 0.5e-3, h, rx);
-  const double g = EllipsePitGap(DefectProfile::kCurvatureLimited, 0, 0.5e-3, 0.5e-6, h, rx, a, b);
-  EXPECT_NEAR(g / slot, 2 * 1e-6 / (M_PI * a), 1e-6);
+  // A 1 µm wide pit under a 0.7 mm wide contact: the remaining contact barely softens, the
+  // clearance is (2/3) f δ with f ≈ 2w/(π a) ≈ 0.2 %, far below the slot's drop.
+  const double approach = 0.7e-6;
+  const double g =
+      EllipsePitGap(DefectProfile::kCurvatureLimited, 0, 0.5e-3, 0.5e-6, h, rx, a, b, approach);
+  EXPECT_NEAR(g / approach, 2.0 / 3 * 2 * 1e-6 / (M_PI * a), 1e-6);
   EXPECT_EQ(EllipseOverPitFraction(0.2e-3, a, b, 0.1e-3, 0.1e-3), 0);  // apart
+}
+
+TEST(EllipseOverPit, RemainingContactCarriesItsShareOfTheLoad) {
+  // A 0.3 mm hole under the middle of a 0.7 mm wide contact: at the approach δ the pitted
+  // contact pushes with K (δ − g)^1.5 = (1 − f) K δ^1.5, the ellipse's unsupported share
+  // removed, as long as that is above what the slot's edges allow.
+  const double a = 0.35e-3, b = 0.04e-3, rx = 3.16e-3, h = 0.2794e-3;
+  const double half_l = 0.15e-3, w = 0.3e-3;
+  for (double approach : {0.5e-6, 2e-6, 5e-6}) {
+    const double f = EllipseOverPitFraction(0, a, b, 2 * half_l, w);
+    ASSERT_GT(f, 0.1);
+    ASSERT_LT(f, 0.9);
+    const double g =
+        EllipsePitGap(DefectProfile::kCurvatureLimited, 0, half_l, 0.5 * w, h, rx, a, b, approach);
+    EXPECT_NEAR(std::pow(approach - g, 1.5) / std::pow(approach, 1.5), 1 - f, 1e-12);
+    EXPECT_LT(g, SlotPitGap(DefectProfile::kCurvatureLimited, 0, half_l, h, rx));
+  }
+  // Where the edges stop the ball first, the slot's drop bounds it: an approach far larger
+  // than the pit's 3.6 µm drop.
+  const double slot = SlotPitGap(DefectProfile::kCurvatureLimited, 0, half_l, h, rx);
+  EXPECT_EQ(EllipsePitGap(DefectProfile::kCurvatureLimited, 0, half_l, 0.5 * w, h, rx, a, b, 1e-3),
+            slot);
 }
 
 TEST(HertzEllipse, SemiAxesMatchTheClosedFormAndTheContactAngleScale) {

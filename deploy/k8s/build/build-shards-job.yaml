@@ -51,8 +51,8 @@ spec:
             - --fs=12000
             - --healthy-rows=50
             - --seed=1
-            - --version=6205-2RS-paper-grid-5
-            - --calibration=/usr/local/share/bearingdx/calibration/normal-97-part1-v3.json
+            - --version=6205-2RS-paper-grid-6
+            - --calibration=/usr/local/share/bearingdx/calibration/normal-97-part1-v4.json
             - --force
           resources:
             requests:
