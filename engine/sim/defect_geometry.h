@@ -55,8 +55,8 @@ inline double EllipsePitGap(DefectProfile profile, double x, double half_length_
                             double along_semi_m, double approach_m) {
   const double slot = SlotPitGap(profile, x, half_length_m, h, rx);
   if (slot <= 0) return 0;
-  const double f = EllipseOverPitFraction(x, across_semi_m, along_semi_m, 2 * half_length_m,
-                                          2 * half_width_m);
+  const double f =
+      EllipseOverPitFraction(x, across_semi_m, along_semi_m, 2 * half_length_m, 2 * half_width_m);
   if (f >= 1) return slot;
   const double remaining = std::cbrt((1 - f) * (1 - f));  // (1 − f)^(2/3)
   return std::min(slot, approach_m * (1 - remaining));
