@@ -16,9 +16,9 @@ namespace bdx {
 // The simulator parameters of the "simulator" object (rayleigh_alpha_1_s, rayleigh_beta_s,
 // support_radial_stiffness_n_m, support_tangential_stiffness_n_m, sensor_mount_hz,
 // sensor_mount_damping_ratio; and the model options cage_slip_jitter, cage_slip_correlation_s,
-// diametral_clearance_um, axial_preload_n, and the boolean pit_contact_ellipse; machine_radial_load_n and
-// contact_damping_n_s_m, which the reference-fault calibration fits),
-// applied over *out.
+// diametral_clearance_um, axial_preload_n, and the boolean pit_contact_ellipse;
+// machine_radial_load_n and contact_damping_n_s_m, which the reference-fault calibration
+// fits), applied over *out.
 // *found is false when there is none (e.g. "{}"). InvalidArgument for text that is not a JSON
 // object, an unknown key or a value that is not a positive number.
 Status SimulatorOptionsFromCalibration(const std::string& json, SimulatorOptions* out, bool* found);
