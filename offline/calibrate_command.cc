@@ -200,12 +200,12 @@ int RunCalibrateCommand(const std::vector<std::string>& args, std::ostream& out,
   }
   if (preload > 0) {
     if (!a_priori.empty()) a_priori += "; ";
-    a_priori += "simulator.axial_preload_n " + JsonNumber(preload) +
-                (!motor_preload
-                     ? ": given (--axial-preload-n)"
-                     : ": SKF's axial spring preload for deep-groove ball bearings in electric "
-                       "motors, F = k d with k = 0.0075 kN/mm (the middle of 0.005-0.01) and d "
-                       "the bore, mm (--axial-preload-n motor); not fitted");
+    a_priori +=
+        "simulator.axial_preload_n " + JsonNumber(preload) +
+        (!motor_preload ? ": given (--axial-preload-n)"
+                        : ": SKF's axial spring preload for deep-groove ball bearings in electric "
+                          "motors, F = k d with k = 0.0075 kN/mm (the middle of 0.005-0.01) and d "
+                          "the bore, mm (--axial-preload-n motor); not fitted");
   }
   if (Status s = CalibrateToHealthyRecording(request, measured, start, co, &result); !s.ok()) {
     err << "diagctl calibrate: " << s.message() << "\n";
