@@ -28,12 +28,11 @@ TEST(JobsCalibrateRealData, CalibrationOnTheNormalBaselineLowersJ) {
   if (!std::ifstream(file)) GTEST_SKIP() << file << " not found";
   TempDir dir;
   const std::string out = dir.File("calibration.json");
-  CommandResult r = RunCommand(
-      BDX_DIAGCTL_PATH,
-      {"calibrate", file, "--fs", "48000", "--global-evaluations", "100", "--local-evaluations",
-       "100", "--record-s", "0.5", "--row-s", "2", "--axial-preload-n", "motor", "--json", "--out",
-       out},
-      dir.path());
+  CommandResult r = RunCommand(BDX_DIAGCTL_PATH,
+                               {"calibrate", file, "--fs", "48000", "--global-evaluations", "100",
+                                "--local-evaluations", "100", "--record-s", "0.5", "--row-s", "2",
+                                "--axial-preload-n", "motor", "--json", "--out", out},
+                               dir.path());
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const double j0 = JsonNumberField(r.out, "j_divergence_start");
   const double j1 = JsonNumberField(r.out, "j_divergence");
