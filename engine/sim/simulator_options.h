@@ -102,11 +102,12 @@ struct SimulatorOptions {
   // --- Defects ---
   DefectProfile defect_profile = DefectProfile::kCurvatureLimited;
   // The pit as a 2-D footprint against the Hertz contact ellipse (issue 12; defect_geometry.h,
-  // EllipsePitGap): DefectSpec::width_mm along the rolling direction, across_mm across it,
-  // and the drop weighted by the fraction of the loaded contact ellipse over the pit. CWRU's
-  // EDM holes (0.18–0.53 mm) are narrower than the contact (2a ≈ 0.6–0.8 mm), so the rims
-  // keep carrying part of the load. false: the pit is a slot across the whole groove (the
-  // model without it, unchanged output).
+  // EllipsePitGap): DefectSpec::width_mm along the rolling direction, across_mm across it;
+  // the part of the loaded ellipse over the pit loses its support and the rest carries the
+  // ball. CWRU's EDM holes (0.18–0.53 mm) are narrower than the contact (2a ≈ 0.6–0.8 mm),
+  // so the rims keep carrying part of the load. The shipped calibration (v4) and `diagctl
+  // calibrate` turn it on. false: the pit is a slot across the whole groove (the model
+  // without it, unchanged output).
   bool pit_contact_ellipse = false;
 
   // --- Kinematics and sensor ---
