@@ -212,17 +212,17 @@ int RunCalibrateCommand(const std::vector<std::string>& args, std::ostream& out,
     return kExitFailure;
   }
   const SimulatorOptions& f = result.options;
-  JsonObject fitted;
-  fitted.Add("rayleigh_alpha_1_s", f.rayleigh_alpha_1_s)
+  JsonObject simulator_object;  // the fitted path and the a-priori model options
+  simulator_object.Add("rayleigh_alpha_1_s", f.rayleigh_alpha_1_s)
       .Add("rayleigh_beta_s", f.rayleigh_beta_s)
       .Add("support_radial_stiffness_n_m", f.support_radial_stiffness_n_m)
       .Add("support_tangential_stiffness_n_m", f.support_tangential_stiffness_n_m)
       .Add("sensor_mount_hz", f.sensor_mount_hz)
       .Add("sensor_mount_damping_ratio", f.sensor_mount_damping_ratio);
-  if (slip > 0) fitted.Add("cage_slip_jitter", slip);
-  if (preload > 0) fitted.Add("axial_preload_n", preload);
-  fitted.Add("pit_contact_ellipse", start.pit_contact_ellipse);
-  const std::string simulator = fitted.str();
+  if (slip > 0) simulator_object.Add("cage_slip_jitter", slip);
+  if (preload > 0) simulator_object.Add("axial_preload_n", preload);
+  simulator_object.Add("pit_contact_ellipse", start.pit_contact_ellipse);
+  const std::string simulator = simulator_object.str();
   // Full precision: an AR filter with poles near the unit circle needs every digit.
   std::string ar = "[";
   for (size_t i = 0; i < result.background_ar.size(); ++i) {
@@ -320,6 +320,8 @@ int RunCalibrateCommand(const std::vector<std::string>& args, std::ostream& out,
         << "noise:       " << JsonNumber(result.noise_g_rms) << " g RMS (measured "
         << JsonNumber(result.measured_rms_g) << " g, fitted model "
         << JsonNumber(result.simulated_rms_g) << " g, in quadrature)\n"
+        << "pit model:   " << pit_model << "\n"
+        << "a priori:    " << (a_priori.empty() ? "none" : a_priori) << "\n"
         << "band Hz        measured dB  path start  path fit   row dB   J start  J fit\n";
     for (const BandFit& b : result.bands) {
       char line[160];
