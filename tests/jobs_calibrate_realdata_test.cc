@@ -8,6 +8,8 @@
 #include <fstream>
 #include <sstream>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include "tests/cwru_data.h"
 #include "tests/service_process.h"
@@ -80,18 +82,16 @@ TEST(JobsCalibrate, HelpAndUsageErrors) {
       RunCommand(BDX_DIAGCTL_PATH, {"calibrate", dir.File("missing.mat")}, dir.path());
   EXPECT_EQ(r.exit_code, 1);
   EXPECT_NE(r.err.find("missing.mat"), std::string::npos) << r.err;
-  r = RunCommand(BDX_DIAGCTL_PATH, {"calibrate", "x.mat", "--axial-preload-n", "-1"}, dir.path());
-  EXPECT_EQ(r.exit_code, 2);
-  EXPECT_NE(r.err.find("--axial-preload-n"), std::string::npos) << r.err;
-  r = RunCommand(BDX_DIAGCTL_PATH, {"calibrate", "x.mat", "--axial-preload-n", "big"}, dir.path());
-  EXPECT_EQ(r.exit_code, 2);
-  EXPECT_NE(r.err.find("--axial-preload-n"), std::string::npos) << r.err;
-  r = RunCommand(BDX_DIAGCTL_PATH, {"calibrate", "x.mat", "--pit-model", "cone"}, dir.path());
-  EXPECT_EQ(r.exit_code, 2);
-  EXPECT_NE(r.err.find("--pit-model"), std::string::npos) << r.err;
-  r = RunCommand(BDX_DIAGCTL_PATH, {"calibrate", "x.mat", "--cage-slip", "0.5"}, dir.path());
-  EXPECT_EQ(r.exit_code, 2);
-  EXPECT_NE(r.err.find("--cage-slip"), std::string::npos) << r.err;
+  // A bad a-priori option is a usage error naming its flag, before any file is read.
+  const std::vector<std::pair<std::string, std::string>> bad = {{"--axial-preload-n", "-1"},
+                                                                {"--axial-preload-n", "big"},
+                                                                {"--pit-model", "cone"},
+                                                                {"--cage-slip", "0.5"}};
+  for (const auto& [flag, value] : bad) {
+    r = RunCommand(BDX_DIAGCTL_PATH, {"calibrate", "x.mat", flag, value}, dir.path());
+    EXPECT_EQ(r.exit_code, 2) << flag << " " << value;
+    EXPECT_NE(r.err.find(flag), std::string::npos) << r.err;
+  }
 }
 
 }  // namespace
