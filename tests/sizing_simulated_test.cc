@@ -63,13 +63,13 @@ struct ModelVariant {
   double noise_factor = 1;
 };
 
-// One line of figures, for the tests' printed tables.
 // Wilson's lower 95 % bound of a proportion k / n (n > 0).
 double WilsonLowerBound(int k, int n) {
   const double z = 1.96, p = static_cast<double>(k) / n, z2n = z * z / n;
   return (p + 0.5 * z2n - z * std::sqrt(p * (1 - p) / n + 0.25 * z2n / n)) / (1 + z2n);
 }
 
+// One line of figures, for the tests' printed tables.
 void PrintFigures(const std::string& label, const SizingFigures& s) {
   std::printf(
       "%s: %d windows, located %.1f %%, range code %.1f %%, mean |width error| %.4f mm, truth "

@@ -62,7 +62,7 @@ TEST(AxialPreload, MotorGuideLoadsTheSixTwoZeroFiveAtAboutElevenDegrees) {
   const Line b = Default6205();
   AxialPreloadContact c;
   ASSERT_TRUE(SolveAxialPreload(b.z, b.k, b.a, 0.5e-6, MotorAxialPreloadN(g), &c).ok());
-  // Each ball then carries several times the rotor weight's peak ball load (≈ 12 N).
+  // Each ball then carries several times the rotor weight's peak ball load (12.7 N at 0.5 µm).
   EXPECT_GT(c.contact_angle_rad * 180 / M_PI, 8);
   EXPECT_LT(c.contact_angle_rad * 180 / M_PI, 14);
   EXPECT_GT(c.ball_load_n, 60);

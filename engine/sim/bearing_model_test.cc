@@ -189,9 +189,9 @@ TEST(BearingSimulator, AxialPreloadSpreadsInnerPitImpactsOverTheWholeTurn) {
   // Under the rotor's weight alone the lower balls carry the load and an inner pit strikes
   // hard only as the shaft turns it through 6:00: the impacts come in one burst a turn, so
   // the envelope's BPFI ± f_r sidebands stand nearly as high as the BPFI line. An axial
-  // preload loads every ball about equally (SKF's motor guide: 187.5 N, ≈ 110 N a ball
-  // against the weight's ≈ 12 N): the pit then strikes at every ball, the line stays and the
-  // sidebands sink.
+  // preload loads every ball about equally (SKF's motor guide: 187.5 N, 87 N a ball at the
+  // default 10 µm clearance, against the weight's 23 N on the most loaded ball): the pit then
+  // strikes at every ball, the line stays and the sidebands sink.
   SimulationRequest r = Request6205(2.0);
   r.defects.push_back(Defect(Location::kInnerRace));
   const FaultFrequencies ff = ComputeFaultFrequencies(r.bearing, r.shaft_speed_rpm);
