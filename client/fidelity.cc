@@ -7,6 +7,7 @@
 #include <sstream>
 
 #include "cli/json_writer.h"
+#include "engine/dsp/stats.h"
 
 namespace bdx {
 
@@ -40,6 +41,50 @@ std::string Header(const char* label) {
   line += cell;
   for (const char* name : kShort) {
     std::snprintf(cell, sizeof cell, " %9s", name);
+    line += cell;
+  }
+  return line + "\n";
+}
+
+// "500_1000", ... for band b (JSON key stems).
+std::string BandKey(int b) {
+  char key[32];
+  std::snprintf(key, sizeof key, "%.0f_%.0f", kStructuralBandEdgesHz[b],
+                kStructuralBandEdgesHz[b + 1]);
+  return key;
+}
+
+// band_share_<prefix>real_500_1000 ..., band_share_<prefix>sim_..., <prefix>band_overlap.
+void AddBands(const BandShares& real, const BandShares& sim, double overlap,
+              const std::string& prefix, JsonObject* o) {
+  for (int b = 0; b < kStructuralBandCount; ++b) {
+    o->Add("band_share_" + prefix + "real_" + BandKey(b), real[b])
+        .Add("band_share_" + prefix + "sim_" + BandKey(b), sim[b]);
+  }
+  o->Add(prefix + "band_overlap", overlap);
+}
+
+// "  real   1.5   2.7 ... %" style line of band shares in percent.
+std::string BandRow(const char* label, const BandShares& v) {
+  std::string line;
+  char cell[64];
+  std::snprintf(cell, sizeof cell, "  %-18s", label);
+  line += cell;
+  for (double x : v) {
+    std::snprintf(cell, sizeof cell, " %9.1f", 100 * x);
+    line += cell;
+  }
+  return line + "\n";
+}
+
+std::string BandHeader(const char* label) {
+  std::string line;
+  char cell[64];
+  std::snprintf(cell, sizeof cell, "  %-18s", label);
+  line += cell;
+  for (int b = 0; b < kStructuralBandCount; ++b) {
+    std::snprintf(cell, sizeof cell, " %4.1f-%.1fk", kStructuralBandEdgesHz[b] / 1000,
+                  kStructuralBandEdgesHz[b + 1] / 1000);
     line += cell;
   }
   return line + "\n";
@@ -106,6 +151,21 @@ Status FindSimulatedReference(const std::vector<ConditionRows>& conditions, Loca
   return Status::Ok();
 }
 
+BandShares NanBandShares() {
+  BandShares b;
+  b.fill(std::nan(""));
+  return b;
+}
+
+double BandOverlap(const BandShares& a, const BandShares& b) {
+  double overlap = 0;
+  for (int i = 0; i < kStructuralBandCount; ++i) {
+    if (std::isnan(a[i]) || std::isnan(b[i])) return std::nan("");
+    overlap += std::min(a[i], b[i]);
+  }
+  return overlap;
+}
+
 void ComputeRatios(FidelityRecord* record) {
   for (int f = 0; f < kFidelityFeatureCount; ++f) {
     const double real = record->real[f];
@@ -128,15 +188,27 @@ std::vector<FidelitySummary> Summarise(const std::vector<FidelityRecord>& record
     FidelitySummary s;
     s.name = name;
     std::vector<FidelityVector> ratios, logs;
+    std::vector<double> overlaps;
+    std::array<std::vector<double>, kStructuralBandCount> real, sim;
     for (const FidelityRecord& r : records) {
       if (!selected(r)) continue;
       ratios.push_back(r.ratio);
       logs.push_back(r.abs_log_ratio);
+      overlaps.push_back(r.band_overlap);
+      for (int b = 0; b < kStructuralBandCount; ++b) {
+        real[b].push_back(r.band_real[b]);
+        sim[b].push_back(r.band_sim[b]);
+      }
     }
     if (ratios.empty()) return;
     s.recordings = static_cast<int>(ratios.size());
     s.median_ratio = FeatureMedians(ratios);
     s.median_abs_log_ratio = FeatureMedians(logs);
+    s.median_band_overlap = FiniteMedian(std::move(overlaps));
+    for (int b = 0; b < kStructuralBandCount; ++b) {
+      s.median_band_real[b] = FiniteMedian(std::move(real[b]));
+      s.median_band_sim[b] = FiniteMedian(std::move(sim[b]));
+    }
     out.push_back(s);
   };
   for (Location l :
@@ -176,6 +248,7 @@ std::string RecordJson(const FidelityRecord& r) {
         .Add(stem + "_ratio", r.ratio[f])
         .Add(stem + "_abs_log_ratio", r.abs_log_ratio[f]);
   }
+  AddBands(r.band_real, r.band_sim, r.band_overlap, "", &o);
   return o.str();
 }
 
@@ -187,6 +260,7 @@ std::string SummaryJson(const FidelitySummary& s) {
     o.Add(stem + "_median_ratio", s.median_ratio[f])
         .Add(stem + "_median_abs_log_ratio", s.median_abs_log_ratio[f]);
   }
+  AddBands(s.median_band_real, s.median_band_sim, s.median_band_overlap, "median_", &o);
   if (s.name == "all_faults") {
     o.Add("index_target_abs_log_ratio", std::log(kFidelityIndexTargetRatio))
         .Add("indices_within_target", IndicesWithinTarget(s));
@@ -206,7 +280,15 @@ std::string FidelityText(const std::vector<FidelityRecord>& records,
                   r.windows, r.failed_windows, r.sim.rows, r.sim.condition_rpm,
                   r.sim.condition_load, r.sim.width_min_mm, r.sim.width_max_mm);
     out << line << Header("") << Row("real", r.real, " %9.4g") << Row("sim", r.sim.median, " %9.4g")
-        << Row("real/sim", r.ratio, " %9.3f") << "\n";
+        << Row("real/sim", r.ratio, " %9.3f");
+    if (!std::isnan(r.band_overlap)) {
+      char overlap[96];
+      std::snprintf(overlap, sizeof overlap, "  power by band, %% (overlap %.2f)\n",
+                    r.band_overlap);
+      out << overlap << BandHeader("") << BandRow("real", r.band_real)
+          << BandRow("sim", r.band_sim);
+    }
+    out << "\n";
   }
   out << "median real/sim over each class's recordings\n" << Header("class (recordings)");
   for (const FidelitySummary& s : summaries) {
@@ -221,6 +303,23 @@ std::string FidelityText(const std::vector<FidelityRecord>& records,
     out << Row(label.c_str(), s.median_abs_log_ratio, " %9.3f");
     if (s.name == "all_faults") {
       out << "  indices within target: " << (IndicesWithinTarget(s) ? "yes" : "no") << "\n";
+    }
+  }
+  bool bands = false;
+  for (const FidelitySummary& s : summaries) bands |= !std::isnan(s.median_band_overlap);
+  if (bands) {
+    out << "\nwhere the raw signal's power lies: median share per band over each class's "
+           "recordings, %, real / sim, and the median overlap (1: alike)\n"
+        << BandHeader("class (recordings)");
+    for (const FidelitySummary& s : summaries) {
+      char label[64], overlap[48];
+      std::snprintf(label, sizeof label, "%s real", s.name.c_str());
+      out << BandRow(label, s.median_band_real);
+      std::snprintf(label, sizeof label, "%s sim", s.name.c_str());
+      std::snprintf(overlap, sizeof overlap, "  overlap %.2f\n", s.median_band_overlap);
+      std::string row = BandRow(label, s.median_band_sim);
+      row.pop_back();
+      out << row << overlap;
     }
   }
   return out.str();

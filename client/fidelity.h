@@ -5,11 +5,13 @@
 #define BEARINGDX_CLIENT_FIDELITY_H_
 
 #include <array>
+#include <cmath>
 #include <string>
 #include <vector>
 
 #include "engine/core/location.h"
 #include "engine/core/status.h"
+#include "engine/dsp/band_power.h"
 #include "engine/dsp/stats.h"  // FiniteMedian
 #include "engine/store/build.h"
 
@@ -31,6 +33,12 @@ FidelityVector FidelityFeatures(const double* row);
 
 // Per-feature FiniteMedian over `vectors` (all NaN when empty).
 FidelityVector FeatureMedians(const std::vector<FidelityVector>& vectors);
+
+// All NaN: band shares not computed.
+BandShares NanBandShares();
+// Σ_b min(a_b, b_b): the fraction of power two band-share vectors place alike, in [0, 1] (1:
+// the same distribution over the bands); NaN when either holds a NaN.
+double BandOverlap(const BandShares& a, const BandShares& b);
 
 // The database rows a recording is compared with.
 struct SimulatedReference {
@@ -61,6 +69,13 @@ struct FidelityRecord {
   SimulatedReference sim;
   FidelityVector ratio{};          // real / sim (NaN when sim is 0 or either is not finite)
   FidelityVector abs_log_ratio{};  // |ln(real / sim)| (NaN when the ratio is not > 0)
+  // Where the raw signal's power lies (engine/dsp/band_power.h): the median share per
+  // structural band over the recording's windows, and over records simulated with the build's
+  // calibration at its location, width, depth, position and speed (the rows' own model,
+  // background included); their BandOverlap. NaN when not computed.
+  BandShares band_real = NanBandShares();
+  BandShares band_sim = NanBandShares();
+  double band_overlap = std::nan("");
 };
 
 // Fills record->ratio and record->abs_log_ratio from real and sim.median.
@@ -70,8 +85,11 @@ void ComputeRatios(FidelityRecord* record);
 struct FidelitySummary {
   std::string name;  // "normal", "inner", "outer", "ball" or "all_faults"
   int recordings = 0;
-  FidelityVector median_ratio{};          // median over recordings of real/sim
-  FidelityVector median_abs_log_ratio{};  // median over recordings of |ln(real/sim)|
+  FidelityVector median_ratio{};                  // median over recordings of real/sim
+  FidelityVector median_abs_log_ratio{};          // median over recordings of |ln(real/sim)|
+  BandShares median_band_real = NanBandShares();  // per band, median over recordings
+  BandShares median_band_sim = NanBandShares();
+  double median_band_overlap = std::nan("");  // median over recordings of band_overlap
 };
 
 // "normal" for kNone, else LocationToString.

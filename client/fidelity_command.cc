@@ -1,12 +1,15 @@
 // diagctl fidelity MANIFEST.tsv: real recordings' features beside the database rows at the
 // same location, width and speed (local: no server). Arithmetic in client/fidelity.cc.
+#include <algorithm>
 #include <filesystem>
 #include <memory>
+#include <thread>
 
 #include "cli/command_line.h"
 #include "client/commands.h"
 #include "client/fidelity.h"
 #include "client/recording_features.h"
+#include "engine/build/reference_rows.h"
 #include "engine/core/bearing.h"
 #include "engine/dsp/features.h"
 #include "engine/io/manifest.h"
@@ -15,6 +18,30 @@
 #include "engine/store/database.h"
 
 namespace bdx {
+namespace {
+
+// Fills each record's band_sim (and band_overlap) from `seeds` records of window_s simulated
+// with the build's calibration at refs[i], at the analysis rate (the rate database rows are
+// simulated at).
+Status SimulatedBandShares(const Build& build, int seeds, double window_s,
+                           const std::vector<ReferenceFault>& refs,
+                           std::vector<FidelityRecord>* records) {
+  const double fs_hz = FeatureOptions().analysis_rate_hz;
+  std::unique_ptr<ReferenceRowSimulator> sim;
+  BDX_RETURN_IF_ERROR(ReferenceRowSimulator::Create(
+      build.bearing(), build.info().calibration_json, seeds, window_s, fs_hz,
+      static_cast<int>(std::max(1u, std::thread::hardware_concurrency())), &sim));
+  std::vector<FeatureVector> medians;
+  std::vector<BandShares> shares;
+  BDX_RETURN_IF_ERROR(sim->Medians(sim->base_options(), refs, &medians, &shares));
+  for (size_t i = 0; i < records->size(); ++i) {
+    (*records)[i].band_sim = shares[i];
+    (*records)[i].band_overlap = BandOverlap((*records)[i].band_real, shares[i]);
+  }
+  return Status::Ok();
+}
+
+}  // namespace
 
 int RunFidelity(const Args& args, std::ostream& out, std::ostream& err) {
   static const CommandSpec kSpec = {
@@ -28,12 +55,19 @@ int RunFidelity(const Args& args, std::ostream& out, std::ostream& err) {
       "for normal recordings), of the condition nearest its speed, whose width is nearest its\n"
       "manifest width (the K nearest); and real/sim per feature. Then, per class and feature,\n"
       "the median real/sim and the median |ln(real/sim)| over the class's recordings, and over\n"
-      "all fault recordings (target for each index: <= ln 1.5). No server: the database file\n"
-      "is read directly. Speed: the file's, else the manifest's; rate: likewise.",
+      "all fault recordings (target for each index: <= ln 1.5). Then where the raw signal's\n"
+      "power lies: its share in 0.5-1, 1-2, 2-3, 3-4 and 4-5.5 kHz, the recording's windows\n"
+      "beside records simulated with the build's calibration at its location, width, depth\n"
+      "and speed (an impact excites the structure broadband, so a fault recording's shares\n"
+      "show which resonances carry it to the sensor), and their overlap (1: alike). No\n"
+      "server: the database file is read directly. Speed: the file's, else the manifest's;\n"
+      "rate: likewise.",
       {{"db", "FILE", "database file, opened read-only (default: deploy/default.db)"},
        {"bearing", "B", "bearing whose active build is compared (default 6205-2RS)"},
        {"version", "V", "compare this build version instead of the active one"},
        {"neighbours", "K", "database rows per recording, nearest widths (default 5)"},
+       {"band-seeds", "N",
+        "records simulated per recording for the band shares (default 3; 0: none)"},
        {"data-dir", "DIR", "folder of the recordings (default: the manifest's folder)"},
        {"window-s", "S", "window length, s (default 1)"},
        {"channel", "CH", "CWRU channel (default DE)"},
@@ -51,6 +85,11 @@ int RunFidelity(const Args& args, std::ostream& out, std::ostream& err) {
     return kExitUsage;
   }
   if (Status s = a.GetInt("neighbours", 5, 1, 1000000, &neighbours); !s.ok()) {
+    err << "diagctl fidelity: " << s.message() << "\n";
+    return kExitUsage;
+  }
+  int band_seeds = 3;
+  if (Status s = a.GetInt("band-seeds", 3, 0, 100, &band_seeds); !s.ok()) {
     err << "diagctl fidelity: " << s.message() << "\n";
     return kExitUsage;
   }
@@ -102,6 +141,7 @@ int RunFidelity(const Args& args, std::ostream& out, std::ostream& err) {
   int exit_code = kExitOk;
   FeatureExtractor fx;
   std::vector<FidelityRecord> records;
+  std::vector<ReferenceFault> refs;  // records[i]'s condition, for its simulated band shares
   for (const ManifestEntry& e : entries) {
     FidelityRecord r;
     r.file = e.file;
@@ -128,8 +168,29 @@ int RunFidelity(const Args& args, std::ostream& out, std::ostream& err) {
       continue;
     }
     ComputeRatios(&r);
-    if (json) out << RecordJson(r) << "\n" << std::flush;
+    r.band_real = rf.band_share_median;
+    ReferenceFault ref;
+    ref.name = e.file;
+    ref.location = e.location;
+    ref.width_mm = e.width_mm;
+    ref.depth_mm = e.depth_mm;
+    ref.shaft_speed_rpm = r.rpm;
+    if (Status s = OuterPositionAngleDeg(e.outer_position, &ref.angle_deg); !s.ok()) {
+      err << "diagctl fidelity: " << e.file << ": " << s.message() << "\n";
+      exit_code = kExitFailure;
+      continue;
+    }
+    refs.push_back(ref);
     records.push_back(std::move(r));
+  }
+  if (band_seeds > 0 && !records.empty()) {
+    if (Status s = SimulatedBandShares(*build, band_seeds, window_s, refs, &records); !s.ok()) {
+      err << "diagctl fidelity: band shares: " << s.message() << "\n";
+      exit_code = kExitFailure;
+    }
+  }
+  if (json) {
+    for (const FidelityRecord& r : records) out << RecordJson(r) << "\n";
   }
   const std::vector<FidelitySummary> summaries = Summarise(records);
   if (json) {

@@ -169,5 +169,45 @@ TEST(FidelityJsonTest, KeysNameTheirMeaning) {
   EXPECT_NE(text.find("all_faults (1)"), std::string::npos) << text;
 }
 
+TEST(BandOverlapTest, SharedPowerOfTwoDistributions) {
+  const BandShares a = {0.1, 0.2, 0.3, 0.4, 0.0};
+  EXPECT_NEAR(BandOverlap(a, a), 1.0, 1e-12);
+  // All in 1-2 kHz against all in 3-4 kHz: nothing alike.
+  EXPECT_DOUBLE_EQ(BandOverlap({0, 1, 0, 0, 0}, {0, 0, 0, 1, 0}), 0);
+  // min per band: 0.1 + 0.2 + 0.1 + 0 + 0.
+  EXPECT_NEAR(BandOverlap(a, {0.5, 0.3, 0.1, 0.0, 0.1}), 0.4, 1e-12);
+  EXPECT_TRUE(std::isnan(BandOverlap(a, NanBandShares())));
+}
+
+TEST(SummariseTest, BandSharesMedianPerClassAndNaNWhenNotComputed) {
+  std::vector<FidelityRecord> records = {Rec(Location::kInnerRace, 1), Rec(Location::kInnerRace, 1),
+                                         Rec(Location::kInnerRace, 1), Rec(Location::kBall, 1)};
+  const BandShares sim = {0, 1, 0, 0, 0};
+  for (int i = 0; i < 3; ++i) {
+    records[i].band_real = {0, 0.25 * i, 0, 1 - 0.25 * i, 0};
+    records[i].band_sim = sim;
+    records[i].band_overlap = BandOverlap(records[i].band_real, sim);
+  }
+  const std::vector<FidelitySummary> s = Summarise(records);
+  ASSERT_EQ(s[0].name, "inner");
+  EXPECT_DOUBLE_EQ(s[0].median_band_real[1], 0.25);
+  EXPECT_DOUBLE_EQ(s[0].median_band_real[3], 0.75);
+  EXPECT_DOUBLE_EQ(s[0].median_band_sim[1], 1);
+  EXPECT_DOUBLE_EQ(s[0].median_band_overlap, 0.25);  // of 0, 0.25, 0.5
+  ASSERT_EQ(s[1].name, "ball");                      // no band shares computed
+  EXPECT_TRUE(std::isnan(s[1].median_band_overlap));
+  const std::string j = RecordJson(records[1]);
+  for (const char* key : {"\"band_share_real_1000_2000\":0.25", "\"band_share_sim_1000_2000\":1",
+                          "\"band_overlap\":0.25"}) {
+    EXPECT_NE(j.find(key), std::string::npos) << key << " in " << j;
+  }
+  const std::string sj = SummaryJson(s[0]);
+  EXPECT_NE(sj.find("\"band_share_median_real_3000_4000\":0.75"), std::string::npos) << sj;
+  EXPECT_NE(sj.find("\"median_band_overlap\":0.25"), std::string::npos) << sj;
+  const std::string text = FidelityText(records, s);
+  EXPECT_NE(text.find("power by band, % (overlap 0.25)"), std::string::npos) << text;
+  EXPECT_NE(text.find("where the raw signal's power lies"), std::string::npos) << text;
+}
+
 }  // namespace
 }  // namespace bdx

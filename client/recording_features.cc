@@ -26,6 +26,7 @@ Status ManifestRecordingFeatures(const ManifestEntry& entry, const std::string& 
     return Status::InvalidArgument(entry.file + ": no shaft speed in the file or the manifest");
   }
   std::vector<FeatureVector> windows;
+  std::vector<BandShares> shares;
   Status last = Status::Ok();
   for (const WindowSpan& w : CutWindows(rec.samples_g.size(), rec.sample_rate_hz, window_s)) {
     Features f;
@@ -36,6 +37,9 @@ Status ManifestRecordingFeatures(const ManifestEntry& entry, const std::string& 
       continue;
     }
     windows.push_back(ToFeatureVector(f.indices, f.envelope));
+    BandShares b;
+    if (StructuralBandShares(rec.samples_g.data() + w.start, w.length, rec.sample_rate_hz, &b).ok())
+      shares.push_back(b);
   }
   out->windows = static_cast<int>(windows.size());
   if (windows.empty()) {
@@ -47,6 +51,12 @@ Status ManifestRecordingFeatures(const ManifestEntry& entry, const std::string& 
     column.reserve(windows.size());
     for (const FeatureVector& w : windows) column.push_back(w[k]);
     out->median[k] = FiniteMedian(std::move(column));
+  }
+  for (int b = 0; b < kStructuralBandCount; ++b) {
+    std::vector<double> column;
+    column.reserve(shares.size());
+    for (const BandShares& w : shares) column.push_back(w[b]);
+    out->band_share_median[b] = FiniteMedian(std::move(column));
   }
   return Status::Ok();
 }

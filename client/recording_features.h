@@ -9,6 +9,7 @@
 #include "engine/core/bearing.h"
 #include "engine/core/signature.h"
 #include "engine/core/status.h"
+#include "engine/dsp/band_power.h"
 #include "engine/dsp/features.h"
 #include "engine/io/manifest.h"
 
@@ -19,6 +20,9 @@ struct RecordingFeatures {
   int windows = 0;         // windows whose features went into `median`
   int failed_windows = 0;  // windows the feature chain rejected
   FeatureVector median{};  // per-feature median over the windows (row layout)
+  // Per-band median over the windows of the raw signal's structural band shares
+  // (engine/dsp/band_power.h), at the file's own rate; NaN where no window gave them.
+  BandShares band_share_median{};
 };
 
 // Reads `entry`'s file from `data_dir` (channel `channel`, the manifest's rate when the file

@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <cstdio>
@@ -67,6 +68,8 @@ fs::path PrivateDatabaseCopy() {
   return copy;
 }
 
+constexpr const char* kBands[] = {"500_1000", "1000_2000", "2000_3000", "3000_4000", "4000_5500"};
+
 TEST(FidelityRealDataTest, JsonReportIsCompleteFiniteAndConsistent) {
   BDX_REQUIRE_CWRU();
   const fs::path copy = PrivateDatabaseCopy();
@@ -113,6 +116,20 @@ TEST(FidelityRealDataTest, JsonReportIsCompleteFiniteAndConsistent) {
             << stem << " in " << line;
       }
     }
+    // Band shares: each side a distribution over the five bands (medians per band over the
+    // windows or records, so the sum is 1 only nearly); the overlap is Σ min.
+    double real_sum = 0, sim_sum = 0, overlap = 0;
+    for (const char* band : kBands) {
+      const double real = Number(o, std::string("band_share_real_") + band);
+      const double sim = Number(o, std::string("band_share_sim_") + band);
+      ASSERT_TRUE(real >= 0 && sim >= 0) << band << " in " << line;
+      real_sum += real;
+      sim_sum += sim;
+      overlap += std::min(real, sim);
+    }
+    EXPECT_NEAR(real_sum, 1, 0.05) << line;
+    EXPECT_NEAR(sim_sum, 1, 0.05) << line;
+    EXPECT_NEAR(Number(o, "band_overlap"), overlap, 1e-6) << line;
   }
   EXPECT_EQ(recordings, manifest_rows);
   for (const char* cls : {"normal", "inner", "outer", "ball", "all_faults"}) {
@@ -134,6 +151,20 @@ TEST(FidelityRealDataTest, JsonReportIsCompleteFiniteAndConsistent) {
   }
   std::printf("indices within ln 1.5 over all faults: %s\n",
               summaries["all_faults"]["indices_within_target"].c_str());
+  std::printf("power by band, %% real / sim (median over the class), and median overlap:\n");
+  for (const auto& [cls, o] : summaries) {
+    std::printf("%-11s", cls.c_str());
+    for (const char* band : kBands) {
+      std::printf(" %s %5.1f/%5.1f", band,
+                  100 * Number(o, std::string("band_share_median_real_") + band),
+                  100 * Number(o, std::string("band_share_median_sim_") + band));
+    }
+    std::printf("  overlap %.2f\n", Number(o, "median_band_overlap"));
+  }
+  // The healthy calibration gives the rows the healthy record's spectrum (path and coloured
+  // background): its shares must agree (grid-6: overlap 0.94). The faults' overlap is the
+  // model gap this report measures (grid-6: 0.23), not a pass mark.
+  EXPECT_GE(Number(summaries["normal"], "median_band_overlap"), 0.8);
 }
 
 TEST(FidelityRealDataTest, MissingManifestAndUnknownVersionAreClearFailures) {

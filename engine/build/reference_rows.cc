@@ -51,12 +51,14 @@ Status ReferenceRowSimulator::Create(const BearingGeometry& bearing,
 
 Status ReferenceRowSimulator::Medians(const SimulatorOptions& options,
                                       const std::vector<ReferenceFault>& refs,
-                                      std::vector<FeatureVector>* medians) {
+                                      std::vector<FeatureVector>* medians,
+                                      std::vector<BandShares>* band_shares) {
   std::shared_ptr<const BearingStructure> structure;
   BDX_RETURN_IF_ERROR(CreateBearingStructure(bearing_, options, &structure));
   const size_t seeds = static_cast<size_t>(seeds_);
   const size_t tasks = refs.size() * seeds;
   std::vector<FeatureVector> rows(tasks);
+  std::vector<BandShares> shares(band_shares != nullptr ? tasks : 0);
   std::vector<Status> status(tasks, Status::Ok());
   std::atomic<size_t> next{0};
   auto work = [&](FeatureExtractor& fx) {
@@ -85,6 +87,8 @@ Status ReferenceRowSimulator::Medians(const SimulatorOptions& options,
         s = fx.Extract(accel.data(), accel.size(), req.sample_rate_hz, req.shaft_speed_rpm,
                        bearing_, &f);
       }
+      if (s.ok() && band_shares != nullptr)
+        s = StructuralBandShares(accel.data(), accel.size(), req.sample_rate_hz, &shares[t]);
       if (!s.ok()) {
         status[t] = s.WithContext("simulating " + r.name);
         continue;
@@ -106,6 +110,17 @@ Status ReferenceRowSimulator::Medians(const SimulatorOptions& options,
       v.reserve(seeds);
       for (size_t s = 0; s < seeds; ++s) v.push_back(rows[r * seeds + s][k]);
       (*medians)[r][k] = FiniteMedian(std::move(v));
+    }
+  }
+  if (band_shares != nullptr) {
+    band_shares->assign(refs.size(), BandShares{});
+    for (size_t r = 0; r < refs.size(); ++r) {
+      for (int b = 0; b < kStructuralBandCount; ++b) {
+        std::vector<double> v;
+        v.reserve(seeds);
+        for (size_t s = 0; s < seeds; ++s) v.push_back(shares[r * seeds + s][b]);
+        (*band_shares)[r][b] = FiniteMedian(std::move(v));
+      }
     }
   }
   return Status::Ok();

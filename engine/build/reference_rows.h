@@ -13,6 +13,7 @@
 #include "engine/core/location.h"
 #include "engine/core/signature.h"
 #include "engine/core/status.h"
+#include "engine/dsp/band_power.h"
 #include "engine/dsp/features.h"
 #include "engine/sim/simulator_options.h"
 
@@ -55,8 +56,11 @@ class ReferenceRowSimulator {
 
   // For each reference, the per-feature median over its `seeds` rows simulated with `options`
   // at its location (none: a healthy row), width, depth, position and speed. Deterministic.
+  // band_shares (optional): per reference, the per-band median over the same rows of the raw
+  // record's structural band shares (engine/dsp/band_power.h).
   Status Medians(const SimulatorOptions& options, const std::vector<ReferenceFault>& references,
-                 std::vector<FeatureVector>* medians);
+                 std::vector<FeatureVector>* medians,
+                 std::vector<BandShares>* band_shares = nullptr);
 
  private:
   ReferenceRowSimulator() = default;

@@ -5,6 +5,7 @@
 #include <complex>
 #include <string>
 
+#include "engine/dsp/band_power.h"
 #include "engine/dsp/fft.h"
 #include "engine/dsp/stats.h"
 #include "engine/sim/bearing_model.h"
@@ -138,23 +139,12 @@ Status BandSpectrum(const std::vector<double>& x, double fs, const CalibrationOp
   if (!(o.max_hz <= fs / 2)) return Status::InvalidArgument("max_hz must be <= fs / 2");
   const size_t lo = static_cast<size_t>(std::ceil(o.min_hz * n / fs));
   const size_t hi = static_cast<size_t>(std::floor(o.max_hz * n / fs));
-  std::vector<double> psd(hi - lo + 1, 0.0);
-  const RealFft fft(n);
-  AlignedVector<double> segment(n);
-  AlignedVector<Complex> bins(fft.bins());
-  int segments = 0;
-  for (size_t start = 0; start + n <= x.size(); start += n / 2, ++segments) {
-    double mean = 0;
-    for (size_t i = 0; i < n; ++i) mean += x[start + i] / n;
-    for (size_t i = 0; i < n; ++i)
-      segment[i] = (x[start + i] - mean) * (0.5 - 0.5 * std::cos(2 * M_PI * i / n));
-    fft.Forward(segment.data(), bins.data());
-    for (size_t k = lo; k <= hi; ++k) psd[k - lo] += std::norm(bins[k]);
-  }
+  std::vector<double> psd;
+  BDX_RETURN_IF_ERROR(WelchPower(x.data(), x.size(), n, lo, hi, &psd));
   lines->resize(psd.size());
   double top = 0;
   for (size_t k = 0; k < psd.size(); ++k) {
-    (*lines)[k] = std::sqrt(psd[k] / segments);
+    (*lines)[k] = std::sqrt(psd[k]);
     top = std::max(top, (*lines)[k]);
   }
   const double floor = std::max(top * o.floor_fraction, 1e-300);
