@@ -101,9 +101,10 @@ int RunCalibrateClearance(const Args& args, std::ostream& out, std::ostream& err
       return kExitFailure;
     }
     ReferenceFault r;
-    r.name = e.file;
-    r.location = Location::kNone;
-    r.shaft_speed_rpm = rf.rpm;
+    if (Status s = ManifestReferenceFault(e, rf.rpm, &r); !s.ok()) {
+      err << kName << e.file << ": " << s.message() << "\n";
+      return kExitFailure;
+    }
     r.real = rf.median;
     healthy.push_back(std::move(r));
   }

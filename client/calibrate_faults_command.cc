@@ -192,15 +192,6 @@ int RunCalibrateFaults(const Args& args, std::ostream& out, std::ostream& err,
     if (e.location == Location::kNone) continue;
     const std::string key = FaultKey(e);
     if (leave_out.count(key) || (!only.empty() && !only.count(key))) continue;
-    ReferenceFault r;
-    r.name = e.file;
-    r.location = e.location;
-    r.width_mm = e.width_mm;
-    r.depth_mm = e.depth_mm;
-    if (Status s = OuterPositionAngleDeg(e.outer_position, &r.angle_deg); !s.ok()) {
-      err << kName << e.file << ": " << s.message() << "\n";
-      return kExitFailure;
-    }
     RecordingFeatures rf;
     if (Status s = ManifestRecordingFeatures(e, data_dir, a.Get("channel", "DE"), window_s, bearing,
                                              &fx, &rf);
@@ -208,7 +199,11 @@ int RunCalibrateFaults(const Args& args, std::ostream& out, std::ostream& err,
       err << kName << s.message() << "\n";
       return kExitFailure;
     }
-    r.shaft_speed_rpm = rf.rpm;
+    ReferenceFault r;
+    if (Status s = ManifestReferenceFault(e, rf.rpm, &r); !s.ok()) {
+      err << kName << e.file << ": " << s.message() << "\n";
+      return kExitFailure;
+    }
     r.real = rf.median;
     refs.push_back(std::move(r));
     faults_used.insert(key);

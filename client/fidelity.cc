@@ -5,6 +5,8 @@
 #include <cstdio>
 #include <numeric>
 #include <sstream>
+#include <string>
+#include <vector>
 
 #include "cli/json_writer.h"
 #include "engine/dsp/stats.h"
@@ -22,28 +24,36 @@ constexpr std::array<const char*, kFidelityFeatureCount> kShort = {
     "impulse",  "margin", "meanfreq", "skew",    "kurt",
     "rmsratio", "BPFO",   "BPFI",     "BPFI-sb", "2xBSF"};
 
-std::string Row(const char* label, const FidelityVector& v, const char* format) {
-  std::string line;
+// A table line: the label, then each cell.
+std::string Line(const char* label, const std::vector<std::string>& cells) {
   char cell[64];
   std::snprintf(cell, sizeof cell, "  %-18s", label);
-  line += cell;
-  for (double x : v) {
-    std::snprintf(cell, sizeof cell, format, x);
-    line += cell;
-  }
+  std::string line = cell;
+  for (const std::string& c : cells) line += c;
   return line + "\n";
 }
 
-std::string Header(const char* label) {
-  std::string line;
+// A line of values, each scale × value printed with `format`.
+template <size_t N>
+std::string Row(const char* label, const std::array<double, N>& v, const char* format,
+                double scale = 1) {
+  std::vector<std::string> cells;
   char cell[64];
-  std::snprintf(cell, sizeof cell, "  %-18s", label);
-  line += cell;
+  for (double x : v) {
+    std::snprintf(cell, sizeof cell, format, scale * x);
+    cells.emplace_back(cell);
+  }
+  return Line(label, cells);
+}
+
+std::string Header(const char* label) {
+  std::vector<std::string> cells;
+  char cell[64];
   for (const char* name : kShort) {
     std::snprintf(cell, sizeof cell, " %9s", name);
-    line += cell;
+    cells.emplace_back(cell);
   }
-  return line + "\n";
+  return Line(label, cells);
 }
 
 // "500_1000", ... for band b (JSON key stems).
@@ -64,31 +74,19 @@ void AddBands(const BandShares& real, const BandShares& sim, double overlap,
   o->Add(prefix + "band_overlap", overlap);
 }
 
-// "  real   1.5   2.7 ... %" style line of band shares in percent.
-std::string BandRow(const char* label, const BandShares& v) {
-  std::string line;
-  char cell[64];
-  std::snprintf(cell, sizeof cell, "  %-18s", label);
-  line += cell;
-  for (double x : v) {
-    std::snprintf(cell, sizeof cell, " %9.1f", 100 * x);
-    line += cell;
-  }
-  return line + "\n";
-}
-
 std::string BandHeader(const char* label) {
-  std::string line;
+  std::vector<std::string> cells;
   char cell[64];
-  std::snprintf(cell, sizeof cell, "  %-18s", label);
-  line += cell;
   for (int b = 0; b < kStructuralBandCount; ++b) {
     std::snprintf(cell, sizeof cell, " %4.1f-%.1fk", kStructuralBandEdgesHz[b] / 1000,
                   kStructuralBandEdgesHz[b + 1] / 1000);
-    line += cell;
+    cells.emplace_back(cell);
   }
-  return line + "\n";
+  return Line(label, cells);
 }
+
+// Band shares in percent.
+std::string BandRow(const char* label, const BandShares& v) { return Row(label, v, " %9.1f", 100); }
 
 }  // namespace
 

@@ -170,12 +170,7 @@ int RunFidelity(const Args& args, std::ostream& out, std::ostream& err) {
     ComputeRatios(&r);
     r.band_real = rf.band_share_median;
     ReferenceFault ref;
-    ref.name = e.file;
-    ref.location = e.location;
-    ref.width_mm = e.width_mm;
-    ref.depth_mm = e.depth_mm;
-    ref.shaft_speed_rpm = r.rpm;
-    if (Status s = OuterPositionAngleDeg(e.outer_position, &ref.angle_deg); !s.ok()) {
+    if (Status s = ManifestReferenceFault(e, r.rpm, &ref); !s.ok()) {
       err << "diagctl fidelity: " << e.file << ": " << s.message() << "\n";
       exit_code = kExitFailure;
       continue;

@@ -1,6 +1,7 @@
 #include "client/recording_features.h"
 
 #include <filesystem>
+#include <utility>
 #include <vector>
 
 #include "client/windowing.h"
@@ -58,6 +59,18 @@ Status ManifestRecordingFeatures(const ManifestEntry& entry, const std::string& 
     for (const BandShares& w : shares) column.push_back(w[b]);
     out->band_share_median[b] = FiniteMedian(std::move(column));
   }
+  return Status::Ok();
+}
+
+Status ManifestReferenceFault(const ManifestEntry& entry, double rpm, ReferenceFault* out) {
+  ReferenceFault r;
+  r.name = entry.file;
+  r.location = entry.location;
+  r.width_mm = entry.width_mm;
+  r.depth_mm = entry.depth_mm;
+  r.shaft_speed_rpm = rpm;
+  BDX_RETURN_IF_ERROR(OuterPositionAngleDeg(entry.outer_position, &r.angle_deg));
+  *out = std::move(r);
   return Status::Ok();
 }
 

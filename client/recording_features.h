@@ -6,6 +6,7 @@
 
 #include <string>
 
+#include "engine/build/reference_rows.h"
 #include "engine/core/bearing.h"
 #include "engine/core/signature.h"
 #include "engine/core/status.h"
@@ -33,6 +34,11 @@ Status ManifestRecordingFeatures(const ManifestEntry& entry, const std::string& 
                                  const std::string& channel, double window_s,
                                  const BearingGeometry& bearing, FeatureExtractor* fx,
                                  RecordingFeatures* out);
+
+// The condition database rows of `entry` are simulated at: its location (normal: none), width,
+// depth, outer position (the manifest's clock, as OuterPositionAngleDeg) and shaft speed
+// `rpm`, named after its file. InvalidArgument for a clock position that does not parse.
+Status ManifestReferenceFault(const ManifestEntry& entry, double rpm, ReferenceFault* out);
 
 }  // namespace bdx
 
