@@ -24,11 +24,13 @@ const CommandSpec kSpec = {
     "       [--seeds N] [--global-evaluations N] [--local-evaluations N] [--json]",
     "Reference-fault calibration, reported as FITTED ON FAULTS. A healthy calibration (--base,\n"
     "from diagctl calibrate) fixes the transfer path and the background; a healthy record\n"
-    "cannot show how hard a pit strikes. This fits the machine-wide static radial load,\n"
-    "operating clearance, contact (lubricant) damping and cage slip so that rows simulated at\n"
-    "each labelled fault recording's location, width, depth and speed have its features (the\n"
-    "median over its windows of impulse and margin factor, mean frequency, spectral kurtosis,\n"
-    "RMS ratio and its own race line): NLopt DIRECT-L then BOBYQA. One parameter set for all\n"
+    "cannot show how hard a pit strikes, nor which resonance carries the impacts. This fits\n"
+    "the machine-wide static radial load, operating clearance, contact (lubricant) damping,\n"
+    "cage slip and housing support stiffness (a factor on the base's) so that rows simulated\n"
+    "at each labelled fault recording's location, width, depth and speed have its features\n"
+    "(the median over its windows of impulse and margin factor, mean frequency, spectral\n"
+    "kurtosis, RMS ratio and its own race line) and its raw signal's power shares in 0.5-1,\n"
+    "1-2, 2-3, 3-4 and 4-5.5 kHz: NLopt DIRECT-L then BOBYQA. One parameter set for all\n"
     "recordings, never one per file. A FAULT is one damaged bearing, LOCATION:WIDTH_MM (outer\n"
     "ones may add @CLOCK, e.g. outer:0.1778@6:00): every recording of it, at any load. Use\n"
     "--leave-out to validate on a fault the fit has not seen. Normal recordings are skipped.\n"
@@ -45,6 +47,8 @@ const CommandSpec kSpec = {
      {"local-evaluations", "N", "most evaluations of the local stage [80]"},
      {"threads", "N", "simulations in parallel [2]"},
      {"max-load-n", "N", "upper end of the static radial load searched, N [2000]"},
+     {"support-range", "R",
+      "the support stiffness is searched over [1/R, R] x the base's [30; 1: keep the base's]"},
      {"out", "FILE", "write the extended calibration JSON (atomically)"},
      {"json", "", "print the summary as one JSON object"},
      {"quiet", "", "no progress lines on stderr"}}};
@@ -92,6 +96,7 @@ std::string SummaryJson(const FaultCalibrationSummary& s, const std::string& cal
         .Add("diametral_clearance_um", p.diametral_clearance_um)
         .Add("contact_damping_n_s_m", p.contact_damping_n_s_m)
         .Add("cage_slip_jitter", p.cage_slip_jitter)
+        .Add("support_stiffness_factor", p.support_stiffness_factor)
         .str();
   };
   std::string recs = "[";
@@ -112,6 +117,8 @@ std::string SummaryJson(const FaultCalibrationSummary& s, const std::string& cal
                 .AddRaw("features", features)
                 .AddRaw("log_ratio_start", start)
                 .AddRaw("log_ratio_fitted", fitted)
+                .Add("band_overlap_start", r.band_overlap_start)
+                .Add("band_overlap_fitted", r.band_overlap_fitted)
                 .str();
   }
   recs += ']';
@@ -148,7 +155,9 @@ int RunCalibrateFaults(const Args& args, std::ostream& out, std::ostream& err,
                  &fo.local_max_evaluations),
         a.GetInt("threads", fo.threads, 1, 256, &fo.threads),
         a.GetDouble("max-load-n", fo.max_machine_radial_load_n, 0, 1e5,
-                    &fo.max_machine_radial_load_n)}) {
+                    &fo.max_machine_radial_load_n),
+        a.GetDouble("support-range", fo.support_stiffness_range, 1, 1000,
+                    &fo.support_stiffness_range)}) {
     if (!s.ok()) {
       err << kName << s.message() << "\n";
       return kExitUsage;
@@ -205,6 +214,7 @@ int RunCalibrateFaults(const Args& args, std::ostream& out, std::ostream& err,
       return kExitFailure;
     }
     r.real = rf.median;
+    r.real_bands = rf.band_share_median;
     refs.push_back(std::move(r));
     faults_used.insert(key);
   }

@@ -63,6 +63,17 @@ TEST(CalibrateFaultsCommand, LeavingOutEveryFaultLeavesNothingToFitOn) {
   std::filesystem::remove(manifest);
 }
 
+TEST(CalibrateFaultsCommand, RejectsASupportRangeBelowOne) {
+  const std::string manifest = TinyManifest();
+  std::string err;
+  for (const char* bad : {"0.5", "0", "-3", "x"}) {
+    EXPECT_EQ(RunCommand({manifest, "--base", manifest, "--support-range", bad}, &err), kExitUsage)
+        << bad;
+    EXPECT_NE(err.find("support-range"), std::string::npos) << bad << ": " << err;
+  }
+  std::filesystem::remove(manifest);
+}
+
 int RunClearance(const std::vector<std::string>& args, std::string* err_text) {
   std::ostringstream out, err;
   const int code = RunCalibrateClearance(args, out, err, FindBearing);

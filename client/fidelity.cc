@@ -149,21 +149,6 @@ Status FindSimulatedReference(const std::vector<ConditionRows>& conditions, Loca
   return Status::Ok();
 }
 
-BandShares NanBandShares() {
-  BandShares b;
-  b.fill(std::nan(""));
-  return b;
-}
-
-double BandOverlap(const BandShares& a, const BandShares& b) {
-  double overlap = 0;
-  for (int i = 0; i < kStructuralBandCount; ++i) {
-    if (std::isnan(a[i]) || std::isnan(b[i])) return std::nan("");
-    overlap += std::min(a[i], b[i]);
-  }
-  return overlap;
-}
-
 void ComputeRatios(FidelityRecord* record) {
   for (int f = 0; f < kFidelityFeatureCount; ++f) {
     const double real = record->real[f];

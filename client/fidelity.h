@@ -34,12 +34,6 @@ FidelityVector FidelityFeatures(const double* row);
 // Per-feature FiniteMedian over `vectors` (all NaN when empty).
 FidelityVector FeatureMedians(const std::vector<FidelityVector>& vectors);
 
-// All NaN: band shares not computed.
-BandShares NanBandShares();
-// Σ_b min(a_b, b_b): the fraction of power two band-share vectors place alike, in [0, 1] (1:
-// the same distribution over the bands); NaN when either holds a NaN.
-double BandOverlap(const BandShares& a, const BandShares& b);
-
 // The database rows a recording is compared with.
 struct SimulatedReference {
   FidelityVector median{};    // per-feature median over the chosen rows

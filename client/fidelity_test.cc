@@ -169,16 +169,6 @@ TEST(FidelityJsonTest, KeysNameTheirMeaning) {
   EXPECT_NE(text.find("all_faults (1)"), std::string::npos) << text;
 }
 
-TEST(BandOverlapTest, SharedPowerOfTwoDistributions) {
-  const BandShares a = {0.1, 0.2, 0.3, 0.4, 0.0};
-  EXPECT_NEAR(BandOverlap(a, a), 1.0, 1e-12);
-  // All in 1-2 kHz against all in 3-4 kHz: nothing alike.
-  EXPECT_DOUBLE_EQ(BandOverlap({0, 1, 0, 0, 0}, {0, 0, 0, 1, 0}), 0);
-  // min per band: 0.1 + 0.2 + 0.1 + 0 + 0.
-  EXPECT_NEAR(BandOverlap(a, {0.5, 0.3, 0.1, 0.0, 0.1}), 0.4, 1e-12);
-  EXPECT_TRUE(std::isnan(BandOverlap(a, NanBandShares())));
-}
-
 TEST(SummariseTest, BandSharesMedianPerClassAndNaNWhenNotComputed) {
   std::vector<FidelityRecord> records = {Rec(Location::kInnerRace, 1), Rec(Location::kInnerRace, 1),
                                          Rec(Location::kInnerRace, 1), Rec(Location::kBall, 1)};

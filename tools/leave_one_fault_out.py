@@ -91,7 +91,8 @@ def fidelity(args, db, manifest, data_dir):
     out = run([args.diagctl, "fidelity", manifest, "--db", db, "--data-dir", data_dir,
                "--neighbours", "5", "--json"], stdout=subprocess.PIPE, text=True).stdout
     recs = [json.loads(line) for line in out.splitlines() if line.strip()]
-    return [{k: r.get(k + "_abs_log_ratio") for k in FIDELITY_INDICES}
+    return [dict({k: r.get(k + "_abs_log_ratio") for k in FIDELITY_INDICES},
+                 band_overlap=r.get("band_overlap"))
             for r in recs if r.get("type") == "recording"]
 
 
@@ -129,6 +130,8 @@ def main():
     p.add_argument("--seeds", default="1")
     p.add_argument("--global-evaluations", default="40")
     p.add_argument("--local-evaluations", default="40")
+    p.add_argument("--support-range", default="30",
+                   help="calibrate-faults --support-range (1: keep the healthy fit's support)")
     p.add_argument("--threads", type=int, default=os.cpu_count() or 2)
     p.add_argument("--diagctl", default=os.path.join(ROOT, "build", "client", "diagctl"))
     p.add_argument("--diagd", default=os.path.join(ROOT, "build", "server", "diagd"))
@@ -167,6 +170,7 @@ def main():
                            "--leave-out", key, "--data-dir", data_dir, "--seeds", args.seeds,
                            "--global-evaluations", args.global_evaluations,
                            "--local-evaluations", args.local_evaluations,
+                           "--support-range", args.support_range,
                            "--threads", str(args.threads), "--quiet", "--json",
                            "--out", cal], stdout=subprocess.PIPE, text=True).stdout
             with open(cal + ".summary", "w") as f:
@@ -219,12 +223,14 @@ def main():
                 100 * ih / max(cw, 1)))
     # The model gap on recordings the fit never saw: median over every left-out recording.
     print("\nmedian |ln(real/sim)| per index over the left-out recordings (target <= ln 1.5 = 0.41):")
-    print("  %-13s %s" % ("", " ".join("%9s" % k[:9] for k in FIDELITY_INDICES)))
+    keys = FIDELITY_INDICES + ("band_overlap",)
+    print("  %-13s %s" % ("", " ".join("%9s" % k[:9] for k in keys)))
     for which in ("fidelity_healthy_only", "fidelity_fault_fitted"):
         recs = [r for fold in folds for r in fold[which]]
-        pooled[which] = {k: median([r[k] for r in recs]) for k in FIDELITY_INDICES}
-        print("  %-13s %s" % (which[9:], " ".join("%9.2f" % pooled[which][k]
-                                                  for k in FIDELITY_INDICES)))
+        pooled[which] = {k: median([r.get(k) for r in recs]) for k in keys}
+        print("  %-13s %s" % (which[9:], " ".join("%9.2f" % pooled[which][k] for k in keys)))
+    print("  (band_overlap: the median overlap of the recordings' power by band with the rows'; "
+          "1 = alike)")
     if args.json_out:
         with open(args.json_out, "w") as f:
             json.dump({"folds": folds, "pooled": pooled}, f, indent=1)

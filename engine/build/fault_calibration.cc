@@ -13,20 +13,22 @@
 namespace bdx {
 namespace {
 
-constexpr int kParams = 4;
+constexpr int kParams = 5;
 // The load is searched on ln(kLoadOffsetN + load) so that 0 N lies inside the box.
 constexpr double kLoadOffsetN = 10;
 
-// The box in physical units, mapped to [0, 1]^4 for the optimisers.
+// The box in physical units, mapped to [0, 1]^5 for the optimisers.
 struct Box {
   double lo[kParams];
   double hi[kParams];
 };
 
 Box MakeBox(const FaultCalibrationOptions& o) {
-  return {{std::log(kLoadOffsetN), o.min_clearance_um, std::log(o.min_contact_damping_n_s_m), 0},
+  const double support = std::log(o.support_stiffness_range);
+  return {{std::log(kLoadOffsetN), o.min_clearance_um, std::log(o.min_contact_damping_n_s_m), 0,
+           -support},
           {std::log(kLoadOffsetN + o.max_machine_radial_load_n), o.max_clearance_um,
-           std::log(o.max_contact_damping_n_s_m), o.max_cage_slip_jitter}};
+           std::log(o.max_contact_damping_n_s_m), o.max_cage_slip_jitter, support}};
 }
 
 FaultFitParameters FromUnit(const Box& b, const double* u) {
@@ -40,13 +42,14 @@ FaultFitParameters FromUnit(const Box& b, const double* u) {
   p.diametral_clearance_um = v[1];
   p.contact_damping_n_s_m = std::exp(v[2]);
   p.cage_slip_jitter = v[3];
+  p.support_stiffness_factor = std::exp(v[4]);
   return p;
 }
 
 std::vector<double> ToUnit(const Box& b, const FaultFitParameters& p) {
   const double v[kParams] = {std::log(kLoadOffsetN + p.machine_radial_load_n),
                              p.diametral_clearance_um, std::log(p.contact_damping_n_s_m),
-                             p.cage_slip_jitter};
+                             p.cage_slip_jitter, std::log(p.support_stiffness_factor)};
   std::vector<double> u(kParams);
   for (int i = 0; i < kParams; ++i) {
     u[i] = b.hi[i] > b.lo[i] ? std::clamp((v[i] - b.lo[i]) / (b.hi[i] - b.lo[i]), 0.0, 1.0) : 0;
@@ -59,6 +62,8 @@ SimulatorOptions WithParameters(SimulatorOptions o, const FaultFitParameters& p)
   o.diametral_clearance_um = p.diametral_clearance_um;
   o.contact_damping_n_s_m = p.contact_damping_n_s_m;
   o.cage_slip_jitter = p.cage_slip_jitter;
+  o.support_radial_stiffness_n_m *= p.support_stiffness_factor;
+  o.support_tangential_stiffness_n_m *= p.support_stiffness_factor;
   return o;
 }
 
@@ -75,11 +80,28 @@ struct Problem {
   std::unique_ptr<ReferenceRowSimulator> rows;
 };
 
-// Simulates every reference (options.seeds rows each, on options.threads threads) with `p`
-// and fills sim[r] with the per-feature medians.
-Status SimulateReferences(const Problem& pr, const FaultFitParameters& p,
-                          std::vector<FeatureVector>* sim) {
-  return pr.rows->Medians(WithParameters(pr.rows->base_options(), p), *pr.references, sim);
+// The simulated side of every reference: per-feature and per-band medians.
+struct SimulatedSide {
+  std::vector<FeatureVector> features;
+  std::vector<BandShares> bands;
+};
+
+// Simulates every reference (options.seeds rows each, on options.threads threads) with `p`.
+Status SimulateReferences(const Problem& pr, const FaultFitParameters& p, SimulatedSide* sim) {
+  return pr.rows->Medians(WithParameters(pr.rows->base_options(), p), *pr.references,
+                          &sim->features, &sim->bands);
+}
+
+// ln(real/sim) per structural band, both floored at kFaultFitBandShareFloor; empty when the
+// reference has no band shares.
+std::vector<double> BandLogRatios(const ReferenceFault& r, const BandShares& sim) {
+  std::vector<double> out;
+  for (int b = 0; b < kStructuralBandCount; ++b) {
+    if (!std::isfinite(r.real_bands[b]) || !std::isfinite(sim[b])) return {};
+    out.push_back(std::log(std::max(r.real_bands[b], kFaultFitBandShareFloor) /
+                           std::max(sim[b], kFaultFitBandShareFloor)));
+  }
+  return out;
 }
 
 // ln(real/sim) per compared feature, the missing-feature penalty where either is not > 0.
@@ -91,26 +113,27 @@ std::vector<double> LogRatios(const ReferenceFault& r, const FeatureVector& sim,
   return out;
 }
 
-double Objective(const Problem& pr, const std::vector<FeatureVector>& sim) {
+double Objective(const Problem& pr, const SimulatedSide& sim) {
   double total = 0;
   const auto& refs = *pr.references;
   for (size_t r = 0; r < refs.size(); ++r) {
     // Soft L1: a recording the model cannot describe (one with no signature at all) does not
     // dominate the fit.
-    for (double l : LogRatios(refs[r], sim[r], pr.options.missing_feature_log_ratio)) {
+    for (double l : LogRatios(refs[r], sim.features[r], pr.options.missing_feature_log_ratio)) {
       total += SoftL1(l);
     }
+    for (double l : BandLogRatios(refs[r], sim.bands[r])) total += SoftL1(l);
   }
   return total / static_cast<double>(refs.size());
 }
 
 std::string ParametersText(const FaultFitParameters& p) {
-  char buf[200];
+  char buf[240];
   std::snprintf(buf, sizeof(buf),
                 "machine radial load %.1f N, clearance %.2f um, contact damping %.1f N*s/m, "
-                "cage slip %.2f %%",
+                "cage slip %.2f %%, support x%.3g",
                 p.machine_radial_load_n, p.diametral_clearance_um, p.contact_damping_n_s_m,
-                100 * p.cage_slip_jitter);
+                100 * p.cage_slip_jitter, p.support_stiffness_factor);
   return buf;
 }
 
@@ -141,6 +164,8 @@ bool FaultCalibrationOptions::IsValid(std::string* error) const {
     return fail("contact damping box must satisfy 0 < min <= max <= 1e6 N*s/m");
   if (!(max_cage_slip_jitter >= 0 && max_cage_slip_jitter <= 0.2))
     return fail("max_cage_slip_jitter must be in [0, 0.2]");
+  if (!(support_stiffness_range >= 1 && support_stiffness_range <= 1000))
+    return fail("support_stiffness_range must be in [1, 1000]");
   if (seeds < 1 || seeds > 64) return fail("seeds must be in [1, 64]");
   if (!(duration_s > 0 && duration_s <= 60)) return fail("duration_s must be in (0, 60] s");
   if (!(sample_rate_hz >= 1000 && sample_rate_hz <= 1e6))
@@ -179,6 +204,12 @@ std::string FaultCalibrationSummary::FullReport() const {
       char buf[96];
       std::snprintf(buf, sizeof(buf), " %s %+.2f->%+.2f", RowFeatureShortName(r.features[i]),
                     r.log_start[i], r.log_fitted[i]);
+      o << buf;
+    }
+    if (!std::isnan(r.band_overlap_start)) {
+      char buf[96];
+      std::snprintf(buf, sizeof(buf), " band overlap %.2f->%.2f", r.band_overlap_start,
+                    r.band_overlap_fitted);
       o << buf;
     }
     o << "\n";
@@ -224,13 +255,15 @@ Status CalibrateOnReferenceFaults(const BearingGeometry& bearing,
       std::clamp(base.contact_damping_n_s_m, options.min_contact_damping_n_s_m,
                  options.max_contact_damping_n_s_m);
   out->start.cage_slip_jitter = std::min(base.cage_slip_jitter, options.max_cage_slip_jitter);
+  out->base_support_radial_n_m = base.support_radial_stiffness_n_m;
+  out->base_support_tangential_n_m = base.support_tangential_stiffness_n_m;
 
   Status failure = Status::Ok();
   int evaluations = 0;
   double best = HUGE_VAL;
   auto cost_at = [&](const FaultFitParameters& p) {
     if (!failure.ok()) return HUGE_VAL;
-    std::vector<FeatureVector> sim;
+    SimulatedSide sim;
     if (Status s = SimulateReferences(pr, p, &sim); !s.ok()) {
       failure = s;
       return HUGE_VAL;
@@ -263,17 +296,21 @@ Status CalibrateOnReferenceFaults(const BearingGeometry& bearing,
   out->evaluations = evaluations;
 
   // The per-recording report at both ends (two more evaluations' worth of simulation).
-  std::vector<FeatureVector> sim_start, sim_fitted;
+  SimulatedSide sim_start, sim_fitted;
   BDX_RETURN_IF_ERROR(SimulateReferences(pr, out->start, &sim_start));
   BDX_RETURN_IF_ERROR(SimulateReferences(pr, out->fitted, &sim_fitted));
   for (size_t r = 0; r < references.size(); ++r) {
     ReferenceFaultFit f;
     f.name = references[r].name;
     f.features = ComparedFeatures(references[r].location);
-    f.log_start = LogRatios(references[r], sim_start[r], options.missing_feature_log_ratio);
-    f.log_fitted = LogRatios(references[r], sim_fitted[r], options.missing_feature_log_ratio);
-    f.sim_start = sim_start[r];
-    f.sim_fitted = sim_fitted[r];
+    f.log_start =
+        LogRatios(references[r], sim_start.features[r], options.missing_feature_log_ratio);
+    f.log_fitted =
+        LogRatios(references[r], sim_fitted.features[r], options.missing_feature_log_ratio);
+    f.sim_start = sim_start.features[r];
+    f.sim_fitted = sim_fitted.features[r];
+    f.band_overlap_start = BandOverlap(references[r].real_bands, sim_start.bands[r]);
+    f.band_overlap_fitted = BandOverlap(references[r].real_bands, sim_fitted.bands[r]);
     out->recordings.push_back(std::move(f));
   }
   return Status::Ok();
@@ -304,6 +341,13 @@ Status FaultCalibrationJson(const std::string& base_calibration_json,
   if (p.machine_radial_load_n > 0)
     sim.emplace_back("machine_radial_load_n", p.machine_radial_load_n);
   if (p.cage_slip_jitter > 0) sim.emplace_back("cage_slip_jitter", p.cage_slip_jitter);
+  // The support replaces the healthy fit's only when the fit moved it.
+  if (p.support_stiffness_factor != 1 && summary.base_support_radial_n_m > 0) {
+    sim.emplace_back("support_radial_stiffness_n_m",
+                     summary.base_support_radial_n_m * p.support_stiffness_factor);
+    sim.emplace_back("support_tangential_stiffness_n_m",
+                     summary.base_support_tangential_n_m * p.support_stiffness_factor);
+  }
   return ExtendCalibration(base_calibration_json, sim, f.str(), out);
 }
 

@@ -8,19 +8,29 @@
 //   diametral_clearance_um  operating clearance, µm (the load zone)
 //   contact_damping_n_s_m   lubricant-film damping in each Hertz contact, N·s/m (impact)
 //   cage_slip_jitter        RMS relative cage-speed jitter (how periodic the impacts are)
+//   support_stiffness_factor  × the base's housing support stiffness, radial and tangential
+//                           together (which resonance carries the impacts to the sensor)
+//
+// The healthy record cannot place the support: 95 % of a healthy row's power is the fitted
+// background, and the rows agree with the record's band shares whatever the support, while a
+// simulated pit puts its power where the support puts the ring's resonance (README, "The
+// band"). An impact excites the structure broadband, so a fault recording's band shares do
+// show it: they enter the objective beside the features.
 //
 // One set for every recording: never a per-file constant. The objective is the mean over the
 // recordings of Σ_k ρ(ln real_k − ln sim_k), ρ(l) = 2(√(1 + l²) − 1) (soft L1: a recording
 // without any signature does not dominate), over the compared features (impulse and margin
 // factor, mean frequency, spectral kurtosis, RMS ratio, and the recording's own race line in
-// the envelope), sim the per-feature median over `seeds` rows simulated at the recording's
-// location, width, depth and speed with the base calibration's transfer path and background:
-// the rows a database built with the result would hold. NLopt DIRECT-L over the box, then
-// BOBYQA from its best point.
+// the envelope) and, for a reference that has them, the shares of its raw signal's power in
+// the five structural bands (each floored at kFaultFitBandShareFloor), sim the per-feature median
+// over `seeds` rows simulated at the recording's location, width, depth and speed with the base
+// calibration's transfer path and background: the rows a database built with the result would hold.
+// NLopt DIRECT-L over the box, then BOBYQA from its best point.
 #ifndef BEARINGDX_ENGINE_BUILD_FAULT_CALIBRATION_H_
 #define BEARINGDX_ENGINE_BUILD_FAULT_CALIBRATION_H_
 
 #include <array>
+#include <cmath>
 #include <functional>
 #include <string>
 #include <vector>
@@ -35,11 +45,16 @@ namespace bdx {
 
 // The fitted machine-wide parameters.
 struct FaultFitParameters {
-  double machine_radial_load_n = 0;    // N
-  double diametral_clearance_um = 10;  // µm
-  double contact_damping_n_s_m = 20;   // N·s/m
-  double cage_slip_jitter = 0;         // relative RMS
+  double machine_radial_load_n = 0;     // N
+  double diametral_clearance_um = 10;   // µm
+  double contact_damping_n_s_m = 20;    // N·s/m
+  double cage_slip_jitter = 0;          // relative RMS
+  double support_stiffness_factor = 1;  // × the base's support stiffness (radial, tangential)
 };
+
+// Band shares below this (a fraction of the power) count as this in the fit's log ratios: a
+// band that holds almost nothing on both sides says nothing about the resonance.
+inline constexpr double kFaultFitBandShareFloor = 0.01;
 
 // The compared features (indices into FeatureVector) are kFaultFitIndexFeatures plus the
 // race line of the recording's location.
@@ -52,9 +67,15 @@ struct FaultCalibrationOptions {
   double max_machine_radial_load_n = 2000;  // N; searched on ln(10 N + load)
   double min_clearance_um = 0.5;            // µm
   double max_clearance_um = 25;             // µm
-  double min_contact_damping_n_s_m = 5;     // N·s/m; searched on its log
-  double max_contact_damping_n_s_m = 2000;  // N·s/m
-  double max_cage_slip_jitter = 0.03;       // real bearings slip 1–2 %
+  // N·s/m, searched on its log: 1/4 to 10× the lubricant film's default 20. Above ≈ 225 the
+  // explicit contact damping shortens the integration step (bearing_model.cc: Δt ≤ m_b / 2c),
+  // so a box to 2000 would make such evaluations up to 9× slower; and on 2 references it trades
+  // against the load (400 N / 120 N·s/m and 931 N / 986 N·s/m give the same features).
+  double min_contact_damping_n_s_m = 5;
+  double max_contact_damping_n_s_m = 200;
+  double max_cage_slip_jitter = 0.03;  // real bearings slip 1–2 %
+  // The support factor is searched on its log over [1 / range, range]; 1 holds the base's.
+  double support_stiffness_range = 30;
   // Simulated rows per recording (seeds 1..seeds) and their length, s, at sample_rate_hz,
   // the database's rate.
   int seeds = 2;
@@ -82,11 +103,17 @@ struct ReferenceFaultFit {
   std::vector<double> log_fitted;  // the same at the fitted parameters
   FeatureVector sim_start{};       // simulated medians, start
   FeatureVector sim_fitted{};      // simulated medians, fitted
+  // BandOverlap of the recording's band shares with the simulated ones (NaN without them).
+  double band_overlap_start = std::nan("");
+  double band_overlap_fitted = std::nan("");
 };
 
 struct FaultCalibrationSummary {
   FaultFitParameters start;
   FaultFitParameters fitted;
+  // The base calibration's housing support, N/m (the factor's unit).
+  double base_support_radial_n_m = 0;
+  double base_support_tangential_n_m = 0;
   double objective_start = 0;  // mean over recordings of Σ ρ(ln real/sim)
   double objective = 0;
   int evaluations = 0;

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <memory>
 
+#include "engine/dsp/band_power.h"
 #include "engine/dsp/features.h"
 #include "engine/sim/calibration_json.h"
 #include "engine/sim/simulate.h"
@@ -44,6 +45,24 @@ FeatureVector SimulatedFeatures(const SimulatorOptions& options, Location locati
   return ToFeatureVector(f.indices, f.envelope);
 }
 
+// The structural band shares of that row's raw record.
+BandShares SimulatedBands(const SimulatorOptions& options, Location location, double width_mm,
+                          double rpm) {
+  SimulationRequest req;
+  req.bearing = Bearing6205();
+  req.shaft_speed_rpm = rpm;
+  req.defects.push_back({location, width_mm, 0.2794, 0});
+  req.duration_s = kDurationS;
+  req.sample_rate_hz = kRateHz;
+  req.noise_g_rms = 0.02;
+  req.seed = 1;
+  std::vector<double> accel;
+  EXPECT_TRUE(SimulateAcceleration(req, options, &accel).ok());
+  BandShares b;
+  EXPECT_TRUE(StructuralBandShares(accel.data(), accel.size(), kRateHz, &b).ok());
+  return b;
+}
+
 // A reference recording whose "real" features are those `options` simulates (seed 1).
 ReferenceFault Reference(const std::string& name, Location location, double width_mm, double rpm,
                          const SimulatorOptions& options) {
@@ -67,6 +86,7 @@ FaultCalibrationOptions QuickOptions() {
   // Clearance and slip held at the start (a box of one point) so the test fits two parameters.
   o.min_clearance_um = o.max_clearance_um = 10;
   o.max_cage_slip_jitter = 0;
+  o.support_stiffness_range = 1;
   return o;
 }
 
@@ -91,6 +111,40 @@ TEST(FaultCalibration, RecoversTheLoadAndDampingThatMadeTheReferences) {
   ASSERT_EQ(s.recordings.size(), 2u);
   EXPECT_EQ(s.recordings[1].features.back(), RaceLineFeature(Location::kOuterRace));
   EXPECT_EQ(s.evaluations, 1 + s.global_evaluations + s.local_evaluations);
+}
+
+TEST(FaultCalibration, RecoversTheSupportFromTheBandSharesOfTheImpacts) {
+  // A base whose soft support (the healthy fit's 5.2 MN/m) rings the impacts at 1-2 kHz, and
+  // references made with it 8x stiffer (2-3 kHz). Only the support is free.
+  const std::string base =
+      "{\"noise_g_rms\":0.02,\"simulator\":{\"support_radial_stiffness_n_m\":5.2e6,"
+      "\"support_tangential_stiffness_n_m\":5.2e6}}";
+  SimulatorOptions truth;
+  truth.support_radial_stiffness_n_m = truth.support_tangential_stiffness_n_m = 8 * 5.2e6;
+  std::vector<ReferenceFault> refs = {Reference("inner", Location::kInnerRace, 0.3, 1750, truth)};
+  refs[0].real_bands = SimulatedBands(truth, Location::kInnerRace, 0.3, 1750);
+  FaultCalibrationOptions o = QuickOptions();
+  o.max_machine_radial_load_n = 0;
+  o.min_contact_damping_n_s_m = o.max_contact_damping_n_s_m =
+      SimulatorOptions().contact_damping_n_s_m;
+  o.support_stiffness_range = 30;
+  FaultCalibrationSummary s;
+  ASSERT_TRUE(CalibrateOnReferenceFaults(Bearing6205(), base, refs, o, &s).ok());
+  EXPECT_DOUBLE_EQ(s.base_support_radial_n_m, 5.2e6);
+  EXPECT_GT(s.fitted.support_stiffness_factor, 8 / 1.5);
+  EXPECT_LT(s.fitted.support_stiffness_factor, 8 * 1.5);
+  ASSERT_EQ(s.recordings.size(), 1u);
+  EXPECT_LT(s.recordings[0].band_overlap_start, 0.6);
+  EXPECT_GT(s.recordings[0].band_overlap_fitted, 0.9);
+  // The written calibration carries the fitted support in N/m.
+  std::string json;
+  ASSERT_TRUE(FaultCalibrationJson(base, s, refs, &json).ok());
+  SimulatorOptions written;
+  bool found = false;
+  ASSERT_TRUE(SimulatorOptionsFromCalibration(json, &written, &found).ok());
+  EXPECT_NEAR(written.support_radial_stiffness_n_m, 5.2e6 * s.fitted.support_stiffness_factor, 1);
+  EXPECT_NEAR(written.support_tangential_stiffness_n_m, 5.2e6 * s.fitted.support_stiffness_factor,
+              1);
 }
 
 TEST(FaultCalibration, ReferencesMadeByTheStartModelAreFittedAtZero) {

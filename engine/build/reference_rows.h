@@ -29,6 +29,9 @@ struct ReferenceFault {
   double shaft_speed_rpm = 0;                // rev/min
   double angle_deg = 0;  // outer: the pit's position from the load centre (DefectSpec)
   FeatureVector real{};  // per-feature median over its windows
+  // Per-band median over its windows of the raw signal's structural band shares
+  // (engine/dsp/band_power.h); NaN where not known.
+  BandShares real_bands = NanBandShares();
 };
 
 // A short name of a FeatureVector entry for reports ("impulse", ..., "2xBSF"); "?" outside.

@@ -1,11 +1,27 @@
 #include "engine/dsp/band_power.h"
 
+#include <algorithm>
 #include <cmath>
 #include <string>
 
 #include "engine/dsp/fft.h"
 
 namespace bdx {
+
+BandShares NanBandShares() {
+  BandShares b;
+  b.fill(std::nan(""));
+  return b;
+}
+
+double BandOverlap(const BandShares& a, const BandShares& b) {
+  double overlap = 0;
+  for (int i = 0; i < kStructuralBandCount; ++i) {
+    if (std::isnan(a[i]) || std::isnan(b[i])) return std::nan("");
+    overlap += std::min(a[i], b[i]);
+  }
+  return overlap;
+}
 
 Status WelchPower(const double* x, size_t n, size_t segment, size_t lo_bin, size_t hi_bin,
                   std::vector<double>* psd) {

@@ -24,6 +24,12 @@ inline constexpr std::array<double, kStructuralBandCount + 1> kStructuralBandEdg
 // Share of the power over 500–5500 Hz in each band (sums to 1).
 using BandShares = std::array<double, kStructuralBandCount>;
 
+// All NaN: band shares not known.
+BandShares NanBandShares();
+// Σ_b min(a_b, b_b): the fraction of power two band-share vectors place alike, in [0, 1] (1:
+// the same distribution over the bands); NaN when either holds a NaN.
+double BandOverlap(const BandShares& a, const BandShares& b);
+
 // Welch power spectrum of x[0..n): Hann-windowed segments of `segment` samples (a power of
 // two), 50 % overlap, each segment's mean removed; psd[k − lo_bin] = mean over segments of
 // |X_k|² for bins lo_bin ≤ k ≤ hi_bin < segment / 2 + 1 (bin k at k·fs / segment).

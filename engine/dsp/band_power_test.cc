@@ -66,5 +66,15 @@ TEST(WelchPower, AveragesOverHalfOverlappingSegments) {
   EXPECT_FALSE(WelchPower(x.data(), n - 1, n, 0, 4, &psd).ok());      // shorter than a segment
 }
 
+TEST(BandOverlap, SharedPowerOfTwoDistributions) {
+  const BandShares a = {0.1, 0.2, 0.3, 0.4, 0.0};
+  EXPECT_NEAR(BandOverlap(a, a), 1.0, 1e-12);
+  // All in 1-2 kHz against all in 3-4 kHz: nothing alike.
+  EXPECT_DOUBLE_EQ(BandOverlap({0, 1, 0, 0, 0}, {0, 0, 0, 1, 0}), 0);
+  // min per band: 0.1 + 0.2 + 0.1 + 0 + 0.
+  EXPECT_NEAR(BandOverlap(a, {0.5, 0.3, 0.1, 0.0, 0.1}), 0.4, 1e-12);
+  EXPECT_TRUE(std::isnan(BandOverlap(a, NanBandShares())));
+}
+
 }  // namespace
 }  // namespace bdx

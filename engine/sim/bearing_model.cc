@@ -166,6 +166,12 @@ Status BearingModel::Create(std::shared_ptr<const BearingStructure> structure,
       (k_lin(m.hertz_.inner.stiffness_n_m15) + k_lin(m.hertz_.outer.stiffness_n_m15)) / m.m_b_);
   const double omega_top = std::max(omega_ball, st.mode_omega_rad_s(m.n_modes_ - 1));
   dt_max = std::min(dt_max, kTwoPi / omega_top / options.mode_steps);
+  // The contact damping acts on the last step's closing velocity (explicit): a dashpot c on a
+  // mass m is stable in central difference while c Δt / m < 2. A ball between two closed
+  // contacts has 2c, so Δt ≤ m_b / (2c) keeps a factor 2 inside the limit; lubricant-film
+  // values (≈ 20 N·s/m: 51 µs) never bind, but a fit that tries 1000 N·s/m no longer diverges.
+  if (options.contact_damping_n_s_m > 0)
+    dt_max = std::min(dt_max, m.m_b_ / (2 * options.contact_damping_n_s_m));
 
   // Step: an integer number per output sample.
   const double fs = request.sample_rate_hz;

@@ -277,6 +277,26 @@ TEST(BearingSimulator, HalvingTheStepChangesRmsByLessThanOnePercent) {
   EXPECT_GT(Rms(a), 0.05);  // the impacts are there
 }
 
+TEST(BearingSimulator, AHeavilyDampedContactShortensTheStepAndStaysStable) {
+  // 2000 N·s/m diverged within 0.1 ms at the default step (4.6 µs at 12 kHz: c Δt / m_b ≈ 4.5
+  // for the 2.06 g ball); the step now shrinks to m_b / (2c). The lubricant-film default keeps
+  // its step.
+  SimulationRequest r = Request6205(0.2);
+  r.defects.push_back(Defect(Location::kBall));
+  SimulatorOptions heavy;
+  heavy.contact_damping_n_s_m = 2000;
+  BearingModel plain, damped;
+  ASSERT_TRUE(BearingModel::Create(r, SimulatorOptions(), &plain).ok());
+  ASSERT_TRUE(BearingModel::Create(r, heavy, &damped).ok());
+  EXPECT_LE(damped.step_s(), damped.ball_mass_kg() / (2 * 2000) * (1 + 1e-12));
+  EXPECT_GT(plain.step_s(), 2 * damped.step_s());
+  std::vector<double> y;
+  SimulationState st(damped);
+  ASSERT_TRUE(RunSimulation(damped, &st, &y).ok());
+  for (double v : y) ASSERT_TRUE(std::isfinite(v));
+  EXPECT_GT(Rms(y), 0);
+}
+
 SimulatorOptions Undamped() {
   SimulatorOptions o;
   o.rayleigh_alpha_1_s = o.rayleigh_beta_s = 0;

@@ -135,8 +135,9 @@ struct SimulatorOptions {
   // --- Numerics ---
   // Largest integration step, s. The step is also shortened so that the shortest defect
   // passage spans defect_steps steps and the fastest retained mode or ball contact
-  // oscillation spans mode_steps steps; then rounded so that an integer number of steps
-  // makes one output sample. 5 µs: the 12 kHz record then takes 18 steps per sample for the
+  // oscillation spans mode_steps steps, and to m_b / (2 c) for the explicit contact damping c
+  // (binds only far above the film's ≈ 20 N·s/m); then rounded so that an integer number of
+  // steps makes one output sample. 5 µs: the 12 kHz record then takes 18 steps per sample for the
   // 6205 (the ball contact mode binds, below); the top retained ring mode (25 kHz) has
   // ω Δt ≤ 0.79 at this cap.
   double max_step_s = 5e-6;
