@@ -22,32 +22,9 @@ BearingGeometry Bearing6205() {
   return g;
 }
 
-// The features of a row simulated with `options` (seed 1), as the fit simulates them.
-FeatureVector SimulatedFeatures(const SimulatorOptions& options, Location location, double width_mm,
-                                double rpm) {
-  SimulationRequest req;
-  req.bearing = Bearing6205();
-  req.shaft_speed_rpm = rpm;
-  DefectSpec d;
-  d.location = location;
-  d.width_mm = width_mm;
-  d.depth_mm = 0.2794;
-  req.defects.push_back(d);
-  req.duration_s = kDurationS;
-  req.sample_rate_hz = kRateHz;
-  req.noise_g_rms = 0.02;
-  req.seed = 1;
-  std::vector<double> accel;
-  EXPECT_TRUE(SimulateAcceleration(req, options, &accel).ok());
-  FeatureExtractor fx;
-  Features f;
-  EXPECT_TRUE(fx.Extract(accel.data(), accel.size(), kRateHz, rpm, req.bearing, &f).ok());
-  return ToFeatureVector(f.indices, f.envelope);
-}
-
-// The structural band shares of that row's raw record.
-BandShares SimulatedBands(const SimulatorOptions& options, Location location, double width_mm,
-                          double rpm) {
+// A row's raw record simulated with `options` (seed 1), as the fit simulates them, g.
+std::vector<double> SimulatedRecord(const SimulatorOptions& options, Location location,
+                                    double width_mm, double rpm) {
   SimulationRequest req;
   req.bearing = Bearing6205();
   req.shaft_speed_rpm = rpm;
@@ -58,6 +35,23 @@ BandShares SimulatedBands(const SimulatorOptions& options, Location location, do
   req.seed = 1;
   std::vector<double> accel;
   EXPECT_TRUE(SimulateAcceleration(req, options, &accel).ok());
+  return accel;
+}
+
+// That row's features.
+FeatureVector SimulatedFeatures(const SimulatorOptions& options, Location location, double width_mm,
+                                double rpm) {
+  const std::vector<double> accel = SimulatedRecord(options, location, width_mm, rpm);
+  FeatureExtractor fx;
+  Features f;
+  EXPECT_TRUE(fx.Extract(accel.data(), accel.size(), kRateHz, rpm, Bearing6205(), &f).ok());
+  return ToFeatureVector(f.indices, f.envelope);
+}
+
+// That row's structural band shares.
+BandShares SimulatedBands(const SimulatorOptions& options, Location location, double width_mm,
+                          double rpm) {
+  const std::vector<double> accel = SimulatedRecord(options, location, width_mm, rpm);
   BandShares b;
   EXPECT_TRUE(StructuralBandShares(accel.data(), accel.size(), kRateHz, &b).ok());
   return b;
