@@ -25,12 +25,12 @@ const CommandSpec kSpec = {
     "Reference-fault calibration, reported as FITTED ON FAULTS. A healthy calibration (--base,\n"
     "from diagctl calibrate) fixes the transfer path and the background; a healthy record\n"
     "cannot show how hard a pit strikes, nor which resonance carries the impacts. This fits\n"
-    "the machine-wide static radial load, operating clearance, contact (lubricant) damping,\n"
-    "cage slip and housing support stiffness (a factor on the base's) so that rows simulated\n"
-    "at each labelled fault recording's location, width, depth and speed have its features\n"
-    "(the median over its windows of impulse and margin factor, mean frequency, spectral\n"
-    "kurtosis, RMS ratio and its own race line) and its raw signal's power shares in 0.5-1,\n"
-    "1-2, 2-3, 3-4 and 4-5.5 kHz: NLopt DIRECT-L then BOBYQA. One parameter set for all\n"
+    "the machine-wide static radial load, operating clearance, contact (lubricant) damping and\n"
+    "cage slip so that rows simulated at each labelled fault recording's location, width,\n"
+    "depth and speed have its features (the median over its windows of impulse and margin\n"
+    "factor, mean frequency, spectral kurtosis, RMS ratio and its own race line); with\n"
+    "--support-range also the housing support stiffness, to the recordings' power shares in\n"
+    "0.5-1, 1-2, 2-3, 3-4 and 4-5.5 kHz. NLopt DIRECT-L then BOBYQA. One parameter set for all\n"
     "recordings, never one per file. A FAULT is one damaged bearing, LOCATION:WIDTH_MM (outer\n"
     "ones may add @CLOCK, e.g. outer:0.1778@6:00): every recording of it, at any load. Use\n"
     "--leave-out to validate on a fault the fit has not seen. Normal recordings are skipped.\n"
@@ -48,7 +48,8 @@ const CommandSpec kSpec = {
      {"threads", "N", "simulations in parallel [2]"},
      {"max-load-n", "N", "upper end of the static radial load searched, N [2000]"},
      {"support-range", "R",
-      "the support stiffness is searched over [1/R, R] x the base's [30; 1: keep the base's]"},
+      "also fit the housing support stiffness over [1/R, R] x the base's, to the recordings'\n"
+      "power by band [1: keep the base's]"},
      {"out", "FILE", "write the extended calibration JSON (atomically)"},
      {"json", "", "print the summary as one JSON object"},
      {"quiet", "", "no progress lines on stderr"}}};

@@ -130,7 +130,7 @@ def main():
     p.add_argument("--seeds", default="1")
     p.add_argument("--global-evaluations", default="40")
     p.add_argument("--local-evaluations", default="40")
-    p.add_argument("--support-range", default="30",
+    p.add_argument("--support-range", default="1",
                    help="calibrate-faults --support-range (1: keep the healthy fit's support)")
     p.add_argument("--threads", type=int, default=os.cpu_count() or 2)
     p.add_argument("--diagctl", default=os.path.join(ROOT, "build", "client", "diagctl"))

@@ -122,7 +122,9 @@ double Objective(const Problem& pr, const SimulatedSide& sim) {
     for (double l : LogRatios(refs[r], sim.features[r], pr.options.missing_feature_log_ratio)) {
       total += SoftL1(l);
     }
-    for (double l : BandLogRatios(refs[r], sim.bands[r])) total += SoftL1(l);
+    if (pr.options.support_stiffness_range > 1) {
+      for (double l : BandLogRatios(refs[r], sim.bands[r])) total += SoftL1(l);
+    }
   }
   return total / static_cast<double>(refs.size());
 }

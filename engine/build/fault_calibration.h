@@ -15,17 +15,17 @@
 // background, and the rows agree with the record's band shares whatever the support, while a
 // simulated pit puts its power where the support puts the ring's resonance (README, "The
 // band"). An impact excites the structure broadband, so a fault recording's band shares do
-// show it: they enter the objective beside the features.
+// show it: with the support free they enter the objective beside the features.
 //
 // One set for every recording: never a per-file constant. The objective is the mean over the
 // recordings of Σ_k ρ(ln real_k − ln sim_k), ρ(l) = 2(√(1 + l²) − 1) (soft L1: a recording
 // without any signature does not dominate), over the compared features (impulse and margin
 // factor, mean frequency, spectral kurtosis, RMS ratio, and the recording's own race line in
-// the envelope) and, for a reference that has them, the shares of its raw signal's power in
-// the five structural bands (each floored at kFaultFitBandShareFloor), sim the per-feature median
-// over `seeds` rows simulated at the recording's location, width, depth and speed with the base
-// calibration's transfer path and background: the rows a database built with the result would hold.
-// NLopt DIRECT-L over the box, then BOBYQA from its best point.
+// the envelope) and, when the support is fitted and a reference has them, the shares of its raw
+// signal's power in the five structural bands (each floored at kFaultFitBandShareFloor), sim the
+// per-feature median over `seeds` rows simulated at the recording's location, width, depth and
+// speed with the base calibration's transfer path and background: the rows a database built with
+// the result would hold. NLopt DIRECT-L over the box, then BOBYQA from its best point.
 #ifndef BEARINGDX_ENGINE_BUILD_FAULT_CALIBRATION_H_
 #define BEARINGDX_ENGINE_BUILD_FAULT_CALIBRATION_H_
 
@@ -74,8 +74,12 @@ struct FaultCalibrationOptions {
   double min_contact_damping_n_s_m = 5;
   double max_contact_damping_n_s_m = 200;
   double max_cage_slip_jitter = 0.03;  // real bearings slip 1–2 %
-  // The support factor is searched on its log over [1 / range, range]; 1 holds the base's.
-  double support_stiffness_range = 30;
+  // The support factor is searched on its log over [1 / range, range]; 1 holds the base's (the
+  // default). The band shares enter the objective only when the support is free: they are what
+  // identifies it. Left out by default because on left-out CWRU faults (README, "Reference-fault
+  // calibration") range 30 brings the rows' band shares to the recordings' (overlap 0.23 →
+  // 0.84) but widens the impulse-factor gap and loses the range codes.
+  double support_stiffness_range = 1;
   // Simulated rows per recording (seeds 1..seeds) and their length, s, at sample_rate_hz,
   // the database's rate.
   int seeds = 2;

@@ -80,7 +80,6 @@ FaultCalibrationOptions QuickOptions() {
   // Clearance and slip held at the start (a box of one point) so the test fits two parameters.
   o.min_clearance_um = o.max_clearance_um = 10;
   o.max_cage_slip_jitter = 0;
-  o.support_stiffness_range = 1;
   return o;
 }
 
