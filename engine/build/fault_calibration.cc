@@ -276,25 +276,43 @@ Status CalibrateOnReferenceFaults(const BearingGeometry& bearing,
     if (options.progress) options.progress(evaluations, j, best);
     return j;
   };
-  auto cost = [&](const double* u) { return cost_at(FromUnit(box, u)); };
+  // The optimisers see only the parameters whose box is not a point (a held parameter, such
+  // as the support at support_stiffness_range 1, would only spend DIRECT-L's divisions).
+  const std::vector<double> start_unit = ToUnit(box, out->start);
+  std::vector<int> free;
+  for (int i = 0; i < kParams; ++i) {
+    if (box.hi[i] > box.lo[i]) free.push_back(i);
+  }
+  auto full = [&](const double* reduced) {
+    std::vector<double> u = start_unit;
+    for (size_t k = 0; k < free.size(); ++k) u[free[k]] = reduced[k];
+    return u;
+  };
+  auto cost = [&](const double* reduced) { return cost_at(FromUnit(box, full(reduced).data())); };
   // The start is evaluated as given (not through the box's mapping, which rounds).
   out->objective_start = cost_at(out->start);
   BDX_RETURN_IF_ERROR(failure);
-  TwoStageOptions two;
-  two.global_evaluations = options.global_evaluations;
-  two.local_max_evaluations = options.local_max_evaluations;
-  two.local_xtol_abs = options.local_xtol;
-  TwoStageResult fit;
-  const Status minimised =
-      TwoStageMinimise(cost, std::vector<double>(kParams, 0.0), std::vector<double>(kParams, 1.0),
-                       ToUnit(box, out->start), out->objective_start, &evaluations, two, &fit);
-  BDX_RETURN_IF_ERROR(failure);
-  BDX_RETURN_IF_ERROR(minimised);
-  out->global_evaluations = fit.global_evaluations;
-  out->local_evaluations = fit.local_evaluations;
-  out->local_converged = fit.local_converged;
-  out->fitted = fit.moved ? FromUnit(box, fit.x.data()) : out->start;
-  out->objective = fit.f;
+  out->fitted = out->start;
+  out->objective = out->objective_start;
+  if (!free.empty()) {
+    TwoStageOptions two;
+    two.global_evaluations = options.global_evaluations;
+    two.local_max_evaluations = options.local_max_evaluations;
+    two.local_xtol_abs = options.local_xtol;
+    std::vector<double> x0;
+    for (int i : free) x0.push_back(start_unit[i]);
+    TwoStageResult fit;
+    const Status minimised = TwoStageMinimise(cost, std::vector<double>(free.size(), 0.0),
+                                              std::vector<double>(free.size(), 1.0), x0,
+                                              out->objective_start, &evaluations, two, &fit);
+    BDX_RETURN_IF_ERROR(failure);
+    BDX_RETURN_IF_ERROR(minimised);
+    out->global_evaluations = fit.global_evaluations;
+    out->local_evaluations = fit.local_evaluations;
+    out->local_converged = fit.local_converged;
+    if (fit.moved) out->fitted = FromUnit(box, full(fit.x.data()).data());
+    out->objective = fit.f;
+  }
   out->evaluations = evaluations;
 
   // The per-recording report at both ends (two more evaluations' worth of simulation).
