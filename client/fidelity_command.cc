@@ -28,8 +28,9 @@ Status SimulatedBandShares(const Build& build, int seeds, double window_s,
                            std::vector<FidelityRecord>* records) {
   const double fs_hz = FeatureOptions().analysis_rate_hz;
   std::unique_ptr<ReferenceRowSimulator> sim;
+  // At least 0.25 s: a few Welch segments, whatever --window-s the real windows use.
   BDX_RETURN_IF_ERROR(ReferenceRowSimulator::Create(
-      build.bearing(), build.info().calibration_json, seeds, window_s, fs_hz,
+      build.bearing(), build.info().calibration_json, seeds, std::max(window_s, 0.25), fs_hz,
       static_cast<int>(std::max(1u, std::thread::hardware_concurrency())), &sim));
   std::vector<FeatureVector> medians;
   std::vector<BandShares> shares;
