@@ -275,6 +275,7 @@ int RunCalibrateCommand(const std::vector<std::string>& args, std::ostream& out,
           .Add("global_evaluations", result.global_evaluations)
           .Add("local_evaluations", result.local_evaluations)
           .Add("local_converged", result.local_converged)
+          .Add("kept_start", result.kept_start)
           .Add("j_row_start_white", result.j_row_start_white)
           .Add("j_row_white", result.j_row_white)
           .Add("j_row", result.j_row)
@@ -304,6 +305,12 @@ int RunCalibrateCommand(const std::vector<std::string>& args, std::ostream& out,
         << "model excess:" << JsonNumber(result.own_excess_start) << " -> "
         << JsonNumber(result.own_excess)
         << " Np (mean excess of the model's own healthy spectrum over the recording)\n"
+        << "minimised:   path J + " << JsonNumber(co.own_excess_weight) << " x model excess: "
+        << JsonNumber(result.j_divergence_start + co.own_excess_weight * result.own_excess_start)
+        << " -> " << JsonNumber(result.j_divergence + co.own_excess_weight * result.own_excess)
+        << (result.kept_start ? " (no better point found: the start is kept; raise the budget)"
+                              : "")
+        << "\n"
         << "row J:       " << JsonNumber(result.j_row_start_white) << " (start, white noise) -> "
         << JsonNumber(result.j_row_white) << " (fitted, white) -> " << JsonNumber(result.j_row)
         << " (fitted, AR background order " << result.background_ar.size() << ")\n"

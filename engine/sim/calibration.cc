@@ -258,6 +258,15 @@ Status FitTransferPath(const SimulationRequest& request, const std::vector<doubl
   out->j_divergence = ScaledJDivergence(fitted, target);
   BDX_RETURN_IF_ERROR(own_excess(out->options, &out->own_excess));
   out->evaluations = evaluations;
+  // The search starts mid-box, not at `start` (whose mount may lie outside the box, e.g.
+  // rigid): on a small budget its best can be worse than `start` itself. Never return that.
+  if (out->j_divergence + co.own_excess_weight * out->own_excess >
+      out->j_divergence_start + co.own_excess_weight * out->own_excess_start) {
+    out->options = start;
+    out->j_divergence = out->j_divergence_start;
+    out->own_excess = out->own_excess_start;
+    out->kept_start = true;
+  }
   return Status::Ok();
 }
 

@@ -120,8 +120,11 @@ struct CalibrationResult {
   int local_evaluations = 0;
   int evaluations = 0;           // both
   bool local_converged = false;  // the local stage stopped on its tolerance, not its cap
-  double measured_rms_g = 0;     // RMS of the measured recording, g
-  double simulated_rms_g = 0;    // RMS of the fitted model's healthy record (no noise), g
+  // The search found no point better than `start` (a small budget): `start` is returned, and
+  // the J and excess figures are its own.
+  bool kept_start = false;
+  double measured_rms_g = 0;   // RMS of the measured recording, g
+  double simulated_rms_g = 0;  // RMS of the fitted model's healthy record (no noise), g
   // The background, g RMS: the recording's power spectrum less the fitted model's, band by
   // band (FitResidualBackgroundAr); ≈ √(measured² − simulated²) where the model nowhere
   // exceeds the recording.

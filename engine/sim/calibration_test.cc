@@ -90,6 +90,27 @@ TEST(FitTransferPath, RecoversAKnownPath) {
               0.1);
 }
 
+TEST(FitTransferPath, ASearchTooShortToImproveReturnsTheStart) {
+  // The start is the truth; two evaluations a stage from mid-box cannot do better, and the
+  // result must not be worse than what it was given.
+  const SimulationRequest r = HealthyRequest();
+  CalibrationOptions o;
+  o.global_evaluations = 2;
+  o.local_max_evaluations = 2;
+  o.own_excess_weight = 0;
+  SimulatorOptions truth;
+  truth.sensor_mount_hz = 3300;
+  truth.sensor_mount_damping_ratio = 0.06;
+  std::vector<double> target;
+  ASSERT_TRUE(TransferPathSpectrum(r, truth, o, &target).ok());
+  CalibrationResult result;
+  ASSERT_TRUE(FitTransferPath(r, target, truth, o, &result).ok());
+  EXPECT_TRUE(result.kept_start);
+  EXPECT_LE(result.j_divergence, result.j_divergence_start);
+  EXPECT_EQ(result.options.sensor_mount_hz, 3300);
+  EXPECT_EQ(result.options.rayleigh_alpha_1_s, truth.rayleigh_alpha_1_s);
+}
+
 // A "recording": the known model's healthy record plus a coloured background. The calibration
 // lowers the path J, fits a stable background, and its coloured row is closer to the
 // recording than a white one.
