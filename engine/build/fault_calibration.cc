@@ -300,6 +300,7 @@ Status CalibrateOnReferenceFaults(const BearingGeometry& bearing,
     two.local_max_evaluations = options.local_max_evaluations;
     two.local_xtol_abs = options.local_xtol;
     std::vector<double> x0;
+    x0.reserve(free.size());
     for (int i : free) x0.push_back(start_unit[i]);
     TwoStageResult fit;
     const Status minimised = TwoStageMinimise(cost, std::vector<double>(free.size(), 0.0),

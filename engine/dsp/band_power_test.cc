@@ -34,7 +34,7 @@ TEST(StructuralBandShares, WhiteNoiseSharesFollowTheBandwidths) {
   // A flat spectrum: each band's share is its width over the 5 kHz covered.
   std::mt19937 rng(7);
   std::normal_distribution<double> g(0, 1);
-  std::vector<double> x(12000 * 20);
+  std::vector<double> x(size_t{12000} * 20);
   for (double& v : x) v = g(rng);
   BandShares s;
   ASSERT_TRUE(StructuralBandShares(x.data(), x.size(), 12000, &s).ok());
