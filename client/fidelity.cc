@@ -97,14 +97,7 @@ FidelityVector FidelityFeatures(const double* row) {
 }
 
 FidelityVector FeatureMedians(const std::vector<FidelityVector>& vectors) {
-  FidelityVector out;
-  for (int f = 0; f < kFidelityFeatureCount; ++f) {
-    std::vector<double> column;
-    column.reserve(vectors.size());
-    for (const FidelityVector& v : vectors) column.push_back(v[f]);
-    out[f] = FiniteMedian(std::move(column));
-  }
-  return out;
+  return ColumnMedians(vectors.data(), vectors.size());
 }
 
 Status FindSimulatedReference(const std::vector<ConditionRows>& conditions, Location location,
@@ -172,26 +165,22 @@ std::vector<FidelitySummary> Summarise(const std::vector<FidelityRecord>& record
     s.name = name;
     std::vector<FidelityVector> ratios, logs;
     std::vector<double> overlaps;
-    std::array<std::vector<double>, kStructuralBandCount> real, sim;
+    std::vector<BandShares> real, sim;
     for (const FidelityRecord& r : records) {
       if (!selected(r)) continue;
       ratios.push_back(r.ratio);
       logs.push_back(r.abs_log_ratio);
       overlaps.push_back(r.band_overlap);
-      for (int b = 0; b < kStructuralBandCount; ++b) {
-        real[b].push_back(r.band_real[b]);
-        sim[b].push_back(r.band_sim[b]);
-      }
+      real.push_back(r.band_real);
+      sim.push_back(r.band_sim);
     }
     if (ratios.empty()) return;
     s.recordings = static_cast<int>(ratios.size());
     s.median_ratio = FeatureMedians(ratios);
     s.median_abs_log_ratio = FeatureMedians(logs);
     s.median_band_overlap = FiniteMedian(std::move(overlaps));
-    for (int b = 0; b < kStructuralBandCount; ++b) {
-      s.median_band_real[b] = FiniteMedian(std::move(real[b]));
-      s.median_band_sim[b] = FiniteMedian(std::move(sim[b]));
-    }
+    s.median_band_real = ColumnMedians(real.data(), real.size());
+    s.median_band_sim = ColumnMedians(sim.data(), sim.size());
     out.push_back(s);
   };
   for (Location l :

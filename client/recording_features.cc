@@ -47,18 +47,8 @@ Status ManifestRecordingFeatures(const ManifestEntry& entry, const std::string& 
     return (last.ok() ? Status::InvalidArgument("no whole window in the recording") : last)
         .WithContext(entry.file);
   }
-  for (int k = 0; k < kRowFeatureCount; ++k) {
-    std::vector<double> column;
-    column.reserve(windows.size());
-    for (const FeatureVector& w : windows) column.push_back(w[k]);
-    out->median[k] = FiniteMedian(std::move(column));
-  }
-  for (int b = 0; b < kStructuralBandCount; ++b) {
-    std::vector<double> column;
-    column.reserve(shares.size());
-    for (const BandShares& w : shares) column.push_back(w[b]);
-    out->band_share_median[b] = FiniteMedian(std::move(column));
-  }
+  out->median = ColumnMedians(windows.data(), windows.size());
+  out->band_share_median = ColumnMedians(shares.data(), shares.size());
   return Status::Ok();
 }
 

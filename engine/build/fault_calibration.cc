@@ -86,10 +86,13 @@ struct SimulatedSide {
   std::vector<BandShares> bands;
 };
 
-// Simulates every reference (options.seeds rows each, on options.threads threads) with `p`.
-Status SimulateReferences(const Problem& pr, const FaultFitParameters& p, SimulatedSide* sim) {
+// Simulates every reference (options.seeds rows each, on options.threads threads) with `p`;
+// the band shares only `with_bands` (the objective uses them only with the support free).
+Status SimulateReferences(const Problem& pr, const FaultFitParameters& p, bool with_bands,
+                          SimulatedSide* sim) {
+  sim->bands.assign(pr.references->size(), NanBandShares());
   return pr.rows->Medians(WithParameters(pr.rows->base_options(), p), *pr.references,
-                          &sim->features, &sim->bands);
+                          &sim->features, with_bands ? &sim->bands : nullptr);
 }
 
 // ln(real/sim) per structural band, both floored at kFaultFitBandShareFloor; empty when the
@@ -266,7 +269,7 @@ Status CalibrateOnReferenceFaults(const BearingGeometry& bearing,
   auto cost_at = [&](const FaultFitParameters& p) {
     if (!failure.ok()) return HUGE_VAL;
     SimulatedSide sim;
-    if (Status s = SimulateReferences(pr, p, &sim); !s.ok()) {
+    if (Status s = SimulateReferences(pr, p, options.support_stiffness_range > 1, &sim); !s.ok()) {
       failure = s;
       return HUGE_VAL;
     }
@@ -318,8 +321,8 @@ Status CalibrateOnReferenceFaults(const BearingGeometry& bearing,
 
   // The per-recording report at both ends (two more evaluations' worth of simulation).
   SimulatedSide sim_start, sim_fitted;
-  BDX_RETURN_IF_ERROR(SimulateReferences(pr, out->start, &sim_start));
-  BDX_RETURN_IF_ERROR(SimulateReferences(pr, out->fitted, &sim_fitted));
+  BDX_RETURN_IF_ERROR(SimulateReferences(pr, out->start, true, &sim_start));
+  BDX_RETURN_IF_ERROR(SimulateReferences(pr, out->fitted, true, &sim_fitted));
   for (size_t r = 0; r < references.size(); ++r) {
     ReferenceFaultFit f;
     f.name = references[r].name;

@@ -103,25 +103,11 @@ Status ReferenceRowSimulator::Medians(const SimulatorOptions& options,
   work(*extractors_[0]);
   for (auto& th : pool) th.join();
   for (const Status& s : status) BDX_RETURN_IF_ERROR(s);
-  medians->assign(refs.size(), FeatureVector{});
+  medians->resize(refs.size());
+  if (band_shares != nullptr) band_shares->resize(refs.size());
   for (size_t r = 0; r < refs.size(); ++r) {
-    for (int k = 0; k < kRowFeatureCount; ++k) {
-      std::vector<double> v;
-      v.reserve(seeds);
-      for (size_t s = 0; s < seeds; ++s) v.push_back(rows[r * seeds + s][k]);
-      (*medians)[r][k] = FiniteMedian(std::move(v));
-    }
-  }
-  if (band_shares != nullptr) {
-    band_shares->assign(refs.size(), BandShares{});
-    for (size_t r = 0; r < refs.size(); ++r) {
-      for (int b = 0; b < kStructuralBandCount; ++b) {
-        std::vector<double> v;
-        v.reserve(seeds);
-        for (size_t s = 0; s < seeds; ++s) v.push_back(shares[r * seeds + s][b]);
-        (*band_shares)[r][b] = FiniteMedian(std::move(v));
-      }
-    }
+    (*medians)[r] = ColumnMedians(rows.data() + r * seeds, seeds);
+    if (band_shares != nullptr) (*band_shares)[r] = ColumnMedians(shares.data() + r * seeds, seeds);
   }
   return Status::Ok();
 }

@@ -2,6 +2,7 @@
 #ifndef BEARINGDX_ENGINE_DSP_STATS_H_
 #define BEARINGDX_ENGINE_DSP_STATS_H_
 
+#include <array>
 #include <cstddef>
 #include <vector>
 
@@ -21,6 +22,17 @@ double RemoveMean(double* x, size_t n);
 // Median of the finite values (the mean of the two middle ones for an even count); NaN when
 // there is none.
 double FiniteMedian(std::vector<double> values);
+// FiniteMedian of each column of rows[0..count) (all NaN when count is 0).
+template <size_t N>
+std::array<double, N> ColumnMedians(const std::array<double, N>* rows, size_t count) {
+  std::array<double, N> out;
+  std::vector<double> column(count);
+  for (size_t k = 0; k < N; ++k) {
+    for (size_t i = 0; i < count; ++i) column[i] = rows[i][k];
+    out[k] = FiniteMedian(column);
+  }
+  return out;
+}
 
 }  // namespace bdx
 
