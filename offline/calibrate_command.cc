@@ -48,6 +48,9 @@ const CommandSpec kSpec = {
      {"record-s", "S", "simulated healthy record for the model's own RMS and spectrum, s [2]"},
      {"row-s", "S", "simulated healthy row for the row J figures, s (0: skip) [5]"},
      {"mount-hz", "LO:HI", "search range of the sensor-mount resonance, Hz [2000:6000]"},
+     {"tone-window-hz", "HZ",
+      "the path is fitted to the recording's running median over HZ, which drops discrete "
+      "tones (electrical, shaft) [0: the raw lines]"},
      {"ar-max-order", "P", "largest order of the background's AR model (AIC picks) [256]"},
      {"ar-segment", "N", "Welch segment of the background's spectrum, samples [4096]"},
      {"cage-slip", "R", "a-priori cage slip, RMS relative (bearings slip 1-2 %) [0.015; 0: none]"},
@@ -89,7 +92,8 @@ int RunCalibrateCommand(const std::vector<std::string>& args, std::ostream& out,
     return kExitUsage;
   }
   const std::string file = a.positionals()[0];
-  double fs = 0, rpm = 0, seconds = 0, load = 0, record_s = 0, row_s = 0, slip = 0, preload = 0;
+  double fs = 0, rpm = 0, seconds = 0, load = 0, record_s = 0, row_s = 0, slip = 0, preload = 0,
+         tone_window_hz = 0;
   const std::string pit_model = a.Get("pit-model", "hole");
   if (pit_model != "hole" && pit_model != "slot") {
     err << "diagctl calibrate: --pit-model must be hole or slot, got '" << pit_model << "'\n";
@@ -103,6 +107,8 @@ int RunCalibrateCommand(const std::vector<std::string>& args, std::ostream& out,
        {a.GetDouble("fs", 0, 1000, 1e6, &fs), a.GetDouble("rpm", 0, 1, 60000, &rpm),
         a.GetDouble("seconds", 10, 0.1, 3600, &seconds), a.GetDouble("load-n", 0, 0, 1e7, &load),
         a.GetDouble("record-s", 2, 0.05, 10, &record_s), a.GetDouble("row-s", 5, 0, 60, &row_s),
+        a.GetDouble("tone-window-hz", CalibrationOptions().tone_window_hz, 0, 2000,
+                    &tone_window_hz),
         a.GetInt("global-evaluations", 1500, 0, 100000, &global_evaluations),
         a.GetInt("local-evaluations", 1500, 1, 100000, &local_evaluations),
         a.GetInt("max-evaluations", 100000, 1, 100000, &max_evaluations),
@@ -167,6 +173,7 @@ int RunCalibrateCommand(const std::vector<std::string>& args, std::ostream& out,
   CalibrationOptions co;
   co.record_s = record_s;
   co.row_s = row_s;
+  co.tone_window_hz = tone_window_hz;
   co.background.max_order = ar_order;
   co.background_segment = ar_segment;
   if (a.Has("mount-hz")) {
@@ -247,6 +254,7 @@ int RunCalibrateCommand(const std::vector<std::string>& args, std::ostream& out,
                  .Add("lo_hz", b.lo_hz)
                  .Add("hi_hz", std::round(b.hi_hz))
                  .Add("measured_db", b.measured_db)
+                 .Add("continuous_db", b.continuous_db)
                  .Add("path_start_db", b.path_start_db)
                  .Add("path_db", b.path_db)
                  .Add("row_db", b.row_db)
@@ -267,6 +275,10 @@ int RunCalibrateCommand(const std::vector<std::string>& args, std::ostream& out,
           .Add("band_hz", std::to_string(static_cast<int>(co.min_hz)) + "-" +
                               std::to_string(static_cast<int>(co.max_hz)))
           .Add("objective", "transfer-path shape, scaled J-divergence")
+          .Add("path_target", tone_window_hz > 0
+                                  ? "the recording's running median over " +
+                                        JsonNumber(tone_window_hz) + " Hz (tones dropped)"
+                                  : "the recording's lines")
           .Add("j_divergence_start", result.j_divergence_start)
           .Add("j_divergence", result.j_divergence)
           .Add("own_excess_start_np", result.own_excess_start)
@@ -329,12 +341,18 @@ int RunCalibrateCommand(const std::vector<std::string>& args, std::ostream& out,
         << JsonNumber(result.simulated_rms_g) << " g, in quadrature)\n"
         << "pit model:   " << pit_model << "\n"
         << "a priori:    " << (a_priori.empty() ? "none" : a_priori) << "\n"
-        << "band Hz        measured dB  path start  path fit   row dB   J start  J fit\n";
+        << "path target: "
+        << (tone_window_hz > 0 ? "running median over " + JsonNumber(tone_window_hz) + " Hz"
+                               : std::string("the recording's lines"))
+        << " (continuous dB)\n"
+        << "band Hz        measured dB  continuous  path start  path fit   row dB   J start  J "
+           "fit\n";
     for (const BandFit& b : result.bands) {
       char line[160];
       std::snprintf(line, sizeof(line),
-                    "%5.0f-%-5.0f  %10.1f  %10.1f  %8.1f  %7.1f  %8.3g  %6.3g\n", b.lo_hz, b.hi_hz,
-                    b.measured_db, b.path_start_db, b.path_db, b.row_db, b.j_path_start, b.j_path);
+                    "%5.0f-%-5.0f  %10.1f  %10.1f  %10.1f  %8.1f  %7.1f  %8.3g  %6.3g\n", b.lo_hz,
+                    b.hi_hz, b.measured_db, b.continuous_db, b.path_start_db, b.path_db, b.row_db,
+                    b.j_path_start, b.j_path);
       out << line;
     }
     if (a.Has("out")) out << "wrote " << a.Get("out") << "\n";

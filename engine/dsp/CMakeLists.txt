@@ -28,7 +28,7 @@ set_source_files_properties(lag_products.cc lag_products_avx512.cc PROPERTIES
 bdx_add_test(dsp_test
   SOURCES ar_test.cc band_power_test.cc eva_test.cc indices_test.cc resampler_test.cc envelope_test.cc
           features_test.cc lag_products_test.cc fft_test.cc fast_paths_test.cc evidence_test.cc
-          speed_estimate_test.cc tridiagonal_test.cc
+          speed_estimate_test.cc stats_test.cc tridiagonal_test.cc
   LIBS bdx_dsp LABELS unit)
 # A binary of its own: it replaces operator new and malloc to count allocations, which the
 # sanitizers' own allocator forbids.

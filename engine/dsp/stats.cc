@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstddef>
 #include <cstring>
 
 #include "engine/dsp/simd.h"
@@ -93,6 +94,17 @@ double FiniteMedian(std::vector<double> values) {
   std::sort(values.begin(), values.end());
   const size_t n = values.size();
   return n % 2 == 1 ? values[n / 2] : 0.5 * (values[n / 2 - 1] + values[n / 2]);
+}
+
+std::vector<double> RunningMedian(const std::vector<double>& x, size_t half_width) {
+  std::vector<double> out(x.size());
+  for (size_t i = 0; i < x.size(); ++i) {
+    const size_t lo = i > half_width ? i - half_width : 0;
+    const size_t hi = std::min(x.size(), i + half_width + 1);
+    out[i] = FiniteMedian(std::vector<double>(x.begin() + static_cast<std::ptrdiff_t>(lo),
+                                              x.begin() + static_cast<std::ptrdiff_t>(hi)));
+  }
+  return out;
 }
 
 }  // namespace bdx

@@ -22,6 +22,9 @@ double RemoveMean(double* x, size_t n);
 // Median of the finite values (the mean of the two middle ones for an even count); NaN when
 // there is none.
 double FiniteMedian(std::vector<double> values);
+// Running median: out[i] is the FiniteMedian of x[i − half_width … i + half_width], the window
+// cut at the ends. Keeps a spectrum's continuous part and drops lines narrower than the window.
+std::vector<double> RunningMedian(const std::vector<double>& x, size_t half_width);
 // FiniteMedian of each column of rows[0..count) (all NaN when count is 0).
 template <size_t N>
 std::array<double, N> ColumnMedians(const std::array<double, N>* rows, size_t count) {

@@ -93,6 +93,7 @@ bool CalibrationOptions::IsValid(std::string* error) const {
   if (segment < 64 || (segment & (segment - 1)) != 0)
     return fail("segment must be a power of two >= 64");
   if (!(floor_fraction > 0 && floor_fraction < 1)) return fail("floor_fraction must be in (0, 1)");
+  if (!(tone_window_hz >= 0)) return fail("tone_window_hz must be >= 0");
   if (!(record_s > 0 && record_s <= 60)) return fail("record_s must be in (0, 60]");
   if (!(row_s >= 0 && row_s <= 60)) return fail("row_s must be in [0, 60]");
   if (global_evaluations < 0) return fail("global_evaluations must be >= 0");
@@ -150,6 +151,14 @@ Status BandSpectrum(const std::vector<double>& x, double fs, const CalibrationOp
   const double floor = std::max(top * o.floor_fraction, 1e-300);
   for (double& v : *lines) v = std::max(v, floor);
   return Status::Ok();
+}
+
+std::vector<double> ContinuousSpectrum(const std::vector<double>& lines, double fs,
+                                       const CalibrationOptions& o) {
+  const double line_hz = fs / o.segment;
+  const auto half =
+      static_cast<size_t>(std::max(0.0, std::floor(0.5 * o.tone_window_hz / line_hz)));
+  return half == 0 ? lines : RunningMedian(lines, half);
 }
 
 Status TransferPathSpectrum(const SimulationRequest& request, const SimulatorOptions& options,
@@ -277,8 +286,9 @@ Status CalibrateToHealthyRecording(const SimulationRequest& request,
   if (!request.defects.empty())
     return Status::InvalidArgument("calibration request must describe a healthy bearing");
   const double fs = request.sample_rate_hz;
-  std::vector<double> target;
-  BDX_RETURN_IF_ERROR(BandSpectrum(measured_g, fs, co, &target));
+  std::vector<double> measured_lines;
+  BDX_RETURN_IF_ERROR(BandSpectrum(measured_g, fs, co, &measured_lines));
+  const std::vector<double> target = ContinuousSpectrum(measured_lines, fs, co);
   BDX_RETURN_IF_ERROR(FitTransferPath(request, target, start, co, out));
 
   // The background: what the recording has beyond the fitted model's own healthy vibration,
@@ -306,12 +316,12 @@ Status CalibrateToHealthyRecording(const SimulationRequest& request,
   ScaledJDivergence(path1, target, &c1);
   if (co.row_s > 0) {
     std::vector<double> unused;
-    BDX_RETURN_IF_ERROR(
-        RowJ(request, start, gap(start_rms), {}, target, co, &out->j_row_start_white, &unused));
-    BDX_RETURN_IF_ERROR(
-        RowJ(request, out->options, out->noise_g_rms, {}, target, co, &out->j_row_white, &unused));
-    BDX_RETURN_IF_ERROR(RowJ(request, out->options, out->noise_g_rms, out->background_ar, target,
-                             co, &out->j_row, &row));
+    BDX_RETURN_IF_ERROR(RowJ(request, start, gap(start_rms), {}, measured_lines, co,
+                             &out->j_row_start_white, &unused));
+    BDX_RETURN_IF_ERROR(RowJ(request, out->options, out->noise_g_rms, {}, measured_lines, co,
+                             &out->j_row_white, &unused));
+    BDX_RETURN_IF_ERROR(RowJ(request, out->options, out->noise_g_rms, out->background_ar,
+                             measured_lines, co, &out->j_row, &row));
   }
   out->bands.clear();
   const double edges[] = {500, 1000, 2000, 3000, 4000, co.max_hz + 1e-9};
@@ -320,7 +330,8 @@ Status CalibrateToHealthyRecording(const SimulationRequest& request,
     bf.lo_hz = std::max(edges[b], co.min_hz);
     bf.hi_hz = std::min(edges[b + 1], co.max_hz + 1e-9);
     if (bf.hi_hz <= bf.lo_hz) continue;
-    bf.measured_db = MeanDb(target, f, bf.lo_hz, bf.hi_hz);
+    bf.measured_db = MeanDb(measured_lines, f, bf.lo_hz, bf.hi_hz);
+    bf.continuous_db = MeanDb(target, f, bf.lo_hz, bf.hi_hz);
     bf.path_start_db = MeanDb(path0, f, bf.lo_hz, bf.hi_hz, c0);
     bf.path_db = MeanDb(path1, f, bf.lo_hz, bf.hi_hz, c1);
     bf.row_db = row.empty() ? 0 : MeanDb(row, f, bf.lo_hz, bf.hi_hz);

@@ -6,7 +6,9 @@
 //    the housing's resonances and damping and the sensor mount. The model's path from a radial
 //    force on the outer raceway at the load centre to the sensor, |H(f)| (BearingModel::
 //    ContactToSensorResponse, times the anti-alias filter), is fitted in shape to the measured
-//    amplitude spectrum, taking the machine's broadband background as the excitation. The
+//    amplitude spectrum (or its continuous part, without discrete tones that no broadband
+//    contact excitation makes: CalibrationOptions::tone_window_hz), taking the machine's
+//    broadband background as the excitation. The
 //    objective is the J-divergence of paper eq. 15 at the best scale factor (the excitation's
 //    level is not a model parameter): a global stage (NLopt DIRECT-L) then a local one
 //    (BOBYQA) to a tolerance, over log α_R, log β_R, log support stiffness (radial and
@@ -45,6 +47,16 @@ struct CalibrationOptions {
   int segment = 1024;  // Welch segment (power of two), samples; Hann, 50 % overlap
   // Lines below floor_fraction × the largest line are raised to it (zero-line guard).
   double floor_fraction = 1e-4;
+  // > 0: the path is fitted to the recording's continuous spectrum, each line replaced by the
+  // median of the lines within ±tone_window_hz / 2, Hz. A discrete tone (the supply's
+  // harmonics, the shaft's, a fan's) is not the structure's response to the contacts'
+  // broadband excitation, yet a shape fit chases it: in the CWRU healthy record three tones at
+  // 4.14-4.38 kHz, 120 Hz apart (twice the 60 Hz supply), carry 72 % of the band's power.
+  // 300 Hz is wider than such a cluster and narrower than a structural resonance with ζ ≥ 5 %
+  // at 3 kHz. The background (part 2) keeps the raw spectrum, tones and all. 0 (the default,
+  // that of the shipped calibration): the raw lines. README "Calibration v4" gives what the
+  // continuous target changes.
+  double tone_window_hz = 0;
   // Simulated healthy record for the model's own RMS and spectrum (the background's
   // residual), s.
   double record_s = 2;
@@ -100,6 +112,7 @@ Status TransferPathSpectrum(const SimulationRequest& request, const SimulatorOpt
 struct BandFit {
   double lo_hz = 0, hi_hz = 0;
   double measured_db = 0;    // mean power of the recording's lines, dB re 1 g²
+  double continuous_db = 0;  // the same of its continuous part, the path's target
   double path_start_db = 0;  // of the scaled transfer path, start parameters
   double path_db = 0;        // of the scaled transfer path, fitted parameters
   double row_db = 0;         // of the calibrated healthy row (model + background)
@@ -147,8 +160,13 @@ Status CalibrateToHealthyRecording(const SimulationRequest& request,
                                    const SimulatorOptions& start, const CalibrationOptions& options,
                                    CalibrationResult* out);
 
-// Part 1 alone, against given target lines (BandSpectrum of a recording): fills options, the
-// J figures and the evaluation counts of *out.
+// The path's target from a recording's BandSpectrum lines at fs: their running median over
+// options.tone_window_hz (the lines themselves when that is under two lines).
+std::vector<double> ContinuousSpectrum(const std::vector<double>& lines, double fs,
+                                       const CalibrationOptions& options);
+
+// Part 1 alone, against given target lines (BandSpectrum of a recording, or its
+// ContinuousSpectrum): fills options, the J figures and the evaluation counts of *out.
 Status FitTransferPath(const SimulationRequest& request, const std::vector<double>& target,
                        const SimulatorOptions& start, const CalibrationOptions& options,
                        CalibrationResult* out);

@@ -2,8 +2,10 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <random>
+#include <vector>
 
 namespace bdx {
 namespace {
@@ -26,6 +28,30 @@ TEST(BandSpectrum, FindsASineInItsBin) {
   const size_t lo = static_cast<size_t>(std::ceil(o.min_hz * o.segment / fs));
   const size_t peak = std::max_element(lines.begin(), lines.end()) - lines.begin();
   EXPECT_EQ(peak + lo, static_cast<size_t>(f0 * o.segment / fs));
+}
+
+TEST(ContinuousSpectrum, DropsAToneAndKeepsTheFloorUnderIt) {
+  // A sine at 4.2 kHz on white noise through nothing: the raw lines show the tone 30× above
+  // the floor, the continuous part (300 Hz running median) the flat floor.
+  const double fs = 12000;
+  std::vector<double> x(48000);  // 4 s
+  std::mt19937 rng(5);
+  std::normal_distribution<double> noise(0, 0.01);
+  for (size_t i = 0; i < x.size(); ++i)
+    x[i] = noise(rng) + 0.2 * std::sin(2 * M_PI * 4200 * static_cast<double>(i) / fs);
+  CalibrationOptions o;
+  std::vector<double> lines;
+  ASSERT_TRUE(BandSpectrum(x, fs, o, &lines).ok());
+  EXPECT_EQ(ContinuousSpectrum(lines, fs, o), lines);  // tone_window_hz 0: the raw lines
+  o.tone_window_hz = 300;
+  const std::vector<double> c = ContinuousSpectrum(lines, fs, o);
+  ASSERT_EQ(c.size(), lines.size());
+  const double line_hz = fs / o.segment;
+  const auto tone = static_cast<size_t>(std::lround((4200 - o.min_hz) / line_hz));
+  double floor = 0;
+  for (size_t k = 0; k < 40; ++k) floor += lines[k] / 40;
+  EXPECT_GT(*std::max_element(lines.begin() + tone - 2, lines.begin() + tone + 3), 30 * floor);
+  for (size_t k = 0; k < c.size(); ++k) EXPECT_NEAR(c[k], floor, 0.3 * floor) << k;
 }
 
 TEST(ScaledJDivergence, IsTheMinimumOverTheScaleFactor) {
