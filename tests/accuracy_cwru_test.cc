@@ -291,23 +291,26 @@ std::vector<FileFeatures>* AccuracyCwru::files_ = nullptr;
 TEST_F(AccuracyCwru, EnvelopeModeHoldsMeasuredAccuracy) {
   PrintEnvelopeEvidence(*files_);
   PrintIndexComparison(*files_, diagnoser_->build());
-  // Measured with deploy/default.db 6205-2RS-paper-grid-6 (bdx_sim/0.2, widths 0.001–2 mm,
+  // Measured with deploy/default.db 6205-2RS-paper-grid-7 (bdx_sim/0.2, widths 0.001–2 mm,
   // calibration v4: v3's converged path and coloured background, 1.5 % a-priori cage slip and
   // 0.5 um clearance fitted on the healthy record, and the pit as a hole under the contact
-  // ellipse): overall 73.1 %, inner 100 %, outer 65.0 %, ball 53.3 %, healthy false alarms 0 %
-  // (all as grid-5 and grid-4), range code 2.3 % (grid-5: 0.8 %), width error 0.401 mm
-  // (grid-5: 0.329). Margin ≈ 3 windows per class (the pipeline is deterministic; the margin
-  // absorbs floating-point differences across machines). Indices and envelope agree on 96.5 %
-  // of the 113 windows with a clear line (grid-5: 95.6 %; issue 12's target: 90 %); the floor
-  // is that level less ~3 windows. The width interval holds the true width in 75.6 % of the 131
-  // located fault windows (grid-5: 67.2 %; target 80 %; the 1.75x distance factor, chosen again
-  // on mismatched simulated models of grid-6, is unchanged: tests/sizing_simulated_test.cc).
+  // ellipse; the envelope's band kept under fs / 2.56): overall 73.6 %, inner 100 %, outer
+  // 66.7 % (grid-6, the band up to fs / 2: 65.0 %), ball 53.3 %, healthy false alarms 0 %,
+  // range code 2.3 % (as grid-6), width error 0.403 mm (grid-6: 0.401). Margin ≈ 3 windows per
+  // class (the pipeline is deterministic; the margin absorbs floating-point differences across
+  // machines). Indices and envelope agree on 93.1 % of the 116 windows with a clear line
+  // (grid-6: 96.5 % of 113; issue 12's target: 90 %): the disagreements are ball-fault windows
+  // whose envelope shows a BPFO or BPFI line, and the floor is that level less ~3 windows. The
+  // width interval holds the true width in 79.5 % of the 132 located fault windows (grid-6:
+  // 75.6 %; target 80 %; the 1.75x distance factor is chosen on mismatched simulated models:
+  // tests/sizing_simulated_test.cc).
   Check(MatchMode::kIndicesAndEnvelope,
-        Guard{0.69, 0.95, 0.60, 0.015, 0.43, 0.48, 0.0, 0.93, 0.72});
+        Guard{0.69, 0.95, 0.61, 0.015, 0.43, 0.48, 0.0, 0.90, 0.76});
 }
 
 TEST_F(AccuracyCwru, PaperModeHoldsMeasuredAccuracy) {
-  // Measured (grid-6): overall 29.1 %, inner 15.0 %, outer 28.3 %, ball 43.3 %, code 9.6 %,
+  // Measured (grid-7, as grid-6: paper mode reads no envelope): overall 29.1 %, inner 15.0 %,
+  // outer 28.3 %, ball 43.3 %, code 9.6 %,
   // width error 0.320 mm; one of the two healthy windows is answered healthy (grid-5: 24.7 %,
   // 11.7 %, 35.0 %, 26.7 %, 0 %, 0.388 mm, one healthy window; grid-4: 29.1 %, 20.0 %,
   // 26.7 %, 41.7 %, 0 %, 0.444 mm, both healthy windows false alarms). Width interval coverage

@@ -162,8 +162,8 @@ TEST(FidelityRealDataTest, JsonReportIsCompleteFiniteAndConsistent) {
     std::printf("  overlap %.2f\n", Number(o, "median_band_overlap"));
   }
   // The healthy calibration gives the rows the healthy record's spectrum (path and coloured
-  // background): its shares must agree (grid-6: overlap 0.94). The faults' overlap is the
-  // model gap this report measures (grid-6: 0.23), not a pass mark.
+  // background): its shares must agree (grid-7: overlap 0.94). The faults' overlap is the
+  // model gap this report measures (grid-7: 0.23), not a pass mark.
   EXPECT_GE(Number(summaries["normal"], "median_band_overlap"), 0.8);
 }
 

@@ -18,6 +18,10 @@ bool EnvelopeOptions::IsValid(std::string* error) const {
     *error = "envelope shaft_tolerance must be in [0, 0.2)";
     return false;
   }
+  if (!(max_band_fraction > 0.0 && max_band_fraction <= 0.5)) {
+    *error = "envelope max_band_fraction must be in (0, 0.5]";
+    return false;
+  }
   if (!(background_fraction > 0.0 && background_fraction < 1.0)) {
     *error = "envelope background_fraction must be in (0, 1)";
     return false;
@@ -66,11 +70,16 @@ void EnvelopeAnalyzer::SelectBand(size_t nfft, size_t n, double fs, double min_w
     }
     return m2 > 0.0 ? static_cast<double>(used) * m4 / (m2 * m2) - 2.0 : 0.0;
   };
-  double best = band_sk(1, half_bins);  // whole band
+  // The alias-free limit, exclusive; never so low that no band is as wide as min_width_hz.
+  const auto limit = static_cast<size_t>(options_.max_band_fraction * static_cast<double>(nfft));
+  const size_t top = std::clamp<size_t>(
+      limit, std::min(half_bins, static_cast<size_t>(std::ceil(min_width_hz / df)) + 1), half_bins);
+  band_hi_bin_ = top;
+  double best = band_sk(1, top);  // whole band
   for (size_t div : {2u, 4u, 8u, 16u}) {
     const size_t width = half_bins / div;
     if (static_cast<double>(width) * df < min_width_hz || width < 16) continue;
-    for (size_t lo = 0; lo + width <= half_bins; lo += width / 2) {
+    for (size_t lo = 0; lo + width <= top; lo += width / 2) {
       const double sk = band_sk(std::max<size_t>(lo, 1), lo + width);
       if (sk > best) {
         best = sk;

@@ -2,11 +2,12 @@
 // bearing's characteristic lines in it.
 //
 // 1. Band selection (a kurtogram on an FFT filter bank, after Antoni 2007): for the whole band
-//    and for bands of 1/2, 1/4, 1/8 and 1/16 of it (stepped by half a width), the spectral
-//    kurtosis SK = ⟨|z|⁴⟩/⟨|z|²⟩² − 2 of the band's complex envelope z (its FFT bins shifted to
-//    baseband, inverse FFT, decimated); the band of highest SK is kept. Bands narrower than the
-//    highest envelope frequency searched (+20 %) are not considered, so every line searched
-//    survives the band-pass.
+//    and for bands of 1/2, 1/4, 1/8 and 1/16 of it (stepped by half a width) that stay under
+//    the alias-free limit (EnvelopeOptions::max_band_fraction, the whole band cut there), the
+//    spectral kurtosis SK = ⟨|z|⁴⟩/⟨|z|²⟩² − 2 of the band's complex envelope z (its FFT bins
+//    shifted to baseband, inverse FFT, decimated); the band of highest SK is kept. Bands narrower
+//    than the highest envelope frequency searched (+20 %) are not considered, so every line
+//    searched survives the band-pass.
 // 2. Analytic signal of the band: FFT of y, bins outside the band (and all negative
 //    frequencies) zeroed, positive ones doubled, inverse FFT; squared envelope |z(t)|², mean
 //    removed; its amplitude spectrum E(f) on a zero-padded FFT (resolution f_s / nfft).
@@ -37,7 +38,13 @@
 namespace bdx {
 
 struct EnvelopeOptions {
-  bool select_band = true;           // band-pass around the highest-SK band; false: whole band
+  bool select_band = true;  // band-pass around the highest-SK band; false: whole band
+  // Highest frequency a band may reach, as a fraction of the sample rate: fs / 2.56, the
+  // alias-free bandwidth of vibration analysers (the anti-alias filter's transition lies
+  // between it and fs / 2). Above it a recording holds its own filter's roll-off, where a
+  // few strong impacts' high-frequency tails can give a near-empty band the highest spectral
+  // kurtosis and a flat envelope spectrum.
+  double max_band_fraction = 1 / 2.56;
   int harmonics = 3;                 // harmonics of BPFO, BPFI and 2×BSF combined
   double slip_tolerance = 0.02;      // relative search half-width for BPFO/BPFI/BSF/FTF lines
   double shaft_tolerance = 0.005;    // relative search half-width for the f_r line (rpm is known)

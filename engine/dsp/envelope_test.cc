@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <random>
+#include <string>
 #include <vector>
 
 #include "engine/core/bearing.h"
@@ -42,6 +43,60 @@ TEST(Envelope, OuterRaceImpactsShowBpfoWithSlip) {
   // The band kept contains the 3 kHz resonance.
   EXPECT_LT(env.band_low_hz(), 3000.0);
   EXPECT_GT(env.band_high_hz(), 3000.0);
+}
+
+// Outer-race impacts ringing at 3 kHz, plus three isolated bursts at 5.7 kHz, in the roll-off
+// of a 12 kHz recorder's anti-alias filter: alone in their band, the bursts give it the
+// highest spectral kurtosis although it holds no fault line.
+std::vector<double> ImpactsWithBurstsNearNyquist(const FaultFrequencies& ff, double fs) {
+  testing::FaultSignalSpec spec;
+  spec.shaft_hz = ff.shaft_hz;
+  spec.impact_rate_hz = ff.bpfo_hz;
+  std::vector<double> x = testing::FaultSignal(spec);
+  for (double t0 : {0.213, 0.517, 0.838}) {
+    for (size_t i = static_cast<size_t>(t0 * fs); i < x.size() && i < (t0 + 0.006) * fs; ++i) {
+      const double t = static_cast<double>(i) / fs - t0;
+      x[i] += 3.0 * std::exp(-t / 0.0006) * std::sin(2 * M_PI * 5700 * t);
+    }
+  }
+  return x;
+}
+
+TEST(Envelope, BandStaysUnderTheAliasFreeLimit) {
+  const auto ff = Frequencies6205(1797);
+  const double fs = 12000;
+  const auto x = ImpactsWithBurstsNearNyquist(ff, fs);
+  EnvelopeAnalyzer env(x.size());
+  EnvelopeEvidence e;
+  env.Compute(x.data(), x.size(), fs, ff, &e);
+  EXPECT_LE(env.band_high_hz(), fs / 2.56 + 1);
+  EXPECT_LT(env.band_low_hz(), 3000.0);
+  EXPECT_GT(env.band_high_hz(), 3000.0);
+  EXPECT_GT(e.bpfo, 10.0);
+}
+
+TEST(Envelope, BandUpToNyquistFollowsIsolatedBurstsAndLosesTheLine) {
+  // The failure the limit prevents (a CWRU outer-race window answered "no race line").
+  const auto ff = Frequencies6205(1797);
+  const double fs = 12000;
+  const auto x = ImpactsWithBurstsNearNyquist(ff, fs);
+  EnvelopeOptions o;
+  o.max_band_fraction = 0.5;
+  EnvelopeAnalyzer env(x.size(), o);
+  EnvelopeEvidence e;
+  env.Compute(x.data(), x.size(), fs, ff, &e);
+  EXPECT_GT(env.band_low_hz(), 4500.0);
+  EXPECT_LT(e.bpfo, 4.0);
+}
+
+TEST(Envelope, RejectsAnAliasFreeLimitAboveNyquist) {
+  EnvelopeOptions o;
+  std::string error;
+  o.max_band_fraction = 0.6;
+  EXPECT_FALSE(o.IsValid(&error));
+  EXPECT_NE(error.find("max_band_fraction"), std::string::npos);
+  o.max_band_fraction = 0;
+  EXPECT_FALSE(o.IsValid(&error));
 }
 
 TEST(Envelope, InnerRaceImpactsShowBpfiAndShaftSidebands) {

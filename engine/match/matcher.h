@@ -118,8 +118,8 @@ struct MatcherOptions {
   // the median of, 1..kMaxSizeNeighbours; 1 = the nearest row's width (the paper). 15 was
   // chosen on held-out simulated windows against the shipped database (new seeds, four
   // speeds, 0.05–1.8 mm; tests/sizing_simulated_test.cc prints the figures). On the shipped
-  // grid-6 (calibration v4): mean width error 0.043 mm against 0.052 mm for the nearest row,
-  // 0.041 for 3 rows and 0.045 for 63, range code 94.4 % against 93.5, 96.0 and 95.2 % (grid-5:
+  // grid-7 (calibration v4): mean width error 0.048 mm against 0.051 mm for the nearest row,
+  // 0.050 for 3 rows and 0.051 for 63, range code 95.2 % against 95.2, 96.0 and 94.4 % (grid-5:
   // 0.049 against 0.067 mm; grid-2 without slip, where 15 was chosen: 0.019 against 0.020 mm,
   // code 95.8 against 97.5 %).
   int size_neighbours = 15;
@@ -134,8 +134,9 @@ struct MatcherOptions {
   // of windows simulated by models other than the database's (load, clearance, preload,
   // damping, slip, support, background level within their a-priori ranges), with 95 %
   // confidence (Wilson's lower bound); chosen on grid-2 (84.4 %; 1.5: 78.7 %), again on grid-5,
-  // 85.6 % (1.5: 74.2 %), and on grid-6, 90.4 %, bound 84.5 % (1.5: 82.2 %, bound 75.2 %), on no
-  // recording (tests/sizing_simulated_test.cc).
+  // 85.6 % (1.5: 74.2 %), on grid-6, 90.4 %, bound 84.5 % (1.5: 82.2 %, bound 75.2 %), and on
+  // grid-7, 91.8 %, bound 86.2 % (1.5: 81.5 %, bound 74.4 %), on no recording
+  // (tests/sizing_simulated_test.cc).
   double size_interval_distance_factor = 1.75;
   bool IsValid(std::string* error) const;
 };

@@ -51,7 +51,7 @@ spec:
             - --fs=12000
             - --healthy-rows=50
             - --seed=1
-            - --version=6205-2RS-paper-grid-6
+            - --version=6205-2RS-paper-grid-7
             - --calibration=/usr/local/share/bearingdx/calibration/normal-97-part1-v4.json
             - --force
           resources:
