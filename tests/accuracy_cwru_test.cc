@@ -6,8 +6,9 @@
 //
 // Printed per mode: per-class location accuracy (window and file-majority), range-code
 // accuracy and mean absolute width error among correctly located fault windows, healthy
-// false-alarm rate, the confusion matrix, the same split by motor load (0 hp / 1 hp), and the
-// envelope line ratios per class (the evidence the method sees).
+// false-alarm rate, the confusion matrix, the same split by motor load (0 hp / 1 hp), the
+// envelope line ratios per class (the evidence the method sees), and issue 12's targets beside
+// the figures reached.
 //
 // The assertions are a regression guard: the levels the shipped database reached when it was
 // generated, less a small margin. They are not targets; regenerate the database and re-measure
@@ -172,6 +173,49 @@ const char* ModeName(MatchMode m) {
   return m == MatchMode::kPaper ? "paper (6 indices)" : "indices+envelope (12 features)";
 }
 
+// Issue 12's targets beside the figures reached: reported, never asserted (the guards below
+// hold the level reached; the targets say where the model has to get to).
+void PrintTargets(MatchMode mode, const Evaluation& e) {
+  auto line = [](const std::string& what, double value, bool at_least, double target) {
+    const bool met = std::isfinite(value) && (at_least ? value >= target : value <= target);
+    std::printf("  %-58s %6.1f %%  (target %s %5.1f %%)  %s\n", what.c_str(), 100 * value,
+                at_least ? ">=" : "<=", 100 * target, met ? "met" : "MISSED");
+  };
+  const Location faults[] = {Location::kInnerRace, Location::kOuterRace, Location::kBall};
+  std::printf("issue 12 targets, %s:\n", ModeName(mode));
+  if (mode == MatchMode::kPaper) {
+    const double target[] = {0.90, 0.60, 0.50};
+    for (int i = 0; i < 3; ++i)
+      line(std::string(ClassName(faults[i])) + " windows located", e.WindowAccuracy(faults[i]),
+           true, target[i]);
+    line("healthy windows answered none (false-alarm rate)", e.HealthyFalseAlarmRate(), false, 0);
+    return;
+  }
+  // The plain envelope rule on the same windows (../shared/tools/envelope-peer MANIFEST.tsv
+  // DATADIR: band-pass 2–5.5 kHz, Hilbert envelope, strongest line over its local median, none
+  // below 4), and the location before issue 12 (inner 100 %, outer 65 %, ball 53.3 %).
+  const double peer[] = {1.0, 0.683, 0.117}, before[] = {1.0, 0.65, 0.533};
+  for (int i = 0; i < 3; ++i) {
+    const double need = std::max(peer[i], before[i]);
+    line(std::string(ClassName(faults[i])) + " windows located (>= before, >= envelope peer)",
+         e.WindowAccuracy(faults[i]), true, need);
+  }
+  line("healthy false-alarm rate", e.HealthyFalseAlarmRate(), false, 0);
+  line("indices and envelope agree on windows with a clear line", e.ClearLineAgreement(), true,
+       0.90);
+  line("range code exact, located fault windows", e.RangeCodeAccuracy(), true, 0.50);
+  line("width interval holds the truth, located fault windows", e.WidthIntervalCoverage(), true,
+       0.80);
+  // Per file (the median of its located windows): 2 of 3 sizes per class, here 2 loads each.
+  for (Location l : faults) {
+    const ClassStats& c = e.stats()[static_cast<size_t>(LocationIndex(l))];
+    line(std::string(ClassName(l)) + " files whose median code is right (of " +
+             std::to_string(c.files) + ")",
+         c.files ? static_cast<double>(c.size_files_code_correct) / c.files : std::nan(""), true,
+         2.0 / 3);
+  }
+}
+
 // Levels the shipped database reached (see the file comment), as fractions / mm.
 struct Guard {
   double overall_window_accuracy;   // at least
@@ -233,6 +277,7 @@ class AccuracyCwru : public ::testing::Test {
           100 * part.WindowAccuracy(Location::kBall), 100 * part.RangeCodeAccuracy(),
           part.MeanWidthErrorMm());
     }
+    PrintTargets(mode, all);
     RecordProperty("overall_window_accuracy", std::to_string(all.OverallWindowAccuracy()));
     EXPECT_EQ(all.FailedWindows(), 0);
     if (custom_db_) {
