@@ -6,6 +6,8 @@
 
 #include "bearingdx/v1/database_admin.grpc.pb.h"
 #include "bearingdx/v1/diagnosis.grpc.pb.h"
+#include "cli/bearing_flags.h"
+#include "cli/build_spec_flags.h"
 #include "cli/command_line.h"
 #include "cli/json_writer.h"
 #include "client/commands.h"
@@ -71,14 +73,7 @@ int RunBearingAdd(const ClientOptions& options, const Args& args, std::ostream& 
       "Ring dimensions not given are estimated from the ball set by the proportions of the\n"
       "62xx series ((OD - bore)/2 = 1.70 d about the pitch circle, width 1.83 d) and reported.\n"
       "A stored geometry never changes; give another geometry another NAME.",
-      {{"balls", "N", "number of rolling elements"},
-       {"ball-diameter-mm", "D", "ball diameter, mm"},
-       {"pitch-diameter-mm", "P", "pitch (ball-centre circle) diameter, mm"},
-       {"contact-angle-deg", "A", "contact angle, degrees (default 0)"},
-       {"bore-mm", "B", "inner-ring bore, mm (default: estimated)"},
-       {"outside-diameter-mm", "O", "outer-ring outside diameter, mm (default: estimated)"},
-       {"width-mm", "W", "ring width, mm (default: estimated)"},
-       {"json", "", "JSON output"}}};
+      ConcatFlags(BearingGeometryFlags(), {{"json", "", "JSON output"}})};
   ParsedArgs a;
   if (int code; !ParseCommandArgsOrExit(args, spec, out, err, &a, &code)) return code;
   auto usage = [&err](const std::string& msg) {
@@ -86,33 +81,24 @@ int RunBearingAdd(const ClientOptions& options, const Args& args, std::ostream& 
     return kExitUsage;
   };
   if (a.positionals().size() != 1) return usage("give exactly one NAME");
-  for (const char* required : {"balls", "ball-diameter-mm", "pitch-diameter-mm"}) {
-    if (!a.Has(required)) return usage(std::string("--") + required + " is required");
-  }
+  BearingFlagValues v;
+  if (Status s = BearingFlagValuesFromArgs(a, &v); !s.ok()) return usage(s.message());
   pb::AddBearingRequest request;
   pb::Bearing* b = request.mutable_bearing();
   b->set_designation(a.positionals()[0]);
-  int balls = 0;
-  double d = 0, p = 0, angle = 0, bore = 0, od = 0, width = 0;
-  Status s = a.GetInt("balls", 0, 3, 64, &balls);
-  if (s.ok()) s = a.GetDouble("ball-diameter-mm", 0, 1e-3, 1e4, &d);
-  if (s.ok()) s = a.GetDouble("pitch-diameter-mm", 0, 1e-3, 1e5, &p);
-  if (s.ok()) s = a.GetDouble("contact-angle-deg", 0, 0, 89.9, &angle);
-  if (s.ok()) s = a.GetDouble("bore-mm", 0, 0, 1e5, &bore);
-  if (s.ok()) s = a.GetDouble("outside-diameter-mm", 0, 0, 1e5, &od);
-  if (s.ok()) s = a.GetDouble("width-mm", 0, 0, 1e5, &width);
-  if (!s.ok()) return usage(s.message());
-  b->set_num_balls(balls);
-  b->set_ball_diameter_mm(d);
-  b->set_pitch_diameter_mm(p);
-  b->set_contact_angle_deg(angle);
-  b->set_bore_mm(bore);
-  b->set_outside_diameter_mm(od);
-  b->set_width_mm(width);
+  b->set_num_balls(v.num_balls);
+  b->set_ball_diameter_mm(v.ball_diameter_mm);
+  b->set_pitch_diameter_mm(v.pitch_diameter_mm);
+  b->set_contact_angle_deg(v.contact_angle_deg);
+  b->set_bore_mm(v.bore_mm);
+  b->set_outside_diameter_mm(v.outside_diameter_mm);
+  b->set_width_mm(v.width_mm);
   // The same checks as the server's, so a typo is a usage error before any connection.
   BearingGeometry g;
   bool estimated = false;
-  if (Status v = BearingFromProto(*b, &g, &estimated); !v.ok()) return usage(v.message());
+  if (Status check = BearingFromProto(*b, &g, &estimated); !check.ok()) {
+    return usage(check.message());
+  }
   auto channel = Connect(options, err);
   if (!channel) return kExitUnreachable;
   grpc::ClientContext context;

@@ -9,6 +9,7 @@
 #include <ostream>
 #include <thread>
 
+#include "cli/bearing_flags.h"
 #include "cli/build_spec_flags.h"
 #include "cli/command_line.h"
 #include "engine/build/build_generator.h"
@@ -26,14 +27,18 @@ const CommandSpec& BuildShardSpec() {
   static const CommandSpec spec = {
       "build-shard",
       "--out FILE --bearing B --widths START:STOP:STEP --rpm R1,R2,... [--shard-index I]\n"
-      "       [--shard-count N] [flags]",
+      "       [--shard-count N] [--balls N --ball-diameter-mm D --pitch-diameter-mm P ...]\n"
+      "       [flags]",
       "Simulates, enhances and indexes the grid points of a damage database into FILE, without\n"
       "a server. With --shard-count N > 1 it computes only shard I (the points whose grid index\n"
       "is I mod N) into a shard file; `bdxtool merge-shards` joins the N shard files into one\n"
       "database, equal row for row to a single build. With N = 1 FILE is a whole database\n"
       "(e.g. deploy/default.db). FILE appears only when complete; work in progress is kept in\n"
-      "FILE.building, and a rerun after a crash or SIGTERM resumes from its committed rows.",
-      ConcatFlags(BuildSpecFlags(),
+      "FILE.building, and a rerun after a crash or SIGTERM resumes from its committed rows.\n"
+      "--bearing names a built-in bearing, or with the geometry flags (those of `diagctl\n"
+      "bearing add`) a user bearing, which is stored in FILE's bearings table and carried\n"
+      "into the merged database.",
+      ConcatFlags(ConcatFlags(BuildSpecFlags(), BearingGeometryFlags()),
                   {{"out", "FILE", "database file to write (required)"},
                    {"shard-index", "I", "this shard, 0..N-1 [$JOB_COMPLETION_INDEX, else 0]"},
                    {"shard-count", "N", "number of shards [1: a whole database]"},
@@ -66,6 +71,18 @@ void InterruptOnSignals(std::atomic<bool>* flag) {
     int sig = 0;
     if (sigwait(&set, &sig) == 0) flag->store(true);
   }).detach();
+}
+
+// Stores a user bearing in db's bearings table; a rerun finds it there already.
+Status StoreUserBearing(Database* db, const BearingRecord& user) {
+  BearingRecord stored;
+  const Status found = db->GetBearing(user.geometry.designation, &stored);
+  if (found.code() == Status::Code::kNotFound) return db->AddBearing(user);
+  BDX_RETURN_IF_ERROR(found);
+  if (stored.geometry.SameGeometry(user.geometry)) return Status::Ok();
+  return Status::FailedPrecondition("bearing " + stored.geometry.designation + " in " + db->path() +
+                                    " has another geometry; give this one " +
+                                    "another --bearing name");
 }
 
 // The build of `version` in db, or 0.
@@ -115,7 +132,26 @@ int BuildShard(const std::vector<std::string>& args, const char* env_index, std:
   BuildSpec spec;
   if (Status s = BuildSpecFromArgs(a, &spec); !s.ok()) return usage_error(s.message());
   BearingGeometry geometry;  // the catalog's spelling, so that every shard names it alike
-  if (Status s = FindBearing(spec.bearing, &geometry); !s.ok()) return usage_error(s.message());
+  BearingRecord user;        // a bearing given by its geometry flags
+  const bool user_bearing = HasBearingGeometryFlags(a);
+  if (user_bearing) {
+    if (FindBearing(spec.bearing, &geometry).ok()) {
+      return usage_error("--bearing " + geometry.designation +
+                         " is built in; name a user bearing's geometry another way");
+    }
+    BearingFlagValues v;
+    if (Status s = BearingFlagValuesFromArgs(a, &v); !s.ok()) return usage_error(s.message());
+    if (Status s = BearingGeometryFromFlagValues(v, spec.bearing, &geometry,
+                                                 &user.ring_dimensions_estimated);
+        !s.ok()) {
+      return usage_error(s.message());
+    }
+    user.geometry = geometry;
+  } else if (Status s = FindBearing(spec.bearing, &geometry); !s.ok()) {
+    return usage_error(s.message() +
+                       "; a user bearing needs its geometry: --balls N --ball-diameter-mm D "
+                       "--pitch-diameter-mm P");
+  }
   spec.bearing = geometry.designation;
   if (Status s = ApplyCalibrationBackground(&spec); !s.ok()) return usage_error(s.message());
   if (Status s = GeneratorOptionsForSpec(spec, gen, &gen); !s.ok()) {
@@ -150,6 +186,7 @@ int BuildShard(const std::vector<std::string>& args, const char* env_index, std:
   const std::string version = PlannedBuildVersion(spec, gen);
   GenerateResult result;
   Status s = WriteDatabaseFile(path, a.Has("force"), PartialFile::kResume, [&](Database* db) {
+    if (user_bearing) BDX_RETURN_IF_ERROR(StoreUserBearing(db, user));
     BuildInfo info;
     const int64_t id = version.empty() ? 0 : FindBuild(db, version, &info);
     if (id != 0 && info.state == BuildState::kComplete) return Status::Ok();

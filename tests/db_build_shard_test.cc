@@ -219,6 +219,46 @@ TEST(MergeShards, MergedShardsEqualASingleBuildRowForRow) {
   }
 }
 
+TEST(BuildShard, BuildsAUserBearingGivenByItsGeometryAndMergesItsShards) {
+  // The bearing of README "Another bearing", not in the catalog: its geometry flags are those
+  // of `diagctl bearing add`, and the merged file serves it as diagd would a user bearing.
+  TempFolder dir;
+  const std::string grid =
+      "--bearing EIGHT-BALL --balls 8 --ball-diameter-mm 5.969 --pitch-diameter-mm 31.623 "
+      "--widths 0.2:0.6:0.2 --rpm 1500 --locations inner,outer --healthy-rows 1 --duration 0.3 "
+      "--threads 1 --quiet --version eight --shard-count 2";
+  ASSERT_EQ(Bdxtool("build-shard --out " + dir.File("s0.db") + " --shard-index 0 " + grid), 0);
+  ASSERT_EQ(Bdxtool("build-shard --out " + dir.File("s1.db") + " --shard-index 1 " + grid), 0);
+  ASSERT_EQ(Bdxtool("merge-shards --out " + dir.File("m.db") + " " + dir.File("s0.db") + " " +
+                    dir.File("s1.db")),
+            0);
+  std::unique_ptr<Database> db;
+  ASSERT_TRUE(Database::Open(dir.File("m.db"), DatabaseOptions(), &db).ok());
+  BearingRecord b;
+  ASSERT_TRUE(db->GetBearing("EIGHT-BALL", &b).ok());
+  EXPECT_FALSE(b.builtin);
+  EXPECT_TRUE(b.ring_dimensions_estimated);
+  EXPECT_EQ(b.geometry.num_balls, 8);
+  EXPECT_DOUBLE_EQ(b.geometry.pitch_diameter_mm, 31.623);
+  std::shared_ptr<const Build> build;
+  ASSERT_TRUE(Build::LoadActive(db.get(), "EIGHT-BALL", &build).ok());
+  EXPECT_EQ(build->version(), "eight");
+  EXPECT_EQ(build->row_count(), 7u);  // 3 widths x 2 locations + 1 healthy row
+  // The 6205's build is untouched by it (none in this file), and a built-in name with
+  // geometry flags, or an unknown name without them, is a usage error.
+  BuildInfo none;
+  EXPECT_FALSE(db->GetActiveBuild("6205-2RS", &none).ok());
+  EXPECT_EQ(Bdxtool("build-shard --out " + dir.File("x.db") +
+                    " --bearing 6205-2RS --balls 8 --ball-diameter-mm 5.969 "
+                    "--pitch-diameter-mm 31.623 --widths 0.2 --rpm 1500"),
+            2);
+  EXPECT_EQ(Bdxtool("build-shard --out " + dir.File("x.db") +
+                    " --bearing EIGHT-BALL --balls 8 --ball-diameter-mm 5.969 --widths 0.2 "
+                    "--rpm 1500"),
+            2);  // --pitch-diameter-mm missing
+  EXPECT_FALSE(fs::exists(dir.File("x.db")));
+}
+
 TEST(MergeShards, RefusesAMissingShardOrShardsOfDifferentSpecs) {
   TempFolder dir;
   const std::string grid = " --version g --shard-count 2 " + kSmallGrid;

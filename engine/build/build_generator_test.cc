@@ -243,7 +243,9 @@ TEST(BuildGenerator, SimulatesAndStoresEachOuterRowAtItsPosition) {
   const ConditionRows& c = build->conditions().at(0);
   int outer_at_90 = 0;
   for (size_t i = 0; i < c.size(); ++i) {
-    if (c.location[i] != Location::kOuterRace) EXPECT_EQ(c.angle_deg[i], 0) << i;
+    if (c.location[i] != Location::kOuterRace) {
+      EXPECT_EQ(c.angle_deg[i], 0) << i;
+    }
     outer_at_90 += c.location[i] == Location::kOuterRace && c.angle_deg[i] == 90;
   }
   EXPECT_EQ(outer_at_90, 3);

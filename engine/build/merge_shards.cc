@@ -10,6 +10,7 @@ namespace {
 struct Shard {
   std::string path;
   BuildInfo build;
+  BearingRecord bearing;  // the build's row of the file's bearings table
   RangeTable range_table;
   std::vector<ConditionInfo> conditions;
   std::vector<std::vector<RowRecord>> rows;
@@ -44,6 +45,7 @@ Status ReadShard(const std::string& path, Shard* out) {
   }
   out->path = path;
   out->build = shards[0];
+  BDX_RETURN_IF_ERROR(db->GetBearing(out->build.bearing.designation, &out->bearing));
   if (out->build.state != BuildState::kComplete) {
     return Status::FailedPrecondition(path + ": shard build " + out->build.version + " is " +
                                       std::string(BuildStateToString(out->build.state)) +
@@ -152,6 +154,13 @@ Status MergeShards(const std::vector<std::string>& shard_paths, Database* out,
   nb.calibration_json = first.build.calibration_json;
   nb.spec_json = first.build.spec_json;
   nb.range_table = first.range_table;
+  // A user bearing keeps its record (whether its ring dimensions were estimated); CreateBuild
+  // would store the bare geometry.
+  if (BearingRecord stored;
+      !first.bearing.builtin &&
+      out->GetBearing(nb.bearing.designation, &stored).code() == Status::Code::kNotFound) {
+    BDX_RETURN_IF_ERROR(out->AddBearing(first.bearing));
+  }
   int64_t build_id = 0;
   BDX_RETURN_IF_ERROR(out->CreateBuild(nb, &build_id));
   int64_t rows = 0;

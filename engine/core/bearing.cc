@@ -4,6 +4,8 @@
 #include <array>
 #include <cctype>
 #include <cmath>
+#include <string>
+#include <utility>
 
 namespace bdx {
 namespace {
@@ -51,6 +53,35 @@ bool BearingGeometry::IsValid(std::string* error) const {
 
 double BearingGeometry::Gamma() const {
   return ball_diameter_mm / pitch_diameter_mm * std::cos(contact_angle_rad);
+}
+
+Status CompleteUserBearing(BearingGeometry* g, bool* ring_dimensions_estimated) {
+  if (g->designation.empty()) return Status::InvalidArgument("bearing.designation is empty");
+  for (char c : g->designation) {
+    if (static_cast<unsigned char>(c) < 0x20 || c == 0x7f) {
+      return Status::InvalidArgument("bearing.designation holds a control character");
+    }
+  }
+  if (g->designation.size() > 64) {
+    return Status::InvalidArgument("bearing.designation is longer than 64 characters");
+  }
+  // Each unknown ring dimension from the rule; the given ones stay.
+  BearingGeometry estimate = *g;
+  EstimateRingDimensions(&estimate);
+  *ring_dimensions_estimated = false;
+  for (auto [given, estimated] : {std::pair{&g->bore_mm, estimate.bore_mm},
+                                  std::pair{&g->outside_diameter_mm, estimate.outside_diameter_mm},
+                                  std::pair{&g->width_mm, estimate.width_mm}}) {
+    if (*given != 0) continue;
+    *given = estimated;
+    *ring_dimensions_estimated = true;
+  }
+  std::string error;
+  if (!g->IsValid(&error)) {
+    if (error.rfind("contact_angle_rad", 0) == 0) error = "contact_angle_deg must be in [0, 90)";
+    return Status::InvalidArgument("bearing." + error);
+  }
+  return Status::Ok();
 }
 
 void EstimateRingDimensions(BearingGeometry* g) {

@@ -48,6 +48,16 @@ void EstimateRingDimensions(BearingGeometry* g);
 inline constexpr double kEstimatedRadialSectionPerBall = 1.70;  // (OD − bore)/2 ÷ d
 inline constexpr double kEstimatedWidthPerBall = 1.83;          // width ÷ d
 
+// A user's bearing made whole, wherever it is given (the AddBearing RPC, bdxtool build-shard's
+// flags): the designation checked (1–64 characters, no control characters), each ring
+// dimension left 0 estimated (EstimateRingDimensions; *ring_dimensions_estimated says whether
+// any was), then IsValid. InvalidArgument "bearing.<field> ..." naming the field; the
+// contact angle as contact_angle_deg, the unit users give it in.
+Status CompleteUserBearing(BearingGeometry* g, bool* ring_dimensions_estimated);
+// α in radians from degrees, the one conversion every path uses (so that a geometry given
+// twice in degrees compares SameGeometry).
+inline double ContactAngleRadFromDeg(double deg) { return deg / (180.0 / 3.14159265358979323846); }
+
 // Characteristic frequencies, Hz, for a fixed outer ring and a rotating shaft.
 struct FaultFrequencies {
   double shaft_hz = 0;  // f_r
