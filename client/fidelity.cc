@@ -24,26 +24,27 @@ constexpr std::array<const char*, kFidelityFeatureCount> kShort = {
     "impulse",  "margin", "meanfreq", "skew",    "kurt",
     "rmsratio", "BPFO",   "BPFI",     "BPFI-sb", "2xBSF"};
 
-// A table line: the label, then each cell.
-std::string Line(const char* label, const std::vector<std::string>& cells) {
+// A table line: the label, then each cell, then `tail`.
+std::string Line(const char* label, const std::vector<std::string>& cells,
+                 const std::string& tail = "") {
   char cell[64];
   std::snprintf(cell, sizeof cell, "  %-18s", label);
   std::string line = cell;
   for (const std::string& c : cells) line += c;
-  return line + "\n";
+  return line + tail + "\n";
 }
 
-// A line of values, each scale × value printed with `format`.
+// A line of values, each scale × value printed with `format`, then `tail`.
 template <size_t N>
 std::string Row(const char* label, const std::array<double, N>& v, const char* format,
-                double scale = 1) {
+                double scale = 1, const std::string& tail = "") {
   std::vector<std::string> cells;
   char cell[64];
   for (double x : v) {
     std::snprintf(cell, sizeof cell, format, scale * x);
     cells.emplace_back(cell);
   }
-  return Line(label, cells);
+  return Line(label, cells, tail);
 }
 
 std::string Header(const char* label) {
@@ -86,7 +87,9 @@ std::string BandHeader(const char* label) {
 }
 
 // Band shares in percent.
-std::string BandRow(const char* label, const BandShares& v) { return Row(label, v, " %9.1f", 100); }
+std::string BandRow(const char* label, const BandShares& v, const std::string& tail = "") {
+  return Row(label, v, " %9.1f", 100, tail);
+}
 
 }  // namespace
 
@@ -288,10 +291,8 @@ std::string FidelityText(const std::vector<FidelityRecord>& records,
       std::snprintf(label, sizeof label, "%s real", s.name.c_str());
       out << BandRow(label, s.median_band_real);
       std::snprintf(label, sizeof label, "%s sim", s.name.c_str());
-      std::snprintf(overlap, sizeof overlap, "  overlap %.2f\n", s.median_band_overlap);
-      std::string row = BandRow(label, s.median_band_sim);
-      row.pop_back();
-      out << row << overlap;
+      std::snprintf(overlap, sizeof overlap, "  overlap %.2f", s.median_band_overlap);
+      out << BandRow(label, s.median_band_sim, overlap);
     }
   }
   return out.str();

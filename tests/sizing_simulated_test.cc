@@ -206,10 +206,10 @@ TEST_F(SizingSimulated, HeldOutWindowsAreLocatedAndSizedWithAnIntervalThatHoldsT
   // Measured (this test's output, grid-7, calibration v4: the pit as a hole under the
   // contact, the envelope's band under fs / 2.56): located 93.9 %, code 95.2 %, 0.048 mm,
   // inside 99.2 %; the nearest row alone: code 95.2 %, 0.051 mm, inside 95.2 % (grid-6, the band
-  // up to fs / 2: located 93.9 %, code 94.4 %, 0.043 mm, inside 100 %; grid-5, the slot: located 93.9 %, code 95.2 %, 0.049 mm,
-  // inside 99.2 %; grid-4, the v1 path: located 81.1 %, code 92.5 %, 0.031 mm; grid-2 without slip:
-  // located 90.9 %, code 96.7 %, 0.019 mm: the random slip of every record makes the model's
-  // own signatures less alike).
+  // up to fs / 2: located 93.9 %, code 94.4 %, 0.043 mm, inside 100 %; grid-5, the slot:
+  // located 93.9 %, code 95.2 %, 0.049 mm, inside 99.2 %; grid-4, the v1 path: located 81.1 %,
+  // code 92.5 %, 0.031 mm; grid-2 without slip: located 90.9 %, code 96.7 %, 0.019 mm: the random
+  // slip of every record makes the model's own signatures less alike).
   EXPECT_GE(d.located, 0.78 * d.windows);
   EXPECT_GE(d.code_right, 0.90 * d.located);
   EXPECT_LE(d.abs_error_mm / d.located, 0.055);

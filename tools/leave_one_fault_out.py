@@ -224,12 +224,13 @@ def main():
     # The model gap on recordings the fit never saw: median over every left-out recording.
     print("\nmedian |ln(real/sim)| per index over the left-out recordings (target <= ln 1.5 = 0.41):")
     keys = FIDELITY_INDICES + ("band_overlap",)
-    print("  %-13s %s" % ("", " ".join("%9s" % k[:9] for k in keys)))
+    short = ("impulse", "margin", "meanfreq", "skew", "kurt", "rmsratio", "bands")
+    print("  %-13s %s" % ("", " ".join("%9s" % k for k in short)))
     for which in ("fidelity_healthy_only", "fidelity_fault_fitted"):
         recs = [r for fold in folds for r in fold[which]]
         pooled[which] = {k: median([r.get(k) for r in recs]) for k in keys}
         print("  %-13s %s" % (which[9:], " ".join("%9.2f" % pooled[which][k] for k in keys)))
-    print("  (band_overlap: the median overlap of the recordings' power by band with the rows'; "
+    print("  (bands: the median overlap of the recordings' power by band with the rows'; "
           "1 = alike)")
     if args.json_out:
         with open(args.json_out, "w") as f:

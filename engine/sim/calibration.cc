@@ -324,11 +324,12 @@ Status CalibrateToHealthyRecording(const SimulationRequest& request,
                              measured_lines, co, &out->j_row, &row));
   }
   out->bands.clear();
-  const double edges[] = {500, 1000, 2000, 3000, 4000, co.max_hz + 1e-9};
-  for (int b = 0; b + 1 < 6; ++b) {
+  // The structural bands (band_power.h), the last one closed at the compared band's top.
+  for (int b = 0; b < kStructuralBandCount; ++b) {
     BandFit bf;
-    bf.lo_hz = std::max(edges[b], co.min_hz);
-    bf.hi_hz = std::min(edges[b + 1], co.max_hz + 1e-9);
+    const bool last = b + 1 == kStructuralBandCount;
+    bf.lo_hz = std::max(kStructuralBandEdgesHz[b], co.min_hz);
+    bf.hi_hz = std::min(last ? co.max_hz + 1e-9 : kStructuralBandEdgesHz[b + 1], co.max_hz + 1e-9);
     if (bf.hi_hz <= bf.lo_hz) continue;
     bf.measured_db = MeanDb(measured_lines, f, bf.lo_hz, bf.hi_hz);
     bf.continuous_db = MeanDb(target, f, bf.lo_hz, bf.hi_hz);

@@ -8,11 +8,10 @@
 //    ContactToSensorResponse, times the anti-alias filter), is fitted in shape to the measured
 //    amplitude spectrum (or its continuous part, without discrete tones that no broadband
 //    contact excitation makes: CalibrationOptions::tone_window_hz), taking the machine's
-//    broadband background as the excitation. The
-//    objective is the J-divergence of paper eq. 15 at the best scale factor (the excitation's
-//    level is not a model parameter): a global stage (NLopt DIRECT-L) then a local one
-//    (BOBYQA) to a tolerance, over log α_R, log β_R, log support stiffness (radial and
-//    tangential), log sensor-mount frequency and damping ratio.
+//    broadband background as the excitation. The objective is the J-divergence of paper eq. 15 at
+//    the best scale factor (the excitation's level is not a model parameter): a global stage (NLopt
+//    DIRECT-L) then a local one (BOBYQA) to a tolerance, over log α_R, log β_R, log support
+//    stiffness (radial and tangential), log sensor-mount frequency and damping ratio.
 // 2. The background. The machine's healthy vibration that the model does not carry is an AR
 //    model (background.h) of the recording's power spectrum less that of the fitted model's
 //    own healthy record, so that model + background has the recording's spectrum.
@@ -54,8 +53,8 @@ struct CalibrationOptions {
   // 4.14-4.38 kHz, 120 Hz apart (twice the 60 Hz supply), carry 72 % of the band's power.
   // 300 Hz is wider than such a cluster and narrower than a structural resonance with ζ ≥ 5 %
   // at 3 kHz. The background (part 2) keeps the raw spectrum, tones and all. 0 (the default,
-  // that of the shipped calibration): the raw lines. README "Calibration v4" gives what the
-  // continuous target changes.
+  // that of the shipped calibration): the raw lines. README, "The healthy record's tones",
+  // gives what the continuous target changes.
   double tone_window_hz = 0;
   // Simulated healthy record for the model's own RMS and spectrum (the background's
   // residual), s.
