@@ -103,6 +103,17 @@ std::string OuterPositionText(const pb::DiagnoseResponse& r) {
   return "outer pit at " + ClockPosition(r.outer_position_deg());
 }
 
+std::string ModelFitText(const pb::DiagnoseResponse& r) {
+  if (r.location() == pb::LOCATION_NONE || !r.has_fit_ratio() || !(r.fit_ratio() > 1)) return "";
+  char buf[240];
+  std::snprintf(buf, sizeof buf,
+                "outside the model: %.1fx farther from every signature than the model's own "
+                "windows; the size is not known (calibrate the database on this machine's "
+                "healthy record)",
+                r.fit_ratio());
+  return buf;
+}
+
 bool LowConfidence(const pb::DiagnoseResponse& r) {
   return r.location() != pb::LOCATION_NONE && r.confidence() < kLowConfidence;
 }

@@ -36,6 +36,11 @@ std::string ClockPosition(double angle_deg);
 // (the load centre, all that a single-position build can answer).
 std::string OuterPositionText(const bearingdx::v1::DiagnoseResponse& r);
 
+// Fault answers the model does not describe (fit_ratio > 1): "outside the model: 3.7x farther
+// from every signature than the model's own windows; the size is not known (...)"; "" for
+// others.
+std::string ModelFitText(const bearingdx::v1::DiagnoseResponse& r);
+
 // True for a fault answer with confidence below kLowConfidence.
 bool LowConfidence(const bearingdx::v1::DiagnoseResponse& r);
 

@@ -83,5 +83,19 @@ TEST(AnswerText, OuterPositionIsShownOnlyForOuterAnswersAwayFromSixOrUndetermine
   EXPECT_EQ(OuterPositionText(r), "");
 }
 
+TEST(AnswerText, ModelFitIsShownOnlyForFaultAnswersOutsideTheModel) {
+  pb::DiagnoseResponse r;
+  r.set_location(pb::LOCATION_INNER_RACE);
+  EXPECT_EQ(ModelFitText(r), "") << "not measured";
+  r.set_fit_ratio(0.8);
+  EXPECT_EQ(ModelFitText(r), "") << "within the model's scatter";
+  r.set_fit_ratio(3.66);
+  const std::string t = ModelFitText(r);
+  EXPECT_NE(t.find("outside the model: 3.7x"), std::string::npos) << t;
+  EXPECT_NE(t.find("size is not known"), std::string::npos) << t;
+  r.set_location(pb::LOCATION_NONE);
+  EXPECT_EQ(ModelFitText(r), "") << "no size to doubt";
+}
+
 }  // namespace
 }  // namespace bdx

@@ -221,6 +221,7 @@ int RunDiagnose(const ClientOptions& options, const Args& args, std::ostream& ou
                        .Add("width_high_mm", r.width_high_mm())
                        .Add("size_determined", r.size_determined())
                        .AddRaw("range_codes_spanned", CodesJson(r))
+                       .Add("fit_ratio", r.has_fit_ratio() ? r.fit_ratio() : std::nan(""))
                        .Add("outer_position_deg", r.outer_position_deg())
                        .Add("range_min_mm", r.range_min_mm())
                        .Add("range_max_mm", r.range_max_mm())
@@ -261,12 +262,16 @@ int RunDiagnose(const ClientOptions& options, const Args& args, std::ostream& ou
                             file.c_str(), i, start_s, r.distance(), r.confidence(),
                             BasisName(r.decision_basis()).c_str());
             } else if (!r.size_determined()) {
-              // The signatures do not tell the size apart: no single confident code.
+              // The signatures do not tell the size apart, or the model does not describe
+              // the window: no single confident code.
+              const std::string why = r.range_codes_spanned_size() > 1
+                                          ? "codes " + CodesText(r)
+                                          : "outside the model, nearest code " + CodesText(r);
               std::snprintf(line, sizeof line,
-                            "%s window %zu [%.2f s]: %s, size not determined: codes %s "
+                            "%s window %zu [%.2f s]: %s, size not determined: %s "
                             "(width %.3f-%.3f mm, median %.4f mm), distance %.3f, confidence "
                             "%.3f, by %s%s\n",
-                            file.c_str(), i, start_s, loc.c_str(), CodesText(r).c_str(),
+                            file.c_str(), i, start_s, loc.c_str(), why.c_str(),
                             r.width_low_mm(), r.width_high_mm(), r.width_mm(), r.distance(),
                             r.confidence(), BasisName(r.decision_basis()).c_str(),
                             r.evidence_disagrees() ? " (indices and envelope disagree)" : "");
@@ -288,6 +293,7 @@ int RunDiagnose(const ClientOptions& options, const Args& args, std::ostream& ou
             if (const std::string b = BaselineText(r); !b.empty())
               out << "    baseline: " << b << "\n";
             if (const std::string p = OuterPositionText(r); !p.empty()) out << "    " << p << "\n";
+            if (const std::string f = ModelFitText(r); !f.empty()) out << "    " << f << "\n";
           }
         });
     std::string majority = "";

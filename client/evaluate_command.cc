@@ -166,7 +166,7 @@ int RunEvaluate(const ClientOptions& options, const Args& args, std::ostream& ou
                 {FromProto(r.location()), r.range_code(), r.width_mm(), r.width_low_mm(),
                  r.width_high_mm(), r.size_determined(), r.outer_position_deg(),
                  CarriesClearLine(r.envelope().bpfo(), r.envelope().bpfi(), r.envelope().bsf2()),
-                 r.evidence_disagrees()});
+                 r.evidence_disagrees(), r.has_fit_ratio() ? r.fit_ratio() : std::nan("")});
           });
       if (!st.ok()) {
         err << "diagctl evaluate: " << e.file << ": " << FormatStatus(st) << "\n";

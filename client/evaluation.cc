@@ -8,6 +8,7 @@
 
 #include "cli/json_writer.h"
 #include "client/windowing.h"
+#include "engine/dsp/stats.h"
 
 namespace bdx {
 namespace {
@@ -82,6 +83,11 @@ void Evaluation::AddFile(const std::string& file, Location truth, double truth_w
       if (w.range_code == truth_code) ++s.code_correct;
       s.width_abs_error_sum_mm += std::abs(w.width_mm - truth_width_mm);
       if (truth_width_mm >= w.width_low_mm && truth_width_mm <= w.width_high_mm) ++s.interval_hits;
+      if (std::isfinite(w.fit_ratio)) {
+        ++s.fit_windows;
+        s.fit_ratios.push_back(w.fit_ratio);
+        if (w.fit_ratio <= 1) ++s.within_model_windows;
+      }
       if (w.size_determined) {
         ++s.determined_windows;
         if (w.range_code == truth_code) ++s.determined_code_correct;
@@ -129,6 +135,20 @@ double Evaluation::SizeDeterminedRate() const {
 double Evaluation::DeterminedRangeCodeAccuracy() const {
   return FaultClassRatio(stats_, &ClassStats::determined_code_correct,
                          &ClassStats::determined_windows);
+}
+
+double Evaluation::WithinModelRate() const {
+  return FaultClassRatio(stats_, &ClassStats::within_model_windows, &ClassStats::fit_windows);
+}
+
+double Evaluation::MedianFitRatio(Location l) const {
+  std::vector<double> all;
+  for (Location c : {Location::kInnerRace, Location::kOuterRace, Location::kBall}) {
+    if (l != Location::kNone && c != l) continue;
+    const std::vector<double>& v = stats_[LocationIndex(c)].fit_ratios;
+    all.insert(all.end(), v.begin(), v.end());
+  }
+  return FiniteMedian(std::move(all));
 }
 
 double Evaluation::WidthIntervalCoverage() const {
@@ -206,7 +226,17 @@ std::string Evaluation::ToText() const {
   }
   os << "\ntrue width inside the answer's width interval (located fault windows): "
      << Pct(WidthIntervalCoverage());
-  os << "\nsize determined (interval within one code; located fault windows): "
+  os << "\nwithin the model's scatter (fit ratio <= 1; located fault windows): "
+     << Pct(WithinModelRate());
+  {
+    char buf[160];
+    std::snprintf(buf, sizeof buf, "; median fit ratio %.2f (inner %.2f, outer %.2f, ball %.2f)",
+                  MedianFitRatio(), MedianFitRatio(Location::kInnerRace),
+                  MedianFitRatio(Location::kOuterRace), MedianFitRatio(Location::kBall));
+    os << buf;
+  }
+  os << "\nsize determined (interval within one code, window within the model; located fault "
+        "windows): "
      << Pct(SizeDeterminedRate()) << ", its code right: " << Pct(DeterminedRangeCodeAccuracy());
   os << "\nrange-code accuracy (per file: median of its located windows): "
      << Pct(FileRangeCodeAccuracy()) << "\n"
@@ -287,6 +317,8 @@ std::string Evaluation::ToJson() const {
       .Add("range_code_accuracy", RangeCodeAccuracy())
       .Add("mean_width_error_mm", MeanWidthErrorMm())
       .Add("width_interval_coverage", WidthIntervalCoverage())
+      .Add("within_model_rate", WithinModelRate())
+      .Add("median_fit_ratio", MedianFitRatio())
       .Add("size_determined_rate", SizeDeterminedRate())
       .Add("determined_range_code_accuracy", DeterminedRangeCodeAccuracy())
       .Add("file_range_code_accuracy", FileRangeCodeAccuracy())

@@ -27,6 +27,9 @@ struct WindowOutcome {
   double outer_position_deg = 0;    // outer answers: the pit position answered, degrees
   bool clear_line = false;          // CarriesClearLine of the window's envelope ratios
   bool evidence_disagrees = false;  // the indices preferred another location than the line
+  // The answer's distance over the model's own scatter (DiagnoseResponse.fit_ratio): ≤ 1 the
+  // model describes the window; NaN when not measured.
+  double fit_ratio = std::nan("");
 };
 
 // A window carries a clear race line when the strongest of its BPFO, BPFI and 2×BSF envelope
@@ -50,6 +53,9 @@ struct ClassStats {
   int64_t interval_hits = 0;            // truth width inside [width_low_mm, width_high_mm]
   int64_t determined_windows = 0;       // of those, the size determined (one code)
   int64_t determined_code_correct = 0;  // and that code right
+  int64_t fit_windows = 0;              // of those, a fit ratio measured
+  int64_t within_model_windows = 0;     // and at most 1: the model describes the window
+  std::vector<double> fit_ratios;       // the measured fit ratios of those windows
   // Fault classes, one size answer per file (MedianOfWindows over its correctly located
   // windows): files with at least one such window, code right, |median width − truth|.
   int64_t size_files = 0;
@@ -97,6 +103,13 @@ class Evaluation {
   // how often it is right.
   double SizeDeterminedRate() const;
   double DeterminedRangeCodeAccuracy() const;
+  // Of the correctly located fault windows with a fit ratio, those the model describes (fit
+  // ratio ≤ 1, matcher.h step 4d): where the database's signatures can size at all.
+  double WithinModelRate() const;
+  // The median fit ratio of the correctly located windows of one fault class, or of all fault
+  // classes (kNone): how far the machine lies from the model, the model gap of step 4d as one
+  // number. NaN without a measured ratio.
+  double MedianFitRatio(Location l = Location::kNone) const;
   double FileMedianWidthErrorMm() const;
   // Located outer windows of files with a known position whose answered position is right.
   double OuterPositionAccuracy() const;

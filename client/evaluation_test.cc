@@ -70,6 +70,26 @@ TEST(Evaluation, CountsHowOftenTheSizeIsDeterminedAndRightWhenItIs) {
   EXPECT_TRUE(std::isnan(none.DeterminedRangeCodeAccuracy()));
 }
 
+TEST(Evaluation, WithinModelRateCountsLocatedWindowsWithAMeasuredFitOfAtMostOne) {
+  Evaluation e;
+  auto w = [](Location l, double fit) {
+    WindowOutcome o;
+    o.location = l;
+    o.fit_ratio = fit;
+    return o;
+  };
+  e.AddFile("or", Location::kOuterRace, 0.1778, 2,
+            {w(Location::kOuterRace, 0.7), w(Location::kOuterRace, 1.0),
+             w(Location::kOuterRace, 2.5), w(Location::kOuterRace, std::nan("")),
+             w(Location::kInnerRace, 0.1)},  // mislocated: not counted
+            0);
+  EXPECT_DOUBLE_EQ(e.WithinModelRate(), 2.0 / 3.0);  // unmeasured windows left out
+  EXPECT_DOUBLE_EQ(e.MedianFitRatio(), 1.0);
+  EXPECT_DOUBLE_EQ(e.MedianFitRatio(Location::kOuterRace), 1.0);
+  EXPECT_TRUE(std::isnan(e.MedianFitRatio(Location::kBall)));
+  EXPECT_TRUE(std::isnan(Evaluation().WithinModelRate()));
+}
+
 TEST(MedianOfWindows, IgnoresAnOutlyingWindowAndTakesTheLowerMedianCode) {
   const MedianSize m = MedianOfWindows({0.087, 0.831, 0.087, 0.098}, {1, 7, 1, 1});
   EXPECT_EQ(m.windows, 4u);

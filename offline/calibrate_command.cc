@@ -60,27 +60,6 @@ const CommandSpec kSpec = {
      {"out", "FILE", "write the calibration JSON (for db regenerate --calibration)"},
      {"json", "", "JSON output"}}};
 
-// Anti-alias decimation by an integer factor (linear-phase FIR, delay compensated).
-Status Decimate(const std::vector<double>& in, int factor, std::vector<double>* out) {
-  DecimatorDesign design;
-  design.factor = factor;
-  std::vector<double> taps;
-  BDX_RETURN_IF_ERROR(DesignDecimationFilter(design, &taps));
-  const int64_t delay = static_cast<int64_t>(taps.size() - 1) / 2;
-  const int64_t n = static_cast<int64_t>(in.size());
-  out->clear();
-  for (int64_t k = 0; k * factor < n; ++k) {
-    const int64_t centre = k * factor;
-    double acc = 0;
-    for (size_t t = 0; t < taps.size(); ++t) {
-      const int64_t i = centre + delay - static_cast<int64_t>(t);
-      if (i >= 0 && i < n) acc += taps[t] * in[static_cast<size_t>(i)];
-    }
-    out->push_back(acc);
-  }
-  return Status::Ok();
-}
-
 }  // namespace
 
 int RunCalibrateCommand(const std::vector<std::string>& args, std::ostream& out, std::ostream& err,
@@ -151,7 +130,8 @@ int RunCalibrateCommand(const std::vector<std::string>& args, std::ostream& out,
   std::vector<double> measured;
   if (factor == 1) {
     measured = rec.samples_g;
-  } else if (Status s = Decimate(rec.samples_g, factor, &measured); !s.ok()) {
+  } else if (Status s = DecimateRecord(rec.samples_g, DecimatorDesign{.factor = factor}, &measured);
+             !s.ok()) {
     err << "diagctl calibrate: decimating: " << s.message() << "\n";
     return kExitFailure;
   }

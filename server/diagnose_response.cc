@@ -1,5 +1,7 @@
 #include "server/diagnose_response.h"
 
+#include <cmath>
+
 #include "engine/dsp/evidence.h"
 #include "proto/evidence_convert.h"
 #include "proto/location_convert.h"
@@ -35,6 +37,7 @@ void FillDiagnoseResponse(const Diagnosis& diagnosis, pb::DiagnoseResponse* resp
   response->set_width_low_mm(match.width_low_mm);
   response->set_width_high_mm(match.width_high_mm);
   response->set_size_determined(match.size_determined());
+  if (std::isfinite(match.fit_ratio)) response->set_fit_ratio(match.fit_ratio);
   for (int code : match.codes_spanned) response->add_range_codes_spanned(code);
   if (match.location == Location::kOuterRace) {
     response->set_outer_position_deg(match.outer_angle_deg);

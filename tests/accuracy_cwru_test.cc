@@ -95,7 +95,7 @@ Evaluation Evaluate(const Diagnoser& diagnoser, const std::vector<FileFeatures>&
                           r.size_determined(), r.outer_angle_deg,
                           CarriesClearLine(w.features.envelope.bpfo, w.features.envelope.bpfi,
                                            w.features.envelope.bsf2),
-                          r.envelope_overridden});
+                          r.envelope_overridden, r.fit_ratio});
     }
     double angle_deg = std::nan("");
     if (f.entry.location == Location::kOuterRace && !f.entry.outer_position.empty()) {
@@ -230,6 +230,10 @@ struct Guard {
   double clear_line_agreement = std::nan("");
   // At least: the true width inside the answer's width interval (located fault windows).
   double width_interval_coverage = 0;
+  // At most: the median fit ratio of the located fault windows (matcher.h step 4d), how far
+  // the recordings lie from the model's own scatter. No window lies within it today (the
+  // within-model rate is 0), so the ratio, not that rate, is what a change can move.
+  double median_fit_ratio = 0;
 };
 
 class AccuracyCwru : public ::testing::Test {
@@ -311,6 +315,7 @@ class AccuracyCwru : public ::testing::Test {
     }
     at_most("mean width error, mm", all.MeanWidthErrorMm(), guard.mean_width_error_mm);
     at_least("width interval coverage", all.WidthIntervalCoverage(), guard.width_interval_coverage);
+    at_most("median fit ratio", all.MedianFitRatio(), guard.median_fit_ratio);
     if (!std::isnan(guard.clear_line_agreement)) {
       at_least("indices/envelope agreement on clear lines", all.ClearLineAgreement(),
                guard.clear_line_agreement);
@@ -348,9 +353,11 @@ TEST_F(AccuracyCwru, EnvelopeModeHoldsMeasuredAccuracy) {
   // whose envelope shows a BPFO or BPFI line, and the floor is that level less ~3 windows. The
   // width interval holds the true width in 79.5 % of the 132 located fault windows (grid-6:
   // 75.6 %; target 80 %; the 1.75x distance factor is chosen on mismatched simulated models:
-  // tests/sizing_simulated_test.cc).
+  // tests/sizing_simulated_test.cc). The located fault windows lie a median 3.50x the model's
+  // own scatter from their nearest signature (inner 3.29, outer 3.44, ball 4.43), none within
+  // it, so no size is determined; the ceiling is that level plus 10 %.
   Check(MatchMode::kIndicesAndEnvelope,
-        Guard{0.69, 0.95, 0.61, 0.015, 0.43, 0.48, 0.0, 0.90, 0.76});
+        Guard{0.69, 0.95, 0.61, 0.015, 0.43, 0.48, 0.0, 0.90, 0.76, 3.85});
 }
 
 TEST_F(AccuracyCwru, PaperModeHoldsMeasuredAccuracy) {
@@ -359,8 +366,11 @@ TEST_F(AccuracyCwru, PaperModeHoldsMeasuredAccuracy) {
   // width error 0.320 mm; one of the two healthy windows is answered healthy (grid-5: 24.7 %,
   // 11.7 %, 35.0 %, 26.7 %, 0 %, 0.388 mm, one healthy window; grid-4: 29.1 %, 20.0 %,
   // 26.7 %, 41.7 %, 0 %, 0.444 mm, both healthy windows false alarms). Width interval coverage
-  // 30.8 % of the located fault windows (grid-5: 27.3 %).
-  Check(MatchMode::kPaper, Guard{0.26, 0.12, 0.25, 0.07, 0.36, 0.40, 0.5, std::nan(""), 0.27});
+  // 30.8 % of the located fault windows (grid-5: 27.3 %). Median fit ratio 6.20 (inner 2.58,
+  // outer 5.67, ball 7.62): the 16 windows whose interval lay within one code (all 16 codes
+  // wrong) are now answered with the size not determined.
+  Check(MatchMode::kPaper,
+        Guard{0.26, 0.12, 0.25, 0.07, 0.36, 0.40, 0.5, std::nan(""), 0.27, 6.8});
 }
 
 }  // namespace

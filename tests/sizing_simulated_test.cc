@@ -50,8 +50,11 @@ struct SizingFigures {
   int code_right = 0;               // among located
   int inside = 0;                   // truth within [width_low_mm, width_high_mm], among located
   double abs_error_mm = 0;          // sum over located
-  int determined = 0;               // among located: the interval within one range code
+  int one_code = 0;                 // among located: the interval within one range code
+  int one_code_right = 0;           // and that code right
+  int determined = 0;               // among located: size_determined() (and within the model)
   int determined_right = 0;         // and that code right
+  int within_model = 0;             // among located: fit_ratio ≤ 1 (matcher.h step 4d)
   std::vector<double> interval_mm;  // width_high − width_low of each located window, mm
 };
 
@@ -74,11 +77,14 @@ void PrintFigures(const std::string& label, const SizingFigures& s) {
   std::printf(
       "%s: %d windows, located %.1f %%, range code %.1f %%, mean |width error| %.4f mm, truth "
       "inside [low, high] %.1f %% (lower 95 %% bound %.1f %%; median interval %.3f mm), size "
-      "determined %.1f %% (its code right %.1f %%)\n",
+      "interval in one code %.1f %% (its code right %.1f %%), within the model's scatter %.1f "
+      "%%, size determined %.1f %% (its code right %.1f %%)\n",
       label.c_str(), s.windows, 100.0 * s.located / s.windows, 100.0 * s.code_right / s.located,
       s.abs_error_mm / s.located, 100.0 * s.inside / s.located,
       100.0 * WilsonLowerBound(s.inside, s.located), FiniteMedian(s.interval_mm),
-      100.0 * s.determined / s.located,
+      100.0 * s.one_code / s.located,
+      s.one_code > 0 ? 100.0 * s.one_code_right / s.one_code : NAN,
+      100.0 * s.within_model / s.located, 100.0 * s.determined / s.located,
       s.determined > 0 ? 100.0 * s.determined_right / s.determined : NAN);
 }
 
@@ -152,6 +158,11 @@ class SizingSimulated : public ::testing::Test {
             s.inside += w >= m.width_low_mm && w <= m.width_high_mm;
             s.abs_error_mm += std::abs(m.width_mm - w);
             s.interval_mm.push_back(m.width_high_mm - m.width_low_mm);
+            s.within_model += m.fit_ratio <= 1;
+            if (m.codes_spanned.size() == 1) {
+              ++s.one_code;
+              s.one_code_right += m.range_code == truth.code;
+            }
             if (m.size_determined()) {
               ++s.determined;
               s.determined_right += m.range_code == truth.code;
@@ -216,6 +227,10 @@ TEST_F(SizingSimulated, HeldOutWindowsAreLocatedAndSizedWithAnIntervalThatHoldsT
   EXPECT_GE(d.inside, 0.85 * d.located);
   // One nearest row gives a point, no interval: the truth is almost never exactly on it.
   EXPECT_LT(f[0].inside, d.inside);
+  // The model's scatter (matcher.h step 4d) is the 95 % quantile of the database's own
+  // nearest-row distances, so windows of that model lie within it about as often: measured
+  // 96.8 % (mismatched models, the next test: 58.9 %).
+  EXPECT_GE(d.within_model, 0.88 * d.located);
   // When the answer says the size is determined (one code), the code is right.
   ASSERT_GT(d.determined, 0);
   EXPECT_GE(d.determined_right, 0.95 * d.determined);

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <limits>
 
 #include "engine/match/match_search.h"
 #include "engine/match/matcher.h"
@@ -127,7 +128,20 @@ Status Matcher::AnswerWithSize(MatchSearch* s, MatchResult* r) const {
   r->range_lower_mm = code.lower_mm;
   r->range_upper_mm = code.upper_mm;
   r->codes_spanned = internal::CodesSpanned(build_->range_table(), *r);
+  SetFitRatio(*s, r);
   return Status::Ok();
+}
+
+void Matcher::SetFitRatio(const MatchSearch& s, MatchResult* r) const {
+  const int mode = s.used == kIndexFeatureCount ? 0 : 1;
+  double scatter = 0;
+  for (size_t c : s.conditions) {
+    const double v = scatter_[c][mode][LocationSlot(r->location)];
+    if (v > scatter) scatter = v;  // NaN never wins
+  }
+  r->fit_ratio = scatter > 0 && std::isfinite(r->distance)
+                     ? r->distance / scatter
+                     : std::numeric_limits<double>::quiet_NaN();
 }
 
 void Matcher::WidenSizeInterval(const MatchSearch& s, MatchResult* r) const {

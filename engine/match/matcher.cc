@@ -2,8 +2,10 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include "engine/match/match_search.h"
+#include "engine/match/model_scatter.h"
 
 namespace bdx {
 
@@ -34,6 +36,10 @@ bool MatcherOptions::IsValid(std::string* error) const {
   }
   if (!(size_interval_distance_factor >= 1 && size_interval_distance_factor <= 100)) {
     *error = "size_interval_distance_factor must be in [1, 100]";
+    return false;
+  }
+  if (!(fit_quantile >= 0 && fit_quantile < 1)) {
+    *error = "fit_quantile must be in [0, 1) (0: the model check off)";
     return false;
   }
   if (size_neighbours < 1 || size_neighbours > kMaxSizeNeighbours) {
@@ -118,6 +124,25 @@ Matcher::Matcher(std::shared_ptr<const Build> build, const MatcherOptions& optio
     for (size_t i = 0; i < rows.size(); i += kRowFeatureCount) {
       for (int k = 0; k < kRowFeatureCount; ++k) {
         rows[i + k] = (rows[i + k] - mean_[k]) * inv_scale_[k];
+      }
+    }
+  }
+  // The model's own scatter (step 4d), per mode over the features it compares.
+  FeatureVector weight{};
+  for (int k = 0; k < kRowFeatureCount; ++k) weight[k] = inv_scale_[k] != 0 ? 1.0 : 0.0;
+  ModelScatterOptions so;
+  so.quantile = options_.fit_quantile;
+  scatter_.resize(conds.size());
+  for (size_t c = 0; c < conds.size(); ++c) {
+    for (int mode = 0; mode < 2; ++mode) {
+      for (int slot = 0; slot < 4; ++slot) {
+        scatter_[c][mode][slot] =
+            options_.fit_quantile > 0
+                ? NearestOtherRowQuantile(normalised_[c], kRowFeatureCount,
+                                          mode == 0 ? kIndexFeatureCount : kRowFeatureCount,
+                                          weight.data(), conds[c].location,
+                                          static_cast<Location>(slot + 1), so)
+                : std::numeric_limits<double>::quiet_NaN();
       }
     }
   }

@@ -58,6 +58,13 @@
 //     best distance, so that a window no signature fits well (a real machine unlike the
 //     model) is not given the neighbours' tight interval. The depth and the range code follow
 //     the median width (the code of its interval).
+//  4d. Model check. A window's best distance at its answered location is read against the
+//     model's own scatter there (model_scatter.h: the `fit_quantile` of the distances at which
+//     the rows of one condition and location meet their nearest other row, the largest over the
+//     searched conditions): `fit_ratio` = distance / scatter. Above 1 the window lies farther
+//     from every signature than the model's own windows do: the model does not describe it
+//     (a machine unlike the model), the widths of its nearest rows say nothing about its size,
+//     and the size is not determined whatever the interval (MatchResult::size_determined).
 //  5. Confidence. With d1 the best distance and d2 the best distance among rows of ANY OTHER
 //     location, confidence = 1 − d1 / d2, in [0, 1]: 1 when the query sits on a row and far
 //     from every other location, 0 when another location is as close. A build with a single
@@ -138,6 +145,11 @@ struct MatcherOptions {
   // grid-7, 91.8 %, bound 86.2 % (1.5: 81.5 %, bound 74.4 %), on no recording
   // (tests/sizing_simulated_test.cc).
   double size_interval_distance_factor = 1.75;
+  // Model check (file comment, step 4d): the quantile of the model's own scatter a window's
+  // distance is read against, in (0, 1); 0 turns the check off. 0.95: 95 % of the model's own
+  // windows lie within it, so a window beyond it is answered with an undetermined size where
+  // the model's own windows would be 1 in 20. Chosen a priori, on no recording.
+  double fit_quantile = 0.95;
   bool IsValid(std::string* error) const;
 };
 
@@ -179,7 +191,15 @@ struct MatchResult {
   // More than one: the signatures do not tell the size apart across those codes, and the
   // answer's range_code is only the median's.
   std::vector<int> codes_spanned;
-  bool size_determined() const { return codes_spanned.size() == 1; }
+  // The answer's distance over the model's own scatter at its location (file comment, step
+  // 4d): ≤ 1 the window lies as near the database as the model's own windows do; > 1 the
+  // model does not describe it. NaN: not measured (a "none" decided by detection, a location
+  // with fewer than two rows, or the check off).
+  double fit_ratio = std::numeric_limits<double>::quiet_NaN();
+  // One code spanned and, for a defect, a window the model describes.
+  bool size_determined() const {
+    return codes_spanned.size() == 1 && (location == Location::kNone || !(fit_ratio > 1));
+  }
   // Outer answers of a build with outer pits at several positions (BuildSpec::outer_angles_deg):
   // the position of the median-width size neighbour, degrees from the load centre (0 = 6:00
   // under gravity, 90 = 3:00, 180 = 12:00), and the distinct positions among the size
@@ -259,6 +279,11 @@ class Matcher {
   std::array<double, 3> healthy_line_ceiling_{};
   // Normalised (transformed, z-scored) features of every row, per condition, row-major.
   std::vector<std::vector<double>> normalised_;
+  // The model's own scatter (step 4d) per condition, mode (paper, indices and envelope) and
+  // location slot (none, inner, outer, ball); NaN where it is not measured.
+  std::vector<std::array<std::array<double, 4>, 2>> scatter_;
+  // Step 4d: r->fit_ratio from r->distance.
+  void SetFitRatio(const internal::MatchSearch& search, MatchResult* r) const;
 };
 
 }  // namespace bdx

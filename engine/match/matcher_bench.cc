@@ -63,6 +63,20 @@ void BM_Match(benchmark::State& state) {
 // 14 widths: the shipped default database; 2000: the paper's 0.001 mm grid to 2 mm.
 BENCHMARK(BM_Match)->ArgsProduct({{14, 2000}, {0, 1}, {0, 1}});
 
+// Building a Matcher (the normalisation and the model's scatter, matcher.h step 4d), as the
+// server does on every build it loads; range(0) widths per location over 4 conditions, range(1)
+// 1 = the scatter measured (fit_quantile 0.95), 0 = off.
+void BM_BuildMatcher(benchmark::State& state) {
+  const std::shared_ptr<const Build> build = SyntheticBuild(static_cast<int>(state.range(0)), 4);
+  MatcherOptions options;
+  if (state.range(1) == 0) options.fit_quantile = 0;
+  for (auto _ : state) {
+    const Matcher m(build, options);
+    benchmark::DoNotOptimize(m.feature_mean());
+  }
+}
+BENCHMARK(BM_BuildMatcher)->ArgsProduct({{2000}, {0, 1}})->Unit(benchmark::kMillisecond);
+
 }  // namespace
 }  // namespace bdx
 

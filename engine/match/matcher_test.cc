@@ -560,6 +560,47 @@ TEST(MatcherSize, AnIntervalWithinOneCodeIsDeterminedAndOneAcrossCodesIsNot) {
   EXPECT_EQ(all.codes_spanned, (std::vector<int>{2, 3, 4, 5}));
 }
 
+TEST(MatcherSize, AWindowFartherThanTheModelsOwnScatterHasNoDeterminedSize) {
+  // Inner rows' nearest-other distances 1, 1, 1, 0.2, 0.2, 0.2 (f0 units): the 95 % scatter
+  // is 1. Query 4.9 lies 0.1 from the 0.50 mm row; query 9 lies 3.6 from the 0.54 mm row.
+  const MatchResult near = MatchSize(3, 4.9);
+  EXPECT_NEAR(near.fit_ratio, 0.1, 1e-9);
+  EXPECT_TRUE(near.size_determined());
+  const MatchResult far = MatchSize(3, 9.0);
+  EXPECT_EQ(far.location, Location::kInnerRace);
+  EXPECT_NEAR(far.fit_ratio, 3.6, 1e-9);
+  EXPECT_EQ(far.codes_spanned, (std::vector<int>{5}));  // the interval alone would say code 5
+  EXPECT_FALSE(far.size_determined()) << "the model does not describe the window";
+}
+
+TEST(MatcherSize, TheModelCheckOffLeavesTheSizeToTheInterval) {
+  MatcherOptions o;
+  o.size_neighbours = 3;
+  o.size_interval_distance_factor = 1.25;
+  o.fit_quantile = 0;
+  const Matcher m(SizeBuild(), o);
+  FeatureVector q{};
+  q.fill(1.0);
+  q[0] = 9.0;
+  Indices idx;
+  EnvelopeEvidence env;
+  SplitFeatures(q.data(), &idx, &env);
+  MatchResult r;
+  ASSERT_TRUE(m.Match(idx, env, {1797, NAN, MatchMode::kPaper}, &r).ok());
+  EXPECT_TRUE(std::isnan(r.fit_ratio));
+  EXPECT_TRUE(r.size_determined());
+}
+
+TEST(MatcherSize, RejectsAFitQuantileOutsideTheUnitInterval) {
+  MatcherOptions o;
+  std::string error;
+  o.fit_quantile = 1.0;
+  EXPECT_FALSE(o.IsValid(&error));
+  EXPECT_NE(error.find("fit_quantile"), std::string::npos) << error;
+  o.fit_quantile = -0.1;
+  EXPECT_FALSE(o.IsValid(&error));
+}
+
 TEST(MatcherSize, RejectsNeighbourCountsOutsideTheRange) {
   std::string error;
   MatcherOptions o;

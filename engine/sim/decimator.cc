@@ -55,6 +55,27 @@ Status DesignDecimationFilter(const DecimatorDesign& d, std::vector<double>* tap
   return Status::Ok();
 }
 
+Status DecimateRecord(const std::vector<double>& in, const DecimatorDesign& design,
+                      std::vector<double>* out) {
+  std::vector<double> taps;
+  BDX_RETURN_IF_ERROR(DesignDecimationFilter(design, &taps));
+  const int64_t delay = static_cast<int64_t>(taps.size() - 1) / 2;
+  const int64_t n = static_cast<int64_t>(in.size());
+  const int64_t factor = design.factor;
+  out->clear();
+  out->reserve(static_cast<size_t>((n + factor - 1) / factor));
+  for (int64_t centre = 0; centre < n; centre += factor) {
+    double acc = 0;
+    // Taps whose sample lies inside the record: centre + delay − t in [0, n).
+    const int64_t t_lo = std::max<int64_t>(0, centre + delay - (n - 1));
+    const int64_t t_hi = std::min<int64_t>(static_cast<int64_t>(taps.size()) - 1, centre + delay);
+    for (int64_t t = t_lo; t <= t_hi; ++t)
+      acc += taps[static_cast<size_t>(t)] * in[static_cast<size_t>(centre + delay - t)];
+    out->push_back(acc);
+  }
+  return Status::Ok();
+}
+
 PolyphaseDecimator::PolyphaseDecimator(const std::vector<double>& fir, int f)
     : factor(f),
       taps(static_cast<int64_t>(fir.size())),

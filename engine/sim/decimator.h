@@ -22,6 +22,13 @@ struct DecimatorDesign {
 // Group delay (taps − 1)/2 input samples.
 Status DesignDecimationFilter(const DecimatorDesign& design, std::vector<double>* taps);
 
+// A whole record decimated by design.factor through design's filter, its delay compensated:
+// output k = Σ_t taps[t] · in[k·factor + (taps − 1)/2 − t], centred on input k·factor
+// (samples outside the record count as 0), for k = 0 … ceil(n / factor) − 1. For records
+// read whole (a recording to calibrate on); streams go through PolyphaseDecimator.
+Status DecimateRecord(const std::vector<double>& in, const DecimatorDesign& design,
+                      std::vector<double>* out);
+
 // An FIR decimator by `factor` laid out for a stream fed one input sample at a time (const:
 // one per model, shared by the threads that stream through it). Output k is
 // Σ_j taps[j] x[k·factor + j], j = 0 … taps − 1. ceil(taps / factor) outputs are in flight at

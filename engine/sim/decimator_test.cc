@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <complex>
 #include <cstdint>
@@ -88,6 +89,34 @@ TEST(DecimatorStream, HandlesFiltersShorterThanTheFactorAndNoDecimation) {
   ExpectStreamEqualsDirectConvolution({0.25, 0.5, 0.25}, 7);  // one output in flight
   ExpectStreamEqualsDirectConvolution({1.0}, 1);              // the identity, every sample
   ExpectStreamEqualsDirectConvolution({0.1, 0.2, 0.3, 0.2, 0.1, 0.05, 0.05}, 3);
+}
+
+// A tone in the pass band comes out at its amplitude and, the filter's delay compensated, its
+// phase: output k is the tone at input k·factor.
+TEST(DecimateRecord, KeepsAPassBandToneInPlace) {
+  const double fs_in = 48000, f = 1234.5;  // Hz; pass band edge 0.4 · 12 kHz = 4.8 kHz
+  std::vector<double> x(48000), y;
+  for (size_t i = 0; i < x.size(); ++i) x[i] = std::sin(2 * M_PI * f * i / fs_in + 0.3);
+  ASSERT_TRUE(DecimateRecord(x, DecimatorDesign{.factor = 4}, &y).ok());
+  ASSERT_EQ(y.size(), 12000u);
+  for (size_t k = 500; k + 500 < y.size(); k += 97)  // away from the zero-padded ends
+    EXPECT_NEAR(y[k], std::sin(2 * M_PI * f * (4.0 * k) / fs_in + 0.3), 2e-3) << k;
+}
+
+// A tone that would alias (7 kHz onto 5 kHz at 12 kHz) is gone.
+TEST(DecimateRecord, RemovesAToneThatWouldAlias) {
+  std::vector<double> x(48001), y;
+  for (size_t i = 0; i < x.size(); ++i) x[i] = std::sin(2 * M_PI * 7000.0 * i / 48000);
+  ASSERT_TRUE(DecimateRecord(x, DecimatorDesign{.factor = 4}, &y).ok());
+  ASSERT_EQ(y.size(), 12001u) << "ceil(n / factor) outputs";
+  double peak = 0;
+  for (size_t k = 500; k + 500 < y.size(); ++k) peak = std::max(peak, std::fabs(y[k]));
+  EXPECT_LT(peak, std::pow(10.0, -78.0 / 20));
+}
+
+TEST(DecimateRecord, RejectsAnInvalidDesign) {
+  std::vector<double> y;
+  EXPECT_FALSE(DecimateRecord({1, 2, 3}, DecimatorDesign{.factor = 0}, &y).ok());
 }
 
 }  // namespace
