@@ -271,9 +271,9 @@ int RunDiagnose(const ClientOptions& options, const Args& args, std::ostream& ou
                             "%s window %zu [%.2f s]: %s, size not determined: %s "
                             "(width %.3f-%.3f mm, median %.4f mm), distance %.3f, confidence "
                             "%.3f, by %s%s\n",
-                            file.c_str(), i, start_s, loc.c_str(), why.c_str(),
-                            r.width_low_mm(), r.width_high_mm(), r.width_mm(), r.distance(),
-                            r.confidence(), BasisName(r.decision_basis()).c_str(),
+                            file.c_str(), i, start_s, loc.c_str(), why.c_str(), r.width_low_mm(),
+                            r.width_high_mm(), r.width_mm(), r.distance(), r.confidence(),
+                            BasisName(r.decision_basis()).c_str(),
                             r.evidence_disagrees() ? " (indices and envelope disagree)" : "");
             } else {
               std::snprintf(line, sizeof line,

@@ -369,8 +369,7 @@ TEST_F(AccuracyCwru, PaperModeHoldsMeasuredAccuracy) {
   // 30.8 % of the located fault windows (grid-5: 27.3 %). Median fit ratio 6.20 (inner 2.58,
   // outer 5.67, ball 7.62): the 16 windows whose interval lay within one code (all 16 codes
   // wrong) are now answered with the size not determined.
-  Check(MatchMode::kPaper,
-        Guard{0.26, 0.12, 0.25, 0.07, 0.36, 0.40, 0.5, std::nan(""), 0.27, 6.8});
+  Check(MatchMode::kPaper, Guard{0.26, 0.12, 0.25, 0.07, 0.36, 0.40, 0.5, std::nan(""), 0.27, 6.8});
 }
 
 }  // namespace

@@ -82,8 +82,7 @@ void PrintFigures(const std::string& label, const SizingFigures& s) {
       label.c_str(), s.windows, 100.0 * s.located / s.windows, 100.0 * s.code_right / s.located,
       s.abs_error_mm / s.located, 100.0 * s.inside / s.located,
       100.0 * WilsonLowerBound(s.inside, s.located), FiniteMedian(s.interval_mm),
-      100.0 * s.one_code / s.located,
-      s.one_code > 0 ? 100.0 * s.one_code_right / s.one_code : NAN,
+      100.0 * s.one_code / s.located, s.one_code > 0 ? 100.0 * s.one_code_right / s.one_code : NAN,
       100.0 * s.within_model / s.located, 100.0 * s.determined / s.located,
       s.determined > 0 ? 100.0 * s.determined_right / s.determined : NAN);
 }

@@ -61,8 +61,8 @@ TEST(ModelScatter, IsNotMeasuredWithFewerThanTwoRowsOrNoWeightedFeature) {
       NearestOtherRowQuantile(r.features, 2, 2, kWeights, r.location, Location::kInnerRace)));
   r.Add(Location::kInnerRace, 2.0);
   const double none[2] = {0.0, 0.0};
-  EXPECT_TRUE(
-      std::isnan(NearestOtherRowQuantile(r.features, 2, 2, none, r.location, Location::kInnerRace)));
+  EXPECT_TRUE(std::isnan(
+      NearestOtherRowQuantile(r.features, 2, 2, none, r.location, Location::kInnerRace)));
 }
 
 TEST(ModelScatter, ProbesAnEvenSpreadOfTheRows) {
