@@ -12,7 +12,7 @@ add_library(bdx_client
   fidelity_command.cc recording_features.cc calibrate_faults_command.cc
   calibrate_clearance_command.cc calibration_inputs.cc evidence_plots.cc
   report.cc asset_command.cc)
-target_link_libraries(bdx_client PUBLIC bdx_cli bdx_proto bdx_proto_convert bdx_core bdx_io
+target_link_libraries(bdx_client PUBLIC bdx_cli bdx_proto bdx_proto_convert bdx_core bdx_io bdx_match
                                         bdx_store bdx_dsp bdx_build bdx_plot gRPC::grpc++)
 
 add_executable(diagctl diagctl_main.cc simulate_plot.cc)

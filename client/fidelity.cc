@@ -157,6 +157,21 @@ void ComputeRatios(FidelityRecord* record) {
   }
 }
 
+double MedianFitRatioAt(const Matcher& matcher, Location location, double rpm,
+                        const std::vector<FeatureVector>& windows) {
+  std::vector<double> fits;
+  for (const FeatureVector& f : windows) {
+    Indices indices;
+    EnvelopeEvidence envelope;
+    FromFeatureVector(f.data(), &indices, &envelope);
+    MatchResult r;
+    if (!matcher.Match(indices, envelope, {rpm, NAN, MatchMode::kIndicesAndEnvelope}, &r).ok())
+      continue;
+    fits.push_back(r.fit_ratio_by_location[static_cast<int>(location) - 1]);  // none, inner, ...
+  }
+  return FiniteMedian(std::move(fits));
+}
+
 std::string FidelityClassName(Location location) {
   return location == Location::kNone ? "normal" : std::string(LocationToString(location));
 }
@@ -167,13 +182,14 @@ std::vector<FidelitySummary> Summarise(const std::vector<FidelityRecord>& record
     FidelitySummary s;
     s.name = name;
     std::vector<FidelityVector> ratios, logs;
-    std::vector<double> overlaps;
+    std::vector<double> overlaps, fits;
     std::vector<BandShares> real, sim;
     for (const FidelityRecord& r : records) {
       if (!selected(r)) continue;
       ratios.push_back(r.ratio);
       logs.push_back(r.abs_log_ratio);
       overlaps.push_back(r.band_overlap);
+      fits.push_back(r.fit_ratio);
       real.push_back(r.band_real);
       sim.push_back(r.band_sim);
     }
@@ -182,6 +198,7 @@ std::vector<FidelitySummary> Summarise(const std::vector<FidelityRecord>& record
     s.median_ratio = FeatureMedians(ratios);
     s.median_abs_log_ratio = FeatureMedians(logs);
     s.median_band_overlap = FiniteMedian(std::move(overlaps));
+    s.median_fit_ratio = FiniteMedian(std::move(fits));
     s.median_band_real = ColumnMedians(real.data(), real.size());
     s.median_band_sim = ColumnMedians(sim.data(), sim.size());
     out.push_back(s);
@@ -215,7 +232,8 @@ std::string RecordJson(const FidelityRecord& r) {
       .Add("sim_condition_load_n", r.sim.condition_load)
       .Add("sim_rows", r.sim.rows)
       .Add("sim_width_min_mm", r.sim.width_min_mm)
-      .Add("sim_width_max_mm", r.sim.width_max_mm);
+      .Add("sim_width_max_mm", r.sim.width_max_mm)
+      .Add("fit_ratio", r.fit_ratio);
   for (int f = 0; f < kFidelityFeatureCount; ++f) {
     const std::string stem = kFidelityFeatureNames[f];
     o.Add(stem + "_real", r.real[f])
@@ -229,7 +247,10 @@ std::string RecordJson(const FidelityRecord& r) {
 
 std::string SummaryJson(const FidelitySummary& s) {
   JsonObject o;
-  o.Add("type", "summary").Add("class", s.name).Add("recordings", s.recordings);
+  o.Add("type", "summary")
+      .Add("class", s.name)
+      .Add("recordings", s.recordings)
+      .Add("median_fit_ratio", s.median_fit_ratio);
   for (int f = 0; f < kFidelityFeatureCount; ++f) {
     const std::string stem = kFidelityFeatureNames[f];
     o.Add(stem + "_median_ratio", s.median_ratio[f])
@@ -256,6 +277,11 @@ std::string FidelityText(const std::vector<FidelityRecord>& records,
                   r.sim.condition_load, r.sim.width_min_mm, r.sim.width_max_mm);
     out << line << Header("") << Row("real", r.real, " %9.4g") << Row("sim", r.sim.median, " %9.4g")
         << Row("real/sim", r.ratio, " %9.3f");
+    if (!std::isnan(r.fit_ratio)) {
+      char fit[96];
+      std::snprintf(fit, sizeof fit, "  fit ratio %.2f (median over the windows)\n", r.fit_ratio);
+      out << fit;
+    }
     if (!std::isnan(r.band_overlap)) {
       char overlap[96];
       std::snprintf(overlap, sizeof overlap, "  power by band, %% (overlap %.2f)\n",
@@ -279,6 +305,14 @@ std::string FidelityText(const std::vector<FidelityRecord>& records,
     if (s.name == "all_faults") {
       out << "  indices within target: " << (IndicesWithinTarget(s) ? "yes" : "no") << "\n";
     }
+  }
+  out << "\nmedian fit ratio over each class's recordings (nearest row of the recording's "
+         "location over the model's own scatter; <= 1: the model describes it)\n";
+  for (const FidelitySummary& s : summaries) {
+    char line[96];
+    std::snprintf(line, sizeof line, "  %-22s %6.2f\n",
+                  (s.name + " (" + std::to_string(s.recordings) + ")").c_str(), s.median_fit_ratio);
+    out << line;
   }
   bool bands = false;
   for (const FidelitySummary& s : summaries) bands |= !std::isnan(s.median_band_overlap);

@@ -13,6 +13,7 @@
 #include "engine/core/status.h"
 #include "engine/dsp/band_power.h"
 #include "engine/dsp/stats.h"  // FiniteMedian
+#include "engine/match/matcher.h"
 #include "engine/store/build.h"
 
 namespace bdx {
@@ -70,7 +71,17 @@ struct FidelityRecord {
   BandShares band_real = NanBandShares();
   BandShares band_sim = NanBandShares();
   double band_overlap = std::nan("");
+  // Median over the windows of the fit ratio at the recording's own location (engine/match
+  // matcher.h step 4d, indices and envelope): its nearest row of that location over the model's
+  // own scatter; 1 or less, the model describes the recording. NaN when not computed.
+  double fit_ratio = std::nan("");
 };
+
+// The median over `windows` (full feature vectors, row layout) of the fit ratio at `location`
+// that `matcher` gives each at `rpm` (indices and envelope, detection off: every location is
+// searched); NaN when no window gives one.
+double MedianFitRatioAt(const Matcher& matcher, Location location, double rpm,
+                        const std::vector<FeatureVector>& windows);
 
 // Fills record->ratio and record->abs_log_ratio from real and sim.median.
 void ComputeRatios(FidelityRecord* record);
@@ -84,6 +95,7 @@ struct FidelitySummary {
   BandShares median_band_real = NanBandShares();  // per band, median over recordings
   BandShares median_band_sim = NanBandShares();
   double median_band_overlap = std::nan("");  // median over recordings of band_overlap
+  double median_fit_ratio = std::nan("");     // median over recordings of fit_ratio
 };
 
 // "normal" for kNone, else LocationToString.

@@ -62,7 +62,9 @@ int RunFidelity(const Args& args, std::ostream& out, std::ostream& err) {
       "and speed (an impact excites the structure broadband, so a fault recording's shares\n"
       "show which resonances carry it to the sensor), and their overlap (1: alike). No\n"
       "server: the database file is read directly. Speed: the file's, else the manifest's;\n"
-      "rate: likewise.",
+      "rate: likewise. Each recording's fit ratio is the median over its windows of the\n"
+      "distance to the nearest row of its location over the model's own scatter there\n"
+      "(<= 1: the model describes it; diagd's answers carry the same fit_ratio).",
       {{"db", "FILE", "database file, opened read-only (default: deploy/default.db)"},
        {"bearing", "B", "bearing whose active build is compared (default 6205-2RS)"},
        {"version", "V", "compare this build version instead of the active one"},
@@ -140,6 +142,7 @@ int RunFidelity(const Args& args, std::ostream& out, std::ostream& err) {
 
   const bool json = a.Has("json");
   int exit_code = kExitOk;
+  const Matcher matcher(build);  // for each window's fit ratio at the recording's location
   FeatureExtractor fx;
   std::vector<FidelityRecord> records;
   std::vector<ReferenceFault> refs;  // records[i]'s condition, for its simulated band shares
@@ -169,6 +172,7 @@ int RunFidelity(const Args& args, std::ostream& out, std::ostream& err) {
       continue;
     }
     ComputeRatios(&r);
+    r.fit_ratio = MedianFitRatioAt(matcher, e.location, r.rpm, rf.window_features);
     r.band_real = rf.band_share_median;
     ReferenceFault ref;
     if (Status s = ManifestReferenceFault(e, r.rpm, &ref); !s.ok()) {

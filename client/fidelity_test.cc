@@ -6,6 +6,8 @@
 #include <string>
 #include <vector>
 
+#include "engine/match/synthetic_build.h"
+
 namespace bdx {
 namespace {
 
@@ -141,6 +143,41 @@ TEST(SummariseTest, PerClassMediansInOrderThenAllFaults) {
   EXPECT_DOUBLE_EQ(s[3].median_ratio[0], 1);                        // 0.25 0.5 1 2 4
   EXPECT_NEAR(s[3].median_abs_log_ratio[0], std::log(2.0), 1e-12);  // 0 ln2 ln2 ln4 ln4
   EXPECT_FALSE(IndicesWithinTarget(s[3]));
+}
+
+// Rows whose six indices all equal v (the envelope ratios 1, so they carry no weight): the
+// matcher's distance between two of them is |v − v'| / σ, σ the indices' spread.
+FeatureVector IndicesAt(double v) {
+  FeatureVector f{};
+  f.fill(1.0);
+  for (int k = 0; k < kIndexFeatureCount; ++k) f[k] = v;
+  return f;
+}
+
+TEST(MedianFitRatioAtTest, NearestRowOfTheLocationOverItsScatter) {
+  const RangeTable t = RangeTable::PaperDefault();
+  ConditionRows c;
+  c.condition.shaft_speed_rpm = 1797;
+  for (double v : {1.0, 2.0, 3.0, 4.0}) AddRow(&c, Location::kInnerRace, 0.1 * v, t, IndicesAt(v));
+  for (double v : {10.0, 11.0}) AddRow(&c, Location::kOuterRace, 0.1 * v, t, IndicesAt(v));
+  const Matcher m(MakeBuild({c}));
+  // Scatter 1 (in v) at both locations. Windows 2, 2.5, 6: inner 0, 0.5, 2; outer 8, 7.5, 4.
+  const std::vector<FeatureVector> windows = {IndicesAt(2), IndicesAt(2.5), IndicesAt(6)};
+  EXPECT_NEAR(MedianFitRatioAt(m, Location::kInnerRace, 1797, windows), 0.5, 1e-9);
+  EXPECT_NEAR(MedianFitRatioAt(m, Location::kOuterRace, 1797, windows), 7.5, 1e-9);
+  EXPECT_TRUE(std::isnan(MedianFitRatioAt(m, Location::kBall, 1797, windows))) << "no ball rows";
+  EXPECT_TRUE(std::isnan(MedianFitRatioAt(m, Location::kInnerRace, 1797, {})));
+}
+
+TEST(SummariseTest, MedianFitRatioPerClassOverItsRecordings) {
+  std::vector<FidelityRecord> records(3);
+  for (FidelityRecord& r : records) r.location = Location::kOuterRace;
+  records[0].fit_ratio = 2;
+  records[1].fit_ratio = 5;  // records[2] not computed: left out
+  const std::vector<FidelitySummary> s = Summarise(records);
+  ASSERT_EQ(s.size(), 2u);  // outer, all_faults
+  EXPECT_DOUBLE_EQ(s[0].median_fit_ratio, 3.5);
+  EXPECT_DOUBLE_EQ(s[1].median_fit_ratio, 3.5);
 }
 
 TEST(SummariseTest, IndicesWithinTargetIgnoresEnvelopeRatios) {

@@ -49,6 +49,7 @@ Status ManifestRecordingFeatures(const ManifestEntry& entry, const std::string& 
   }
   out->median = ColumnMedians(windows.data(), windows.size());
   out->band_share_median = ColumnMedians(shares.data(), shares.size());
+  out->window_features = std::move(windows);
   return Status::Ok();
 }
 

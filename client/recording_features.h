@@ -5,6 +5,7 @@
 #define BEARINGDX_CLIENT_RECORDING_FEATURES_H_
 
 #include <string>
+#include <vector>
 
 #include "engine/build/reference_rows.h"
 #include "engine/core/bearing.h"
@@ -21,6 +22,7 @@ struct RecordingFeatures {
   int windows = 0;         // windows whose features went into `median`
   int failed_windows = 0;  // windows the feature chain rejected
   FeatureVector median{};  // per-feature median over the windows (row layout)
+  std::vector<FeatureVector> window_features;  // each window's, in order (row layout)
   // Per-band median over the windows of the raw signal's structural band shares
   // (engine/dsp/band_power.h), at the file's own rate; NaN where no window gave them.
   BandShares band_share_median{};

@@ -130,6 +130,8 @@ TEST(FidelityRealDataTest, JsonReportIsCompleteFiniteAndConsistent) {
     EXPECT_NEAR(real_sum, 1, 0.05) << line;
     EXPECT_NEAR(sim_sum, 1, 0.05) << line;
     EXPECT_NEAR(Number(o, "band_overlap"), overlap, 1e-6) << line;
+    // The fit ratio is a distance over a positive scatter: finite and positive.
+    EXPECT_GT(Number(o, "fit_ratio"), 0) << line;
   }
   EXPECT_EQ(recordings, manifest_rows);
   for (const char* cls : {"normal", "inner", "outer", "ball", "all_faults"}) {
@@ -161,10 +163,17 @@ TEST(FidelityRealDataTest, JsonReportIsCompleteFiniteAndConsistent) {
     }
     std::printf("  overlap %.2f\n", Number(o, "median_band_overlap"));
   }
+  std::printf("median fit ratio at the recording's location (<= 1: the model describes it):");
+  for (const auto& [cls, o] : summaries)
+    std::printf(" %s %.2f", cls.c_str(), Number(o, "median_fit_ratio"));
+  std::printf("\n");
   // The healthy calibration gives the rows the healthy record's spectrum (path and coloured
   // background): its shares must agree (grid-7: overlap 0.94). The faults' overlap is the
   // model gap this report measures (grid-7: 0.23), not a pass mark.
   EXPECT_GE(Number(summaries["normal"], "median_band_overlap"), 0.8);
+  // Likewise the healthy record lies within the model's own scatter of healthy rows (grid-7:
+  // fit ratio 0.50); the faults lie 3.2-4.6x outside theirs, the gap, not a pass mark.
+  EXPECT_LE(Number(summaries["normal"], "median_fit_ratio"), 1.0);
 }
 
 TEST(FidelityRealDataTest, MissingManifestAndUnknownVersionAreClearFailures) {

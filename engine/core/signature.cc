@@ -13,4 +13,9 @@ FeatureVector ToFeatureVector(const Indices& indices, const EnvelopeEvidence& en
   return v;
 }
 
+void FromFeatureVector(const double* f, Indices* indices, EnvelopeEvidence* envelope) {
+  *indices = {f[0], f[1], f[2], f[3], f[4], f[5]};
+  *envelope = {f[6], f[7], f[8], f[9], f[10], f[11]};
+}
+
 }  // namespace bdx

@@ -65,6 +65,8 @@ using FeatureVector = std::array<double, kRowFeatureCount>;
 
 // Indices then envelope, in the layout above.
 FeatureVector ToFeatureVector(const Indices& indices, const EnvelopeEvidence& envelope);
+// The inverse: f (kRowFeatureCount values in that layout) back into indices and envelope.
+void FromFeatureVector(const double* f, Indices* indices, EnvelopeEvidence* envelope);
 
 }  // namespace bdx
 

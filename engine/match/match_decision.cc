@@ -128,20 +128,23 @@ Status Matcher::AnswerWithSize(MatchSearch* s, MatchResult* r) const {
   r->range_lower_mm = code.lower_mm;
   r->range_upper_mm = code.upper_mm;
   r->codes_spanned = internal::CodesSpanned(build_->range_table(), *r);
-  SetFitRatio(*s, r);
+  // The answer's distance is the best of its location's (steps 3, 4, 4b).
+  r->fit_ratio = r->fit_ratio_by_location[LocationSlot(r->location)];
   return Status::Ok();
 }
 
-void Matcher::SetFitRatio(const MatchSearch& s, MatchResult* r) const {
+void Matcher::SetFitRatios(const MatchSearch& s, MatchResult* r) const {
   const int mode = s.used == kIndexFeatureCount ? 0 : 1;
-  double scatter = 0;
-  for (size_t c : s.conditions) {
-    const double v = scatter_[c][mode][LocationSlot(r->location)];
-    if (v > scatter) scatter = v;  // NaN never wins
+  for (int slot = 0; slot < 4; ++slot) {
+    double scatter = 0;
+    for (size_t c : s.conditions) {
+      const double v = scatter_[c][mode][slot];
+      if (v > scatter) scatter = v;  // NaN never wins
+    }
+    const double d = r->best_distance_by_location[slot];
+    r->fit_ratio_by_location[slot] =
+        scatter > 0 && std::isfinite(d) ? d / scatter : std::numeric_limits<double>::quiet_NaN();
   }
-  r->fit_ratio = scatter > 0 && std::isfinite(r->distance)
-                     ? r->distance / scatter
-                     : std::numeric_limits<double>::quiet_NaN();
 }
 
 void Matcher::WidenSizeInterval(const MatchSearch& s, MatchResult* r) const {

@@ -295,6 +295,7 @@ void Matcher::ScanRows(internal::MatchSearch* s, MatchResult* r) const {
   for (int l = 0; l < 4; ++l) {
     r->best_distance_by_location[l] = std::sqrt(s->best_loc_sq[l] * s->inv_n);
   }
+  SetFitRatios(*s, r);
   const int none = internal::LocationSlot(Location::kNone);
   if (!std::isfinite(s->best_sq)) {  // a build of healthy rows only
     s->best_sq = s->best_loc_sq[none];

@@ -217,6 +217,10 @@ struct MatchResult {
   // Best distance among rows of each location, indexed by static_cast<int>(Location) − 1
   // (none, inner, outer, ball); +infinity where the searched conditions have no such row.
   std::array<double, 4> best_distance_by_location{};
+  // The same over the model's own scatter of each location (step 4d; fit_ratio is the
+  // answer's entry): how well the model describes the window as each location. NaN where not
+  // measured.
+  std::array<double, 4> fit_ratio_by_location{};
   // The conditions searched (their rpm), and which condition/row won.
   std::vector<double> condition_rpms;
   size_t condition_index = 0;  // into build->conditions()
@@ -282,8 +286,8 @@ class Matcher {
   // The model's own scatter (step 4d) per condition, mode (paper, indices and envelope) and
   // location slot (none, inner, outer, ball); NaN where it is not measured.
   std::vector<std::array<std::array<double, 4>, 2>> scatter_;
-  // Step 4d: r->fit_ratio from r->distance.
-  void SetFitRatio(const internal::MatchSearch& search, MatchResult* r) const;
+  // Step 4d: r->fit_ratio_by_location from r->best_distance_by_location (after the row scan).
+  void SetFitRatios(const internal::MatchSearch& search, MatchResult* r) const;
 };
 
 }  // namespace bdx

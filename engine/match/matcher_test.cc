@@ -20,8 +20,7 @@ MatcherOptions NearestRow() {
 }
 
 void SplitFeatures(const double* f, Indices* idx, EnvelopeEvidence* env) {
-  *idx = {f[0], f[1], f[2], f[3], f[4], f[5]};
-  *env = {f[6], f[7], f[8], f[9], f[10], f[11]};
+  FromFeatureVector(f, idx, env);
 }
 
 TEST(Matcher, QueryEqualToARowReturnsThatRow) {
