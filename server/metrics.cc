@@ -2,6 +2,7 @@
 
 #include <prometheus/metric_family.h>
 
+#include <cmath>
 #include <mutex>
 
 namespace bdx {
@@ -51,6 +52,13 @@ ServerMetrics::ServerMetrics(const std::string& diagd_version)
                       "Answered windows (Diagnose and DiagnoseStream) by bearing, location "
                       "(none, inner, outer, ball) and defect-range code")
                   .Register(*registry_);
+  fit_ratio_ = &prometheus::BuildHistogram()
+                    .Name("bearingdx_fit_ratio")
+                    .Help(
+                        "Fault answers' distance to their nearest signature over the model's own "
+                        "scatter, by bearing: above 1 the database's model does not describe the "
+                        "machine and the size is not determined (calibrate on its healthy record)")
+                    .Register(*registry_);
   db_info_ = &prometheus::BuildGauge()
                   .Name("bearingdx_database_active")
                   .Help("1 for each loaded active database build")
@@ -107,12 +115,16 @@ void ServerMetrics::Record(const std::string& method, const std::string& code, d
 }
 
 void ServerMetrics::RecordAnswer(const std::string& bearing, const std::string& location,
-                                 int range_code) {
+                                 int range_code, double fit_ratio) {
   answers_
       ->Add({{"bearing", bearing},
              {"location", location},
              {"range_code", std::to_string(range_code)}})
       .Increment();
+  if (location != "none" && std::isfinite(fit_ratio)) {
+    static const prometheus::Histogram::BucketBoundaries kBuckets = {0.5, 1, 1.5, 2, 3, 5, 10};
+    fit_ratio_->Add({{"bearing", bearing}}, kBuckets).Observe(fit_ratio);
+  }
 }
 
 void ServerMetrics::SetDatabases(const std::vector<LoadedBuild>& builds) {

@@ -17,6 +17,7 @@
 #include <prometheus/registry.h>
 
 #include <chrono>
+#include <cmath>
 #include <functional>
 #include <memory>
 #include <mutex>
@@ -43,8 +44,10 @@ class ServerMetrics {
   void InFlightAdd(double delta) { in_flight_->Increment(delta); }
 
   // One answered window: the bearing designation, the location found (engine spelling:
-  // none, inner, outer, ball) and its defect-range code (0 for none).
-  void RecordAnswer(const std::string& bearing, const std::string& location, int range_code);
+  // none, inner, outer, ball), its defect-range code (0 for none) and, for a fault answer, its
+  // fit ratio (engine/match/matcher.h step 4d; NaN: not measured, not observed).
+  void RecordAnswer(const std::string& bearing, const std::string& location, int range_code,
+                    double fit_ratio = std::nan(""));
 
   // Replaces the per-build gauges with the loaded active builds.
   struct LoadedBuild {
@@ -92,6 +95,7 @@ class ServerMetrics {
   prometheus::Family<prometheus::Histogram>* latency_;
   prometheus::Gauge* in_flight_;
   prometheus::Family<prometheus::Counter>* answers_;
+  prometheus::Family<prometheus::Histogram>* fit_ratio_;
   prometheus::Family<prometheus::Gauge>* db_info_;
   prometheus::Family<prometheus::Gauge>* db_rows_;
   std::vector<prometheus::Gauge*> info_gauges_;  // current children of db_info_

@@ -117,6 +117,7 @@ TEST(MetricsAlerting, AnswersByBearingLocationAndRangeCodeAndTheServersCapacity)
   // Answers: each distinct (location, range code) the server gave is counted under its labels.
   auto stub = pb::Diagnosis::NewStub(s.channel);
   std::map<std::string, int> expected;
+  int fits = 0;  // fault answers with a fit ratio: each is one observation of bearingdx_fit_ratio
   const std::vector<std::pair<Location, double>> windows = {{Location::kInnerRace, 0.3},
                                                             {Location::kInnerRace, 0.3},
                                                             {Location::kOuterRace, 0.6},
@@ -131,6 +132,7 @@ TEST(MetricsAlerting, AnswersByBearingLocationAndRangeCodeAndTheServersCapacity)
     ++expected["bearingdx_diagnoses_total{bearing=\"6205-2RS\",location=\"" +
                LocationName(resp.location()) + "\",range_code=\"" +
                std::to_string(resp.range_code()) + "\"}"];
+    if (resp.location() != pb::LOCATION_NONE && resp.has_fit_ratio()) ++fits;
   }
   // A rejected window is no answer.
   {
@@ -155,6 +157,8 @@ TEST(MetricsAlerting, AnswersByBearingLocationAndRangeCodeAndTheServersCapacity)
     ++answer_series;
   }
   EXPECT_EQ(answer_series, expected.size()) << m;
+  EXPECT_GE(fits, 1) << "the inner and outer windows are fault answers";
+  EXPECT_EQ(Sample(m, "bearingdx_fit_ratio_count{bearing=\"6205-2RS\"}"), fits) << m;
 
   // Open streams: two idle DiagnoseStreams are counted while open.
   {
