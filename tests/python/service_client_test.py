@@ -110,6 +110,12 @@ class DiagdPythonClientTest(unittest.TestCase):
             self.assertEqual(resp.range_code, 0)
         else:
             self.assertTrue(resp.range_min_mm <= resp.width_mm <= resp.range_max_mm)
+            # A fault answer carries its fit ratio (proto3 optional: presence is visible), and
+            # one outside the model never claims a determined size.
+            self.assertTrue(resp.HasField("fit_ratio"))
+            self.assertGreaterEqual(resp.fit_ratio, 0.0)
+            if resp.fit_ratio > 1:
+                self.assertFalse(resp.size_determined)
 
     def test_bad_window_is_invalid_argument_naming_the_field(self):
         stub = diagnosis_pb2_grpc.DiagnosisStub(self.channel)
