@@ -13,6 +13,7 @@ bdx_add_test(sim_load_distribution_test SOURCES load_distribution_test.cc LIBS b
              LABELS physics)
 bdx_add_test(sim_axial_preload_test SOURCES axial_preload_test.cc LIBS bdx_sim LABELS physics)
 bdx_add_test(sim_decimator_test SOURCES decimator_test.cc LIBS bdx_sim LABELS unit)
+bdx_add_test(sim_bisect_test SOURCES bisect_test.cc LABELS unit)
 bdx_add_test(sim_bearing_model_test SOURCES bearing_model_test.cc
              LIBS bdx_sim PkgConfig::FFTW3 LABELS physics)
 bdx_add_test(sim_bearing_structure_test SOURCES bearing_structure_test.cc LIBS bdx_sim LABELS physics)

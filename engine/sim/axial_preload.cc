@@ -3,6 +3,8 @@
 #include <cmath>
 #include <string>
 
+#include "engine/sim/bisect.h"
+
 namespace bdx {
 
 double MotorAxialPreloadN(const BearingGeometry& bearing) {
@@ -25,12 +27,7 @@ Status SolveAxialPreload(int num_balls, double k, double a, double pd, double fa
     const double stretch = cos0 / std::cos(alpha) - 1;
     return num_balls * k * std::pow(a * stretch, 1.5) * std::sin(alpha);
   };
-  double lo = alpha0, hi = M_PI / 2;
-  for (int i = 0; i < 200 && hi - lo > 1e-15; ++i) {
-    const double mid = 0.5 * (lo + hi);
-    (force(mid) < fa ? lo : hi) = mid;
-  }
-  const double alpha = 0.5 * (lo + hi);
+  const double alpha = BisectIncreasing(force, fa, alpha0, M_PI / 2, 1e-15, 0);
   const double q = fa / (num_balls * std::sin(alpha));
   out->contact_angle_rad = alpha;
   out->ball_load_n = q;

@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "engine/sim/bisect.h"
+
 namespace bdx {
 namespace {
 
@@ -113,11 +115,7 @@ Status SolveContinuousLoadZone(int num_balls, double k, double pd, double load,
   };
   double lo = pd / 2 * (1 + 1e-12) + 1e-15, hi = pd / 2 + 1e-6;
   while (force(hi) < load) hi = pd / 2 + 2 * (hi - pd / 2);
-  for (int i = 0; i < 200 && hi - lo > 1e-15 * hi; ++i) {
-    const double mid = 0.5 * (lo + hi);
-    (force(mid) < load ? lo : hi) = mid;
-  }
-  const double dr = 0.5 * (lo + hi);
+  const double dr = BisectIncreasing(force, load, lo, hi, 0, 1e-15);
   out->shaft_along_load_m = dr;
   out->epsilon = 0.5 * (1 - pd / (2 * dr));
   out->half_angle_rad = std::acos(std::min(1.0, pd / (2 * dr)));
