@@ -108,8 +108,8 @@ std::string ModelFitText(const pb::DiagnoseResponse& r) {
   char buf[240];
   std::snprintf(buf, sizeof buf,
                 "outside the model: %.1fx farther from every signature than the model's own "
-                "windows; the size is not known (calibrate the database on this machine's "
-                "healthy record)",
+                "windows; the size is not known (the database's model does not describe this "
+                "machine)",
                 r.fit_ratio());
   return buf;
 }

@@ -57,7 +57,7 @@ ServerMetrics::ServerMetrics(const std::string& diagd_version)
                     .Help(
                         "Fault answers' distance to their nearest signature over the model's own "
                         "scatter, by bearing: above 1 the database's model does not describe the "
-                        "machine and the size is not determined (calibrate on its healthy record)")
+                        "machine and the size is not determined")
                     .Register(*registry_);
   db_info_ = &prometheus::BuildGauge()
                   .Name("bearingdx_database_active")
