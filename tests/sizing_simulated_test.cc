@@ -55,6 +55,7 @@ struct SizingFigures {
   int determined = 0;               // among located: size_determined() (and within the model)
   int determined_right = 0;         // and that code right
   int within_model = 0;             // among located: fit_ratio ≤ 1 (matcher.h step 4d)
+  int within_model_code_right = 0;  // and the code right
   std::vector<double> interval_mm;  // width_high − width_low of each located window, mm
 };
 
@@ -76,14 +77,20 @@ double WilsonLowerBound(int k, int n) {
 void PrintFigures(const std::string& label, const SizingFigures& s) {
   std::printf(
       "%s: %d windows, located %.1f %%, range code %.1f %%, mean |width error| %.4f mm, truth "
-      "inside [low, high] %.1f %% (lower 95 %% bound %.1f %%; median interval %.3f mm), size "
+      "inside [low, high] %.1f %% (lower 95 %% bound %.1f %%; median interval %.3f mm), "
       "interval in one code %.1f %% (its code right %.1f %%), within the model's scatter %.1f "
-      "%%, size determined %.1f %% (its code right %.1f %%)\n",
+      "%% (code right %.1f %% within, %.1f %% outside), size determined %.1f %% (its code right "
+      "%.1f %%)\n",
       label.c_str(), s.windows, 100.0 * s.located / s.windows, 100.0 * s.code_right / s.located,
       s.abs_error_mm / s.located, 100.0 * s.inside / s.located,
       100.0 * WilsonLowerBound(s.inside, s.located), FiniteMedian(s.interval_mm),
       100.0 * s.one_code / s.located, s.one_code > 0 ? 100.0 * s.one_code_right / s.one_code : NAN,
-      100.0 * s.within_model / s.located, 100.0 * s.determined / s.located,
+      100.0 * s.within_model / s.located,
+      s.within_model > 0 ? 100.0 * s.within_model_code_right / s.within_model : NAN,
+      s.located > s.within_model
+          ? 100.0 * (s.code_right - s.within_model_code_right) / (s.located - s.within_model)
+          : NAN,
+      100.0 * s.determined / s.located,
       s.determined > 0 ? 100.0 * s.determined_right / s.determined : NAN);
 }
 
@@ -158,6 +165,7 @@ class SizingSimulated : public ::testing::Test {
             s.abs_error_mm += std::abs(m.width_mm - w);
             s.interval_mm.push_back(m.width_high_mm - m.width_low_mm);
             s.within_model += m.fit_ratio <= 1;
+            s.within_model_code_right += m.fit_ratio <= 1 && m.range_code == truth.code;
             if (m.codes_spanned.size() == 1) {
               ++s.one_code;
               s.one_code_right += m.range_code == truth.code;
@@ -303,6 +311,15 @@ TEST_F(SizingSimulated, WidthIntervalHoldsTheTruthWhenTheMachineIsNotTheModel) {
   ASSERT_GT(at, 0u);
   EXPECT_LT(WilsonLowerBound(f[at - 1].inside, f[at - 1].located), 0.80)
       << "a smaller distance factor than the default now holds the truth often enough";
+  // The model check (matcher.h step 4d) separates the sizes to trust: windows of the
+  // mismatched models that lie within the model's scatter get their code right more often than
+  // those outside it (measured: 82.6 % of 86 against 58.3 % of 60 on grid-7; the CWRU windows,
+  // all outside, 2.3 %).
+  const int outside = d->located - d->within_model;
+  ASSERT_GT(d->within_model, 0);
+  ASSERT_GT(outside, 0);
+  EXPECT_GT(static_cast<double>(d->within_model_code_right) / d->within_model,
+            static_cast<double>(d->code_right - d->within_model_code_right) / outside + 0.1);
 }
 
 }  // namespace
