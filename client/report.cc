@@ -52,8 +52,11 @@ void AccuracyTable(const Evaluation& e, std::ostream& html) {
   html << "</table>\n<p>All windows: " << Percent(e.OverallWindowAccuracy())
        << " located correctly; healthy false alarms " << Percent(e.HealthyFalseAlarmRate())
        << "; range code (correctly located fault windows) " << Percent(e.RangeCodeAccuracy())
-       << "; mean |width error| " << Fixed(e.MeanWidthErrorMm(), "%.3f") << " mm; failed windows "
-       << e.FailedWindows() << ".</p>\n";
+       << "; mean |width error| " << Fixed(e.MeanWidthErrorMm(), "%.3f")
+       << " mm; width interval holds the truth " << Percent(e.WidthIntervalCoverage())
+       << "; median fit ratio " << Fixed(e.MedianFitRatio(), "%.2f")
+       << " (at most 1: the model describes the window; " << Percent(e.WithinModelRate())
+       << " of located fault windows); failed windows " << e.FailedWindows() << ".</p>\n";
 }
 
 void ConfusionTable(const Evaluation& e, std::ostream& html) {
