@@ -163,6 +163,7 @@ int RunDiagnose(const ClientOptions& options, const Args& args, std::ostream& ou
     std::map<std::string, int> votes;
     std::map<std::string, std::vector<double>> widths_mm;  // per answered location
     std::map<std::string, std::vector<int>> codes;
+    std::map<std::string, int> determined;  // per answered location: windows of known size
     int failed = 0;
     std::string db_version;
     RepresentativeWindow shown;
@@ -200,6 +201,7 @@ int RunDiagnose(const ClientOptions& options, const Args& args, std::ostream& ou
           ++votes[loc];
           widths_mm[loc].push_back(r.width_mm());
           codes[loc].push_back(r.range_code());
+          determined[loc] += r.size_determined();
           db_version = r.database_version();
           if (tmpl.include_evidence) shown.Add(i, r);
           if (plot_windows) {
@@ -337,7 +339,9 @@ int RunDiagnose(const ClientOptions& options, const Args& args, std::ostream& ou
           .Add("location", majority.empty() ? "unknown" : majority)
           .AddRaw("votes", vote_json);
       if (size.windows > 0) {
-        summary.Add("width_mm_median", size.width_mm).Add("range_code_median", size.range_code);
+        summary.Add("width_mm_median", size.width_mm)
+            .Add("range_code_median", size.range_code)
+            .Add("size_determined_windows", static_cast<int64_t>(determined[majority]));
       }
       summary.Add("db_version", db_version)
           .Add("rpm", rec.shaft_speed_rpm)
@@ -349,9 +353,17 @@ int RunDiagnose(const ClientOptions& options, const Args& args, std::ostream& ou
       out << file << ": " << (majority.empty() ? "no answer" : majority) << " in " << best << " of "
           << spans.size() << " windows";
       if (size.windows > 0) {
-        char buf[96];
-        std::snprintf(buf, sizeof buf, ", median width %.4f mm (code %d)", size.width_mm,
-                      size.range_code);
+        // The windows' median size, said as firmly as the windows said it.
+        char buf[160];
+        if (determined[majority] == 0) {
+          std::snprintf(buf, sizeof buf,
+                        ", size not determined in any window (their median width %.4f mm, code %d)",
+                        size.width_mm, size.range_code);
+        } else {
+          std::snprintf(buf, sizeof buf,
+                        ", median width %.4f mm (code %d; size determined in %d of %zu windows)",
+                        size.width_mm, size.range_code, determined[majority], size.windows);
+        }
         out << buf;
       }
       if (failed) out << " (" << failed << " failed)";

@@ -401,11 +401,13 @@ TEST_F(ServiceTest, DiagctlDiagnoseJsonHasOneObjectPerWindowAndASummaryWithoutWi
   EXPECT_NE(lines[1].find("\"window\":1"), std::string::npos);
   EXPECT_NE(lines[1].find("\"location\":\"ball\""), std::string::npos) << lines[1];
   for (const char* key : {"\"file\"", "\"width_mm\"", "\"distance\"", "\"confidence\"",
-                          "\"db_version\":\"test-build-1\""}) {
+                          "\"fit_ratio\":", "\"db_version\":\"test-build-1\""}) {
     EXPECT_NE(lines[0].find(key), std::string::npos) << key;
   }
   EXPECT_EQ(lines[2].find("\"window\""), std::string::npos) << lines[2];
   EXPECT_NE(lines[2].find("\"windows\":2"), std::string::npos) << lines[2];
+  // The file's size is said with how many of its windows determined it.
+  EXPECT_NE(lines[2].find("\"size_determined_windows\":"), std::string::npos) << lines[2];
 }
 
 TEST_F(ServiceTest, DiagctlExitCodesSeparateUsageFailureAndUnreachable) {
