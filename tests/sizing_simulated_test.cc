@@ -56,6 +56,7 @@ struct SizingFigures {
   int determined_right = 0;         // and that code right
   int within_model = 0;             // among located: fit_ratio ≤ 1 (matcher.h step 4d)
   int within_model_code_right = 0;  // and the code right
+  int within_model_inside = 0;      // and the truth inside the interval
   std::vector<double> interval_mm;  // width_high − width_low of each located window, mm
 };
 
@@ -166,6 +167,8 @@ class SizingSimulated : public ::testing::Test {
             s.interval_mm.push_back(m.width_high_mm - m.width_low_mm);
             s.within_model += m.fit_ratio <= 1;
             s.within_model_code_right += m.fit_ratio <= 1 && m.range_code == truth.code;
+            s.within_model_inside +=
+                m.fit_ratio <= 1 && w >= m.width_low_mm && w <= m.width_high_mm;
             if (m.codes_spanned.size() == 1) {
               ++s.one_code;
               s.one_code_right += m.range_code == truth.code;
@@ -300,6 +303,8 @@ TEST_F(SizingSimulated, WidthIntervalHoldsTheTruthWhenTheMachineIsNotTheModel) {
     char label[64];
     std::snprintf(label, sizeof label, "mismatched models, distance factor %.2f", factors[i]);
     PrintFigures(label, s);
+    std::printf("  inside: within the scatter %d of %d, outside %d of %d\n", s.within_model_inside,
+                s.within_model, s.inside - s.within_model_inside, s.located - s.within_model);
     if (factors[i] == default_factor) d = &s;
   }
   ASSERT_NE(d, nullptr) << "the default factor is not among those printed";
