@@ -83,11 +83,7 @@ void Evaluation::AddFile(const std::string& file, Location truth, double truth_w
       if (w.range_code == truth_code) ++s.code_correct;
       s.width_abs_error_sum_mm += std::abs(w.width_mm - truth_width_mm);
       if (truth_width_mm >= w.width_low_mm && truth_width_mm <= w.width_high_mm) ++s.interval_hits;
-      if (std::isfinite(w.fit_ratio)) {
-        ++s.fit_windows;
-        s.fit_ratios.push_back(w.fit_ratio);
-        if (w.fit_ratio <= 1) ++s.within_model_windows;
-      }
+      if (std::isfinite(w.fit_ratio)) s.fit_ratios.push_back(w.fit_ratio);
       if (w.size_determined) {
         ++s.determined_windows;
         if (w.range_code == truth_code) ++s.determined_code_correct;
@@ -137,19 +133,24 @@ double Evaluation::DeterminedRangeCodeAccuracy() const {
                          &ClassStats::determined_windows);
 }
 
-double Evaluation::WithinModelRate() const {
-  return FaultClassRatio(stats_, &ClassStats::within_model_windows, &ClassStats::fit_windows);
-}
-
-double Evaluation::MedianFitRatio(Location l) const {
+std::vector<double> Evaluation::FitRatios(Location l) const {
   std::vector<double> all;
   for (Location c : {Location::kInnerRace, Location::kOuterRace, Location::kBall}) {
     if (l != Location::kNone && c != l) continue;
     const std::vector<double>& v = stats_[LocationIndex(c)].fit_ratios;
     all.insert(all.end(), v.begin(), v.end());
   }
-  return FiniteMedian(std::move(all));
+  return all;
 }
+
+double Evaluation::WithinModelRate() const {
+  const std::vector<double> all = FitRatios(Location::kNone);
+  return Ratio(
+      static_cast<double>(std::count_if(all.begin(), all.end(), [](double f) { return f <= 1; })),
+      static_cast<double>(all.size()));
+}
+
+double Evaluation::MedianFitRatio(Location l) const { return FiniteMedian(FitRatios(l)); }
 
 double Evaluation::WidthIntervalCoverage() const {
   return FaultClassRatio(stats_, &ClassStats::interval_hits, &ClassStats::code_windows);

@@ -53,9 +53,7 @@ struct ClassStats {
   int64_t interval_hits = 0;            // truth width inside [width_low_mm, width_high_mm]
   int64_t determined_windows = 0;       // of those, the size determined (one code)
   int64_t determined_code_correct = 0;  // and that code right
-  int64_t fit_windows = 0;              // of those, a fit ratio measured
-  int64_t within_model_windows = 0;     // and at most 1: the model describes the window
-  std::vector<double> fit_ratios;       // the measured fit ratios of those windows
+  std::vector<double> fit_ratios;       // of those, each measured fit ratio
   // Fault classes, one size answer per file (MedianOfWindows over its correctly located
   // windows): files with at least one such window, code right, |median width − truth|.
   int64_t size_files = 0;
@@ -124,6 +122,8 @@ class Evaluation {
   std::string ToJson() const;
 
  private:
+  // The fit ratios of one fault class's located windows, or of all fault classes (kNone).
+  std::vector<double> FitRatios(Location l) const;
   std::array<ClassStats, kLocationCount> stats_{};
   std::array<std::array<int64_t, kLocationCount>, kLocationCount> confusion_{};
 };

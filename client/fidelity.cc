@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "cli/json_writer.h"
+#include "client/evaluation.h"  // LocationIndex
 #include "engine/dsp/stats.h"
 
 namespace bdx {
@@ -167,7 +168,7 @@ double MedianFitRatioAt(const Matcher& matcher, Location location, double rpm,
     MatchResult r;
     if (!matcher.Match(indices, envelope, {rpm, NAN, MatchMode::kIndicesAndEnvelope}, &r).ok())
       continue;
-    fits.push_back(r.fit_ratio_by_location[static_cast<int>(location) - 1]);  // none, inner, ...
+    fits.push_back(r.fit_ratio_by_location[LocationIndex(location)]);
   }
   return FiniteMedian(std::move(fits));
 }

@@ -73,18 +73,6 @@ void InterruptOnSignals(std::atomic<bool>* flag) {
   }).detach();
 }
 
-// Stores a user bearing in db's bearings table; a rerun finds it there already.
-Status StoreUserBearing(Database* db, const BearingRecord& user) {
-  BearingRecord stored;
-  const Status found = db->GetBearing(user.geometry.designation, &stored);
-  if (found.code() == Status::Code::kNotFound) return db->AddBearing(user);
-  BDX_RETURN_IF_ERROR(found);
-  if (stored.geometry.SameGeometry(user.geometry)) return Status::Ok();
-  return Status::FailedPrecondition("bearing " + stored.geometry.designation + " in " + db->path() +
-                                    " has another geometry; give this one " +
-                                    "another --bearing name");
-}
-
 // The build of `version` in db, or 0.
 int64_t FindBuild(Database* db, const std::string& version, BuildInfo* info) {
   return db->GetBuildByVersion(version, info).ok() ? info->id : 0;
@@ -186,7 +174,7 @@ int BuildShard(const std::vector<std::string>& args, const char* env_index, std:
   const std::string version = PlannedBuildVersion(spec, gen);
   GenerateResult result;
   Status s = WriteDatabaseFile(path, a.Has("force"), PartialFile::kResume, [&](Database* db) {
-    if (user_bearing) BDX_RETURN_IF_ERROR(StoreUserBearing(db, user));
+    if (user_bearing) BDX_RETURN_IF_ERROR(db->EnsureBearing(user));  // a rerun finds it
     BuildInfo info;
     const int64_t id = version.empty() ? 0 : FindBuild(db, version, &info);
     if (id != 0 && info.state == BuildState::kComplete) return Status::Ok();

@@ -156,11 +156,7 @@ Status MergeShards(const std::vector<std::string>& shard_paths, Database* out,
   nb.range_table = first.range_table;
   // A user bearing keeps its record (whether its ring dimensions were estimated); CreateBuild
   // would store the bare geometry.
-  if (BearingRecord stored;
-      !first.bearing.builtin &&
-      out->GetBearing(nb.bearing.designation, &stored).code() == Status::Code::kNotFound) {
-    BDX_RETURN_IF_ERROR(out->AddBearing(first.bearing));
-  }
+  if (!first.bearing.builtin) BDX_RETURN_IF_ERROR(out->EnsureBearing(first.bearing));
   int64_t build_id = 0;
   BDX_RETURN_IF_ERROR(out->CreateBuild(nb, &build_id));
   int64_t rows = 0;

@@ -53,8 +53,8 @@ struct CalibrationOptions {
   // 4.14-4.38 kHz, 120 Hz apart (twice the 60 Hz supply), carry 72 % of the band's power.
   // 300 Hz is wider than such a cluster and narrower than a structural resonance with ζ ≥ 5 %
   // at 3 kHz. The background (part 2) keeps the raw spectrum, tones and all. 0 (the default,
-  // that of the shipped calibration): the raw lines. README, "The healthy record's tones",
-  // gives what the continuous target changes.
+  // that of the shipped calibration): the raw lines. docs/calibration.md, "The healthy
+  // record's tones", gives what the continuous target changes.
   double tone_window_hz = 0;
   // Simulated healthy record for the model's own RMS and spectrum (the background's
   // residual), s.
@@ -74,7 +74,7 @@ struct CalibrationOptions {
   // A prior, not a fit: magnetic-base and adhesive accelerometer mounts resonate at 2–7 kHz or
   // above (stud mounts far above the band). Without it the healthy spectrum's downward tilt is
   // matched by a 550 Hz "mount" acting as a low-pass, which strips the impacts of their
-  // high-frequency content (see the issue-12 note in README).
+  // high-frequency content (docs/calibration.md, "Calibration v2").
   // The Rayleigh damping's box is damping_factor either side of the start (a prior as well: the
   // start's ζ ≈ 1–2 % at 3 kHz times 10 covers bolted steel housings' 1–10 %; with 100 the fit
   // reaches ζ > 0.5, a dashpot rather than a structure).

@@ -183,6 +183,10 @@ class Database {
   // designation; AlreadyExists when the designation is taken (case-insensitive): a stored
   // geometry never changes, because builds refer to it.
   Status AddBearing(const BearingRecord& bearing);
+  // Adds a user bearing unless its designation already holds the same geometry (a shard
+  // rerun, a merge): the record, and so whether its ring dimensions were estimated, is kept.
+  // InvalidArgument when the designation holds another geometry, or as AddBearing.
+  Status EnsureBearing(const BearingRecord& bearing);
   // Looks a designation up, case-insensitively ("" means "6205-2RS"). NotFound listing the
   // known designations.
   Status GetBearing(std::string_view designation, BearingRecord* out);
@@ -280,6 +284,8 @@ class Database {
   // The row of a build's bearing: the stored one when the designation exists with the same
   // geometry (InvalidArgument when it differs), else a new user row.
   Status BearingIdForBuildLocked(const BearingGeometry& geometry, int64_t* bearing_id);
+  // EnsureBearing under mu_ and a transaction; *bearing_id (may be null) gets the row's id.
+  Status EnsureBearingLocked(const BearingRecord& bearing, int64_t* bearing_id);
   Status ReadRangeTableLocked(int64_t build_id, RangeTable* out);
   Status ListConditionsLocked(int64_t build_id, std::vector<ConditionInfo>* out);
   Status ReadRowsLocked(int64_t condition_id, std::vector<RowRecord>* out);

@@ -79,13 +79,16 @@ Status Database::InsertBearingLocked(const BearingRecord& b, int64_t* bearing_id
 }
 
 Status Database::BearingIdForBuildLocked(const BearingGeometry& g, int64_t* bearing_id) {
+  BearingRecord added;
+  added.geometry = g;
+  return EnsureBearingLocked(added, bearing_id);
+}
+
+Status Database::EnsureBearingLocked(const BearingRecord& bearing, int64_t* bearing_id) {
+  const BearingGeometry& g = bearing.geometry;
   BearingRecord stored;
   Status s = GetBearingLocked(g.designation, &stored, bearing_id);
-  if (s.code() == Status::Code::kNotFound) {
-    BearingRecord added;
-    added.geometry = g;
-    return InsertBearingLocked(added, bearing_id);
-  }
+  if (s.code() == Status::Code::kNotFound) return InsertBearingLocked(bearing, bearing_id);
   BDX_RETURN_IF_ERROR(s);
   if (!stored.geometry.SameGeometry(g)) {
     return Status::InvalidArgument("bearing '" + g.designation +
@@ -114,6 +117,20 @@ Status Database::AddBearing(const BearingRecord& bearing) {
   }
   if (s.code() != Status::Code::kNotFound) return s;
   BDX_RETURN_IF_ERROR(InsertBearingLocked(bearing, nullptr));
+  return tx.Commit();
+}
+
+Status Database::EnsureBearing(const BearingRecord& bearing) {
+  const BearingGeometry& g = bearing.geometry;
+  if (g.designation.empty()) return Status::InvalidArgument("designation is empty");
+  std::string error;
+  if (!g.IsValid(&error)) {
+    return Status::InvalidArgument("bearing '" + g.designation + "': " + error);
+  }
+  std::lock_guard<std::mutex> lock(mu_);
+  Transaction tx(db_);
+  BDX_RETURN_IF_ERROR(tx.status());
+  BDX_RETURN_IF_ERROR(EnsureBearingLocked(bearing, nullptr));
   return tx.Commit();
 }
 

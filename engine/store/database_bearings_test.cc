@@ -92,6 +92,23 @@ TEST(DatabaseBearings, DuplicateDesignationIsAlreadyExistsAndKeepsTheStoredGeome
   EXPECT_EQ(r.geometry.num_balls, 8);
 }
 
+TEST(DatabaseBearings, EnsureAddsOnceKeepsTheRecordAndRefusesAnotherGeometry) {
+  std::unique_ptr<Database> db = OpenFresh();
+  ASSERT_NE(db, nullptr);
+  ASSERT_TRUE(db->EnsureBearing(EightBall()).ok());
+  ASSERT_TRUE(db->EnsureBearing(EightBall()).ok()) << "the same geometry again: a rerun";
+  BearingRecord got;
+  ASSERT_TRUE(db->GetBearing("NICE-8", &got).ok());
+  EXPECT_TRUE(got.ring_dimensions_estimated) << "the record, not the bare geometry";
+  BearingRecord other = EightBall();
+  other.geometry.num_balls = 9;
+  const Status s = db->EnsureBearing(other);
+  EXPECT_EQ(s.code(), Status::Code::kInvalidArgument);
+  EXPECT_NE(s.message().find("different geometry"), std::string::npos) << s.ToString();
+  ASSERT_TRUE(db->GetBearing("NICE-8", &got).ok());
+  EXPECT_EQ(got.geometry.num_balls, 8);
+}
+
 TEST(DatabaseBearings, InvalidGeometryIsRefusedNamingTheField) {
   std::unique_ptr<Database> db = OpenFresh();
   BearingRecord r = EightBall();
