@@ -1,7 +1,8 @@
 // diagctl calibrate-faults MANIFEST.tsv --base CAL: the reference-fault calibration
 // (engine/build/fault_calibration.h), local (no server). Fits the machine-wide load zone,
-// contact damping and cage slip to the manifest's labelled fault recordings, on top of a healthy
-// calibration, and writes the extended calibration JSON for db regenerate --calibration.
+// contact damping and cage slip (optionally the support and the background's level) to the
+// manifest's labelled fault recordings, on top of a healthy calibration, and writes the
+// extended calibration JSON for db regenerate --calibration.
 #include <cmath>
 #include <cstdio>
 #include <map>
@@ -30,10 +31,12 @@ const CommandSpec kSpec = {
     "depth and speed have its features (the median over its windows of impulse and margin\n"
     "factor, mean frequency, spectral kurtosis, RMS ratio and its own race line); with\n"
     "--support-range also the housing support stiffness, to the recordings' power shares in\n"
-    "0.5-1, 1-2, 2-3, 3-4 and 4-5.5 kHz. NLopt DIRECT-L then BOBYQA. One parameter set for all\n"
-    "recordings, never one per file. A FAULT is one damaged bearing, LOCATION:WIDTH_MM (outer\n"
-    "ones may add @CLOCK, e.g. outer:0.1778@6:00): every recording of it, at any load. Use\n"
-    "--leave-out to validate on a fault the fit has not seen. Normal recordings are skipped.\n"
+    "0.5-1, 1-2, 2-3, 3-4 and 4-5.5 kHz; with --max-background-gain also the level of the\n"
+    "background under the impacts (a damaged bearing's floor over the healthy record's).\n"
+    "NLopt DIRECT-L then BOBYQA. One parameter set for all recordings, never one per file.\n"
+    "A FAULT is one damaged bearing, LOCATION:WIDTH_MM (outer ones may add @CLOCK, e.g.\n"
+    "outer:0.1778@6:00): every recording of it, at any load. Use --leave-out to validate on a\n"
+    "fault the fit has not seen. Normal recordings are skipped.\n"
     "Writes the base calibration extended with the fit (kind bdx_calibration/3).",
     {{"base", "FILE", "the healthy calibration JSON to start from (required)"},
      {"bearing", "B", "bearing designation [6205-2RS]"},
@@ -50,6 +53,8 @@ const CommandSpec kSpec = {
      {"support-range", "R",
       "also fit the housing support stiffness over [1/R, R] x the base's, to the recordings'\n"
       "power by band [1: keep the base's]"},
+     {"max-background-gain", "G",
+      "also fit the background's RMS over [1, G] x the base's, its colour kept [1: keep it]"},
      {"out", "FILE", "write the extended calibration JSON (atomically)"},
      {"json", "", "print the summary as one JSON object"},
      {"quiet", "", "no progress lines on stderr"}}};
@@ -98,6 +103,7 @@ std::string SummaryJson(const FaultCalibrationSummary& s, const std::string& cal
         .Add("contact_damping_n_s_m", p.contact_damping_n_s_m)
         .Add("cage_slip_jitter", p.cage_slip_jitter)
         .Add("support_stiffness_factor", p.support_stiffness_factor)
+        .Add("background_gain", p.background_gain)
         .str();
   };
   std::string recs = "[";
@@ -158,7 +164,9 @@ int RunCalibrateFaults(const Args& args, std::ostream& out, std::ostream& err,
         a.GetDouble("max-load-n", fo.max_machine_radial_load_n, 0, 1e5,
                     &fo.max_machine_radial_load_n),
         a.GetDouble("support-range", fo.support_stiffness_range, 1, 1000,
-                    &fo.support_stiffness_range)}) {
+                    &fo.support_stiffness_range),
+        a.GetDouble("max-background-gain", fo.max_background_gain, 1, 100,
+                    &fo.max_background_gain)}) {
     if (!s.ok()) {
       err << kName << s.message() << "\n";
       return kExitUsage;

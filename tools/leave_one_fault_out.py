@@ -132,6 +132,8 @@ def main():
     p.add_argument("--local-evaluations", default="40")
     p.add_argument("--support-range", default="1",
                    help="calibrate-faults --support-range (1: keep the healthy fit's support)")
+    p.add_argument("--max-background-gain", default="1",
+                   help="calibrate-faults --max-background-gain (1: keep the healthy background)")
     p.add_argument("--threads", type=int, default=os.cpu_count() or 2)
     p.add_argument("--diagctl", default=os.path.join(ROOT, "build", "client", "diagctl"))
     p.add_argument("--diagd", default=os.path.join(ROOT, "build", "server", "diagd"))
@@ -171,6 +173,7 @@ def main():
                            "--global-evaluations", args.global_evaluations,
                            "--local-evaluations", args.local_evaluations,
                            "--support-range", args.support_range,
+                           "--max-background-gain", args.max_background_gain,
                            "--threads", str(args.threads), "--quiet", "--json",
                            "--out", cal], stdout=subprocess.PIPE, text=True).stdout
             with open(cal + ".summary", "w") as f:

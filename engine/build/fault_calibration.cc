@@ -13,11 +13,11 @@
 namespace bdx {
 namespace {
 
-constexpr int kParams = 5;
+constexpr int kParams = 6;
 // The load is searched on ln(kLoadOffsetN + load) so that 0 N lies inside the box.
 constexpr double kLoadOffsetN = 10;
 
-// The box in physical units, mapped to [0, 1]^5 for the optimisers.
+// The box in physical units, mapped to [0, 1]^6 for the optimisers.
 struct Box {
   double lo[kParams];
   double hi[kParams];
@@ -26,9 +26,10 @@ struct Box {
 Box MakeBox(const FaultCalibrationOptions& o) {
   const double support = std::log(o.support_stiffness_range);
   return {{std::log(kLoadOffsetN), o.min_clearance_um, std::log(o.min_contact_damping_n_s_m), 0,
-           -support},
+           -support, 0},
           {std::log(kLoadOffsetN + o.max_machine_radial_load_n), o.max_clearance_um,
-           std::log(o.max_contact_damping_n_s_m), o.max_cage_slip_jitter, support}};
+           std::log(o.max_contact_damping_n_s_m), o.max_cage_slip_jitter, support,
+           std::log(o.max_background_gain)}};
 }
 
 FaultFitParameters FromUnit(const Box& b, const double* u) {
@@ -43,13 +44,17 @@ FaultFitParameters FromUnit(const Box& b, const double* u) {
   p.contact_damping_n_s_m = std::exp(v[2]);
   p.cage_slip_jitter = v[3];
   p.support_stiffness_factor = std::exp(v[4]);
+  p.background_gain = std::exp(v[5]);
   return p;
 }
 
 std::vector<double> ToUnit(const Box& b, const FaultFitParameters& p) {
   const double v[kParams] = {std::log(kLoadOffsetN + p.machine_radial_load_n),
-                             p.diametral_clearance_um, std::log(p.contact_damping_n_s_m),
-                             p.cage_slip_jitter, std::log(p.support_stiffness_factor)};
+                             p.diametral_clearance_um,
+                             std::log(p.contact_damping_n_s_m),
+                             p.cage_slip_jitter,
+                             std::log(p.support_stiffness_factor),
+                             std::log(p.background_gain)};
   std::vector<double> u(kParams);
   for (int i = 0; i < kParams; ++i) {
     u[i] = b.hi[i] > b.lo[i] ? std::clamp((v[i] - b.lo[i]) / (b.hi[i] - b.lo[i]), 0.0, 1.0) : 0;
@@ -92,7 +97,7 @@ Status SimulateReferences(const Problem& pr, const FaultFitParameters& p, bool w
                           SimulatedSide* sim) {
   sim->bands.assign(pr.references->size(), NanBandShares());
   return pr.rows->Medians(WithParameters(pr.rows->base_options(), p), *pr.references,
-                          &sim->features, with_bands ? &sim->bands : nullptr);
+                          &sim->features, with_bands ? &sim->bands : nullptr, p.background_gain);
 }
 
 // ln(real/sim) per structural band, both floored at kFaultFitBandShareFloor; empty when the
@@ -133,12 +138,12 @@ double Objective(const Problem& pr, const SimulatedSide& sim) {
 }
 
 std::string ParametersText(const FaultFitParameters& p) {
-  char buf[240];
+  char buf[280];
   std::snprintf(buf, sizeof(buf),
                 "machine radial load %.1f N, clearance %.2f um, contact damping %.1f N*s/m, "
-                "cage slip %.2f %%, support x%.3g",
+                "cage slip %.2f %%, support x%.3g, background x%.3g",
                 p.machine_radial_load_n, p.diametral_clearance_um, p.contact_damping_n_s_m,
-                100 * p.cage_slip_jitter, p.support_stiffness_factor);
+                100 * p.cage_slip_jitter, p.support_stiffness_factor, p.background_gain);
   return buf;
 }
 
@@ -171,6 +176,8 @@ bool FaultCalibrationOptions::IsValid(std::string* error) const {
     return fail("max_cage_slip_jitter must be in [0, 0.2]");
   if (!(support_stiffness_range >= 1 && support_stiffness_range <= 1000))
     return fail("support_stiffness_range must be in [1, 1000]");
+  if (!(max_background_gain >= 1 && max_background_gain <= 100))
+    return fail("max_background_gain must be in [1, 100]");
   if (seeds < 1 || seeds > 64) return fail("seeds must be in [1, 64]");
   if (!(duration_s > 0 && duration_s <= 60)) return fail("duration_s must be in (0, 60] s");
   if (!(sample_rate_hz >= 1000 && sample_rate_hz <= 1e6))
@@ -262,6 +269,12 @@ Status CalibrateOnReferenceFaults(const BearingGeometry& bearing,
   out->start.cage_slip_jitter = std::min(base.cage_slip_jitter, options.max_cage_slip_jitter);
   out->base_support_radial_n_m = base.support_radial_stiffness_n_m;
   out->base_support_tangential_n_m = base.support_tangential_stiffness_n_m;
+  out->base_noise_g_rms = pr.rows->noise_g_rms();
+  if (options.max_background_gain > 1 && !(out->base_noise_g_rms > 0)) {
+    return Status::InvalidArgument(
+        "fault calibration: max_background_gain > 1 needs a base calibration with a background "
+        "(noise_g_rms > 0)");
+  }
 
   Status failure = Status::Ok();
   int evaluations = 0;
@@ -356,8 +369,15 @@ Status FaultCalibrationJson(const std::string& base_calibration_json,
       << LocationToString(r.location) << "\",\"width_mm\":" << r.width_mm
       << ",\"depth_mm\":" << r.depth_mm << ",\"shaft_speed_rpm\":" << r.shaft_speed_rpm << "}";
   }
-  f << "]}}";
+  f << "]";
   const FaultFitParameters& p = summary.fitted;
+  // The background's level replaces the healthy fit's only when the fit moved it (its colour,
+  // "background", is kept).
+  const bool gain_moved = p.background_gain != 1 && summary.base_noise_g_rms > 0;
+  if (gain_moved) f << ",\"background_gain\":" << p.background_gain;
+  f << "}";
+  if (gain_moved) f << ",\"noise_g_rms\":" << summary.base_noise_g_rms * p.background_gain;
+  f << "}";
   std::vector<std::pair<std::string, double>> sim = {
       {"diametral_clearance_um", p.diametral_clearance_um},
       {"contact_damping_n_s_m", p.contact_damping_n_s_m}};

@@ -10,12 +10,19 @@
 //   cage_slip_jitter        RMS relative cage-speed jitter (how periodic the impacts are)
 //   support_stiffness_factor  × the base's housing support stiffness, radial and tangential
 //                           together (which resonance carries the impacts to the sensor)
+//   background_gain         × the base's background RMS (the damaged bearing's own floor)
 //
 // The healthy record cannot place the support: 95 % of a healthy row's power is the fitted
 // background, and the rows agree with the record's band shares whatever the support, while a
 // simulated pit puts its power where the support puts the ring's resonance (README, "The
 // band"). An impact excites the structure broadband, so a fault recording's band shares do
 // show it: with the support free they enter the objective beside the features.
+//
+// Nor can it show the floor under a damaged bearing's impacts: the healthy record gives every
+// row its own background, while a damaged bearing adds broadband noise of its own (the pit's
+// edges, debris, a rougher race; in CWRU each fault is also a separately mounted bearing), and
+// the impulse factor and the race lines read the impacts against that floor. The gain scales
+// the background's RMS and keeps its colour.
 //
 // One set for every recording: never a per-file constant. The objective is the mean over the
 // recordings of Σ_k ρ(ln real_k − ln sim_k), ρ(l) = 2(√(1 + l²) − 1) (soft L1: a recording
@@ -50,6 +57,7 @@ struct FaultFitParameters {
   double contact_damping_n_s_m = 20;    // N·s/m
   double cage_slip_jitter = 0;          // relative RMS
   double support_stiffness_factor = 1;  // × the base's support stiffness (radial, tangential)
+  double background_gain = 1;           // × the base's background RMS (its colour kept)
 };
 
 // Band shares below this (a fraction of the power) count as this in the fit's log ratios: a
@@ -80,6 +88,9 @@ struct FaultCalibrationOptions {
   // calibration") range 30 brings the rows' band shares to the recordings' (overlap 0.23 →
   // 0.84) but widens the impulse-factor gap and loses the range codes.
   double support_stiffness_range = 1;
+  // The background gain is searched on its log over [1, max_background_gain]: damage adds noise
+  // to the healthy floor, it does not take any away. 1 holds the base's (the default).
+  double max_background_gain = 1;
   // Simulated rows per recording (seeds 1..seeds) and their length, s, at sample_rate_hz,
   // the database's rate.
   int seeds = 2;
@@ -118,7 +129,8 @@ struct FaultCalibrationSummary {
   // The base calibration's housing support, N/m (the factor's unit).
   double base_support_radial_n_m = 0;
   double base_support_tangential_n_m = 0;
-  double objective_start = 0;  // mean over recordings of Σ ρ(ln real/sim)
+  double base_noise_g_rms = 0;  // the base calibration's background, g RMS (the gain's unit)
+  double objective_start = 0;   // mean over recordings of Σ ρ(ln real/sim)
   double objective = 0;
   int evaluations = 0;
   int global_evaluations = 0;
@@ -142,7 +154,8 @@ Status CalibrateOnReferenceFaults(const BearingGeometry& bearing,
                                   FaultCalibrationSummary* out);
 
 // `base_calibration_json` extended with the fit: its "simulator" object gets the four
-// parameters, "kind" becomes bdx_calibration/3, "fitted_on" says "healthy recording +
+// parameters (and the support when it moved), "noise_g_rms" is scaled by the background gain
+// when that moved, "kind" becomes bdx_calibration/3, "fitted_on" says "healthy recording +
 // reference faults" and "reference_faults" names the recordings and the objective.
 Status FaultCalibrationJson(const std::string& base_calibration_json,
                             const FaultCalibrationSummary& summary,

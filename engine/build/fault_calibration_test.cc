@@ -22,16 +22,18 @@ BearingGeometry Bearing6205() {
   return g;
 }
 
+constexpr double kNoiseGRms = 0.02;  // the bases' background, g RMS
+
 // A row's raw record simulated with `options` (seed 1), as the fit simulates them, g.
 std::vector<double> SimulatedRecord(const SimulatorOptions& options, Location location,
-                                    double width_mm, double rpm) {
+                                    double width_mm, double rpm, double noise_g_rms = kNoiseGRms) {
   SimulationRequest req;
   req.bearing = Bearing6205();
   req.shaft_speed_rpm = rpm;
   req.defects.push_back({location, width_mm, 0.2794, 0});
   req.duration_s = kDurationS;
   req.sample_rate_hz = kRateHz;
-  req.noise_g_rms = 0.02;
+  req.noise_g_rms = noise_g_rms;
   req.seed = 1;
   std::vector<double> accel;
   EXPECT_TRUE(SimulateAcceleration(req, options, &accel).ok());
@@ -40,8 +42,8 @@ std::vector<double> SimulatedRecord(const SimulatorOptions& options, Location lo
 
 // That row's features.
 FeatureVector SimulatedFeatures(const SimulatorOptions& options, Location location, double width_mm,
-                                double rpm) {
-  const std::vector<double> accel = SimulatedRecord(options, location, width_mm, rpm);
+                                double rpm, double noise_g_rms = kNoiseGRms) {
+  const std::vector<double> accel = SimulatedRecord(options, location, width_mm, rpm, noise_g_rms);
   FeatureExtractor fx;
   Features f;
   EXPECT_TRUE(fx.Extract(accel.data(), accel.size(), kRateHz, rpm, Bearing6205(), &f).ok());
@@ -59,14 +61,15 @@ BandShares SimulatedBands(const SimulatorOptions& options, Location location, do
 
 // A reference recording whose "real" features are those `options` simulates (seed 1).
 ReferenceFault Reference(const std::string& name, Location location, double width_mm, double rpm,
-                         const SimulatorOptions& options) {
+                         const SimulatorOptions& options, double noise_g_rms = kNoiseGRms) {
   ReferenceFault r;
   r.name = name;
   r.location = location;
   r.width_mm = width_mm;
   r.depth_mm = 0.2794;
   r.shaft_speed_rpm = rpm;
-  if (location != Location::kNone) r.real = SimulatedFeatures(options, location, width_mm, rpm);
+  if (location != Location::kNone)
+    r.real = SimulatedFeatures(options, location, width_mm, rpm, noise_g_rms);
   return r;
 }
 
@@ -138,6 +141,52 @@ TEST(FaultCalibration, RecoversTheSupportFromTheBandSharesOfTheImpacts) {
   EXPECT_NEAR(written.support_radial_stiffness_n_m, 5.2e6 * s.fitted.support_stiffness_factor, 1);
   EXPECT_NEAR(written.support_tangential_stiffness_n_m, 5.2e6 * s.fitted.support_stiffness_factor,
               1);
+}
+
+TEST(FaultCalibration, RecoversTheFloorUnderTheImpacts) {
+  // References whose background is 3x the base's (white here, as the base has no colouring):
+  // the impacts stand lower over it, so the impulse factor and the race line fall. Only the
+  // gain is free.
+  const std::string base = "{\"noise_g_rms\":0.02}";
+  const SimulatorOptions model;
+  const std::vector<ReferenceFault> refs = {
+      Reference("inner", Location::kInnerRace, 0.3, 1750, model, 3 * kNoiseGRms),
+      Reference("outer", Location::kOuterRace, 0.5, 1750, model, 3 * kNoiseGRms)};
+  FaultCalibrationOptions o = QuickOptions();
+  o.max_machine_radial_load_n = 0;
+  o.min_contact_damping_n_s_m = o.max_contact_damping_n_s_m = model.contact_damping_n_s_m;
+  o.max_background_gain = 10;
+  FaultCalibrationSummary s;
+  ASSERT_TRUE(CalibrateOnReferenceFaults(Bearing6205(), base, refs, o, &s).ok());
+  EXPECT_DOUBLE_EQ(s.base_noise_g_rms, kNoiseGRms);
+  EXPECT_DOUBLE_EQ(s.start.background_gain, 1);
+  EXPECT_GT(s.objective_start, 0.05);
+  EXPECT_LT(s.objective, 0.25 * s.objective_start);
+  EXPECT_GT(s.fitted.background_gain, 3 / 1.3);
+  EXPECT_LT(s.fitted.background_gain, 3 * 1.3);
+  // The written calibration carries the level (g RMS) and says it was fitted.
+  std::string json;
+  ASSERT_TRUE(FaultCalibrationJson(base, s, refs, &json).ok());
+  double noise = 0;
+  bool found = false;
+  ASSERT_TRUE(CalibrationNoiseGRms(json, &noise, &found).ok());
+  EXPECT_NEAR(noise, kNoiseGRms * s.fitted.background_gain, 1e-9);
+  EXPECT_NE(json.find("background_gain"), std::string::npos);
+}
+
+TEST(FaultCalibration, RejectsAFloorGainWithoutABackground) {
+  const std::vector<ReferenceFault> refs = {
+      Reference("inner", Location::kInnerRace, 0.3, 1750, SimulatorOptions{})};
+  FaultCalibrationOptions o = QuickOptions();
+  o.max_background_gain = 4;
+  FaultCalibrationSummary s;
+  const Status st = CalibrateOnReferenceFaults(Bearing6205(), "{}", refs, o, &s);
+  EXPECT_EQ(st.code(), Status::Code::kInvalidArgument);
+  EXPECT_NE(st.message().find("noise_g_rms"), std::string::npos);
+  o.max_background_gain = 0.5;
+  std::string error;
+  EXPECT_FALSE(o.IsValid(&error));
+  EXPECT_NE(error.find("max_background_gain"), std::string::npos);
 }
 
 TEST(FaultCalibration, ReferencesMadeByTheStartModelAreFittedAtZero) {

@@ -52,7 +52,8 @@ Status ReferenceRowSimulator::Create(const BearingGeometry& bearing,
 Status ReferenceRowSimulator::Medians(const SimulatorOptions& options,
                                       const std::vector<ReferenceFault>& refs,
                                       std::vector<FeatureVector>* medians,
-                                      std::vector<BandShares>* band_shares) {
+                                      std::vector<BandShares>* band_shares,
+                                      double background_gain) {
   std::shared_ptr<const BearingStructure> structure;
   BDX_RETURN_IF_ERROR(CreateBearingStructure(bearing_, options, &structure));
   const size_t seeds = static_cast<size_t>(seeds_);
@@ -78,7 +79,7 @@ Status ReferenceRowSimulator::Medians(const SimulatorOptions& options,
       }
       req.duration_s = duration_s_;
       req.sample_rate_hz = sample_rate_hz_;
-      req.noise_g_rms = noise_g_rms_;
+      req.noise_g_rms = noise_g_rms_ * background_gain;
       req.noise_ar = noise_ar_;
       req.seed = 1 + t % seeds;
       Status s = SimulateAcceleration(structure, req, &accel);

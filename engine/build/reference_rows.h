@@ -60,10 +60,13 @@ class ReferenceRowSimulator {
   // For each reference, the per-feature median over its `seeds` rows simulated with `options`
   // at its location (none: a healthy row), width, depth, position and speed. Deterministic.
   // band_shares (optional): per reference, the per-band median over the same rows of the raw
-  // record's structural band shares (engine/dsp/band_power.h).
+  // record's structural band shares (engine/dsp/band_power.h). background_gain scales the
+  // base's background RMS (its colour kept).
   Status Medians(const SimulatorOptions& options, const std::vector<ReferenceFault>& references,
                  std::vector<FeatureVector>* medians,
-                 std::vector<BandShares>* band_shares = nullptr);
+                 std::vector<BandShares>* band_shares = nullptr, double background_gain = 1);
+  // The base calibration's background, g RMS (0: noiseless rows).
+  double noise_g_rms() const { return noise_g_rms_; }
 
  private:
   ReferenceRowSimulator() = default;
