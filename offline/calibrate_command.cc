@@ -8,6 +8,7 @@
 #include "cli/command_line.h"
 #include "cli/json_writer.h"
 #include "engine/core/bearing.h"
+#include "engine/dsp/resampler.h"
 #include "engine/io/file_util.h"
 #include "engine/io/signal_file.h"
 #include "engine/sim/axial_preload.h"
@@ -20,6 +21,35 @@ namespace {
 // The model's output rate the calibration compares at (the database's rate).
 constexpr double kModelRateHz = 12000;
 
+// The recording at kModelRateHz: as it is at that rate; an integer multiple through the
+// anti-alias FIR decimator (the shipped calibrations were made so, from 48 kHz); any other rate
+// above it through the band-limited resampler that diagnosis uses. A rate below it lacks the top
+// of the fitted bands (500-5500 Hz) and is refused.
+Status ToModelRate(const Recording& rec, std::vector<double>* out) {
+  const double fs = rec.sample_rate_hz;
+  if (fs < kModelRateHz * (1 - 1e-9)) {
+    char msg[200];
+    std::snprintf(
+        msg, sizeof msg,
+        "its rate %g Hz is below the model's %g Hz: the fit compares bands up to 5.5 kHz, "
+        "which the recording does not hold",
+        fs, kModelRateHz);
+    return Status::InvalidArgument(msg);
+  }
+  const double ratio = fs / kModelRateHz;
+  const int factor = static_cast<int>(std::lround(ratio));
+  if (factor == 1 && std::fabs(ratio - 1) <= 1e-9) {
+    *out = rec.samples_g;
+    return Status::Ok();
+  }
+  if (std::fabs(ratio - factor) <= 1e-9) {
+    return DecimateRecord(rec.samples_g, DecimatorDesign{.factor = factor}, out);
+  }
+  out->assign(Resampler::OutputLength(rec.samples_g.size(), fs, kModelRateHz), 0.0);
+  Resampler().Resample(rec.samples_g.data(), rec.samples_g.size(), fs, kModelRateHz, out->data());
+  return Status::Ok();
+}
+
 const CommandSpec kSpec = {
     "calibrate",
     "FILE [--fs HZ] [--rpm R] [--bearing B] [--seconds S] [--global-evaluations N]\n"
@@ -29,8 +59,9 @@ const CommandSpec kSpec = {
     "contact to the sensor is closest to the HEALTHY recording's spectrum by the J-divergence\n"
     "(paper eq. 15): a global search (DIRECT-L) then a local one (BOBYQA) to convergence. Then\n"
     "fits the recording's coloured background (an AR model) and its level. FILE must be a\n"
-    "healthy recording (.mat/.csv/.wav); a rate above 12 kHz that is an integer multiple of it\n"
-    "is decimated (anti-alias FIR) first. Prints J before and after, per band, and the fit.\n"
+    "healthy recording (.mat/.csv/.wav) at 12 kHz or above: an integer multiple of 12 kHz is\n"
+    "decimated (anti-alias FIR) first, any other rate resampled (Kaiser-windowed sinc, as\n"
+    "diagnosis does). Prints J before and after, per band, and the fit.\n"
     "Model options a healthy record cannot show are set a priori and written with the fit\n"
     "(\"a_priori\" says where each comes from): the cage's random slip, and optionally an\n"
     "axial spring preload, which loads every ball and so lets a race defect strike all round\n"
@@ -117,22 +148,12 @@ int RunCalibrateCommand(const std::vector<std::string>& args, std::ostream& out,
     err << "diagctl calibrate: " << file << " carries no shaft speed: pass --rpm R\n";
     return kExitUsage;
   }
-  const double ratio = rec.sample_rate_hz / kModelRateHz;
-  const int factor = static_cast<int>(std::lround(ratio));
-  if (factor < 1 || std::fabs(ratio - factor) > 1e-9) {
-    err << "diagctl calibrate: the recording's rate " << rec.sample_rate_hz
-        << " Hz must be an integer multiple of " << kModelRateHz << " Hz\n";
-    return kExitFailure;
-  }
   const size_t keep =
       std::min(rec.samples_g.size(), static_cast<size_t>(seconds * rec.sample_rate_hz));
   rec.samples_g.resize(keep);
   std::vector<double> measured;
-  if (factor == 1) {
-    measured = rec.samples_g;
-  } else if (Status s = DecimateRecord(rec.samples_g, DecimatorDesign{.factor = factor}, &measured);
-             !s.ok()) {
-    err << "diagctl calibrate: decimating: " << s.message() << "\n";
+  if (Status s = ToModelRate(rec, &measured); !s.ok()) {
+    err << "diagctl calibrate: " << file << ": " << s.message() << "\n";
     return kExitFailure;
   }
   // The recording's mean is not vibration.
@@ -289,7 +310,8 @@ int RunCalibrateCommand(const std::vector<std::string>& args, std::ostream& out,
     out << calibration << "\n";
   } else {
     out << "recording:   " << file << " (" << rec.variable << ", " << rec.sample_rate_hz << " Hz"
-        << (factor > 1 ? " decimated to 12000 Hz" : "") << ", " << rpm << " rpm)\n"
+        << (rec.sample_rate_hz != kModelRateHz ? " brought to 12000 Hz" : "") << ", " << rpm
+        << " rpm)\n"
         << "path J:      " << JsonNumber(result.j_divergence_start) << " -> "
         << JsonNumber(result.j_divergence) << "  (" << result.global_evaluations << " global + "
         << result.local_evaluations << " local evaluations, local stage "

@@ -94,5 +94,31 @@ TEST(JobsCalibrate, HelpAndUsageErrors) {
   }
 }
 
+TEST(JobsCalibrate, TakesARecordAtAnyRateAboveTheModelsAndRefusesOneBelow) {
+  // A healthy record at 20 kHz (not a multiple of the model's 12 kHz: IMS-style recorders) is
+  // resampled and fitted; one at 10 kHz lacks the top of the fitted bands and is refused.
+  TempDir dir;
+  for (const char* fs : {"20000", "10000"}) {
+    const std::string csv = dir.File(std::string("healthy-") + fs + ".csv");
+    CommandResult sim = RunCommand(BDX_DIAGCTL_PATH,
+                                   {"simulate", "--rpm", "1797", "--duration", "1", "--fs", fs,
+                                    "--noise-g", "0.05", "--out", csv},
+                                   dir.path());
+    ASSERT_EQ(sim.exit_code, 0) << sim.err;
+    CommandResult r = RunCommand(
+        BDX_DIAGCTL_PATH,
+        {"calibrate", csv, "--rpm", "1797", "--max-evaluations", "6", "--record-s", "0.5",
+         "--row-s", "0", "--ar-max-order", "32", "--ar-segment", "1024", "--seconds", "1"},
+        dir.path());
+    if (std::string(fs) == "20000") {
+      EXPECT_EQ(r.exit_code, 0) << r.err;
+      EXPECT_NE(r.out.find("20000 Hz brought to 12000 Hz"), std::string::npos) << r.out;
+    } else {
+      EXPECT_EQ(r.exit_code, 1) << r.out;
+      EXPECT_NE(r.err.find("10000 Hz is below the model's 12000 Hz"), std::string::npos) << r.err;
+    }
+  }
+}
+
 }  // namespace
 }  // namespace bdx::testing

@@ -4,6 +4,7 @@
 #include <google/protobuf/util/json_util.h>
 
 #include <cmath>
+#include <cstdio>
 #include <utility>
 
 #include "engine/sim/background.h"
@@ -144,9 +145,13 @@ Status CalibrationBackgroundForRate(const std::string& json, double sample_rate_
   BDX_RETURN_IF_ERROR(CalibrationBackgroundAr(json, &a, &rate, &found));
   if (!found) return Status::Ok();
   if (std::fabs(rate - sample_rate_hz) > 1e-9 * sample_rate_hz) {
-    return Status::InvalidArgument("calibration_json: the background model was fitted at " +
-                                   std::to_string(rate) + " Hz, the simulation runs at " +
-                                   std::to_string(sample_rate_hz) + " Hz");
+    char msg[240];
+    std::snprintf(msg, sizeof msg,
+                  "calibration_json: the background model was fitted at %g Hz, the simulation "
+                  "runs at %g Hz (simulate at %g Hz, which is what databases are analysed at, "
+                  "and resample the record if another rate is needed)",
+                  rate, sample_rate_hz, rate);
+    return Status::InvalidArgument(msg);
   }
   *ar = std::move(a);
   return Status::Ok();
