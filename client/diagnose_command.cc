@@ -177,12 +177,26 @@ int RunDiagnose(const ClientOptions& options, const Args& args, std::ostream& ou
         exit_code = kExitFailure;
       }
     };
+    // Text mode: a run of windows failing with the same error (a bearing without a build, a
+    // speed outside the database) is printed once, then summed up in one line.
+    std::string repeated_error;
+    size_t repeat_first = 0, repeats = 0;
+    auto end_repeats = [&]() {
+      if (repeats > 0) {
+        out << file << " windows " << repeat_first << "-" << repeat_first + repeats - 1
+            << ": the same error\n";
+      }
+      repeated_error.clear();
+      repeats = 0;
+    };
     grpc::Status st = DiagnoseWindows(
         stub.get(), options, rec, spans, tmpl, [&](size_t i, const pb::DiagnoseResponse& r) {
           const double start_s = spans[i].start / rec.sample_rate_hz;
+          const grpc::Status ws(static_cast<grpc::StatusCode>(r.error_code()), r.error_message());
+          const std::string error = r.error_code() != 0 ? FormatStatus(ws) : "";
+          if (error.empty() || error != repeated_error) end_repeats();
           if (r.error_code() != 0) {
             ++failed;
-            grpc::Status ws(static_cast<grpc::StatusCode>(r.error_code()), r.error_message());
             if (json) {
               out << JsonObject()
                          .Add("file", file)
@@ -192,8 +206,11 @@ int RunDiagnose(const ClientOptions& options, const Args& args, std::ostream& ou
                          .Add("code", FormatStatus(grpc::Status(ws.error_code(), "")))
                          .str()
                   << "\n";
+            } else if (error == repeated_error) {
+              if (repeats++ == 0) repeat_first = i;
             } else {
-              out << file << " window " << i << ": error " << FormatStatus(ws) << "\n";
+              out << file << " window " << i << ": error " << error << "\n";
+              repeated_error = error;
             }
             return;
           }
@@ -298,6 +315,7 @@ int RunDiagnose(const ClientOptions& options, const Args& args, std::ostream& ou
             if (const std::string f = ModelFitText(r); !f.empty()) out << "    " << f << "\n";
           }
         });
+    end_repeats();
     std::string majority = "";
     int best = 0;
     for (const auto& [loc, n] : votes) {
@@ -350,8 +368,17 @@ int RunDiagnose(const ClientOptions& options, const Args& args, std::ostream& ou
       if (!plot_files.empty()) summary.Add("plot_dir", plot.dir).Add("plot_stem", PlotStem(file));
       out << summary.str() << "\n";
     } else {
-      out << file << ": " << (majority.empty() ? "no answer" : majority) << " in " << best << " of "
-          << spans.size() << " windows";
+      if (majority.empty()) {
+        if (spans.empty()) {
+          out << file << ": no window (the recording is shorter than one " << window_s
+              << "-s window)\n";
+        } else {
+          out << file << ": no window answered (" << failed << " of " << spans.size()
+              << " failed)\n";
+        }
+        continue;
+      }
+      out << file << ": " << majority << " in " << best << " of " << spans.size() << " windows";
       if (size.windows > 0) {
         // The windows' median size, said as firmly as the windows said it.
         char buf[160];

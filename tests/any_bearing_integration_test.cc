@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 #include <matio.h>
 
+#include <algorithm>
 #include <cstdio>
 #include <regex>
 #include <string>
@@ -54,7 +55,7 @@ TEST_F(AnyBearingTest, AddedBearingIsBuiltAndLocatedWhileThe6205KeepsAnswering) 
   EXPECT_NE(add.out.find("\"ring_dimensions_estimated\":true"), std::string::npos) << add.out;
   // Before its build, the bearing is known but cannot be served: a clear refusal.
   const std::string early = dir_->File("early.csv");
-  ASSERT_EQ(Diagctl({"simulate", "--bearing", kBearing, "--rpm", "1500", "--duration", "1", "--fs",
+  ASSERT_EQ(Diagctl({"simulate", "--bearing", kBearing, "--rpm", "1500", "--duration", "3", "--fs",
                      "48828", "--out", early})
                 .exit_code,
             0);
@@ -63,6 +64,11 @@ TEST_F(AnyBearingTest, AddedBearingIsBuiltAndLocatedWhileThe6205KeepsAnswering) 
   EXPECT_NE(refused.exit_code, 0);
   EXPECT_NE((refused.out + refused.err).find("has no active database build"), std::string::npos)
       << refused.out << refused.err;
+  // The same error in every window is said once, then summed up.
+  EXPECT_EQ(std::count(refused.out.begin(), refused.out.end(), '\n'), 3) << refused.out;
+  EXPECT_NE(refused.out.find("windows 1-2: the same error"), std::string::npos) << refused.out;
+  EXPECT_NE(refused.out.find("no window answered (3 of 3 failed)"), std::string::npos)
+      << refused.out;
 
   const CommandResult regen = Diagctl({"db", "regenerate", "--bearing", kBearing, "--widths",
                                        "0.05:1.5:0.05", "--rpm", "1500", "--wait"});
