@@ -45,6 +45,7 @@ inline void AddStruct(mat_t* mat, const std::string& name,
                       const std::vector<std::pair<std::string, std::vector<double>>>& fields,
                       matio_compression compression = MAT_COMPRESSION_NONE) {
   std::vector<const char*> names;
+  names.reserve(fields.size());
   for (const auto& f : fields) names.push_back(f.first.c_str());
   size_t dims[2] = {1, 1};
   matvar_t* st =
