@@ -63,13 +63,15 @@ TEST(CalibrateFaultsCommand, LeavingOutEveryFaultLeavesNothingToFitOn) {
   std::filesystem::remove(manifest);
 }
 
-TEST(CalibrateFaultsCommand, RejectsASupportRangeBelowOne) {
+TEST(CalibrateFaultsCommand, RejectsASupportRangeOrFloorGainBelowOne) {
   const std::string manifest = TinyManifest();
   std::string err;
-  for (const char* bad : {"0.5", "0", "-3", "x"}) {
-    EXPECT_EQ(RunCommand({manifest, "--base", manifest, "--support-range", bad}, &err), kExitUsage)
-        << bad;
-    EXPECT_NE(err.find("support-range"), std::string::npos) << bad << ": " << err;
+  for (const char* flag : {"--support-range", "--max-background-gain"}) {
+    for (const char* bad : {"0.5", "0", "-3", "x"}) {
+      EXPECT_EQ(RunCommand({manifest, "--base", manifest, flag, bad}, &err), kExitUsage)
+          << flag << " " << bad;
+      EXPECT_NE(err.find(flag + 2), std::string::npos) << flag << " " << bad << ": " << err;
+    }
   }
   std::filesystem::remove(manifest);
 }
