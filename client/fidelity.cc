@@ -183,7 +183,7 @@ std::vector<FidelitySummary> Summarise(const std::vector<FidelityRecord>& record
     FidelitySummary s;
     s.name = name;
     std::vector<FidelityVector> ratios, logs;
-    std::vector<double> overlaps, fits;
+    std::vector<double> overlaps, fits, floors;
     std::vector<BandShares> real, sim;
     for (const FidelityRecord& r : records) {
       if (!selected(r)) continue;
@@ -191,6 +191,7 @@ std::vector<FidelitySummary> Summarise(const std::vector<FidelityRecord>& record
       logs.push_back(r.abs_log_ratio);
       overlaps.push_back(r.band_overlap);
       fits.push_back(r.fit_ratio);
+      floors.push_back(r.floor_ratio);
       real.push_back(r.band_real);
       sim.push_back(r.band_sim);
     }
@@ -200,6 +201,7 @@ std::vector<FidelitySummary> Summarise(const std::vector<FidelityRecord>& record
     s.median_abs_log_ratio = FeatureMedians(logs);
     s.median_band_overlap = FiniteMedian(std::move(overlaps));
     s.median_fit_ratio = FiniteMedian(std::move(fits));
+    s.median_floor_ratio = FiniteMedian(std::move(floors));
     s.median_band_real = ColumnMedians(real.data(), real.size());
     s.median_band_sim = ColumnMedians(sim.data(), sim.size());
     out.push_back(s);
@@ -234,7 +236,10 @@ std::string RecordJson(const FidelityRecord& r) {
       .Add("sim_rows", r.sim.rows)
       .Add("sim_width_min_mm", r.sim.width_min_mm)
       .Add("sim_width_max_mm", r.sim.width_max_mm)
-      .Add("fit_ratio", r.fit_ratio);
+      .Add("fit_ratio", r.fit_ratio)
+      .Add("floor_real_g", r.floor_real_g)
+      .Add("floor_sim_g", r.floor_sim_g)
+      .Add("floor_ratio", r.floor_ratio);
   for (int f = 0; f < kFidelityFeatureCount; ++f) {
     const std::string stem = kFidelityFeatureNames[f];
     o.Add(stem + "_real", r.real[f])
@@ -251,7 +256,8 @@ std::string SummaryJson(const FidelitySummary& s) {
   o.Add("type", "summary")
       .Add("class", s.name)
       .Add("recordings", s.recordings)
-      .Add("median_fit_ratio", s.median_fit_ratio);
+      .Add("median_fit_ratio", s.median_fit_ratio)
+      .Add("median_floor_ratio", s.median_floor_ratio);
   for (int f = 0; f < kFidelityFeatureCount; ++f) {
     const std::string stem = kFidelityFeatureNames[f];
     o.Add(stem + "_median_ratio", s.median_ratio[f])
@@ -282,6 +288,14 @@ std::string FidelityText(const std::vector<FidelityRecord>& records,
       char fit[96];
       std::snprintf(fit, sizeof fit, "  fit ratio %.2f (median over the windows)\n", r.fit_ratio);
       out << fit;
+    }
+    if (!std::isnan(r.floor_ratio)) {
+      char floor[160];
+      std::snprintf(floor, sizeof floor,
+                    "  floor under the impacts (20th percentile of the 1-ms RMS): real %.4f g, "
+                    "sim %.4f g, real/sim %.2f\n",
+                    r.floor_real_g, r.floor_sim_g, r.floor_ratio);
+      out << floor;
     }
     if (!std::isnan(r.band_overlap)) {
       char overlap[96];
@@ -314,6 +328,19 @@ std::string FidelityText(const std::vector<FidelityRecord>& records,
     std::snprintf(line, sizeof line, "  %-22s %6.2f\n",
                   (s.name + " (" + std::to_string(s.recordings) + ")").c_str(), s.median_fit_ratio);
     out << line;
+  }
+  bool floors = false;
+  for (const FidelitySummary& s : summaries) floors |= !std::isnan(s.median_floor_ratio);
+  if (floors) {
+    out << "\nmedian floor ratio over each class's recordings (real / sim of the level between "
+           "impacts; the rows carry the healthy record's background)\n";
+    for (const FidelitySummary& s : summaries) {
+      char line[96];
+      std::snprintf(line, sizeof line, "  %-22s %6.2f\n",
+                    (s.name + " (" + std::to_string(s.recordings) + ")").c_str(),
+                    s.median_floor_ratio);
+      out << line;
+    }
   }
   bool bands = false;
   for (const FidelitySummary& s : summaries) bands |= !std::isnan(s.median_band_overlap);

@@ -71,6 +71,12 @@ struct FidelityRecord {
   BandShares band_real = NanBandShares();
   BandShares band_sim = NanBandShares();
   double band_overlap = std::nan("");
+  // The floor under the impacts (engine/dsp/floor_level.h: the 20th percentile of the 1-ms
+  // RMS), g: the median over the windows (at the analysis rate) and over the same simulated
+  // records, and real / sim. NaN when not computed.
+  double floor_real_g = std::nan("");
+  double floor_sim_g = std::nan("");
+  double floor_ratio = std::nan("");
   // Median over the windows of the fit ratio at the recording's own location (engine/match
   // matcher.h step 4d, indices and envelope): its nearest row of that location over the model's
   // own scatter; 1 or less, the model describes the recording. NaN when not computed.
@@ -96,6 +102,7 @@ struct FidelitySummary {
   BandShares median_band_sim = NanBandShares();
   double median_band_overlap = std::nan("");  // median over recordings of band_overlap
   double median_fit_ratio = std::nan("");     // median over recordings of fit_ratio
+  double median_floor_ratio = std::nan("");   // median over recordings of floor_ratio
 };
 
 // "normal" for kNone, else LocationToString.

@@ -1,6 +1,7 @@
 // diagctl fidelity MANIFEST.tsv: real recordings' features beside the database rows at the
 // same location, width and speed (local: no server). Arithmetic in client/fidelity.cc.
 #include <algorithm>
+#include <cmath>
 #include <filesystem>
 #include <memory>
 #include <thread>
@@ -20,12 +21,12 @@
 namespace bdx {
 namespace {
 
-// Fills each record's band_sim (and band_overlap) from `seeds` records of window_s simulated
-// with the build's calibration at refs[i], at the analysis rate (the rate database rows are
-// simulated at).
-Status SimulatedBandShares(const Build& build, int seeds, double window_s,
-                           const std::vector<ReferenceFault>& refs,
-                           std::vector<FidelityRecord>* records) {
+// Fills each record's band_sim (and band_overlap) and floor_sim_g (and floor_ratio) from
+// `seeds` records of window_s simulated with the build's calibration at refs[i], at the
+// analysis rate (the rate database rows are simulated at).
+Status SimulatedSignalShape(const Build& build, int seeds, double window_s,
+                            const std::vector<ReferenceFault>& refs,
+                            std::vector<FidelityRecord>* records) {
   const double fs_hz = FeatureOptions().analysis_rate_hz;
   std::unique_ptr<ReferenceRowSimulator> sim;
   // At least 0.25 s: a few Welch segments, whatever --window-s the real windows use.
@@ -34,10 +35,14 @@ Status SimulatedBandShares(const Build& build, int seeds, double window_s,
       static_cast<int>(std::max(1u, std::thread::hardware_concurrency())), &sim));
   std::vector<FeatureVector> medians;
   std::vector<BandShares> shares;
-  BDX_RETURN_IF_ERROR(sim->Medians(sim->base_options(), refs, &medians, &shares));
+  std::vector<double> floors;
+  BDX_RETURN_IF_ERROR(sim->Medians(sim->base_options(), refs, &medians, &shares, 1, &floors));
   for (size_t i = 0; i < records->size(); ++i) {
-    (*records)[i].band_sim = shares[i];
-    (*records)[i].band_overlap = BandOverlap((*records)[i].band_real, shares[i]);
+    FidelityRecord& r = (*records)[i];
+    r.band_sim = shares[i];
+    r.band_overlap = BandOverlap(r.band_real, shares[i]);
+    r.floor_sim_g = floors[i];
+    r.floor_ratio = floors[i] > 0 ? r.floor_real_g / floors[i] : std::nan("");
   }
   return Status::Ok();
 }
@@ -60,7 +65,8 @@ int RunFidelity(const Args& args, std::ostream& out, std::ostream& err) {
       "power lies: its share in 0.5-1, 1-2, 2-3, 3-4 and 4-5.5 kHz, the recording's windows\n"
       "beside records simulated with the build's calibration at its location, width, depth\n"
       "and speed (an impact excites the structure broadband, so a fault recording's shares\n"
-      "show which resonances carry it to the sensor), and their overlap (1: alike). No\n"
+      "show which resonances carry it to the sensor), and their overlap (1: alike); and the\n"
+      "floor under the impacts (the 20th percentile of the 1-ms RMS), real / sim. No\n"
       "server: the database file is read directly. Speed: the file's, else the manifest's;\n"
       "rate: likewise. Each recording's fit ratio is the median over its windows of the\n"
       "distance to the nearest row of its location over the model's own scatter there\n"
@@ -70,7 +76,7 @@ int RunFidelity(const Args& args, std::ostream& out, std::ostream& err) {
        {"version", "V", "compare this build version instead of the active one"},
        {"neighbours", "K", "database rows per recording, nearest widths (default 5)"},
        {"band-seeds", "N",
-        "records simulated per recording for the band shares (default 3; 0: none)"},
+        "records simulated per recording for the band shares and floor (default 3; 0: none)"},
        {"data-dir", "DIR", "folder of the recordings (default: the manifest's folder)"},
        {"window-s", "S", "window length, s (default 1)"},
        {"channel", "CH", "CWRU channel (default DE)"},
@@ -174,6 +180,7 @@ int RunFidelity(const Args& args, std::ostream& out, std::ostream& err) {
     ComputeRatios(&r);
     r.fit_ratio = MedianFitRatioAt(matcher, e.location, r.rpm, rf.window_features);
     r.band_real = rf.band_share_median;
+    r.floor_real_g = rf.floor_median_g;
     ReferenceFault ref;
     if (Status s = ManifestReferenceFault(e, r.rpm, &ref); !s.ok()) {
       err << "diagctl fidelity: " << e.file << ": " << s.message() << "\n";
@@ -184,7 +191,7 @@ int RunFidelity(const Args& args, std::ostream& out, std::ostream& err) {
     records.push_back(std::move(r));
   }
   if (band_seeds > 0 && !records.empty()) {
-    if (Status s = SimulatedBandShares(*build, band_seeds, window_s, refs, &records); !s.ok()) {
+    if (Status s = SimulatedSignalShape(*build, band_seeds, window_s, refs, &records); !s.ok()) {
       err << "diagctl fidelity: band shares: " << s.message() << "\n";
       exit_code = kExitFailure;
     }

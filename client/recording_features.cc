@@ -5,6 +5,7 @@
 #include <vector>
 
 #include "client/windowing.h"
+#include "engine/dsp/floor_level.h"
 #include "engine/dsp/stats.h"
 #include "engine/io/signal_file.h"
 
@@ -28,6 +29,7 @@ Status ManifestRecordingFeatures(const ManifestEntry& entry, const std::string& 
   }
   std::vector<FeatureVector> windows;
   std::vector<BandShares> shares;
+  std::vector<double> floors;
   Status last = Status::Ok();
   for (const WindowSpan& w : CutWindows(rec.samples_g.size(), rec.sample_rate_hz, window_s)) {
     Features f;
@@ -38,6 +40,10 @@ Status ManifestRecordingFeatures(const ManifestEntry& entry, const std::string& 
       continue;
     }
     windows.push_back(ToFeatureVector(f.indices, f.envelope));
+    const FeatureExtractor::Trace t = fx->trace();
+    double floor = 0;
+    if (FloorLevel(t.input, t.input_size, t.sample_rate_hz, {}, &floor).ok())
+      floors.push_back(floor);
     BandShares b;
     if (StructuralBandShares(rec.samples_g.data() + w.start, w.length, rec.sample_rate_hz, &b).ok())
       shares.push_back(b);
@@ -49,6 +55,7 @@ Status ManifestRecordingFeatures(const ManifestEntry& entry, const std::string& 
   }
   out->median = ColumnMedians(windows.data(), windows.size());
   out->band_share_median = ColumnMedians(shares.data(), shares.size());
+  out->floor_median_g = FiniteMedian(std::move(floors));
   out->window_features = std::move(windows);
   return Status::Ok();
 }

@@ -4,6 +4,7 @@
 #ifndef BEARINGDX_CLIENT_RECORDING_FEATURES_H_
 #define BEARINGDX_CLIENT_RECORDING_FEATURES_H_
 
+#include <cmath>
 #include <string>
 #include <vector>
 
@@ -26,6 +27,9 @@ struct RecordingFeatures {
   // Per-band median over the windows of the raw signal's structural band shares
   // (engine/dsp/band_power.h), at the file's own rate; NaN where no window gave them.
   BandShares band_share_median{};
+  // Median over the windows of the floor level (engine/dsp/floor_level.h) of the window
+  // resampled to the analysis rate, g (the rate database rows are simulated at); NaN when none.
+  double floor_median_g = std::nan("");
 };
 
 // Reads `entry`'s file from `data_dir` (channel `channel`, the manifest's rate when the file

@@ -132,6 +132,12 @@ TEST(FidelityRealDataTest, JsonReportIsCompleteFiniteAndConsistent) {
     EXPECT_NEAR(Number(o, "band_overlap"), overlap, 1e-6) << line;
     // The fit ratio is a distance over a positive scatter: finite and positive.
     EXPECT_GT(Number(o, "fit_ratio"), 0) << line;
+    // The floor is a level, g, on both sides, and its ratio is theirs.
+    const double floor_real = Number(o, "floor_real_g"), floor_sim = Number(o, "floor_sim_g");
+    ASSERT_GT(floor_real, 0) << line;
+    ASSERT_GT(floor_sim, 0) << line;
+    EXPECT_NEAR(Number(o, "floor_ratio"), floor_real / floor_sim, 1e-4 * floor_real / floor_sim)
+        << line;
   }
   EXPECT_EQ(recordings, manifest_rows);
   for (const char* cls : {"normal", "inner", "outer", "ball", "all_faults"}) {
@@ -166,6 +172,9 @@ TEST(FidelityRealDataTest, JsonReportIsCompleteFiniteAndConsistent) {
   std::printf("median fit ratio at the recording's location (<= 1: the model describes it):");
   for (const auto& [cls, o] : summaries)
     std::printf(" %s %.2f", cls.c_str(), Number(o, "median_fit_ratio"));
+  std::printf("\nmedian floor ratio, real / sim (the level between impacts):");
+  for (const auto& [cls, o] : summaries)
+    std::printf(" %s %.2f", cls.c_str(), Number(o, "median_floor_ratio"));
   std::printf("\n");
   // The healthy calibration gives the rows the healthy record's spectrum (path and coloured
   // background): its shares must agree (grid-7: overlap 0.94). The faults' overlap is the
@@ -174,6 +183,10 @@ TEST(FidelityRealDataTest, JsonReportIsCompleteFiniteAndConsistent) {
   // Likewise the healthy record lies within the model's own scatter of healthy rows (grid-7:
   // fit ratio 0.50); the faults lie 3.2-4.6x outside theirs, the gap, not a pass mark.
   EXPECT_LE(Number(summaries["normal"], "median_fit_ratio"), 1.0);
+  // And the healthy rows carry the healthy record's background at its RMS, so the level
+  // between impacts agrees too (grid-7: 1.14); the faults' 0.3-3.2 are the gap.
+  EXPECT_GT(Number(summaries["normal"], "median_floor_ratio"), 0.8);
+  EXPECT_LT(Number(summaries["normal"], "median_floor_ratio"), 1.25);
 }
 
 TEST(FidelityRealDataTest, MissingManifestAndUnknownVersionAreClearFailures) {

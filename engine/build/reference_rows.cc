@@ -6,6 +6,7 @@
 #include <functional>
 #include <thread>
 
+#include "engine/dsp/floor_level.h"
 #include "engine/dsp/stats.h"
 #include "engine/sim/calibration_json.h"
 #include "engine/sim/simulate.h"
@@ -52,14 +53,15 @@ Status ReferenceRowSimulator::Create(const BearingGeometry& bearing,
 Status ReferenceRowSimulator::Medians(const SimulatorOptions& options,
                                       const std::vector<ReferenceFault>& refs,
                                       std::vector<FeatureVector>* medians,
-                                      std::vector<BandShares>* band_shares,
-                                      double background_gain) {
+                                      std::vector<BandShares>* band_shares, double background_gain,
+                                      std::vector<double>* floor_g) {
   std::shared_ptr<const BearingStructure> structure;
   BDX_RETURN_IF_ERROR(CreateBearingStructure(bearing_, options, &structure));
   const size_t seeds = static_cast<size_t>(seeds_);
   const size_t tasks = refs.size() * seeds;
   std::vector<FeatureVector> rows(tasks);
   std::vector<BandShares> shares(band_shares != nullptr ? tasks : 0);
+  std::vector<double> floors(floor_g != nullptr ? tasks : 0);
   std::vector<Status> status(tasks, Status::Ok());
   std::atomic<size_t> next{0};
   auto work = [&](FeatureExtractor& fx) {
@@ -90,6 +92,8 @@ Status ReferenceRowSimulator::Medians(const SimulatorOptions& options,
       }
       if (s.ok() && band_shares != nullptr)
         s = StructuralBandShares(accel.data(), accel.size(), req.sample_rate_hz, &shares[t]);
+      if (s.ok() && floor_g != nullptr)
+        s = FloorLevel(accel.data(), accel.size(), req.sample_rate_hz, {}, &floors[t]);
       if (!s.ok()) {
         status[t] = s.WithContext("simulating " + r.name);
         continue;
@@ -106,9 +110,14 @@ Status ReferenceRowSimulator::Medians(const SimulatorOptions& options,
   for (const Status& s : status) BDX_RETURN_IF_ERROR(s);
   medians->resize(refs.size());
   if (band_shares != nullptr) band_shares->resize(refs.size());
+  if (floor_g != nullptr) floor_g->resize(refs.size());
   for (size_t r = 0; r < refs.size(); ++r) {
     (*medians)[r] = ColumnMedians(rows.data() + r * seeds, seeds);
     if (band_shares != nullptr) (*band_shares)[r] = ColumnMedians(shares.data() + r * seeds, seeds);
+    if (floor_g != nullptr) {
+      (*floor_g)[r] = FiniteMedian(
+          std::vector<double>(floors.begin() + r * seeds, floors.begin() + (r + 1) * seeds));
+    }
   }
   return Status::Ok();
 }

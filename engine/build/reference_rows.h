@@ -61,10 +61,12 @@ class ReferenceRowSimulator {
   // at its location (none: a healthy row), width, depth, position and speed. Deterministic.
   // band_shares (optional): per reference, the per-band median over the same rows of the raw
   // record's structural band shares (engine/dsp/band_power.h). background_gain scales the
-  // base's background RMS (its colour kept).
+  // base's background RMS (its colour kept). floor_g (optional): per reference, the median over
+  // the same rows of the raw record's floor level (engine/dsp/floor_level.h), g.
   Status Medians(const SimulatorOptions& options, const std::vector<ReferenceFault>& references,
                  std::vector<FeatureVector>* medians,
-                 std::vector<BandShares>* band_shares = nullptr, double background_gain = 1);
+                 std::vector<BandShares>* band_shares = nullptr, double background_gain = 1,
+                 std::vector<double>* floor_g = nullptr);
   // The base calibration's background, g RMS (0: noiseless rows).
   double noise_g_rms() const { return noise_g_rms_; }
 

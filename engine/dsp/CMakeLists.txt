@@ -5,6 +5,7 @@ add_library(bdx_dsp
   envelope.cc
   eva.cc
   evidence.cc
+  floor_level.cc
   speed_estimate.cc
   features.cc
   fft.cc
@@ -26,7 +27,7 @@ set_source_files_properties(lag_products.cc lag_products_avx512.cc PROPERTIES
   COMPILE_OPTIONS "-ffp-contract=fast;-Wno-psabi")
 
 bdx_add_test(dsp_test
-  SOURCES ar_test.cc band_power_test.cc eva_test.cc indices_test.cc resampler_test.cc envelope_test.cc
+  SOURCES ar_test.cc band_power_test.cc floor_level_test.cc eva_test.cc indices_test.cc resampler_test.cc envelope_test.cc
           features_test.cc lag_products_test.cc fft_test.cc fast_paths_test.cc evidence_test.cc
           speed_estimate_test.cc stats_test.cc tridiagonal_test.cc
   LIBS bdx_dsp LABELS unit)
