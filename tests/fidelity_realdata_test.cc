@@ -62,7 +62,7 @@ std::string RunCommand(const std::string& command, int* rc) {
 fs::path PrivateDatabaseCopy() {
   const fs::path source = fs::path(BDX_SOURCE_DIR) / "deploy" / "default.db";
   EXPECT_TRUE(fs::exists(source)) << source;
-  const fs::path copy =
+  fs::path copy =
       fs::path(::testing::TempDir()) / ("bdx_fidelity_" + std::to_string(::getpid()) + ".db");
   fs::copy_file(source, copy, fs::copy_options::overwrite_existing);
   return copy;
