@@ -192,7 +192,7 @@ int RunFidelity(const Args& args, std::ostream& out, std::ostream& err) {
   }
   if (band_seeds > 0 && !records.empty()) {
     if (Status s = SimulatedSignalShape(*build, band_seeds, window_s, refs, &records); !s.ok()) {
-      err << "diagctl fidelity: band shares: " << s.message() << "\n";
+      err << "diagctl fidelity: simulated records (bands, floor): " << s.message() << "\n";
       exit_code = kExitFailure;
     }
   }

@@ -16,6 +16,16 @@ constexpr const char* kBearingColumns =
     "outside_diameter_mm, width_mm, origin, ring_dimensions_estimated, added_utc, id "
     "FROM bearings ";
 
+// A geometry a user adds: named and valid (InvalidArgument naming the field otherwise).
+Status CheckUserGeometry(const BearingGeometry& g) {
+  if (g.designation.empty()) return Status::InvalidArgument("designation is empty");
+  std::string error;
+  if (!g.IsValid(&error)) {
+    return Status::InvalidArgument("bearing '" + g.designation + "': " + error);
+  }
+  return Status::Ok();
+}
+
 void ReadBearingRow(const Stmt& st, BearingRecord* out) {
   BearingGeometry& g = out->geometry;
   g.designation = st.Text(0);
@@ -100,11 +110,7 @@ Status Database::EnsureBearingLocked(const BearingRecord& bearing, int64_t* bear
 
 Status Database::AddBearing(const BearingRecord& bearing) {
   const BearingGeometry& g = bearing.geometry;
-  if (g.designation.empty()) return Status::InvalidArgument("designation is empty");
-  std::string error;
-  if (!g.IsValid(&error)) {
-    return Status::InvalidArgument("bearing '" + g.designation + "': " + error);
-  }
+  BDX_RETURN_IF_ERROR(CheckUserGeometry(g));
   std::lock_guard<std::mutex> lock(mu_);
   Transaction tx(db_);
   BDX_RETURN_IF_ERROR(tx.status());
@@ -121,12 +127,7 @@ Status Database::AddBearing(const BearingRecord& bearing) {
 }
 
 Status Database::EnsureBearing(const BearingRecord& bearing) {
-  const BearingGeometry& g = bearing.geometry;
-  if (g.designation.empty()) return Status::InvalidArgument("designation is empty");
-  std::string error;
-  if (!g.IsValid(&error)) {
-    return Status::InvalidArgument("bearing '" + g.designation + "': " + error);
-  }
+  BDX_RETURN_IF_ERROR(CheckUserGeometry(bearing.geometry));
   std::lock_guard<std::mutex> lock(mu_);
   Transaction tx(db_);
   BDX_RETURN_IF_ERROR(tx.status());
