@@ -105,7 +105,8 @@ FidelityVector FeatureMedians(const std::vector<FidelityVector>& vectors) {
 }
 
 Status FindSimulatedReference(const std::vector<ConditionRows>& conditions, Location location,
-                              double width_mm, double rpm, int k, SimulatedReference* out) {
+                              double width_mm, double outer_angle_deg, double rpm, int k,
+                              SimulatedReference* out) {
   if (conditions.empty()) return Status::InvalidArgument("the build has no condition");
   if (k < 1) return Status::InvalidArgument("neighbours must be at least 1");
   const ConditionRows* best = &conditions[0];
@@ -115,9 +116,27 @@ Status FindSimulatedReference(const std::vector<ConditionRows>& conditions, Loca
       best = &c;
     }
   }
+  // A row's pit position (0 where the build stores none) and its distance around the circle
+  // from the recording's, degrees.
+  const auto angle_of = [best](size_t i) {
+    return best->angle_deg.empty() ? 0 : best->angle_deg[i];
+  };
+  const auto angle_gap = [outer_angle_deg](double a) {
+    const double d = std::fmod(std::abs(a - outer_angle_deg), 360.0);
+    return std::min(d, 360.0 - d);
+  };
+  double nearest_gap = INFINITY;
+  if (location == Location::kOuterRace) {
+    for (size_t i = 0; i < best->size(); ++i) {
+      if (best->location[i] == location)
+        nearest_gap = std::min(nearest_gap, angle_gap(angle_of(i)));
+    }
+  }
   std::vector<size_t> candidates;
   for (size_t i = 0; i < best->size(); ++i) {
-    if (best->location[i] == location) candidates.push_back(i);
+    if (best->location[i] != location) continue;
+    if (location == Location::kOuterRace && angle_gap(angle_of(i)) > nearest_gap) continue;
+    candidates.push_back(i);
   }
   if (candidates.empty()) {
     char rpm_text[32];

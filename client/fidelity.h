@@ -46,11 +46,14 @@ struct SimulatedReference {
 };
 
 // Of `conditions`, the one whose rpm is nearest `rpm` (the first on a tie); of its rows at
-// `location` (kNone: the healthy rows), the `k` whose width is nearest `width_mm` (earlier
-// rows first on a tie); their per-feature median. NotFound when that condition has no row at
-// `location`; InvalidArgument when `conditions` is empty or k < 1.
+// `location` (kNone: the healthy rows) and, for an outer recording of a build with outer pits at
+// several positions, at the position nearest `outer_angle_deg` (degrees from the load centre,
+// around the circle), the `k` whose width is nearest `width_mm` (earlier rows first on a tie);
+// their per-feature median. NotFound when that condition has no row at `location`;
+// InvalidArgument when `conditions` is empty or k < 1.
 Status FindSimulatedReference(const std::vector<ConditionRows>& conditions, Location location,
-                              double width_mm, double rpm, int k, SimulatedReference* out);
+                              double width_mm, double outer_angle_deg, double rpm, int k,
+                              SimulatedReference* out);
 
 // One recording's comparison.
 struct FidelityRecord {

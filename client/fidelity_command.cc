@@ -170,8 +170,16 @@ int RunFidelity(const Args& args, std::ostream& out, std::ostream& err) {
     r.windows = rf.windows;
     r.failed_windows = rf.failed_windows;
     r.real = FidelityFeatures(rf.median.data());
-    if (Status s = FindSimulatedReference(build->conditions(), e.location, e.width_mm, r.rpm,
-                                          neighbours, &r.sim);
+    // The recording's condition (an outer pit's position among it), for the rows it is
+    // compared with and its simulated band shares.
+    ReferenceFault ref;
+    if (Status s = ManifestReferenceFault(e, r.rpm, &ref); !s.ok()) {
+      err << "diagctl fidelity: " << e.file << ": " << s.message() << "\n";
+      exit_code = kExitFailure;
+      continue;
+    }
+    if (Status s = FindSimulatedReference(build->conditions(), e.location, e.width_mm,
+                                          ref.angle_deg, r.rpm, neighbours, &r.sim);
         !s.ok()) {
       err << "diagctl fidelity: " << e.file << ": build " << build->version() << ": " << s.message()
           << "\n";
@@ -182,12 +190,6 @@ int RunFidelity(const Args& args, std::ostream& out, std::ostream& err) {
     r.fit_ratio = MedianFitRatioAt(matcher, e.location, r.rpm, rf.window_features);
     r.band_real = rf.band_share_median;
     r.floor_real_g = rf.floor_median_g;
-    ReferenceFault ref;
-    if (Status s = ManifestReferenceFault(e, r.rpm, &ref); !s.ok()) {
-      err << "diagctl fidelity: " << e.file << ": " << s.message() << "\n";
-      exit_code = kExitFailure;
-      continue;
-    }
     refs.push_back(ref);
     records.push_back(std::move(r));
   }

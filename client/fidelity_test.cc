@@ -68,7 +68,7 @@ TEST(FindSimulatedReferenceTest, NearestSpeedLocationAndKNearestWidths) {
   conds.push_back(
       Condition(1797, {N, I, I, I, I, B}, {0, 0.05, 0.2, 0.35, 0.5, 0.2}, {1, 10, 20, 30, 40, 99}));
   SimulatedReference ref;
-  ASSERT_TRUE(FindSimulatedReference(conds, I, 0.3, 1790, 3, &ref).ok());
+  ASSERT_TRUE(FindSimulatedReference(conds, I, 0.3, 0, 1790, 3, &ref).ok());
   // Nearest widths to 0.3: 0.35, 0.2, 0.5 -> values 30, 20, 40 -> median 30.
   EXPECT_DOUBLE_EQ(ref.condition_rpm, 1797);
   EXPECT_EQ(ref.rows, 3);
@@ -76,27 +76,50 @@ TEST(FindSimulatedReferenceTest, NearestSpeedLocationAndKNearestWidths) {
   EXPECT_DOUBLE_EQ(ref.width_min_mm, 0.2);
   EXPECT_DOUBLE_EQ(ref.width_max_mm, 0.5);
   // k larger than the rows at the location: all of them (even count: mean of the middle two).
-  ASSERT_TRUE(FindSimulatedReference(conds, I, 0.3, 1790, 10, &ref).ok());
+  ASSERT_TRUE(FindSimulatedReference(conds, I, 0.3, 0, 1790, 10, &ref).ok());
   EXPECT_EQ(ref.rows, 4);
   EXPECT_DOUBLE_EQ(ref.median[5], 25);
   // Healthy recordings compare with healthy rows.
-  ASSERT_TRUE(FindSimulatedReference(conds, N, 0, 1800, 5, &ref).ok());
+  ASSERT_TRUE(FindSimulatedReference(conds, N, 0, 0, 1800, 5, &ref).ok());
   EXPECT_EQ(ref.rows, 1);
   EXPECT_DOUBLE_EQ(ref.median[0], 1);
   // The slower condition when it is nearer.
-  ASSERT_TRUE(FindSimulatedReference(conds, I, 0.2, 1740, 1, &ref).ok());
+  ASSERT_TRUE(FindSimulatedReference(conds, I, 0.2, 0, 1740, 1, &ref).ok());
   EXPECT_DOUBLE_EQ(ref.condition_rpm, 1730);
   EXPECT_DOUBLE_EQ(ref.median[0], 1000);
+}
+
+TEST(FindSimulatedReferenceTest, AnOuterRecordingIsComparedWithTheRowsAtItsPosition) {
+  const auto O = Location::kOuterRace;
+  // Outer rows at 0 (6:00), 90 (3:00) and 180 degrees (12:00), two widths each; the value
+  // says which row.
+  ConditionRows c =
+      Condition(1797, {O, O, O, O, O, O}, {0.2, 0.3, 0.2, 0.3, 0.2, 0.3}, {1, 2, 10, 20, 100, 200});
+  c.angle_deg = {0, 0, 90, 90, 180, 180};
+  const std::vector<ConditionRows> conds = {c};
+  SimulatedReference ref;
+  ASSERT_TRUE(FindSimulatedReference(conds, O, 0.3, 90, 1797, 5, &ref).ok());
+  EXPECT_EQ(ref.rows, 2);  // the 3:00 rows only, although five were asked for
+  EXPECT_DOUBLE_EQ(ref.median[0], 15);
+  // 9:00 (270) lies as far from 6:00 as from 12:00 around the circle; 330 is nearest 6:00.
+  ASSERT_TRUE(FindSimulatedReference(conds, O, 0.2, 330, 1797, 1, &ref).ok());
+  EXPECT_DOUBLE_EQ(ref.median[0], 1);
+  ASSERT_TRUE(FindSimulatedReference(conds, O, 0.2, 200, 1797, 1, &ref).ok());
+  EXPECT_DOUBLE_EQ(ref.median[0], 100);
+  // A build without positions (angle_deg left empty) serves every outer recording.
+  c.angle_deg.clear();
+  ASSERT_TRUE(FindSimulatedReference({c}, O, 0.3, 90, 1797, 6, &ref).ok());
+  EXPECT_EQ(ref.rows, 6);
 }
 
 TEST(FindSimulatedReferenceTest, LocationMissingFromConditionIsNotFound) {
   std::vector<ConditionRows> conds = {Condition(1797, {Location::kInnerRace}, {0.2}, {1})};
   SimulatedReference ref;
-  const Status s = FindSimulatedReference(conds, Location::kOuterRace, 0.2, 1797, 5, &ref);
+  const Status s = FindSimulatedReference(conds, Location::kOuterRace, 0.2, 0, 1797, 5, &ref);
   EXPECT_EQ(s.code(), Status::Code::kNotFound);
   EXPECT_NE(s.message().find("outer"), std::string::npos) << s.message();
-  EXPECT_FALSE(FindSimulatedReference({}, Location::kInnerRace, 0.2, 1797, 5, &ref).ok());
-  EXPECT_FALSE(FindSimulatedReference(conds, Location::kInnerRace, 0.2, 1797, 0, &ref).ok());
+  EXPECT_FALSE(FindSimulatedReference({}, Location::kInnerRace, 0.2, 0, 1797, 5, &ref).ok());
+  EXPECT_FALSE(FindSimulatedReference(conds, Location::kInnerRace, 0.2, 0, 1797, 0, &ref).ok());
 }
 
 TEST(ComputeRatiosTest, RatioAndAbsLogRatioWithUndefinedCases) {

@@ -1,5 +1,6 @@
 // Sizing on held-out simulated windows: records the shipped database (deploy/default.db) has
-// never seen (new noise seeds, an off-grid speed, widths between its grid points) are made with
+// never seen (new noise seeds, an off-grid speed, widths between its grid points, outer pits at
+// every position the build simulates) are made with
 // the same calibrated simulator and diagnosed in-process. This separates the estimator from
 // the model: where the model is right, does the matcher find location, width and range code?
 // (On the CWRU recordings it does not size; README, "What it can and cannot see".)
@@ -10,6 +11,7 @@
 #include <google/protobuf/util/json_util.h>
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -58,6 +60,9 @@ struct SizingFigures {
   int within_model_code_right = 0;  // and the code right
   int within_model_inside = 0;      // and the truth inside the interval
   std::vector<double> interval_mm;  // width_high − width_low of each located window, mm
+  int outer_windows = 0;            // outer windows (every position)
+  int outer_located = 0;            // located outer windows
+  int outer_placed = 0;             // and their pit's position right
 };
 
 // A simulator other than the database's: a change of its calibrated options and of the
@@ -81,7 +86,7 @@ void PrintFigures(const std::string& label, const SizingFigures& s) {
       "inside [low, high] %.1f %% (lower 95 %% bound %.1f %%; median interval %.3f mm), "
       "interval in one code %.1f %% (its code right %.1f %%), within the model's scatter %.1f "
       "%% (code right %.1f %% within, %.1f %% outside), size determined %.1f %% (its code right "
-      "%.1f %%)\n",
+      "%.1f %%), outer windows located %d of %d, their position right %.1f %%\n",
       label.c_str(), s.windows, 100.0 * s.located / s.windows, 100.0 * s.code_right / s.located,
       s.abs_error_mm / s.located, 100.0 * s.inside / s.located,
       100.0 * WilsonLowerBound(s.inside, s.located), FiniteMedian(s.interval_mm),
@@ -92,7 +97,8 @@ void PrintFigures(const std::string& label, const SizingFigures& s) {
           ? 100.0 * (s.code_right - s.within_model_code_right) / (s.located - s.within_model)
           : NAN,
       100.0 * s.determined / s.located,
-      s.determined > 0 ? 100.0 * s.determined_right / s.determined : NAN);
+      s.determined > 0 ? 100.0 * s.determined_right / s.determined : NAN, s.outer_located,
+      s.outer_windows, s.outer_located > 0 ? 100.0 * s.outer_placed / s.outer_located : NAN);
 }
 
 class SizingSimulated : public ::testing::Test {
@@ -136,46 +142,72 @@ class SizingSimulated : public ::testing::Test {
     out->resize(matchers.size());
     // Not a row seed of the build (those are SplitMix hashes); another for each variant.
     uint64_t seed = 0xB0A7'1000'0001 + 0x1'0000 * static_cast<uint64_t>(out->front().windows);
+    // Outer pits at every position the build simulates (6:00 alone for a build without them).
+    std::vector<double> positions_deg;
+    for (const ConditionRows& c : b.conditions()) {
+      for (size_t i = 0; i < c.size(); ++i) {
+        if (c.location[i] == Location::kOuterRace &&
+            std::find(positions_deg.begin(), positions_deg.end(), c.angle_deg[i]) ==
+                positions_deg.end()) {
+          positions_deg.push_back(c.angle_deg[i]);
+        }
+      }
+    }
+    if (positions_deg.empty()) positions_deg.push_back(0);
     for (double rpm : speeds) {
       for (Location loc : {Location::kInnerRace, Location::kOuterRace, Location::kBall}) {
         for (double w : widths) {
-          SimulationRequest r;
-          r.bearing = b.bearing();
-          r.shaft_speed_rpm = rpm;
-          r.duration_s = 1;
-          r.sample_rate_hz = fs_hz;
-          r.noise_g_rms = noise_g * variant.noise_factor;
-          r.noise_ar = noise_ar;
-          r.seed = seed++;
-          r.defects.push_back({loc, w, depth_mm, 0});
-          std::vector<double> y;
-          EXPECT_TRUE(SimulateAcceleration(r, sim, &y).ok());
-          Features f;
-          EXPECT_TRUE(extractor.Extract(y.data(), y.size(), fs_hz, rpm, b.bearing(), &f).ok());
-          RangeCode truth;
-          EXPECT_TRUE(b.range_table().CodeForWidth(w, &truth).ok());
-          for (size_t i = 0; i < matchers.size(); ++i) {
-            MatchResult m;
-            EXPECT_TRUE(matchers[i]->Match(f, {rpm, NAN, MatchMode::kIndicesAndEnvelope}, &m).ok());
-            SizingFigures& s = (*out)[i];
-            ++s.windows;
-            if (m.location != loc) continue;
-            ++s.located;
-            s.code_right += m.range_code == truth.code;
-            s.inside += w >= m.width_low_mm && w <= m.width_high_mm;
-            s.abs_error_mm += std::abs(m.width_mm - w);
-            s.interval_mm.push_back(m.width_high_mm - m.width_low_mm);
-            s.within_model += m.fit_ratio <= 1;
-            s.within_model_code_right += m.fit_ratio <= 1 && m.range_code == truth.code;
-            s.within_model_inside +=
-                m.fit_ratio <= 1 && w >= m.width_low_mm && w <= m.width_high_mm;
-            if (m.codes_spanned.size() == 1) {
-              ++s.one_code;
-              s.one_code_right += m.range_code == truth.code;
-            }
-            if (m.size_determined()) {
-              ++s.determined;
-              s.determined_right += m.range_code == truth.code;
+          for (double angle_deg :
+               loc == Location::kOuterRace ? positions_deg : std::vector<double>{0}) {
+            SimulationRequest r;
+            r.bearing = b.bearing();
+            r.shaft_speed_rpm = rpm;
+            r.duration_s = 1;
+            r.sample_rate_hz = fs_hz;
+            r.noise_g_rms = noise_g * variant.noise_factor;
+            r.noise_ar = noise_ar;
+            r.seed = seed++;
+            DefectSpec pit;
+            pit.location = loc;
+            pit.width_mm = w;
+            pit.depth_mm = depth_mm;
+            pit.angle_deg = angle_deg;
+            r.defects.push_back(pit);
+            std::vector<double> y;
+            EXPECT_TRUE(SimulateAcceleration(r, sim, &y).ok());
+            Features f;
+            EXPECT_TRUE(extractor.Extract(y.data(), y.size(), fs_hz, rpm, b.bearing(), &f).ok());
+            RangeCode truth;
+            EXPECT_TRUE(b.range_table().CodeForWidth(w, &truth).ok());
+            for (size_t i = 0; i < matchers.size(); ++i) {
+              MatchResult m;
+              EXPECT_TRUE(
+                  matchers[i]->Match(f, {rpm, NAN, MatchMode::kIndicesAndEnvelope}, &m).ok());
+              SizingFigures& s = (*out)[i];
+              ++s.windows;
+              s.outer_windows += loc == Location::kOuterRace;
+              if (m.location != loc) continue;
+              ++s.located;
+              s.code_right += m.range_code == truth.code;
+              s.inside += w >= m.width_low_mm && w <= m.width_high_mm;
+              s.abs_error_mm += std::abs(m.width_mm - w);
+              s.interval_mm.push_back(m.width_high_mm - m.width_low_mm);
+              s.within_model += m.fit_ratio <= 1;
+              s.within_model_code_right += m.fit_ratio <= 1 && m.range_code == truth.code;
+              s.within_model_inside +=
+                  m.fit_ratio <= 1 && w >= m.width_low_mm && w <= m.width_high_mm;
+              if (m.codes_spanned.size() == 1) {
+                ++s.one_code;
+                s.one_code_right += m.range_code == truth.code;
+              }
+              if (m.size_determined()) {
+                ++s.determined;
+                s.determined_right += m.range_code == truth.code;
+              }
+              if (loc == Location::kOuterRace) {
+                ++s.outer_located;
+                s.outer_placed += m.outer_angle_deg == angle_deg;
+              }
             }
           }
         }
@@ -224,22 +256,27 @@ TEST_F(SizingSimulated, HeldOutWindowsAreLocatedAndSizedWithAnIntervalThatHoldsT
     PrintFigures("size from " + std::to_string(counts[i]) + " nearest row(s)", s);
   }
   const SizingFigures& d = f[2];  // the default matcher
-  // Measured (this test's output, grid-7, calibration v4: the pit as a hole under the
-  // contact, the envelope's band under fs / 2.56): located 93.9 %, code 95.2 %, 0.048 mm,
-  // inside 99.2 %; the nearest row alone: code 95.2 %, 0.051 mm, inside 95.2 % (grid-6, the band
-  // up to fs / 2: located 93.9 %, code 94.4 %, 0.043 mm, inside 100 %; grid-5, the slot:
-  // located 93.9 %, code 95.2 %, 0.049 mm, inside 99.2 %; grid-4, the v1 path: located 81.1 %,
-  // code 92.5 %, 0.031 mm; grid-2 without slip: located 90.9 %, code 96.7 %, 0.019 mm: the random
-  // slip of every record makes the model's own signatures less alike).
-  EXPECT_GE(d.located, 0.78 * d.windows);
+  // Measured (this test's output, grid-8: grid-7's model with outer pits at 6:00, 3:00 and
+  // 12:00, and outer pits held out at each of them): located 76.8 % (outer 90 of 132: pits
+  // away from the load centre carry little load and some strike too weakly to detect; inner
+  // and ball 79 of 88), code 92.3 %, 0.051 mm, inside 99.4 %, the outer position right in
+  // 95.6 %. grid-7 (6:00 only, and held out at 6:00 only): located 93.9 %, code 95.2 %,
+  // 0.048 mm, inside 99.2 % (grid-6, the band up to fs / 2: located 93.9 %, code 94.4 %,
+  // 0.043 mm; grid-5, the slot: located 93.9 %, code 95.2 %, 0.049 mm; grid-4, the v1 path:
+  // located 81.1 %, code 92.5 %, 0.031 mm; grid-2 without slip: located 90.9 %, code 96.7 %,
+  // 0.019 mm: the random slip of every record makes the model's own signatures less alike).
+  EXPECT_GE(d.located, 0.74 * d.windows);
   EXPECT_GE(d.code_right, 0.90 * d.located);
   EXPECT_LE(d.abs_error_mm / d.located, 0.055);
   EXPECT_GE(d.inside, 0.85 * d.located);
+  // An outer pit's position is that of the answer's row (matcher.h step 4c).
+  ASSERT_GT(d.outer_located, 0);
+  EXPECT_GE(d.outer_placed, 0.90 * d.outer_located);
   // One nearest row gives a point, no interval: the truth is almost never exactly on it.
   EXPECT_LT(f[0].inside, d.inside);
   // The model's scatter (matcher.h step 4d) is the 95 % quantile of the database's own
   // nearest-row distances, so windows of that model lie within it about as often: measured
-  // 96.8 % (mismatched models, the next test: 58.9 %).
+  // 96.4 % (mismatched models, the next test: 66.4 %).
   EXPECT_GE(d.within_model, 0.88 * d.located);
   // When the answer says the size is determined (one code), the code is right.
   ASSERT_GT(d.determined, 0);
@@ -318,8 +355,8 @@ TEST_F(SizingSimulated, WidthIntervalHoldsTheTruthWhenTheMachineIsNotTheModel) {
       << "a smaller distance factor than the default now holds the truth often enough";
   // The model check (matcher.h step 4d) separates the sizes to trust: windows of the
   // mismatched models that lie within the model's scatter get their code right more often than
-  // those outside it (measured: 82.6 % of 86 against 58.3 % of 60 on grid-7; the CWRU windows,
-  // all outside, 2.3 %).
+  // those outside it (measured: 72.5 % of 142 against 43.1 % of 72 on grid-8; grid-7, outer
+  // pits at 6:00 only: 82.6 % of 86 against 58.3 % of 60; the CWRU windows, all outside, 3.0 %).
   const int outside = d->located - d->within_model;
   ASSERT_GT(d->within_model, 0);
   ASSERT_GT(outside, 0);

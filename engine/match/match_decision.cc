@@ -12,6 +12,7 @@ namespace bdx {
 
 using internal::LocationSlot;
 using internal::MatchSearch;
+using internal::NearestRows;
 
 namespace {
 
@@ -133,10 +134,7 @@ Status Matcher::AnswerWithSize(MatchSearch* s, MatchResult* r) const {
   r->outer_angle_deg = win.angle_deg[r->row_index];
   r->outer_angles_spanned.assign(1, r->outer_angle_deg);
   r->distance = std::sqrt(s->best_sq * s->inv_n);
-  if (r->location != Location::kNone && options_.size_neighbours > 1) {
-    s->neighbours[LocationSlot(r->location)].SizeInto(r);
-  }
-  if (r->location != Location::kNone) WidenSizeInterval(*s, r);
+  if (r->location != Location::kNone) SizeFromRows(*s, r);
   RangeCode code;
   Status st = r->location == Location::kNone
                   ? build_->range_table().Find(0, &code)
@@ -166,11 +164,19 @@ void Matcher::SetFitRatios(const MatchSearch& s, MatchResult* r) const {
   }
 }
 
-void Matcher::WidenSizeInterval(const MatchSearch& s, MatchResult* r) const {
+void Matcher::SizeFromRows(const MatchSearch& s, MatchResult* r) const {
+  // One pass over the rows of the answer's location: the size neighbours share its position
+  // too (an outer pit away from the load centre looks like a smaller one at 6:00, so
+  // neighbours of several positions would mix the widths of different pits), while the
+  // interval spans the rows of any position within the distance factor.
+  const bool neighbours = options_.size_neighbours > 1;
   const double factor = options_.size_interval_distance_factor;
   const int slot = LocationSlot(r->location);
-  if (!(factor > 1) || !std::isfinite(s.best_loc_sq[slot])) return;
-  const double limit_sq = s.best_loc_sq[slot] * factor * factor;
+  const bool widen = factor > 1 && std::isfinite(s.best_loc_sq[slot]);
+  const double limit_sq = widen ? s.best_loc_sq[slot] * factor * factor : -1;
+  const bool outer = r->location == Location::kOuterRace;
+  NearestRows nearest(options_.size_neighbours);
+  double low_mm = r->width_low_mm, high_mm = r->width_high_mm;
   const double* q = s.query.data();
   for (size_t c : s.conditions) {
     const ConditionRows& cr = build_->conditions()[c];
@@ -180,11 +186,23 @@ void Matcher::WidenSizeInterval(const MatchSearch& s, MatchResult* r) const {
       const double* f = rows + i * kRowFeatureCount;
       double d2 = 0;
       for (int k = 0; k < s.used; ++k) d2 += (q[k] - f[k]) * (q[k] - f[k]);
+      if (neighbours && (!outer || cr.angle_deg[i] == r->outer_angle_deg)) {
+        nearest.Offer(d2, cr.width_mm[i], cr.depth_mm[i]);
+      }
       if (d2 > limit_sq) continue;
-      r->width_low_mm = std::min(r->width_low_mm, cr.width_mm[i]);
-      r->width_high_mm = std::max(r->width_high_mm, cr.width_mm[i]);
+      low_mm = std::min(low_mm, cr.width_mm[i]);
+      high_mm = std::max(high_mm, cr.width_mm[i]);
+      // An outer position whose rows fit nearly as well is not told apart from the answer's.
+      auto& spanned = r->outer_angles_spanned;
+      if (outer && std::find(spanned.begin(), spanned.end(), cr.angle_deg[i]) == spanned.end()) {
+        spanned.push_back(cr.angle_deg[i]);
+      }
     }
   }
+  nearest.SizeInto(r);
+  r->width_low_mm = std::min(r->width_low_mm, low_mm);
+  r->width_high_mm = std::max(r->width_high_mm, high_mm);
+  std::sort(r->outer_angles_spanned.begin(), r->outer_angles_spanned.end());
 }
 
 void Matcher::SetConfidence(const EnvelopeEvidence& envelope, const MatchQuery& query,

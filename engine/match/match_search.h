@@ -22,19 +22,18 @@ namespace internal {
 class NearestRows {
  public:
   explicit NearestRows(int k) : k_(static_cast<size_t>(k)) {}
-  void Offer(double d2, double width_mm, double depth_mm, double angle_deg) {
+  void Offer(double d2, double width_mm, double depth_mm) {
     if (n_ < k_) {
-      heap_[n_++] = {d2, width_mm, depth_mm, angle_deg};
+      heap_[n_++] = {d2, width_mm, depth_mm};
       std::push_heap(heap_.begin(), End());
     } else if (d2 < heap_[0].d2) {
       std::pop_heap(heap_.begin(), End());
-      heap_[n_ - 1] = {d2, width_mm, depth_mm, angle_deg};
+      heap_[n_ - 1] = {d2, width_mm, depth_mm};
       std::push_heap(heap_.begin(), End());
     }
   }
-  // Step 4c: width, depth and (outer) position of the lower-median row by width (a row's own),
-  // the smallest and largest width, and the distinct positions; r unchanged when nothing was
-  // offered.
+  // Step 4c: width and depth of the lower-median row by width (a row's own), and the smallest
+  // and largest width; r unchanged when nothing was offered.
   void SizeInto(MatchResult* r) {
     if (n_ == 0) return;
     std::sort(heap_.begin(), End(),
@@ -44,19 +43,12 @@ class NearestRows {
     r->depth_mm = mid.depth_mm;
     r->width_low_mm = heap_[0].width_mm;
     r->width_high_mm = heap_[n_ - 1].width_mm;
-    r->outer_angle_deg = mid.angle_deg;
-    r->outer_angles_spanned.clear();
-    for (size_t i = 0; i < n_; ++i) r->outer_angles_spanned.push_back(heap_[i].angle_deg);
-    std::sort(r->outer_angles_spanned.begin(), r->outer_angles_spanned.end());
-    r->outer_angles_spanned.erase(
-        std::unique(r->outer_angles_spanned.begin(), r->outer_angles_spanned.end()),
-        r->outer_angles_spanned.end());
   }
 
  private:
   struct Near {
     double d2;
-    double width_mm, depth_mm, angle_deg;
+    double width_mm, depth_mm;
     bool operator<(const Near& o) const { return d2 < o.d2; }
   };
   std::array<Near, MatcherOptions::kMaxSizeNeighbours>::iterator End() {
@@ -71,11 +63,7 @@ class NearestRows {
 inline int LocationSlot(Location l) { return static_cast<int>(l) - 1; }
 
 struct MatchSearch {
-  explicit MatchSearch(int size_neighbours)
-      : neighbours{NearestRows(size_neighbours), NearestRows(size_neighbours),
-                   NearestRows(size_neighbours), NearestRows(size_neighbours)} {
-    best_loc_sq.fill(INFINITY);
-  }
+  MatchSearch() { best_loc_sq.fill(INFINITY); }
   FeatureVector query{};  // transformed and z-scored (steps 2)
   int used = 0;           // features the mode compares: 6 or 12
   double inv_n = 1;       // 1 / number of weighted features among them
@@ -91,7 +79,6 @@ struct MatchSearch {
   double best_sq = INFINITY;       // squared distance of the answer's row (× n)
   std::array<double, 4> best_loc_sq;
   std::array<size_t, 4> best_loc_condition{}, best_loc_row{};
-  std::array<NearestRows, 4> neighbours;  // step 4c, per location
 };
 
 // The codes of the range table whose intervals meet [width_low_mm, width_high_mm] (healthy:

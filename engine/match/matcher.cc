@@ -152,7 +152,7 @@ Status Matcher::Match(const Indices& indices, const EnvelopeEvidence& envelope,
                       const MatchQuery& query, MatchResult* out) const {
   if (!invalid_options_.empty())
     return Status::InvalidArgument("matcher options: " + invalid_options_);
-  internal::MatchSearch search(options_.size_neighbours);
+  internal::MatchSearch search;
   search.query = ToFeatureVector(indices, envelope);
   search.used = query.mode == MatchMode::kPaper ? kIndexFeatureCount : kRowFeatureCount;
   BDX_RETURN_IF_ERROR(CheckQuery(search, query));
@@ -270,7 +270,6 @@ void Matcher::ScanRows(internal::MatchSearch* s, MatchResult* r) const {
   }
   s->inv_n = 1.0 / std::max(weighted, 1);
   r->best_distance_by_location.fill(INFINITY);
-  const bool size_from_neighbours = options_.size_neighbours > 1;
   const double* q = s->query.data();
   for (size_t c : s->conditions) {
     const ConditionRows& cr = conds[c];
@@ -281,8 +280,6 @@ void Matcher::ScanRows(internal::MatchSearch* s, MatchResult* r) const {
       double d2 = 0;
       for (int k = 0; k < s->used; ++k) d2 += (q[k] - f[k]) * (q[k] - f[k]);
       const int li = internal::LocationSlot(cr.location[i]);
-      if (size_from_neighbours && cr.location[i] != Location::kNone)
-        s->neighbours[li].Offer(d2, cr.width_mm[i], cr.depth_mm[i], cr.angle_deg[i]);
       if (d2 < s->best_loc_sq[li]) {
         s->best_loc_sq[li] = d2;
         s->best_loc_condition[li] = c;

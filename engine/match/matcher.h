@@ -60,11 +60,15 @@
 //     [width_low_mm, width_high_mm] the smallest and largest width among them: where the
 //     signatures of many widths look alike (the model's 12 kHz indices barely change past
 //     ≈ 0.3 mm) one nearest row is a lottery over them, while the neighbours' median is a
-//     stable estimate and their spread says how well the width is determined. The interval
-//     then also spans every row of that location within size_interval_distance_factor of its
-//     best distance, so that a window no signature fits well (a real machine unlike the
-//     model) is not given the neighbours' tight interval. The depth and the range code follow
-//     the median width (the code of its interval).
+//     stable estimate and their spread says how well the width is determined. An outer pit's
+//     position is the answer's row's, and its neighbours are rows of that position only: a pit
+//     away from the load centre looks like a smaller one at 6:00, and neighbours of several
+//     positions would mix the widths of different pits. The interval then also spans every
+//     row of that location (any position) within size_interval_distance_factor of its best
+//     distance, so that a window no signature fits well (a real machine unlike the model) is
+//     not given the neighbours' tight interval; the positions of those rows are the positions
+//     spanned. The depth and the range code follow the median width (the code of its
+//     interval).
 //  4d. Model check. A window's best distance at its answered location is read against the
 //     model's own scatter there (model_scatter.h: the `fit_quantile` of the distances at which
 //     the rows of one condition and location meet their nearest other row, the largest over the
@@ -150,14 +154,14 @@ struct MatcherOptions {
   // interval; one that no signature fits well — a real machine the model differs from —
   // gets an interval as wide as the widths that fit it nearly as badly, instead of the
   // neighbours' confident agreement on a size the machine may not have (issue 12).
-  // 1.75 is the smallest of 1, 1.25, 1.5, 1.75, 2, 3 whose interval holds the truth in ≥ 80 %
-  // of windows simulated by models other than the database's (load, clearance, preload,
-  // damping, slip, support, background level within their a-priori ranges), with 95 %
-  // confidence (Wilson's lower bound); chosen on grid-2 (84.4 %; 1.5: 78.7 %), again on grid-5,
-  // 85.6 % (1.5: 74.2 %), on grid-6, 90.4 %, bound 84.5 % (1.5: 82.2 %, bound 75.2 %), and on
-  // grid-7, 91.8 %, bound 86.2 % (1.5: 81.5 %, bound 74.4 %), on no recording
-  // (tests/sizing_simulated_test.cc).
-  double size_interval_distance_factor = 1.75;
+  // 2 is the smallest of 1, 1.25, 1.5, 1.75, 2, 3 whose interval holds the truth in ≥ 80 % of
+  // windows simulated by models other than the database's (load, clearance, preload, damping,
+  // slip, support, background level within their a-priori ranges; outer pits at every position
+  // the build simulates), with 95 % confidence (Wilson's lower bound): on grid-8, with outer
+  // pits at 6:00, 3:00 and 12:00, 89.7 %, bound 84.9 % (1.75: 81.8 %, bound 76.1 %). 1.75 had
+  // been chosen the same way on grid-2, -5, -6 and -7 (6:00 only; grid-7: 91.8 %, bound
+  // 86.2 %). Chosen on no recording (tests/sizing_simulated_test.cc).
+  double size_interval_distance_factor = 2.0;
   // Model check (file comment, step 4d): the quantile of the model's own scatter a window's
   // distance is read against, in (0, 1); 0 turns the check off. 0.95: 95 % of the model's own
   // windows lie within it, so a window beyond it is answered with an undetermined size where
@@ -218,11 +222,11 @@ struct MatchResult {
     return codes_spanned.size() == 1 && (location == Location::kNone || !(fit_ratio > 1));
   }
   // Outer answers of a build with outer pits at several positions (BuildSpec::outer_angles_deg):
-  // the position of the median-width size neighbour, degrees from the load centre (0 = 6:00
-  // under gravity, 90 = 3:00, 180 = 12:00), and the distinct positions among the size
-  // neighbours, ascending. More than one: the signatures do not tell the position apart, and
-  // since a pit away from the load centre looks smaller, the size is uncertain with it.
-  // Other answers: 0 and the neighbours' (all 0).
+  // the position of the answer's row, degrees from the load centre (0 = 6:00 under gravity,
+  // 90 = 3:00, 180 = 12:00), and the distinct positions among the rows within the interval's
+  // distance factor (step 4c), ascending. More than one: the signatures do not tell the
+  // position apart, and since a pit away from the load centre looks smaller, the size is
+  // uncertain with it. Other answers: 0 and {0}.
   double outer_angle_deg = 0;
   std::vector<double> outer_angles_spanned;
   double distance = 0;    // RMS z-score distance to the nearest row (dimensionless)
@@ -293,7 +297,7 @@ class Matcher {
   void PreferBallWithoutRaceLine(internal::MatchSearch* search, MatchResult* r) const;  // step 4b
   Status AnswerWithSize(internal::MatchSearch* search, MatchResult* r) const;           // step 4c
   // Step 4c's interval widened by size_interval_distance_factor.
-  void WidenSizeInterval(const internal::MatchSearch& search, MatchResult* r) const;
+  void SizeFromRows(const internal::MatchSearch& search, MatchResult* r) const;  // step 4c
   void SetConfidence(const EnvelopeEvidence& envelope, const MatchQuery& query,
                      const internal::MatchSearch& search, MatchResult* r) const;  // step 5
 

@@ -51,7 +51,8 @@ spec:
             - --fs=12000
             - --healthy-rows=50
             - --seed=1
-            - --version=6205-2RS-paper-grid-7
+            - --outer-angles-deg=0,90,180
+            - --version=6205-2RS-paper-grid-8
             - --calibration=/usr/local/share/bearingdx/calibration/normal-97-part1-v4.json
             - --force
           resources:
