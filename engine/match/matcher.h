@@ -202,7 +202,7 @@ const char* DecisionBasisToString(DecisionBasis b);
 struct MatchResult {
   Location location = Location::kNone;
   double width_mm = 0;      // size estimate (step 4c), mm; 0 for healthy
-  double width_low_mm = 0;  // smallest / largest width among the size neighbours, mm
+  double width_low_mm = 0;  // smallest / largest width of the interval (step 4c), mm
   double width_high_mm = 0;
   double depth_mm = 0;        // of the nearest row (0 for healthy)
   int range_code = 0;         // from the build's range table; 0 healthy
