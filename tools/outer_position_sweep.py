@@ -15,30 +15,14 @@ import argparse
 import json
 import os
 import shutil
-import socket
 import subprocess
-import sys
 import tempfile
-import time
+
+from local_diagd import LocalDiagd
 
 POSITIONS = [("6:00", 0), ("3:00", 90), ("12:00", 180)]  # clock, degrees from the load centre
 WIDTHS_MM = ["0.1778", "0.3556", "0.5334", "1.0"]
 RPM = "1785"
-
-
-def free_port():
-    with socket.socket() as s:
-        s.bind(("127.0.0.1", 0))
-        return s.getsockname()[1]
-
-
-def wait_serving(diagctl, port):
-    for _ in range(100):
-        if subprocess.run([diagctl, "--server", f"127.0.0.1:{port}", "health"],
-                          capture_output=True).returncode == 0:
-            return
-        time.sleep(0.2)
-    sys.exit(f"diagd on port {port} did not start")
 
 
 def percent(x):
@@ -53,7 +37,6 @@ def main():
     ap.add_argument("databases", nargs="+")
     a = ap.parse_args()
     diagctl = os.path.join(a.build, "client/diagctl")
-    diagd = os.path.join(a.build, "server/diagd")
     work = tempfile.mkdtemp(prefix="outer-position-sweep-")
     manifests = {}
     for clock, deg in POSITIONS:
@@ -74,32 +57,22 @@ def main():
           f"each; the shipped calibration ({a.calibration})")
     print(f"{'database':<40} {'position':>8} {'located':>8} {'code':>7} {'|err| mm':>9} "
           f"{'inside':>7} {'placed':>7}")
-    servers = []
     try:
-        for i, src in enumerate(a.databases):
-            db = os.path.join(work, f"db-{i}.db")
-            shutil.copy(src, db)
-            port = free_port()
-            servers.append(subprocess.Popen([diagd, "--listen", f"127.0.0.1:{port}", "--db", db],
-                                            stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL))
-            wait_serving(diagctl, port)
-            for clock, _ in POSITIONS:
-                out = subprocess.run([diagctl, "--server", f"127.0.0.1:{port}", "evaluate",
-                                      manifests[clock], "--json"],
-                                     check=True, capture_output=True, text=True).stdout
-                ev = json.loads(out)
-                c = ev["classes"]["outer"]
-                print(f"{src[-40:]:<40} {clock:>8} {percent(c['window_location_accuracy'])} "
-                      f"{percent(c.get('range_code_accuracy'))} "
-                      f"{c.get('mean_width_error_mm') or float('nan'):9.3f} "
-                      f"{percent(c.get('width_interval_coverage'))} "
-                      f"{percent(ev.get('outer_position_accuracy'))}")
+        for src in a.databases:
+            with LocalDiagd(a.build, src) as server:
+                for clock, _ in POSITIONS:
+                    out = subprocess.run([diagctl, "--server", server.address, "evaluate",
+                                          manifests[clock], "--json"],
+                                         check=True, capture_output=True, text=True).stdout
+                    ev = json.loads(out)
+                    c = ev["classes"]["outer"]
+                    print(f"{src[-40:]:<40} {clock:>8} {percent(c['window_location_accuracy'])} "
+                          f"{percent(c.get('range_code_accuracy'))} "
+                          f"{c.get('mean_width_error_mm') or float('nan'):9.3f} "
+                          f"{percent(c.get('width_interval_coverage'))} "
+                          f"{percent(ev.get('outer_position_accuracy'))}")
     finally:
-        for p in servers:
-            p.terminate()
-            p.wait()
         shutil.rmtree(work, ignore_errors=True)
-
 
 if __name__ == "__main__":
     main()

@@ -17,30 +17,15 @@ import argparse
 import collections
 import json
 import os
+import contextlib
 import shutil
-import socket
 import subprocess
-import sys
 import tempfile
-import time
+
+from local_diagd import LocalDiagd
 
 LOCATIONS = ["inner", "outer", "ball", "none"]
 NOISE_G = ["0.3", "0.6", "1.0", "1.5"]
-
-
-def free_port():
-    with socket.socket() as s:
-        s.bind(("127.0.0.1", 0))
-        return s.getsockname()[1]
-
-
-def wait_serving(diagctl, port):
-    for _ in range(100):
-        if subprocess.run([diagctl, "--server", f"127.0.0.1:{port}", "health"],
-                          capture_output=True).returncode == 0:
-            return
-        time.sleep(0.2)
-    sys.exit(f"diagd on port {port} did not start")
 
 
 def main():
@@ -51,7 +36,6 @@ def main():
     ap.add_argument("--seeds", type=int, default=2)
     a = ap.parse_args()
     diagctl = os.path.join(a.build, "client/diagctl")
-    diagd = os.path.join(a.build, "server/diagd")
     work = tempfile.mkdtemp(prefix="wideband-sweep-")
     cal = json.load(open(a.calibration))
     cal.pop("background", None)  # fitted at 12 kHz: white noise at 48 kHz instead
@@ -68,17 +52,9 @@ def main():
     own_path = os.path.join(work, "own-model.json")
     json.dump(own, open(own_path, "w"))
 
-    servers = {}
-    for name, extra in (("on", []), ("off", ["--wideband-max-rate-hz", "0"])):
-        db = os.path.join(work, f"{name}.db")
-        shutil.copy(a.db, db)
-        port = free_port()
-        proc = subprocess.Popen([diagd, "--listen", f"127.0.0.1:{port}", "--db", db] + extra,
-                                stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
-        servers[name] = (port, proc)
-    try:
-        for port, _ in servers.values():
-            wait_serving(diagctl, port)
+    with contextlib.ExitStack() as stack:
+        servers = {name: stack.enter_context(LocalDiagd(a.build, a.db, extra)).address
+                   for name, extra in (("on", []), ("off", ["--wideband-max-rate-hz", "0"]))}
         votes = collections.defaultdict(collections.Counter)
         for loc in LOCATIONS:
             for noise in NOISE_G:
@@ -89,8 +65,8 @@ def main():
                                     "--fs", "48000", "--out", rec, "--calibration", cal_path,
                                     "--noise-g", noise, "--seed", str(seed)] + defect,
                                    check=True, capture_output=True)
-                    for name, (port, _) in servers.items():
-                        out = subprocess.run([diagctl, "--server", f"127.0.0.1:{port}",
+                    for name, address in servers.items():
+                        out = subprocess.run([diagctl, "--server", address,
                                               "diagnose", rec, "--rpm", "1797", "--json"],
                                              capture_output=True, text=True).stdout
                         for line in out.splitlines():
@@ -124,8 +100,8 @@ def main():
                                 "--defect", f"{loc}:{width}:0.2794"],
                                check=True, capture_output=True)
                 answers = {}
-                for name, (port, _) in servers.items():
-                    out = subprocess.run([diagctl, "--server", f"127.0.0.1:{port}", "diagnose",
+                for name, address in servers.items():
+                    out = subprocess.run([diagctl, "--server", address, "diagnose",
                                           rec, "--rpm", "1797", "--json"],
                                          capture_output=True, text=True).stdout
                     answers[name] = [json.loads(line)["location"] for line in out.splitlines()
@@ -135,11 +111,7 @@ def main():
         print(f"the database's own model at 48 kHz (shipped calibration, white background, "
               f"0.18-0.53 mm pits): the same location with and without in {same} of {total} "
               f"windows")
-    finally:
-        for _, proc in servers.values():
-            proc.terminate()
-            proc.wait()
-        shutil.rmtree(work, ignore_errors=True)
+    shutil.rmtree(work, ignore_errors=True)
 
 
 if __name__ == "__main__":
