@@ -53,37 +53,47 @@ std::string StringField(const google::protobuf::Struct& s, const std::string& ke
   return it == s.fields().end() ? "" : it->second.string_value();
 }
 
-// One line of what the build was made from: locations, widths, depth, speeds, record.
+// The values of a list field joined by commas (strings as they are, numbers with %g); "" when
+// absent.
+std::string JoinedList(const google::protobuf::Struct& s, const std::string& key) {
+  std::string joined;
+  auto it = s.fields().find(key);
+  if (it == s.fields().end()) return joined;
+  for (const auto& v : it->second.list_value().values()) {
+    if (!joined.empty()) joined += ',';
+    if (v.has_string_value()) {
+      joined += v.string_value();
+    } else {
+      char n[32];
+      std::snprintf(n, sizeof n, "%g", v.number_value());
+      joined += n;
+    }
+  }
+  return joined;
+}
+
+// One line of what the build was made from: locations, widths, depth, outer positions, speeds,
+// record.
 std::string RecipeLine(const pb::DatabaseStatus& d) {
   const google::protobuf::Struct spec = ParseStruct(d.spec_json());
   if (spec.fields().empty()) return "(not recorded)";
-  std::string locations;
-  if (auto it = spec.fields().find("locations"); it != spec.fields().end()) {
-    for (const auto& v : it->second.list_value().values()) {
-      if (!locations.empty()) locations += ',';
-      locations += v.string_value();
-    }
-  }
-  std::string speeds;
-  if (auto it = spec.fields().find("shaft_speeds_rpm"); it != spec.fields().end()) {
-    for (const auto& v : it->second.list_value().values()) {
-      char n[32];
-      std::snprintf(n, sizeof n, "%g", v.number_value());
-      if (!speeds.empty()) speeds += ',';
-      speeds += n;
-    }
-  }
+  const std::string locations = JoinedList(spec, "locations");
+  const std::string speeds = JoinedList(spec, "shaft_speeds_rpm");
+  // A build with several outer positions records them (a spec without the field has one).
+  const std::string positions = JoinedList(spec, "outer_angles_deg");
+  const std::string outer =
+      positions.empty() ? "" : ", outer pits at " + positions + " deg from the load centre";
   google::protobuf::Struct widths;
   if (auto it = spec.fields().find("widths_mm"); it != spec.fields().end()) {
     widths = it->second.struct_value();
   }
-  char line[512];
+  char line[640];
   std::snprintf(line, sizeof line,
-                "%s at %g-%g mm in %g-mm steps, depth %g mm; %s rpm, +%g N; %g s at %g Hz; %g "
+                "%s at %g-%g mm in %g-mm steps, depth %g mm%s; %s rpm, +%g N; %g s at %g Hz; %g "
                 "healthy rows; noise %.4g g; seed %g",
                 locations.c_str(), NumberField(widths, "start"), NumberField(widths, "stop"),
-                NumberField(widths, "step"), NumberField(spec, "depth_mm"), speeds.c_str(),
-                NumberField(spec, "radial_load_n"), NumberField(spec, "duration_s"),
+                NumberField(widths, "step"), NumberField(spec, "depth_mm"), outer.c_str(),
+                speeds.c_str(), NumberField(spec, "radial_load_n"), NumberField(spec, "duration_s"),
                 NumberField(spec, "sample_rate_hz"), NumberField(spec, "healthy_rows"),
                 NumberField(spec, "noise_g_rms"), NumberField(spec, "seed"));
   return line;

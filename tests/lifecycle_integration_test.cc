@@ -187,7 +187,7 @@ TEST(DbLifecycle, ReadOnlyReplicaFollowsItsWriterWithoutWriting) {
   EXPECT_NE(r.err.find("FAILED_PRECONDITION"), std::string::npos) << r.err;
   EXPECT_NE(r.err.find("read-only"), std::string::npos) << r.err;
 
-  r = Ctl(writer, TinyRegenerate("v2", {"--wait"}), dir.path());
+  r = Ctl(writer, TinyRegenerate("v2", {"--outer-angles-deg", "0,90", "--wait"}), dir.path());
   ASSERT_EQ(r.exit_code, 0) << r.err;
   std::string seen;
   for (const Clock::time_point t0 = Clock::now();
@@ -196,6 +196,9 @@ TEST(DbLifecycle, ReadOnlyReplicaFollowsItsWriterWithoutWriting) {
     std::this_thread::sleep_for(std::chrono::milliseconds(100));
   }
   EXPECT_EQ(seen, "v2") << replica.Log();
+  // The replica describes the build it follows, outer pit positions included.
+  r = Ctl(replica, {"db", "info"}, dir.path());
+  EXPECT_NE(r.out.find("outer pits at 0,90 deg from the load centre"), std::string::npos) << r.out;
 }
 
 // A read-only file in a read-only folder (the replica case of a read-only volume) is served.
