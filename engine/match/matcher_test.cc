@@ -634,6 +634,63 @@ TEST(MatcherSize, NeighboursAreOnlyRowsOfTheAnsweredLocation) {
   EXPECT_DOUBLE_EQ(all.width_high_mm, 0.54);
 }
 
+// Outer rows at two positions whose features interleave: at 6:00 (0 degrees) 0.10-0.14 mm with
+// feature 0 = 4.0, 4.2, 4.4; at 3:00 (90 degrees) 0.60-0.64 mm with 4.1, 4.3, 4.5 (a pit away
+// from the load centre looks like a smaller one at 6:00).
+std::shared_ptr<const Build> TwoPositionBuild() {
+  const RangeTable t = RangeTable::PaperDefault();
+  ConditionRows c;
+  c.condition.shaft_speed_rpm = 1797;
+  FeatureVector f{};
+  f.fill(1.0);
+  AddRow(&c, Location::kNone, 0, t, f);
+  c.angle_deg.push_back(0);
+  for (int i = 0; i < 3; ++i) {
+    f[0] = 4.0 + 0.2 * i;
+    AddRow(&c, Location::kOuterRace, 0.10 + 0.02 * i, t, f);
+    c.angle_deg.push_back(0);
+    f[0] = 4.1 + 0.2 * i;
+    AddRow(&c, Location::kOuterRace, 0.60 + 0.02 * i, t, f);
+    c.angle_deg.push_back(90);
+  }
+  return MakeBuild({c});
+}
+
+TEST(MatcherSize, AnOuterPitIsSizedFromTheRowsOfItsOwnPosition) {
+  MatcherOptions o;
+  o.size_neighbours = 3;
+  o.size_interval_distance_factor = 1;  // the neighbours alone
+  const Matcher m(TwoPositionBuild(), o);
+  FeatureVector q{};
+  q.fill(1.0);
+  q[0] = 4.0;  // on the 0.10 mm 6:00 row; the three nearest rows would be 0.10, 0.60, 0.12
+  Indices idx;
+  EnvelopeEvidence env;
+  SplitFeatures(q.data(), &idx, &env);
+  MatchResult r;
+  ASSERT_TRUE(m.Match(idx, env, {1797, NAN, MatchMode::kPaper}, &r).ok());
+  EXPECT_EQ(r.location, Location::kOuterRace);
+  EXPECT_EQ(r.outer_angle_deg, 0);
+  EXPECT_DOUBLE_EQ(r.width_mm, 0.12);  // median of the 6:00 rows 0.10, 0.12, 0.14
+  EXPECT_DOUBLE_EQ(r.width_low_mm, 0.10);
+  EXPECT_DOUBLE_EQ(r.width_high_mm, 0.14);
+  EXPECT_EQ(r.outer_angles_spanned, std::vector<double>{0});
+  // With the interval's factor the 3:00 rows that fit nearly as well widen the interval, and
+  // their position is spanned: the position is not determined, nor the size.
+  o.size_interval_distance_factor = 3;  // within 3 x 0: the query sits on a row, so none
+  const Matcher on_row(TwoPositionBuild(), o);
+  ASSERT_TRUE(on_row.Match(idx, env, {1797, NAN, MatchMode::kPaper}, &r).ok());
+  EXPECT_EQ(r.outer_angles_spanned, std::vector<double>{0});
+  q[0] = 3.9;  // 0.1 from the 0.10 mm 6:00 row, 0.2 from the 0.60 mm 3:00 row
+  SplitFeatures(q.data(), &idx, &env);
+  ASSERT_TRUE(on_row.Match(idx, env, {1797, NAN, MatchMode::kPaper}, &r).ok());
+  EXPECT_EQ(r.outer_angle_deg, 0);
+  EXPECT_DOUBLE_EQ(r.width_mm, 0.12);
+  EXPECT_DOUBLE_EQ(r.width_high_mm, 0.60);
+  EXPECT_EQ(r.outer_angles_spanned, (std::vector<double>{0, 90}));
+  EXPECT_FALSE(r.size_determined());
+}
+
 TEST(MatcherSize, AnIntervalWithinOneCodeIsDeterminedAndOneAcrossCodesIsNot) {
   // 0.50-0.54 mm lies in code 5 [0.5, 0.6): determined.
   const MatchResult three = MatchSize(3, 4.9);
