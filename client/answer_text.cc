@@ -4,6 +4,8 @@
 #include <cmath>
 #include <cstdio>
 #include <string>
+#include <utility>
+#include <vector>
 
 namespace bdx {
 
@@ -127,8 +129,36 @@ std::string OuterPositionText(const pb::DiagnoseResponse& r) {
     }
     return t + " (the size is uncertain with it)";
   }
-  if (r.outer_position_deg() == 0) return "";  // the load centre: a single-position build
+  // A build of one position answers it without measuring it: said only when it is not the
+  // load centre (a build made for pits elsewhere).
+  if (r.outer_positions_in_build() <= 1 && r.outer_position_deg() == 0) return "";
   return "outer pit at " + ClockPosition(r.outer_position_deg());
+}
+
+void OuterPositionTally::Add(const pb::DiagnoseResponse& r) {
+  if (r.location() != pb::LOCATION_OUTER_RACE) return;
+  measured_ = measured_ || r.outer_positions_in_build() > 1;
+  ++windows_;
+  if (r.outer_positions_spanned_deg_size() > 1) {
+    ++undetermined_;
+  } else {
+    ++placed_[ClockPosition(r.outer_position_deg())];
+  }
+}
+
+std::string OuterPositionTally::Text() const {
+  if (!measured_ || windows_ == 0) return "";
+  const std::string of = " of " + std::to_string(windows_) + " windows";
+  if (placed_.empty()) return "outer pit position not determined in any" + of;
+  std::vector<std::pair<int, std::string>> by_count;
+  for (const auto& [clock, n] : placed_) by_count.emplace_back(-n, clock);
+  std::sort(by_count.begin(), by_count.end());
+  std::string t = "outer pit at ";
+  for (size_t i = 0; i < by_count.size(); ++i) {
+    if (i) t += ", ";
+    t += by_count[i].second + " in " + std::to_string(-by_count[i].first);
+  }
+  return t + of;
 }
 
 std::string ModelFitText(const pb::DiagnoseResponse& r) {

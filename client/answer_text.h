@@ -5,6 +5,7 @@
 #define BEARINGDX_CLIENT_ANSWER_TEXT_H_
 
 #include <array>
+#include <map>
 #include <string>
 
 #include "bearingdx/v1/diagnosis.pb.h"
@@ -37,9 +38,29 @@ std::string BaselineText(const bearingdx::v1::DiagnoseResponse& r);
 std::string ClockPosition(double angle_deg);
 
 // Outer answers of a build with several outer positions: "outer pit at 3:00" or "outer pit
-// position not determined: 6:00, 3:00 (...)"; "" for other answers and for 6:00 determined
-// (the load centre, all that a single-position build can answer).
+// position not determined: 6:00, 3:00 (...)"; "" for other answers and for 6:00 from a build
+// of that position only (not a measurement).
 std::string OuterPositionText(const bearingdx::v1::DiagnoseResponse& r);
+
+// A recording's outer pit position over its outer windows, for a file's summary line. Add each
+// outer answer; Text() is "" when no answer came from a build of several positions, else
+// "outer pit at 3:00 in 7 of 10 windows" (the positions told apart, most windows first) or
+// "outer pit position not determined in any of 10 windows".
+class OuterPositionTally {
+ public:
+  void Add(const bearingdx::v1::DiagnoseResponse& r);
+  std::string Text() const;
+  int windows() const { return windows_; }
+  int undetermined() const { return undetermined_; }
+  // Windows per determined position, as clock positions ("3:00").
+  const std::map<std::string, int>& placed() const { return placed_; }
+
+ private:
+  bool measured_ = false;  // some answer came from a build of several positions
+  int windows_ = 0;
+  int undetermined_ = 0;
+  std::map<std::string, int> placed_;
+};
 
 // Fault answers the model does not describe (fit_ratio > 1): "outside the model: 3.7x farther
 // from every signature than the model's own windows; the size is not known (...)"; "" for

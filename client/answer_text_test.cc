@@ -105,6 +105,43 @@ TEST(AnswerText, OuterPositionIsShownOnlyForOuterAnswersAwayFromSixOrUndetermine
   EXPECT_EQ(OuterPositionText(r), "");
 }
 
+TEST(AnswerText, SixOClockIsShownWhenTheBuildSimulatedOtherPositions) {
+  bearingdx::v1::DiagnoseResponse r;
+  r.set_location(bearingdx::v1::LOCATION_OUTER_RACE);
+  r.add_outer_positions_spanned_deg(0);
+  r.set_outer_positions_in_build(1);  // 6:00 only: not a measurement
+  EXPECT_EQ(OuterPositionText(r), "");
+  r.set_outer_positions_in_build(3);  // 6:00, 3:00, 12:00: 6:00 told apart from the others
+  EXPECT_EQ(OuterPositionText(r), "outer pit at 6:00");
+}
+
+TEST(AnswerText, OuterPositionTallySaysWhereTheWindowsPutThePit) {
+  pb::DiagnoseResponse r;
+  r.set_location(pb::LOCATION_OUTER_RACE);
+  r.set_outer_positions_in_build(1);
+  r.add_outer_positions_spanned_deg(0);
+  OuterPositionTally single;
+  single.Add(r);
+  EXPECT_EQ(single.Text(), "");  // a 6:00-only build measures no position
+  r.set_outer_positions_in_build(3);
+  OuterPositionTally tally;
+  tally.Add(r);  // 6:00
+  r.set_outer_position_deg(180);
+  r.set_outer_positions_spanned_deg(0, 180);
+  tally.Add(r);  // 12:00
+  tally.Add(r);  // 12:00
+  r.add_outer_positions_spanned_deg(90);
+  tally.Add(r);  // not determined
+  pb::DiagnoseResponse inner;
+  inner.set_location(pb::LOCATION_INNER_RACE);
+  tally.Add(inner);  // not an outer window
+  EXPECT_EQ(tally.Text(), "outer pit at 12:00 in 2, 6:00 in 1 of 4 windows");
+  EXPECT_EQ(tally.undetermined(), 1);
+  OuterPositionTally none_placed;
+  none_placed.Add(r);
+  EXPECT_EQ(none_placed.Text(), "outer pit position not determined in any of 1 windows");
+}
+
 TEST(AnswerText, ModelFitIsShownOnlyForFaultAnswersOutsideTheModel) {
   pb::DiagnoseResponse r;
   r.set_location(pb::LOCATION_INNER_RACE);

@@ -166,6 +166,7 @@ int RunDiagnose(const ClientOptions& options, const Args& args, std::ostream& ou
     std::map<std::string, int> determined;  // per answered location: windows of known size
     int failed = 0;
     int wideband_read = 0;  // windows whose rules read the lines above the analysis band
+    OuterPositionTally outer_positions;
     std::string db_version;
     RepresentativeWindow shown;
     std::vector<std::string> plot_files;
@@ -221,6 +222,7 @@ int RunDiagnose(const ClientOptions& options, const Args& args, std::ostream& ou
           codes[loc].push_back(r.range_code());
           determined[loc] += r.size_determined();
           wideband_read += r.lines_from_wideband() ? 1 : 0;
+          outer_positions.Add(r);
           db_version = r.database_version();
           if (tmpl.include_evidence) shown.Add(i, r);
           if (plot_windows) {
@@ -371,6 +373,16 @@ int RunDiagnose(const ClientOptions& options, const Args& args, std::ostream& ou
             .Add("range_code_median", size.range_code)
             .Add("size_determined_windows", static_cast<int64_t>(determined[majority]));
       }
+      if (majority == "outer" && !outer_positions.Text().empty()) {
+        std::string placed = "{";
+        for (const auto& [clock, n] : outer_positions.placed()) {
+          if (placed.size() > 1) placed += ",";
+          placed += JsonQuote(clock) + ":" + std::to_string(n);
+        }
+        summary.AddRaw("outer_position_windows", placed + "}")
+            .Add("outer_position_undetermined_windows",
+                 static_cast<int64_t>(outer_positions.undetermined()));
+      }
       summary.Add("wideband_lines_windows", static_cast<int64_t>(wideband_read))
           .Add("db_version", db_version)
           .Add("rpm", rec.shaft_speed_rpm)
@@ -403,6 +415,9 @@ int RunDiagnose(const ClientOptions& options, const Args& args, std::ostream& ou
                         size.width_mm, size.range_code, determined[majority], size.windows);
         }
         out << buf;
+      }
+      if (majority == "outer") {
+        if (const std::string p = outer_positions.Text(); !p.empty()) out << "; " << p;
       }
       if (failed) out << " (" << failed << " failed)";
       if (wideband_read > 0) {

@@ -42,6 +42,7 @@ void FillDiagnoseResponse(const Diagnosis& diagnosis, pb::DiagnoseResponse* resp
   if (match.location == Location::kOuterRace) {
     response->set_outer_position_deg(match.outer_angle_deg);
     for (double a : match.outer_angles_spanned) response->add_outer_positions_spanned_deg(a);
+    response->set_outer_positions_in_build(match.outer_positions_in_build);
   }
   response->set_range_min_mm(match.range_lower_mm);
   response->set_range_max_mm(match.range_upper_mm);

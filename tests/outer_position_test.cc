@@ -139,6 +139,9 @@ TEST_F(OuterPosition, APitAtThreeOClockIsSizedFromTheRowsOfItsPosition) {
     at_three += both[i].outer_angle_deg == 90;
     inside += truth >= both[i].width_low_mm && truth <= both[i].width_high_mm;
     EXPECT_EQ(six[i].outer_angles_spanned, std::vector<double>{0});
+    // How many positions the answering build simulated: the 6:00-only build measures none.
+    EXPECT_EQ(six[i].outer_positions_in_build, 1);
+    EXPECT_EQ(both[i].outer_positions_in_build, 2);
     std::printf(
         "  %.2f mm at 3:00: six %.3f [%.3f, %.3f] d=%.3f; both %.3f [%.3f, %.3f] at %g (%zu "
         "positions) d=%.3f\n",
@@ -151,7 +154,7 @@ TEST_F(OuterPosition, APitAtThreeOClockIsSizedFromTheRowsOfItsPosition) {
       "3:00 pits: width error %.3f mm with 6:00 rows only, %.3f mm with 6:00 and 3:00 "
       "rows; position 3:00 in %d of %zu, interval holds the width in %d\n",
       err_six / n, err_both / n, at_three, both.size(), inside);
-  // Measured: 0.25 mm with 6:00 rows only, 0.05 mm with both, position right 4 of 4.
+  // Measured: 0.33 mm with 6:00 rows only, 0.07 mm with both, position right 4 of 4.
   EXPECT_LT(err_both, 0.5 * err_six);
   EXPECT_GE(at_three, 3);
   EXPECT_GE(inside, 3);

@@ -135,6 +135,7 @@ Status Matcher::AnswerWithSize(MatchSearch* s, MatchResult* r) const {
   r->outer_angles_spanned.assign(1, r->outer_angle_deg);
   r->distance = std::sqrt(s->best_sq * s->inv_n);
   if (r->location != Location::kNone) SizeFromRows(*s, r);
+  if (r->location == Location::kOuterRace) r->outer_positions_in_build = outer_positions_;
   RangeCode code;
   Status st = r->location == Location::kNone
                   ? build_->range_table().Find(0, &code)

@@ -229,6 +229,9 @@ struct MatchResult {
   // uncertain with it. Other answers: 0 and {0}.
   double outer_angle_deg = 0;
   std::vector<double> outer_angles_spanned;
+  // Outer answers: the number of distinct outer pit positions among the build's rows (1: the
+  // position above is the build's only one, not measured). 0 for other answers.
+  int outer_positions_in_build = 0;
   double distance = 0;    // RMS z-score distance to the nearest row (dimensionless)
   double confidence = 0;  // in [0, 1], see the file comment
   // True when the envelope line overruled the nearest row's location (file comment, step 4):
@@ -316,6 +319,7 @@ class Matcher {
   // The model's own scatter (step 4d) per condition, mode (paper, indices and envelope) and
   // location slot (none, inner, outer, ball); NaN where it is not measured.
   std::vector<std::array<std::array<double, 4>, 2>> scatter_;
+  int outer_positions_ = 0;  // distinct outer pit positions among the rows
   // Step 4d: r->fit_ratio_by_location from r->best_distance_by_location (after the row scan).
   void SetFitRatios(const internal::MatchSearch& search, MatchResult* r) const;
 };

@@ -564,11 +564,8 @@ std::shared_ptr<const Build> SizeBuild() {
   return MakeBuild({c});
 }
 
-MatchResult MatchSize(int neighbours, double f0, double interval_factor = 1.25) {
-  MatcherOptions o;
-  o.size_neighbours = neighbours;
-  o.size_interval_distance_factor = interval_factor;
-  const Matcher m(SizeBuild(), o);
+// A paper-mode query at 1797 rpm whose features are all 1 but feature 0 = f0.
+MatchResult MatchAtFeature0(const Matcher& m, double f0) {
   FeatureVector q{};
   q.fill(1.0);
   q[0] = f0;
@@ -578,6 +575,13 @@ MatchResult MatchSize(int neighbours, double f0, double interval_factor = 1.25) 
   MatchResult r;
   EXPECT_TRUE(m.Match(idx, env, {1797, NAN, MatchMode::kPaper}, &r).ok());
   return r;
+}
+
+MatchResult MatchSize(int neighbours, double f0, double interval_factor = 1.25) {
+  MatcherOptions o;
+  o.size_neighbours = neighbours;
+  o.size_interval_distance_factor = interval_factor;
+  return MatchAtFeature0(Matcher(SizeBuild(), o), f0);
 }
 
 TEST(MatcherSize, IntervalSpansTheRowsNearlyAsCloseAsTheBestOnly) {
@@ -660,30 +664,22 @@ TEST(MatcherSize, AnOuterPitIsSizedFromTheRowsOfItsOwnPosition) {
   MatcherOptions o;
   o.size_neighbours = 3;
   o.size_interval_distance_factor = 1;  // the neighbours alone
-  const Matcher m(TwoPositionBuild(), o);
-  FeatureVector q{};
-  q.fill(1.0);
-  q[0] = 4.0;  // on the 0.10 mm 6:00 row; the three nearest rows would be 0.10, 0.60, 0.12
-  Indices idx;
-  EnvelopeEvidence env;
-  SplitFeatures(q.data(), &idx, &env);
-  MatchResult r;
-  ASSERT_TRUE(m.Match(idx, env, {1797, NAN, MatchMode::kPaper}, &r).ok());
+  // On the 0.10 mm 6:00 row; the three nearest rows of any position would be 0.10, 0.60, 0.12.
+  MatchResult r = MatchAtFeature0(Matcher(TwoPositionBuild(), o), 4.0);
   EXPECT_EQ(r.location, Location::kOuterRace);
   EXPECT_EQ(r.outer_angle_deg, 0);
   EXPECT_DOUBLE_EQ(r.width_mm, 0.12);  // median of the 6:00 rows 0.10, 0.12, 0.14
   EXPECT_DOUBLE_EQ(r.width_low_mm, 0.10);
   EXPECT_DOUBLE_EQ(r.width_high_mm, 0.14);
   EXPECT_EQ(r.outer_angles_spanned, std::vector<double>{0});
+  EXPECT_EQ(r.outer_positions_in_build, 2);
   // With the interval's factor the 3:00 rows that fit nearly as well widen the interval, and
   // their position is spanned: the position is not determined, nor the size.
-  o.size_interval_distance_factor = 3;  // within 3 x 0: the query sits on a row, so none
-  const Matcher on_row(TwoPositionBuild(), o);
-  ASSERT_TRUE(on_row.Match(idx, env, {1797, NAN, MatchMode::kPaper}, &r).ok());
+  o.size_interval_distance_factor = 3;
+  const Matcher widened(TwoPositionBuild(), o);
+  r = MatchAtFeature0(widened, 4.0);  // on a row: within 3 x 0, nothing else
   EXPECT_EQ(r.outer_angles_spanned, std::vector<double>{0});
-  q[0] = 3.9;  // 0.1 from the 0.10 mm 6:00 row, 0.2 from the 0.60 mm 3:00 row
-  SplitFeatures(q.data(), &idx, &env);
-  ASSERT_TRUE(on_row.Match(idx, env, {1797, NAN, MatchMode::kPaper}, &r).ok());
+  r = MatchAtFeature0(widened, 3.9);  // 0.1 from the 0.10 mm 6:00 row, 0.2 from 0.60 mm at 3:00
   EXPECT_EQ(r.outer_angle_deg, 0);
   EXPECT_DOUBLE_EQ(r.width_mm, 0.12);
   EXPECT_DOUBLE_EQ(r.width_high_mm, 0.60);
