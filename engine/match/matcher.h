@@ -138,11 +138,14 @@ struct MatcherOptions {
   // recording, 0 hp) gives 3.19 in both of its windows. 3.5 leaves room for other healthy
   // machines and shorter windows (±0.14 at 0.1 s). 0 turns detection off.
   double detection_kurtosis = 3.5;
-  // Size (file comment, step 4c): how many nearest rows of the answered location the width is
-  // the median of, 1..kMaxSizeNeighbours; 1 = the nearest row's width (the paper). 15 was
-  // chosen on held-out simulated windows against the shipped database (new seeds, four
-  // speeds, 0.05–1.8 mm; tests/sizing_simulated_test.cc prints the figures). On the shipped
-  // grid-7 (calibration v4): mean width error 0.048 mm against 0.051 mm for the nearest row,
+  // Size (file comment, step 4c): how many nearest rows of the answered location (and outer
+  // position) the width is the median of, 1..kMaxSizeNeighbours; 1 = the nearest row's width
+  // (the paper). 15 was chosen on held-out simulated windows against the shipped database (new
+  // seeds, four speeds, 0.05–1.8 mm; tests/sizing_simulated_test.cc prints the figures). On the
+  // shipped grid-8 (outer pits held out at its three positions): range code 92.3 % against
+  // 88.2 % for the nearest row, 89.9 % for 3 rows and 83.4 % for 63, mean width error 0.051 mm
+  // against 0.056, 0.050 and 0.055 mm. On grid-7 (calibration v4, 6:00 only): mean width error
+  // 0.048 mm against 0.051 mm for the nearest row,
   // 0.050 for 3 rows and 0.051 for 63, range code 95.2 % against 95.2, 96.0 and 94.4 % (grid-5:
   // 0.049 against 0.067 mm; grid-2 without slip, where 15 was chosen: 0.019 against 0.020 mm,
   // code 95.8 against 97.5 %).
