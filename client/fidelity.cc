@@ -172,8 +172,11 @@ void ComputeRatios(FidelityRecord* record) {
     const bool ok = std::isfinite(real) && std::isfinite(sim) && sim != 0;
     const double ratio = ok ? real / sim : std::nan("");
     record->ratio[f] = ratio;
-    record->abs_log_ratio[f] =
-        std::isfinite(ratio) && ratio > 0 ? std::abs(std::log(ratio)) : std::nan("");
+    // Real and simulated of opposite signs (or one of them 0) are as far apart as a ratio can
+    // say: +infinity, not a value left out of the medians.
+    record->abs_log_ratio[f] = !std::isfinite(ratio) ? std::nan("")
+                               : ratio > 0           ? std::abs(std::log(ratio))
+                                                     : INFINITY;
   }
 }
 
@@ -217,7 +220,20 @@ std::vector<FidelitySummary> Summarise(const std::vector<FidelityRecord>& record
     if (ratios.empty()) return;
     s.recordings = static_cast<int>(ratios.size());
     s.median_ratio = FeatureMedians(ratios);
-    s.median_abs_log_ratio = FeatureMedians(logs);
+    for (int f = 0; f < kFidelityFeatureCount; ++f) {
+      // The median keeps the recordings whose signs differ (+infinity); NaN: not measured.
+      std::vector<double> column;
+      for (const FidelityVector& l : logs) {
+        if (std::isnan(l[f])) continue;
+        column.push_back(l[f]);
+        s.sign_differs[f] += std::isinf(l[f]);
+      }
+      std::sort(column.begin(), column.end());
+      const size_t n = column.size();
+      s.median_abs_log_ratio[f] = n == 0       ? std::nan("")
+                                  : n % 2 == 1 ? column[n / 2]
+                                               : 0.5 * (column[n / 2 - 1] + column[n / 2]);
+    }
     s.median_band_overlap = FiniteMedian(std::move(overlaps));
     s.median_fit_ratio = FiniteMedian(std::move(fits));
     s.median_floor_ratio = FiniteMedian(std::move(floors));
@@ -280,7 +296,8 @@ std::string SummaryJson(const FidelitySummary& s) {
   for (int f = 0; f < kFidelityFeatureCount; ++f) {
     const std::string stem = kFidelityFeatureNames[f];
     o.Add(stem + "_median_ratio", s.median_ratio[f])
-        .Add(stem + "_median_abs_log_ratio", s.median_abs_log_ratio[f]);
+        .Add(stem + "_median_abs_log_ratio", s.median_abs_log_ratio[f])
+        .Add(stem + "_sign_differs", s.sign_differs[f]);
   }
   AddBands(s.median_band_real, s.median_band_sim, s.median_band_overlap, "median_", &o);
   if (s.name == "all_faults") {
@@ -337,6 +354,16 @@ std::string FidelityText(const std::vector<FidelityRecord>& records,
     const std::string label = s.name + " (" + std::to_string(s.recordings) + ")";
     out << Row(label.c_str(), s.median_abs_log_ratio, " %9.3f");
     if (s.name == "all_faults") {
+      std::string differ;
+      for (int f = 0; f < kFidelityFeatureCount; ++f) {
+        if (s.sign_differs[f] == 0) continue;
+        differ += (differ.empty() ? "" : ", ") + std::string(kFidelityFeatureNames[f]) + " in " +
+                  std::to_string(s.sign_differs[f]);
+      }
+      if (!differ.empty()) {
+        out << "  real and simulated differ in sign (|ln| +inf) over the fault recordings: "
+            << differ << " of " << s.recordings << "\n";
+      }
       out << "  indices within target: " << (IndicesWithinTarget(s) ? "yes" : "no") << "\n";
     }
   }

@@ -65,8 +65,10 @@ struct FidelityRecord {
   int failed_windows = 0;               // windows the feature chain rejected
   FidelityVector real{};                // per-feature median over the windows
   SimulatedReference sim;
-  FidelityVector ratio{};          // real / sim (NaN when sim is 0 or either is not finite)
-  FidelityVector abs_log_ratio{};  // |ln(real / sim)| (NaN when the ratio is not > 0)
+  FidelityVector ratio{};  // real / sim (NaN when sim is 0 or either is not finite)
+  // |ln(real / sim)|: +inf when real and sim differ in sign (or one is 0), NaN when either is
+  // not finite.
+  FidelityVector abs_log_ratio{};
   // Where the raw signal's power lies (engine/dsp/band_power.h): the median share per
   // structural band over the recording's windows, and over records simulated with the build's
   // calibration at its location, width, depth, position and speed (the rows' own model,
@@ -99,9 +101,12 @@ void ComputeRatios(FidelityRecord* record);
 struct FidelitySummary {
   std::string name;  // "normal", "inner", "outer", "ball" or "all_faults"
   int recordings = 0;
-  FidelityVector median_ratio{};                  // median over recordings of real/sim
-  FidelityVector median_abs_log_ratio{};          // median over recordings of |ln(real/sim)|
-  BandShares median_band_real = NanBandShares();  // per band, median over recordings
+  FidelityVector median_ratio{};  // median over recordings of real/sim
+  // Median over recordings of |ln(real/sim)|, a recording whose real and simulated differ in
+  // sign counting as +infinity (inf when they differ in at least half).
+  FidelityVector median_abs_log_ratio{};
+  std::array<int, kFidelityFeatureCount> sign_differs{};  // recordings whose signs differ
+  BandShares median_band_real = NanBandShares();          // per band, median over recordings
   BandShares median_band_sim = NanBandShares();
   double median_band_overlap = std::nan("");  // median over recordings of band_overlap
   double median_fit_ratio = std::nan("");     // median over recordings of fit_ratio

@@ -217,6 +217,31 @@ TEST(SummariseTest, IndicesWithinTargetIgnoresEnvelopeRatios) {
   EXPECT_TRUE(IndicesWithinTarget(s.back()));
 }
 
+TEST(SummariseTest, ARecordingWhoseSignsDifferCountsAsFarthestNotLeftOut) {
+  // Spectral skewness (feature 3) of opposite signs in two of three recordings: the median
+  // |ln| is +inf, where leaving those out would give the third recording's 0.
+  std::vector<FidelityRecord> records(3, Rec(Location::kBall, 1.0));
+  records[0].real[3] = -0.5;
+  records[1].real[3] = -2.0;
+  for (FidelityRecord& r : records) ComputeRatios(&r);
+  EXPECT_TRUE(std::isinf(records[0].abs_log_ratio[3]));
+  EXPECT_DOUBLE_EQ(records[2].abs_log_ratio[3], 0.0);
+  const std::vector<FidelitySummary> s = Summarise(records);
+  ASSERT_EQ(s.back().name, "all_faults");
+  EXPECT_EQ(s.back().sign_differs[3], 2);
+  EXPECT_TRUE(std::isinf(s.back().median_abs_log_ratio[3]));
+  EXPECT_FALSE(IndicesWithinTarget(s.back()));
+  EXPECT_NE(FidelityText(records, s)
+                .find("differ in sign (|ln| +inf) over the fault recordings: "
+                      "spectral_skewness in 2 of 3"),
+            std::string::npos)
+      << FidelityText(records, s);
+  // One of three: the median is the others' middle value.
+  records[1].real[3] = 2.0;
+  ComputeRatios(&records[1]);
+  EXPECT_LT(Summarise(records).back().median_abs_log_ratio[3], 1.0);
+}
+
 TEST(FidelityJsonTest, KeysNameTheirMeaning) {
   FidelityRecord r = Rec(Location::kInnerRace, 0.5);
   r.file = "x.mat";
