@@ -127,7 +127,7 @@ TEST(ComputeRatiosTest, RatioAndAbsLogRatioWithUndefinedCases) {
   r.real = Filled(2);
   r.sim.median = Filled(8);
   r.sim.median[1] = 0;  // division by zero -> NaN
-  r.real[2] = -1;       // negative ratio -> no log
+  r.real[2] = -1;       // opposite signs -> as far apart as can be: +inf
   r.real[3] = 8;        // equal -> log 0
   ComputeRatios(&r);
   EXPECT_DOUBLE_EQ(r.ratio[0], 0.25);
@@ -135,7 +135,7 @@ TEST(ComputeRatiosTest, RatioAndAbsLogRatioWithUndefinedCases) {
   EXPECT_TRUE(std::isnan(r.ratio[1]));
   EXPECT_TRUE(std::isnan(r.abs_log_ratio[1]));
   EXPECT_DOUBLE_EQ(r.ratio[2], -0.125);
-  EXPECT_TRUE(std::isnan(r.abs_log_ratio[2]));
+  EXPECT_TRUE(std::isinf(r.abs_log_ratio[2]) && r.abs_log_ratio[2] > 0);
   EXPECT_DOUBLE_EQ(r.abs_log_ratio[3], 0);
 }
 
