@@ -93,8 +93,9 @@ void Evaluation::AddFile(const std::string& file, Location truth, double truth_w
       if (truth == Location::kOuterRace && std::isfinite(truth_outer_angle_deg)) {
         ++s.position_windows;
         // Within a minute of arc, as the stored grid positions are exact.
-        const double d = std::fmod(std::abs(w.outer_position_deg - truth_outer_angle_deg), 360);
-        if (std::min(d, 360 - d) < 1.0 / 60) ++s.position_correct;
+        if (AngleGapDeg(w.outer_position_deg, truth_outer_angle_deg) < 1.0 / 60) {
+          ++s.position_correct;
+        }
       }
     }
   }

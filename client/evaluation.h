@@ -5,6 +5,7 @@
 #ifndef BEARINGDX_CLIENT_EVALUATION_H_
 #define BEARINGDX_CLIENT_EVALUATION_H_
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <cstdint>
@@ -44,6 +45,12 @@ bool CarriesClearLine(double bpfo, double bpfi, double bsf2);
 
 // Index of a location in the per-class arrays: none, inner, outer, ball.
 inline int LocationIndex(Location l) { return static_cast<int>(l) - 1; }
+
+// How far apart two positions on the race are around the circle, degrees in [0, 180].
+inline double AngleGapDeg(double a_deg, double b_deg) {
+  const double d = std::fmod(std::abs(a_deg - b_deg), 360.0);
+  return std::min(d, 360.0 - d);
+}
 inline constexpr int kLocationCount = 4;
 
 struct ClassStats {

@@ -121,10 +121,7 @@ Status FindSimulatedReference(const std::vector<ConditionRows>& conditions, Loca
   const auto angle_of = [best](size_t i) {
     return best->angle_deg.empty() ? 0 : best->angle_deg[i];
   };
-  const auto angle_gap = [outer_angle_deg](double a) {
-    const double d = std::fmod(std::abs(a - outer_angle_deg), 360.0);
-    return std::min(d, 360.0 - d);
-  };
+  const auto angle_gap = [outer_angle_deg](double a) { return AngleGapDeg(a, outer_angle_deg); };
   double nearest_gap = INFINITY;
   if (location == Location::kOuterRace) {
     for (size_t i = 0; i < best->size(); ++i) {
@@ -224,15 +221,10 @@ std::vector<FidelitySummary> Summarise(const std::vector<FidelityRecord>& record
       // The median keeps the recordings whose signs differ (+infinity); NaN: not measured.
       std::vector<double> column;
       for (const FidelityVector& l : logs) {
-        if (std::isnan(l[f])) continue;
         column.push_back(l[f]);
         s.sign_differs[f] += std::isinf(l[f]);
       }
-      std::sort(column.begin(), column.end());
-      const size_t n = column.size();
-      s.median_abs_log_ratio[f] = n == 0       ? std::nan("")
-                                  : n % 2 == 1 ? column[n / 2]
-                                               : 0.5 * (column[n / 2 - 1] + column[n / 2]);
+      s.median_abs_log_ratio[f] = Median(std::move(column));
     }
     s.median_band_overlap = FiniteMedian(std::move(overlaps));
     s.median_fit_ratio = FiniteMedian(std::move(fits));

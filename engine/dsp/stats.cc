@@ -86,14 +86,20 @@ double RemoveMean(double* x, size_t n) {
   return mu;
 }
 
-double FiniteMedian(std::vector<double> values) {
-  values.erase(
-      std::remove_if(values.begin(), values.end(), [](double x) { return !std::isfinite(x); }),
-      values.end());
+double Median(std::vector<double> values) {
+  values.erase(std::remove_if(values.begin(), values.end(), [](double x) { return std::isnan(x); }),
+               values.end());
   if (values.empty()) return std::nan("");
   std::sort(values.begin(), values.end());
   const size_t n = values.size();
   return n % 2 == 1 ? values[n / 2] : 0.5 * (values[n / 2 - 1] + values[n / 2]);
+}
+
+double FiniteMedian(std::vector<double> values) {
+  values.erase(
+      std::remove_if(values.begin(), values.end(), [](double x) { return !std::isfinite(x); }),
+      values.end());
+  return Median(std::move(values));
 }
 
 std::vector<double> RunningMedian(const std::vector<double>& x, size_t half_width) {

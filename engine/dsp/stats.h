@@ -19,8 +19,10 @@ double Kurtosis(const double* x, size_t n);
 double KurtosisFromRawSums(const double* raw_sums, size_t n);
 // Subtracts the mean in place; returns it.
 double RemoveMean(double* x, size_t n);
-// Median of the finite values (the mean of the two middle ones for an even count); NaN when
-// there is none.
+// Median of the values that are not NaN, infinities included (the mean of the two middle ones
+// for an even count); NaN when there is none.
+double Median(std::vector<double> values);
+// Median of the finite values; NaN when there is none.
 double FiniteMedian(std::vector<double> values);
 // Running median: out[i] is the FiniteMedian of x[i − half_width … i + half_width], the window
 // cut at the ends. Keeps a spectrum's continuous part and drops lines narrower than the window.

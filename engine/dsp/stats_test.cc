@@ -8,6 +8,14 @@
 namespace bdx {
 namespace {
 
+TEST(Median, SkipsNaNButKeepsInfinities) {
+  EXPECT_DOUBLE_EQ(Median({3, std::nan(""), 1, 2}), 2);
+  EXPECT_TRUE(std::isinf(Median({1, INFINITY, INFINITY})));
+  EXPECT_DOUBLE_EQ(Median({1, 2, INFINITY}), 2);
+  EXPECT_DOUBLE_EQ(FiniteMedian({1, INFINITY, INFINITY}), 1);
+  EXPECT_TRUE(std::isnan(Median({std::nan("")})));
+}
+
 TEST(FiniteMedian, SkipsNonFiniteValuesAndAveragesTheMiddlePair) {
   EXPECT_DOUBLE_EQ(FiniteMedian({3, std::nan(""), 1, 2}), 2);
   EXPECT_DOUBLE_EQ(FiniteMedian({4, 1, 3, 2}), 2.5);

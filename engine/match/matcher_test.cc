@@ -23,6 +23,16 @@ void SplitFeatures(const double* f, Indices* idx, EnvelopeEvidence* env) {
   FromFeatureVector(f, idx, env);
 }
 
+// The answer to a query of features q at 1797 rpm in `mode` (the match must succeed).
+MatchResult MatchFeatures(const Matcher& m, const FeatureVector& q, MatchMode mode) {
+  Indices idx;
+  EnvelopeEvidence env;
+  SplitFeatures(q.data(), &idx, &env);
+  MatchResult r;
+  EXPECT_TRUE(m.Match(idx, env, {1797, NAN, mode}, &r).ok());
+  return r;
+}
+
 TEST(Matcher, QueryEqualToARowReturnsThatRow) {
   const RangeTable t = RangeTable::PaperDefault();
   auto build = MakeBuild({MakeCondition(1, 1797, 0, t), MakeCondition(2, 1730, 0, t)});
@@ -309,12 +319,7 @@ MatchResult MatchWithLines(const Matcher& m, size_t from, double bpfo, double bp
   for (int k = 0; k < kRowFeatureCount; ++k) q[k] = m.build().conditions()[0].row(from)[k];
   q[kIndexFeatureCount] = bpfo;
   q[kIndexFeatureCount + 1] = bpfi;
-  Indices idx;
-  EnvelopeEvidence env;
-  SplitFeatures(q.data(), &idx, &env);
-  MatchResult r;
-  EXPECT_TRUE(m.Match(idx, env, {1797, NAN, MatchMode::kIndicesAndEnvelope}, &r).ok());
-  return r;
+  return MatchFeatures(m, q, MatchMode::kIndicesAndEnvelope);
 }
 
 TEST(Matcher, LineBelowThresholdOrNotDominantLeavesTheNearestRow) {
@@ -349,11 +354,7 @@ TEST(Matcher, ASignatureAndALineThatAgreeAreAtLeastAsSureAsTheLine) {
   q[0] = 0.8;                     // nearest the inner row
   q[1] = 30;                      // and far from every row
   q[kIndexFeatureCount + 1] = 9;  // BPFI 9 against BPFO and 2xBSF 2: a dominant line
-  Indices idx;
-  EnvelopeEvidence env;
-  SplitFeatures(q.data(), &idx, &env);
-  MatchResult with_line;
-  ASSERT_TRUE(m.Match(idx, env, {1797, NAN, MatchMode::kIndicesAndEnvelope}, &with_line).ok());
+  const MatchResult with_line = MatchFeatures(m, q, MatchMode::kIndicesAndEnvelope);
   ASSERT_EQ(with_line.location, Location::kInnerRace);
   EXPECT_EQ(with_line.basis, DecisionBasis::kSignature);
   EXPECT_FALSE(with_line.envelope_overridden);
@@ -361,15 +362,11 @@ TEST(Matcher, ASignatureAndALineThatAgreeAreAtLeastAsSureAsTheLine) {
   // The margin between locations alone (arbitration off, or paper mode): near 0.
   MatcherOptions off = NearestRow();
   off.envelope_line_min_ratio = 0;
-  MatchResult margin;
-  ASSERT_TRUE(Matcher(MakeBuild({c}), off)
-                  .Match(idx, env, {1797, NAN, MatchMode::kIndicesAndEnvelope}, &margin)
-                  .ok());
+  const MatchResult margin =
+      MatchFeatures(Matcher(MakeBuild({c}), off), q, MatchMode::kIndicesAndEnvelope);
   EXPECT_EQ(margin.location, Location::kInnerRace);
   EXPECT_LT(margin.confidence, 0.1);
-  MatchResult paper;
-  ASSERT_TRUE(m.Match(idx, env, {1797, NAN, MatchMode::kPaper}, &paper).ok());
-  EXPECT_LT(paper.confidence, 0.1);
+  EXPECT_LT(MatchFeatures(m, q, MatchMode::kPaper).confidence, 0.1);
 }
 
 // BPFI 8 is under 1.5x BPFO 5.5, but BPFO 5.5 is under the threshold of 6: no line, so it
@@ -569,12 +566,7 @@ MatchResult MatchAtFeature0(const Matcher& m, double f0) {
   FeatureVector q{};
   q.fill(1.0);
   q[0] = f0;
-  Indices idx;
-  EnvelopeEvidence env;
-  SplitFeatures(q.data(), &idx, &env);
-  MatchResult r;
-  EXPECT_TRUE(m.Match(idx, env, {1797, NAN, MatchMode::kPaper}, &r).ok());
-  return r;
+  return MatchFeatures(m, q, MatchMode::kPaper);
 }
 
 MatchResult MatchSize(int neighbours, double f0, double interval_factor = 1.25) {
