@@ -86,6 +86,7 @@ void Evaluation::AddFile(const std::string& file, Location truth, double truth_w
       s.width_abs_error_sum_mm += std::abs(w.width_mm - truth_width_mm);
       if (truth_width_mm >= w.width_low_mm && truth_width_mm <= w.width_high_mm) ++s.interval_hits;
       if (std::isfinite(w.fit_ratio)) s.fit_ratios.push_back(w.fit_ratio);
+      s.interval_widths_mm.push_back(w.width_high_mm - w.width_low_mm);
       if (w.size_determined) {
         ++s.determined_windows;
         if (w.range_code == truth_code) ++s.determined_code_correct;
@@ -136,24 +137,30 @@ double Evaluation::DeterminedRangeCodeAccuracy() const {
                          &ClassStats::determined_windows);
 }
 
-std::vector<double> Evaluation::FitRatios(Location l) const {
+std::vector<double> Evaluation::Pooled(std::vector<double> ClassStats::*figure, Location l) const {
   std::vector<double> all;
   for (Location c : {Location::kInnerRace, Location::kOuterRace, Location::kBall}) {
     if (l != Location::kNone && c != l) continue;
-    const std::vector<double>& v = stats_[LocationIndex(c)].fit_ratios;
+    const std::vector<double>& v = stats_[LocationIndex(c)].*figure;
     all.insert(all.end(), v.begin(), v.end());
   }
   return all;
 }
 
 double Evaluation::WithinModelRate() const {
-  const std::vector<double> all = FitRatios(Location::kNone);
+  const std::vector<double> all = Pooled(&ClassStats::fit_ratios, Location::kNone);
   return Ratio(
       static_cast<double>(std::count_if(all.begin(), all.end(), [](double f) { return f <= 1; })),
       static_cast<double>(all.size()));
 }
 
-double Evaluation::MedianFitRatio(Location l) const { return FiniteMedian(FitRatios(l)); }
+double Evaluation::MedianFitRatio(Location l) const {
+  return FiniteMedian(Pooled(&ClassStats::fit_ratios, l));
+}
+
+double Evaluation::MedianIntervalWidthMm() const {
+  return FiniteMedian(Pooled(&ClassStats::interval_widths_mm, Location::kNone));
+}
 
 double Evaluation::WidthIntervalCoverage() const {
   return FaultClassRatio(stats_, &ClassStats::interval_hits, &ClassStats::code_windows);
@@ -230,6 +237,11 @@ std::string Evaluation::ToText() const {
   }
   os << "\ntrue width inside the answer's width interval (located fault windows): "
      << Pct(WidthIntervalCoverage());
+  if (std::isfinite(MedianIntervalWidthMm())) {
+    char buf[64];
+    std::snprintf(buf, sizeof buf, " (median interval %.3f mm wide)", MedianIntervalWidthMm());
+    os << buf;
+  }
   os << "\nwithin the model's scatter (fit ratio <= 1; located fault windows): "
      << Pct(WithinModelRate());
   {
@@ -333,6 +345,7 @@ std::string Evaluation::ToJson() const {
       .Add("range_code_accuracy", RangeCodeAccuracy())
       .Add("mean_width_error_mm", MeanWidthErrorMm())
       .Add("width_interval_coverage", WidthIntervalCoverage())
+      .Add("median_interval_width_mm", MedianIntervalWidthMm())
       .Add("within_model_rate", WithinModelRate())
       .Add("median_fit_ratio", MedianFitRatio())
       .Add("size_determined_rate", SizeDeterminedRate())

@@ -62,10 +62,11 @@ struct ClassStats {
   int64_t code_windows = 0;
   int64_t code_correct = 0;
   double width_abs_error_sum_mm = 0;
-  int64_t interval_hits = 0;            // truth width inside [width_low_mm, width_high_mm]
-  int64_t determined_windows = 0;       // of those, the size determined (one code)
-  int64_t determined_code_correct = 0;  // and that code right
-  std::vector<double> fit_ratios;       // of those, each measured fit ratio
+  int64_t interval_hits = 0;               // truth width inside [width_low_mm, width_high_mm]
+  int64_t determined_windows = 0;          // of those, the size determined (one code)
+  int64_t determined_code_correct = 0;     // and that code right
+  std::vector<double> fit_ratios;          // of those, each measured fit ratio
+  std::vector<double> interval_widths_mm;  // of those, width_high_mm − width_low_mm
   // Fault classes, one size answer per file (MedianOfWindows over its correctly located
   // windows): files with at least one such window, code right, |median width − truth|.
   int64_t size_files = 0;
@@ -124,6 +125,9 @@ class Evaluation {
   // classes (kNone): how far the machine lies from the model, the model gap of step 4d as one
   // number. NaN without a measured ratio.
   double MedianFitRatio(Location l = Location::kNone) const;
+  // The median width of the answers' width intervals over the correctly located fault windows,
+  // mm: how much an interval that holds the truth says (NaN without such a window).
+  double MedianIntervalWidthMm() const;
   double FileMedianWidthErrorMm() const;
   // Located outer windows of files with a known position whose answered position is right.
   double OuterPositionAccuracy() const;
@@ -138,8 +142,9 @@ class Evaluation {
   std::string ToJson() const;
 
  private:
-  // The fit ratios of one fault class's located windows, or of all fault classes (kNone).
-  std::vector<double> FitRatios(Location l) const;
+  // One per-window figure of one fault class's located windows, or of all fault classes
+  // (kNone).
+  std::vector<double> Pooled(std::vector<double> ClassStats::*figure, Location l) const;
   std::array<ClassStats, kLocationCount> stats_{};
   std::array<std::array<int64_t, kLocationCount>, kLocationCount> confusion_{};
 };

@@ -42,6 +42,9 @@ TEST(Evaluation, CountsAccuracyCodeWidthErrorFalseAlarmsAndConfusion) {
   // Intervals: [0.15, 0.2] and the point 0.1778 hold the truth; [0.25, 0.4] and the ball
   // window's empty interval (0, 0) do not.
   EXPECT_DOUBLE_EQ(e.WidthIntervalCoverage(), 0.5);
+  // Their widths 0.05, 0, 0.15 and 0 mm: median 0.025 mm.
+  EXPECT_NEAR(e.MedianIntervalWidthMm(), 0.025, 1e-12);
+  EXPECT_NE(e.ToText().find("(median interval 0.025 mm wide)"), std::string::npos) << e.ToText();
   // Per file: inner median of 0.1778, 0.18, 0.30 = 0.18 mm, codes {2, 2, 3} → 2 (right);
   // ball: its one located window, 0.3556 mm, code 3 (right).
   EXPECT_DOUBLE_EQ(e.FileRangeCodeAccuracy(), 1.0);
