@@ -354,32 +354,25 @@ int RunDiagnose(const ClientOptions& options, const Args& args, std::ostream& ou
           << ": the server returned no evidence (a diagd older than include_evidence?)\n";
       exit_code = kExitFailure;
     }
-    std::string vote_json = "{";
-    for (const auto& [loc, n] : votes) {
-      if (vote_json.size() > 1) vote_json += ",";
-      vote_json += JsonQuote(loc) + ":" + std::to_string(n);
-    }
-    vote_json += "}";
     if (json) {
+      JsonObject vote_json;
+      for (const auto& [loc, n] : votes) vote_json.Add(loc, n);
       JsonObject summary;
       summary.Add("file", file)
           .Add("summary", true)
           .Add("windows", static_cast<int64_t>(spans.size()))
           .Add("failed_windows", failed)
           .Add("location", majority.empty() ? "unknown" : majority)
-          .AddRaw("votes", vote_json);
+          .AddRaw("votes", vote_json.str());
       if (size.windows > 0) {
         summary.Add("width_mm_median", size.width_mm)
             .Add("range_code_median", size.range_code)
             .Add("size_determined_windows", static_cast<int64_t>(determined[majority]));
       }
       if (majority == "outer" && !outer_positions.Text().empty()) {
-        std::string placed = "{";
-        for (const auto& [clock, n] : outer_positions.placed()) {
-          if (placed.size() > 1) placed += ",";
-          placed += JsonQuote(clock) + ":" + std::to_string(n);
-        }
-        summary.AddRaw("outer_position_windows", placed + "}")
+        JsonObject placed;
+        for (const auto& [clock, n] : outer_positions.placed()) placed.Add(clock, n);
+        summary.AddRaw("outer_position_windows", placed.str())
             .Add("outer_position_undetermined_windows",
                  static_cast<int64_t>(outer_positions.undetermined()));
       }
