@@ -18,6 +18,15 @@ bdx_add_test(answers_unchanged_test
   LABELS realdata)
 target_compile_definitions(answers_unchanged_test PRIVATE BDX_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 
+# The recordings brought to 48 kHz and 25.6 kHz keep their answers (the wideband path a 12 kHz
+# window never takes): tests/resampled_recordings_test.cc.
+bdx_add_test(resampled_recordings_test
+  SOURCES ${CMAKE_CURRENT_LIST_DIR}/resampled_recordings_test.cc
+          ${CMAKE_CURRENT_LIST_DIR}/cwru_features.cc ${CMAKE_SOURCE_DIR}/client/windowing.cc
+  LIBS bdx_match bdx_dsp bdx_io PkgConfig::FFTW3
+  LABELS realdata)
+target_compile_definitions(resampled_recordings_test PRIVATE BDX_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+
 # Sizing on held-out simulated windows against the shipped database (label accuracy): the
 # estimator checked where the model is exact (tests/sizing_simulated_test.cc).
 bdx_add_test(sizing_simulated_test

@@ -1,0 +1,157 @@
+// The development recordings brought to other sample rates, as another recorder would have
+// taken them, must keep their answers: every window is resampled to the analysis rate by the
+// chain, and a window at 18 kHz or more is analysed once more for its lines at its own rate
+// (engine/dsp/wideband.h), so a 48 kHz or 25.6 kHz copy of a 12 kHz recording takes a path its
+// original never takes. The copies are made here by band-limited interpolation in the
+// frequency domain (the record's spectrum zero-padded: exact for a periodic record and
+// independent of the chain's windowed-sinc resampler), from the 12 kHz record, so they hold
+// nothing above 6 kHz and the answer should not move. The default mode through the shipped
+// database, window by window against the same window at 12 kHz.
+#include <fftw3.h>
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <complex>
+#include <cstdio>
+#include <filesystem>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "client/windowing.h"
+#include "engine/core/location.h"
+#include "engine/io/manifest.h"
+#include "engine/io/signal_file.h"
+#include "engine/match/diagnoser.h"
+#include "engine/match/matcher.h"
+#include "engine/store/build.h"
+#include "tests/cwru_data.h"
+#include "tests/cwru_features.h"  // kCwruWindowS, LoadBuildFromCopy
+
+#ifndef BDX_SOURCE_DIR
+#error "BDX_SOURCE_DIR must name the repository root"
+#endif
+
+namespace bdx {
+namespace {
+
+// x (n samples) at `up`/`down` times its rate, by zero-padding its spectrum: the record is
+// first cut to a multiple of `down` samples so that the new length n·up/down is whole. The
+// Nyquist bin of the shorter record is split between its two images, as a real signal's is.
+std::vector<double> SpectralResample(std::vector<double> x, int up, int down) {
+  x.resize(x.size() / down * down);
+  const size_t n = x.size(), m = n / down * up;
+  std::vector<std::complex<double>> spectrum(m / 2 + 1);
+  fftw_plan forward =
+      fftw_plan_dft_r2c_1d(static_cast<int>(n), x.data(),
+                           reinterpret_cast<fftw_complex*>(spectrum.data()), FFTW_ESTIMATE);
+  fftw_execute(forward);
+  fftw_destroy_plan(forward);
+  const double scale = 1.0 / static_cast<double>(n);  // FFTW is unnormalised both ways
+  for (size_t k = 0; k <= n / 2; ++k) spectrum[k] *= scale;
+  if (n % 2 == 0) spectrum[n / 2] *= 0.5;
+  std::vector<double> y(m);
+  fftw_plan inverse =
+      fftw_plan_dft_c2r_1d(static_cast<int>(m), reinterpret_cast<fftw_complex*>(spectrum.data()),
+                           y.data(), FFTW_ESTIMATE);
+  fftw_execute(inverse);
+  fftw_destroy_plan(inverse);
+  return y;
+}
+
+TEST(SpectralResample, InterpolatesABandLimitedToneExactly) {
+  // A 1 kHz tone at 12 kHz, whole periods long, brought to 48 kHz and to 25.6 kHz.
+  const double f_hz = 1000, fs_hz = 12000;
+  std::vector<double> x(1200);
+  for (size_t i = 0; i < x.size(); ++i) x[i] = std::sin(2 * M_PI * f_hz * i / fs_hz);
+  for (const auto& [up, down] : {std::pair{4, 1}, std::pair{32, 15}}) {
+    const std::vector<double> y = SpectralResample(x, up, down);
+    const double rate_hz = fs_hz * up / down;
+    ASSERT_EQ(y.size(), x.size() / down * up);
+    double worst = 0;
+    for (size_t i = 0; i < y.size(); ++i) {
+      worst = std::max(worst, std::fabs(y[i] - std::sin(2 * M_PI * f_hz * i / rate_hz)));
+    }
+    EXPECT_LT(worst, 1e-9) << up << "/" << down;
+  }
+}
+
+struct RateCheck {
+  int up, down;
+  double rate_hz;
+};
+
+TEST(ResampledRecordings, KeepTheirAnswersAt48kHzAnd25_6kHz) {
+  BDX_REQUIRE_CWRU();
+  std::vector<ManifestEntry> manifest;
+  ASSERT_TRUE(ReadManifest(testing::CwruFile("MANIFEST.tsv"), &manifest).ok());
+  std::shared_ptr<const Build> build;
+  const Status loaded = testing::LoadBuildFromCopy(
+      (std::filesystem::path(BDX_SOURCE_DIR) / "deploy" / "default.db").string(), &build);
+  ASSERT_TRUE(loaded.ok()) << loaded.ToString();
+  const Diagnoser diagnoser(std::make_shared<const Matcher>(build));
+  FeatureExtractor workspace;
+
+  const RateCheck rates[] = {{4, 1, 48000}, {32, 15, 25600}};
+  for (const RateCheck& rate : rates) {
+    int windows = 0, same = 0, files = 0, files_same = 0;
+    for (const ManifestEntry& entry : manifest) {
+      if (entry.sample_rate_hz != 12000) continue;  // the copies are made from 12 kHz records
+      ReadOptions ro;
+      ro.sample_rate_hz = entry.sample_rate_hz;
+      Recording rec;
+      ASSERT_TRUE(ReadSignalFile(testing::CwruFile(entry.file), ro, &rec).ok()) << entry.file;
+      const std::vector<double> copy = SpectralResample(rec.samples_g, rate.up, rate.down);
+      DiagnoseQuery original_query, copy_query;
+      original_query.sample_rate_hz = rec.sample_rate_hz;
+      original_query.shaft_speed_rpm = rec.shaft_speed_rpm > 0 ? rec.shaft_speed_rpm : entry.rpm;
+      copy_query = original_query;
+      copy_query.sample_rate_hz = rate.rate_hz;
+
+      const std::vector<WindowSpan> spans = CutWindows(rec.samples_g.size() / rate.down * rate.down,
+                                                       rec.sample_rate_hz, testing::kCwruWindowS);
+      const std::vector<WindowSpan> copy_spans =
+          CutWindows(copy.size(), rate.rate_hz, testing::kCwruWindowS);
+      ASSERT_EQ(spans.size(), copy_spans.size()) << entry.file;
+      std::vector<int> original_votes, copy_votes;
+      for (size_t w = 0; w < spans.size(); ++w) {
+        Diagnosis original, resampled;
+        ASSERT_TRUE(diagnoser
+                        .Diagnose(rec.samples_g.data() + spans[w].start, spans[w].length,
+                                  original_query, &workspace, &original)
+                        .ok());
+        ASSERT_TRUE(diagnoser
+                        .Diagnose(copy.data() + copy_spans[w].start, copy_spans[w].length,
+                                  copy_query, &workspace, &resampled)
+                        .ok());
+        ++windows;
+        same += original.match.location == resampled.match.location;
+        original_votes.push_back(static_cast<int>(original.match.location));
+        copy_votes.push_back(static_cast<int>(resampled.match.location));
+        if (original.match.location != resampled.match.location) {
+          std::printf("  %s window %zu at %.0f Hz: %s -> %s\n", entry.file.c_str(), w, rate.rate_hz,
+                      std::string(LocationToString(original.match.location)).c_str(),
+                      std::string(LocationToString(resampled.match.location)).c_str());
+        }
+      }
+      ++files;
+      const int kLocations = static_cast<int>(Location::kBall) + 1;
+      const int original_majority = MajorityVote(original_votes, kLocations);
+      const int copy_majority = MajorityVote(copy_votes, kLocations);
+      files_same += original_majority == copy_majority;
+      EXPECT_EQ(original_majority, copy_majority) << entry.file << " at " << rate.rate_hz << " Hz";
+    }
+    const double agreement = static_cast<double>(same) / windows;
+    std::printf("at %.0f Hz: %d of %d windows (%.1f %%) and %d of %d files answered as at 12 kHz\n",
+                rate.rate_hz, same, windows, 100 * agreement, files_same, files);
+    ASSERT_GT(windows, 0);
+    // Measured on grid-8: 172 of 180 (95.6 %) at both rates, every file's majority unchanged.
+    // The windows that move lie in the files with no signature of their fault (ball 0.007 inch,
+    // outer 0.014 inch: README, "What it can and cannot see") and one 0.021-inch ball window
+    // whose line sits at its threshold: they move between none and a fault.
+    EXPECT_GE(agreement, 0.93) << rate.rate_hz << " Hz";
+  }
+}
+
+}  // namespace
+}  // namespace bdx
