@@ -8,6 +8,7 @@
 #include "cli/command_line.h"
 #include "cli/json_writer.h"
 #include "engine/core/bearing.h"
+#include "engine/dsp/features.h"
 #include "engine/dsp/resampler.h"
 #include "engine/io/file_util.h"
 #include "engine/io/signal_file.h"
@@ -18,8 +19,9 @@
 namespace bdx {
 namespace {
 
-// The model's output rate the calibration compares at (the database's rate).
-constexpr double kModelRateHz = 12000;
+// The model's output rate the calibration compares at: the analysis rate every window and
+// database row is brought to (FeatureOptions::analysis_rate_hz), 12 kHz.
+const double kModelRateHz = FeatureOptions().analysis_rate_hz;
 
 // The recording at kModelRateHz: as it is at that rate; an integer multiple through the
 // anti-alias FIR decimator (the shipped calibrations were made so, from 48 kHz); any other rate

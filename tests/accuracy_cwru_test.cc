@@ -341,41 +341,43 @@ std::vector<FileFeatures>* AccuracyCwru::files_ = nullptr;
 TEST_F(AccuracyCwru, EnvelopeModeHoldsMeasuredAccuracy) {
   PrintEnvelopeEvidence(*files_);
   PrintIndexComparison(*files_, diagnoser_->build());
-  // Measured with deploy/default.db 6205-2RS-paper-grid-8 (bdx_sim/0.2, widths 0.001–2 mm,
+  // Measured with deploy/default.db 6205-2RS-paper-grid-9 (bdx_sim/0.2, widths 0.001–2 mm,
   // outer pits at 6:00, 3:00 and 12:00; calibration v4: v3's converged path and coloured
   // background, 1.5 % a-priori cage slip and 0.5 um clearance fitted on the healthy record, and
-  // the pit as a hole under the contact ellipse; the envelope's band kept under fs / 2.56):
-  // overall 73.6 %, inner 100 %, outer 66.7 %, ball 53.3 %, healthy false alarms 0 % (all as
-  // grid-7, 6:00 only), range code 3.0 % (grid-7: 2.3 %), width error 0.496 mm (grid-7: 0.403:
-  // some 6:00 pits are answered at another position, where a pit of that look is wider).
+  // the pit as a hole under the contact ellipse; the envelope's band kept under fs / 2.56; the
+  // AR order by the one-standard-error rule, ar.h): overall 73.6 %, inner 100 %, outer 66.7 %,
+  // ball 53.3 %, healthy false alarms 0 % (all as grid-8 and grid-7), range code 3.0 % (grid-8
+  // 3.0 %, grid-7 2.3 %), width error 0.491 mm (grid-8 0.496, grid-7 0.403: some 6:00 pits are
+  // answered at another position, where a pit of that look is wider).
   // Margin ≈ 3 windows per class (the pipeline is deterministic; the margin absorbs
   // floating-point differences across machines). Indices and envelope agree on 97.4 % of the
-  // 116 windows with a clear line (grid-7: 93.1 %; issue 12's target: 90 %): the disagreements
-  // are ball-fault windows whose envelope shows a BPFO or BPFI line, and the floor is that
-  // level less ~3 windows. The width interval holds the true width in 97.7 % of the 132
-  // located fault windows (grid-7: 79.5 %; target 80 %): its rows span every outer position,
-  // and the 2x distance factor is chosen on mismatched simulated models
-  // (tests/sizing_simulated_test.cc; grid-7's 1.75x gives 93.2 % here). The located fault
-  // windows lie a median 3.01x the model's own scatter from their nearest signature (inner
-  // 3.26, outer 2.58, ball 3.62; grid-7 3.50), none within it, so no size is determined; the
-  // ceiling is that level plus 10 %.
+  // 114 windows with a clear line (grid-8: 97.4 % of 116, grid-7: 93.1 %; issue 12's target:
+  // 90 %): the disagreements are ball-fault windows whose envelope shows a BPFO or BPFI line,
+  // and the floor is that level less ~3 windows. The width interval holds the true width in
+  // 94.7 % of the 132 located fault windows (grid-8 97.7 %, grid-7 79.5 %; target 80 %): its
+  // rows span every outer position, and the 2x distance factor is chosen on mismatched
+  // simulated models (tests/sizing_simulated_test.cc). The located fault windows lie a median
+  // 3.10x the model's own scatter from their nearest signature (inner 3.23, outer 2.54, ball
+  // 3.67; grid-8 3.01, grid-7 3.50), none within it, so no size is determined; the ceiling is
+  // that level plus 10 %.
   Check(MatchMode::kIndicesAndEnvelope,
-        Guard{0.69, 0.95, 0.61, 0.015, 0.53, 0.48, 0.0, 0.94, 0.95, 3.3});
+        Guard{0.69, 0.95, 0.61, 0.015, 0.53, 0.48, 0.0, 0.94, 0.92, 3.4});
 }
 
 TEST_F(AccuracyCwru, PaperModeHoldsMeasuredAccuracy) {
-  // Measured (grid-8): overall 18.7 %, inner 6.7 %, outer 35.0 %, ball 15.0 %, code 8.8 %,
-  // width error 0.298 mm, and both healthy windows are answered outer: the rows of small pits
+  // Measured (grid-9): overall 21.4 %, inner 6.7 %, outer 45.0 %, ball 13.3 %, code 15.4 %,
+  // width error 0.287 mm, and both healthy windows are answered outer: the rows of small pits
   // away from the load centre (3:00, 12:00) carry little load, look nearly healthy and are
   // the nearest signature of the healthy record and of many weak fault windows (inner and ball
-  // windows answered outer). grid-7, outer pits at 6:00 only: 29.1 %, 15.0 %, 28.3 %, 43.3 %,
-  // code 9.6 %, 0.320 mm, one healthy window answered healthy (grid-5: 24.7 %, 11.7 %, 35.0 %,
-  // 26.7 %, 0 %, 0.388 mm; grid-4: 29.1 %, 20.0 %, 26.7 %, 41.7 %, 0 %, 0.444 mm, both healthy
-  // windows false alarms). Width interval coverage 47.1 % of the located fault windows
-  // (grid-7: 30.8 %). Median fit ratio 2.48 (inner 1.76, outer 1.99, ball 5.41; grid-7 6.20).
-  // The false-alarm rate is reported, not guarded (a ceiling of 100 % cannot fail).
-  Check(MatchMode::kPaper,
-        Guard{0.16, 0.03, 0.30, 0.05, 0.34, 0.11, 1.0, std::nan(""), 0.42, 2.75});
+  // windows answered outer). grid-8 (the AR order by the plain maximum): 18.7 %, 6.7 %, 35.0 %,
+  // 15.0 %, code 8.8 %, 0.298 mm. grid-7, outer pits at 6:00 only: 29.1 %, 15.0 %, 28.3 %,
+  // 43.3 %, code 9.6 %, 0.320 mm, one healthy window answered healthy (grid-5: 24.7 %, 11.7 %,
+  // 35.0 %, 26.7 %, 0 %, 0.388 mm; grid-4: 29.1 %, 20.0 %, 26.7 %, 41.7 %, 0 %, 0.444 mm, both
+  // healthy windows false alarms). Width interval coverage 46.2 % of the located fault windows
+  // (grid-8 47.1 %, grid-7 30.8 %). Median fit ratio 3.56 (inner 1.81, outer 2.72, ball 6.72;
+  // grid-8 2.48, grid-7 6.20). The false-alarm rate is reported, not guarded (a ceiling of
+  // 100 % cannot fail).
+  Check(MatchMode::kPaper, Guard{0.18, 0.03, 0.40, 0.07, 0.34, 0.08, 1.0, std::nan(""), 0.42, 3.9});
 }
 
 }  // namespace

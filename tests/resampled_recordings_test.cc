@@ -145,11 +145,12 @@ TEST(ResampledRecordings, KeepTheirAnswersAt48kHzAnd25_6kHz) {
     std::printf("at %.0f Hz: %d of %d windows (%.1f %%) and %d of %d files answered as at 12 kHz\n",
                 rate.rate_hz, same, windows, 100 * agreement, files_same, files);
     ASSERT_GT(windows, 0);
-    // Measured on grid-8: 172 of 180 (95.6 %) at both rates, every file's majority unchanged.
-    // The windows that move lie in the files with no signature of their fault (ball 0.007 inch,
-    // outer 0.014 inch: README, "What it can and cannot see") and one 0.021-inch ball window
-    // whose line sits at its threshold: they move between none and a fault.
-    EXPECT_GE(agreement, 0.93) << rate.rate_hz << " Hz";
+    // Measured on grid-9: 175 of 180 (97.2 %) at both rates, every file's majority unchanged
+    // (grid-8's chain, the AR order by the plain maximum: 172, 95.6 %). The windows that move
+    // lie in the files with no signature of their fault (ball 0.007 inch, outer 0.014 inch:
+    // README, "What it can and cannot see") and the 0.021-inch ball fault; their EVA stage
+    // settles on another length or optimum. The floor is that level less 3 windows.
+    EXPECT_GE(agreement, 0.955) << rate.rate_hz << " Hz";
   }
 }
 

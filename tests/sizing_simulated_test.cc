@@ -256,14 +256,15 @@ TEST_F(SizingSimulated, HeldOutWindowsAreLocatedAndSizedWithAnIntervalThatHoldsT
     PrintFigures("size from " + std::to_string(counts[i]) + " nearest row(s)", s);
   }
   const SizingFigures& d = f[2];  // the default matcher
-  // Measured (this test's output, grid-8: grid-7's model with outer pits at 6:00, 3:00 and
-  // 12:00, and outer pits held out at each of them): located 76.8 % (outer 90 of 132: pits
-  // away from the load centre carry little load and some strike too weakly to detect; inner
-  // and ball 79 of 88), code 92.3 %, 0.051 mm, inside 99.4 %, the outer position right in
-  // 95.6 %. grid-7 (6:00 only, and held out at 6:00 only): located 93.9 %, code 95.2 %,
-  // 0.048 mm, inside 99.2 % (grid-6, the band up to fs / 2: located 93.9 %, code 94.4 %,
-  // 0.043 mm; grid-5, the slot: located 93.9 %, code 95.2 %, 0.049 mm; grid-4, the v1 path:
-  // located 81.1 %, code 92.5 %, 0.031 mm; grid-2 without slip: located 90.9 %, code 96.7 %,
+  // Measured (this test's output, grid-9: grid-7's model with outer pits at 6:00, 3:00 and
+  // 12:00, and outer pits held out at each of them, the AR order by the one-standard-error
+  // rule): located 77.3 % (outer 92 of 132: pits away from the load centre carry little load
+  // and some strike too weakly to detect; inner and ball 78 of 88), code 94.1 %, 0.052 mm,
+  // inside 99.4 %, the outer position right in 95.7 % (grid-8, the plain maximum: 76.8 %,
+  // 92.3 %, 0.051 mm, 99.4 %, 95.6 %). grid-7 (6:00 only, and held out at 6:00 only): located 93.9
+  // %, code 95.2 %, 0.048 mm, inside 99.2 % (grid-6, the band up to fs / 2: located 93.9 %,
+  // code 94.4 %, 0.043 mm; grid-5, the slot: located 93.9 %, code 95.2 %, 0.049 mm; grid-4, the v1
+  // path: located 81.1 %, code 92.5 %, 0.031 mm; grid-2 without slip: located 90.9 %, code 96.7 %,
   // 0.019 mm: the random slip of every record makes the model's own signatures less alike).
   EXPECT_GE(d.located, 0.74 * d.windows);
   EXPECT_GE(d.code_right, 0.90 * d.located);
@@ -355,7 +356,8 @@ TEST_F(SizingSimulated, WidthIntervalHoldsTheTruthWhenTheMachineIsNotTheModel) {
       << "a smaller distance factor than the default now holds the truth often enough";
   // The model check (matcher.h step 4d) separates the sizes to trust: windows of the
   // mismatched models that lie within the model's scatter get their code right more often than
-  // those outside it (measured: 72.5 % of 142 against 43.1 % of 72 on grid-8; grid-7, outer
+  // those outside it (measured: 73.2 % of 142 against 38.6 % of 70 on grid-9, 72.5 % of 142
+  // against 43.1 % of 72 on grid-8; grid-7, outer
   // pits at 6:00 only: 82.6 % of 86 against 58.3 % of 60; the CWRU windows, all outside, 3.0 %).
   const int outside = d->located - d->within_model;
   ASSERT_GT(d->within_model, 0);

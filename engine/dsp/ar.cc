@@ -24,6 +24,10 @@ bool ArOptions::IsValid(std::string* error) const {
     *error = "ar coarse_step must be >= 1";
     return false;
   }
+  if (!(kurtosis_tolerance_se >= 0 && std::isfinite(kurtosis_tolerance_se))) {
+    *error = "ar kurtosis_tolerance_se must be finite and >= 0";
+    return false;
+  }
   return true;
 }
 
@@ -193,9 +197,18 @@ void ArModel::Fit(const double* x, size_t n, const ArOptions& options) {
     criterion_value_ = best;
     return;
   }
+  LatticeKurtosis(n, hi);
+  if (options.kurtosis_tolerance_se > 0) {
+    const double best = *std::max_element(kurtosis_.begin() + lo, kurtosis_.begin() + hi + 1);
+    const double floor =
+        best - options.kurtosis_tolerance_se * std::sqrt(24.0 / static_cast<double>(n));
+    order_ = lo;
+    while (kurtosis_[order_] < floor) ++order_;
+    criterion_value_ = kurtosis_[order_];
+    return;
+  }
   double best = -1.0;
   int best_p = lo;
-  LatticeKurtosis(n, hi);
   auto evaluate = [&](int p) {
     const double k = kurtosis_[p];
     if (k > best) {

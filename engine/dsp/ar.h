@@ -15,6 +15,9 @@
 //                      one pass of the lattice (prediction-error) filter with Levinson's
 //                      reflection coefficients, 2N multiply-adds per order, instead of a
 //                      direct-form filter of N·p for each (the same residuals up to rounding).
+//                      With ArOptions::kurtosis_tolerance_se > 0 (the default) every order is
+//                      scanned and the smallest order within that many standard errors of the
+//                      best kurtosis is chosen instead: a flat curve gives a stable order.
 #ifndef BEARINGDX_ENGINE_DSP_AR_H_
 #define BEARINGDX_ENGINE_DSP_AR_H_
 
@@ -32,8 +35,18 @@ struct ArOptions {
   int min_order = 4;   // smallest order tried
   int max_order = 60;  // largest order tried (capped at N/8 for short windows)
   ArCriterion criterion = ArCriterion::kResidualKurtosis;
-  // Coarse grid step of the kurtosis scan; 1 scans every order.
+  // Coarse grid step of the kurtosis scan; 1 scans every order. Used only when
+  // kurtosis_tolerance_se is 0.
   int coarse_step = 4;
+  // kResidualKurtosis: orders whose residual kurtosis lies within this many standard errors of
+  // the best one are taken as equally good, and the smallest of them is chosen (the
+  // one-standard-error rule, Hastie, Tibshirani & Friedman 2009, §7.10). The standard error is
+  // a Gaussian sample's, √(24 / N). Where a window holds no clear impacts its kurtosis curve
+  // over the orders is flat within that error, and the plain maximum picks an order by the
+  // estimate's noise: two copies of one recording (12 kHz, and 48 kHz brought back to 12 kHz)
+  // got orders 4 and 20 and BPFO lines of 8.7 and 1.3 (tests/resampled_recordings_test.cc).
+  // 0: the plain maximum over the coarse-to-fine scan (Sawalhi & Randall 2007). ≥ 0.
+  double kurtosis_tolerance_se = 1.0;
   bool IsValid(std::string* error) const;
 };
 

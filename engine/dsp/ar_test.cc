@@ -3,9 +3,11 @@
 #include <gtest/gtest.h>
 
 #include <Eigen/Dense>
+#include <algorithm>
 #include <cmath>
 #include <complex>
 #include <random>
+#include <string>
 #include <vector>
 
 #include "engine/dsp/stats.h"
@@ -43,7 +45,7 @@ TEST(ArModel, LevinsonMatchesDirectToeplitzSolve) {
   // r(k) of an arbitrary positive-definite Toeplitz matrix.
   const int p = 6;
   const double r[p + 1] = {2.0, 1.2, 0.5, 0.1, -0.2, -0.1, 0.05};
-  std::vector<double> table((p + 1) * (p + 1)), sigma2(p + 1);
+  std::vector<double> table(static_cast<size_t>(p + 1) * (p + 1)), sigma2(p + 1);
   ASSERT_EQ(LevinsonDurbin(r, p, table.data(), sigma2.data()), p);
   Eigen::MatrixXd R(p, p);
   Eigen::VectorXd rhs(p);
@@ -130,6 +132,43 @@ TEST(ArModel, ResidualKurtosisRisesAboveInputOnSinePlusImpulses) {
   EXPECT_LT(k_in, 3.0);  // the sines dominate the input
   EXPECT_GT(k_res, k_in + 3.0) << "order " << model.order();
   EXPECT_NEAR(model.criterion_value(), k_res, 1e-9);
+}
+
+// A window with no impacts: coloured Gaussian noise, whose residual kurtosis is 3 within the
+// estimate's noise at every order. The plain maximum picks the order by that noise, so copies of
+// one window that differ by a little added noise (another recorder) get different orders; the
+// one-standard-error rule gives both the smallest order.
+TEST(ArModel, KurtosisFlatOverTheOrdersGivesTheSmallestOrderWhateverTheNoise) {
+  const size_t n = 12000;
+  std::mt19937 rng(11);
+  std::normal_distribution<double> g(0.0, 1.0);
+  std::vector<double> x(n, 0.0);
+  for (size_t i = 2; i < n; ++i) x[i] = 1.6 * x[i - 1] - 0.8 * x[i - 2] + g(rng);
+  ArOptions plain;
+  plain.kurtosis_tolerance_se = 0;
+  const ArOptions one_se;  // the default
+  ArModel model(n, one_se.max_order);
+  std::vector<int> plain_orders;
+  for (int copy = 0; copy < 6; ++copy) {
+    std::vector<double> y = x;
+    for (double& v : y) v += 0.02 * g(rng);  // ≈ 1 % of the RMS, as a recorder's own noise
+    model.Fit(y.data(), n, plain);
+    plain_orders.push_back(model.order());
+    model.Fit(y.data(), n, one_se);
+    EXPECT_EQ(model.order(), one_se.min_order) << "copy " << copy;
+    EXPECT_NEAR(model.criterion_value(), 3.0, 3 * std::sqrt(24.0 / n));
+  }
+  std::sort(plain_orders.begin(), plain_orders.end());
+  EXPECT_GT(std::unique(plain_orders.begin(), plain_orders.end()) - plain_orders.begin(), 1)
+      << "the plain maximum was stable here: the test no longer shows what the rule is for";
+}
+
+TEST(ArOptions, RejectsANegativeKurtosisTolerance) {
+  ArOptions o;
+  o.kurtosis_tolerance_se = -1;
+  std::string error;
+  EXPECT_FALSE(o.IsValid(&error));
+  EXPECT_NE(error.find("kurtosis_tolerance_se"), std::string::npos) << error;
 }
 
 }  // namespace

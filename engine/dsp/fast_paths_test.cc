@@ -77,7 +77,7 @@ double FloatKernelEntry(const float* x, const float* w, size_t m, int i, int j) 
 TEST(FastPaths, FloatLagProductsFollowTheirDefinedArithmetic) {
   for (const auto& [L, m] : kSizes) {
     const Signals s = MakeSignals(L, m, 7 * L + static_cast<unsigned>(m));
-    std::vector<double> d(L * L), d8(L * L);
+    std::vector<double> d(static_cast<size_t>(L) * L), d8(static_cast<size_t>(L) * L);
     std::vector<float> u(2064);
     WeightedLagProductsFloat(s.xf, s.wf.data(), m, L, u.data(), d.data(), L);
     internal::WeightedLagProductsFloat8(s.xf, s.wf.data(), m, L, u.data(), d8.data(), L);
@@ -98,7 +98,7 @@ TEST(FastPaths, Avx512LagProductsEqualThe8LaneKernel) {
   if (!internal::HaveAvx512LagProducts()) GTEST_SKIP() << "no AVX-512 on this CPU";
   for (const auto& [L, m] : kSizes) {
     const Signals s = MakeSignals(L, m, 11 * L + static_cast<unsigned>(m));
-    std::vector<double> a(L * L), b(L * L);
+    std::vector<double> a(static_cast<size_t>(L) * L), b(static_cast<size_t>(L) * L);
     std::vector<float> u(2064);
     internal::WeightedLagProductsFloat8(s.xf, s.wf.data(), m, L, u.data(), a.data(), L);
     internal::WeightedLagProductsFloatAvx512(s.xf, s.wf.data(), m, L, u.data() + 3, b.data(), L);
@@ -227,45 +227,63 @@ TEST(FastPaths, LatticeOrderScanChoosesWhatTheDirectFormScanChooses) {
   for (unsigned seed : {1u, 2u, 3u, 4u}) {
     const size_t n = 12000;
     const std::vector<double> x = ArTestSignal(n, seed);
-    ArOptions o;
-    ArModel model(n, o.max_order);
-    model.Fit(x.data(), n, o);
     // Direct form: Levinson on the biased autocorrelation, each order's residual by its
-    // prediction-error filter, the same coarse-then-fine scan.
+    // prediction-error filter.
+    const ArOptions defaults;
     double mean = 0;
     for (double v : x) mean += v;
     mean /= n;
-    std::vector<double> xc(n), r(o.max_order + 1, 0.0);
+    std::vector<double> xc(n), r(defaults.max_order + 1, 0.0);
     for (size_t i = 0; i < n; ++i) xc[i] = x[i] - mean;
-    for (int k = 0; k <= o.max_order; ++k) {
+    for (int k = 0; k <= defaults.max_order; ++k) {
       long double acc = 0;
       for (size_t i = 0; i + k < n; ++i) acc += xc[i] * xc[i + k];
       r[k] = static_cast<double>(acc / n);
     }
-    std::vector<double> table((o.max_order + 1) * (o.max_order + 1)), sigma2(o.max_order + 1);
-    ASSERT_EQ(LevinsonDurbin(r.data(), o.max_order, table.data(), sigma2.data()), o.max_order);
-    auto kurtosis_of_order = [&](int p) {
+    const int stride = defaults.max_order + 1;
+    std::vector<double> table(static_cast<size_t>(stride) * stride), sigma2(stride);
+    ASSERT_EQ(LevinsonDurbin(r.data(), defaults.max_order, table.data(), sigma2.data()),
+              defaults.max_order);
+    std::vector<double> kurtosis(stride, 0.0);
+    for (int p = defaults.min_order; p <= defaults.max_order; ++p) {
       std::vector<double> e(n - p);
       for (size_t i = p; i < n; ++i) {
         double v = xc[i];
-        for (int k = 1; k <= p; ++k) v -= table[p * (o.max_order + 1) + k] * xc[i - k];
+        for (int k = 1; k <= p; ++k) v -= table[p * stride + k] * xc[i - k];
         e[i - p] = v;
       }
-      return Kurtosis(e.data(), e.size());
-    };
-    double best = -1;
-    int best_p = o.min_order;
-    auto consider = [&](int p) {
-      const double k = kurtosis_of_order(p);
-      if (k > best) best = k, best_p = p;
-    };
-    for (int p = o.min_order; p <= o.max_order; p += o.coarse_step) consider(p);
-    const int centre = best_p;
-    for (int p = std::max(o.min_order, centre - o.coarse_step + 1);
-         p <= std::min(o.max_order, centre + o.coarse_step - 1); ++p)
-      if (p != centre) consider(p);
-    EXPECT_EQ(model.order(), best_p) << "seed " << seed;
-    EXPECT_NEAR(model.criterion_value(), best, 1e-9 * best) << "seed " << seed;
+      kurtosis[p] = Kurtosis(e.data(), e.size());
+    }
+
+    // The default rule: the smallest order within one standard error of the best of all.
+    {
+      ArModel model(n, defaults.max_order);
+      model.Fit(x.data(), n, defaults);
+      const double best = *std::max_element(kurtosis.begin() + defaults.min_order, kurtosis.end());
+      int want = defaults.min_order;
+      while (kurtosis[want] < best - std::sqrt(24.0 / n)) ++want;
+      EXPECT_EQ(model.order(), want) << "seed " << seed;
+      EXPECT_NEAR(model.criterion_value(), kurtosis[want], 1e-9 * best) << "seed " << seed;
+    }
+    // kurtosis_tolerance_se 0: the plain maximum over the coarse-then-fine scan.
+    {
+      ArOptions o;
+      o.kurtosis_tolerance_se = 0;
+      ArModel model(n, o.max_order);
+      model.Fit(x.data(), n, o);
+      double best = -1;
+      int best_p = o.min_order;
+      auto consider = [&](int p) {
+        if (kurtosis[p] > best) best = kurtosis[p], best_p = p;
+      };
+      for (int p = o.min_order; p <= o.max_order; p += o.coarse_step) consider(p);
+      const int centre = best_p;
+      for (int p = std::max(o.min_order, centre - o.coarse_step + 1);
+           p <= std::min(o.max_order, centre + o.coarse_step - 1); ++p)
+        if (p != centre) consider(p);
+      EXPECT_EQ(model.order(), best_p) << "seed " << seed;
+      EXPECT_NEAR(model.criterion_value(), best, 1e-9 * best) << "seed " << seed;
+    }
   }
 }
 

@@ -31,6 +31,7 @@ ArOptions MakeArOptions(const FeatureOptions& o) {
                     ? ArCriterion::kAic
                     : ArCriterion::kResidualKurtosis;
   a.coarse_step = o.ar_coarse_step;
+  a.kurtosis_tolerance_se = o.ar_kurtosis_tolerance_se;
   return a;
 }
 

@@ -43,8 +43,13 @@ struct FeatureOptions {
   double eva_kurtosis_tolerance = 3e-3;
   // Doubling the EVA length must raise the output kurtosis by more than this fraction.
   double eva_min_kurtosis_gain = 0.02;
-  // AR kurtosis scan: every ar_coarse_step-th order, then ±ar_coarse_step around the best.
+  // AR kurtosis scan: every ar_coarse_step-th order, then ±ar_coarse_step around the best
+  // (only with ar_kurtosis_tolerance_se 0).
   int ar_coarse_step = 4;
+  // The smallest AR order whose residual kurtosis is within this many standard errors
+  // (√(24 / N)) of the best is chosen (ArOptions::kurtosis_tolerance_se): stable where the
+  // kurtosis is flat over the orders. 0: the plain maximum.
+  double ar_kurtosis_tolerance_se = 1.0;
   // Welch segment for the frequency-domain indices, samples at the analysis rate (power of 2).
   int spectrum_segment = 1024;
   // Envelope: band-pass around the highest spectral-kurtosis band before demodulating.

@@ -142,10 +142,10 @@ struct MatcherOptions {
   // position) the width is the median of, 1..kMaxSizeNeighbours; 1 = the nearest row's width
   // (the paper). 15 was chosen on held-out simulated windows against the shipped database (new
   // seeds, four speeds, 0.05–1.8 mm; tests/sizing_simulated_test.cc prints the figures). On the
-  // shipped grid-8 (outer pits held out at its three positions): range code 92.3 % against
-  // 88.2 % for the nearest row, 89.9 % for 3 rows and 83.4 % for 63, mean width error 0.051 mm
-  // against 0.056, 0.050 and 0.055 mm. On grid-7 (calibration v4, 6:00 only): mean width error
-  // 0.048 mm against 0.051 mm for the nearest row,
+  // shipped grid-9 (outer pits held out at its three positions): range code 94.1 % against
+  // 88.2 % for the nearest row, 90.6 % for 3 rows and 84.7 % for 63, mean width error 0.052 mm
+  // against 0.057, 0.050 and 0.057 mm (grid-8: 92.3 % against 88.2, 89.9 and 83.4 %). On grid-7
+  // (calibration v4, 6:00 only): mean width error 0.048 mm against 0.051 mm for the nearest row,
   // 0.050 for 3 rows and 0.051 for 63, range code 95.2 % against 95.2, 96.0 and 94.4 % (grid-5:
   // 0.049 against 0.067 mm; grid-2 without slip, where 15 was chosen: 0.019 against 0.020 mm,
   // code 95.8 against 97.5 %).
@@ -160,8 +160,9 @@ struct MatcherOptions {
   // 2 is the smallest of 1, 1.25, 1.5, 1.75, 2, 3 whose interval holds the truth in ≥ 80 % of
   // windows simulated by models other than the database's (load, clearance, preload, damping,
   // slip, support, background level within their a-priori ranges; outer pits at every position
-  // the build simulates), with 95 % confidence (Wilson's lower bound): on grid-8, with outer
-  // pits at 6:00, 3:00 and 12:00, 89.7 %, bound 84.9 % (1.75: 81.8 %, bound 76.1 %). 1.75 had
+  // the build simulates), with 95 % confidence (Wilson's lower bound): on grid-9, with outer
+  // pits at 6:00, 3:00 and 12:00, 89.6 %, bound 84.8 % (1.75: 83.0 %, bound 77.4 %; grid-8
+  // 89.7 %, bound 84.9 %). 1.75 had
   // been chosen the same way on grid-2, -5, -6 and -7 (6:00 only; grid-7: 91.8 %, bound
   // 86.2 %). Chosen on no recording (tests/sizing_simulated_test.cc).
   double size_interval_distance_factor = 2.0;

@@ -236,6 +236,7 @@ TEST(Matcher, ConcurrentMatchesAgreeWithSerialOnes) {
   for (size_t i = 0; i < c.size(); ++i) ASSERT_TRUE(query(i, &serial[i]).ok());
   std::vector<std::thread> threads;
   std::vector<int> mismatches(4, 0);
+  threads.reserve(mismatches.size());
   for (int t_id = 0; t_id < 4; ++t_id) {
     threads.emplace_back([&, t_id] {
       for (int rep = 0; rep < 20; ++rep) {

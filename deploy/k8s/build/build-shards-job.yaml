@@ -52,7 +52,7 @@ spec:
             - --healthy-rows=50
             - --seed=1
             - --outer-angles-deg=0,90,180
-            - --version=6205-2RS-paper-grid-8
+            - --version=6205-2RS-paper-grid-9
             - --calibration=/usr/local/share/bearingdx/calibration/normal-97-part1-v4.json
             - --force
           resources:
