@@ -97,7 +97,17 @@ std::string ReasonText(const pb::DiagnoseResponse& r) {
                     r.distance(), line, ratio, where.c_str());
       break;
   }
-  return buf;
+  std::string reason = buf;
+  if (r.impacts_at_shaft_rate()) {
+    const double shaft = r.lines_from_wideband() ? r.wideband().shaft() : r.envelope().shaft();
+    std::snprintf(buf, sizeof buf,
+                  "; but the impacts repeat once per shaft turn (shaft line %.1fx), as a loose "
+                  "or rubbing part, a coupling, or an inner race with a smeared BPFI makes "
+                  "them: check those too",
+                  shaft);
+    reason += buf;
+  }
+  return reason;
 }
 
 std::string BaselineText(const pb::DiagnoseResponse& r) {

@@ -43,6 +43,21 @@ TEST(AnswerText, ReasonNamesWhatDecided) {
   EXPECT_NE(ReasonText(r).find("ball defect"), std::string::npos) << ReasonText(r);
 }
 
+TEST(AnswerText, ABallAnswerWithImpactsOncePerTurnSaysWhatElseMakesThem) {
+  pb::DiagnoseResponse r = InnerRaceAnswer();
+  r.set_location(pb::LOCATION_BALL);
+  r.set_decision_basis(pb::DECISION_BASIS_IMPULSES_WITHOUT_RACE_LINE);
+  r.mutable_envelope()->set_shaft(13.0);
+  EXPECT_EQ(ReasonText(r).find("shaft turn"), std::string::npos) << "not flagged";
+  r.set_impacts_at_shaft_rate(true);
+  const std::string t = ReasonText(r);
+  EXPECT_NE(t.find("taken as a ball defect; but the impacts repeat once per shaft turn (shaft "
+                   "line 13.0x)"),
+            std::string::npos)
+      << t;
+  EXPECT_NE(t.find("loose or rubbing part"), std::string::npos) << t;
+}
+
 TEST(AnswerText, WidebandLinesAreShownAndNamedWhenTheyDecided) {
   pb::DiagnoseResponse r = InnerRaceAnswer();
   EXPECT_EQ(EvidenceText(r).find("at 48000 Hz"), std::string::npos) << "not analysed";

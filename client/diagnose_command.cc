@@ -280,6 +280,7 @@ int RunDiagnose(const ClientOptions& options, const Args& args, std::ostream& ou
                        .Add("wideband_bsf2_ratio", r.wideband().bsf2())
                        .Add("wideband_kurtosis_residual", r.wideband().kurtosis_residual())
                        .Add("lines_from_wideband", r.lines_from_wideband())
+                       .Add("impacts_at_shaft_rate", r.impacts_at_shaft_rate())
                        .Add("processing_ms", r.processing_ms())
                        .Add("asset_baseline_id", r.asset_baseline_id())
                        .str()

@@ -89,6 +89,7 @@ void FillDiagnoseResponse(const Diagnosis& diagnosis, pb::DiagnoseResponse* resp
     wb->set_shaft(w.lines.shaft);
   }
   response->set_lines_from_wideband(match.lines_from_wideband);
+  response->set_impacts_at_shaft_rate(match.impacts_at_shaft_rate);
   response->set_evidence_disagrees(match.envelope_overridden);
   response->set_decision_basis(BasisToProto(match.basis));
 }

@@ -126,6 +126,17 @@ void Matcher::PreferBallWithoutRaceLine(MatchSearch* search, MatchResult* r) con
   }
 }
 
+void Matcher::FlagShaftRateImpacts(const EnvelopeEvidence& lines, const MatchSearch& s,
+                                   MatchResult* r) const {
+  // A ball defect's impacts come at BSF (2×BSF) and pass the load zone at the cage rate; impacts
+  // once per shaft turn are a rotating part's: a loose or rubbing part, a coupling, or an inner
+  // race whose BPFI train is smeared. Only said, never decided on: a line at f_r alone does
+  // not tell those apart.
+  r->impacts_at_shaft_rate = s.detect && !s.line_present && s.line_min_ratio > 0 &&
+                             r->location == Location::kBall &&
+                             lines.shaft >= std::max(s.line_min_ratio, healthy_shaft_ceiling_);
+}
+
 Status Matcher::AnswerWithSize(MatchSearch* s, MatchResult* r) const {
   const ConditionRows& win = build_->conditions()[r->condition_index];
   r->location = win.location[r->row_index];

@@ -69,6 +69,8 @@ namespace {
 // the order of Matcher::healthy_line_ceiling_.
 constexpr int kLineFeature[3] = {kIndexFeatureCount + 0, kIndexFeatureCount + 1,
                                  kIndexFeatureCount + 3};
+// Feature offset of the shaft-rate line f_r (EnvelopeEvidence order).
+constexpr int kShaftFeature = kIndexFeatureCount + 5;
 
 }  // namespace
 
@@ -99,6 +101,7 @@ Matcher::Matcher(std::shared_ptr<const Build> build, const MatcherOptions& optio
       for (int k = 0; k < 3; ++k) {
         healthy_line_ceiling_[k] = std::max(healthy_line_ceiling_[k], f[kLineFeature[k]]);
       }
+      healthy_shaft_ceiling_ = std::max(healthy_shaft_ceiling_, f[kShaftFeature]);
     }
     normalised_[c] = conds[c].features;
     for (size_t i = 0; i < conds[c].size(); ++i) {
@@ -188,6 +191,7 @@ Status Matcher::Match(const Indices& indices, const EnvelopeEvidence& envelope,
   if (query.mode == MatchMode::kIndicesAndEnvelope) ArbitrateByEnvelope(lines, &search, &r);
   PreferBallWithoutRaceLine(&search, &r);
   BDX_RETURN_IF_ERROR(AnswerWithSize(&search, &r));
+  FlagShaftRateImpacts(lines, search, &r);
   SetConfidence(lines, query, search, &r);
   *out = std::move(r);
   return Status::Ok();

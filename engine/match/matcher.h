@@ -55,6 +55,10 @@
 //     while it faces them, its spin axis wanders and it passes through the load zone at the
 //     cage rate, so its train is irregular and 2×BSF is often smeared (Randall & Antoni 2011,
 //     §4). Confidence: envelope_override_confidence_factor × (1 − detection_kurtosis / κ).
+//     A ball answer without a race line whose f_r line stands out (the threshold and the
+//     healthy rows' f_r ceiling) is flagged impacts_at_shaft_rate: once-per-turn impacts are
+//     also a loose part's or a rub's, and an inner-race train modulated at f_r with its BPFI
+//     smeared looks the same; the answer stands, the flag says what else to check.
 //  4c. Size. The width is the median width of the `size_neighbours` rows of the answered
 //     location nearest the query (in the searched conditions, same distance as step 3), and
 //     [width_low_mm, width_high_mm] the smallest and largest width among them: where the
@@ -243,6 +247,11 @@ struct MatchResult {
   bool envelope_overridden = false;
   // True when the rules read the lines from above the analysis band (MatchQuery::wideband).
   bool lines_from_wideband = false;
+  // A ball answer with no race line (step 4b) whose lines show the shaft rate f_r reaching
+  // the line threshold and the healthy rows' f_r ceiling: impacts once per turn are also what
+  // a loose part, a rub or a coupling knock make (and an inner-race defect's train is
+  // modulated at f_r), which no signature tells apart. The answer is not changed.
+  bool impacts_at_shaft_rate = false;
   DecisionBasis basis = DecisionBasis::kSignature;
   // Best distance among rows of each location, indexed by static_cast<int>(Location) − 1
   // (none, inner, outer, ball); +infinity where the searched conditions have no such row.
@@ -302,7 +311,10 @@ class Matcher {
   void ArbitrateByEnvelope(const EnvelopeEvidence& envelope, internal::MatchSearch* search,
                            MatchResult* r) const;                                       // step 4
   void PreferBallWithoutRaceLine(internal::MatchSearch* search, MatchResult* r) const;  // step 4b
-  Status AnswerWithSize(internal::MatchSearch* search, MatchResult* r) const;           // step 4c
+  // Step 4b: sets r->impacts_at_shaft_rate for a ball answer (after step 4c set the location).
+  void FlagShaftRateImpacts(const EnvelopeEvidence& lines, const internal::MatchSearch& search,
+                            MatchResult* r) const;
+  Status AnswerWithSize(internal::MatchSearch* search, MatchResult* r) const;  // step 4c
   // Step 4c's interval widened by size_interval_distance_factor.
   void SizeFromRows(const internal::MatchSearch& search, MatchResult* r) const;  // step 4c
   void SetConfidence(const EnvelopeEvidence& envelope, const MatchQuery& query,
@@ -318,6 +330,8 @@ class Matcher {
   // bearing can carry a physical line of its own in one family (the varying compliance of the
   // balls passing the load zone, at BPFO) that says nothing about the noise at BPFI or 2×BSF.
   std::array<double, 3> healthy_line_ceiling_{};
+  // The same for the shaft-rate line f_r (step 4b's flag).
+  double healthy_shaft_ceiling_ = 0;
   // Normalised (transformed, z-scored) features of every row, per condition, row-major.
   std::vector<std::vector<double>> normalised_;
   // The model's own scatter (step 4d) per condition, mode (paper, indices and envelope) and

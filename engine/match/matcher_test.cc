@@ -420,12 +420,13 @@ ConditionRows DetectionCondition(const RangeTable& t) {
 
 // The query: row `from`'s indices with every envelope ratio 2, then the given overrides.
 MatchResult MatchDetection(const Matcher& m, size_t from, double kurtosis, double bpfi = 2,
-                           double bpfo = 2) {
+                           double bpfo = 2, double shaft = 2) {
   FeatureVector q{};
   for (int k = 0; k < kIndexFeatureCount; ++k) q[k] = m.build().conditions()[0].row(from)[k];
   for (int k = kIndexFeatureCount; k < kRowFeatureCount; ++k) q[k] = 2;
   q[kIndexFeatureCount] = bpfo;
   q[kIndexFeatureCount + 1] = bpfi;
+  q[kIndexFeatureCount + 5] = shaft;
   Indices idx;
   EnvelopeEvidence env;
   SplitFeatures(q.data(), &idx, &env);
@@ -456,6 +457,27 @@ TEST(MatcherDetection, ImpulsiveWindowIsNeverAnsweredHealthy) {
   EXPECT_EQ(r.basis, DecisionBasis::kImpulsesWithoutRaceLine);
   EXPECT_DOUBLE_EQ(r.width_mm, 0.55);
   EXPECT_NEAR(r.confidence, 0.5 * (1 - 3.5 / 8.0), 1e-12);
+}
+
+// Impacts once per shaft turn with no race line (a loose part's, a rub's, or an inner race's
+// with its BPFI smeared) are still answered ball, but flagged; a line at f_r below the threshold
+// (6) or the healthy rows' own f_r ceiling, or beside a race line, is not flagged.
+TEST(MatcherDetection, ImpulsesOncePerShaftTurnAreFlaggedAndStillAnsweredBall) {
+  Matcher m(MakeBuild({DetectionCondition(RangeTable::PaperDefault())}), NearestRow());
+  const MatchResult knock = MatchDetection(m, 0, 8.0, 2, 2, /*shaft=*/13);
+  EXPECT_EQ(knock.location, Location::kBall);
+  EXPECT_EQ(knock.basis, DecisionBasis::kImpulsesWithoutRaceLine);
+  EXPECT_TRUE(knock.impacts_at_shaft_rate);
+  EXPECT_FALSE(MatchDetection(m, 0, 8.0, 2, 2, /*shaft=*/5).impacts_at_shaft_rate);
+  const MatchResult inner = MatchDetection(m, 0, 8.0, /*bpfi=*/20, 2, /*shaft=*/13);
+  EXPECT_EQ(inner.location, Location::kInnerRace);
+  EXPECT_FALSE(inner.impacts_at_shaft_rate);
+
+  ConditionRows loud_shaft = DetectionCondition(RangeTable::PaperDefault());
+  loud_shaft.features[kIndexFeatureCount + 5] = 15;  // the healthy row (row 0) carries f_r 15
+  Matcher ceiling(MakeBuild({loud_shaft}), NearestRow());
+  EXPECT_FALSE(MatchDetection(ceiling, 0, 8.0, 2, 2, /*shaft=*/13).impacts_at_shaft_rate);
+  EXPECT_TRUE(MatchDetection(ceiling, 0, 8.0, 2, 2, /*shaft=*/16).impacts_at_shaft_rate);
 }
 
 TEST(MatcherDetection, ALineRevealsADefectWithoutImpulsiveness) {
