@@ -165,7 +165,8 @@ int RunDiagnose(const ClientOptions& options, const Args& args, std::ostream& ou
     std::map<std::string, std::vector<int>> codes;
     std::map<std::string, int> determined;  // per answered location: windows of known size
     int failed = 0;
-    int wideband_read = 0;  // windows whose rules read the lines above the analysis band
+    int wideband_read = 0;       // windows whose rules read the lines above the analysis band
+    int shaft_rate_impacts = 0;  // ball windows whose impacts repeat once per shaft turn
     OuterPositionTally outer_positions;
     std::string db_version;
     RepresentativeWindow shown;
@@ -222,6 +223,7 @@ int RunDiagnose(const ClientOptions& options, const Args& args, std::ostream& ou
           codes[loc].push_back(r.range_code());
           determined[loc] += r.size_determined();
           wideband_read += r.lines_from_wideband() ? 1 : 0;
+          shaft_rate_impacts += r.impacts_at_shaft_rate() ? 1 : 0;
           outer_positions.Add(r);
           db_version = r.database_version();
           if (tmpl.include_evidence) shown.Add(i, r);
@@ -378,6 +380,7 @@ int RunDiagnose(const ClientOptions& options, const Args& args, std::ostream& ou
                  static_cast<int64_t>(outer_positions.undetermined()));
       }
       summary.Add("wideband_lines_windows", static_cast<int64_t>(wideband_read))
+          .Add("shaft_rate_impact_windows", static_cast<int64_t>(shaft_rate_impacts))
           .Add("db_version", db_version)
           .Add("rpm", rec.shaft_speed_rpm)
           .Add("fs_hz", rec.sample_rate_hz);
@@ -417,6 +420,10 @@ int RunDiagnose(const ClientOptions& options, const Args& args, std::ostream& ou
       if (wideband_read > 0) {
         out << "; lines read above the analysis band in " << wideband_read << " of " << spans.size()
             << " windows";
+      }
+      if (shaft_rate_impacts > 0) {
+        out << "; impacts once per shaft turn in " << shaft_rate_impacts << " of " << spans.size()
+            << " windows (a loose or rubbing part makes them too)";
       }
       if (votes.size() > 1) {
         out << "; votes:";

@@ -17,6 +17,7 @@
 #include <functional>
 #include <limits>
 #include <mutex>
+#include <random>
 #include <set>
 #include <sstream>
 #include <thread>
@@ -408,6 +409,45 @@ TEST_F(ServiceTest, DiagctlDiagnoseJsonHasOneObjectPerWindowAndASummaryWithoutWi
   EXPECT_NE(lines[2].find("\"windows\":2"), std::string::npos) << lines[2];
   // The file's size is said with how many of its windows determined it.
   EXPECT_NE(lines[2].find("\"size_determined_windows\":"), std::string::npos) << lines[2];
+  EXPECT_NE(lines[0].find("\"impacts_at_shaft_rate\":false"), std::string::npos) << lines[0];
+  EXPECT_NE(lines[2].find("\"shaft_rate_impact_windows\":0"), std::string::npos) << lines[2];
+}
+
+// Impacts once per shaft turn with no race line (a loose part knocking): answered ball, and the
+// file's summary says how many windows' impacts repeat at the shaft rate.
+TEST_F(ServiceTest, DiagctlDiagnoseSaysWhenBallImpactsRepeatOncePerShaftTurn) {
+  const double fs_hz = 12000, rpm = 1797, turn_s = 60 / rpm;
+  std::mt19937 rng(1);
+  std::normal_distribution<double> noise(0.0, 0.07);
+  std::vector<double> x(static_cast<size_t>(2 * fs_hz));
+  for (double& v : x) v = noise(rng);
+  // A 3 kHz ring decaying in 0.6 ms every turn, its instant jittered by 0.5 ms (RMS), as a
+  // knock's is.
+  std::normal_distribution<double> jitter_s(0.0, 0.5e-3);
+  for (int turn = 0; turn * turn_s < 2 - 0.01; ++turn) {
+    const double t0 = std::max(0.0, turn * turn_s + jitter_s(rng));
+    const size_t i0 = static_cast<size_t>(std::ceil(t0 * fs_hz));
+    for (size_t j = 0; j < 60 && i0 + j < x.size(); ++j) {
+      const double t = j / fs_hz;
+      x[i0 + j] += 0.7 * std::exp(-t / 0.6e-3) * std::sin(2 * M_PI * 3000 * t);
+    }
+  }
+  const std::string csv = dir_->File("knock.csv");
+  {
+    std::ofstream out(csv);
+    out << "acceleration_g\n";
+    out.precision(9);
+    for (double v : x) out << v << "\n";
+  }
+  CommandResult r =
+      RunCommand(BDX_DIAGCTL_PATH,
+                 {"--server", diagd_->address(), "diagnose", csv, "--fs", "12000", "--rpm", "1797"},
+                 dir_->path());
+  ASSERT_EQ(r.exit_code, 0) << r.err << r.out;
+  EXPECT_NE(r.out.find("knock.csv: ball in 2 of 2 windows"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("impacts repeat once per shaft turn"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("impacts once per shaft turn in 2 of 2 windows"), std::string::npos)
+      << r.out;
 }
 
 TEST_F(ServiceTest, DiagctlExitCodesSeparateUsageFailureAndUnreachable) {
