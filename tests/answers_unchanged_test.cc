@@ -153,7 +153,10 @@ TEST(AnswersUnchanged, ShippedDatabaseGivesTheRecordedAnswerOnEveryWindow) {
         a.mode = d == &by_paper ? "paper" : "default";
         a.location = std::string(LocationToString(r.location));
         a.range_code = r.range_code;
-        for (int c : r.codes_spanned) a.codes += (a.codes.empty() ? "" : ",") + std::to_string(c);
+        for (int c : r.codes_spanned) {
+          if (!a.codes.empty()) a.codes += ',';
+          a.codes += std::to_string(c);
+        }
         a.width_mm = r.width_mm;
         a.width_low_mm = r.width_low_mm;
         a.width_high_mm = r.width_high_mm;
