@@ -180,8 +180,8 @@ __attribute__((target_clones("avx2", "default"))) void SimulationState::Accelera
       // A closed contact only pushes: max(0, Hertz + damping), 0 while open.
       const double raw_in = k_in * d_in * root_in + cc * closing_in[i];
       const double raw_out = k_out * d_out * root_out + cc * closing_out[i];
-      const double fi = (d_in > 0) & (raw_in > 0) ? raw_in : 0.0;
-      const double fo = (d_out > 0) & (raw_out > 0) ? raw_out : 0.0;
+      const double fi = ((d_in > 0) & (raw_in > 0)) ? raw_in : 0.0;
+      const double fo = ((d_out > 0) & (raw_out > 0)) ? raw_out : 0.0;
       f_in[i] = fi;
       f_out[i] = fo;
       const double c = bc[i], s = bs[i], fr = fi - fo + centrifugal, ft = cage_force[i];
