@@ -23,7 +23,7 @@ target_compile_definitions(answers_unchanged_test PRIVATE BDX_SOURCE_DIR="${CMAK
 bdx_add_test(resampled_recordings_test
   SOURCES ${CMAKE_CURRENT_LIST_DIR}/resampled_recordings_test.cc
           ${CMAKE_CURRENT_LIST_DIR}/cwru_features.cc ${CMAKE_SOURCE_DIR}/client/windowing.cc
-  LIBS bdx_match bdx_dsp bdx_io PkgConfig::FFTW3
+  LIBS bdx_match bdx_dsp bdx_io
   LABELS realdata)
 target_compile_definitions(resampled_recordings_test PRIVATE BDX_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 

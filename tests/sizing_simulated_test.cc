@@ -143,16 +143,7 @@ class SizingSimulated : public ::testing::Test {
     // Not a row seed of the build (those are SplitMix hashes); another for each variant.
     uint64_t seed = 0xB0A7'1000'0001 + 0x1'0000 * static_cast<uint64_t>(out->front().windows);
     // Outer pits at every position the build simulates (6:00 alone for a build without them).
-    std::vector<double> positions_deg;
-    for (const ConditionRows& c : b.conditions()) {
-      for (size_t i = 0; i < c.size(); ++i) {
-        if (c.location[i] == Location::kOuterRace &&
-            std::find(positions_deg.begin(), positions_deg.end(), c.angle_deg[i]) ==
-                positions_deg.end()) {
-          positions_deg.push_back(c.angle_deg[i]);
-        }
-      }
-    }
+    std::vector<double> positions_deg = b.OuterPositionsDeg();
     if (positions_deg.empty()) positions_deg.push_back(0);
     for (double rpm : speeds) {
       for (Location loc : {Location::kInnerRace, Location::kOuterRace, Location::kBall}) {
@@ -277,7 +268,7 @@ TEST_F(SizingSimulated, HeldOutWindowsAreLocatedAndSizedWithAnIntervalThatHoldsT
   EXPECT_LT(f[0].inside, d.inside);
   // The model's scatter (matcher.h step 4d) is the 95 % quantile of the database's own
   // nearest-row distances, so windows of that model lie within it about as often: measured
-  // 96.4 % (mismatched models, the next test: 66.4 %).
+  // 98.2 % on grid-9 (mismatched models, the next test: 67.0 %).
   EXPECT_GE(d.within_model, 0.88 * d.located);
   // When the answer says the size is determined (one code), the code is right.
   ASSERT_GT(d.determined, 0);

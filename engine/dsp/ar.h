@@ -44,7 +44,8 @@ struct ArOptions {
   // a Gaussian sample's, √(24 / N). Where a window holds no clear impacts its kurtosis curve
   // over the orders is flat within that error, and the plain maximum picks an order by the
   // estimate's noise: two copies of one recording (12 kHz, and 48 kHz brought back to 12 kHz)
-  // got orders 4 and 20 and BPFO lines of 8.7 and 1.3 (tests/resampled_recordings_test.cc).
+  // got orders 4 and 20 and BPFO lines of 8.7 and 1.3 (the 0.007-inch ball recording at 1 hp,
+  // window 0: tests/resampled_recordings_test.cc prints it with this set to 0).
   // 0: the plain maximum over the coarse-to-fine scan (Sawalhi & Randall 2007). ≥ 0.
   double kurtosis_tolerance_se = 1.0;
   bool IsValid(std::string* error) const;

@@ -130,16 +130,7 @@ Matcher::Matcher(std::shared_ptr<const Build> build, const MatcherOptions& optio
       }
     }
   }
-  std::vector<double> positions;
-  for (const ConditionRows& c : conds) {
-    for (size_t i = 0; i < c.size(); ++i) {
-      if (c.location[i] == Location::kOuterRace &&
-          std::find(positions.begin(), positions.end(), c.angle_deg[i]) == positions.end()) {
-        positions.push_back(c.angle_deg[i]);
-      }
-    }
-  }
-  outer_positions_ = static_cast<int>(positions.size());
+  outer_positions_ = static_cast<int>(build_->OuterPositionsDeg().size());
   // The model's own scatter (step 4d), per mode over the features it compares.
   FeatureVector weight{};
   for (int k = 0; k < kRowFeatureCount; ++k) weight[k] = inv_scale_[k] != 0 ? 1.0 : 0.0;

@@ -675,6 +675,14 @@ std::shared_ptr<const Build> TwoPositionBuild() {
   return MakeBuild({c});
 }
 
+TEST(Build, OuterPositionsAreTheDistinctPositionsOfTheOuterRows) {
+  // The healthy row's 0 is not an outer position; 0 and 90 come three times each.
+  EXPECT_EQ(TwoPositionBuild()->OuterPositionsDeg(), (std::vector<double>{0, 90}));
+  // One outer row, its position left at the default 0.
+  EXPECT_EQ(MakeBuild({DetectionCondition(RangeTable::PaperDefault())})->OuterPositionsDeg(),
+            std::vector<double>{0});
+}
+
 TEST(MatcherSize, AnOuterPitIsSizedFromTheRowsOfItsOwnPosition) {
   MatcherOptions o;
   o.size_neighbours = 3;

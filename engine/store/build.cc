@@ -14,6 +14,18 @@ size_t Build::row_count() const {
   return n;
 }
 
+std::vector<double> Build::OuterPositionsDeg() const {
+  std::vector<double> positions;
+  for (const ConditionRows& c : conditions_) {
+    for (size_t i = 0; i < c.size(); ++i) {
+      if (c.location[i] == Location::kOuterRace) positions.push_back(c.angle_deg[i]);
+    }
+  }
+  std::sort(positions.begin(), positions.end());
+  positions.erase(std::unique(positions.begin(), positions.end()), positions.end());
+  return positions;
+}
+
 Status Build::FromParts(BuildInfo info, RangeTable range_table,
                         std::vector<ConditionRows> conditions, std::shared_ptr<const Build>* out) {
   std::string error;

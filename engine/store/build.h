@@ -59,6 +59,9 @@ class Build {
   // Ordered by shaft speed (rpm), then load (N).
   const std::vector<ConditionRows>& conditions() const { return conditions_; }
   size_t row_count() const;
+  // The distinct positions of the outer-race rows, degrees from the load centre, ascending;
+  // empty without outer rows (a build without the axis has its outer rows at 0).
+  std::vector<double> OuterPositionsDeg() const;
 
  private:
   Build() = default;
