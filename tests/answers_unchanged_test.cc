@@ -126,13 +126,10 @@ TEST(AnswersUnchanged, ShippedDatabaseGivesTheRecordedAnswerOnEveryWindow) {
       "# " + build->version() + " rows " + std::to_string(build->row_count());
   std::vector<Answer> got;
   for (const ManifestEntry& entry : manifest) {
-    ReadOptions ro;
-    ro.sample_rate_hz = entry.sample_rate_hz;  // .mat files carry no rate: the manifest's
     Recording rec;
-    ASSERT_TRUE(ReadSignalFile(testing::CwruFile(entry.file), ro, &rec).ok()) << entry.file;
     DiagnoseQuery query;
+    ASSERT_TRUE(testing::ReadCwruRecording(entry, &rec, &query.shaft_speed_rpm).ok()) << entry.file;
     query.sample_rate_hz = rec.sample_rate_hz;
-    query.shaft_speed_rpm = rec.shaft_speed_rpm > 0 ? rec.shaft_speed_rpm : entry.rpm;
     const std::vector<WindowSpan> windows =
         CutWindows(rec.samples_g.size(), rec.sample_rate_hz, testing::kCwruWindowS);
     for (size_t w = 0; w < windows.size(); ++w) {

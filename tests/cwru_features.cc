@@ -15,6 +15,14 @@
 
 namespace bdx::testing {
 
+Status ReadCwruRecording(const ManifestEntry& entry, Recording* rec, double* rpm) {
+  ReadOptions ro;
+  ro.sample_rate_hz = entry.sample_rate_hz;  // .mat files carry no rate: the manifest's
+  BDX_RETURN_IF_ERROR(ReadSignalFile(CwruFile(entry.file), ro, rec));
+  *rpm = rec->shaft_speed_rpm > 0 ? rec->shaft_speed_rpm : entry.rpm;
+  return Status::Ok();
+}
+
 std::vector<FileFeatures> ExtractAll(const std::vector<ManifestEntry>& manifest) {
   BearingGeometry bearing;
   EXPECT_TRUE(FindBearing("6205-2RS", &bearing).ok());
@@ -23,13 +31,11 @@ std::vector<FileFeatures> ExtractAll(const std::vector<ManifestEntry>& manifest)
   for (const ManifestEntry& e : manifest) {
     FileFeatures ff;
     ff.entry = e;
-    ReadOptions ro;
-    ro.sample_rate_hz = e.sample_rate_hz;  // .mat files carry no rate: the manifest's
     Recording rec;
-    const Status s = ReadSignalFile(CwruFile(e.file), ro, &rec);
+    double rpm = 0;
+    const Status s = ReadCwruRecording(e, &rec, &rpm);
     EXPECT_TRUE(s.ok()) << s.ToString();
     if (!s.ok()) continue;
-    const double rpm = rec.shaft_speed_rpm > 0 ? rec.shaft_speed_rpm : e.rpm;
     for (const WindowSpan& w : CutWindows(rec.samples_g.size(), rec.sample_rate_hz, kCwruWindowS)) {
       WindowFeatures wf;
       wf.rpm = rpm;

@@ -10,6 +10,7 @@
 
 #include "engine/dsp/features.h"
 #include "engine/io/manifest.h"
+#include "engine/io/signal_file.h"  // Recording
 #include "engine/store/build.h"
 
 namespace bdx::testing {
@@ -28,6 +29,10 @@ struct FileFeatures {
   std::vector<WindowFeatures> windows;
   int64_t failed = 0;  // windows the chain refused
 };
+
+// One development recording of the manifest (from CwruDir()), at the manifest's rate (.mat files
+// carry none), and its shaft speed: the file's RPM variable, else the manifest's, rpm.
+Status ReadCwruRecording(const ManifestEntry& entry, Recording* rec, double* rpm);
 
 // Reads every file of `manifest` (from CwruDir()) and extracts the features of each window
 // for the 6205-2RS. A file or window that fails is reported with ADD_FAILURE and counted.

@@ -89,13 +89,10 @@ TEST(ResampledRecordings, KeepTheirAnswersAt48kHzAnd25_6kHz) {
   const int kLocations = static_cast<int>(Location::kBall) + 1;
   for (const ManifestEntry& entry : manifest) {
     if (entry.sample_rate_hz != 12000) continue;  // the copies are made from 12 kHz records
-    ReadOptions ro;
-    ro.sample_rate_hz = entry.sample_rate_hz;
     Recording rec;
-    ASSERT_TRUE(ReadSignalFile(testing::CwruFile(entry.file), ro, &rec).ok()) << entry.file;
     DiagnoseQuery query;
+    ASSERT_TRUE(testing::ReadCwruRecording(entry, &rec, &query.shaft_speed_rpm).ok()) << entry.file;
     query.sample_rate_hz = rec.sample_rate_hz;
-    query.shaft_speed_rpm = rec.shaft_speed_rpm > 0 ? rec.shaft_speed_rpm : entry.rpm;
     // The 12 kHz answers, once per file.
     const std::vector<WindowSpan> spans =
         CutWindows(rec.samples_g.size(), rec.sample_rate_hz, testing::kCwruWindowS);
