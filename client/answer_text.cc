@@ -107,6 +107,16 @@ std::string ReasonText(const pb::DiagnoseResponse& r) {
                   shaft);
     reason += buf;
   }
+  if (r.race_line_on_shaft_comb()) {
+    const pb::ShaftOrderComb& c =
+        r.lines_from_wideband() ? r.wideband().shaft_comb() : r.shaft_comb();
+    std::snprintf(buf, sizeof buf,
+                  "; a line in a race's slip search lay on the shaft's half orders (their "
+                  "median %.1fx) and was not read as a race line: impacts every second shaft "
+                  "turn, as a looseness makes them",
+                  c.half_orders());
+    reason += buf;
+  }
   return reason;
 }
 

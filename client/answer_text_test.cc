@@ -58,6 +58,24 @@ TEST(AnswerText, ABallAnswerWithImpactsOncePerTurnSaysWhatElseMakesThem) {
   EXPECT_NE(t.find("loose or rubbing part"), std::string::npos) << t;
 }
 
+TEST(AnswerText, ALineTakenByTheHalfOrderCombIsSaidWithTheCombsStrength) {
+  pb::DiagnoseResponse r = InnerRaceAnswer();
+  r.set_location(pb::LOCATION_BALL);
+  r.set_decision_basis(pb::DECISION_BASIS_IMPULSES_WITHOUT_RACE_LINE);
+  r.mutable_shaft_comb()->set_half_orders(9.2);
+  EXPECT_EQ(ReasonText(r).find("half orders"), std::string::npos) << "not flagged";
+  r.set_race_line_on_shaft_comb(true);
+  const std::string t = ReasonText(r);
+  EXPECT_NE(t.find("lay on the shaft's half orders (their median 9.2x) and was not read as a "
+                   "race line: impacts every second shaft turn, as a looseness makes them"),
+            std::string::npos)
+      << t;
+  // Read from the wideband set when the rules read those lines.
+  r.set_lines_from_wideband(true);
+  r.mutable_wideband()->mutable_shaft_comb()->set_half_orders(5.5);
+  EXPECT_NE(ReasonText(r).find("median 5.5x"), std::string::npos) << ReasonText(r);
+}
+
 TEST(AnswerText, WidebandLinesAreShownAndNamedWhenTheyDecided) {
   pb::DiagnoseResponse r = InnerRaceAnswer();
   EXPECT_EQ(EvidenceText(r).find("at 48000 Hz"), std::string::npos) << "not analysed";

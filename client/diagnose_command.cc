@@ -167,6 +167,7 @@ int RunDiagnose(const ClientOptions& options, const Args& args, std::ostream& ou
     int failed = 0;
     int wideband_read = 0;       // windows whose rules read the lines above the analysis band
     int shaft_rate_impacts = 0;  // ball windows whose impacts repeat once per shaft turn
+    int shaft_comb_lines = 0;    // windows with a race-like line on a shaft-order comb
     OuterPositionTally outer_positions;
     std::string db_version;
     RepresentativeWindow shown;
@@ -224,6 +225,7 @@ int RunDiagnose(const ClientOptions& options, const Args& args, std::ostream& ou
           determined[loc] += r.size_determined();
           wideband_read += r.lines_from_wideband() ? 1 : 0;
           shaft_rate_impacts += r.impacts_at_shaft_rate() ? 1 : 0;
+          shaft_comb_lines += r.race_line_on_shaft_comb() ? 1 : 0;
           outer_positions.Add(r);
           db_version = r.database_version();
           if (tmpl.include_evidence) shown.Add(i, r);
@@ -283,6 +285,9 @@ int RunDiagnose(const ClientOptions& options, const Args& args, std::ostream& ou
                        .Add("wideband_kurtosis_residual", r.wideband().kurtosis_residual())
                        .Add("lines_from_wideband", r.lines_from_wideband())
                        .Add("impacts_at_shaft_rate", r.impacts_at_shaft_rate())
+                       .Add("race_line_on_shaft_comb", r.race_line_on_shaft_comb())
+                       .Add("integer_order_comb", r.shaft_comb().integer_orders())
+                       .Add("half_order_comb", r.shaft_comb().half_orders())
                        .Add("processing_ms", r.processing_ms())
                        .Add("asset_baseline_id", r.asset_baseline_id())
                        .str()
@@ -381,6 +386,7 @@ int RunDiagnose(const ClientOptions& options, const Args& args, std::ostream& ou
       }
       summary.Add("wideband_lines_windows", static_cast<int64_t>(wideband_read))
           .Add("shaft_rate_impact_windows", static_cast<int64_t>(shaft_rate_impacts))
+          .Add("shaft_comb_line_windows", static_cast<int64_t>(shaft_comb_lines))
           .Add("db_version", db_version)
           .Add("rpm", rec.shaft_speed_rpm)
           .Add("fs_hz", rec.sample_rate_hz);
@@ -424,6 +430,10 @@ int RunDiagnose(const ClientOptions& options, const Args& args, std::ostream& ou
       if (shaft_rate_impacts > 0) {
         out << "; impacts once per shaft turn in " << shaft_rate_impacts << " of " << spans.size()
             << " windows (a loose or rubbing part makes them too)";
+      }
+      if (shaft_comb_lines > 0) {
+        out << "; a race-like line on the shaft's orders (not read as one) in " << shaft_comb_lines
+            << " of " << spans.size() << " windows";
       }
       if (votes.size() > 1) {
         out << "; votes:";

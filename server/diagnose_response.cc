@@ -26,6 +26,15 @@ pb::DecisionBasis BasisToProto(DecisionBasis basis) {
   return pb::DECISION_BASIS_UNSPECIFIED;
 }
 
+// Unmeasured race lines (NaN) are left unset (0).
+void SetShaftComb(const ShaftOrderComb& c, pb::ShaftOrderComb* out) {
+  out->set_integer_orders(c.integer_orders);
+  out->set_half_orders(c.half_orders);
+  if (!std::isnan(c.bpfo)) out->set_bpfo(c.bpfo);
+  if (!std::isnan(c.bpfi)) out->set_bpfi(c.bpfi);
+  if (!std::isnan(c.bsf2)) out->set_bsf2(c.bsf2);
+}
+
 }  // namespace
 
 void FillDiagnoseResponse(const Diagnosis& diagnosis, pb::DiagnoseResponse* response) {
@@ -87,7 +96,10 @@ void FillDiagnoseResponse(const Diagnosis& diagnosis, pb::DiagnoseResponse* resp
     wb->set_bsf2(w.lines.bsf2);
     wb->set_ftf(w.lines.ftf);
     wb->set_shaft(w.lines.shaft);
+    SetShaftComb(w.shaft_comb, wb->mutable_shaft_comb());
   }
+  SetShaftComb(features.shaft_comb, response->mutable_shaft_comb());
+  response->set_race_line_on_shaft_comb(match.race_line_on_shaft_comb);
   response->set_lines_from_wideband(match.lines_from_wideband);
   response->set_impacts_at_shaft_rate(match.impacts_at_shaft_rate);
   response->set_evidence_disagrees(match.envelope_overridden);

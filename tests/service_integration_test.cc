@@ -415,16 +415,17 @@ TEST_F(ServiceTest, DiagctlDiagnoseJsonHasOneObjectPerWindowAndASummaryWithoutWi
 
 // Impacts once per shaft turn with no race line (a loose part knocking): answered ball, and the
 // file's summary says how many windows' impacts repeat at the shaft rate.
-TEST_F(ServiceTest, DiagctlDiagnoseSaysWhenBallImpactsRepeatOncePerShaftTurn) {
-  const double fs_hz = 12000, rpm = 1797, turn_s = 60 / rpm;
+// 2 s at 12 kHz of a knock every `turns` shaft turns at 1797 rpm over 0.07 g of Gaussian noise,
+// written as a CSV: a 3 kHz ring decaying in 0.6 ms, its instant jittered by 0.5 ms (RMS), as a
+// knock's is.
+void WriteKnockCsv(const std::string& path, int turns) {
+  const double fs_hz = 12000, turn_s = 60 / 1797.0;
   std::mt19937 rng(1);
   std::normal_distribution<double> noise(0.0, 0.07);
   std::vector<double> x(static_cast<size_t>(2 * fs_hz));
   for (double& v : x) v = noise(rng);
-  // A 3 kHz ring decaying in 0.6 ms every turn, its instant jittered by 0.5 ms (RMS), as a
-  // knock's is.
   std::normal_distribution<double> jitter_s(0.0, 0.5e-3);
-  for (int turn = 0; turn * turn_s < 2 - 0.01; ++turn) {
+  for (int turn = 0; turn * turn_s < 2 - 0.01; turn += turns) {
     const double t0 = std::max(0.0, turn * turn_s + jitter_s(rng));
     const size_t i0 = static_cast<size_t>(std::ceil(t0 * fs_hz));
     for (size_t j = 0; j < 60 && i0 + j < x.size(); ++j) {
@@ -432,13 +433,15 @@ TEST_F(ServiceTest, DiagctlDiagnoseSaysWhenBallImpactsRepeatOncePerShaftTurn) {
       x[i0 + j] += 0.7 * std::exp(-t / 0.6e-3) * std::sin(2 * M_PI * 3000 * t);
     }
   }
+  std::ofstream out(path);
+  out << "acceleration_g\n";
+  out.precision(9);
+  for (double v : x) out << v << "\n";
+}
+
+TEST_F(ServiceTest, DiagctlDiagnoseSaysWhenBallImpactsRepeatOncePerShaftTurn) {
   const std::string csv = dir_->File("knock.csv");
-  {
-    std::ofstream out(csv);
-    out << "acceleration_g\n";
-    out.precision(9);
-    for (double v : x) out << v << "\n";
-  }
+  WriteKnockCsv(csv, 1);
   CommandResult r =
       RunCommand(BDX_DIAGCTL_PATH,
                  {"--server", diagd_->address(), "diagnose", csv, "--fs", "12000", "--rpm", "1797"},
@@ -448,6 +451,31 @@ TEST_F(ServiceTest, DiagctlDiagnoseSaysWhenBallImpactsRepeatOncePerShaftTurn) {
   EXPECT_NE(r.out.find("impacts repeat once per shaft turn"), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("impacts once per shaft turn in 2 of 2 windows"), std::string::npos)
       << r.out;
+}
+
+// A knock every second turn (a looseness) puts a line at 3.5 f_r, at the edge of the 6205's BPFO
+// slip search, and was answered outer race; its half-order comb now takes that line.
+TEST_F(ServiceTest, DiagctlDiagnoseDoesNotTakeALoosenessForAnOuterRace) {
+  const std::string csv = dir_->File("loose.csv");
+  WriteKnockCsv(csv, 2);
+  CommandResult r = RunCommand(
+      BDX_DIAGCTL_PATH,
+      {"--server", diagd_->address(), "diagnose", csv, "--fs", "12000", "--rpm", "1797", "--json"},
+      dir_->path());
+  ASSERT_EQ(r.exit_code, 0) << r.err << r.out;
+  std::vector<std::string> lines;
+  std::stringstream ss(r.out);
+  for (std::string line; std::getline(ss, line);) lines.push_back(line);
+  ASSERT_EQ(lines.size(), 3u) << r.out;
+  for (int w = 0; w < 2; ++w) {
+    EXPECT_EQ(lines[w].find("\"location\":\"outer\""), std::string::npos) << lines[w];
+  }
+  // Window 0's plain BPFO search reads the comb line over the threshold (6) and the comb takes
+  // it; window 1's stays under the threshold, so there is nothing to take.
+  EXPECT_NE(lines[0].find("\"race_line_on_shaft_comb\":true"), std::string::npos) << lines[0];
+  EXPECT_NE(lines[0].find("lay on the shaft's half orders"), std::string::npos) << lines[0];
+  EXPECT_NE(lines[1].find("\"race_line_on_shaft_comb\":false"), std::string::npos) << lines[1];
+  EXPECT_NE(lines[2].find("\"shaft_comb_line_windows\":1"), std::string::npos) << lines[2];
 }
 
 TEST_F(ServiceTest, DiagctlExitCodesSeparateUsageFailureAndUnreachable) {

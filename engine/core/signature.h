@@ -6,6 +6,7 @@
 #define BEARINGDX_ENGINE_CORE_SIGNATURE_H_
 
 #include <array>
+#include <limits>
 
 #include "engine/core/bearing.h"
 
@@ -44,6 +45,27 @@ struct EnvelopeEvidence {
   }
 };
 
+// Lines at the shaft's orders in the same squared-envelope spectrum (engine/dsp/envelope.h,
+// step 4). Impacts once per turn (a knock, a rub, a loose part) put lines at every integer order
+// m·f_r, impacts every second turn (a looseness) at every half order too, and one of those can
+// sit at the edge of a race family's slip search (3.5·f_r is 2.4 % below the 6205's BPFO) and
+// pass for a race line. Each comb is measured away from the bearing's own lines; where the
+// half-order comb stands, the race lines are searched again without the harmonics that fall on
+// its orders. Never a row feature: the matcher's rules read the race lines below (RuleLines).
+struct ShaftOrderComb {
+  double integer_orders = 0;  // median line strength at m·f_r, m ≥ 2, off the bearing's lines
+  double half_orders = 0;     // the same at (m + ½)·f_r, m ≥ 1
+  // BPFO, BPFI and 2×BSF searched without the harmonics on the half-order comb's orders when
+  // it stands (half_orders ≥ EnvelopeOptions::shaft_comb_min_ratio), never above the plain
+  // search's (EnvelopeEvidence); equal to it otherwise. NaN: not measured (the lines are then
+  // read as they are).
+  double bpfo = std::numeric_limits<double>::quiet_NaN();
+  double bpfi = std::numeric_limits<double>::quiet_NaN();
+  double bsf2 = std::numeric_limits<double>::quiet_NaN();
+  // A comb stands and took a race line that reached `threshold` below it.
+  bool TookRaceLine(const EnvelopeEvidence& lines, double threshold) const;
+};
+
 // The envelope lines of a window recorded well above the analysis rate, analysed once more at
 // (up to) its own rate, so that a band above the analysis rate's envelope limit (4.69 kHz at
 // 12 kHz) is searched too (engine/dsp/wideband.h). Never a row feature: the database's rows
@@ -55,6 +77,7 @@ struct WidebandEvidence {
   double band_high_hz = 0;
   double kurtosis_residual = 0;  // kurtosis of the AR residual at that rate (3 for Gaussian)
   EnvelopeEvidence lines;        // line strengths, as EnvelopeEvidence
+  ShaftOrderComb shaft_comb;     // the shaft's orders in the same spectrum
   bool analysed() const { return sample_rate_hz > 0; }
 };
 
@@ -62,6 +85,7 @@ struct WidebandEvidence {
 struct Features {
   Indices indices;
   EnvelopeEvidence envelope;
+  ShaftOrderComb shaft_comb;     // the shaft's orders in the envelope's spectrum
   WidebandEvidence wideband;     // lines above the analysis band (not analysed: rate 0)
   FaultFrequencies frequencies;  // the characteristic frequencies used, Hz
   int ar_order = 0;              // chosen AR order p
@@ -75,9 +99,12 @@ struct Features {
 double StrongestRaceLine(const EnvelopeEvidence& e);
 // The lines the matcher's rules read (engine/match/matcher.h, step 0): `envelope` (the row
 // features' lines), or the wideband lines when analysed and their strongest race line is
-// stronger. Returns a reference to one of the two arguments.
-const EnvelopeEvidence& RuleLines(const EnvelopeEvidence& envelope,
-                                  const WidebandEvidence& wideband);
+// stronger, each with its race lines as the shaft comb left them (ShaftOrderComb: a line on a
+// standing comb's orders is the comb's). *from_wideband (may be null) says which was read.
+EnvelopeEvidence RuleLines(const EnvelopeEvidence& envelope, const ShaftOrderComb& comb,
+                           const WidebandEvidence& wideband, bool* from_wideband = nullptr);
+// `lines` with its race lines lowered to the comb's (the min of each pair).
+EnvelopeEvidence WithoutShaftComb(const EnvelopeEvidence& lines, const ShaftOrderComb& comb);
 
 // Feature vector layout of a row: the six indices (Indices::AsArray order) followed by the
 // six envelope-evidence ratios (EnvelopeEvidence::AsArray order).

@@ -30,6 +30,10 @@ bool EnvelopeOptions::IsValid(std::string* error) const {
     *error = "envelope background_min_hz must be > 0";
     return false;
   }
+  if (!(shaft_comb_min_ratio >= 0.0 && std::isfinite(shaft_comb_min_ratio))) {
+    *error = "envelope shaft_comb_min_ratio must be finite and >= 0 (0: off)";
+    return false;
+  }
   return true;
 }
 
@@ -92,8 +96,9 @@ void EnvelopeAnalyzer::SelectBand(size_t nfft, size_t n, double fs, double min_w
 }
 
 void EnvelopeAnalyzer::Compute(const double* y, size_t n, double fs, const FaultFrequencies& ff,
-                               EnvelopeEvidence* out) {
+                               EnvelopeEvidence* out, ShaftOrderComb* comb) {
   *out = EnvelopeEvidence();
+  if (comb != nullptr) *comb = ShaftOrderComb();
   n = std::min(n, max_samples_);
   spectrum_size_ = 0;
   if (n < 16) return;
@@ -154,6 +159,68 @@ void EnvelopeAnalyzer::Compute(const double* y, size_t n, double fs, const Fault
   out->bsf2 = LineStrength(2.0 * ff.bsf_hz, H, options_.slip_tolerance, &delta);
   out->ftf = LineStrength(ff.ftf_hz, 1, options_.slip_tolerance, &delta);
   out->shaft = LineStrength(ff.shaft_hz, 1, options_.shaft_tolerance, &delta);
+  if (comb != nullptr) MeasureShaftComb(ff, *out, comb);
+}
+
+void EnvelopeAnalyzer::MeasureShaftComb(const FaultFrequencies& ff, const EnvelopeEvidence& lines,
+                                        ShaftOrderComb* comb) {
+  const double fr = ff.shaft_hz;
+  if (!(fr > 0.0) || spectrum_size_ == 0) return;
+  const int H = options_.harmonics;
+  const double top =
+      H * std::max({ff.bpfi_hz, ff.bpfo_hz, 2.0 * ff.bsf_hz}) * (1.0 + options_.slip_tolerance);
+  const double margin = options_.slip_tolerance + options_.shaft_tolerance;
+  auto near_own_line = [&](double f) {
+    for (int h = 1; h <= H; ++h) {
+      for (double line : {h * ff.bpfo_hz, h * ff.bpfi_hz, h * 2.0 * ff.bsf_hz, h * ff.bpfi_hz - fr,
+                          h * ff.bpfi_hz + fr}) {
+        if (std::fabs(f - line) <= margin * line) return true;
+      }
+    }
+    return false;
+  };
+  size_t integers = 0, halves = 0;
+  for (int twice = 3; twice <= 2 * kMaxCombOrder && twice * fr / 2 <= top &&
+                      (integers < kCombOrdersRead || halves < kCombOrdersRead);
+       ++twice) {
+    const double f = twice * fr / 2;
+    size_t* count = twice % 2 == 0 ? &integers : &halves;
+    if (*count == kCombOrdersRead || near_own_line(f)) continue;
+    double delta = 0.0;
+    const double s = LineStrength(f, 1, options_.shaft_tolerance, &delta);
+    if (!(s > 0.0)) continue;  // outside the spectrum
+    (twice % 2 == 0 ? integer_orders_ : half_orders_)[(*count)++] = s;
+  }
+  auto median = [](double* v, size_t count) {
+    if (count == 0) return 0.0;
+    std::sort(v, v + count);
+    return count % 2 ? v[count / 2] : 0.5 * (v[count / 2 - 1] + v[count / 2]);
+  };
+  comb->integer_orders = median(integer_orders_.data(), integers);
+  comb->half_orders = median(half_orders_.data(), halves);
+  comb->bpfo = lines.bpfo;
+  comb->bpfi = lines.bpfi;
+  comb->bsf2 = lines.bsf2;
+  // Only a half-order comb takes lines: an inner-race defect modulated at f_r makes an integer
+  // one itself (the CWRU inner-race windows: 5–12), and a BPFI can lie within a line's width of
+  // an integer order (the 6203's 4.95·f_r: 1.3 Hz from 5·f_r at 1500 rpm).
+  if (!(options_.shaft_comb_min_ratio > 0.0 && comb->half_orders >= options_.shaft_comb_min_ratio))
+    return;
+  const double step = fr / 2;  // a knock every second turn puts lines at every half order
+  double delta = 0.0;
+  comb->bpfo =
+      std::min(lines.bpfo, LineStrength(ff.bpfo_hz, H, options_.slip_tolerance, &delta, step));
+  comb->bpfi =
+      std::min(lines.bpfi, LineStrength(ff.bpfi_hz, H, options_.slip_tolerance, &delta, step));
+  comb->bsf2 =
+      std::min(lines.bsf2, LineStrength(2.0 * ff.bsf_hz, H, options_.slip_tolerance, &delta, step));
+}
+
+bool EnvelopeAnalyzer::OnComb(double f_hz, double step_hz) const {
+  const double order = std::round(f_hz / step_hz);
+  if (order < 1.0) return false;
+  const double at = order * step_hz;
+  return std::fabs(f_hz - at) <= options_.shaft_tolerance * at + resolution_hz_;
 }
 
 double EnvelopeAnalyzer::ValueAt(double f_hz) const {
@@ -188,7 +255,8 @@ double EnvelopeAnalyzer::PointStrength(double f_hz) {
   return b > 0.0 ? v / b : 0.0;
 }
 
-double EnvelopeAnalyzer::LineStrength(double f_hz, int harmonics, double tolerance, double* delta) {
+double EnvelopeAnalyzer::LineStrength(double f_hz, int harmonics, double tolerance, double* delta,
+                                      double comb_step_hz) {
   *delta = 0.0;
   if (!(f_hz > 0.0) || spectrum_size_ == 0) return 0.0;
   const double nyquist_env = resolution_hz_ * (static_cast<double>(spectrum_size_) - 2.0);
@@ -213,8 +281,19 @@ double EnvelopeAnalyzer::LineStrength(double f_hz, int harmonics, double toleran
   for (int s = -steps; s <= steps; ++s) {
     const double d = steps ? tolerance * s / steps : 0.0;
     double score = 0.0;
-    for (int h = 1; h <= H; ++h) score += weight[h] * ValueAt(h * f_hz * (1.0 + d)) / bg[h];
-    score /= weight_sum;
+    if (comb_step_hz > 0.0) {
+      double kept = 0.0;  // the weights of the harmonics off the comb
+      for (int h = 1; h <= H; ++h) {
+        const double f = h * f_hz * (1.0 + d);
+        if (OnComb(f, comb_step_hz)) continue;
+        score += weight[h] * ValueAt(f) / bg[h];
+        kept += weight[h];
+      }
+      score = kept > 0.0 ? score / kept : 0.0;
+    } else {
+      for (int h = 1; h <= H; ++h) score += weight[h] * ValueAt(h * f_hz * (1.0 + d)) / bg[h];
+      score /= weight_sum;
+    }
     if (score > best) {
       best = score;
       *delta = d;

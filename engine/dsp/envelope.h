@@ -24,9 +24,29 @@
 //    unrelated line near one harmonic (3·BPFO lies 0.7 % from 2·BPFI) from counting fully.
 //    BPFI sidebands: E at h·BPFI(1+δ*) ± f_r (δ* of the BPFI search) over B of that neighbourhood,
 //    averaged over h and both sides.
+// 4. Shaft-order combs (ShaftOrderComb, engine/core/signature.h; when asked for). The f_r line
+//    strength (tolerance shaft_tolerance) at every integer order m·f_r, m ≥ 2, and every half
+//    order (m + ½)·f_r, m ≥ 1, up to the highest race harmonic searched, leaving out the orders
+//    within slip_tolerance + shaft_tolerance of a harmonic of BPFO, BPFI or 2×BSF or of a BPFI
+//    sideband (the bearing's own lines); the median of the four lowest of each kind is its
+//    comb's strength. The low orders, because the impacts' timing jitter smears a comb from the
+//    top: jitter σ lowers a line at f by exp(−(2π f σ)²/2) (0.5 ms: 0.78 at 7.5·f_r, 0.34 at
+//    15.5·f_r of a 1797-rpm shaft), while a median of four noise lines stays under 3 (the CWRU
+//    recordings' half orders: at most 2.4 in any window). When the half orders' reaches
+//    shaft_comb_min_ratio that comb stands — impacts every second turn, a looseness, which no
+//    bearing defect makes — and the three race families are searched again with every harmonic
+//    within shaft_tolerance (and a bin) of a multiple of f_r / 2 left out of the weighted mean
+//    (a slip δ all of whose harmonics fall there scores nothing): a true race line sits on a
+//    half order only by a coincidence of geometry and slip and keeps its strength, while the
+//    comb's line inside the slip search (3.5·f_r lies at the edge of the 6205's BPFO search) is
+//    dropped. An integer comb is measured and reported, never used so: an inner-race defect
+//    modulated at f_r makes one itself (the CWRU inner-race windows: 5–12), and a BPFI can lie
+//    within a line's width of an integer order (the 6203's 4.95·f_r, 1.3 Hz from 5·f_r at
+//    1500 rpm).
 #ifndef BEARINGDX_ENGINE_DSP_ENVELOPE_H_
 #define BEARINGDX_ENGINE_DSP_ENVELOPE_H_
 
+#include <array>
 #include <cstddef>
 #include <string>
 #include <vector>
@@ -50,6 +70,11 @@ struct EnvelopeOptions {
   double shaft_tolerance = 0.005;    // relative search half-width for the f_r line (rpm is known)
   double background_fraction = 0.1;  // background half-width relative to the line frequency
   double background_min_hz = 10.0;   // smallest background half-width, Hz
+  // The half-order comb (step 4) stands when the median of its four lowest orders' line
+  // strengths reaches this, dimensionless; 0: never (the race lines are read as they are).
+  // No line reads 1–3 (the CWRU recordings: at most 2.4 in any window); a knock every second
+  // turn 8–12 (4.7–12 with its instant jittered by 0.5 ms, envelope_test.cc).
+  double shaft_comb_min_ratio = 4.0;
   bool IsValid(std::string* error) const;
 };
 
@@ -58,9 +83,9 @@ class EnvelopeAnalyzer {
  public:
   EnvelopeAnalyzer(size_t max_samples, const EnvelopeOptions& options = {});
 
-  // y: n samples at sample_rate_hz.
+  // y: n samples at sample_rate_hz. comb (may be null): the shaft-order combs (step 4).
   void Compute(const double* y, size_t n, double sample_rate_hz, const FaultFrequencies& ff,
-               EnvelopeEvidence* out);
+               EnvelopeEvidence* out, ShaftOrderComb* comb = nullptr);
 
   // Of the last Compute: the squared-envelope amplitude spectrum E(k · resolution_hz()),
   // k = 0 … spectrum_size()−1, and the band used, Hz.
@@ -72,7 +97,9 @@ class EnvelopeAnalyzer {
   double band_spectral_kurtosis() const { return band_sk_; }
 
   // Strength of a family of lines (see the file comment); *delta gets the chosen deviation.
-  double LineStrength(double f_hz, int harmonics, double tolerance, double* delta);
+  // comb_step_hz > 0: harmonics on its multiples (step 4) are left out.
+  double LineStrength(double f_hz, int harmonics, double tolerance, double* delta,
+                      double comb_step_hz = 0);
   // E at f over its local background.
   double PointStrength(double f_hz);
 
@@ -81,6 +108,11 @@ class EnvelopeAnalyzer {
   void SelectBand(size_t nfft, size_t n, double fs, double min_width_hz);
   double ValueAt(double f_hz) const;
   double Background(double f_hz, double exclude_hz);
+  // Step 4 on the spectrum of the last Compute; `lines` its plain race lines.
+  void MeasureShaftComb(const FaultFrequencies& ff, const EnvelopeEvidence& lines,
+                        ShaftOrderComb* comb);
+  // Whether f_hz lies on a multiple (≥ 1) of step_hz, within shaft_tolerance and a bin.
+  bool OnComb(double f_hz, double step_hz) const;
 
   EnvelopeOptions options_;
   size_t max_samples_;
@@ -91,6 +123,12 @@ class EnvelopeAnalyzer {
   AlignedVector<Complex> analytic_;
   std::vector<double> env_spectrum_;
   std::vector<double> scratch_;
+  // Step 4 reads the lowest kCombOrdersRead integer and half orders off the bearing's lines,
+  // up to order kMaxCombOrder.
+  static constexpr size_t kCombOrdersRead = 4;
+  static constexpr int kMaxCombOrder = 64;
+  std::array<double, kCombOrdersRead> integer_orders_{};
+  std::array<double, kCombOrdersRead> half_orders_{};
   size_t spectrum_size_ = 0;
   double resolution_hz_ = 0;
   double band_lo_hz_ = 0, band_hi_hz_ = 0;

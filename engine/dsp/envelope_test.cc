@@ -155,5 +155,98 @@ TEST(Envelope, SpectrumPeaksAtAnAmplitudeModulationFrequency) {
   EXPECT_NEAR(a1 / a2, 8.0, 0.8);
 }
 
+// A knock every second shaft turn (a looseness): a 3 kHz ring each time, its instant jittered by
+// 0.5 ms (RMS), as a knock's is.
+testing::FaultSignalSpec EverySecondTurnKnock(const FaultFrequencies& ff, unsigned seed) {
+  testing::FaultSignalSpec spec;
+  spec.shaft_hz = ff.shaft_hz;
+  spec.impact_rate_hz = ff.shaft_hz / 2;
+  spec.jitter = 0.5e-3 * spec.impact_rate_hz;  // fraction of the period
+  spec.seed = seed;
+  return spec;
+}
+
+TEST(Envelope, KnockEverySecondTurnIsAHalfOrderCombNotABpfoLine) {
+  const auto ff = Frequencies6205(1797);
+  for (unsigned seed : {1u, 2u, 3u}) {
+    const auto x = testing::FaultSignal(EverySecondTurnKnock(ff, seed));
+    EnvelopeAnalyzer env(x.size());
+    EnvelopeEvidence e;
+    ShaftOrderComb comb;
+    env.Compute(x.data(), x.size(), 12000, ff, &e, &comb);
+    // 3.5 f_r lies 2.4 % below the 6205's BPFO, at the edge of its 2 % slip search: the plain
+    // search reads it as a line.
+    EXPECT_GT(e.bpfo, 5.0) << seed;
+    EXPECT_GT(comb.half_orders, 4.0) << seed;
+    EXPECT_GT(comb.integer_orders, 4.0) << seed;
+    // Below the matcher's line threshold (6); what is left is the comb lines' skirts at the
+    // edges of the slip search.
+    EXPECT_LT(comb.bpfo, 0.75 * e.bpfo) << seed;
+    EXPECT_LT(comb.bpfo, 6.0) << seed;
+    EXPECT_LT(comb.bpfi, 6.0) << seed;
+    EXPECT_LE(comb.bsf2, e.bsf2) << seed;
+  }
+}
+
+TEST(Envelope, BpfoTrainKeepsItsLineBesideALooseness) {
+  const auto ff = Frequencies6205(1797);
+  testing::FaultSignalSpec outer;
+  outer.shaft_hz = ff.shaft_hz;
+  outer.impact_rate_hz = ff.bpfo_hz * 0.99;
+  outer.shaft_amplitude = 0;
+  auto x = testing::FaultSignal(outer);
+  const auto knock = testing::FaultSignal(EverySecondTurnKnock(ff, 7));
+  for (size_t i = 0; i < x.size(); ++i) x[i] += 2.0 * knock[i];
+  EnvelopeAnalyzer env(x.size());
+  EnvelopeEvidence e;
+  ShaftOrderComb comb;
+  env.Compute(x.data(), x.size(), 12000, ff, &e, &comb);
+  EXPECT_GT(comb.half_orders, 4.0);
+  EXPECT_GT(e.bpfo, 10.0);
+  EXPECT_GT(comb.bpfo, 0.9 * e.bpfo);
+}
+
+TEST(Envelope, RaceDefectsMakeNoHalfOrderComb) {
+  const auto ff = Frequencies6205(1772);
+  testing::FaultSignalSpec outer;
+  outer.shaft_hz = ff.shaft_hz;
+  outer.impact_rate_hz = ff.bpfo_hz * 0.985;
+  testing::FaultSignalSpec inner = outer;
+  inner.impact_rate_hz = ff.bpfi_hz * 1.01;
+  inner.am_depth = 0.8;
+  for (const auto& spec : {outer, inner}) {
+    const auto x = testing::FaultSignal(spec);
+    EnvelopeAnalyzer env(x.size());
+    EnvelopeEvidence e;
+    ShaftOrderComb comb;
+    env.Compute(x.data(), x.size(), 12000, ff, &e, &comb);
+    EXPECT_LT(comb.half_orders, 3.0);
+    EXPECT_EQ(comb.bpfo, e.bpfo);
+    EXPECT_EQ(comb.bpfi, e.bpfi);
+    EXPECT_EQ(comb.bsf2, e.bsf2);
+  }
+}
+
+TEST(Envelope, ShaftCombOffReadsTheLinesAsTheyAre) {
+  const auto ff = Frequencies6205(1797);
+  const auto x = testing::FaultSignal(EverySecondTurnKnock(ff, 1));
+  EnvelopeOptions o;
+  o.shaft_comb_min_ratio = 0;
+  EnvelopeAnalyzer env(x.size(), o);
+  EnvelopeEvidence e;
+  ShaftOrderComb comb;
+  env.Compute(x.data(), x.size(), 12000, ff, &e, &comb);
+  EXPECT_GT(comb.half_orders, 4.0);  // still measured
+  EXPECT_EQ(comb.bpfo, e.bpfo);
+}
+
+TEST(Envelope, RejectsANegativeShaftCombRatio) {
+  EnvelopeOptions o;
+  o.shaft_comb_min_ratio = -1;
+  std::string error;
+  EXPECT_FALSE(o.IsValid(&error));
+  EXPECT_NE(error.find("shaft_comb_min_ratio"), std::string::npos);
+}
+
 }  // namespace
 }  // namespace bdx

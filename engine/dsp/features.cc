@@ -225,7 +225,7 @@ Status FeatureExtractor::Impl::Extract(const T* samples, size_t n, double fs, do
   f.kurtosis_enhanced = eva_result.kurtosis;
 
   f.indices = index.Compute(enhanced.data(), ny);
-  envelope.Compute(enhanced.data(), ny, fa, f.frequencies, &f.envelope);
+  envelope.Compute(enhanced.data(), ny, fa, f.frequencies, &f.envelope, &f.shaft_comb);
   wideband.Compute(samples, n, fs, f.frequencies, &f.wideband);
   wideband_analysed = f.wideband.analysed();
   *out = f;

@@ -65,7 +65,7 @@ void WidebandAnalyzer::ComputeImpl(const T* samples, size_t n, double fs,
   ar_->Fit(signal_.data(), m, options_.ar);
   const size_t ne = ar_->Residual(signal_.data(), m, residual_.data());
   out->kurtosis_residual = Kurtosis(residual_.data(), ne);
-  envelope_->Compute(residual_.data(), ne, rate, ff, &out->lines);
+  envelope_->Compute(residual_.data(), ne, rate, ff, &out->lines, &out->shaft_comb);
   out->band_low_hz = envelope_->band_low_hz();
   out->band_high_hz = envelope_->band_high_hz();
   out->sample_rate_hz = rate;

@@ -72,7 +72,8 @@ Status DeriveBaseline(const std::vector<Features>& healthy, const MatcherOptions
   for (size_t w = 0; w < healthy.size(); ++w) {
     // The lines the rules will read for such a window (a fast one's may come from above the
     // analysis band), so that the threshold stands over the healthy machine's own.
-    column[w] = StrongestRaceLine(RuleLines(healthy[w].envelope, healthy[w].wideband));
+    column[w] = StrongestRaceLine(
+        RuleLines(healthy[w].envelope, healthy[w].shaft_comb, healthy[w].wideband));
   }
   const FeatureSpread top_line = ComputeSpread(column);
   out->windows = static_cast<int>(healthy.size());

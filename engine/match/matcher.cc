@@ -171,8 +171,13 @@ Status Matcher::Match(const Indices& indices, const EnvelopeEvidence& envelope,
   MatchResult r;
   ScanRows(&search, &r);
   // The lines the rules read (file comment, step 0).
-  const EnvelopeEvidence& lines = RuleLines(envelope, query.wideband);
-  r.lines_from_wideband = &lines != &envelope;
+  const EnvelopeEvidence lines =
+      RuleLines(envelope, query.shaft_comb, query.wideband, &r.lines_from_wideband);
+  r.race_line_on_shaft_comb =
+      query.mode == MatchMode::kIndicesAndEnvelope &&
+      (query.shaft_comb.TookRaceLine(envelope, search.line_min_ratio) ||
+       (query.wideband.analysed() &&
+        query.wideband.shaft_comb.TookRaceLine(query.wideband.lines, search.line_min_ratio)));
   // Detection first: without impulses and without a line there is no defect to locate.
   if (NoDefectEvidence(lines, query, &search)) {
     BDX_RETURN_IF_ERROR(AnswerNoDefect(query, search, &r));

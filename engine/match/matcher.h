@@ -34,7 +34,11 @@
 //     row features, from the analysis band), or, for a window also analysed above the
 //     analysis band (MatchQuery::wideband, engine/dsp/wideband.h), those lines when their
 //     strongest race line (BPFO, BPFI or 2×BSF) is stronger: a machine that rings its impacts
-//     above 4.69 kHz shows its lines there only (MatchResult::lines_from_wideband).
+//     above 4.69 kHz shows its lines there only (MatchResult::lines_from_wideband). Either set's
+//     race lines are read as its shaft-order combs left them (ShaftOrderComb,
+//     engine/dsp/envelope.h step 4): where impacts every second turn (a looseness) put lines at
+//     every half order of the shaft, one of those inside a race family's slip search is the
+//     comb's, not the race's (MatchResult::race_line_on_shaft_comb).
 //  4. Envelope arbitration (kIndicesAndEnvelope only). A periodic impact train at a bearing's
 //     characteristic frequency is physical evidence of a defect on that surface that no set
 //     of dimensionless indices can overrule: when the query's strongest line among BPFI,
@@ -195,6 +199,10 @@ struct MatchQuery {
   // instead of the row features' lines when their strongest race line is stronger (file
   // comment, step 0). Not analysed (rate 0): the row features' lines.
   WidebandEvidence wideband{};
+  // The shaft-order combs of the window's analysis-band lines (Features::shaft_comb): the
+  // rules read the race lines as the comb left them (file comment, step 0). Not measured
+  // (NaN lines): the lines as they are.
+  ShaftOrderComb shaft_comb{};
 };
 
 // What decided a result's location.
@@ -252,6 +260,11 @@ struct MatchResult {
   // a loose part, a rub or a coupling knock make (and an inner-race defect's train is
   // modulated at f_r), which no signature tells apart. The answer is not changed.
   bool impacts_at_shaft_rate = false;
+  // A line that reached the line threshold inside a race family's slip search lay on the
+  // standing half-order comb of the shaft (ShaftOrderComb: impacts every second turn, a
+  // looseness) and was not read as a race line (step 0). The answer is then what the other
+  // evidence says.
+  bool race_line_on_shaft_comb = false;
   DecisionBasis basis = DecisionBasis::kSignature;
   // Best distance among rows of each location, indexed by static_cast<int>(Location) − 1
   // (none, inner, outer, ball); +infinity where the searched conditions have no such row.
@@ -282,6 +295,7 @@ class Matcher {
     MatchQuery q = query;
     if (std::isnan(q.residual_kurtosis)) q.residual_kurtosis = features.kurtosis_ar;
     if (!q.wideband.analysed()) q.wideband = features.wideband;
+    if (std::isnan(q.shaft_comb.bpfo)) q.shaft_comb = features.shaft_comb;
     return Match(features.indices, features.envelope, q, out);
   }
 

@@ -533,6 +533,44 @@ TEST(MatcherDetection, WidebandLinesDecideWhenStrongerThanTheAnalysisBands) {
   EXPECT_EQ(r.location, Location::kInnerRace);
 }
 
+// A BPFO line that the half-order comb of a looseness explains (ShaftOrderComb, envelope.h
+// step 4) is not read as one: the window is answered by its other evidence and flagged; in the
+// wideband set alike. An unmeasured comb (NaN) leaves the lines as they are.
+TEST(MatcherDetection, ALineOnTheShaftsHalfOrderCombIsNotARaceLine) {
+  Matcher m(MakeBuild({DetectionCondition(RangeTable::PaperDefault())}), NearestRow());
+  FeatureVector q{};
+  for (int k = 0; k < kIndexFeatureCount; ++k) q[k] = m.build().conditions()[0].row(0)[k];
+  for (int k = kIndexFeatureCount; k < kRowFeatureCount; ++k) q[k] = 2;
+  Features f;
+  SplitFeatures(q.data(), &f.indices, &f.envelope);
+  f.kurtosis_ar = 8.0;  // impulsive
+  f.envelope.bpfo = 9;
+  MatchQuery query;
+  query.shaft_speed_rpm = 1797;
+  MatchResult r;
+  ASSERT_TRUE(m.Match(f, query, &r).ok());
+  EXPECT_EQ(r.location, Location::kOuterRace) << "no comb measured: BPFO 9 is a line";
+  EXPECT_FALSE(r.race_line_on_shaft_comb);
+
+  f.shaft_comb = {/*integer_orders=*/9, /*half_orders=*/9, /*bpfo=*/2.5, /*bpfi=*/2, /*bsf2=*/2};
+  ASSERT_TRUE(m.Match(f, query, &r).ok());
+  EXPECT_EQ(r.location, Location::kBall);
+  EXPECT_EQ(r.basis, DecisionBasis::kImpulsesWithoutRaceLine);
+  EXPECT_TRUE(r.race_line_on_shaft_comb);
+
+  // The same comb lines above the analysis band.
+  f.shaft_comb = ShaftOrderComb();
+  f.envelope.bpfo = 2;
+  f.wideband.sample_rate_hz = 48000;
+  f.wideband.lines = f.envelope;
+  f.wideband.lines.bpfo = 12;
+  f.wideband.shaft_comb = {9, 9, 2.5, 2, 2};
+  ASSERT_TRUE(m.Match(f, query, &r).ok());
+  EXPECT_EQ(r.location, Location::kBall);
+  EXPECT_TRUE(r.race_line_on_shaft_comb);
+  EXPECT_TRUE(r.lines_from_wideband) << "its comb-free BPFO 2.5 over our strongest 2";
+}
+
 TEST(MatcherDetection, OffWithoutTheResidualKurtosisOrInPaperMode) {
   Matcher m(MakeBuild({DetectionCondition(RangeTable::PaperDefault())}), NearestRow());
   MatchResult r = MatchDetection(m, 0, NAN);  // the healthy row itself
