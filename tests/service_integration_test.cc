@@ -37,6 +37,14 @@ namespace {
 namespace pb = bearingdx::v1;
 using grpc::StatusCode;
 
+// A command's standard output, a line each (diagctl --json: a window each, then the file's).
+std::vector<std::string> OutputLines(const std::string& out) {
+  std::vector<std::string> lines;
+  std::stringstream ss(out);
+  for (std::string line; std::getline(ss, line);) lines.push_back(line);
+  return lines;
+}
+
 // The signal the build generator simulated for one row, regenerated from its stored seed.
 struct RowSignal {
   RowRecord row;
@@ -392,9 +400,7 @@ TEST_F(ServiceTest, DiagctlDiagnoseJsonHasOneObjectPerWindowAndASummaryWithoutWi
                                 "--rpm", "1797", "--window-s", "0.5", "--json"},
                                dir_->path());
   ASSERT_EQ(r.exit_code, 0) << r.err << r.out;
-  std::vector<std::string> lines;
-  std::stringstream ss(r.out);
-  for (std::string line; std::getline(ss, line);) lines.push_back(line);
+  const std::vector<std::string> lines = OutputLines(r.out);
   ASSERT_EQ(lines.size(), 3u) << r.out;
   EXPECT_NE(lines[0].find("\"window\":0"), std::string::npos);
   EXPECT_NE(lines[0].find("\"location\":\"outer\""), std::string::npos) << lines[0];
@@ -463,9 +469,7 @@ TEST_F(ServiceTest, DiagctlDiagnoseDoesNotTakeALoosenessForAnOuterRace) {
       {"--server", diagd_->address(), "diagnose", csv, "--fs", "12000", "--rpm", "1797", "--json"},
       dir_->path());
   ASSERT_EQ(r.exit_code, 0) << r.err << r.out;
-  std::vector<std::string> lines;
-  std::stringstream ss(r.out);
-  for (std::string line; std::getline(ss, line);) lines.push_back(line);
+  const std::vector<std::string> lines = OutputLines(r.out);
   ASSERT_EQ(lines.size(), 3u) << r.out;
   for (int w = 0; w < 2; ++w) {
     EXPECT_EQ(lines[w].find("\"location\":\"outer\""), std::string::npos) << lines[w];
