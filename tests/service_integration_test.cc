@@ -340,9 +340,11 @@ TEST_F(ServiceTest, ManyConcurrentClientsGetTheSameAnswerAsOne) {
   pb::DiagnoseResponse single;
   ASSERT_TRUE(Diagnose(req, &single).ok());
   constexpr int kThreads = 8, kEach = 3;
-  std::vector<pb::DiagnoseResponse> results(kThreads * kEach);
-  std::vector<grpc::Status> statuses(kThreads * kEach);
+  constexpr size_t kCalls = size_t{kThreads} * kEach;
+  std::vector<pb::DiagnoseResponse> results(kCalls);
+  std::vector<grpc::Status> statuses(kCalls);
   std::vector<std::thread> threads;
+  threads.reserve(kThreads);
   for (int t = 0; t < kThreads; ++t) {
     threads.emplace_back([&, t] {
       // Each thread its own channel: separate connections, like separate clients.
