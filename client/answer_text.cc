@@ -110,11 +110,13 @@ std::string ReasonText(const pb::DiagnoseResponse& r) {
   if (r.race_line_on_shaft_comb()) {
     const pb::ShaftOrderComb& c =
         r.lines_from_wideband() ? r.wideband().shaft_comb() : r.shaft_comb();
+    const bool half = c.step_orders() < 1;
     std::snprintf(buf, sizeof buf,
-                  "; a line in a race's slip search lay on the shaft's half orders (their "
-                  "median %.1fx) and was not read as a race line: impacts every second shaft "
-                  "turn, as a looseness makes them",
-                  c.half_orders());
+                  "; a line in a race's slip search lay on the shaft's %s orders (their median "
+                  "%.1fx) and was not read as a race line: impacts every %s, as %s makes them",
+                  half ? "half" : "integer", half ? c.half_orders() : c.integer_orders(),
+                  half ? "second shaft turn" : "shaft turn",
+                  half ? "a looseness" : "a knock, a rub or a loose part");
     reason += buf;
   }
   return reason;

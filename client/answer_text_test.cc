@@ -63,6 +63,7 @@ TEST(AnswerText, ALineTakenByTheHalfOrderCombIsSaidWithTheCombsStrength) {
   r.set_location(pb::LOCATION_BALL);
   r.set_decision_basis(pb::DECISION_BASIS_IMPULSES_WITHOUT_RACE_LINE);
   r.mutable_shaft_comb()->set_half_orders(9.2);
+  r.mutable_shaft_comb()->set_step_orders(0.5);
   EXPECT_EQ(ReasonText(r).find("half orders"), std::string::npos) << "not flagged";
   r.set_race_line_on_shaft_comb(true);
   const std::string t = ReasonText(r);
@@ -72,8 +73,12 @@ TEST(AnswerText, ALineTakenByTheHalfOrderCombIsSaidWithTheCombsStrength) {
       << t;
   // Read from the wideband set when the rules read those lines.
   r.set_lines_from_wideband(true);
-  r.mutable_wideband()->mutable_shaft_comb()->set_half_orders(5.5);
-  EXPECT_NE(ReasonText(r).find("median 5.5x"), std::string::npos) << ReasonText(r);
+  r.mutable_wideband()->mutable_shaft_comb()->set_integer_orders(5.5);
+  r.mutable_wideband()->mutable_shaft_comb()->set_step_orders(1);
+  EXPECT_NE(ReasonText(r).find("integer orders (their median 5.5x) and was not read as a race "
+                               "line: impacts every shaft turn, as a knock, a rub or a loose part"),
+            std::string::npos)
+      << ReasonText(r);
 }
 
 TEST(AnswerText, WidebandLinesAreShownAndNamedWhenTheyDecided) {

@@ -30,6 +30,7 @@ pb::DecisionBasis BasisToProto(DecisionBasis basis) {
 void SetShaftComb(const ShaftOrderComb& c, pb::ShaftOrderComb* out) {
   out->set_integer_orders(c.integer_orders);
   out->set_half_orders(c.half_orders);
+  out->set_step_orders(c.step_orders);
   if (!std::isnan(c.bpfo)) out->set_bpfo(c.bpfo);
   if (!std::isnan(c.bpfi)) out->set_bpfi(c.bpfi);
   if (!std::isnan(c.bsf2)) out->set_bsf2(c.bsf2);

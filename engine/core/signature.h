@@ -48,17 +48,21 @@ struct EnvelopeEvidence {
 // Lines at the shaft's orders in the same squared-envelope spectrum (engine/dsp/envelope.h,
 // step 4). Impacts once per turn (a knock, a rub, a loose part) put lines at every integer order
 // m·f_r, impacts every second turn (a looseness) at every half order too, and one of those can
-// sit at the edge of a race family's slip search (3.5·f_r is 2.4 % below the 6205's BPFO) and
-// pass for a race line. Each comb is measured away from the bearing's own lines; where the
-// half-order comb stands, the race lines are searched again without the harmonics that fall on
-// its orders. Never a row feature: the matcher's rules read the race lines below (RuleLines).
+// sit inside a race family's slip search and pass for a race line (3.5·f_r at the edge of the
+// 6205's BPFO search; 3 and 4·f_r inside the 6203's BPFO and 2×BSF searches). Each comb is
+// measured away from the bearing's own lines; where one stands, the race lines are searched
+// again without the harmonics that fall on its orders. Never a row feature: the matcher's rules
+// read the race lines below (RuleLines).
 struct ShaftOrderComb {
   double integer_orders = 0;  // median line strength at m·f_r, m ≥ 2, off the bearing's lines
   double half_orders = 0;     // the same at (m + ½)·f_r, m ≥ 1
-  // BPFO, BPFI and 2×BSF searched without the harmonics on the half-order comb's orders when
-  // it stands (half_orders ≥ EnvelopeOptions::shaft_comb_min_ratio), never above the plain
-  // search's (EnvelopeEvidence); equal to it otherwise. NaN: not measured (the lines are then
-  // read as they are).
+  // The standing comb's step, shaft orders: 0.5 when half_orders reaches
+  // EnvelopeOptions::shaft_comb_min_ratio, else 1 when integer_orders does, else 0 (none).
+  double step_orders = 0;
+  // BPFO, BPFI and 2×BSF searched without the harmonics on the standing comb's orders (BPFI
+  // alone keeps the integer orders where its own frequency lies on one), never above the plain
+  // search's (EnvelopeEvidence); equal to it when none stands. NaN: not measured (the lines are
+  // then read as they are).
   double bpfo = std::numeric_limits<double>::quiet_NaN();
   double bpfi = std::numeric_limits<double>::quiet_NaN();
   double bsf2 = std::numeric_limits<double>::quiet_NaN();

@@ -201,19 +201,29 @@ void EnvelopeAnalyzer::MeasureShaftComb(const FaultFrequencies& ff, const Envelo
   comb->bpfo = lines.bpfo;
   comb->bpfi = lines.bpfi;
   comb->bsf2 = lines.bsf2;
-  // Only a half-order comb takes lines: an inner-race defect modulated at f_r makes an integer
-  // one itself (the CWRU inner-race windows: 5–12), and a BPFI can lie within a line's width of
-  // an integer order (the 6203's 4.95·f_r: 1.3 Hz from 5·f_r at 1500 rpm).
-  if (!(options_.shaft_comb_min_ratio > 0.0 && comb->half_orders >= options_.shaft_comb_min_ratio))
+  const double threshold = options_.shaft_comb_min_ratio;
+  if (!(threshold > 0.0)) return;
+  // No bearing defect makes a half-order comb, and no outer-race or ball defect an integer
+  // one; an inner-race defect modulated at f_r does, so BPFI is searched without the integer
+  // orders only where its own frequency lies off them (file comment, step 4).
+  double step = 0.0;
+  if (comb->half_orders >= threshold) {
+    step = fr / 2;
+  } else if (comb->integer_orders >= threshold) {
+    step = fr;
+  } else {
     return;
-  const double step = fr / 2;  // a knock every second turn puts lines at every half order
+  }
+  comb->step_orders = step / fr;
   double delta = 0.0;
   comb->bpfo =
       std::min(lines.bpfo, LineStrength(ff.bpfo_hz, H, options_.slip_tolerance, &delta, step));
-  comb->bpfi =
-      std::min(lines.bpfi, LineStrength(ff.bpfi_hz, H, options_.slip_tolerance, &delta, step));
   comb->bsf2 =
       std::min(lines.bsf2, LineStrength(2.0 * ff.bsf_hz, H, options_.slip_tolerance, &delta, step));
+  if (step < fr || !OnComb(ff.bpfi_hz, fr)) {
+    comb->bpfi =
+        std::min(lines.bpfi, LineStrength(ff.bpfi_hz, H, options_.slip_tolerance, &delta, step));
+  }
 }
 
 bool EnvelopeAnalyzer::OnComb(double f_hz, double step_hz) const {

@@ -32,17 +32,18 @@
 //    comb's strength. The low orders, because the impacts' timing jitter smears a comb from the
 //    top: jitter σ lowers a line at f by exp(−(2π f σ)²/2) (0.5 ms: 0.78 at 7.5·f_r, 0.34 at
 //    15.5·f_r of a 1797-rpm shaft), while a median of four noise lines stays under 3 (the CWRU
-//    recordings' half orders: at most 2.4 in any window). When the half orders' reaches
-//    shaft_comb_min_ratio that comb stands — impacts every second turn, a looseness, which no
-//    bearing defect makes — and the three race families are searched again with every harmonic
-//    within shaft_tolerance (and a bin) of a multiple of f_r / 2 left out of the weighted mean
-//    (a slip δ all of whose harmonics fall there scores nothing): a true race line sits on a
-//    half order only by a coincidence of geometry and slip and keeps its strength, while the
-//    comb's line inside the slip search (3.5·f_r lies at the edge of the 6205's BPFO search) is
-//    dropped. An integer comb is measured and reported, never used so: an inner-race defect
-//    modulated at f_r makes one itself (the CWRU inner-race windows: 5–12), and a BPFI can lie
-//    within a line's width of an integer order (the 6203's 4.95·f_r, 1.3 Hz from 5·f_r at
-//    1500 rpm).
+//    recordings' half orders: at most 2.4 in any window). A comb reaching shaft_comb_min_ratio
+//    stands: the half orders' (impacts every second turn, a looseness, which no bearing defect
+//    makes; step f_r / 2) before the integer orders' (impacts every turn, a knock or a rub;
+//    step f_r). Then the three race families are searched again with every harmonic within
+//    shaft_tolerance (and a bin) of a multiple of the step left out of the weighted mean (a
+//    slip δ all of whose harmonics fall there scores nothing): a true race line sits on an
+//    order only by a coincidence of geometry and slip and keeps its strength, while the comb's
+//    line inside the slip search is dropped. One exception: an inner-race defect modulated at
+//    f_r makes an integer comb itself (the CWRU inner-race windows: up to 12), so BPFI keeps the
+//    integer orders where its own frequency lies on one (the 6203's 4.95·f_r, 1.3 Hz from 5·f_r
+//    at 1500 rpm: a comb and an inner race cannot be told apart in a second there; the 6205's
+//    5.415·f_r lies off them).
 #ifndef BEARINGDX_ENGINE_DSP_ENVELOPE_H_
 #define BEARINGDX_ENGINE_DSP_ENVELOPE_H_
 
@@ -70,10 +71,10 @@ struct EnvelopeOptions {
   double shaft_tolerance = 0.005;    // relative search half-width for the f_r line (rpm is known)
   double background_fraction = 0.1;  // background half-width relative to the line frequency
   double background_min_hz = 10.0;   // smallest background half-width, Hz
-  // The half-order comb (step 4) stands when the median of its four lowest orders' line
+  // A shaft-order comb (step 4) stands when the median of its four lowest orders' line
   // strengths reaches this, dimensionless; 0: never (the race lines are read as they are).
-  // No line reads 1–3 (the CWRU recordings: at most 2.4 in any window); a knock every second
-  // turn 8–12 (4.7–12 with its instant jittered by 0.5 ms, envelope_test.cc).
+  // No line reads 1–3 (the CWRU recordings' half orders: at most 2.4 in any window); a knock
+  // every second turn reads 5–12 (envelope_test.cc).
   double shaft_comb_min_ratio = 4.0;
   bool IsValid(std::string* error) const;
 };

@@ -227,6 +227,69 @@ TEST(Envelope, RaceDefectsMakeNoHalfOrderComb) {
   }
 }
 
+FaultFrequencies Frequencies(const char* bearing, double rpm) {
+  BearingGeometry g;
+  EXPECT_TRUE(FindBearing(bearing, &g).ok());
+  return ComputeFaultFrequencies(g, rpm);
+}
+
+// Knocks exactly once a turn put lines at every integer order. The 6205's BPFI (5.415 f_r) lies
+// off them, so its search drops the orders its harmonics can reach (11 and 16 f_r, 1.6 % and
+// 1.5 % from 2x and 3x BPFI); the 6203's BPFO (3.05 f_r) and 2xBSF (3.99 f_r) lie within their
+// slip search of 3 and 4 f_r and are dropped too, while its BPFI (4.95 f_r, 1.3 Hz from 5 f_r at
+// 1500 rpm) is kept: there a comb and an inner race cannot be told apart in a second.
+TEST(Envelope, KnockEveryTurnIsAnIntegerOrderComb) {
+  for (const char* bearing : {"6205-2RS", "6203-2RS"}) {
+    const auto ff = Frequencies(bearing, bearing[3] == '5' ? 1797 : 1500);
+    testing::FaultSignalSpec spec;
+    spec.shaft_hz = ff.shaft_hz;
+    spec.impact_rate_hz = ff.shaft_hz;
+    spec.jitter = 0;
+    const auto x = testing::FaultSignal(spec);
+    EnvelopeAnalyzer env(x.size());
+    EnvelopeEvidence e;
+    ShaftOrderComb comb;
+    env.Compute(x.data(), x.size(), 12000, ff, &e, &comb);
+    EXPECT_GT(comb.integer_orders, 4.0) << bearing;
+    EXPECT_LT(comb.half_orders, 3.0) << bearing;
+    EXPECT_LT(comb.bpfo, 6.0) << bearing;
+    EXPECT_LT(comb.bsf2, 6.0) << bearing;
+    if (bearing[3] == '5') {
+      EXPECT_LT(comb.bpfi, 6.0) << bearing;
+    } else {
+      EXPECT_GT(e.bpfo, 6.0) << "3 f_r passes for the 6203's BPFO";
+      EXPECT_GT(e.bsf2, 6.0) << "4 f_r passes for the 6203's 2xBSF";
+      EXPECT_EQ(comb.bpfi, e.bpfi) << bearing;
+    }
+  }
+}
+
+// An inner race struck hardest at the bottom of the turn makes an integer-order comb of its own
+// (its impacts' height repeats every turn); its BPFI keeps its strength.
+TEST(Envelope, InnerRaceInALoadZoneKeepsItsLineBesideItsOwnComb) {
+  const auto ff = Frequencies6205(1797);
+  std::mt19937 rng(3);
+  std::normal_distribution<double> noise(0.0, 0.05);
+  std::vector<double> x(12000);
+  for (double& v : x) v = noise(rng);
+  const double rate = ff.bpfi_hz * 1.005;
+  for (double t = 0.002; t < 1; t += 1 / rate) {
+    const double zone = std::pow(0.5 * (1 + std::cos(2 * M_PI * ff.shaft_hz * t)), 3);
+    const size_t first = static_cast<size_t>(std::ceil(t * 12000));
+    for (size_t i = first; i < first + 80 && i < x.size(); ++i) {
+      const double dt = static_cast<double>(i) / 12000 - t;
+      x[i] += zone * std::exp(-dt / 0.6e-3) * std::sin(2 * M_PI * 3000 * dt);
+    }
+  }
+  EnvelopeAnalyzer env(x.size());
+  EnvelopeEvidence e;
+  ShaftOrderComb comb;
+  env.Compute(x.data(), x.size(), 12000, ff, &e, &comb);
+  EXPECT_GT(comb.integer_orders, 4.0);
+  EXPECT_GT(e.bpfi, 10.0);
+  EXPECT_GT(comb.bpfi, 0.9 * e.bpfi);
+}
+
 TEST(Envelope, ShaftCombOffReadsTheLinesAsTheyAre) {
   const auto ff = Frequencies6205(1797);
   const auto x = testing::FaultSignal(EverySecondTurnKnock(ff, 1));

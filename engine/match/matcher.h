@@ -36,9 +36,10 @@
 //     strongest race line (BPFO, BPFI or 2×BSF) is stronger: a machine that rings its impacts
 //     above 4.69 kHz shows its lines there only (MatchResult::lines_from_wideband). Either set's
 //     race lines are read as its shaft-order combs left them (ShaftOrderComb,
-//     engine/dsp/envelope.h step 4): where impacts every second turn (a looseness) put lines at
-//     every half order of the shaft, one of those inside a race family's slip search is the
-//     comb's, not the race's (MatchResult::race_line_on_shaft_comb).
+//     engine/dsp/envelope.h step 4): where impacts every second turn (a looseness) or every
+//     turn (a knock, a rub) put lines at the shaft's half or integer orders, one of those inside
+//     a race family's slip search is the comb's, not the race's
+//     (MatchResult::race_line_on_shaft_comb).
 //  4. Envelope arbitration (kIndicesAndEnvelope only). A periodic impact train at a bearing's
 //     characteristic frequency is physical evidence of a defect on that surface that no set
 //     of dimensionless indices can overrule: when the query's strongest line among BPFI,
@@ -260,10 +261,10 @@ struct MatchResult {
   // a loose part, a rub or a coupling knock make (and an inner-race defect's train is
   // modulated at f_r), which no signature tells apart. The answer is not changed.
   bool impacts_at_shaft_rate = false;
-  // A line that reached the line threshold inside a race family's slip search lay on the
-  // standing half-order comb of the shaft (ShaftOrderComb: impacts every second turn, a
-  // looseness) and was not read as a race line (step 0). The answer is then what the other
-  // evidence says.
+  // A line that reached the line threshold inside a race family's slip search lay on a
+  // standing comb of the shaft's orders (ShaftOrderComb: impacts every second turn, a
+  // looseness, or every turn, a knock or a rub) and was not read as a race line (step 0). The
+  // answer is then what the other evidence says.
   bool race_line_on_shaft_comb = false;
   DecisionBasis basis = DecisionBasis::kSignature;
   // Best distance among rows of each location, indexed by static_cast<int>(Location) − 1

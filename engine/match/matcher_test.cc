@@ -552,7 +552,9 @@ TEST(MatcherDetection, ALineOnTheShaftsHalfOrderCombIsNotARaceLine) {
   EXPECT_EQ(r.location, Location::kOuterRace) << "no comb measured: BPFO 9 is a line";
   EXPECT_FALSE(r.race_line_on_shaft_comb);
 
-  f.shaft_comb = {/*integer_orders=*/9, /*half_orders=*/9, /*bpfo=*/2.5, /*bpfi=*/2, /*bsf2=*/2};
+  f.shaft_comb = {/*integer_orders=*/9, /*half_orders=*/9,
+                  /*step_orders=*/0.5,  /*bpfo=*/2.5,
+                  /*bpfi=*/2,           /*bsf2=*/2};
   ASSERT_TRUE(m.Match(f, query, &r).ok());
   EXPECT_EQ(r.location, Location::kBall);
   EXPECT_EQ(r.basis, DecisionBasis::kImpulsesWithoutRaceLine);
@@ -564,7 +566,7 @@ TEST(MatcherDetection, ALineOnTheShaftsHalfOrderCombIsNotARaceLine) {
   f.wideband.sample_rate_hz = 48000;
   f.wideband.lines = f.envelope;
   f.wideband.lines.bpfo = 12;
-  f.wideband.shaft_comb = {9, 9, 2.5, 2, 2};
+  f.wideband.shaft_comb = {9, 9, 0.5, 2.5, 2, 2};
   ASSERT_TRUE(m.Match(f, query, &r).ok());
   EXPECT_EQ(r.location, Location::kBall);
   EXPECT_TRUE(r.race_line_on_shaft_comb);
