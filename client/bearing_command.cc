@@ -1,8 +1,10 @@
 // diagctl bearing add|list|show: the server's bearings table (DESIGN §3), and the lookup that
 // lets local commands (simulate) use a bearing added on the server.
+#include <cmath>
 #include <cstdio>
 #include <sstream>
 #include <string>
+#include <vector>
 
 #include "bearingdx/v1/database_admin.grpc.pb.h"
 #include "bearingdx/v1/diagnosis.grpc.pb.h"
@@ -11,6 +13,7 @@
 #include "cli/command_line.h"
 #include "cli/json_writer.h"
 #include "client/commands.h"
+#include "engine/dsp/envelope.h"
 #include "proto/bearing_convert.h"
 
 namespace bdx {
@@ -18,7 +21,28 @@ namespace {
 
 namespace pb = bearingdx::v1;
 
+// The race lines whose slip search, and about a line's width, reaches a shaft order.
+std::vector<ShaftOrderCoincidence> Coincidences(const BearingGeometry& g) {
+  const EnvelopeOptions e;
+  return ShaftOrderCoincidences(g, e.slip_tolerance + e.shaft_tolerance);
+}
+
 std::string BearingJson(const pb::Bearing& b) {
+  BearingGeometry g;
+  bool estimated = false;
+  std::string near = "[";
+  if (BearingFromProto(b, &g, &estimated).ok()) {
+    for (const ShaftOrderCoincidence& c : Coincidences(g)) {
+      if (near.size() > 1) near += ',';
+      near += JsonObject()
+                  .Add("line", c.line)
+                  .Add("order", c.order)
+                  .Add("shaft_order", c.shaft_order)
+                  .Add("relative_gap", c.relative_gap)
+                  .str();
+    }
+  }
+  near += "]";
   return JsonObject()
       .Add("designation", b.designation())
       .Add("num_balls", b.num_balls())
@@ -32,6 +56,7 @@ std::string BearingJson(const pb::Bearing& b) {
       .Add("builtin", b.builtin())
       .Add("added_utc", b.added_utc())
       .Add("active_database_version", b.active_database_version())
+      .AddRaw("shaft_order_coincidences", near)
       .str();
 }
 
@@ -54,6 +79,15 @@ void PrintBearing(const pb::Bearing& b, std::ostream& out) {
                   "orders:      BPFO %.4f, BPFI %.4f, BSF %.4f (2xBSF %.4f), FTF %.4f x shaft\n",
                   f.bpfo_hz, f.bpfi_hz, f.bsf_hz, 2 * f.bsf_hz, f.ftf_hz);
     out << line;
+    for (const ShaftOrderCoincidence& c : Coincidences(g)) {
+      const bool half = c.shaft_order != std::floor(c.shaft_order);
+      std::snprintf(line, sizeof line,
+                    "note:        %s %.4fx lies %.1f %% from %gx shaft: %s puts a line there too "
+                    "(longer windows tell them apart)\n",
+                    c.line, c.order, 100 * c.relative_gap, c.shaft_order,
+                    half ? "a looseness (a knock every second turn)" : "a knock or rub every turn");
+      out << line;
+    }
   }
   if (!b.added_utc().empty()) out << "added:       " << b.added_utc() << "\n";
   out << "active build: "

@@ -484,6 +484,28 @@ TEST_F(ServiceTest, DiagctlDiagnoseDoesNotTakeALoosenessForAnOuterRace) {
   EXPECT_NE(lines[2].find("\"shaft_comb_line_windows\":1"), std::string::npos) << lines[2];
 }
 
+// The 6203's three race lines lie within their slip search of a shaft order: bearing show says
+// so, in text and JSON.
+TEST_F(ServiceTest, BearingShowNamesTheRaceLinesThatLieOnShaftOrders) {
+  CommandResult r =
+      RunCommand(BDX_DIAGCTL_PATH, {"--server", diagd_->address(), "bearing", "show", "6203-2RS"},
+                 dir_->path());
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.out.find("note:        BPFO 3.0526x lies 1.7 % from 3x shaft: a knock or rub every "
+                       "turn puts a line there too"),
+            std::string::npos)
+      << r.out;
+  EXPECT_NE(r.out.find("2xBSF 3.9854x lies 0.4 % from 4x shaft"), std::string::npos) << r.out;
+  r = RunCommand(BDX_DIAGCTL_PATH,
+                 {"--server", diagd_->address(), "bearing", "show", "6205-2RS", "--json"},
+                 dir_->path());
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.out.find("\"shaft_order_coincidences\":[{\"line\":\"BPFO\",\"order\":3.58478484,"
+                       "\"shaft_order\":3.5,"),
+            std::string::npos)
+      << r.out;
+}
+
 TEST_F(ServiceTest, DiagctlExitCodesSeparateUsageFailureAndUnreachable) {
   // Usage: unknown flag → 2.
   EXPECT_EQ(RunCommand(BDX_DIAGCTL_PATH, {"diagnose", "--bogus"}, dir_->path()).exit_code, 2);

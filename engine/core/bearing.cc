@@ -103,6 +103,20 @@ FaultFrequencies ComputeFaultFrequencies(const BearingGeometry& g, double shaft_
   return f;
 }
 
+std::vector<ShaftOrderCoincidence> ShaftOrderCoincidences(const BearingGeometry& g,
+                                                          double tolerance) {
+  const FaultFrequencies f = ComputeFaultFrequencies(g, 60.0);  // f_r = 1 Hz: orders
+  std::vector<ShaftOrderCoincidence> out;
+  for (const auto& [name, order] : {std::pair<const char*, double>{"BPFO", f.bpfo_hz},
+                                    {"BPFI", f.bpfi_hz},
+                                    {"2xBSF", 2 * f.bsf_hz}}) {
+    const double nearest = std::round(2 * order) / 2;
+    const double gap = std::abs(order - nearest) / order;
+    if (nearest >= 1 && gap <= tolerance) out.push_back({name, order, nearest, gap});
+  }
+  return out;
+}
+
 Status FindBearing(std::string_view designation, BearingGeometry* out) {
   const std::string want = designation.empty() ? std::string(kDefaultBearing) : Upper(designation);
   for (const BearingGeometry& g : Catalog()) {

@@ -69,6 +69,19 @@ struct FaultFrequencies {
 
 FaultFrequencies ComputeFaultFrequencies(const BearingGeometry& g, double shaft_speed_rpm);
 
+// A race line (BPFO, BPFI, 2×BSF) within `tolerance` (relative) of an integer or half order of
+// the shaft: there a knock every turn, or a looseness's every second turn, puts a line of its own
+// inside the race's slip search (engine/dsp/envelope.h, step 4, says what the chain does then).
+struct ShaftOrderCoincidence {
+  const char* line = "";    // "BPFO", "BPFI" or "2xBSF"
+  double order = 0;         // the line, shaft orders
+  double shaft_order = 0;   // the nearest integer or half order
+  double relative_gap = 0;  // |order − shaft_order| / order
+};
+// The coincidences of g's race lines (speed-free: orders), in the order BPFO, BPFI, 2×BSF.
+std::vector<ShaftOrderCoincidence> ShaftOrderCoincidences(const BearingGeometry& g,
+                                                          double tolerance);
+
 // Finds a catalog bearing by designation (case-insensitive; "" means "6205-2RS").
 // NotFound with the list of known designations when absent.
 Status FindBearing(std::string_view designation, BearingGeometry* out);

@@ -16,6 +16,31 @@ TEST(Bearing, Cwru6205MultiplesMatchPublishedToFourDigits) {
   EXPECT_NEAR(2 * f.bsf_hz, 4.7135, 5e-4);  // CWRU's table lists the ball-pass rate 2×BSF
 }
 
+// Within the envelope's 2 % slip search and half a percent of a line's width: the 6205's BPFO
+// (3.585x) lies 2.4 % above 3.5x, its BPFI (5.415x) 1.6 % below 5.5x; the 6203's BPFO, BPFI and
+// 2xBSF 1.6, 1.1 and 0.3 % from 3x, 5x and 4x.
+TEST(Bearing, RaceLinesNearShaftOrdersAreFound) {
+  BearingGeometry g;
+  ASSERT_TRUE(FindBearing("6205-2RS", &g).ok());
+  auto c = ShaftOrderCoincidences(g, 0.025);
+  ASSERT_EQ(c.size(), 2u);
+  EXPECT_STREQ(c[0].line, "BPFO");
+  EXPECT_DOUBLE_EQ(c[0].shaft_order, 3.5);
+  EXPECT_NEAR(c[0].relative_gap, (c[0].order - 3.5) / c[0].order, 1e-15);
+  EXPECT_NEAR(c[0].relative_gap, 0.024, 0.001);
+  EXPECT_STREQ(c[1].line, "BPFI");
+  EXPECT_DOUBLE_EQ(c[1].shaft_order, 5.5);
+  EXPECT_NEAR(c[1].relative_gap, 0.016, 0.001);
+  ASSERT_EQ(ShaftOrderCoincidences(g, 0.02).size(), 1u);
+  ASSERT_TRUE(FindBearing("6203-2RS", &g).ok());
+  c = ShaftOrderCoincidences(g, 0.025);
+  ASSERT_EQ(c.size(), 3u);
+  EXPECT_DOUBLE_EQ(c[0].shaft_order, 3);
+  EXPECT_DOUBLE_EQ(c[1].shaft_order, 5);
+  EXPECT_DOUBLE_EQ(c[2].shaft_order, 4);
+  EXPECT_NEAR(c[2].relative_gap, 0.003, 0.001);
+}
+
 TEST(Bearing, FrequenciesScaleLinearlyWithSpeed) {
   BearingGeometry g;
   ASSERT_TRUE(FindBearing("", &g).ok());

@@ -262,6 +262,21 @@ TEST(Envelope, KnockEveryTurnIsAnIntegerOrderComb) {
       EXPECT_EQ(comb.bpfi, e.bpfi) << bearing;
     }
   }
+  // In 4 s the lines are 0.25 Hz wide, the 6203's BPFI lies off 5 f_r, and its search drops the
+  // comb's line (a knock's instant jittered by 0.5 ms, as a real one's wanders).
+  const auto ff = Frequencies("6203-2RS", 1500);
+  testing::FaultSignalSpec spec;
+  spec.shaft_hz = ff.shaft_hz;
+  spec.impact_rate_hz = ff.shaft_hz;
+  spec.jitter = 0.5e-3 * spec.impact_rate_hz;
+  spec.duration_s = 4;
+  const auto x = testing::FaultSignal(spec);
+  EnvelopeAnalyzer env(x.size());
+  EnvelopeEvidence e;
+  ShaftOrderComb comb;
+  env.Compute(x.data(), x.size(), 12000, ff, &e, &comb);
+  EXPECT_GT(e.bpfi, 6.0);
+  EXPECT_LT(comb.bpfi, 6.0);
 }
 
 // An inner race struck hardest at the bottom of the turn makes an integer-order comb of its own
