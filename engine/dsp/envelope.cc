@@ -283,27 +283,21 @@ double EnvelopeAnalyzer::LineStrength(double f_hz, int harmonics, double toleran
     bg[h] = Background(h * f_hz, h * f_hz * tolerance + resolution_hz_);
     if (!(bg[h] > 0.0)) return 0.0;
   }
-  double weight[16], weight_sum = 0.0;
-  for (int h = 1; h <= H; ++h) weight_sum += (weight[h] = 1.0 / h);
+  double weight[16];
+  for (int h = 1; h <= H; ++h) weight[h] = 1.0 / h;
   const double step = 0.5 * resolution_hz_ / (H * f_hz);
   const int steps = static_cast<int>(std::ceil(tolerance / step));
   double best = 0.0;
   for (int s = -steps; s <= steps; ++s) {
     const double d = steps ? tolerance * s / steps : 0.0;
-    double score = 0.0;
-    if (comb_step_hz > 0.0) {
-      double kept = 0.0;  // the weights of the harmonics off the comb
-      for (int h = 1; h <= H; ++h) {
-        const double f = h * f_hz * (1.0 + d);
-        if (OnComb(f, comb_step_hz)) continue;
-        score += weight[h] * ValueAt(f) / bg[h];
-        kept += weight[h];
-      }
-      score = kept > 0.0 ? score / kept : 0.0;
-    } else {
-      for (int h = 1; h <= H; ++h) score += weight[h] * ValueAt(h * f_hz * (1.0 + d)) / bg[h];
-      score /= weight_sum;
+    double score = 0.0, kept = 0.0;  // kept: the weights of the harmonics read
+    for (int h = 1; h <= H; ++h) {
+      const double f = h * f_hz * (1.0 + d);
+      if (comb_step_hz > 0.0 && OnComb(f, comb_step_hz)) continue;
+      score += weight[h] * ValueAt(f) / bg[h];
+      kept += weight[h];
     }
+    score = kept > 0.0 ? score / kept : 0.0;
     if (score > best) {
       best = score;
       *delta = d;

@@ -155,6 +155,19 @@ TEST(Envelope, SpectrumPeaksAtAnAmplitudeModulationFrequency) {
   EXPECT_NEAR(a1 / a2, 8.0, 0.8);
 }
 
+// The plain lines of one window at 12 kHz and its shaft-order combs.
+struct CombReading {
+  EnvelopeEvidence lines;
+  ShaftOrderComb comb;
+};
+CombReading ReadCombs(const std::vector<double>& x, const FaultFrequencies& ff,
+                      const EnvelopeOptions& options = {}) {
+  EnvelopeAnalyzer env(x.size(), options);
+  CombReading r;
+  env.Compute(x.data(), x.size(), 12000, ff, &r.lines, &r.comb);
+  return r;
+}
+
 // A knock every second shaft turn (a looseness): a 3 kHz ring each time, its instant jittered by
 // 0.5 ms (RMS), as a knock's is.
 testing::FaultSignalSpec EverySecondTurnKnock(const FaultFrequencies& ff, unsigned seed) {
@@ -170,10 +183,7 @@ TEST(Envelope, KnockEverySecondTurnIsAHalfOrderCombNotABpfoLine) {
   const auto ff = Frequencies6205(1797);
   for (unsigned seed : {1u, 2u, 3u}) {
     const auto x = testing::FaultSignal(EverySecondTurnKnock(ff, seed));
-    EnvelopeAnalyzer env(x.size());
-    EnvelopeEvidence e;
-    ShaftOrderComb comb;
-    env.Compute(x.data(), x.size(), 12000, ff, &e, &comb);
+    const auto [e, comb] = ReadCombs(x, ff);
     // 3.5 f_r lies 2.4 % below the 6205's BPFO, at the edge of its 2 % slip search: the plain
     // search reads it as a line.
     EXPECT_GT(e.bpfo, 5.0) << seed;
@@ -197,10 +207,7 @@ TEST(Envelope, BpfoTrainKeepsItsLineBesideALooseness) {
   auto x = testing::FaultSignal(outer);
   const auto knock = testing::FaultSignal(EverySecondTurnKnock(ff, 7));
   for (size_t i = 0; i < x.size(); ++i) x[i] += 2.0 * knock[i];
-  EnvelopeAnalyzer env(x.size());
-  EnvelopeEvidence e;
-  ShaftOrderComb comb;
-  env.Compute(x.data(), x.size(), 12000, ff, &e, &comb);
+  const auto [e, comb] = ReadCombs(x, ff);
   EXPECT_GT(comb.half_orders, 4.0);
   EXPECT_GT(e.bpfo, 10.0);
   EXPECT_GT(comb.bpfo, 0.9 * e.bpfo);
@@ -216,10 +223,7 @@ TEST(Envelope, RaceDefectsMakeNoHalfOrderComb) {
   inner.am_depth = 0.8;
   for (const auto& spec : {outer, inner}) {
     const auto x = testing::FaultSignal(spec);
-    EnvelopeAnalyzer env(x.size());
-    EnvelopeEvidence e;
-    ShaftOrderComb comb;
-    env.Compute(x.data(), x.size(), 12000, ff, &e, &comb);
+    const auto [e, comb] = ReadCombs(x, ff);
     EXPECT_LT(comb.half_orders, 3.0);
     EXPECT_EQ(comb.bpfo, e.bpfo);
     EXPECT_EQ(comb.bpfi, e.bpfi);
@@ -246,10 +250,7 @@ TEST(Envelope, KnockEveryTurnIsAnIntegerOrderComb) {
     spec.impact_rate_hz = ff.shaft_hz;
     spec.jitter = 0;
     const auto x = testing::FaultSignal(spec);
-    EnvelopeAnalyzer env(x.size());
-    EnvelopeEvidence e;
-    ShaftOrderComb comb;
-    env.Compute(x.data(), x.size(), 12000, ff, &e, &comb);
+    const auto [e, comb] = ReadCombs(x, ff);
     EXPECT_GT(comb.integer_orders, 4.0) << bearing;
     EXPECT_LT(comb.half_orders, 3.0) << bearing;
     EXPECT_LT(comb.bpfo, 6.0) << bearing;
@@ -271,10 +272,7 @@ TEST(Envelope, KnockEveryTurnIsAnIntegerOrderComb) {
   spec.jitter = 0.5e-3 * spec.impact_rate_hz;
   spec.duration_s = 4;
   const auto x = testing::FaultSignal(spec);
-  EnvelopeAnalyzer env(x.size());
-  EnvelopeEvidence e;
-  ShaftOrderComb comb;
-  env.Compute(x.data(), x.size(), 12000, ff, &e, &comb);
+  const auto [e, comb] = ReadCombs(x, ff);
   EXPECT_GT(e.bpfi, 6.0);
   EXPECT_LT(comb.bpfi, 6.0);
 }
@@ -296,10 +294,7 @@ TEST(Envelope, InnerRaceInALoadZoneKeepsItsLineBesideItsOwnComb) {
       x[i] += zone * std::exp(-dt / 0.6e-3) * std::sin(2 * M_PI * 3000 * dt);
     }
   }
-  EnvelopeAnalyzer env(x.size());
-  EnvelopeEvidence e;
-  ShaftOrderComb comb;
-  env.Compute(x.data(), x.size(), 12000, ff, &e, &comb);
+  const auto [e, comb] = ReadCombs(x, ff);
   EXPECT_GT(comb.integer_orders, 4.0);
   EXPECT_GT(e.bpfi, 10.0);
   EXPECT_GT(comb.bpfi, 0.9 * e.bpfi);
@@ -310,10 +305,7 @@ TEST(Envelope, ShaftCombOffReadsTheLinesAsTheyAre) {
   const auto x = testing::FaultSignal(EverySecondTurnKnock(ff, 1));
   EnvelopeOptions o;
   o.shaft_comb_min_ratio = 0;
-  EnvelopeAnalyzer env(x.size(), o);
-  EnvelopeEvidence e;
-  ShaftOrderComb comb;
-  env.Compute(x.data(), x.size(), 12000, ff, &e, &comb);
+  const auto [e, comb] = ReadCombs(x, ff, o);
   EXPECT_GT(comb.half_orders, 4.0);  // still measured
   EXPECT_EQ(comb.bpfo, e.bpfo);
 }
