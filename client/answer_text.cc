@@ -91,6 +91,16 @@ std::string ReasonText(const pb::DiagnoseResponse& r) {
                     "impulsive (residual kurtosis %.2f) with no race line: taken as a ball defect",
                     r.kurtosis_residual());
       break;
+    case pb::DECISION_BASIS_IMPACTS_EVERY_SECOND_TURN: {
+      const pb::ShaftOrderComb& c =
+          r.lines_from_wideband() ? r.wideband().shaft_comb() : r.shaft_comb();
+      std::snprintf(buf, sizeof buf,
+                    "impulsive (residual kurtosis %.2f) with no race line, struck every second "
+                    "shaft turn (the shaft's half orders %.1fx): a looseness, not a bearing "
+                    "defect; check the fits and the mounting",
+                    r.kurtosis_residual(), c.half_orders());
+      break;
+    }
     default:
       std::snprintf(buf, sizeof buf,
                     "nearest simulated signature (distance %.2f); strongest line %s %.1fx%s",
@@ -107,7 +117,12 @@ std::string ReasonText(const pb::DiagnoseResponse& r) {
                   shaft);
     reason += buf;
   }
-  if (r.race_line_on_shaft_comb()) {
+  if (r.race_line_on_shaft_comb() &&
+      r.decision_basis() == pb::DECISION_BASIS_IMPACTS_EVERY_SECOND_TURN) {
+    reason +=
+        "; a line in a race's slip search lay on those half orders and was not read as a "
+        "race line";
+  } else if (r.race_line_on_shaft_comb()) {
     const pb::ShaftOrderComb& c =
         r.lines_from_wideband() ? r.wideband().shaft_comb() : r.shaft_comb();
     const bool half = c.step_orders() < 1;
@@ -120,6 +135,12 @@ std::string ReasonText(const pb::DiagnoseResponse& r) {
     reason += buf;
   }
   return reason;
+}
+
+const char* NoneText(const pb::DiagnoseResponse& r) {
+  return r.decision_basis() == pb::DECISION_BASIS_IMPACTS_EVERY_SECOND_TURN
+             ? "a looseness: impacts every second shaft turn"
+             : "no defect evidence";
 }
 
 std::string BaselineText(const pb::DiagnoseResponse& r) {

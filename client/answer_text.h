@@ -28,6 +28,10 @@ std::array<double, 3> DecidedLineRatios(const bearingdx::v1::DiagnoseResponse& r
 // Why the location was answered, in one sentence, from decision_basis and the evidence.
 std::string ReasonText(const bearingdx::v1::DiagnoseResponse& r);
 
+// What a "none" rests on, in a few words: "no defect evidence", or "a looseness: impacts every
+// second shaft turn" (DECISION_BASIS_IMPACTS_EVERY_SECOND_TURN).
+const char* NoneText(const bearingdx::v1::DiagnoseResponse& r);
+
 // Which healthy baseline served the window: "asset pump-7 (its AR model and thresholds)",
 // or "" when the window named no asset (its own AR fit and the global thresholds).
 std::string BaselineText(const bearingdx::v1::DiagnoseResponse& r);

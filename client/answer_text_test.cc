@@ -81,6 +81,24 @@ TEST(AnswerText, ALineTakenByTheHalfOrderCombIsSaidWithTheCombsStrength) {
       << ReasonText(r);
 }
 
+TEST(AnswerText, ALoosenessIsNamedAsWhatTheNoneRestsOn) {
+  pb::DiagnoseResponse r = InnerRaceAnswer();
+  r.set_location(pb::LOCATION_NONE);
+  r.set_decision_basis(pb::DECISION_BASIS_NO_DEFECT_EVIDENCE);
+  EXPECT_STREQ(NoneText(r), "no defect evidence");
+  r.set_decision_basis(pb::DECISION_BASIS_IMPACTS_EVERY_SECOND_TURN);
+  r.set_kurtosis_residual(9.1);
+  r.mutable_shaft_comb()->set_half_orders(8.6);
+  r.mutable_shaft_comb()->set_step_orders(0.5);
+  r.set_race_line_on_shaft_comb(true);
+  EXPECT_STREQ(NoneText(r), "a looseness: impacts every second shaft turn");
+  EXPECT_EQ(ReasonText(r),
+            "impulsive (residual kurtosis 9.10) with no race line, struck every second shaft "
+            "turn (the shaft's half orders 8.6x): a looseness, not a bearing defect; check the "
+            "fits and the mounting; a line in a race's slip search lay on those half orders and "
+            "was not read as a race line");
+}
+
 TEST(AnswerText, WidebandLinesAreShownAndNamedWhenTheyDecided) {
   pb::DiagnoseResponse r = InnerRaceAnswer();
   EXPECT_EQ(EvidenceText(r).find("at 48000 Hz"), std::string::npos) << "not analysed";

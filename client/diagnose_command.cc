@@ -168,6 +168,7 @@ int RunDiagnose(const ClientOptions& options, const Args& args, std::ostream& ou
     int wideband_read = 0;       // windows whose rules read the lines above the analysis band
     int shaft_rate_impacts = 0;  // ball windows whose impacts repeat once per shaft turn
     int shaft_comb_lines = 0;    // windows with a race-like line on a shaft-order comb
+    int looseness = 0;           // "none" windows struck every second shaft turn
     OuterPositionTally outer_positions;
     std::string db_version;
     RepresentativeWindow shown;
@@ -226,6 +227,7 @@ int RunDiagnose(const ClientOptions& options, const Args& args, std::ostream& ou
           wideband_read += r.lines_from_wideband() ? 1 : 0;
           shaft_rate_impacts += r.impacts_at_shaft_rate() ? 1 : 0;
           shaft_comb_lines += r.race_line_on_shaft_comb() ? 1 : 0;
+          looseness += r.decision_basis() == pb::DECISION_BASIS_IMPACTS_EVERY_SECOND_TURN ? 1 : 0;
           outer_positions.Add(r);
           db_version = r.database_version();
           if (tmpl.include_evidence) shown.Add(i, r);
@@ -296,9 +298,9 @@ int RunDiagnose(const ClientOptions& options, const Args& args, std::ostream& ou
             char line[512];
             if (loc == "none") {
               std::snprintf(line, sizeof line,
-                            "%s window %zu [%.2f s]: none (no defect evidence), distance %.3f, "
+                            "%s window %zu [%.2f s]: none (%s), distance %.3f, "
                             "confidence %.3f, by %s\n",
-                            file.c_str(), i, start_s, r.distance(), r.confidence(),
+                            file.c_str(), i, start_s, NoneText(r), r.distance(), r.confidence(),
                             BasisName(r.decision_basis()).c_str());
             } else if (!r.size_determined()) {
               // The signatures do not tell the size apart, or the model does not describe
@@ -387,6 +389,7 @@ int RunDiagnose(const ClientOptions& options, const Args& args, std::ostream& ou
       summary.Add("wideband_lines_windows", static_cast<int64_t>(wideband_read))
           .Add("shaft_rate_impact_windows", static_cast<int64_t>(shaft_rate_impacts))
           .Add("shaft_comb_line_windows", static_cast<int64_t>(shaft_comb_lines))
+          .Add("looseness_windows", static_cast<int64_t>(looseness))
           .Add("db_version", db_version)
           .Add("rpm", rec.shaft_speed_rpm)
           .Add("fs_hz", rec.sample_rate_hz);
@@ -430,6 +433,10 @@ int RunDiagnose(const ClientOptions& options, const Args& args, std::ostream& ou
       if (shaft_rate_impacts > 0) {
         out << "; impacts once per shaft turn in " << shaft_rate_impacts << " of " << spans.size()
             << " windows (a loose or rubbing part makes them too)";
+      }
+      if (looseness > 0) {
+        out << "; impacts every second shaft turn (a looseness, not a bearing defect) in "
+            << looseness << " of " << spans.size() << " windows";
       }
       if (shaft_comb_lines > 0) {
         out << "; a race-like line on the shaft's orders (not read as one) in " << shaft_comb_lines

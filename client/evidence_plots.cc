@@ -4,6 +4,7 @@
 #include <cstdio>
 #include <filesystem>
 
+#include "client/answer_text.h"
 #include "client/recording_diagnosis.h"
 #include "proto/evidence_convert.h"
 #include "proto/location_convert.h"
@@ -16,7 +17,7 @@ std::string AnswerSummary(const pb::DiagnoseResponse& r) {
   const std::string loc = LocationName(r.location());
   char buf[160];
   if (r.location() == pb::LOCATION_NONE) {
-    std::snprintf(buf, sizeof buf, "none (no defect evidence), confidence %.2f", r.confidence());
+    std::snprintf(buf, sizeof buf, "none (%s), confidence %.2f", NoneText(r), r.confidence());
   } else if (!r.size_determined()) {
     std::snprintf(buf, sizeof buf, "%s, size not determined (%.3f-%.3f mm), confidence %.2f",
                   loc.c_str(), r.width_low_mm(), r.width_high_mm(), r.confidence());

@@ -306,6 +306,8 @@ std::string BasisName(pb::DecisionBasis b) {
       return "no_defect_evidence";
     case pb::DECISION_BASIS_IMPULSES_WITHOUT_RACE_LINE:
       return "impulses_without_race_line";
+    case pb::DECISION_BASIS_IMPACTS_EVERY_SECOND_TURN:
+      return "impacts_every_second_turn";
     default:
       return "unspecified";
   }

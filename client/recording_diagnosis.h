@@ -61,7 +61,8 @@ void FillWindow(const Recording& rec, const WindowSpan& span, const WindowReques
 
 // "none", "inner", "outer", "ball" ("unspecified" for 0).
 std::string LocationName(bearingdx::v1::Location l);
-// "signature", "envelope_line", "no_defect_evidence", "impulses_without_race_line"
+// "signature", "envelope_line", "no_defect_evidence", "impulses_without_race_line",
+// "impacts_every_second_turn"
 // ("unspecified" for 0); the spelling of engine/match/matcher.h's DecisionBasisToString.
 std::string BasisName(bearingdx::v1::DecisionBasis b);
 

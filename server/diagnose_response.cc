@@ -22,6 +22,8 @@ pb::DecisionBasis BasisToProto(DecisionBasis basis) {
       return pb::DECISION_BASIS_NO_DEFECT_EVIDENCE;
     case DecisionBasis::kImpulsesWithoutRaceLine:
       return pb::DECISION_BASIS_IMPULSES_WITHOUT_RACE_LINE;
+    case DecisionBasis::kImpactsEverySecondTurn:
+      return pb::DECISION_BASIS_IMPACTS_EVERY_SECOND_TURN;
   }
   return pb::DECISION_BASIS_UNSPECIFIED;
 }

@@ -462,7 +462,8 @@ TEST_F(ServiceTest, DiagctlDiagnoseSaysWhenBallImpactsRepeatOncePerShaftTurn) {
 }
 
 // A knock every second turn (a looseness) puts a line at 3.5 f_r, at the edge of the 6205's BPFO
-// slip search, and was answered outer race; its half-order comb now takes that line.
+// slip search, and was answered outer race; its half-order comb now takes that line, and the
+// impacts, struck every second turn, are answered a looseness: none.
 TEST_F(ServiceTest, DiagctlDiagnoseDoesNotTakeALoosenessForAnOuterRace) {
   const std::string csv = dir_->File("loose.csv");
   WriteKnockCsv(csv, 2);
@@ -474,14 +475,18 @@ TEST_F(ServiceTest, DiagctlDiagnoseDoesNotTakeALoosenessForAnOuterRace) {
   const std::vector<std::string> lines = OutputLines(r.out);
   ASSERT_EQ(lines.size(), 3u) << r.out;
   for (int w = 0; w < 2; ++w) {
-    EXPECT_EQ(lines[w].find("\"location\":\"outer\""), std::string::npos) << lines[w];
+    EXPECT_NE(lines[w].find("\"location\":\"none\""), std::string::npos) << lines[w];
+    EXPECT_NE(lines[w].find("\"basis\":\"impacts_every_second_turn\""), std::string::npos)
+        << lines[w];
+    EXPECT_NE(lines[w].find("a looseness, not a bearing defect"), std::string::npos) << lines[w];
   }
   // Window 0's plain BPFO search reads the comb line over the threshold (6) and the comb takes
   // it; window 1's stays under the threshold, so there is nothing to take.
   EXPECT_NE(lines[0].find("\"race_line_on_shaft_comb\":true"), std::string::npos) << lines[0];
-  EXPECT_NE(lines[0].find("lay on the shaft's half orders"), std::string::npos) << lines[0];
+  EXPECT_NE(lines[0].find("lay on those half orders"), std::string::npos) << lines[0];
   EXPECT_NE(lines[1].find("\"race_line_on_shaft_comb\":false"), std::string::npos) << lines[1];
   EXPECT_NE(lines[2].find("\"shaft_comb_line_windows\":1"), std::string::npos) << lines[2];
+  EXPECT_NE(lines[2].find("\"looseness_windows\":2"), std::string::npos) << lines[2];
 }
 
 // The 6203's three race lines lie within their slip search of a shaft order: bearing show says

@@ -47,10 +47,10 @@ bool Matcher::NoDefectEvidence(const EnvelopeEvidence& envelope, const MatchQuer
   return s->detect && !s->line_present && query.residual_kurtosis <= s->detection_kurtosis;
 }
 
-Status Matcher::AnswerNoDefect(const MatchQuery& query, const MatchSearch& s,
+Status Matcher::AnswerNoDefect(const MatchQuery& query, const MatchSearch& s, DecisionBasis basis,
                                MatchResult* r) const {
   const int none = LocationSlot(Location::kNone);
-  r->basis = DecisionBasis::kNoDefectEvidence;
+  r->basis = basis;
   r->location = Location::kNone;
   r->distance = std::sqrt(s.best_loc_sq[none] * s.inv_n);  // +inf without healthy rows
   if (std::isfinite(s.best_loc_sq[none])) {
@@ -65,8 +65,14 @@ Status Matcher::AnswerNoDefect(const MatchQuery& query, const MatchSearch& s,
   r->range_lower_mm = code.lower_mm;
   r->range_upper_mm = code.upper_mm;
   r->codes_spanned = {code.code};
-  r->confidence = std::clamp(
-      (s.detection_kurtosis - query.residual_kurtosis) / (s.detection_kurtosis - 3.0), 0.0, 1.0);
+  // Step 0: how far below the detection threshold; step 0b: how far above it, as step 4b's.
+  r->confidence =
+      basis == DecisionBasis::kImpactsEverySecondTurn
+          ? options_.envelope_override_confidence_factor *
+                std::clamp(1.0 - s.detection_kurtosis / query.residual_kurtosis, 0.0, 1.0)
+          : std::clamp(
+                (s.detection_kurtosis - query.residual_kurtosis) / (s.detection_kurtosis - 3.0),
+                0.0, 1.0);
   return Status::Ok();
 }
 

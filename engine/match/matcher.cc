@@ -59,6 +59,8 @@ const char* DecisionBasisToString(DecisionBasis b) {
       return "no_defect_evidence";
     case DecisionBasis::kImpulsesWithoutRaceLine:
       return "impulses_without_race_line";
+    case DecisionBasis::kImpactsEverySecondTurn:
+      return "impacts_every_second_turn";
   }
   return "signature";
 }
@@ -180,7 +182,14 @@ Status Matcher::Match(const Indices& indices, const EnvelopeEvidence& envelope,
         query.wideband.shaft_comb.TookRaceLine(query.wideband.lines, search.line_min_ratio)));
   // Detection first: without impulses and without a line there is no defect to locate.
   if (NoDefectEvidence(lines, query, &search)) {
-    BDX_RETURN_IF_ERROR(AnswerNoDefect(query, search, &r));
+    BDX_RETURN_IF_ERROR(AnswerNoDefect(query, search, DecisionBasis::kNoDefectEvidence, &r));
+    *out = std::move(r);
+    return Status::Ok();
+  }
+  // Step 0b: impacts every second turn with no race line are a looseness's.
+  const ShaftOrderComb& comb = r.lines_from_wideband ? query.wideband.shaft_comb : query.shaft_comb;
+  if (search.detect && !search.line_present && comb.step_orders == 0.5) {
+    BDX_RETURN_IF_ERROR(AnswerNoDefect(query, search, DecisionBasis::kImpactsEverySecondTurn, &r));
     *out = std::move(r);
     return Status::Ok();
   }

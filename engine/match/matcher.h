@@ -12,6 +12,12 @@
 //     every simulated healthy row's), so distances to them cannot tell healthy from faulty.
 //     Otherwise a defect is present and steps 2–4 search the defect rows only. The
 //     confidence of a "none" is (detection_kurtosis − κ) / (detection_kurtosis − 3).
+//  0b. A looseness (detection on). An impulsive window with no race line whose lines' shaft
+//     half orders stand as a comb (ShaftOrderComb::step_orders 0.5, engine/dsp/envelope.h step
+//     4) is struck every second shaft turn: a part loose on its fit or mounting does that, no
+//     bearing defect does (a ball's impacts come at 2×BSF, a race's at BPFO or BPFI), so the
+//     answer is "none" (kImpactsEverySecondTurn), with step 4b's confidence, instead of the
+//     ball that step 4b would take the impacts for. A race line still decides (step 4).
 //  1. Operating condition. The conditions are searched by shaft speed first: the condition(s)
 //     at the speed nearest the query's are taken (when the query names a load, only the
 //     condition with the load nearest the query's among them; otherwise all conditions at
@@ -212,8 +218,10 @@ enum class DecisionBasis {
   kEnvelopeLine,             // a dominant envelope line overruled the nearest row (step 4)
   kNoDefectEvidence,         // no impulsive content and no fault line (step 0)
   kImpulsesWithoutRaceLine,  // impulsive, but no line: a ball defect (step 4b)
+  kImpactsEverySecondTurn,   // impulsive, no race line, a half-order comb: a looseness (step 0b)
 };
-// "signature", "envelope_line", "no_defect_evidence", "impulses_without_race_line".
+// "signature", "envelope_line", "no_defect_evidence", "impulses_without_race_line",
+// "impacts_every_second_turn".
 const char* DecisionBasisToString(DecisionBasis b);
 
 struct MatchResult {
@@ -316,8 +324,9 @@ class Matcher {
   void ScanRows(internal::MatchSearch* search, MatchResult* r) const;   // steps 2–3
   bool NoDefectEvidence(const EnvelopeEvidence& envelope, const MatchQuery& query,
                         internal::MatchSearch* search) const;  // step 0
+  // basis: kNoDefectEvidence (step 0) or kImpactsEverySecondTurn (step 0b).
   Status AnswerNoDefect(const MatchQuery& query, const internal::MatchSearch& search,
-                        MatchResult* r) const;  // step 0
+                        DecisionBasis basis, MatchResult* r) const;  // steps 0, 0b
   // The family (0 BPFO, 1 BPFI, 2 2×BSF) of `envelope`'s dominant line (step 4), or -1.
   int DominantLine(const EnvelopeEvidence& envelope, const internal::MatchSearch& search) const;
   // How much `family`'s line stands out: 1 − max(runner-up, its healthy ceiling) / line, in

@@ -534,8 +534,10 @@ TEST(MatcherDetection, WidebandLinesDecideWhenStrongerThanTheAnalysisBands) {
 }
 
 // A BPFO line that the half-order comb of a looseness explains (ShaftOrderComb, envelope.h
-// step 4) is not read as one: the window is answered by its other evidence and flagged; in the
-// wideband set alike. An unmeasured comb (NaN) leaves the lines as they are.
+// step 4) is not read as one, and impacts every second turn with no race line are a looseness's:
+// "none" (step 0b), flagged; in the wideband set alike. Under an integer comb (impacts every
+// turn, which an inner race with a smeared BPFI makes too) the impacts stay a ball's. An
+// unmeasured comb (NaN) leaves the lines as they are.
 TEST(MatcherDetection, ALineOnTheShaftsHalfOrderCombIsNotARaceLine) {
   Matcher m(MakeBuild({DetectionCondition(RangeTable::PaperDefault())}), NearestRow());
   FeatureVector q{};
@@ -556,6 +558,15 @@ TEST(MatcherDetection, ALineOnTheShaftsHalfOrderCombIsNotARaceLine) {
                   /*step_orders=*/0.5,  /*bpfo=*/2.5,
                   /*bpfi=*/2,           /*bsf2=*/2};
   ASSERT_TRUE(m.Match(f, query, &r).ok());
+  EXPECT_EQ(r.location, Location::kNone);
+  EXPECT_EQ(r.basis, DecisionBasis::kImpactsEverySecondTurn);
+  EXPECT_STREQ(DecisionBasisToString(r.basis), "impacts_every_second_turn");
+  EXPECT_EQ(r.range_code, 0);
+  EXPECT_NEAR(r.confidence, 0.5 * (1 - 3.5 / 8.0), 1e-12);
+  EXPECT_TRUE(r.race_line_on_shaft_comb);
+
+  f.shaft_comb.step_orders = 1;  // the integer orders' comb took the line
+  ASSERT_TRUE(m.Match(f, query, &r).ok());
   EXPECT_EQ(r.location, Location::kBall);
   EXPECT_EQ(r.basis, DecisionBasis::kImpulsesWithoutRaceLine);
   EXPECT_TRUE(r.race_line_on_shaft_comb);
@@ -568,7 +579,8 @@ TEST(MatcherDetection, ALineOnTheShaftsHalfOrderCombIsNotARaceLine) {
   f.wideband.lines.bpfo = 12;
   f.wideband.shaft_comb = {9, 9, 0.5, 2.5, 2, 2};
   ASSERT_TRUE(m.Match(f, query, &r).ok());
-  EXPECT_EQ(r.location, Location::kBall);
+  EXPECT_EQ(r.location, Location::kNone);
+  EXPECT_EQ(r.basis, DecisionBasis::kImpactsEverySecondTurn);
   EXPECT_TRUE(r.race_line_on_shaft_comb);
   EXPECT_TRUE(r.lines_from_wideband) << "its comb-free BPFO 2.5 over our strongest 2";
 }
