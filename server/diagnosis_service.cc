@@ -205,11 +205,13 @@ grpc::Status DiagnosisService::DiagnoseOne(grpc::ServerContextBase* context,
     }
   }
   response->set_processing_ms(MsSince(start));
-  metrics_->RecordAnswer(matcher->build().bearing().designation,
-                         std::string(LocationToString(diagnosis.match.location)),
-                         diagnosis.match.range_code, diagnosis.match.fit_ratio,
-                         diagnosis.features.wideband.analysed(),
-                         diagnosis.match.lines_from_wideband);
+  metrics_->RecordAnswer({.bearing = matcher->build().bearing().designation,
+                          .location = std::string(LocationToString(diagnosis.match.location)),
+                          .range_code = diagnosis.match.range_code,
+                          .fit_ratio = diagnosis.match.fit_ratio,
+                          .wideband_analysed = diagnosis.features.wideband.analysed(),
+                          .lines_from_wideband = diagnosis.match.lines_from_wideband,
+                          .basis = DecisionBasisToString(diagnosis.match.basis)});
   return grpc::Status::OK;
 }
 

@@ -59,6 +59,13 @@ ServerMetrics::ServerMetrics(const std::string& diagd_version)
                        "lines above the 12 kHz analysis band, by bearing and whether the rules "
                        "read those lines (lines_read: they were the stronger)")
                    .Register(*registry_);
+  basis_ = &prometheus::BuildCounter()
+                .Name("bearingdx_decision_basis_total")
+                .Help(
+                    "Answered windows by bearing and what decided them (signature, envelope_line, "
+                    "no_defect_evidence, impulses_without_race_line, impacts_every_second_turn: a "
+                    "looseness)")
+                .Register(*registry_);
   fit_ratio_ = &prometheus::BuildHistogram()
                     .Name("bearingdx_fit_ratio")
                     .Help(
@@ -121,21 +128,21 @@ void ServerMetrics::Record(const std::string& method, const std::string& code, d
   latency_->Add({{"method", method}}, kBuckets).Observe(latency_s);
 }
 
-void ServerMetrics::RecordAnswer(const std::string& bearing, const std::string& location,
-                                 int range_code, double fit_ratio, bool wideband_analysed,
-                                 bool lines_from_wideband) {
+void ServerMetrics::RecordAnswer(const Answer& a) {
   answers_
-      ->Add({{"bearing", bearing},
-             {"location", location},
-             {"range_code", std::to_string(range_code)}})
+      ->Add({{"bearing", a.bearing},
+             {"location", a.location},
+             {"range_code", std::to_string(a.range_code)}})
       .Increment();
-  if (wideband_analysed) {
-    wideband_->Add({{"bearing", bearing}, {"lines_read", lines_from_wideband ? "true" : "false"}})
+  basis_->Add({{"bearing", a.bearing}, {"basis", a.basis}}).Increment();
+  if (a.wideband_analysed) {
+    wideband_
+        ->Add({{"bearing", a.bearing}, {"lines_read", a.lines_from_wideband ? "true" : "false"}})
         .Increment();
   }
-  if (location != "none" && std::isfinite(fit_ratio)) {
+  if (a.location != "none" && std::isfinite(a.fit_ratio)) {
     static const prometheus::Histogram::BucketBoundaries kBuckets = {0.5, 1, 1.5, 2, 3, 5, 10};
-    fit_ratio_->Add({{"bearing", bearing}}, kBuckets).Observe(fit_ratio);
+    fit_ratio_->Add({{"bearing", a.bearing}}, kBuckets).Observe(a.fit_ratio);
   }
 }
 

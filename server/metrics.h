@@ -43,14 +43,22 @@ class ServerMetrics {
   void Record(const std::string& method, const std::string& code, double latency_s);
   void InFlightAdd(double delta) { in_flight_->Increment(delta); }
 
-  // One answered window: the bearing designation, the location found (engine spelling:
-  // none, inner, outer, ball), its defect-range code (0 for none) and, for a fault answer, its
-  // fit ratio (engine/match/matcher.h step 4d; NaN: not measured, not observed).
-  // A window recorded fast was also searched above the analysis band (engine/dsp/wideband.h):
-  // `wideband_analysed`, and `lines_from_wideband` when the rules read those lines.
-  void RecordAnswer(const std::string& bearing, const std::string& location, int range_code,
-                    double fit_ratio = std::nan(""), bool wideband_analysed = false,
-                    bool lines_from_wideband = false);
+  // One answered window.
+  struct Answer {
+    std::string bearing;   // designation
+    std::string location;  // engine spelling: none, inner, outer, ball
+    int range_code = 0;    // 0 for none
+    // For a fault answer (engine/match/matcher.h step 4d); NaN: not measured, not observed.
+    double fit_ratio = std::nan("");
+    // A window recorded fast was also searched above the analysis band (engine/dsp/wideband.h),
+    // and lines_from_wideband when the rules read those lines.
+    bool wideband_analysed = false;
+    bool lines_from_wideband = false;
+    // What decided it (DecisionBasisToString: signature, envelope_line, no_defect_evidence,
+    // impulses_without_race_line, impacts_every_second_turn).
+    std::string basis = "signature";
+  };
+  void RecordAnswer(const Answer& a);
 
   // Replaces the per-build gauges with the loaded active builds.
   struct LoadedBuild {
@@ -100,6 +108,7 @@ class ServerMetrics {
   prometheus::Family<prometheus::Counter>* answers_;
   prometheus::Family<prometheus::Histogram>* fit_ratio_;
   prometheus::Family<prometheus::Counter>* wideband_;
+  prometheus::Family<prometheus::Counter>* basis_;
   prometheus::Family<prometheus::Gauge>* db_info_;
   prometheus::Family<prometheus::Gauge>* db_rows_;
   std::vector<prometheus::Gauge*> info_gauges_;  // current children of db_info_

@@ -117,7 +117,7 @@ TEST(MetricsAlerting, AnswersByBearingLocationAndRangeCodeAndTheServersCapacity)
 
   // Answers: each distinct (location, range code) the server gave is counted under its labels.
   auto stub = pb::Diagnosis::NewStub(s.channel);
-  std::map<std::string, int> expected;
+  std::map<std::string, int> expected, bases;
   int fits = 0;  // fault answers with a fit ratio: each is one observation of bearingdx_fit_ratio
   const std::vector<std::pair<Location, double>> windows = {{Location::kInnerRace, 0.3},
                                                             {Location::kInnerRace, 0.3},
@@ -133,6 +133,8 @@ TEST(MetricsAlerting, AnswersByBearingLocationAndRangeCodeAndTheServersCapacity)
     ++expected["bearingdx_diagnoses_total{bearing=\"6205-2RS\",location=\"" +
                LocationName(resp.location()) + "\",range_code=\"" +
                std::to_string(resp.range_code()) + "\"}"];
+    ++bases["bearingdx_decision_basis_total{basis=\"" + BasisName(resp.decision_basis()) +
+            "\",bearing=\"6205-2RS\"}"];
     if (resp.location() != pb::LOCATION_NONE && resp.has_fit_ratio()) ++fits;
   }
   // A window recorded at 48 kHz whose impacts ring above the analysis band: counted as
@@ -148,6 +150,8 @@ TEST(MetricsAlerting, AnswersByBearingLocationAndRangeCodeAndTheServersCapacity)
     ++expected["bearingdx_diagnoses_total{bearing=\"6205-2RS\",location=\"" +
                LocationName(resp.location()) + "\",range_code=\"" +
                std::to_string(resp.range_code()) + "\"}"];
+    ++bases["bearingdx_decision_basis_total{basis=\"" + BasisName(resp.decision_basis()) +
+            "\",bearing=\"6205-2RS\"}"];
     if (resp.location() != pb::LOCATION_NONE && resp.has_fit_ratio()) ++fits;
   }
   // A rejected window is no answer.
@@ -166,6 +170,13 @@ TEST(MetricsAlerting, AnswersByBearingLocationAndRangeCodeAndTheServersCapacity)
     total += n;
   }
   EXPECT_EQ(total, 5);
+  int decided = 0;  // every answer is counted once under what decided it
+  for (const auto& [series, n] : bases) {
+    EXPECT_EQ(Sample(m, series), n) << series << "\n" << m;
+    decided += n;
+  }
+  EXPECT_EQ(decided, 5);
+  EXPECT_GE(bases.size(), 2u) << "a healthy window and a fault window are decided differently";
   EXPECT_EQ(Sample(m, "bearingdx_wideband_windows_total{bearing=\"6205-2RS\",lines_read=\"true\"}"),
             1)
       << m;
