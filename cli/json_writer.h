@@ -34,6 +34,20 @@ class JsonObject {
   std::string body_;
 };
 
+// Builds [v,...] in insertion order from values that are already JSON (JsonObject::str(), ...).
+class JsonArray {
+ public:
+  JsonArray& AddRaw(std::string_view raw_json) {
+    if (!body_.empty()) body_ += ',';
+    body_ += raw_json;
+    return *this;
+  }
+  std::string str() const { return "[" + body_ + "]"; }
+
+ private:
+  std::string body_;
+};
+
 // "%.6g"-style number as JSON (null when not finite).
 std::string JsonNumber(double v);
 

@@ -46,6 +46,11 @@ std::array<double, 3> DecidedLineRatios(const pb::DiagnoseResponse& r) {
 
 namespace {
 
+// The shaft-order combs of the lines the decision read (as DecidedLineRatios).
+const pb::ShaftOrderComb& DecidedShaftComb(const pb::DiagnoseResponse& r) {
+  return r.lines_from_wideband() ? r.wideband().shaft_comb() : r.shaft_comb();
+}
+
 // The strongest of the three defect lines the decision read, by name and ratio, and where
 // they came from ("" for the analysis band).
 void StrongestLine(const pb::DiagnoseResponse& r, const char** name, double* ratio,
@@ -92,8 +97,7 @@ std::string ReasonText(const pb::DiagnoseResponse& r) {
                     r.kurtosis_residual());
       break;
     case pb::DECISION_BASIS_IMPACTS_EVERY_SECOND_TURN: {
-      const pb::ShaftOrderComb& c =
-          r.lines_from_wideband() ? r.wideband().shaft_comb() : r.shaft_comb();
+      const pb::ShaftOrderComb& c = DecidedShaftComb(r);
       std::snprintf(buf, sizeof buf,
                     "impulsive (residual kurtosis %.2f) with no race line, struck every second "
                     "shaft turn (the shaft's half orders %.1fx): a looseness, not a bearing "
@@ -123,8 +127,7 @@ std::string ReasonText(const pb::DiagnoseResponse& r) {
         "; a line in a race's slip search lay on those half orders and was not read as a "
         "race line";
   } else if (r.race_line_on_shaft_comb()) {
-    const pb::ShaftOrderComb& c =
-        r.lines_from_wideband() ? r.wideband().shaft_comb() : r.shaft_comb();
+    const pb::ShaftOrderComb& c = DecidedShaftComb(r);
     const bool half = c.step_orders() < 1;
     std::snprintf(buf, sizeof buf,
                   "; a line in a race's slip search lay on the shaft's %s orders (their median "
@@ -135,6 +138,41 @@ std::string ReasonText(const pb::DiagnoseResponse& r) {
     reason += buf;
   }
   return reason;
+}
+
+void EvidenceFlagTally::Add(const pb::DiagnoseResponse& r) {
+  wideband_read_ += r.lines_from_wideband() ? 1 : 0;
+  shaft_rate_impacts_ += r.impacts_at_shaft_rate() ? 1 : 0;
+  shaft_comb_lines_ += r.race_line_on_shaft_comb() ? 1 : 0;
+  looseness_ += r.decision_basis() == pb::DECISION_BASIS_IMPACTS_EVERY_SECOND_TURN ? 1 : 0;
+}
+
+void EvidenceFlagTally::AddJson(JsonObject* summary) const {
+  summary->Add("wideband_lines_windows", wideband_read_)
+      .Add("shaft_rate_impact_windows", shaft_rate_impacts_)
+      .Add("shaft_comb_line_windows", shaft_comb_lines_)
+      .Add("looseness_windows", looseness_);
+}
+
+std::string EvidenceFlagTally::Text(size_t windows) const {
+  const std::pair<int, const char*> flags[] = {
+      {wideband_read_, "lines read above the analysis band in %d of %zu windows"},
+      {shaft_rate_impacts_,
+       "impacts once per shaft turn in %d of %zu windows (a loose or rubbing part makes them "
+       "too)"},
+      {looseness_,
+       "impacts every second shaft turn (a looseness, not a bearing defect) in %d of %zu "
+       "windows"},
+      {shaft_comb_lines_,
+       "a race-like line on the shaft's orders (not read as one) in %d of %zu windows"}};
+  std::string text;
+  for (const auto& [n, format] : flags) {
+    if (n == 0) continue;
+    char buf[160];
+    std::snprintf(buf, sizeof buf, format, n, windows);
+    text += std::string("; ") + buf;
+  }
+  return text;
 }
 
 const char* NoneText(const pb::DiagnoseResponse& r) {

@@ -30,19 +30,17 @@ std::vector<ShaftOrderCoincidence> Coincidences(const BearingGeometry& g) {
 std::string BearingJson(const pb::Bearing& b) {
   BearingGeometry g;
   bool estimated = false;
-  std::string near = "[";
+  JsonArray near;
   if (BearingFromProto(b, &g, &estimated).ok()) {
     for (const ShaftOrderCoincidence& c : Coincidences(g)) {
-      if (near.size() > 1) near += ',';
-      near += JsonObject()
-                  .Add("line", c.line)
-                  .Add("order", c.order)
-                  .Add("shaft_order", c.shaft_order)
-                  .Add("relative_gap", c.relative_gap)
-                  .str();
+      near.AddRaw(JsonObject()
+                      .Add("line", c.line)
+                      .Add("order", c.order)
+                      .Add("shaft_order", c.shaft_order)
+                      .Add("relative_gap", c.relative_gap)
+                      .str());
     }
   }
-  near += "]";
   return JsonObject()
       .Add("designation", b.designation())
       .Add("num_balls", b.num_balls())
@@ -56,7 +54,7 @@ std::string BearingJson(const pb::Bearing& b) {
       .Add("builtin", b.builtin())
       .Add("added_utc", b.added_utc())
       .Add("active_database_version", b.active_database_version())
-      .AddRaw("shaft_order_coincidences", near)
+      .AddRaw("shaft_order_coincidences", near.str())
       .str();
 }
 

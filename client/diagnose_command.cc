@@ -165,10 +165,7 @@ int RunDiagnose(const ClientOptions& options, const Args& args, std::ostream& ou
     std::map<std::string, std::vector<int>> codes;
     std::map<std::string, int> determined;  // per answered location: windows of known size
     int failed = 0;
-    int wideband_read = 0;       // windows whose rules read the lines above the analysis band
-    int shaft_rate_impacts = 0;  // ball windows whose impacts repeat once per shaft turn
-    int shaft_comb_lines = 0;    // windows with a race-like line on a shaft-order comb
-    int looseness = 0;           // "none" windows struck every second shaft turn
+    EvidenceFlagTally flags;
     OuterPositionTally outer_positions;
     std::string db_version;
     RepresentativeWindow shown;
@@ -224,10 +221,7 @@ int RunDiagnose(const ClientOptions& options, const Args& args, std::ostream& ou
           widths_mm[loc].push_back(r.width_mm());
           codes[loc].push_back(r.range_code());
           determined[loc] += r.size_determined();
-          wideband_read += r.lines_from_wideband() ? 1 : 0;
-          shaft_rate_impacts += r.impacts_at_shaft_rate() ? 1 : 0;
-          shaft_comb_lines += r.race_line_on_shaft_comb() ? 1 : 0;
-          looseness += r.decision_basis() == pb::DECISION_BASIS_IMPACTS_EVERY_SECOND_TURN ? 1 : 0;
+          flags.Add(r);
           outer_positions.Add(r);
           db_version = r.database_version();
           if (tmpl.include_evidence) shown.Add(i, r);
@@ -386,11 +380,8 @@ int RunDiagnose(const ClientOptions& options, const Args& args, std::ostream& ou
             .Add("outer_position_undetermined_windows",
                  static_cast<int64_t>(outer_positions.undetermined()));
       }
-      summary.Add("wideband_lines_windows", static_cast<int64_t>(wideband_read))
-          .Add("shaft_rate_impact_windows", static_cast<int64_t>(shaft_rate_impacts))
-          .Add("shaft_comb_line_windows", static_cast<int64_t>(shaft_comb_lines))
-          .Add("looseness_windows", static_cast<int64_t>(looseness))
-          .Add("db_version", db_version)
+      flags.AddJson(&summary);
+      summary.Add("db_version", db_version)
           .Add("rpm", rec.shaft_speed_rpm)
           .Add("fs_hz", rec.sample_rate_hz);
       if (!st.ok()) summary.Add("error", FormatStatus(st));
@@ -426,22 +417,7 @@ int RunDiagnose(const ClientOptions& options, const Args& args, std::ostream& ou
         if (const std::string p = outer_positions.Text(); !p.empty()) out << "; " << p;
       }
       if (failed) out << " (" << failed << " failed)";
-      if (wideband_read > 0) {
-        out << "; lines read above the analysis band in " << wideband_read << " of " << spans.size()
-            << " windows";
-      }
-      if (shaft_rate_impacts > 0) {
-        out << "; impacts once per shaft turn in " << shaft_rate_impacts << " of " << spans.size()
-            << " windows (a loose or rubbing part makes them too)";
-      }
-      if (looseness > 0) {
-        out << "; impacts every second shaft turn (a looseness, not a bearing defect) in "
-            << looseness << " of " << spans.size() << " windows";
-      }
-      if (shaft_comb_lines > 0) {
-        out << "; a race-like line on the shaft's orders (not read as one) in " << shaft_comb_lines
-            << " of " << spans.size() << " windows";
-      }
+      out << flags.Text(spans.size());
       if (votes.size() > 1) {
         out << "; votes:";
         for (const auto& [loc, n] : votes) out << " " << loc << " " << n;

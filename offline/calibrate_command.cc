@@ -249,23 +249,20 @@ int RunCalibrateCommand(const std::vector<std::string>& args, std::ostream& out,
                                      .Add("order", static_cast<int>(result.background_ar.size()))
                                      .AddRaw("ar_coefficients", ar)
                                      .str();
-  std::string bands = "[";
-  for (size_t i = 0; i < result.bands.size(); ++i) {
-    const BandFit& b = result.bands[i];
-    if (i) bands += ',';
-    bands += JsonObject()
-                 .Add("lo_hz", b.lo_hz)
-                 .Add("hi_hz", std::round(b.hi_hz))
-                 .Add("measured_db", b.measured_db)
-                 .Add("continuous_db", b.continuous_db)
-                 .Add("path_start_db", b.path_start_db)
-                 .Add("path_db", b.path_db)
-                 .Add("row_db", b.row_db)
-                 .Add("j_path_start", b.j_path_start)
-                 .Add("j_path", b.j_path)
-                 .str();
+  JsonArray bands;
+  for (const BandFit& b : result.bands) {
+    bands.AddRaw(JsonObject()
+                     .Add("lo_hz", b.lo_hz)
+                     .Add("hi_hz", std::round(b.hi_hz))
+                     .Add("measured_db", b.measured_db)
+                     .Add("continuous_db", b.continuous_db)
+                     .Add("path_start_db", b.path_start_db)
+                     .Add("path_db", b.path_db)
+                     .Add("row_db", b.row_db)
+                     .Add("j_path_start", b.j_path_start)
+                     .Add("j_path", b.j_path)
+                     .str());
   }
-  bands += "]";
   const std::string calibration =
       JsonObject()
           .Add("kind", "bdx_calibration/2")
@@ -299,7 +296,7 @@ int RunCalibrateCommand(const std::vector<std::string>& args, std::ostream& out,
           .Add("noise_g_rms", result.noise_g_rms)
           .AddRaw("simulator", simulator)
           .AddRaw("background", background)
-          .AddRaw("bands", bands)
+          .AddRaw("bands", bands.str())
           .str();
   if (a.Has("out")) {
     // Through a temporary sibling: a crash never leaves half a calibration behind.

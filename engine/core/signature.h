@@ -68,6 +68,8 @@ struct ShaftOrderComb {
   double bsf2 = std::numeric_limits<double>::quiet_NaN();
   // A comb stands and took a race line that reached `threshold` below it.
   bool TookRaceLine(const EnvelopeEvidence& lines, double threshold) const;
+  // The half orders' comb stands (impacts every second turn).
+  bool HalfOrdersStand() const { return step_orders > 0 && step_orders < 1; }
 };
 
 // The envelope lines of a window recorded well above the analysis rate, analysed once more at

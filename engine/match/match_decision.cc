@@ -47,6 +47,11 @@ bool Matcher::NoDefectEvidence(const EnvelopeEvidence& envelope, const MatchQuer
   return s->detect && !s->line_present && query.residual_kurtosis <= s->detection_kurtosis;
 }
 
+double Matcher::ImpulseConfidence(const MatchQuery& query, const MatchSearch& s) const {
+  return options_.envelope_override_confidence_factor *
+         std::clamp(1.0 - s.detection_kurtosis / query.residual_kurtosis, 0.0, 1.0);
+}
+
 Status Matcher::AnswerNoDefect(const MatchQuery& query, const MatchSearch& s, DecisionBasis basis,
                                MatchResult* r) const {
   const int none = LocationSlot(Location::kNone);
@@ -66,13 +71,11 @@ Status Matcher::AnswerNoDefect(const MatchQuery& query, const MatchSearch& s, De
   r->range_upper_mm = code.upper_mm;
   r->codes_spanned = {code.code};
   // Step 0: how far below the detection threshold; step 0b: how far above it, as step 4b's.
-  r->confidence =
-      basis == DecisionBasis::kImpactsEverySecondTurn
-          ? options_.envelope_override_confidence_factor *
-                std::clamp(1.0 - s.detection_kurtosis / query.residual_kurtosis, 0.0, 1.0)
-          : std::clamp(
-                (s.detection_kurtosis - query.residual_kurtosis) / (s.detection_kurtosis - 3.0),
-                0.0, 1.0);
+  r->confidence = basis == DecisionBasis::kImpactsEverySecondTurn
+                      ? ImpulseConfidence(query, s)
+                      : std::clamp((s.detection_kurtosis - query.residual_kurtosis) /
+                                       (s.detection_kurtosis - 3.0),
+                                   0.0, 1.0);
   return Status::Ok();
 }
 
@@ -237,12 +240,9 @@ void Matcher::SetConfidence(const EnvelopeEvidence& envelope, const MatchQuery& 
   } else {
     r->confidence = std::clamp(1.0 - r->distance / other, 0.0, 1.0);
   }
-  if (r->basis == DecisionBasis::kImpulsesWithoutRaceLine) {
-    // Only the absence of a race line points at the ball: report how far the impulsiveness
-    // stands above the detection threshold, scaled down like an overruled signature.
-    r->confidence = options_.envelope_override_confidence_factor *
-                    std::clamp(1.0 - search.detection_kurtosis / query.residual_kurtosis, 0.0, 1.0);
-  }
+  // Only the absence of a race line points at the ball.
+  if (r->basis == DecisionBasis::kImpulsesWithoutRaceLine)
+    r->confidence = ImpulseConfidence(query, search);
   const int line = search.dominant_line;  // step 4's (-1 in paper mode, which has no step 4)
   if (r->envelope_overridden) {
     // The indices preferred another location: the margin above is negative (clamped to 0);

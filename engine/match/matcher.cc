@@ -188,7 +188,7 @@ Status Matcher::Match(const Indices& indices, const EnvelopeEvidence& envelope,
   }
   // Step 0b: impacts every second turn with no race line are a looseness's.
   const ShaftOrderComb& comb = r.lines_from_wideband ? query.wideband.shaft_comb : query.shaft_comb;
-  if (search.detect && !search.line_present && comb.step_orders == 0.5) {
+  if (search.detect && !search.line_present && comb.HalfOrdersStand()) {
     BDX_RETURN_IF_ERROR(AnswerNoDefect(query, search, DecisionBasis::kImpactsEverySecondTurn, &r));
     *out = std::move(r);
     return Status::Ok();

@@ -332,6 +332,9 @@ class Matcher {
   // How much `family`'s line stands out: 1 − max(runner-up, its healthy ceiling) / line, in
   // [0, 1] (step 5).
   double LineConfidence(const EnvelopeEvidence& envelope, int family) const;
+  // Steps 0b and 4b, which only the impulses decide: how far the residual kurtosis stands above
+  // the detection threshold, scaled down like an overruled signature.
+  double ImpulseConfidence(const MatchQuery& query, const internal::MatchSearch& search) const;
   void ArbitrateByEnvelope(const EnvelopeEvidence& envelope, internal::MatchSearch* search,
                            MatchResult* r) const;                                       // step 4
   void PreferBallWithoutRaceLine(internal::MatchSearch* search, MatchResult* r) const;  // step 4b
