@@ -80,4 +80,10 @@ JsonObject& JsonObject::AddRaw(std::string_view key, std::string_view raw_json) 
   return *this;
 }
 
+JsonArray& JsonArray::Add(double value) { return AddRaw(JsonNumber(value)); }
+
+JsonArray& JsonArray::Add(int64_t value) { return AddRaw(std::to_string(value)); }
+
+JsonArray& JsonArray::AddString(std::string_view value) { return AddRaw(JsonQuote(value)); }
+
 }  // namespace bdx

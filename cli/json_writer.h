@@ -34,14 +34,19 @@ class JsonObject {
   std::string body_;
 };
 
-// Builds [v,...] in insertion order from values that are already JSON (JsonObject::str(), ...).
+// Builds [v,...] in insertion order.
 class JsonArray {
  public:
+  // `raw_json` must already be valid JSON (JsonObject::str(), a number formatted elsewhere).
   JsonArray& AddRaw(std::string_view raw_json) {
     if (!body_.empty()) body_ += ',';
     body_ += raw_json;
     return *this;
   }
+  JsonArray& Add(double value);  // as JsonNumber: null when not finite
+  JsonArray& Add(int64_t value);
+  JsonArray& Add(int value) { return Add(int64_t{value}); }
+  JsonArray& AddString(std::string_view value);  // quoted and escaped
   std::string str() const { return "[" + body_ + "]"; }
 
  private:

@@ -26,5 +26,12 @@ TEST(JsonNumber, RoundTripsNineSignificantDigits) {
   EXPECT_DOUBLE_EQ(std::stod(JsonNumber(1.0 / 3)), 0.333333333);
 }
 
+TEST(JsonArray, JoinsNumbersStringsAndRawValuesWithCommas) {
+  EXPECT_EQ(JsonArray().str(), "[]");
+  JsonArray a;
+  a.Add(3).Add(0.25).Add(std::nan("")).AddString("a\"b").AddRaw("{\"k\":1}");
+  EXPECT_EQ(a.str(), "[3,0.25,null,\"a\\\"b\",{\"k\":1}]");
+}
+
 }  // namespace
 }  // namespace bdx

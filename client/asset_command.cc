@@ -79,16 +79,13 @@ int Fail(const grpc::Status& s, std::ostream& err) {
 }
 
 std::string AssetJson(const pb::Asset& a) {
-  std::string ar = "[", features = "{";
-  for (double v : a.ar_coefficients()) {
-    if (ar.size() > 1) ar += ",";
-    ar += JsonNumber(v);
-  }
+  JsonArray ar;
+  for (double v : a.ar_coefficients()) ar.Add(v);
+  JsonObject features;
   for (const pb::FeatureSpread& f : a.features()) {
-    if (features.size() > 1) features += ",";
-    features +=
-        JsonQuote(f.feature()) + ":" +
-        JsonObject().Add("median", f.median()).Add("mad", f.mad()).Add("p99", f.p99()).str();
+    features.AddRaw(
+        f.feature(),
+        JsonObject().Add("median", f.median()).Add("mad", f.mad()).Add("p99", f.p99()).str());
   }
   return JsonObject()
       .Add("id", a.id())
@@ -100,10 +97,10 @@ std::string AssetJson(const pb::Asset& a) {
       .Add("windows", a.window_count())
       .Add("flagged_windows", a.flagged_windows())
       .Add("ar_order", a.ar_coefficients_size())
-      .AddRaw("ar_coefficients", ar + "]")
+      .AddRaw("ar_coefficients", ar.str())
       .Add("detection_kurtosis", a.detection_kurtosis())
       .Add("envelope_line_min_ratio", a.envelope_line_min_ratio())
-      .AddRaw("features", features + "}")
+      .AddRaw("features", features.str())
       .Add("created", Time(a.created()))
       .str();
 }
@@ -290,7 +287,7 @@ int RunAsset(const ClientOptions& options, const Args& args, std::ostream& out, 
     (args.empty() ? err : out) << kAssetUsage;
     return args.empty() ? kExitUsage : kExitOk;
   }
-  const std::string sub = args[0];
+  const std::string& sub = args[0];
   const Args rest(args.begin() + 1, args.end());
   using Handler =
       int (*)(pb::Assets::Stub*, const ClientOptions&, const Args&, std::ostream&, std::ostream&);

@@ -40,24 +40,17 @@ const CommandSpec kSpec = {
      {"quiet", "", "no progress lines on stderr"}}};
 
 std::string SummaryJson(const ClearanceFitSummary& s, const std::string& calibration) {
-  std::string candidates = "[";
+  JsonArray candidates, recordings;
   for (size_t c = 0; c < s.clearances_um.size(); ++c) {
-    if (c) candidates += ',';
-    candidates +=
-        JsonObject().Add("clearance_um", s.clearances_um[c]).Add("score", s.score[c]).str();
+    candidates.AddRaw(
+        JsonObject().Add("clearance_um", s.clearances_um[c]).Add("score", s.score[c]).str());
   }
-  candidates += ']';
-  std::string recordings = "[";
-  for (size_t r = 0; r < s.recordings.size(); ++r) {
-    if (r) recordings += ',';
-    recordings += JsonQuote(s.recordings[r]);
-  }
-  recordings += ']';
+  for (const std::string& r : s.recordings) recordings.AddString(r);
   return JsonObject()
       .Add("start_clearance_um", s.start_clearance_um)
       .Add("clearance_um", s.clearance_um())
-      .AddRaw("recordings", recordings)
-      .AddRaw("candidates", candidates)
+      .AddRaw("recordings", recordings.str())
+      .AddRaw("candidates", candidates.str())
       .AddRaw("calibration", calibration)
       .str();
 }

@@ -106,29 +106,23 @@ std::string SummaryJson(const FaultCalibrationSummary& s, const std::string& cal
         .Add("background_gain", p.background_gain)
         .str();
   };
-  std::string recs = "[";
-  // Built with += only: GCC 12 warns (-Wrestrict, a false positive) on const char* + string.
-  for (size_t i = 0; i < s.recordings.size(); ++i) {
-    const ReferenceFaultFit& r = s.recordings[i];
-    std::string start = "[", fitted = "[", features = "[";
+  JsonArray recs;
+  for (const ReferenceFaultFit& r : s.recordings) {
+    JsonArray start, fitted, features;
     for (size_t k = 0; k < r.features.size(); ++k) {
-      if (k) features += ',', start += ',', fitted += ',';
-      features += std::to_string(r.features[k]);
-      start += JsonNumber(r.log_start[k]);
-      fitted += JsonNumber(r.log_fitted[k]);
+      features.Add(r.features[k]);
+      start.Add(r.log_start[k]);
+      fitted.Add(r.log_fitted[k]);
     }
-    features += ']', start += ']', fitted += ']';
-    if (i) recs += ',';
-    recs += JsonObject()
-                .Add("name", r.name)
-                .AddRaw("features", features)
-                .AddRaw("log_ratio_start", start)
-                .AddRaw("log_ratio_fitted", fitted)
-                .Add("band_overlap_start", r.band_overlap_start)
-                .Add("band_overlap_fitted", r.band_overlap_fitted)
-                .str();
+    recs.AddRaw(JsonObject()
+                    .Add("name", r.name)
+                    .AddRaw("features", features.str())
+                    .AddRaw("log_ratio_start", start.str())
+                    .AddRaw("log_ratio_fitted", fitted.str())
+                    .Add("band_overlap_start", r.band_overlap_start)
+                    .Add("band_overlap_fitted", r.band_overlap_fitted)
+                    .str());
   }
-  recs += ']';
   return JsonObject()
       .Add("objective_start", s.objective_start)
       .Add("objective", s.objective)
@@ -138,7 +132,7 @@ std::string SummaryJson(const FaultCalibrationSummary& s, const std::string& cal
       .Add("local_converged", s.local_converged)
       .AddRaw("start", params(s.start))
       .AddRaw("fitted", params(s.fitted))
-      .AddRaw("recordings", recs)
+      .AddRaw("recordings", recs.str())
       .AddRaw("calibration", calibration)
       .str();
 }

@@ -112,16 +112,14 @@ std::string CalibrationLine(const pb::DatabaseStatus& d) {
 }
 
 std::string StatusJson(const pb::DatabaseStatus& d) {
-  std::string conditions = "[";
+  JsonArray conditions;
   for (const pb::Condition& c : d.conditions()) {
-    if (conditions.size() > 1) conditions += ",";
-    conditions += JsonObject()
-                      .Add("shaft_speed_rpm", c.shaft_speed_rpm())
-                      .Add("radial_load_n", c.radial_load_n())
-                      .Add("rows", static_cast<int64_t>(c.rows()))
-                      .str();
+    conditions.AddRaw(JsonObject()
+                          .Add("shaft_speed_rpm", c.shaft_speed_rpm())
+                          .Add("radial_load_n", c.radial_load_n())
+                          .Add("rows", static_cast<int64_t>(c.rows()))
+                          .str());
   }
-  conditions += "]";
   return JsonObject()
       .Add("version", d.version())
       .Add("state", StateName(d.state()))
@@ -132,7 +130,7 @@ std::string StatusJson(const pb::DatabaseStatus& d) {
       .Add("pitch_diameter_mm", d.bearing_geometry().pitch_diameter_mm())
       .Add("contact_angle_deg", d.bearing_geometry().contact_angle_deg())
       .Add("rows", static_cast<int64_t>(d.rows()))
-      .AddRaw("conditions", conditions)
+      .AddRaw("conditions", conditions.str())
       .Add("created", Created(d))
       .Add("simulator_version", d.simulator_version())
       .Add("description", d.description())

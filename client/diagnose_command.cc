@@ -19,12 +19,9 @@ namespace {
 
 // The answer's range codes spanned, as a JSON array and as text ("1-7", "2,3").
 std::string CodesJson(const bearingdx::v1::DiagnoseResponse& r) {
-  std::string j = "[";
-  for (int c : r.range_codes_spanned()) {
-    if (j.size() > 1) j += ",";
-    j += std::to_string(c);
-  }
-  return j + "]";
+  JsonArray j;
+  for (int c : r.range_codes_spanned()) j.Add(c);
+  return j.str();
 }
 
 std::string CodesText(const bearingdx::v1::DiagnoseResponse& r) {

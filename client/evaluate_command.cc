@@ -134,7 +134,7 @@ int RunEvaluate(const ClientOptions& options, const Args& args, std::ostream& ou
 
   int exit_code = kExitOk;
   std::vector<Evaluation> evals(modes.size());
-  std::vector<std::string> files_json(modes.size(), std::string(1, '['));
+  std::vector<JsonArray> files_json(modes.size());
   std::vector<std::ostringstream> file_lines(modes.size());  // per mode, printed after
   // Each recording is read once and diagnosed in every mode asked for.
   for (const ManifestEntry& e : entries) {
@@ -229,8 +229,7 @@ int RunEvaluate(const ClientOptions& options, const Args& args, std::ostream& ou
         if (size.windows > 0) {
           f.Add("width_mm_median", size.width_mm).Add("range_code_median", size.range_code);
         }
-        if (files_json[m].size() > 1) files_json[m] += ",";
-        files_json[m] += f.str();
+        files_json[m].AddRaw(f.str());
       } else {
         char line[256];
         std::snprintf(line, sizeof line,
@@ -255,7 +254,6 @@ int RunEvaluate(const ClientOptions& options, const Args& args, std::ostream& ou
     err << "diagctl evaluate: report written to " << report.dir << "/index.html\n";
   }
   for (size_t m = 0; m < modes.size(); ++m) {
-    files_json[m] += "]";
     if (evals[m].FailedWindows() > 0) exit_code = kExitFailure;
     if (json) continue;
     if (modes.size() > 1) out << "==== mode " << modes[m].first << " ====\n";
@@ -265,7 +263,7 @@ int RunEvaluate(const ClientOptions& options, const Args& args, std::ostream& ou
   auto report_json = [&](size_t m) {
     std::string report = evals[m].ToJson();
     report.pop_back();
-    return report + ",\"files\":" + files_json[m] + "}";
+    return report + ",\"files\":" + files_json[m].str() + "}";
   };
   if (json && modes.size() == 1) {
     out << report_json(0) << "\n";

@@ -234,20 +234,18 @@ int RunCalibrateCommand(const std::vector<std::string>& args, std::ostream& out,
   simulator_object.Add("pit_contact_ellipse", start.pit_contact_ellipse);
   const std::string simulator = simulator_object.str();
   // Full precision: an AR filter with poles near the unit circle needs every digit.
-  std::string ar = "[";
-  for (size_t i = 0; i < result.background_ar.size(); ++i) {
+  JsonArray ar;
+  for (double a : result.background_ar) {
     char buf[32];
-    std::snprintf(buf, sizeof(buf), "%.17g", result.background_ar[i]);
-    if (i) ar += ',';
-    ar += buf;
+    std::snprintf(buf, sizeof(buf), "%.17g", a);
+    ar.AddRaw(buf);
   }
-  ar += "]";
   const std::string background = JsonObject()
                                      .Add("model", "ar")
                                      .Add("fitted_on", "healthy recording")
                                      .Add("sample_rate_hz", kModelRateHz)
                                      .Add("order", static_cast<int>(result.background_ar.size()))
-                                     .AddRaw("ar_coefficients", ar)
+                                     .AddRaw("ar_coefficients", ar.str())
                                      .str();
   JsonArray bands;
   for (const BandFit& b : result.bands) {
