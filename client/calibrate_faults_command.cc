@@ -32,7 +32,8 @@ const CommandSpec kSpec = {
     "factor, mean frequency, spectral kurtosis, RMS ratio and its own race line); with\n"
     "--support-range also the housing support stiffness, to the recordings' power shares in\n"
     "0.5-1, 1-2, 2-3, 3-4 and 4-5.5 kHz; with --max-background-gain also the level of the\n"
-    "background under the impacts (a damaged bearing's floor over the healthy record's).\n"
+    "background under the impacts (a damaged bearing's floor over the healthy record's);\n"
+    "with --max-preload-n also a wave spring's axial preload, which loads every ball.\n"
     "NLopt DIRECT-L then BOBYQA. One parameter set for all recordings, never one per file.\n"
     "A FAULT is one damaged bearing, LOCATION:WIDTH_MM (outer ones may add @CLOCK, e.g.\n"
     "outer:0.1778@6:00): every recording of it, at any load. Use --leave-out to validate on a\n"
@@ -55,6 +56,8 @@ const CommandSpec kSpec = {
       "power by band [1: keep the base's]"},
      {"max-background-gain", "G",
       "also fit the background's RMS over [1, G] x the base's, its colour kept [1: keep it]"},
+     {"max-preload-n", "N",
+      "also fit an axial preload over [0, N] N, which loads every ball [0: keep the base's]"},
      {"out", "FILE", "write the extended calibration JSON (atomically)"},
      {"json", "", "print the summary as one JSON object"},
      {"quiet", "", "no progress lines on stderr"}}};
@@ -104,6 +107,7 @@ std::string SummaryJson(const FaultCalibrationSummary& s, const std::string& cal
         .Add("cage_slip_jitter", p.cage_slip_jitter)
         .Add("support_stiffness_factor", p.support_stiffness_factor)
         .Add("background_gain", p.background_gain)
+        .Add("axial_preload_n", p.axial_preload_n)
         .str();
   };
   JsonArray recs;
@@ -159,8 +163,8 @@ int RunCalibrateFaults(const Args& args, std::ostream& out, std::ostream& err,
                     &fo.max_machine_radial_load_n),
         a.GetDouble("support-range", fo.support_stiffness_range, 1, 1000,
                     &fo.support_stiffness_range),
-        a.GetDouble("max-background-gain", fo.max_background_gain, 1, 100,
-                    &fo.max_background_gain)}) {
+        a.GetDouble("max-background-gain", fo.max_background_gain, 1, 100, &fo.max_background_gain),
+        a.GetDouble("max-preload-n", fo.max_axial_preload_n, 0, 1e4, &fo.max_axial_preload_n)}) {
     if (!s.ok()) {
       err << kName << s.message() << "\n";
       return kExitUsage;

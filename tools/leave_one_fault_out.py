@@ -134,6 +134,8 @@ def main():
                    help="calibrate-faults --support-range (1: keep the healthy fit's support)")
     p.add_argument("--max-background-gain", default="1",
                    help="calibrate-faults --max-background-gain (1: keep the healthy background)")
+    p.add_argument("--max-preload-n", default="0",
+                   help="calibrate-faults --max-preload-n (0: keep the base's axial preload)")
     p.add_argument("--threads", type=int, default=os.cpu_count() or 2)
     p.add_argument("--diagctl", default=os.path.join(ROOT, "build", "client", "diagctl"))
     p.add_argument("--diagd", default=os.path.join(ROOT, "build", "server", "diagd"))
@@ -174,6 +176,7 @@ def main():
                            "--local-evaluations", args.local_evaluations,
                            "--support-range", args.support_range,
                            "--max-background-gain", args.max_background_gain,
+                           "--max-preload-n", args.max_preload_n,
                            "--threads", str(args.threads), "--quiet", "--json",
                            "--out", cal], stdout=subprocess.PIPE, text=True).stdout
             with open(cal + ".summary", "w") as f:

@@ -13,23 +13,27 @@
 namespace bdx {
 namespace {
 
-constexpr int kParams = 6;
-// The load is searched on ln(kLoadOffsetN + load) so that 0 N lies inside the box.
+constexpr int kParams = 7;
+// The radial load and the axial preload are searched on ln(kLoadOffsetN + force) so that 0 N
+// lies inside the box.
 constexpr double kLoadOffsetN = 10;
 
-// The box in physical units, mapped to [0, 1]^6 for the optimisers.
+// The box in physical units, mapped to [0, 1]^kParams for the optimisers.
 struct Box {
   double lo[kParams];
   double hi[kParams];
 };
 
-Box MakeBox(const FaultCalibrationOptions& o) {
+// `base_preload_n`: the base calibration's preload, the box's point when it is held.
+Box MakeBox(const FaultCalibrationOptions& o, double base_preload_n) {
   const double support = std::log(o.support_stiffness_range);
+  const double preload_lo = o.max_axial_preload_n > 0 ? 0 : base_preload_n;
+  const double preload_hi = o.max_axial_preload_n > 0 ? o.max_axial_preload_n : base_preload_n;
   return {{std::log(kLoadOffsetN), o.min_clearance_um, std::log(o.min_contact_damping_n_s_m), 0,
-           -support, 0},
+           -support, 0, std::log(kLoadOffsetN + preload_lo)},
           {std::log(kLoadOffsetN + o.max_machine_radial_load_n), o.max_clearance_um,
            std::log(o.max_contact_damping_n_s_m), o.max_cage_slip_jitter, support,
-           std::log(o.max_background_gain)}};
+           std::log(o.max_background_gain), std::log(kLoadOffsetN + preload_hi)}};
 }
 
 FaultFitParameters FromUnit(const Box& b, const double* u) {
@@ -45,6 +49,10 @@ FaultFitParameters FromUnit(const Box& b, const double* u) {
   p.cage_slip_jitter = v[3];
   p.support_stiffness_factor = std::exp(v[4]);
   p.background_gain = std::exp(v[5]);
+  // Any preload > 0 switches the model to loaded contact angles, so the rounding of
+  // exp(ln 10) − 10 must not make one out of a held 0.
+  const double preload_n = std::exp(v[6]) - kLoadOffsetN;
+  p.axial_preload_n = preload_n > 1e-6 ? preload_n : 0.0;
   return p;
 }
 
@@ -54,7 +62,8 @@ std::vector<double> ToUnit(const Box& b, const FaultFitParameters& p) {
                              std::log(p.contact_damping_n_s_m),
                              p.cage_slip_jitter,
                              std::log(p.support_stiffness_factor),
-                             std::log(p.background_gain)};
+                             std::log(p.background_gain),
+                             std::log(kLoadOffsetN + p.axial_preload_n)};
   std::vector<double> u(kParams);
   for (int i = 0; i < kParams; ++i) {
     u[i] = b.hi[i] > b.lo[i] ? std::clamp((v[i] - b.lo[i]) / (b.hi[i] - b.lo[i]), 0.0, 1.0) : 0;
@@ -69,6 +78,7 @@ SimulatorOptions WithParameters(SimulatorOptions o, const FaultFitParameters& p)
   o.cage_slip_jitter = p.cage_slip_jitter;
   o.support_radial_stiffness_n_m *= p.support_stiffness_factor;
   o.support_tangential_stiffness_n_m *= p.support_stiffness_factor;
+  o.axial_preload_n = p.axial_preload_n;
   return o;
 }
 
@@ -139,12 +149,13 @@ double Objective(const Problem& pr, const SimulatedSide& sim) {
 }
 
 std::string ParametersText(const FaultFitParameters& p) {
-  char buf[280];
+  char buf[320];
   std::snprintf(buf, sizeof(buf),
                 "machine radial load %.1f N, clearance %.2f um, contact damping %.1f N*s/m, "
-                "cage slip %.2f %%, support x%.3g, background x%.3g",
+                "cage slip %.2f %%, support x%.3g, background x%.3g, axial preload %.1f N",
                 p.machine_radial_load_n, p.diametral_clearance_um, p.contact_damping_n_s_m,
-                100 * p.cage_slip_jitter, p.support_stiffness_factor, p.background_gain);
+                100 * p.cage_slip_jitter, p.support_stiffness_factor, p.background_gain,
+                p.axial_preload_n);
   return buf;
 }
 
@@ -179,6 +190,8 @@ bool FaultCalibrationOptions::IsValid(std::string* error) const {
     return fail("support_stiffness_range must be in [1, 1000]");
   if (!(max_background_gain >= 1 && max_background_gain <= 100))
     return fail("max_background_gain must be in [1, 100]");
+  if (!(max_axial_preload_n >= 0 && max_axial_preload_n <= 1e4))
+    return fail("max_axial_preload_n must be in [0, 1e4] N");
   if (seeds < 1 || seeds > 64) return fail("seeds must be in [1, 64]");
   if (!(duration_s > 0 && duration_s <= 60)) return fail("duration_s must be in (0, 60] s");
   if (!(sample_rate_hz >= 1000 && sample_rate_hz <= 1e6))
@@ -258,7 +271,7 @@ Status CalibrateOnReferenceFaults(const BearingGeometry& bearing,
                                                     options.duration_s, options.sample_rate_hz,
                                                     options.threads, &pr.rows));
   const SimulatorOptions& base = pr.rows->base_options();
-  const Box box = MakeBox(options);
+  const Box box = MakeBox(options, base.axial_preload_n);
   *out = FaultCalibrationSummary{};
   out->start.machine_radial_load_n =
       std::min(base.machine_radial_load_n, options.max_machine_radial_load_n);
@@ -268,6 +281,9 @@ Status CalibrateOnReferenceFaults(const BearingGeometry& bearing,
       std::clamp(base.contact_damping_n_s_m, options.min_contact_damping_n_s_m,
                  options.max_contact_damping_n_s_m);
   out->start.cage_slip_jitter = std::min(base.cage_slip_jitter, options.max_cage_slip_jitter);
+  out->start.axial_preload_n = options.max_axial_preload_n > 0
+                                   ? std::min(base.axial_preload_n, options.max_axial_preload_n)
+                                   : base.axial_preload_n;
   out->base_support_radial_n_m = base.support_radial_stiffness_n_m;
   out->base_support_tangential_n_m = base.support_tangential_stiffness_n_m;
   out->base_noise_g_rms = pr.rows->noise_g_rms();
@@ -386,6 +402,7 @@ Status FaultCalibrationJson(const std::string& base_calibration_json,
   if (p.machine_radial_load_n > 0)
     sim.emplace_back("machine_radial_load_n", p.machine_radial_load_n);
   if (p.cage_slip_jitter > 0) sim.emplace_back("cage_slip_jitter", p.cage_slip_jitter);
+  if (p.axial_preload_n > 0) sim.emplace_back("axial_preload_n", p.axial_preload_n);
   // The support replaces the healthy fit's only when the fit moved it.
   if (p.support_stiffness_factor != 1 && summary.base_support_radial_n_m > 0) {
     sim.emplace_back("support_radial_stiffness_n_m",

@@ -58,6 +58,7 @@ struct FaultFitParameters {
   double cage_slip_jitter = 0;          // relative RMS
   double support_stiffness_factor = 1;  // × the base's support stiffness (radial, tangential)
   double background_gain = 1;           // × the base's background RMS (its colour kept)
+  double axial_preload_n = 0;           // N: a wave spring's (SimulatorOptions::axial_preload_n)
 };
 
 // Band shares below this (a fraction of the power) count as this in the fit's log ratios: a
@@ -91,6 +92,10 @@ struct FaultCalibrationOptions {
   // The background gain is searched on its log over [1, max_background_gain]: damage adds noise
   // to the healthy floor, it does not take any away. 1 holds the base's (the default).
   double max_background_gain = 1;
+  // The axial preload is searched on ln(10 N + preload) over [0, max_axial_preload_n] N: a
+  // motor's wave spring loads every ball, which widens the load zone that the rotor's weight
+  // alone leaves to one or two balls. 0 holds the base's (the default).
+  double max_axial_preload_n = 0;
   // Simulated rows per recording (seeds 1..seeds) and their length, s, at sample_rate_hz,
   // the database's rate.
   int seeds = 2;

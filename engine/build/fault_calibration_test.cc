@@ -171,6 +171,53 @@ TEST(FaultCalibration, RecoversTheFloorUnderTheImpacts) {
   EXPECT_NE(json.find("background_gain"), std::string::npos);
 }
 
+TEST(FaultCalibration, RecoversTheAxialPreloadThatMadeTheReferences) {
+  // References made with a wave spring's 60 N, which loads every ball: an inner pit strikes
+  // all round the turn instead of only under the rotor's weight. Only the preload is free.
+  SimulatorOptions truth;
+  truth.axial_preload_n = 60;
+  const std::vector<ReferenceFault> refs = {
+      Reference("inner", Location::kInnerRace, 0.3, 1750, truth),
+      Reference("ball", Location::kBall, 0.3, 1750, truth)};
+  FaultCalibrationOptions o = QuickOptions();
+  o.max_machine_radial_load_n = 0;
+  o.min_contact_damping_n_s_m = o.max_contact_damping_n_s_m = truth.contact_damping_n_s_m;
+  o.max_axial_preload_n = 500;
+  const std::string base = "{\"noise_g_rms\":0.02}";
+  FaultCalibrationSummary s;
+  ASSERT_TRUE(CalibrateOnReferenceFaults(Bearing6205(), base, refs, o, &s).ok());
+  EXPECT_DOUBLE_EQ(s.start.axial_preload_n, 0);
+  EXPECT_GT(s.objective_start, 0.05);
+  EXPECT_LT(s.objective, 0.25 * s.objective_start);
+  EXPECT_GT(s.fitted.axial_preload_n, 60 / 2.0);
+  EXPECT_LT(s.fitted.axial_preload_n, 60 * 2.0);
+  std::string json;
+  ASSERT_TRUE(FaultCalibrationJson(base, s, refs, &json).ok());
+  SimulatorOptions written;
+  bool found = false;
+  ASSERT_TRUE(SimulatorOptionsFromCalibration(json, &written, &found).ok());
+  EXPECT_DOUBLE_EQ(written.axial_preload_n, s.fitted.axial_preload_n);
+  o.max_axial_preload_n = -1;
+  std::string error;
+  EXPECT_FALSE(o.IsValid(&error));
+  EXPECT_NE(error.find("max_axial_preload_n"), std::string::npos);
+}
+
+TEST(FaultCalibration, ABasePreloadIsKeptWhenThePreloadIsNotFitted) {
+  const std::vector<ReferenceFault> refs = {
+      Reference("outer", Location::kOuterRace, 0.4, 1797, SimulatorOptions{})};
+  FaultCalibrationOptions o = QuickOptions();
+  o.global_evaluations = 0;
+  o.local_max_evaluations = 0;
+  FaultCalibrationSummary s;
+  ASSERT_TRUE(CalibrateOnReferenceFaults(
+                  Bearing6205(), "{\"noise_g_rms\":0.02,\"simulator\":{\"axial_preload_n\":40}}",
+                  refs, o, &s)
+                  .ok());
+  EXPECT_DOUBLE_EQ(s.start.axial_preload_n, 40);
+  EXPECT_DOUBLE_EQ(s.fitted.axial_preload_n, 40);
+}
+
 TEST(FaultCalibration, RejectsAFloorGainWithoutABackground) {
   const std::vector<ReferenceFault> refs = {
       Reference("inner", Location::kInnerRace, 0.3, 1750, SimulatorOptions{})};
