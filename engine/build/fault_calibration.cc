@@ -36,6 +36,13 @@ Box MakeBox(const FaultCalibrationOptions& o, double base_preload_n) {
            std::log(o.max_background_gain), std::log(kLoadOffsetN + preload_hi)}};
 }
 
+// The force, N, whose ln(kLoadOffsetN + force) is v. The rounding of exp(ln 10) − 10 must not
+// make a force out of 0: any preload > 0 switches the model to loaded contact angles.
+double ForceFromLog(double v) {
+  const double force_n = std::exp(v) - kLoadOffsetN;
+  return force_n > 1e-6 ? force_n : 0.0;
+}
+
 FaultFitParameters FromUnit(const Box& b, const double* u) {
   double v[kParams];
   for (int i = 0; i < kParams; ++i) {
@@ -43,16 +50,13 @@ FaultFitParameters FromUnit(const Box& b, const double* u) {
     v[i] = b.lo[i] + t * (b.hi[i] - b.lo[i]);
   }
   FaultFitParameters p;
-  p.machine_radial_load_n = std::max(0.0, std::exp(v[0]) - kLoadOffsetN);
+  p.machine_radial_load_n = ForceFromLog(v[0]);
   p.diametral_clearance_um = v[1];
   p.contact_damping_n_s_m = std::exp(v[2]);
   p.cage_slip_jitter = v[3];
   p.support_stiffness_factor = std::exp(v[4]);
   p.background_gain = std::exp(v[5]);
-  // Any preload > 0 switches the model to loaded contact angles, so the rounding of
-  // exp(ln 10) − 10 must not make one out of a held 0.
-  const double preload_n = std::exp(v[6]) - kLoadOffsetN;
-  p.axial_preload_n = preload_n > 1e-6 ? preload_n : 0.0;
+  p.axial_preload_n = ForceFromLog(v[6]);
   return p;
 }
 
