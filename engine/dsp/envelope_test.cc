@@ -237,6 +237,39 @@ FaultFrequencies Frequencies(const char* bearing, double rpm) {
   return ComputeFaultFrequencies(g, rpm);
 }
 
+// A ball defect's train at 2×BSF, modulated at the cage rate as the ball passes the load zone,
+// puts lines at k·FTF. A bearing whose cage turns at exactly 3/8 of the shaft would put the 4th
+// and the 12th of them on 1.5 and 4.5 f_r, two of the four half orders the comb reads: its
+// median must still not stand, or a ball defect without its 2×BSF line would be answered a
+// looseness. The 6205 (FTF 0.398 f_r), the 6203 (0.382) and such a bearing (pitch = 4 ball
+// diameters: 0.375); regular and jittered impacts.
+TEST(Envelope, BallDefectsMakeNoHalfOrderCombEvenWithTheCageAtThreeEighths) {
+  BearingGeometry three_eighths;
+  ASSERT_TRUE(FindBearing("6205-2RS", &three_eighths).ok());
+  three_eighths.pitch_diameter_mm = 4 * three_eighths.ball_diameter_mm;
+  std::vector<FaultFrequencies> bearings = {Frequencies("6205-2RS", 1797),
+                                            Frequencies("6203-2RS", 1797),
+                                            ComputeFaultFrequencies(three_eighths, 1797)};
+  EXPECT_NEAR(bearings[2].ftf_hz / bearings[2].shaft_hz, 0.375, 1e-9);
+  for (const FaultFrequencies& ff : bearings) {
+    for (double jitter : {0.005, 0.03}) {
+      for (unsigned seed : {1u, 2u}) {
+        testing::FaultSignalSpec spec;
+        spec.shaft_hz = ff.ftf_hz;  // the modulation's rate (FaultSignalSpec::am_depth)
+        spec.impact_rate_hz = 2 * ff.bsf_hz * 0.99;
+        spec.am_depth = 0.9;
+        spec.jitter = jitter;
+        spec.seed = seed;
+        const auto [e, comb] = ReadCombs(testing::FaultSignal(spec), ff);
+        EXPECT_GT(e.ftf, 6.0);  // the cage lines are there
+        EXPECT_LT(comb.half_orders, 3.0) << "FTF " << ff.ftf_hz / ff.shaft_hz << " f_r";
+        EXPECT_EQ(comb.step_orders, 0.0);
+        EXPECT_EQ(comb.bsf2, e.bsf2);
+      }
+    }
+  }
+}
+
 // Knocks exactly once a turn put lines at every integer order. The 6205's BPFI (5.415 f_r) lies
 // off them, so its search drops the orders its harmonics can reach (11 and 16 f_r, 1.6 % and
 // 1.5 % from 2x and 3x BPFI); the 6203's BPFO (3.05 f_r) and 2xBSF (3.99 f_r) lie within their
