@@ -83,6 +83,14 @@ FaultCalibrationOptions QuickOptions() {
   return o;
 }
 
+// QuickOptions with no search: the fit evaluates its start only.
+FaultCalibrationOptions StartOnlyOptions() {
+  FaultCalibrationOptions o = QuickOptions();
+  o.global_evaluations = 0;
+  o.local_max_evaluations = 0;
+  return o;
+}
+
 TEST(FaultCalibration, RecoversTheLoadAndDampingThatMadeTheReferences) {
   SimulatorOptions truth;
   truth.machine_radial_load_n = 400;
@@ -206,13 +214,10 @@ TEST(FaultCalibration, RecoversTheAxialPreloadThatMadeTheReferences) {
 TEST(FaultCalibration, ABasePreloadIsKeptWhenThePreloadIsNotFitted) {
   const std::vector<ReferenceFault> refs = {
       Reference("outer", Location::kOuterRace, 0.4, 1797, SimulatorOptions{})};
-  FaultCalibrationOptions o = QuickOptions();
-  o.global_evaluations = 0;
-  o.local_max_evaluations = 0;
   FaultCalibrationSummary s;
   ASSERT_TRUE(CalibrateOnReferenceFaults(
                   Bearing6205(), "{\"noise_g_rms\":0.02,\"simulator\":{\"axial_preload_n\":40}}",
-                  refs, o, &s)
+                  refs, StartOnlyOptions(), &s)
                   .ok());
   EXPECT_DOUBLE_EQ(s.start.axial_preload_n, 40);
   EXPECT_DOUBLE_EQ(s.fitted.axial_preload_n, 40);
@@ -236,12 +241,10 @@ TEST(FaultCalibration, RejectsAFloorGainWithoutABackground) {
 TEST(FaultCalibration, ReferencesMadeByTheStartModelAreFittedAtZero) {
   const std::vector<ReferenceFault> refs = {
       Reference("ball", Location::kBall, 0.4, 1797, SimulatorOptions{})};
-  FaultCalibrationOptions o = QuickOptions();
-  o.global_evaluations = 0;
-  o.local_max_evaluations = 0;
   FaultCalibrationSummary s;
-  ASSERT_TRUE(
-      CalibrateOnReferenceFaults(Bearing6205(), "{\"noise_g_rms\":0.02}", refs, o, &s).ok());
+  ASSERT_TRUE(CalibrateOnReferenceFaults(Bearing6205(), "{\"noise_g_rms\":0.02}", refs,
+                                         StartOnlyOptions(), &s)
+                  .ok());
   EXPECT_DOUBLE_EQ(s.objective_start, 0);  // same model, same seed: bit-identical features
   for (double l : s.recordings[0].log_start) EXPECT_DOUBLE_EQ(l, 0);
 }
