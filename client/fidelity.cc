@@ -202,7 +202,7 @@ std::vector<FidelitySummary> Summarise(const std::vector<FidelityRecord>& record
     FidelitySummary s;
     s.name = name;
     std::vector<FidelityVector> ratios, logs;
-    std::vector<double> overlaps, fits, floors;
+    std::vector<double> overlaps, fits, floors, levels;
     std::vector<BandShares> real, sim;
     for (const FidelityRecord& r : records) {
       if (!selected(r)) continue;
@@ -211,6 +211,7 @@ std::vector<FidelitySummary> Summarise(const std::vector<FidelityRecord>& record
       overlaps.push_back(r.band_overlap);
       fits.push_back(r.fit_ratio);
       floors.push_back(r.floor_ratio);
+      levels.push_back(r.level_ratio);
       real.push_back(r.band_real);
       sim.push_back(r.band_sim);
     }
@@ -229,6 +230,7 @@ std::vector<FidelitySummary> Summarise(const std::vector<FidelityRecord>& record
     s.median_band_overlap = FiniteMedian(std::move(overlaps));
     s.median_fit_ratio = FiniteMedian(std::move(fits));
     s.median_floor_ratio = FiniteMedian(std::move(floors));
+    s.median_level_ratio = FiniteMedian(std::move(levels));
     s.median_band_real = ColumnMedians(real.data(), real.size());
     s.median_band_sim = ColumnMedians(sim.data(), sim.size());
     out.push_back(s);
@@ -266,7 +268,10 @@ std::string RecordJson(const FidelityRecord& r) {
       .Add("fit_ratio", r.fit_ratio)
       .Add("floor_real_g", r.floor_real_g)
       .Add("floor_sim_g", r.floor_sim_g)
-      .Add("floor_ratio", r.floor_ratio);
+      .Add("floor_ratio", r.floor_ratio)
+      .Add("rms_real_g", r.rms_real_g)
+      .Add("rms_sim_g", r.rms_sim_g)
+      .Add("level_ratio", r.level_ratio);
   for (int f = 0; f < kFidelityFeatureCount; ++f) {
     const std::string stem = kFidelityFeatureNames[f];
     o.Add(stem + "_real", r.real[f])
@@ -284,7 +289,8 @@ std::string SummaryJson(const FidelitySummary& s) {
       .Add("class", s.name)
       .Add("recordings", s.recordings)
       .Add("median_fit_ratio", s.median_fit_ratio)
-      .Add("median_floor_ratio", s.median_floor_ratio);
+      .Add("median_floor_ratio", s.median_floor_ratio)
+      .Add("median_level_ratio", s.median_level_ratio);
   for (int f = 0; f < kFidelityFeatureCount; ++f) {
     const std::string stem = kFidelityFeatureNames[f];
     o.Add(stem + "_median_ratio", s.median_ratio[f])
@@ -325,6 +331,13 @@ std::string FidelityText(const std::vector<FidelityRecord>& records,
                     r.floor_real_g, r.floor_sim_g, r.floor_ratio);
       out << floor;
     }
+    if (!std::isnan(r.level_ratio)) {
+      char level[128];
+      std::snprintf(level, sizeof level,
+                    "  level (RMS of the whole signal): real %.4f g, sim %.4f g, real/sim %.2f\n",
+                    r.rms_real_g, r.rms_sim_g, r.level_ratio);
+      out << level;
+    }
     if (!std::isnan(r.band_overlap)) {
       char overlap[96];
       std::snprintf(overlap, sizeof overlap, "  power by band, %% (overlap %.2f)\n",
@@ -359,27 +372,31 @@ std::string FidelityText(const std::vector<FidelityRecord>& records,
       out << "  indices within target: " << (IndicesWithinTarget(s) ? "yes" : "no") << "\n";
     }
   }
-  out << "\nmedian fit ratio over each class's recordings (nearest row of the recording's "
-         "location over the model's own scatter; <= 1: the model describes it)\n";
-  for (const FidelitySummary& s : summaries) {
-    char line[96];
-    std::snprintf(line, sizeof line, "  %-22s %6.2f\n",
-                  (s.name + " (" + std::to_string(s.recordings) + ")").c_str(), s.median_fit_ratio);
-    out << line;
-  }
-  bool floors = false;
-  for (const FidelitySummary& s : summaries) floors |= !std::isnan(s.median_floor_ratio);
-  if (floors) {
-    out << "\nmedian floor ratio over each class's recordings (real / sim of the level between "
-           "impacts; the rows carry the healthy record's background)\n";
+  // One summary field per class under a heading; skipped when no class has it (NaN).
+  auto per_class = [&](const char* heading, double FidelitySummary::*field) {
+    bool any = false;
+    for (const FidelitySummary& s : summaries) any |= !std::isnan(s.*field);
+    if (!any) return;
+    out << heading;
     for (const FidelitySummary& s : summaries) {
       char line[96];
       std::snprintf(line, sizeof line, "  %-22s %6.2f\n",
-                    (s.name + " (" + std::to_string(s.recordings) + ")").c_str(),
-                    s.median_floor_ratio);
+                    (s.name + " (" + std::to_string(s.recordings) + ")").c_str(), s.*field);
       out << line;
     }
-  }
+  };
+  per_class(
+      "\nmedian fit ratio over each class's recordings (nearest row of the recording's "
+      "location over the model's own scatter; <= 1: the model describes it)\n",
+      &FidelitySummary::median_fit_ratio);
+  per_class(
+      "\nmedian floor ratio over each class's recordings (real / sim of the level between "
+      "impacts; the rows carry the healthy record's background)\n",
+      &FidelitySummary::median_floor_ratio);
+  per_class(
+      "\nmedian level ratio over each class's recordings (real / sim of the whole signal's RMS, "
+      "impacts and background: how loud the model's pits are)\n",
+      &FidelitySummary::median_level_ratio);
   bool bands = false;
   for (const FidelitySummary& s : summaries) bands |= !std::isnan(s.median_band_overlap);
   if (bands) {

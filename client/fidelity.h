@@ -82,6 +82,13 @@ struct FidelityRecord {
   double floor_real_g = std::nan("");
   double floor_sim_g = std::nan("");
   double floor_ratio = std::nan("");
+  // The level of the whole signal, impacts and background: the RMS (mean removed), g, median
+  // over the windows (at the analysis rate) and over the same simulated records, and real /
+  // sim. The chain's features are scale-free; this says how loud the model's pits are. NaN
+  // when not computed.
+  double rms_real_g = std::nan("");
+  double rms_sim_g = std::nan("");
+  double level_ratio = std::nan("");
   // Median over the windows of the fit ratio at the recording's own location (engine/match
   // matcher.h step 4d, indices and envelope): its nearest row of that location over the model's
   // own scatter; 1 or less, the model describes the recording. NaN when not computed.
@@ -111,6 +118,7 @@ struct FidelitySummary {
   double median_band_overlap = std::nan("");  // median over recordings of band_overlap
   double median_fit_ratio = std::nan("");     // median over recordings of fit_ratio
   double median_floor_ratio = std::nan("");   // median over recordings of floor_ratio
+  double median_level_ratio = std::nan("");   // median over recordings of level_ratio
 };
 
 // "normal" for kNone, else LocationToString.

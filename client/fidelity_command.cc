@@ -21,7 +21,8 @@
 namespace bdx {
 namespace {
 
-// Fills each record's band_sim (and band_overlap) and floor_sim_g (and floor_ratio) from
+// Fills each record's band_sim (and band_overlap), floor_sim_g (and floor_ratio) and rms_sim_g
+// (and level_ratio) from
 // `seeds` records of window_s simulated with the build's calibration at refs[i], at the
 // analysis rate (the rate database rows are simulated at).
 Status SimulatedSignalShape(const Build& build, int seeds, double window_s,
@@ -35,15 +36,17 @@ Status SimulatedSignalShape(const Build& build, int seeds, double window_s,
       static_cast<int>(std::max(1u, std::thread::hardware_concurrency())), &sim));
   std::vector<FeatureVector> medians;
   std::vector<BandShares> shares;
-  std::vector<double> floors;
+  std::vector<double> floors, levels;
   BDX_RETURN_IF_ERROR(sim->Medians(sim->base_options(), refs, &medians,
-                                   {.band_shares = &shares, .floor_g = &floors}));
+                                   {.band_shares = &shares, .floor_g = &floors, .rms_g = &levels}));
   for (size_t i = 0; i < records->size(); ++i) {
     FidelityRecord& r = (*records)[i];
     r.band_sim = shares[i];
     r.band_overlap = BandOverlap(r.band_real, shares[i]);
     r.floor_sim_g = floors[i];
     r.floor_ratio = floors[i] > 0 ? r.floor_real_g / floors[i] : std::nan("");
+    r.rms_sim_g = levels[i];
+    r.level_ratio = levels[i] > 0 ? r.rms_real_g / levels[i] : std::nan("");
   }
   return Status::Ok();
 }
@@ -190,6 +193,7 @@ int RunFidelity(const Args& args, std::ostream& out, std::ostream& err) {
     r.fit_ratio = MedianFitRatioAt(matcher, e.location, r.rpm, rf.window_features);
     r.band_real = rf.band_share_median;
     r.floor_real_g = rf.floor_median_g;
+    r.rms_real_g = rf.rms_median_g;
     refs.push_back(ref);
     records.push_back(std::move(r));
   }

@@ -192,20 +192,25 @@ TEST(MedianFitRatioAtTest, NearestRowOfTheLocationOverItsScatter) {
   EXPECT_TRUE(std::isnan(MedianFitRatioAt(m, Location::kInnerRace, 1797, {})));
 }
 
-TEST(SummariseTest, MedianFitAndFloorRatiosPerClassOverItsRecordings) {
+TEST(SummariseTest, MedianFitFloorAndLevelRatiosPerClassOverItsRecordings) {
   std::vector<FidelityRecord> records(3);
   for (FidelityRecord& r : records) r.location = Location::kOuterRace;
   records[0].fit_ratio = 2;
   records[1].fit_ratio = 5;  // records[2] not computed: left out
   records[0].floor_ratio = 0.5;
   records[2].floor_ratio = 1.5;  // records[1] not computed: left out
+  records[0].level_ratio = 0.2;
+  records[1].level_ratio = 0.4;
+  records[2].level_ratio = 3.0;
   const std::vector<FidelitySummary> s = Summarise(records);
   ASSERT_EQ(s.size(), 2u);  // outer, all_faults
   EXPECT_DOUBLE_EQ(s[0].median_fit_ratio, 3.5);
   EXPECT_DOUBLE_EQ(s[1].median_fit_ratio, 3.5);
   EXPECT_DOUBLE_EQ(s[0].median_floor_ratio, 1.0);
+  EXPECT_DOUBLE_EQ(s[0].median_level_ratio, 0.4);
   const std::string json = SummaryJson(s[0]);
   EXPECT_NE(json.find("\"median_floor_ratio\":1"), std::string::npos) << json;
+  EXPECT_NE(json.find("\"median_level_ratio\":0.4"), std::string::npos) << json;
 }
 
 TEST(SummariseTest, IndicesWithinTargetIgnoresEnvelopeRatios) {

@@ -29,7 +29,7 @@ Status ManifestRecordingFeatures(const ManifestEntry& entry, const std::string& 
   }
   std::vector<FeatureVector> windows;
   std::vector<BandShares> shares;
-  std::vector<double> floors;
+  std::vector<double> floors, levels;
   Status last = Status::Ok();
   for (const WindowSpan& w : CutWindows(rec.samples_g.size(), rec.sample_rate_hz, window_s)) {
     Features f;
@@ -44,6 +44,7 @@ Status ManifestRecordingFeatures(const ManifestEntry& entry, const std::string& 
     double floor = 0;
     if (FloorLevel(t.input, t.input_size, t.sample_rate_hz, {}, &floor).ok())
       floors.push_back(floor);
+    levels.push_back(StandardDeviation(t.input, t.input_size));
     BandShares b;
     if (StructuralBandShares(rec.samples_g.data() + w.start, w.length, rec.sample_rate_hz, &b).ok())
       shares.push_back(b);
@@ -56,6 +57,7 @@ Status ManifestRecordingFeatures(const ManifestEntry& entry, const std::string& 
   out->median = ColumnMedians(windows.data(), windows.size());
   out->band_share_median = ColumnMedians(shares.data(), shares.size());
   out->floor_median_g = FiniteMedian(std::move(floors));
+  out->rms_median_g = FiniteMedian(std::move(levels));
   out->window_features = std::move(windows);
   return Status::Ok();
 }

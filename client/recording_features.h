@@ -30,6 +30,8 @@ struct RecordingFeatures {
   // Median over the windows of the floor level (engine/dsp/floor_level.h) of the window
   // resampled to the analysis rate, g (the rate database rows are simulated at); NaN when none.
   double floor_median_g = std::nan("");
+  // Median over the same windows of their RMS (mean removed), g; NaN when none.
+  double rms_median_g = std::nan("");
 };
 
 // Reads `entry`'s file from `data_dir` (channel `channel`, the manifest's rate when the file

@@ -138,6 +138,11 @@ TEST(FidelityRealDataTest, JsonReportIsCompleteFiniteAndConsistent) {
     ASSERT_GT(floor_sim, 0) << line;
     EXPECT_NEAR(Number(o, "floor_ratio"), floor_real / floor_sim, 1e-4 * floor_real / floor_sim)
         << line;
+    // So is the whole signal's level, and it lies above the floor on both sides.
+    const double rms_real = Number(o, "rms_real_g"), rms_sim = Number(o, "rms_sim_g");
+    EXPECT_GT(rms_real, floor_real) << line;
+    EXPECT_GT(rms_sim, floor_sim) << line;
+    EXPECT_NEAR(Number(o, "level_ratio"), rms_real / rms_sim, 1e-4 * rms_real / rms_sim) << line;
   }
   EXPECT_EQ(recordings, manifest_rows);
   for (const char* cls : {"normal", "inner", "outer", "ball", "all_faults"}) {
@@ -175,6 +180,9 @@ TEST(FidelityRealDataTest, JsonReportIsCompleteFiniteAndConsistent) {
   std::printf("\nmedian floor ratio, real / sim (the level between impacts):");
   for (const auto& [cls, o] : summaries)
     std::printf(" %s %.2f", cls.c_str(), Number(o, "median_floor_ratio"));
+  std::printf("\nmedian level ratio, real / sim (the whole signal's RMS):");
+  for (const auto& [cls, o] : summaries)
+    std::printf(" %s %.2f", cls.c_str(), Number(o, "median_level_ratio"));
   std::printf("\n");
   // The healthy calibration gives the rows the healthy record's spectrum (path and coloured
   // background): its shares must agree (grid-7: overlap 0.94). The faults' overlap is the
@@ -187,6 +195,10 @@ TEST(FidelityRealDataTest, JsonReportIsCompleteFiniteAndConsistent) {
   // between impacts agrees too (grid-7: 1.14); the faults' 0.3-3.2 are the gap.
   EXPECT_GT(Number(summaries["normal"], "median_floor_ratio"), 0.8);
   EXPECT_LT(Number(summaries["normal"], "median_floor_ratio"), 1.25);
+  // And so does the healthy record's whole level: the background's RMS was fitted with the
+  // model's own healthy part beside it. The faults' level ratios are the gap.
+  EXPECT_GT(Number(summaries["normal"], "median_level_ratio"), 0.8);
+  EXPECT_LT(Number(summaries["normal"], "median_level_ratio"), 1.25);
 }
 
 TEST(FidelityRealDataTest, MissingManifestAndUnknownVersionAreClearFailures) {

@@ -56,6 +56,7 @@ Status ReferenceRowSimulator::Medians(const SimulatorOptions& options,
                                       const ReferenceMedianExtras& extras) {
   std::vector<BandShares>* const band_shares = extras.band_shares;
   std::vector<double>* const floor_g = extras.floor_g;
+  std::vector<double>* const rms_g = extras.rms_g;
   std::shared_ptr<const BearingStructure> structure;
   BDX_RETURN_IF_ERROR(CreateBearingStructure(bearing_, options, &structure));
   const size_t seeds = static_cast<size_t>(seeds_);
@@ -63,6 +64,7 @@ Status ReferenceRowSimulator::Medians(const SimulatorOptions& options,
   std::vector<FeatureVector> rows(tasks);
   std::vector<BandShares> shares(band_shares != nullptr ? tasks : 0);
   std::vector<double> floors(floor_g != nullptr ? tasks : 0);
+  std::vector<double> levels(rms_g != nullptr ? tasks : 0);
   std::vector<Status> status(tasks, Status::Ok());
   std::atomic<size_t> next{0};
   auto work = [&](FeatureExtractor& fx) {
@@ -95,6 +97,7 @@ Status ReferenceRowSimulator::Medians(const SimulatorOptions& options,
         s = StructuralBandShares(accel.data(), accel.size(), req.sample_rate_hz, &shares[t]);
       if (s.ok() && floor_g != nullptr)
         s = FloorLevel(accel.data(), accel.size(), req.sample_rate_hz, {}, &floors[t]);
+      if (s.ok() && rms_g != nullptr) levels[t] = StandardDeviation(accel.data(), accel.size());
       if (!s.ok()) {
         status[t] = s.WithContext("simulating " + r.name);
         continue;
@@ -111,14 +114,18 @@ Status ReferenceRowSimulator::Medians(const SimulatorOptions& options,
   for (const Status& s : status) BDX_RETURN_IF_ERROR(s);
   medians->resize(refs.size());
   if (band_shares != nullptr) band_shares->resize(refs.size());
+  // The median over reference r's seeds of a per-task value.
+  auto seed_median = [seeds](const std::vector<double>& per_task, size_t r) {
+    return FiniteMedian(
+        std::vector<double>(per_task.begin() + r * seeds, per_task.begin() + (r + 1) * seeds));
+  };
   if (floor_g != nullptr) floor_g->resize(refs.size());
+  if (rms_g != nullptr) rms_g->resize(refs.size());
   for (size_t r = 0; r < refs.size(); ++r) {
     (*medians)[r] = ColumnMedians(rows.data() + r * seeds, seeds);
     if (band_shares != nullptr) (*band_shares)[r] = ColumnMedians(shares.data() + r * seeds, seeds);
-    if (floor_g != nullptr) {
-      (*floor_g)[r] = FiniteMedian(
-          std::vector<double>(floors.begin() + r * seeds, floors.begin() + (r + 1) * seeds));
-    }
+    if (floor_g != nullptr) (*floor_g)[r] = seed_median(floors, r);
+    if (rms_g != nullptr) (*rms_g)[r] = seed_median(levels, r);
   }
   return Status::Ok();
 }

@@ -51,6 +51,9 @@ struct ReferenceMedianExtras {
   // Per reference, the median of the raw record's floor level (engine/dsp/floor_level.h),
   // g; null: not measured.
   std::vector<double>* floor_g = nullptr;
+  // Per reference, the median of the raw record's RMS (its mean removed), g: the level of the
+  // whole record, impacts and background; null: not measured.
+  std::vector<double>* rms_g = nullptr;
   // × the base's background RMS (its colour kept).
   double background_gain = 1;
 };
