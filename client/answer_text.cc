@@ -137,6 +137,18 @@ std::string ReasonText(const pb::DiagnoseResponse& r) {
                   half ? "a looseness" : "a knock, a rub or a loose part");
     reason += buf;
   }
+  if (r.inner_line_on_shaft_comb() && r.envelope().shaft_hz() > 0) {
+    const pb::ShaftOrderComb& c = DecidedShaftComb(r);
+    const double order = std::round(r.envelope().bpfi_hz() / r.envelope().shaft_hz());
+    const double gap_hz = std::fabs(r.envelope().bpfi_hz() - order * r.envelope().shaft_hz());
+    std::snprintf(buf, sizeof buf,
+                  "; but BPFI lies %.2f Hz from %gx the shaft speed, where the shaft's integer "
+                  "orders stand (their median %.1fx): a knock or a rub every shaft turn makes "
+                  "the same lines, and only windows of %.0f s or more (lines narrower than "
+                  "that gap) tell them apart",
+                  gap_hz, order, c.integer_orders(), std::ceil(2.0 / std::max(gap_hz, 0.01)));
+    reason += buf;
+  }
   return reason;
 }
 
@@ -145,13 +157,15 @@ void EvidenceFlagTally::Add(const pb::DiagnoseResponse& r) {
   shaft_rate_impacts_ += r.impacts_at_shaft_rate() ? 1 : 0;
   shaft_comb_lines_ += r.race_line_on_shaft_comb() ? 1 : 0;
   looseness_ += r.decision_basis() == pb::DECISION_BASIS_IMPACTS_EVERY_SECOND_TURN ? 1 : 0;
+  inner_on_shaft_comb_ += r.inner_line_on_shaft_comb() ? 1 : 0;
 }
 
 void EvidenceFlagTally::AddJson(JsonObject* summary) const {
   summary->Add("wideband_lines_windows", wideband_read_)
       .Add("shaft_rate_impact_windows", shaft_rate_impacts_)
       .Add("shaft_comb_line_windows", shaft_comb_lines_)
-      .Add("looseness_windows", looseness_);
+      .Add("looseness_windows", looseness_)
+      .Add("inner_line_on_shaft_comb_windows", inner_on_shaft_comb_);
 }
 
 std::string EvidenceFlagTally::Text(size_t windows) const {
@@ -164,7 +178,10 @@ std::string EvidenceFlagTally::Text(size_t windows) const {
        "impacts every second shaft turn (a looseness, not a bearing defect) in %d of %zu "
        "windows"},
       {shaft_comb_lines_,
-       "a race-like line on the shaft's orders (not read as one) in %d of %zu windows"}};
+       "a race-like line on the shaft's orders (not read as one) in %d of %zu windows"},
+      {inner_on_shaft_comb_,
+       "an inner-race BPFI on the shaft's standing integer orders (a knock every turn makes "
+       "it too) in %d of %zu windows"}};
   std::string text;
   for (const auto& [n, format] : flags) {
     if (n == 0) continue;

@@ -74,17 +74,18 @@ class EvidenceFlagTally {
  public:
   void Add(const bearingdx::v1::DiagnoseResponse& r);
   // The JSON summary's counts: wideband_lines_windows, shaft_rate_impact_windows,
-  // shaft_comb_line_windows, looseness_windows.
+  // shaft_comb_line_windows, looseness_windows, inner_line_on_shaft_comb_windows.
   void AddJson(JsonObject* summary) const;
   // "; lines read above the analysis band in 2 of 10 windows; ..." for the flags seen, "" when
   // none.
   std::string Text(size_t windows) const;
 
  private:
-  int wideband_read_ = 0;       // the rules read the lines above the analysis band
-  int shaft_rate_impacts_ = 0;  // ball answers whose impacts repeat once per shaft turn
-  int shaft_comb_lines_ = 0;    // a race-like line on a shaft-order comb, not read as one
-  int looseness_ = 0;           // "none": struck every second shaft turn
+  int wideband_read_ = 0;        // the rules read the lines above the analysis band
+  int shaft_rate_impacts_ = 0;   // ball answers whose impacts repeat once per shaft turn
+  int shaft_comb_lines_ = 0;     // a race-like line on a shaft-order comb, not read as one
+  int looseness_ = 0;            // "none": struck every second shaft turn
+  int inner_on_shaft_comb_ = 0;  // inner answers whose BPFI lies on the standing integer comb
 };
 
 // Fault answers the model does not describe (fit_ratio > 1): "outside the model: 3.7x farther

@@ -81,6 +81,35 @@ TEST(AnswerText, ALineTakenByTheHalfOrderCombIsSaidWithTheCombsStrength) {
       << ReasonText(r);
 }
 
+TEST(AnswerText, AnInnerLineOnTheShaftsIntegerOrdersSaysAKnockMakesItTooAndHowLongToListen) {
+  // The 6203 at 1500 rpm: BPFI 123.68 Hz, 1.32 Hz from 5 f_r (125 Hz).
+  pb::DiagnoseResponse r = InnerRaceAnswer();
+  r.mutable_envelope()->set_bpfi_hz(123.68);
+  r.mutable_envelope()->set_shaft_hz(25.0);
+  r.mutable_shaft_comb()->set_integer_orders(7.4);
+  r.mutable_shaft_comb()->set_step_orders(1);
+  r.mutable_shaft_comb()->set_bpfi_on_comb(true);
+  EXPECT_EQ(ReasonText(r).find("knock"), std::string::npos) << "not flagged";
+  r.set_inner_line_on_shaft_comb(true);
+  const std::string t = ReasonText(r);
+  EXPECT_NE(t.find("; but BPFI lies 1.32 Hz from 5x the shaft speed, where the shaft's integer "
+                   "orders stand (their median 7.4x): a knock or a rub every shaft turn makes "
+                   "the same lines, and only windows of 2 s or more"),
+            std::string::npos)
+      << t;
+  EvidenceFlagTally tally;
+  tally.Add(r);
+  tally.Add(InnerRaceAnswer());
+  EXPECT_NE(tally.Text(2).find("an inner-race BPFI on the shaft's standing integer orders (a "
+                               "knock every turn makes it too) in 1 of 2 windows"),
+            std::string::npos)
+      << tally.Text(2);
+  JsonObject summary;
+  tally.AddJson(&summary);
+  EXPECT_NE(summary.str().find("\"inner_line_on_shaft_comb_windows\":1"), std::string::npos)
+      << summary.str();
+}
+
 TEST(AnswerText, ALoosenessIsNamedAsWhatTheNoneRestsOn) {
   pb::DiagnoseResponse r = InnerRaceAnswer();
   r.set_location(pb::LOCATION_NONE);

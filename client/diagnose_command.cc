@@ -279,6 +279,7 @@ int RunDiagnose(const ClientOptions& options, const Args& args, std::ostream& ou
                        .Add("lines_from_wideband", r.lines_from_wideband())
                        .Add("impacts_at_shaft_rate", r.impacts_at_shaft_rate())
                        .Add("race_line_on_shaft_comb", r.race_line_on_shaft_comb())
+                       .Add("inner_line_on_shaft_comb", r.inner_line_on_shaft_comb())
                        .Add("integer_order_comb", r.shaft_comb().integer_orders())
                        .Add("half_order_comb", r.shaft_comb().half_orders())
                        .Add("processing_ms", r.processing_ms())

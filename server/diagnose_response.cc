@@ -33,6 +33,7 @@ void SetShaftComb(const ShaftOrderComb& c, pb::ShaftOrderComb* out) {
   out->set_integer_orders(c.integer_orders);
   out->set_half_orders(c.half_orders);
   out->set_step_orders(c.step_orders);
+  out->set_bpfi_on_comb(c.bpfi_on_comb);
   if (!std::isnan(c.bpfo)) out->set_bpfo(c.bpfo);
   if (!std::isnan(c.bpfi)) out->set_bpfi(c.bpfi);
   if (!std::isnan(c.bsf2)) out->set_bsf2(c.bsf2);
@@ -103,6 +104,7 @@ void FillDiagnoseResponse(const Diagnosis& diagnosis, pb::DiagnoseResponse* resp
   }
   SetShaftComb(features.shaft_comb, response->mutable_shaft_comb());
   response->set_race_line_on_shaft_comb(match.race_line_on_shaft_comb);
+  response->set_inner_line_on_shaft_comb(match.inner_line_on_shaft_comb);
   response->set_lines_from_wideband(match.lines_from_wideband);
   response->set_impacts_at_shaft_rate(match.impacts_at_shaft_rate);
   response->set_evidence_disagrees(match.envelope_overridden);

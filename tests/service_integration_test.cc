@@ -485,6 +485,7 @@ TEST_F(ServiceTest, DiagctlDiagnoseDoesNotTakeALoosenessForAnOuterRace) {
   EXPECT_NE(lines[0].find("\"race_line_on_shaft_comb\":true"), std::string::npos) << lines[0];
   EXPECT_NE(lines[0].find("lay on those half orders"), std::string::npos) << lines[0];
   EXPECT_NE(lines[1].find("\"race_line_on_shaft_comb\":false"), std::string::npos) << lines[1];
+  EXPECT_NE(lines[0].find("\"inner_line_on_shaft_comb\":false"), std::string::npos) << lines[0];
   EXPECT_NE(lines[2].find("\"shaft_comb_line_windows\":1"), std::string::npos) << lines[2];
   EXPECT_NE(lines[2].find("\"looseness_windows\":2"), std::string::npos) << lines[2];
 }

@@ -66,6 +66,10 @@ struct ShaftOrderComb {
   double bpfo = std::numeric_limits<double>::quiet_NaN();
   double bpfi = std::numeric_limits<double>::quiet_NaN();
   double bsf2 = std::numeric_limits<double>::quiet_NaN();
+  // The integer orders' comb stands and BPFI lies on one of its orders, so BPFI was searched
+  // with them: an inner race modulated at f_r and a knock every turn then put the same lines
+  // there, which a window this short cannot tell apart (the 6203's BPFI, 4.95 f_r, in 1 s).
+  bool bpfi_on_comb = false;
   // A comb stands and took a race line that reached `threshold` below it.
   bool TookRaceLine(const EnvelopeEvidence& lines, double threshold) const;
   // The half orders' comb stands (impacts every second turn).

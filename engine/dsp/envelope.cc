@@ -223,6 +223,8 @@ void EnvelopeAnalyzer::MeasureShaftComb(const FaultFrequencies& ff, const Envelo
   if (step < fr || !OnComb(ff.bpfi_hz, fr)) {
     comb->bpfi =
         std::min(lines.bpfi, LineStrength(ff.bpfi_hz, H, options_.slip_tolerance, &delta, step));
+  } else {
+    comb->bpfi_on_comb = true;
   }
 }
 

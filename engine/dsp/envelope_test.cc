@@ -290,10 +290,12 @@ TEST(Envelope, KnockEveryTurnIsAnIntegerOrderComb) {
     EXPECT_LT(comb.bsf2, 6.0) << bearing;
     if (bearing[3] == '5') {
       EXPECT_LT(comb.bpfi, 6.0) << bearing;
+      EXPECT_FALSE(comb.bpfi_on_comb) << bearing;
     } else {
       EXPECT_GT(e.bpfo, 6.0) << "3 f_r passes for the 6203's BPFO";
       EXPECT_GT(e.bsf2, 6.0) << "4 f_r passes for the 6203's 2xBSF";
       EXPECT_EQ(comb.bpfi, e.bpfi) << bearing;
+      EXPECT_TRUE(comb.bpfi_on_comb) << "the 6203's BPFI, 1.3 Hz from 5 f_r, is kept and said so";
     }
   }
   // In 4 s the lines are 0.25 Hz wide, the 6203's BPFI lies off 5 f_r, and its search drops the
@@ -308,6 +310,7 @@ TEST(Envelope, KnockEveryTurnIsAnIntegerOrderComb) {
   const auto [e, comb] = ReadCombs(x, ff);
   EXPECT_GT(e.bpfi, 6.0);
   EXPECT_LT(comb.bpfi, 6.0);
+  EXPECT_FALSE(comb.bpfi_on_comb);
 }
 
 // An inner race struck hardest at the bottom of the turn makes an integer-order comb of its own
@@ -331,6 +334,7 @@ TEST(Envelope, InnerRaceInALoadZoneKeepsItsLineBesideItsOwnComb) {
   EXPECT_GT(comb.integer_orders, 4.0);
   EXPECT_GT(e.bpfi, 10.0);
   EXPECT_GT(comb.bpfi, 0.9 * e.bpfi);
+  EXPECT_FALSE(comb.bpfi_on_comb) << "the 6205's BPFI, 5.415 f_r, lies off the orders";
 }
 
 TEST(Envelope, ShaftCombOffReadsTheLinesAsTheyAre) {

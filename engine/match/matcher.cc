@@ -197,6 +197,8 @@ Status Matcher::Match(const Indices& indices, const EnvelopeEvidence& envelope,
   PreferBallWithoutRaceLine(&search, &r);
   BDX_RETURN_IF_ERROR(AnswerWithSize(&search, &r));
   FlagShaftRateImpacts(lines, search, &r);
+  r.inner_line_on_shaft_comb = query.mode == MatchMode::kIndicesAndEnvelope &&
+                               r.location == Location::kInnerRace && comb.bpfi_on_comb;
   SetConfidence(lines, query, search, &r);
   *out = std::move(r);
   return Status::Ok();

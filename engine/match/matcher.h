@@ -69,7 +69,10 @@
 //     A ball answer without a race line whose f_r line stands out (the threshold and the
 //     healthy rows' f_r ceiling) is flagged impacts_at_shaft_rate: once-per-turn impacts are
 //     also a loose part's or a rub's, and an inner-race train modulated at f_r with its BPFI
-//     smeared looks the same; the answer stands, the flag says what else to check.
+//     smeared looks the same; the answer stands, the flag says what else to check. Likewise an
+//     inner-race answer whose BPFI lies on the standing integer comb's orders
+//     (ShaftOrderComb::bpfi_on_comb; the 6203's BPFI, 4.95 f_r) is flagged
+//     inner_line_on_shaft_comb: a knock every turn makes the same lines in a short window.
 //  4c. Size. The width is the median width of the `size_neighbours` rows of the answered
 //     location nearest the query (in the searched conditions, same distance as step 3), and
 //     [width_low_mm, width_high_mm] the smallest and largest width among them: where the
@@ -274,6 +277,10 @@ struct MatchResult {
   // looseness, or every turn, a knock or a rub) and was not read as a race line (step 0). The
   // answer is then what the other evidence says.
   bool race_line_on_shaft_comb = false;
+  // An inner-race answer whose BPFI lies on the standing integer comb of the lines the rules
+  // read (ShaftOrderComb::bpfi_on_comb): a knock every turn makes the same lines in a window
+  // this short. The answer is not changed.
+  bool inner_line_on_shaft_comb = false;
   DecisionBasis basis = DecisionBasis::kSignature;
   // Best distance among rows of each location, indexed by static_cast<int>(Location) − 1
   // (none, inner, outer, ball); +infinity where the searched conditions have no such row.

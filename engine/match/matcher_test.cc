@@ -500,15 +500,22 @@ TEST(MatcherDetection, ALineCountsOnlyAboveItsOwnFamilysHealthyCeiling) {
   EXPECT_EQ(r.location, Location::kInnerRace);
 }
 
+// Features with the indices of row `row` of m's first condition and every envelope ratio 2
+// (no line).
+Features RowIndicesWithFlatLines(const Matcher& m, int row) {
+  FeatureVector q{};
+  for (int k = 0; k < kIndexFeatureCount; ++k) q[k] = m.build().conditions()[0].row(row)[k];
+  for (int k = kIndexFeatureCount; k < kRowFeatureCount; ++k) q[k] = 2;
+  Features f;
+  SplitFeatures(q.data(), &f.indices, &f.envelope);
+  return f;
+}
+
 // A window whose impacts ring above the analysis band (engine/dsp/wideband.h): its row
 // features show no line and no impulsiveness, its wideband lines a dominant BPFO.
 TEST(MatcherDetection, WidebandLinesDecideWhenStrongerThanTheAnalysisBands) {
   Matcher m(MakeBuild({DetectionCondition(RangeTable::PaperDefault())}), NearestRow());
-  FeatureVector q{};
-  for (int k = 0; k < kIndexFeatureCount; ++k) q[k] = m.build().conditions()[0].row(3)[k];
-  for (int k = kIndexFeatureCount; k < kRowFeatureCount; ++k) q[k] = 2;
-  Features f;
-  SplitFeatures(q.data(), &f.indices, &f.envelope);
+  Features f = RowIndicesWithFlatLines(m, 3);
   f.kurtosis_ar = 3.05;
   MatchQuery query;
   query.shaft_speed_rpm = 1797;
@@ -540,11 +547,7 @@ TEST(MatcherDetection, WidebandLinesDecideWhenStrongerThanTheAnalysisBands) {
 // unmeasured comb (NaN) leaves the lines as they are.
 TEST(MatcherDetection, ALineOnTheShaftsHalfOrderCombIsNotARaceLine) {
   Matcher m(MakeBuild({DetectionCondition(RangeTable::PaperDefault())}), NearestRow());
-  FeatureVector q{};
-  for (int k = 0; k < kIndexFeatureCount; ++k) q[k] = m.build().conditions()[0].row(0)[k];
-  for (int k = kIndexFeatureCount; k < kRowFeatureCount; ++k) q[k] = 2;
-  Features f;
-  SplitFeatures(q.data(), &f.indices, &f.envelope);
+  Features f = RowIndicesWithFlatLines(m, 0);
   f.kurtosis_ar = 8.0;  // impulsive
   f.envelope.bpfo = 9;
   MatchQuery query;
@@ -583,6 +586,46 @@ TEST(MatcherDetection, ALineOnTheShaftsHalfOrderCombIsNotARaceLine) {
   EXPECT_EQ(r.basis, DecisionBasis::kImpactsEverySecondTurn);
   EXPECT_TRUE(r.race_line_on_shaft_comb);
   EXPECT_TRUE(r.lines_from_wideband) << "its comb-free BPFO 2.5 over our strongest 2";
+}
+
+// An inner-race answer whose BPFI lies on the standing integer comb (ShaftOrderComb::
+// bpfi_on_comb) is flagged: a knock every turn makes the same lines in a short window. The
+// answer stands; another location, or the paper mode, is not flagged.
+TEST(MatcherDetection, AnInnerLineOnTheShaftsIntegerCombIsFlagged) {
+  Matcher m(MakeBuild({DetectionCondition(RangeTable::PaperDefault())}), NearestRow());
+  Features f = RowIndicesWithFlatLines(m, 0);
+  f.kurtosis_ar = 8.0;
+  f.envelope.bpfi = 12;
+  f.shaft_comb = {
+      /*integer_orders=*/8, /*half_orders=*/2, /*step_orders=*/1,    /*bpfo=*/2,
+      /*bpfi=*/12,          /*bsf2=*/2,        /*bpfi_on_comb=*/true};
+  MatchQuery query;
+  query.shaft_speed_rpm = 1797;
+  MatchResult r;
+  ASSERT_TRUE(m.Match(f, query, &r).ok());
+  EXPECT_EQ(r.location, Location::kInnerRace);
+  EXPECT_TRUE(r.inner_line_on_shaft_comb);
+  EXPECT_FALSE(r.race_line_on_shaft_comb) << "the line was kept, not taken";
+
+  f.shaft_comb.bpfi_on_comb = false;
+  ASSERT_TRUE(m.Match(f, query, &r).ok());
+  EXPECT_EQ(r.location, Location::kInnerRace);
+  EXPECT_FALSE(r.inner_line_on_shaft_comb);
+
+  f.shaft_comb.bpfi_on_comb = true;
+  f.envelope.bpfi = 2;
+  f.envelope.bpfo = 12;
+  f.shaft_comb.bpfi = 2;
+  f.shaft_comb.bpfo = 12;
+  ASSERT_TRUE(m.Match(f, query, &r).ok());
+  EXPECT_EQ(r.location, Location::kOuterRace);
+  EXPECT_FALSE(r.inner_line_on_shaft_comb) << "an outer answer";
+
+  query.mode = MatchMode::kPaper;
+  f.envelope.bpfi = 12;
+  f.envelope.bpfo = 2;
+  ASSERT_TRUE(m.Match(f, query, &r).ok());
+  EXPECT_FALSE(r.inner_line_on_shaft_comb) << "the paper mode reads no envelope";
 }
 
 TEST(MatcherDetection, OffWithoutTheResidualKurtosisOrInPaperMode) {
