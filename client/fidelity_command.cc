@@ -22,9 +22,8 @@ namespace bdx {
 namespace {
 
 // Fills each record's band_sim (and band_overlap), floor_sim_g (and floor_ratio) and rms_sim_g
-// (and level_ratio) from
-// `seeds` records of window_s simulated with the build's calibration at refs[i], at the
-// analysis rate (the rate database rows are simulated at).
+// (and level_ratio) from `seeds` records of window_s simulated with the build's calibration at
+// refs[i], at the analysis rate (the rate database rows are simulated at).
 Status SimulatedSignalShape(const Build& build, int seeds, double window_s,
                             const std::vector<ReferenceFault>& refs,
                             std::vector<FidelityRecord>* records) {
