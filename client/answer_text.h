@@ -69,7 +69,7 @@ class OuterPositionTally {
 
 // A file's windows whose answers carry each evidence flag, for the file summary: lines read
 // above the analysis band, impacts once per shaft turn, a looseness, a race-like line on the
-// shaft's orders.
+// shaft's orders, an inner-race BPFI on the standing integer orders.
 class EvidenceFlagTally {
  public:
   void Add(const bearingdx::v1::DiagnoseResponse& r);
