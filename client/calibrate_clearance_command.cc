@@ -16,7 +16,8 @@ namespace {
 
 const CommandSpec kSpec = {
     "calibrate-clearance",
-    "MANIFEST.tsv --base CAL.json [--clearances-um C1,C2,...] [--seeds N] [--out FILE] [--json]",
+    "MANIFEST.tsv --base CAL.json [--clearances-um C1,C2,...] [--preloads-n P1,P2,...] "
+    "[--seeds N]\n    [--out FILE] [--json]",
     "Fits the bearing's operating (diametral) clearance to the manifest's HEALTHY recordings,\n"
     "on top of a healthy calibration (--base, from diagctl calibrate). A healthy bearing shows\n"
     "its balls' varying compliance: with several um of clearance and a light load one ball\n"
@@ -25,11 +26,16 @@ const CommandSpec kSpec = {
     "base calibration's path and background, and scores the soft-L1 sum of ln(real/sim) over\n"
     "impulse and margin factor, mean frequency, spectral kurtosis, RMS ratio and the BPFO, BPFI\n"
     "and 2xBSF lines (real: the median over the recording's windows); the lowest score wins.\n"
-    "Fault recordings are skipped: nothing here is fitted on a fault. Prints the whole grid.",
+    "With --preloads-n every clearance is tried at each axial preload (a motor's wave spring:\n"
+    "above a few newtons every ball stays loaded and the hand-over is gone), and the calibration\n"
+    "gets both. Fault recordings are skipped: nothing here is fitted on a fault. Prints the\n"
+    "whole grid.",
     {{"base", "FILE", "the healthy calibration JSON to start from (required)"},
      {"bearing", "B", "bearing designation [6205-2RS]"},
      {"clearances-um", "C1,C2",
       "candidate clearances, um, ascending [0.5,1,1.5,2,2.5,3,4,6,10,15,20]"},
+     {"preloads-n", "P1,P2",
+      "candidate axial preloads, N, ascending, each tried at every clearance [the base's]"},
      {"data-dir", "DIR", "folder of the recordings (default: the manifest's folder)"},
      {"channel", "CH", "CWRU channel [DE]"},
      {"window-s", "S", "window length of the recordings' medians, s [1]"},
@@ -42,13 +48,19 @@ const CommandSpec kSpec = {
 std::string SummaryJson(const ClearanceFitSummary& s, const std::string& calibration) {
   JsonArray candidates, recordings;
   for (size_t c = 0; c < s.clearances_um.size(); ++c) {
-    candidates.AddRaw(
-        JsonObject().Add("clearance_um", s.clearances_um[c]).Add("score", s.score[c]).str());
+    candidates.AddRaw(JsonObject()
+                          .Add("clearance_um", s.clearances_um[c])
+                          .Add("axial_preload_n", s.preloads_n[c])
+                          .Add("score", s.score[c])
+                          .str());
   }
   for (const std::string& r : s.recordings) recordings.AddString(r);
   return JsonObject()
       .Add("start_clearance_um", s.start_clearance_um)
       .Add("clearance_um", s.clearance_um())
+      .Add("start_axial_preload_n", s.start_preload_n)
+      .Add("axial_preload_n", s.preload_n())
+      .Add("preload_fitted", s.preload_fitted)
       .AddRaw("recordings", recordings.str())
       .AddRaw("candidates", candidates.str())
       .AddRaw("calibration", calibration)
@@ -73,6 +85,9 @@ int RunCalibrateClearance(const Args& args, std::ostream& out, std::ostream& err
     co.clearances_um.clear();
     checks.push_back(
         ParseFlagNumberList(a.Get("clearances-um"), "clearances-um", &co.clearances_um));
+  }
+  if (a.Has("preloads-n")) {
+    checks.push_back(ParseFlagNumberList(a.Get("preloads-n"), "preloads-n", &co.preloads_n));
   }
   std::string error;
   if (!co.IsValid(&error)) checks.push_back(Status::InvalidArgument(error));
@@ -106,11 +121,14 @@ int RunCalibrateClearance(const Args& args, std::ostream& out, std::ostream& err
     return kExitUsage;
   }
   if (!a.Has("quiet")) {
-    err << "fitting the clearance on " << healthy.size() << " healthy recording(s), "
-        << co.clearances_um.size() << " candidates x " << co.seeds << " rows\n";
-    co.progress = [&err](int, double clearance_um, double score) {
-      char line[96];
-      std::snprintf(line, sizeof(line), "clearance %.2f um: score %.4f\n", clearance_um, score);
+    const size_t preloads = co.preloads_n.empty() ? 1 : co.preloads_n.size();
+    err << "fitting the clearance" << (co.preloads_n.empty() ? "" : " and the axial preload")
+        << " on " << healthy.size() << " healthy recording(s), "
+        << co.clearances_um.size() * preloads << " candidates x " << co.seeds << " rows\n";
+    co.progress = [&err](int, double clearance_um, double preload_n, double score) {
+      char line[112];
+      std::snprintf(line, sizeof(line), "clearance %.2f um, preload %.1f N: score %.4f\n",
+                    clearance_um, preload_n, score);
       err << line << std::flush;
     };
   }

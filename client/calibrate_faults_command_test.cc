@@ -96,7 +96,7 @@ TEST(CalibrateClearanceCommand, NeedsABaseAndAHealthyRecording) {
   std::filesystem::remove(manifest);
 }
 
-TEST(CalibrateClearanceCommand, RejectsCandidatesThatAreNotAscendingPositiveNumbers) {
+TEST(CalibrateClearanceCommand, RejectsCandidatesThatAreNotAscendingNumbersInRange) {
   const std::string manifest = TinyManifest();
   std::string err;
   EXPECT_EQ(RunClearance({manifest, "--base", manifest, "--clearances-um", "1,x"}, &err),
@@ -105,6 +105,9 @@ TEST(CalibrateClearanceCommand, RejectsCandidatesThatAreNotAscendingPositiveNumb
   EXPECT_EQ(RunClearance({manifest, "--base", manifest, "--clearances-um", "4,2"}, &err),
             kExitUsage);
   EXPECT_NE(err.find("ascending"), std::string::npos) << err;
+  EXPECT_EQ(RunClearance({manifest, "--base", manifest, "--preloads-n", "0,-5"}, &err),
+            kExitUsage);
+  EXPECT_NE(err.find("preloads_n"), std::string::npos) << err;
   EXPECT_EQ(RunClearance({manifest, "--base", "/nonexistent/cal.json"}, &err), kExitFailure);
   EXPECT_NE(err.find("--base"), std::string::npos) << err;
   std::filesystem::remove(manifest);

@@ -7,6 +7,8 @@
 // Then the same with simulators that differ from the database's (load, clearance, damping,
 // path, slip, background level within their a-priori ranges): a real machine is never the
 // model, and the width interval has to hold the truth there too.
+// BEARINGDX_SIZING_DB=PATH measures another database file instead (experiments: another grid
+// or calibration); the floors are the shipped build's and may then fail.
 #include <google/protobuf/struct.pb.h>
 #include <google/protobuf/util/json_util.h>
 #include <gtest/gtest.h>
@@ -14,6 +16,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <functional>
 #include <memory>
@@ -107,8 +110,12 @@ class SizingSimulated : public ::testing::Test {
     const fs::path dir = fs::temp_directory_path() / ("bdx-sizing-" + std::to_string(getpid()));
     fs::create_directories(dir);
     const fs::path copy = dir / "default.db";
-    fs::copy_file(fs::path(BDX_SOURCE_DIR) / "deploy" / "default.db", copy,
-                  fs::copy_options::overwrite_existing);
+    const char* env = std::getenv("BEARINGDX_SIZING_DB");
+    const fs::path source = env != nullptr && *env != '\0'
+                                ? fs::path(env)
+                                : fs::path(BDX_SOURCE_DIR) / "deploy" / "default.db";
+    std::printf("database %s\n", source.string().c_str());
+    fs::copy_file(source, copy, fs::copy_options::overwrite_existing);
     std::unique_ptr<Database> db;
     ASSERT_TRUE(Database::Open(copy.string(), DatabaseOptions(), &db).ok());
     std::shared_ptr<const Build> build;

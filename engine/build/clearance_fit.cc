@@ -1,9 +1,13 @@
 #include "engine/build/clearance_fit.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <memory>
 #include <sstream>
+#include <string>
+#include <utility>
+#include <vector>
 
 #include "engine/build/build_spec.h"
 #include "engine/sim/calibration_json.h"
@@ -36,6 +40,12 @@ bool ClearanceFitOptions::IsValid(std::string* error) const {
     if (i > 0 && !(clearances_um[i] > clearances_um[i - 1]))
       return fail("clearances_um must be ascending and distinct");
   }
+  for (size_t i = 0; i < preloads_n.size(); ++i) {
+    if (!(preloads_n[i] >= 0 && preloads_n[i] <= 10000))
+      return fail("preloads_n must each be in [0, 10000] N");
+    if (i > 0 && !(preloads_n[i] > preloads_n[i - 1]))
+      return fail("preloads_n must be ascending and distinct");
+  }
   if (seeds < 1 || seeds > 256) return fail("seeds must be in [1, 256]");
   if (!(duration_s > 0 && duration_s <= 60)) return fail("duration_s must be in (0, 60] s");
   if (!(sample_rate_hz >= 1000 && sample_rate_hz <= 1e6))
@@ -47,15 +57,22 @@ bool ClearanceFitOptions::IsValid(std::string* error) const {
 }
 
 std::string ClearanceFitSummary::BriefReport() const {
-  char buf[300];
+  const auto [cmin, cmax] = std::minmax_element(clearances_um.begin(), clearances_um.end());
+  const bool none = clearances_um.empty();
+  char buf[400];
   std::snprintf(buf, sizeof(buf),
                 "clearance fit on %zu healthy recording(s): %.2f um (score %.3f; the base's "
                 "%.2f um), over %zu candidates %.2f-%.2f um",
                 recordings.size(), clearance_um(), score.empty() ? NAN : score[chosen],
-                start_clearance_um, clearances_um.size(),
-                clearances_um.empty() ? NAN : clearances_um.front(),
-                clearances_um.empty() ? NAN : clearances_um.back());
-  return buf;
+                start_clearance_um, clearances_um.size(), none ? NAN : *cmin, none ? NAN : *cmax);
+  std::string brief = buf;
+  if (preload_fitted) {
+    const auto [pmin, pmax] = std::minmax_element(preloads_n.begin(), preloads_n.end());
+    std::snprintf(buf, sizeof(buf), "; axial preload %.1f N (the base's %.1f N), over %.1f-%.1f N",
+                  preload_n(), start_preload_n, none ? NAN : *pmin, none ? NAN : *pmax);
+    brief += buf;
+  }
+  return brief;
 }
 
 std::string ClearanceFitSummary::FullReport() const {
@@ -63,7 +80,7 @@ std::string ClearanceFitSummary::FullReport() const {
   o << BriefReport() << "\n";
   for (size_t r = 0; r < recordings.size(); ++r) {
     o << recordings[r] << ": ln(real/sim) per candidate\n";
-    o << "  clearance_um  score ";
+    o << "  clearance_um preload_n  score ";
     for (int k : kClearanceFitFeatures) {
       char h[16];
       std::snprintf(h, sizeof(h), " %9s", RowFeatureShortName(k));
@@ -71,9 +88,10 @@ std::string ClearanceFitSummary::FullReport() const {
     }
     o << "\n";
     for (size_t c = 0; c < clearances_um.size(); ++c) {
-      char line[64];
-      std::snprintf(line, sizeof(line), "%c %11.2f %6.3f ",
-                    static_cast<int>(c) == chosen ? '*' : ' ', clearances_um[c], score[c]);
+      char line[80];
+      std::snprintf(line, sizeof(line), "%c %11.2f %9.1f %6.3f ",
+                    static_cast<int>(c) == chosen ? '*' : ' ', clearances_um[c], preloads_n[c],
+                    score[c]);
       o << line;
       for (int k : kClearanceFitFeatures) {
         char v[16];
@@ -110,22 +128,30 @@ Status FitClearanceToHealthyRecordings(const BearingGeometry& bearing,
                                                     options.duration_s, options.sample_rate_hz,
                                                     options.threads, &rows));
   *out = ClearanceFitSummary{};
-  out->clearances_um = options.clearances_um;
   out->start_clearance_um = rows->base_options().diametral_clearance_um;
+  out->start_preload_n = rows->base_options().axial_preload_n;
+  out->preload_fitted = !options.preloads_n.empty();
+  const std::vector<double> preloads =
+      out->preload_fitted ? options.preloads_n : std::vector<double>{out->start_preload_n};
   for (const ReferenceFault& r : healthy) {
     out->recordings.push_back(r.name);
     out->real.push_back(r.real);
   }
-  for (size_t c = 0; c < options.clearances_um.size(); ++c) {
-    SimulatorOptions so = rows->base_options();
-    so.diametral_clearance_um = options.clearances_um[c];
-    std::vector<FeatureVector> sim;
-    BDX_RETURN_IF_ERROR(rows->Medians(so, healthy, &sim));
-    out->score.push_back(Score(healthy, sim, options.missing_feature_log_ratio));
-    out->sim.push_back(std::move(sim));
-    if (out->score[c] < out->score[out->chosen]) out->chosen = static_cast<int>(c);
-    if (options.progress)
-      options.progress(static_cast<int>(c), options.clearances_um[c], out->score[c]);
+  for (double preload_n : preloads) {
+    for (double clearance_um : options.clearances_um) {
+      SimulatorOptions so = rows->base_options();
+      so.diametral_clearance_um = clearance_um;
+      so.axial_preload_n = preload_n;
+      std::vector<FeatureVector> sim;
+      BDX_RETURN_IF_ERROR(rows->Medians(so, healthy, &sim));
+      const int c = static_cast<int>(out->score.size());
+      out->clearances_um.push_back(clearance_um);
+      out->preloads_n.push_back(preload_n);
+      out->score.push_back(Score(healthy, sim, options.missing_feature_log_ratio));
+      out->sim.push_back(std::move(sim));
+      if (out->score[c] < out->score[out->chosen]) out->chosen = c;
+      if (options.progress) options.progress(c, clearance_um, preload_n, out->score[c]);
+    }
   }
   return Status::Ok();
 }
@@ -136,19 +162,26 @@ Status ClearanceFitJson(const std::string& base_calibration_json,
   f.precision(9);
   f << "{\"clearance_fit\":{\"features\":\"impulse, margin, mean frequency, spectral kurtosis, "
        "RMS ratio, BPFO, BPFI, 2xBSF\",\"start_clearance_um\":"
-    << summary.start_clearance_um << ",\"clearance_um\":" << summary.clearance_um()
-    << ",\"recordings\":[";
+    << summary.start_clearance_um << ",\"clearance_um\":" << summary.clearance_um();
+  if (summary.preload_fitted) {
+    f << ",\"start_axial_preload_n\":" << summary.start_preload_n
+      << ",\"axial_preload_n\":" << summary.preload_n();
+  }
+  f << ",\"recordings\":[";
   for (size_t i = 0; i < summary.recordings.size(); ++i) {
     f << (i ? "," : "") << JsonString(summary.recordings[i]);
   }
   f << "],\"candidates\":[";
   for (size_t c = 0; c < summary.clearances_um.size(); ++c) {
-    f << (c ? "," : "") << "{\"clearance_um\":" << summary.clearances_um[c]
-      << ",\"score\":" << summary.score[c] << "}";
+    f << (c ? "," : "") << "{\"clearance_um\":" << summary.clearances_um[c];
+    if (summary.preload_fitted) f << ",\"axial_preload_n\":" << summary.preloads_n[c];
+    f << ",\"score\":" << summary.score[c] << "}";
   }
   f << "]}}";
-  return ExtendCalibration(base_calibration_json,
-                           {{"diametral_clearance_um", summary.clearance_um()}}, f.str(), out);
+  std::vector<std::pair<std::string, double>> fitted = {
+      {"diametral_clearance_um", summary.clearance_um()}};
+  if (summary.preload_fitted) fitted.push_back({"axial_preload_n", summary.preload_n()});
+  return ExtendCalibration(base_calibration_json, fitted, f.str(), out);
 }
 
 }  // namespace bdx

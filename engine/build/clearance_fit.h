@@ -17,6 +17,11 @@
 // Σ_k SoftL1(ln real_k − ln sim_k) over kClearanceFitFeatures; the candidate of lowest score is
 // the answer. A grid, not a local search: the score is a step (a line appears or not), and the
 // grid's table is the evidence a reader checks.
+//
+// An axial preload (a motor's wave spring) can be scanned beside the clearance: above a few
+// newtons every ball stays loaded, the abrupt hand-over is gone whatever the clearance, and the
+// healthy record can tell a preloaded bearing from an unpreloaded one (docs/calibration.md, "A
+// wave spring's preload"). The grid is then every clearance at every preload.
 #ifndef BEARINGDX_ENGINE_BUILD_CLEARANCE_FIT_H_
 #define BEARINGDX_ENGINE_BUILD_CLEARANCE_FIT_H_
 
@@ -41,6 +46,9 @@ inline constexpr std::array<int, 8> kClearanceFitFeatures = {0, 1, 2, 4, 5, 6, 7
 struct ClearanceFitOptions {
   // Candidate diametral operating clearances, µm, each in (0, 500]; ascending, distinct.
   std::vector<double> clearances_um = {0.5, 1, 1.5, 2, 2.5, 3, 4, 6, 10, 15, 20};
+  // Candidate axial preloads, N, each in [0, 10000]; ascending, distinct. Empty: the base
+  // calibration's preload only (the clearance alone is fitted).
+  std::vector<double> preloads_n;
   // Simulated healthy rows per recording and candidate (seeds 1..seeds), each duration_s long
   // at sample_rate_hz (the database's rate).
   int seeds = 16;
@@ -49,23 +57,31 @@ struct ClearanceFitOptions {
   // A feature that is not positive and finite on either side counts as this |ln ratio|.
   double missing_feature_log_ratio = 3;
   int threads = 2;  // simulations in parallel
-  // Called after each candidate: its index, clearance (µm) and score.
-  std::function<void(int candidate, double clearance_um, double score)> progress;
+  // Called after each candidate: its index, clearance (µm), axial preload (N) and score.
+  std::function<void(int candidate, double clearance_um, double preload_n, double score)> progress;
   bool IsValid(std::string* error) const;
 };
 
 struct ClearanceFitSummary {
-  std::vector<double> clearances_um;  // the candidates, µm
-  std::vector<double> score;          // per candidate: mean over recordings of Σ SoftL1
+  // Per candidate (every clearance at each preload, the preloads outer): its clearance, µm, and
+  // axial preload, N.
+  std::vector<double> clearances_um;
+  std::vector<double> preloads_n;
+  bool preload_fitted = false;  // preloads were scanned (else each is the base's)
+  std::vector<double> score;    // per candidate: mean over recordings of Σ SoftL1
   // Per candidate and recording: the simulated medians.
   std::vector<std::vector<FeatureVector>> sim;
   std::vector<std::string> recordings;  // names
   std::vector<FeatureVector> real;      // per recording, its medians
   double start_clearance_um = 0;        // the base calibration's, µm
+  double start_preload_n = 0;           // the base calibration's axial preload, N
   int chosen = 0;                       // the answer's index: the lowest score
-  // The answer, µm (NaN without candidates).
+  // The answer, µm and N (NaN without candidates).
   double clearance_um() const {
     return chosen < static_cast<int>(clearances_um.size()) ? clearances_um[chosen] : NAN;
+  }
+  double preload_n() const {
+    return chosen < static_cast<int>(preloads_n.size()) ? preloads_n[chosen] : NAN;
   }
   std::string BriefReport() const;  // one line
   std::string FullReport() const;   // the grid: score and ln(real/sim) per feature
@@ -81,9 +97,9 @@ Status FitClearanceToHealthyRecordings(const BearingGeometry& bearing,
                                        const ClearanceFitOptions& options,
                                        ClearanceFitSummary* out);
 
-// `base_calibration_json` with "simulator"."diametral_clearance_um" set to the fit and a
-// "clearance_fit" object (the recordings, candidates and scores); its kind and "fitted_on"
-// (a healthy recording) are kept.
+// `base_calibration_json` with "simulator"."diametral_clearance_um" (and, when the preload was
+// scanned, "axial_preload_n") set to the fit and a "clearance_fit" object (the recordings,
+// candidates and scores); its kind and "fitted_on" (a healthy recording) are kept.
 Status ClearanceFitJson(const std::string& base_calibration_json,
                         const ClearanceFitSummary& summary, std::string* out);
 

@@ -27,8 +27,8 @@ ClearanceFitOptions QuickOptions() {
 }
 
 // A healthy "recording" whose features are the median of 4 rows the base model simulates with
-// `clearance_um` (seeds 1..4: not the fit's 1..2 alone).
-ReferenceFault HealthyRecording(double clearance_um, double rpm) {
+// `clearance_um` and `preload_n` (seeds 1..4: not the fit's 1..2 alone).
+ReferenceFault HealthyRecording(double clearance_um, double rpm, double preload_n = 0) {
   std::unique_ptr<ReferenceRowSimulator> rows;
   EXPECT_TRUE(
       ReferenceRowSimulator::Create(Bearing6205(), kBase, 4, kDurationS, kRateHz, 2, &rows).ok());
@@ -38,6 +38,7 @@ ReferenceFault HealthyRecording(double clearance_um, double rpm) {
   r.shaft_speed_rpm = rpm;
   SimulatorOptions so = rows->base_options();
   so.diametral_clearance_um = clearance_um;
+  so.axial_preload_n = preload_n;
   std::vector<FeatureVector> medians;
   EXPECT_TRUE(rows->Medians(so, {r}, &medians).ok());
   r.real = medians[0];
@@ -54,6 +55,34 @@ TEST(ClearanceFit, RecoversTheClearanceThatMadeTheHealthyRecording) {
     ASSERT_EQ(s.score.size(), 3u);
     for (double score : s.score) EXPECT_GE(score, s.score[s.chosen]);
     EXPECT_DOUBLE_EQ(s.start_clearance_um, SimulatorOptions().diametral_clearance_um);
+    EXPECT_FALSE(s.preload_fitted);
+    EXPECT_DOUBLE_EQ(s.preload_n(), SimulatorOptions().axial_preload_n);  // the base's
+  }
+}
+
+// Without a preload a 20-um bearing hands the rotor's weight from ball to ball abruptly (a BPFO
+// train); 20 N of preload keeps every ball loaded. The scan tells the two apart both ways.
+TEST(ClearanceFit, ScansTheAxialPreloadBesideTheClearance) {
+  for (double truth_n : {0.0, 20.0}) {
+    ClearanceFitOptions o = QuickOptions();
+    o.clearances_um = {20};
+    o.preloads_n = {0, 20};
+    ClearanceFitSummary s;
+    ASSERT_TRUE(FitClearanceToHealthyRecordings(Bearing6205(), kBase,
+                                                {HealthyRecording(20, 1797, truth_n)}, o, &s)
+                    .ok());
+    EXPECT_TRUE(s.preload_fitted);
+    ASSERT_EQ(s.score.size(), 2u);
+    EXPECT_EQ(s.preloads_n, (std::vector<double>{0, 20}));
+    EXPECT_DOUBLE_EQ(s.preload_n(), truth_n) << s.FullReport();
+    EXPECT_NE(s.BriefReport().find("axial preload"), std::string::npos) << s.BriefReport();
+    std::string json;
+    const Status js = ClearanceFitJson(kBase, s, &json);
+    ASSERT_TRUE(js.ok()) << js.ToString();
+    SimulatorOptions so;
+    bool found = false;
+    ASSERT_TRUE(SimulatorOptionsFromCalibration(json, &so, &found).ok()) << json;
+    EXPECT_DOUBLE_EQ(so.axial_preload_n, truth_n) << json;
   }
 }
 
@@ -76,6 +105,13 @@ TEST(ClearanceFit, RejectsFaultRecordingsAndInvalidOptions) {
   EXPECT_FALSE(o.IsValid(&error));
   EXPECT_NE(error.find("clearances_um"), std::string::npos) << error;
   o = QuickOptions();
+  o.preloads_n = {10, 5};
+  EXPECT_FALSE(o.IsValid(&error));
+  EXPECT_NE(error.find("preloads_n"), std::string::npos) << error;
+  o.preloads_n = {-1};
+  EXPECT_FALSE(o.IsValid(&error));
+  EXPECT_NE(error.find("preloads_n"), std::string::npos) << error;
+  o = QuickOptions();
   o.seeds = 0;
   EXPECT_FALSE(o.IsValid(&error));
   EXPECT_NE(error.find("seeds"), std::string::npos) << error;
@@ -84,6 +120,7 @@ TEST(ClearanceFit, RejectsFaultRecordingsAndInvalidOptions) {
 TEST(ClearanceFit, JsonCarriesTheFittedClearanceAndTheGrid) {
   ClearanceFitSummary s;
   s.clearances_um = {1, 5};
+  s.preloads_n = {0, 0};
   s.score = {0.5, 2.0};
   s.recordings = {"normal.mat"};
   s.start_clearance_um = 10;
@@ -96,7 +133,8 @@ TEST(ClearanceFit, JsonCarriesTheFittedClearanceAndTheGrid) {
   bool found = false;
   ASSERT_TRUE(SimulatorOptionsFromCalibration(json, &so, &found).ok()) << json;
   EXPECT_DOUBLE_EQ(so.diametral_clearance_um, 1);
-  EXPECT_DOUBLE_EQ(so.rayleigh_alpha_1_s, 70);  // the base's path is kept
+  EXPECT_DOUBLE_EQ(so.rayleigh_alpha_1_s, 70);                         // the base's path is kept
+  EXPECT_EQ(json.find("axial_preload_n"), std::string::npos) << json;  // not scanned
   EXPECT_NE(json.find("\"clearance_fit\""), std::string::npos) << json;
   EXPECT_NE(json.find("normal.mat"), std::string::npos) << json;
 }

@@ -406,7 +406,9 @@ Status FaultCalibrationJson(const std::string& base_calibration_json,
   if (p.machine_radial_load_n > 0)
     sim.emplace_back("machine_radial_load_n", p.machine_radial_load_n);
   if (p.cage_slip_jitter > 0) sim.emplace_back("cage_slip_jitter", p.cage_slip_jitter);
-  if (p.axial_preload_n > 0) sim.emplace_back("axial_preload_n", p.axial_preload_n);
+  // Written even at 0 when the base had one, so that the base's does not stand in for the fit.
+  if (p.axial_preload_n > 0 || summary.start.axial_preload_n > 0)
+    sim.emplace_back("axial_preload_n", p.axial_preload_n);
   // The support replaces the healthy fit's only when the fit moved it.
   if (p.support_stiffness_factor != 1 && summary.base_support_radial_n_m > 0) {
     sim.emplace_back("support_radial_stiffness_n_m",

@@ -62,10 +62,14 @@ Status SimulatorOptionsFromCalibration(const std::string& json, SimulatorOptions
       return Status::InvalidArgument("calibration_json: simulator." + key +
                                      " is not a calibrated parameter");
     }
+    // A preload of 0 is a bearing without a spring (a fit may choose it); every other
+    // parameter is a stiffness, damping, frequency or load that must be positive.
+    const bool zero_ok = key == "axial_preload_n";
     if (value.kind_case() != google::protobuf::Value::kNumberValue ||
-        !std::isfinite(value.number_value()) || value.number_value() <= 0) {
-      return Status::InvalidArgument("calibration_json: simulator." + key +
-                                     " must be a positive number");
+        !std::isfinite(value.number_value()) || value.number_value() < 0 ||
+        (value.number_value() == 0 && !zero_ok)) {
+      return Status::InvalidArgument("calibration_json: simulator." + key + " must be a " +
+                                     (zero_ok ? "number >= 0" : "positive number"));
     }
     *target = value.number_value();
   }

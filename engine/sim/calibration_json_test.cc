@@ -19,17 +19,31 @@ TEST(CalibrationJson, PitContactEllipseIsABooleanModelOption) {
   EXPECT_NE(s.message().find("pit_contact_ellipse"), std::string::npos) << s.ToString();
 }
 
-TEST(CalibrationJson, AxialPreloadIsAPositiveModelOption) {
+TEST(CalibrationJson, AxialPreloadIsANonNegativeModelOption) {
   SimulatorOptions o;
   bool found = false;
   ASSERT_TRUE(
       SimulatorOptionsFromCalibration(R"({"simulator":{"axial_preload_n":187.5}})", &o, &found)
           .ok());
   EXPECT_DOUBLE_EQ(o.axial_preload_n, 187.5);
+  // 0 is a bearing without a spring, which a fit over preloads may choose.
+  ASSERT_TRUE(
+      SimulatorOptionsFromCalibration(R"({"simulator":{"axial_preload_n":0}})", &o, &found).ok());
+  EXPECT_DOUBLE_EQ(o.axial_preload_n, 0);
   const Status s =
       SimulatorOptionsFromCalibration(R"({"simulator":{"axial_preload_n":-1}})", &o, &found);
   EXPECT_EQ(s.code(), Status::Code::kInvalidArgument);
   EXPECT_NE(s.message().find("axial_preload_n"), std::string::npos) << s.ToString();
+  EXPECT_NE(s.message().find(">= 0"), std::string::npos) << s.ToString();
+}
+
+TEST(CalibrationJson, AZeroStiffnessIsRefused) {
+  SimulatorOptions o;
+  bool found = false;
+  const Status s = SimulatorOptionsFromCalibration(
+      R"({"simulator":{"support_radial_stiffness_n_m":0}})", &o, &found);
+  EXPECT_EQ(s.code(), Status::Code::kInvalidArgument);
+  EXPECT_NE(s.message().find("positive"), std::string::npos) << s.ToString();
 }
 
 TEST(CalibrationJson, UnknownSimulatorKeyIsRefusedNamingIt) {
