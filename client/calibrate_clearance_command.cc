@@ -26,6 +26,8 @@ const CommandSpec kSpec = {
     "base calibration's path and background, and scores the soft-L1 sum of ln(real/sim) over\n"
     "impulse and margin factor, mean frequency, spectral kurtosis, RMS ratio and the BPFO, BPFI\n"
     "and 2xBSF lines (real: the median over the recording's windows); the lowest score wins.\n"
+    "Each score carries its standard error (a bootstrap of the seeds), and the grid marks '~'\n"
+    "the candidates within one standard error of the best: the record cannot tell them apart.\n"
     "With --preloads-n every clearance is tried at each axial preload (a motor's wave spring:\n"
     "above a few newtons every ball stays loaded and the hand-over is gone), and the calibration\n"
     "gets both. Fault recordings are skipped: nothing here is fitted on a fault. Prints the\n"
@@ -40,6 +42,7 @@ const CommandSpec kSpec = {
      {"channel", "CH", "CWRU channel [DE]"},
      {"window-s", "S", "window length of the recordings' medians, s [1]"},
      {"seeds", "N", "simulated healthy rows per recording and candidate [16]"},
+     {"bootstrap", "N", "resamples of the seeds for each score's standard error (0: none) [200]"},
      {"threads", "N", "simulations in parallel [2]"},
      {"out", "FILE", "write the calibration JSON with the fitted clearance (atomically)"},
      {"json", "", "print the summary as one JSON object"},
@@ -52,6 +55,8 @@ std::string SummaryJson(const ClearanceFitSummary& s, const std::string& calibra
                           .Add("clearance_um", s.clearances_um[c])
                           .Add("axial_preload_n", s.preloads_n[c])
                           .Add("score", s.score[c])
+                          .Add("score_se", s.score_se[c])
+                          .Add("within_one_se", s.WithinOneSe(static_cast<int>(c)))
                           .str());
   }
   for (const std::string& r : s.recordings) recordings.AddString(r);
@@ -78,9 +83,11 @@ int RunCalibrateClearance(const Args& args, std::ostream& out, std::ostream& err
   if (int code = ReadCalibrationInputs(a, kName, resolve, err, &in); code != kExitOk) return code;
   ClearanceFitOptions co;
   double window_s = 1;
-  std::vector<Status> checks = {a.GetDouble("window-s", 1, 1e-3, 600, &window_s),
-                                a.GetInt("seeds", co.seeds, 1, 256, &co.seeds),
-                                a.GetInt("threads", co.threads, 1, 256, &co.threads)};
+  std::vector<Status> checks = {
+      a.GetDouble("window-s", 1, 1e-3, 600, &window_s),
+      a.GetInt("seeds", co.seeds, 1, 256, &co.seeds),
+      a.GetInt("bootstrap", co.bootstrap_resamples, 0, 100000, &co.bootstrap_resamples),
+      a.GetInt("threads", co.threads, 1, 256, &co.threads)};
   if (a.Has("clearances-um")) {
     co.clearances_um.clear();
     checks.push_back(

@@ -4,12 +4,14 @@
 #include <cmath>
 #include <cstdio>
 #include <memory>
+#include <random>
 #include <sstream>
 #include <string>
 #include <utility>
 #include <vector>
 
 #include "engine/build/build_spec.h"
+#include "engine/dsp/stats.h"
 #include "engine/sim/calibration_json.h"
 
 namespace bdx {
@@ -24,6 +26,28 @@ double Score(const std::vector<ReferenceFault>& healthy, const std::vector<Featu
     }
   }
   return total / static_cast<double>(healthy.size());
+}
+
+// The standard deviation of Score over `resamples` bootstrap resamples of each recording's
+// seeds (`rows`: reference-major, `seeds` per recording); NaN for fewer than 2 resamples.
+double ScoreStandardError(const std::vector<ReferenceFault>& healthy,
+                          const std::vector<FeatureVector>& rows, int seeds, int resamples,
+                          double missing) {
+  if (resamples < 2) return NAN;
+  std::mt19937_64 rng(20261224);  // fixed: the fit stays deterministic
+  std::uniform_int_distribution<int> pick(0, seeds - 1);
+  std::vector<FeatureVector> sample(static_cast<size_t>(seeds));
+  std::vector<FeatureVector> medians(healthy.size());
+  std::vector<double> scores;
+  scores.reserve(static_cast<size_t>(resamples));
+  for (int b = 0; b < resamples; ++b) {
+    for (size_t r = 0; r < healthy.size(); ++r) {
+      for (FeatureVector& row : sample) row = rows[r * static_cast<size_t>(seeds) + pick(rng)];
+      medians[r] = ColumnMedians(sample.data(), sample.size());
+    }
+    scores.push_back(Score(healthy, medians, missing));
+  }
+  return StandardDeviation(scores.data(), scores.size());
 }
 
 }  // namespace
@@ -53,7 +77,16 @@ bool ClearanceFitOptions::IsValid(std::string* error) const {
   if (!(missing_feature_log_ratio > 0 && std::isfinite(missing_feature_log_ratio)))
     return fail("missing_feature_log_ratio must be > 0");
   if (threads < 1 || threads > 256) return fail("threads must be in [1, 256]");
+  if (bootstrap_resamples < 0 || bootstrap_resamples > 100000)
+    return fail("bootstrap_resamples must be in [0, 100000]");
   return true;
+}
+
+bool ClearanceFitSummary::WithinOneSe(int c) const {
+  if (c == chosen) return true;
+  if (c < 0 || c >= static_cast<int>(score.size()) || chosen >= static_cast<int>(score_se.size()))
+    return false;
+  return score[c] <= score[chosen] + score_se[chosen];  // false for a NaN error
 }
 
 std::string ClearanceFitSummary::BriefReport() const {
@@ -72,6 +105,28 @@ std::string ClearanceFitSummary::BriefReport() const {
                   preload_n(), start_preload_n, none ? NAN : *pmin, none ? NAN : *pmax);
     brief += buf;
   }
+  if (!score_se.empty() && std::isfinite(score_se[chosen])) {
+    // The span of the candidates the record cannot tell from the answer.
+    double c_lo = INFINITY, c_hi = -INFINITY, p_lo = INFINITY, p_hi = -INFINITY;
+    int n = 0;
+    for (int c = 0; c < static_cast<int>(score.size()); ++c) {
+      if (!WithinOneSe(c)) continue;
+      ++n;
+      c_lo = std::min(c_lo, clearances_um[c]);
+      c_hi = std::max(c_hi, clearances_um[c]);
+      p_lo = std::min(p_lo, preloads_n[c]);
+      p_hi = std::max(p_hi, preloads_n[c]);
+    }
+    std::snprintf(buf, sizeof(buf),
+                  "; within one standard error of the best (+-%.3f): %d of %zu candidates, "
+                  "%.2f-%.2f um",
+                  score_se[chosen], n, score.size(), c_lo, c_hi);
+    brief += buf;
+    if (preload_fitted) {
+      std::snprintf(buf, sizeof(buf), ", %.1f-%.1f N", p_lo, p_hi);
+      brief += buf;
+    }
+  }
   return brief;
 }
 
@@ -80,7 +135,7 @@ std::string ClearanceFitSummary::FullReport() const {
   o << BriefReport() << "\n";
   for (size_t r = 0; r < recordings.size(); ++r) {
     o << recordings[r] << ": ln(real/sim) per candidate\n";
-    o << "  clearance_um preload_n  score ";
+    o << "  clearance_um preload_n  score    +-se ";
     for (int k : kClearanceFitFeatures) {
       char h[16];
       std::snprintf(h, sizeof(h), " %9s", RowFeatureShortName(k));
@@ -88,10 +143,12 @@ std::string ClearanceFitSummary::FullReport() const {
     }
     o << "\n";
     for (size_t c = 0; c < clearances_um.size(); ++c) {
-      char line[80];
-      std::snprintf(line, sizeof(line), "%c %11.2f %9.1f %6.3f ",
-                    static_cast<int>(c) == chosen ? '*' : ' ', clearances_um[c], preloads_n[c],
-                    score[c]);
+      // '*' the answer, '~' a candidate within one standard error of it.
+      const int ci = static_cast<int>(c);
+      char line[96];
+      std::snprintf(line, sizeof(line), "%c %11.2f %9.1f %6.3f %7.3f ",
+                    ci == chosen ? '*' : (WithinOneSe(ci) ? '~' : ' '), clearances_um[c],
+                    preloads_n[c], score[c], c < score_se.size() ? score_se[c] : NAN);
       o << line;
       for (int k : kClearanceFitFeatures) {
         char v[16];
@@ -142,12 +199,17 @@ Status FitClearanceToHealthyRecordings(const BearingGeometry& bearing,
       SimulatorOptions so = rows->base_options();
       so.diametral_clearance_um = clearance_um;
       so.axial_preload_n = preload_n;
-      std::vector<FeatureVector> sim;
-      BDX_RETURN_IF_ERROR(rows->Medians(so, healthy, &sim));
+      std::vector<FeatureVector> sim, every_row;
+      ReferenceMedianExtras extras;
+      extras.rows = &every_row;
+      BDX_RETURN_IF_ERROR(rows->Medians(so, healthy, &sim, extras));
       const int c = static_cast<int>(out->score.size());
       out->clearances_um.push_back(clearance_um);
       out->preloads_n.push_back(preload_n);
       out->score.push_back(Score(healthy, sim, options.missing_feature_log_ratio));
+      out->score_se.push_back(ScoreStandardError(healthy, every_row, rows->seeds(),
+                                                 options.bootstrap_resamples,
+                                                 options.missing_feature_log_ratio));
       out->sim.push_back(std::move(sim));
       if (out->score[c] < out->score[out->chosen]) out->chosen = c;
       if (options.progress) options.progress(c, clearance_um, preload_n, out->score[c]);
@@ -175,7 +237,11 @@ Status ClearanceFitJson(const std::string& base_calibration_json,
   for (size_t c = 0; c < summary.clearances_um.size(); ++c) {
     f << (c ? "," : "") << "{\"clearance_um\":" << summary.clearances_um[c];
     if (summary.preload_fitted) f << ",\"axial_preload_n\":" << summary.preloads_n[c];
-    f << ",\"score\":" << summary.score[c] << "}";
+    f << ",\"score\":" << summary.score[c];
+    if (c < summary.score_se.size() && std::isfinite(summary.score_se[c]))
+      f << ",\"score_se\":" << summary.score_se[c];
+    f << ",\"within_one_se\":" << (summary.WithinOneSe(static_cast<int>(c)) ? "true" : "false")
+      << "}";
   }
   f << "]}}";
   std::vector<std::pair<std::string, double>> fitted = {

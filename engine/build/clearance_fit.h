@@ -16,7 +16,9 @@
 // built with the result would hold), and scores the mean over recordings of
 // Σ_k SoftL1(ln real_k − ln sim_k) over kClearanceFitFeatures; the candidate of lowest score is
 // the answer. A grid, not a local search: the score is a step (a line appears or not), and the
-// grid's table is the evidence a reader checks.
+// grid's table is the evidence a reader checks. Each score carries its standard error over the
+// simulated rows (a bootstrap of the seeds), and the summary names the candidates that score
+// within one standard error of the best: those the record cannot tell from the answer.
 //
 // An axial preload (a motor's wave spring) can be scanned beside the clearance: above a few
 // newtons every ball stays loaded, the abrupt hand-over is gone whatever the clearance, and the
@@ -54,6 +56,9 @@ struct ClearanceFitOptions {
   int seeds = 16;
   double duration_s = 1;
   double sample_rate_hz = 12000;
+  // Resamples of the seeds (with replacement) for each score's standard error; 0: not
+  // estimated. Deterministic (a fixed generator).
+  int bootstrap_resamples = 200;
   // A feature that is not positive and finite on either side counts as this |ln ratio|.
   double missing_feature_log_ratio = 3;
   int threads = 2;  // simulations in parallel
@@ -69,6 +74,8 @@ struct ClearanceFitSummary {
   std::vector<double> preloads_n;
   bool preload_fitted = false;  // preloads were scanned (else each is the base's)
   std::vector<double> score;    // per candidate: mean over recordings of Σ SoftL1
+  // Per candidate: the score's bootstrap standard error over the seeds (NaN: not estimated).
+  std::vector<double> score_se;
   // Per candidate and recording: the simulated medians.
   std::vector<std::vector<FeatureVector>> sim;
   std::vector<std::string> recordings;  // names
@@ -83,7 +90,10 @@ struct ClearanceFitSummary {
   double preload_n() const {
     return chosen < static_cast<int>(preloads_n.size()) ? preloads_n[chosen] : NAN;
   }
-  std::string BriefReport() const;  // one line
+  // Candidate c scores within one standard error (the best's) of the best: the record does
+  // not tell it from the answer. False where the error was not estimated, except the best.
+  bool WithinOneSe(int c) const;
+  std::string BriefReport() const;  // one line, and the span the record cannot tell apart
   std::string FullReport() const;   // the grid: score and ln(real/sim) per feature
 };
 

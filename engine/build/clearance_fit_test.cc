@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <memory>
 
 #include "engine/core/test_bearing.h"
@@ -54,6 +55,12 @@ TEST(ClearanceFit, RecoversTheClearanceThatMadeTheHealthyRecording) {
     EXPECT_DOUBLE_EQ(s.clearance_um(), truth) << s.FullReport();
     ASSERT_EQ(s.score.size(), 3u);
     for (double score : s.score) EXPECT_GE(score, s.score[s.chosen]);
+    // A record of 1 um and one of 20 um are told apart beyond the rows' noise.
+    ASSERT_EQ(s.score_se.size(), 3u);
+    for (double se : s.score_se) EXPECT_TRUE(std::isfinite(se) && se >= 0) << se;
+    const int other = s.clearances_um[0] == truth ? 2 : 0;
+    EXPECT_FALSE(s.WithinOneSe(other)) << s.FullReport();
+    EXPECT_TRUE(s.WithinOneSe(s.chosen));
     EXPECT_DOUBLE_EQ(s.start_clearance_um, SimulatorOptions().diametral_clearance_um);
     EXPECT_FALSE(s.preload_fitted);
     EXPECT_DOUBLE_EQ(s.preload_n(), SimulatorOptions().axial_preload_n);  // the base's
@@ -75,6 +82,7 @@ TEST(ClearanceFit, ScansTheAxialPreloadBesideTheClearance) {
     ASSERT_EQ(s.score.size(), 2u);
     EXPECT_EQ(s.preloads_n, (std::vector<double>{0, 20}));
     EXPECT_DOUBLE_EQ(s.preload_n(), truth_n) << s.FullReport();
+    EXPECT_FALSE(s.WithinOneSe(1 - s.chosen)) << s.FullReport();
     EXPECT_NE(s.BriefReport().find("axial preload"), std::string::npos) << s.BriefReport();
     std::string json;
     const Status js = ClearanceFitJson(kBase, s, &json);
@@ -122,6 +130,7 @@ TEST(ClearanceFit, JsonCarriesTheFittedClearanceAndTheGrid) {
   s.clearances_um = {1, 5};
   s.preloads_n = {0, 0};
   s.score = {0.5, 2.0};
+  s.score_se = {0.1, 0.1};
   s.recordings = {"normal.mat"};
   s.start_clearance_um = 10;
   s.chosen = 0;  // 1 um
@@ -137,6 +146,26 @@ TEST(ClearanceFit, JsonCarriesTheFittedClearanceAndTheGrid) {
   EXPECT_EQ(json.find("axial_preload_n"), std::string::npos) << json;  // not scanned
   EXPECT_NE(json.find("\"clearance_fit\""), std::string::npos) << json;
   EXPECT_NE(json.find("normal.mat"), std::string::npos) << json;
+  EXPECT_NE(json.find("\"score_se\":0.1"), std::string::npos) << json;
+  EXPECT_NE(json.find("\"within_one_se\":false"), std::string::npos) << json;  // 2.0 > 0.5 + 0.1
+}
+
+// The one-standard-error set: the best's error, not each candidate's own, sets the margin.
+TEST(ClearanceFit, CandidatesWithinTheBestsStandardErrorAreNotToldApart) {
+  ClearanceFitSummary s;
+  s.clearances_um = {1, 2, 3};
+  s.preloads_n = {0, 0, 0};
+  s.score = {1.0, 1.15, 1.3};
+  s.score_se = {0.2, 0.01, 0.5};
+  s.chosen = 0;
+  EXPECT_TRUE(s.WithinOneSe(0));
+  EXPECT_TRUE(s.WithinOneSe(1));   // 1.15 <= 1.0 + 0.2
+  EXPECT_FALSE(s.WithinOneSe(2));  // 1.3 > 1.2, whatever its own error
+  EXPECT_NE(s.BriefReport().find("2 of 3 candidates, 1.00-2.00 um"), std::string::npos)
+      << s.BriefReport();
+  s.score_se = {NAN, NAN, NAN};  // not estimated: only the answer itself
+  EXPECT_FALSE(s.WithinOneSe(1));
+  EXPECT_EQ(s.BriefReport().find("standard error"), std::string::npos) << s.BriefReport();
 }
 
 }  // namespace

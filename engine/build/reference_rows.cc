@@ -127,6 +127,7 @@ Status ReferenceRowSimulator::Medians(const SimulatorOptions& options,
     if (floor_g != nullptr) (*floor_g)[r] = seed_median(floors, r);
     if (rms_g != nullptr) (*rms_g)[r] = seed_median(levels, r);
   }
+  if (extras.rows != nullptr) *extras.rows = std::move(rows);
   return Status::Ok();
 }
 

@@ -54,6 +54,9 @@ struct ReferenceMedianExtras {
   // Per reference, the median of the raw record's RMS (its mean removed), g: the level of the
   // whole record, impacts and background; null: not measured.
   std::vector<double>* rms_g = nullptr;
+  // Every simulated row's features, reference-major (row r·seeds + s is reference r, seed
+  // s + 1): what a caller resamples for the medians' uncertainty; null: not kept.
+  std::vector<FeatureVector>* rows = nullptr;
   // × the base's background RMS (its colour kept).
   double background_gain = 1;
 };
@@ -79,6 +82,7 @@ class ReferenceRowSimulator {
                  std::vector<FeatureVector>* medians, const ReferenceMedianExtras& extras = {});
   // The base calibration's background, g RMS (0: noiseless rows).
   double noise_g_rms() const { return noise_g_rms_; }
+  int seeds() const { return seeds_; }  // rows per reference and call
 
  private:
   ReferenceRowSimulator() = default;
