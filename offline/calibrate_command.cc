@@ -81,6 +81,8 @@ const CommandSpec kSpec = {
      {"record-s", "S", "simulated healthy record for the model's own RMS and spectrum, s [2]"},
      {"row-s", "S", "simulated healthy row for the row J figures, s (0: skip) [5]"},
      {"mount-hz", "LO:HI", "search range of the sensor-mount resonance, Hz [2000:6000]"},
+     {"housing-radius-mm", "LO:HI",
+      "also fit the housing ring's outer radius, mm (its wall sets the ring's modes) [36]"},
      {"tone-window-hz", "HZ",
       "the path is fitted to the recording's running median over HZ, which drops discrete "
       "tones (electrical, shaft) [0: the raw lines]"},
@@ -191,6 +193,18 @@ int RunCalibrateCommand(const std::vector<std::string>& args, std::ostream& out,
     co.mount_min_hz = lo;
     co.mount_max_hz = hi;
   }
+  if (a.Has("housing-radius-mm")) {
+    const std::string m = a.Get("housing-radius-mm");
+    char* end = nullptr;
+    const double lo = std::strtod(m.c_str(), &end);
+    const double hi = (end && *end == ':') ? std::strtod(end + 1, &end) : 0;
+    if (!end || *end != '\0' || !(lo > 0 && hi > lo)) {
+      err << "diagctl calibrate: --housing-radius-mm must be LO:HI with 0 < LO < HI\n";
+      return kExitUsage;
+    }
+    co.housing_min_outer_radius_mm = lo;
+    co.housing_max_outer_radius_mm = hi;
+  }
   co.global_evaluations = std::min(global_evaluations, max_evaluations);
   co.local_max_evaluations = std::min(local_evaluations, max_evaluations);
   CalibrationResult result;
@@ -231,6 +245,7 @@ int RunCalibrateCommand(const std::vector<std::string>& args, std::ostream& out,
       .Add("sensor_mount_damping_ratio", f.sensor_mount_damping_ratio);
   if (slip > 0) simulator_object.Add("cage_slip_jitter", slip);
   if (preload > 0) simulator_object.Add("axial_preload_n", preload);
+  if (co.fits_housing()) simulator_object.Add("housing_outer_radius_mm", f.housing_outer_radius_mm);
   simulator_object.Add("pit_contact_ellipse", start.pit_contact_ellipse);
   const std::string simulator = simulator_object.str();
   // Full precision: an AR filter with poles near the unit circle needs every digit.

@@ -41,8 +41,10 @@ double BandJ(const std::vector<double>& a, const std::vector<double>& b,
   return JDivergence(x, y);
 }
 
-SimulatorOptions Apply(const SimulatorOptions& start, const double* p) {
+// p: the log parameters below, then (when the housing is fitted) its outer radius, mm.
+SimulatorOptions Apply(const SimulatorOptions& start, const double* p, bool housing) {
   SimulatorOptions o = start;
+  if (housing) o.housing_outer_radius_mm = p[5];
   o.rayleigh_alpha_1_s = std::exp(p[0]);
   o.rayleigh_beta_s = std::exp(p[1]);
   o.support_radial_stiffness_n_m = start.support_radial_stiffness_n_m * std::exp(p[2]);
@@ -108,6 +110,14 @@ bool CalibrationOptions::IsValid(std::string* error) const {
     return fail("mount_max_hz must be > mount_min_hz > 0");
   if (!(mount_min_zeta > 0 && mount_max_zeta > mount_min_zeta && mount_max_zeta <= 1))
     return fail("mount_min_zeta, mount_max_zeta must satisfy 0 < min < max <= 1");
+  if (housing_min_outer_radius_mm != 0 || housing_max_outer_radius_mm != 0) {
+    if (!(housing_min_outer_radius_mm > 0 &&
+          housing_max_outer_radius_mm > housing_min_outer_radius_mm &&
+          housing_max_outer_radius_mm <= 1000))
+      return fail(
+          "housing_min_outer_radius_mm, housing_max_outer_radius_mm must satisfy 0 < min < max "
+          "<= 1000 mm, or both be 0");
+  }
   std::string e;
   if (!background.IsValid(&e)) return fail("background: invalid AR order range");
   return true;
@@ -219,7 +229,7 @@ Status FitTransferPath(const SimulationRequest& request, const std::vector<doubl
   auto cost = [&](const double* p) {
     ++evaluations;
     std::vector<double> lines;
-    const SimulatorOptions o = Apply(start, p);
+    const SimulatorOptions o = Apply(start, p, co.fits_housing());
     Status s = TransferPathSpectrum(request, o, co, &lines);
     double excess = 0;
     if (s.ok() && lines.size() != target.size()) s = Status::Internal("line count mismatch");
@@ -247,6 +257,12 @@ Status FitTransferPath(const SimulationRequest& request, const std::vector<doubl
                                std::log(co.mount_max_zeta)};
   std::vector<double> x = {a0, b0, 0, std::log(0.5 * (co.mount_min_hz + co.mount_max_hz)),
                            std::log(0.05)};
+  if (co.fits_housing()) {
+    lower.push_back(co.housing_min_outer_radius_mm);
+    upper.push_back(co.housing_max_outer_radius_mm);
+    x.push_back(std::clamp(start.housing_outer_radius_mm, co.housing_min_outer_radius_mm,
+                           co.housing_max_outer_radius_mm));
+  }
   const double f0 = cost(x.data());
   TwoStageOptions two;
   two.global_evaluations = co.global_evaluations;
@@ -261,7 +277,7 @@ Status FitTransferPath(const SimulationRequest& request, const std::vector<doubl
   out->global_evaluations = fit.global_evaluations;
   out->local_evaluations = fit.local_evaluations;
   out->local_converged = fit.local_converged;
-  out->options = Apply(start, x.data());
+  out->options = Apply(start, x.data(), co.fits_housing());
   std::vector<double> fitted;
   BDX_RETURN_IF_ERROR(TransferPathSpectrum(request, out->options, co, &fitted));
   out->j_divergence = ScaledJDivergence(fitted, target);

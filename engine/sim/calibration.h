@@ -11,7 +11,8 @@
 //    broadband background as the excitation. The objective is the J-divergence of paper eq. 15 at
 //    the best scale factor (the excitation's level is not a model parameter): a global stage (NLopt
 //    DIRECT-L) then a local one (BOBYQA) to a tolerance, over log α_R, log β_R, log support
-//    stiffness (radial and tangential), log sensor-mount frequency and damping ratio.
+//    stiffness (radial and tangential), log sensor-mount frequency and damping ratio, and
+//    optionally the housing ring's outer radius (CalibrationOptions::fits_housing).
 // 2. The background. The machine's healthy vibration that the model does not carry is an AR
 //    model (background.h) of the recording's power spectrum less that of the fitted model's
 //    own healthy record, so that model + background has the recording's spectrum.
@@ -84,6 +85,17 @@ struct CalibrationOptions {
   double mount_max_hz = 6000;
   double mount_min_zeta = 0.005;
   double mount_max_zeta = 0.5;
+  // Both > 0: the housing ring's outer radius (SimulatorOptions::housing_outer_radius_mm) is
+  // fitted as well, within [housing_min_outer_radius_mm, housing_max_outer_radius_mm] mm. Its
+  // wall sets the ring's flexural (ovalling) modes: with the assumed 36 mm they lie above
+  // 9 kHz and the ring is rigid in band, so that the path reads only the projection of each
+  // contact force on the sensor's direction; a thinner wall brings them into band. The lower
+  // bound must exceed the outer raceway's radius. 0 (the default): kept at the start's.
+  double housing_min_outer_radius_mm = 0;
+  double housing_max_outer_radius_mm = 0;
+  bool fits_housing() const {
+    return housing_min_outer_radius_mm > 0 && housing_max_outer_radius_mm > 0;
+  }
   // The fitted model's own healthy vibration (noise-free, own_record_s of it) may not exceed
   // the recording's spectrum: the objective adds own_excess_weight × the mean over the lines
   // of max(0, ln(own / recording)) (nepers). 0 switches the bound off (and the simulations).

@@ -54,6 +54,7 @@ Status SimulatorOptionsFromCalibration(const std::string& json, SimulatorOptions
                      : key == "cage_slip_correlation_s" ? &o.cage_slip_correlation_s
                      : key == "diametral_clearance_um"  ? &o.diametral_clearance_um
                      : key == "axial_preload_n"         ? &o.axial_preload_n
+                     : key == "housing_outer_radius_mm" ? &o.housing_outer_radius_mm
                      // Fitted on reference faults (engine/build/fault_calibration.h).
                      : key == "machine_radial_load_n" ? &o.machine_radial_load_n
                      : key == "contact_damping_n_s_m" ? &o.contact_damping_n_s_m

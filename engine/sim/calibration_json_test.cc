@@ -37,6 +37,15 @@ TEST(CalibrationJson, AxialPreloadIsANonNegativeModelOption) {
   EXPECT_NE(s.message().find(">= 0"), std::string::npos) << s.ToString();
 }
 
+TEST(CalibrationJson, HousingRadiusIsAModelOption) {
+  SimulatorOptions o;
+  bool found = false;
+  ASSERT_TRUE(SimulatorOptionsFromCalibration(R"({"simulator":{"housing_outer_radius_mm":29}})",
+                                              &o, &found)
+                  .ok());
+  EXPECT_DOUBLE_EQ(o.housing_outer_radius_mm, 29);
+}
+
 TEST(CalibrationJson, AZeroStiffnessIsRefused) {
   SimulatorOptions o;
   bool found = false;

@@ -116,6 +116,50 @@ TEST(FitTransferPath, RecoversAKnownPath) {
               0.1);
 }
 
+// A housing whose wall is thinner than the assumed one (29 mm outer radius against 36: its
+// ovalling modes come into band): fitted with the housing free, the path finds the wall.
+TEST(FitTransferPath, RecoversTheHousingWallOfAKnownPath) {
+  const SimulationRequest r = HealthyRequest();
+  SimulatorOptions truth;
+  truth.housing_outer_radius_mm = 29;
+  truth.sensor_mount_hz = 3300;
+  truth.sensor_mount_damping_ratio = 0.06;
+  CalibrationOptions o;
+  o.global_evaluations = 200;
+  o.local_max_evaluations = 400;
+  o.own_excess_weight = 0;
+  o.housing_min_outer_radius_mm = 25;
+  o.housing_max_outer_radius_mm = 40;
+  std::vector<double> target;
+  ASSERT_TRUE(TransferPathSpectrum(r, truth, o, &target).ok());
+  CalibrationResult result;
+  ASSERT_TRUE(FitTransferPath(r, target, SimulatorOptions(), o, &result).ok());
+  EXPECT_LT(result.j_divergence, 1e-2 * result.j_divergence_start)
+      << "start " << result.j_divergence_start << " end " << result.j_divergence;
+  EXPECT_NEAR(result.options.housing_outer_radius_mm, 29, 1.0)
+      << "J " << result.j_divergence_start << " -> " << result.j_divergence;
+  // Without the housing free the same budget does not reach that path.
+  CalibrationOptions rigid = o;
+  rigid.housing_min_outer_radius_mm = rigid.housing_max_outer_radius_mm = 0;
+  CalibrationResult kept;
+  ASSERT_TRUE(FitTransferPath(r, target, SimulatorOptions(), rigid, &kept).ok());
+  EXPECT_EQ(kept.options.housing_outer_radius_mm, SimulatorOptions().housing_outer_radius_mm);
+  EXPECT_GT(kept.j_divergence, 10 * result.j_divergence)
+      << "housing free " << result.j_divergence << ", held " << kept.j_divergence;
+}
+
+TEST(CalibrationOptions, RejectsAHousingRangeThatIsNotAnInterval) {
+  CalibrationOptions o;
+  std::string error;
+  EXPECT_TRUE(o.IsValid(&error)) << error;
+  o.housing_min_outer_radius_mm = 30;
+  o.housing_max_outer_radius_mm = 28;
+  EXPECT_FALSE(o.IsValid(&error));
+  EXPECT_NE(error.find("housing_min_outer_radius_mm"), std::string::npos) << error;
+  o.housing_max_outer_radius_mm = 0;  // one bound alone
+  EXPECT_FALSE(o.IsValid(&error));
+}
+
 TEST(FitTransferPath, ASearchTooShortToImproveReturnsTheStart) {
   // The start is the truth; two evaluations a stage from mid-box cannot do better, and the
   // result must not be worse than what it was given.
