@@ -4,6 +4,8 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <string>
+#include <tuple>
 
 #include "cli/command_line.h"
 #include "cli/json_writer.h"
@@ -95,6 +97,17 @@ const CommandSpec kSpec = {
      {"out", "FILE", "write the calibration JSON (for db regenerate --calibration)"},
      {"json", "", "JSON output"}}};
 
+// "LO:HI" with 0 < LO < HI into *lo, *hi; false (and nothing written) otherwise.
+bool ParseRange(const std::string& text, double* lo, double* hi) {
+  char* end = nullptr;
+  const double l = std::strtod(text.c_str(), &end);
+  const double h = (end && *end == ':') ? std::strtod(end + 1, &end) : 0;
+  if (!end || *end != '\0' || !(l > 0 && h > l)) return false;
+  *lo = l;
+  *hi = h;
+  return true;
+}
+
 }  // namespace
 
 int RunCalibrateCommand(const std::vector<std::string>& args, std::ostream& out, std::ostream& err,
@@ -181,29 +194,14 @@ int RunCalibrateCommand(const std::vector<std::string>& args, std::ostream& out,
   co.tone_window_hz = tone_window_hz;
   co.background.max_order = ar_order;
   co.background_segment = ar_segment;
-  if (a.Has("mount-hz")) {
-    const std::string m = a.Get("mount-hz");
-    char* end = nullptr;
-    const double lo = std::strtod(m.c_str(), &end);
-    const double hi = (end && *end == ':') ? std::strtod(end + 1, &end) : 0;
-    if (!end || *end != '\0' || !(lo > 0 && hi > lo)) {
-      err << "diagctl calibrate: --mount-hz must be LO:HI with 0 < LO < HI\n";
+  // The search ranges given as LO:HI, each left at its default when absent.
+  for (auto [flag, lo, hi] : {std::tuple{"mount-hz", &co.mount_min_hz, &co.mount_max_hz},
+                              std::tuple{"housing-radius-mm", &co.housing_min_outer_radius_mm,
+                                         &co.housing_max_outer_radius_mm}}) {
+    if (a.Has(flag) && !ParseRange(a.Get(flag), lo, hi)) {
+      err << "diagctl calibrate: --" << flag << " must be LO:HI with 0 < LO < HI\n";
       return kExitUsage;
     }
-    co.mount_min_hz = lo;
-    co.mount_max_hz = hi;
-  }
-  if (a.Has("housing-radius-mm")) {
-    const std::string m = a.Get("housing-radius-mm");
-    char* end = nullptr;
-    const double lo = std::strtod(m.c_str(), &end);
-    const double hi = (end && *end == ':') ? std::strtod(end + 1, &end) : 0;
-    if (!end || *end != '\0' || !(lo > 0 && hi > lo)) {
-      err << "diagctl calibrate: --housing-radius-mm must be LO:HI with 0 < LO < HI\n";
-      return kExitUsage;
-    }
-    co.housing_min_outer_radius_mm = lo;
-    co.housing_max_outer_radius_mm = hi;
   }
   co.global_evaluations = std::min(global_evaluations, max_evaluations);
   co.local_max_evaluations = std::min(local_evaluations, max_evaluations);

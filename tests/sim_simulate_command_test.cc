@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "offline/calibrate_command.h"
 #include "offline/simulate_command.h"
 
 namespace bdx {
@@ -195,6 +196,26 @@ TEST(SimulateCommand, CalibrationBackgroundColoursTheNoise) {
                 .code,
             0);
   for (const std::string& p : {white, coloured, a, b}) std::remove(p.c_str());
+}
+
+// calibrate's search ranges: LO:HI with 0 < LO < HI, named in the refusal, before any fit.
+TEST(CalibrateCommand, RefusesASearchRangeThatIsNotLoBelowHi) {
+  const std::string healthy = TempPath("healthy.csv");
+  ASSERT_EQ(RunCommand({"--rpm", "1797", "--duration", "0.5", "--fs", "12000", "--out", healthy,
+                        "--noise-g", "0.01"})
+                .code,
+            0);
+  for (const auto& [flag, value] :
+       std::vector<std::pair<std::string, std::string>>{{"--mount-hz", "5000:2000"},
+                                                        {"--housing-radius-mm", "30"},
+                                                        {"--housing-radius-mm", "x:40"}}) {
+    std::ostringstream out, err;
+    EXPECT_EQ(
+        RunCalibrateCommand({healthy, "--rpm", "1797", "--fs", "12000", flag, value}, out, err), 2)
+        << flag << " " << value;
+    EXPECT_NE(err.str().find(flag + " must be LO:HI"), std::string::npos) << err.str();
+  }
+  std::remove(healthy.c_str());
 }
 
 }  // namespace
