@@ -105,8 +105,7 @@ TEST(CalibrateClearanceCommand, RejectsCandidatesThatAreNotAscendingNumbersInRan
   EXPECT_EQ(RunClearance({manifest, "--base", manifest, "--clearances-um", "4,2"}, &err),
             kExitUsage);
   EXPECT_NE(err.find("ascending"), std::string::npos) << err;
-  EXPECT_EQ(RunClearance({manifest, "--base", manifest, "--preloads-n", "0,-5"}, &err),
-            kExitUsage);
+  EXPECT_EQ(RunClearance({manifest, "--base", manifest, "--preloads-n", "0,-5"}, &err), kExitUsage);
   EXPECT_NE(err.find("preloads_n"), std::string::npos) << err;
   EXPECT_EQ(RunClearance({manifest, "--base", "/nonexistent/cal.json"}, &err), kExitFailure);
   EXPECT_NE(err.find("--base"), std::string::npos) << err;

@@ -40,9 +40,9 @@ TEST(CalibrationJson, AxialPreloadIsANonNegativeModelOption) {
 TEST(CalibrationJson, HousingRadiusIsAModelOption) {
   SimulatorOptions o;
   bool found = false;
-  ASSERT_TRUE(SimulatorOptionsFromCalibration(R"({"simulator":{"housing_outer_radius_mm":29}})",
-                                              &o, &found)
-                  .ok());
+  ASSERT_TRUE(
+      SimulatorOptionsFromCalibration(R"({"simulator":{"housing_outer_radius_mm":29}})", &o, &found)
+          .ok());
   EXPECT_DOUBLE_EQ(o.housing_outer_radius_mm, 29);
 }
 
