@@ -259,6 +259,33 @@ TEST(BearingSimulator, OuterPitInTheLoadZoneRingsHarderThanOutsideIt) {
   EXPECT_GT(rms_loaded, 3 * rms_unloaded) << rms_loaded << " vs " << rms_unloaded;
 }
 
+TEST(BearingSimulator, UnderAUniformLoadTheSensorReadsTheProjectionOfTheContactForce) {
+  // With every ball loaded nearly alike (a 187.5 N axial preload, 113 N a ball, against the
+  // rotor's 24.5 N) an outer pit strikes about as hard wherever it sits, so the 12:00 sensor's
+  // reading of a pit at θ from 6:00 measures the path. In band the housing ring moves as a
+  // rigid body (its first ovalling pair lies near 9 kHz) and the sensor reads the vertical part
+  // of the contact force: RMS(θ) / RMS(0) = |cos θ| (docs/calibration.md, "The path's angle").
+  // The modes above the band still add their static compliance under a force near the sensor,
+  // and the rotor's weight loads the lower balls a little more, so the law holds to ≈ 20 % here
+  // (measured with these default options: 0.78, 0.11, 1.16; with the shipped path 0.70, 0.03,
+  // 0.96, and with that path on a 2.5 mm wall, whose ovalling modes ring in band, 0.90, 1.10
+  // and 4.9).
+  SimulatorOptions o;
+  o.axial_preload_n = 187.5;
+  o.pit_contact_ellipse = true;
+  std::vector<double> rms;
+  for (double angle_deg : {0.0, 45.0, 90.0, 180.0}) {
+    SimulationRequest r = Request6205(0.25);
+    DefectSpec d = Defect(Location::kOuterRace, 0.3556);
+    d.angle_deg = angle_deg;
+    r.defects.push_back(d);
+    rms.push_back(Rms(Simulate(r, o)));
+  }
+  EXPECT_NEAR(rms[1] / rms[0], std::cos(M_PI / 4), 0.1) << rms[1] << " / " << rms[0];
+  EXPECT_LT(rms[2] / rms[0], 0.2) << rms[2] << " / " << rms[0];
+  EXPECT_NEAR(rms[3] / rms[0], 1.0, 0.25) << rms[3] << " / " << rms[0];
+}
+
 TEST(BearingSimulator, HalvingTheStepChangesRmsByLessThanOnePercent) {
   SimulationRequest r = Request6205(0.5);
   r.defects.push_back(Defect(Location::kOuterRace));
